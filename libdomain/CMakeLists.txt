@@ -1,0 +1,34 @@
+# semireg::domain — mesh I/O and validation, surface queries, and the image-space domain
+# decomposition that produces the base mesh (paper §3).
+configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
+add_library(semireg_domain SHARED)
+add_library(semireg::domain ALIAS semireg_domain)
+set_target_properties(semireg_domain PROPERTIES EXPORT_NAME domain OUTPUT_NAME semireg_domain)
+
+# Foundation: mesh type, readers/writers, validation. Also compiled into the sanitizer and
+# fuzz targets on their own (tests/CMakeLists.txt), so keep this list free of CGAL.
+set(SEMIREG_DOMAIN_IO_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/progress.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+  CACHE INTERNAL "")
+
+target_sources(semireg_domain PRIVATE
+  ${SEMIREG_DOMAIN_IO_SOURCES}
+  # surface queries and the Metro distance
+  # decomposition (paper §3)
+)
+
+target_include_directories(semireg_domain PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(semireg_domain
+  PUBLIC Eigen3::Eigen
+  PRIVATE TBB::tbb embree OpenMeshCore OpenMeshTools OpenImageIO::OpenImageIO
+          CGAL::CGAL CGAL::Eigen3_support nlohmann_json::nlohmann_json)
+semireg_warnings(semireg_domain)
+target_link_options(semireg_domain PRIVATE -Wl,--no-undefined)
+
+install(TARGETS semireg_domain EXPORT semiregTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

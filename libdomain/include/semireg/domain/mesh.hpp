@@ -1,0 +1,52 @@
+#pragma once
+//! \file mesh.hpp
+//! The indexed triangle mesh passed between stages, and a few geometric helpers on it.
+#include <array>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace semireg::domain {
+
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+using Face = std::array<int, 3>;
+using Color = std::array<float, 3>;  //!< RGB in [0, 1]
+
+//! An indexed triangle mesh. Faces are counter-clockwise seen from outside (right-hand normal).
+//! This plain struct is the artefact between stages; halfedge structures (OpenMesh, CGAL) are
+//! built inside the stages that need them.
+struct TriMesh {
+  std::vector<Vec3> positions;  //!< #V vertex positions
+  std::vector<Face> faces;      //!< #F triangles, indices into positions
+  std::vector<Color> colors;    //!< empty, or #V per-vertex colours
+
+  int num_vertices() const { return static_cast<int>(positions.size()); }
+  int num_faces() const { return static_cast<int>(faces.size()); }
+  bool has_colors() const { return !colors.empty(); }
+};
+
+//! Axis-aligned bounding box (min, max) of the vertices. \pre at least one vertex.
+std::pair<Vec3, Vec3> bounding_box(const TriMesh& mesh);
+
+//! Length of the bounding-box diagonal; the unit of every relative tolerance in semireg.
+double bbox_diagonal(const TriMesh& mesh);
+
+//! Unnormalised normal of face f: (b - a) x (c - a), whose length is twice the area.
+Vec3 face_normal_area(const TriMesh& mesh, int f);
+
+//! Unit normal of face f, or zero for a degenerate face.
+Vec3 face_normal(const TriMesh& mesh, int f);
+
+double face_area(const TriMesh& mesh, int f);
+double surface_area(const TriMesh& mesh);
+
+//! Per-vertex unit normals, angle-weighted average of the incident face normals (#V).
+std::vector<Vec3> vertex_normals(const TriMesh& mesh);
+
+//! Number of distinct undirected edges.
+int count_edges(const TriMesh& mesh);
+
+}  // namespace semireg::domain

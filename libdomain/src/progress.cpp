@@ -1,0 +1,19 @@
+#include "semireg/domain/progress.hpp"
+
+#include <atomic>
+#include <cstdio>
+
+namespace semireg {
+namespace {
+std::atomic<bool> g_enabled{true};
+}
+
+void set_progress_enabled(bool enabled) { g_enabled = enabled; }
+bool progress_enabled() { return g_enabled; }
+
+void progress(const std::string& stage, const std::string& message) {
+  if (!g_enabled) return;
+  std::fprintf(stderr, "[%s] %s\n", stage.c_str(), message.c_str());
+}
+
+}  // namespace semireg

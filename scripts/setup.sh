@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Set up semireg on a Debian bookworm machine: install the packages, fetch the
+# CGAL demo meshes into data/meshes/, configure and build (Release).
+# Idempotent: a second run only rebuilds what changed.
+#   scripts/setup.sh [--no-build] [--build-dir DIR] [--sanitize]
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_dir="$here/build"
+do_build=1
+sanitize=OFF
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --no-build) do_build=0 ;;
+    --build-dir) build_dir=$2; shift ;;
+    --sanitize) sanitize=ON ;;
+    *) echo "setup.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+sudo_cmd=""
+[ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+
+packages=(build-essential cmake ninja-build pkg-config ccache clang libclang-rt-14-dev
+  libosd-dev libopenmesh-dev libcgal-dev libopenimageio-dev openimageio-tools
+  libembree-dev libceres-dev libeigen3-dev libtbb-dev libsuitesparse-dev
+  libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ] || [ ! -d "$here/data/meshes" ]; then
+  echo "setup: apt-get update" >&2
+  $sudo_cmd apt-get update -q >&2
+fi
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -q "${missing[@]}" >&2
+fi
+
+# The test meshes: Debian's libcgal-demo ships them in a data.tar.gz per demo folder.
+meshes="$here/data/meshes"
+if [ ! -f "$meshes/.complete" ]; then
+  echo "setup: fetching libcgal-demo meshes into data/meshes/" >&2
+  tmp=$(mktemp -d)
+  trap 'rm -rf "$tmp"' EXIT
+  (cd "$tmp" && apt-get download -q libcgal-demo >&2)
+  dpkg-deb -x "$tmp"/libcgal-demo_*.deb "$tmp/pkg"
+  mkdir -p "$meshes"
+  find "$tmp/pkg" -name 'data.tar.gz' -o -name '*.tar.gz' | while read -r tgz; do
+    mkdir -p "$tmp/x" && tar -xzf "$tgz" -C "$tmp/x"
+  done
+  # Keep every mesh file, flattened by basename (first one wins).
+  find "$tmp/x" "$tmp/pkg" -type f \( -iname '*.off' -o -iname '*.obj' -o -iname '*.ply' -o -iname '*.stl' \) | sort |
+    while read -r f; do
+      b=$(basename "$f")
+      [ -e "$meshes/$b" ] || cp "$f" "$meshes/$b"
+    done
+  touch "$meshes/.complete"
+  echo "setup: $(ls "$meshes" | wc -l) meshes in data/meshes/" >&2
+fi
+
+if [ "$do_build" -eq 1 ]; then
+  cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSEMIREG_SANITIZE="$sanitize" >&2
+  cmake --build "$build_dir" -j"$(nproc)" >&2
+fi

@@ -1,0 +1,30 @@
+# GoogleTest suite, run through CTest. Labels: every test gets its area label
+# (domain, multires, tools); long-running ones also get `slow`, which the default
+# run (README: scripts/test.sh) excludes.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Support library: the mesh catalog over data/meshes and procedural shapes.
+add_library(semireg_test_support STATIC
+  support/paths.cpp
+)
+target_include_directories(semireg_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(semireg_test_support PUBLIC semireg::domain GTest::gtest)
+target_compile_definitions(semireg_test_support PUBLIC
+  SEMIREG_MESH_DIR="${PROJECT_SOURCE_DIR}/data/meshes"
+  SEMIREG_TOOL_PATH="$<TARGET_FILE:semireg>")
+add_dependencies(semireg_test_support semireg)
+
+# semireg_add_test(NAME SOURCES src... [LIBS lib...] [LABELS label...])
+function(semireg_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE semireg_test_support ${T_LIBS} GTest::gtest_main)
+  semireg_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# --- libdomain
+# --- libmultires
+semireg_add_test(frames_test SOURCES multires/frames_test.cpp LIBS semireg::multires LABELS multires)
+# --- tools

@@ -1,0 +1,10 @@
+# The `semireg` command: one executable, one file per subcommand (each registers itself).
+add_executable(semireg
+  semireg/main.cpp
+  semireg/command.cpp
+)
+target_link_libraries(semireg PRIVATE semireg::multires semireg::domain CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
+semireg_warnings(semireg)
+set_target_properties(semireg PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS semireg EXPORT semiregTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,37 @@
+#pragma once
+// Subcommand registry of the `semireg` tool. Each cmd_*.cpp registers one subcommand with a
+// static `Register` object, adds its options to the CLI11 sub-app and returns the function
+// that runs it. Commands throw semireg::Error subclasses; main() maps them to exit codes.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace semireg::tool {
+
+// Stable, documented exit codes (docs/cli.md).
+enum ExitCode : int {
+  kOk = 0,
+  kInternalError = 1,
+  kUsageError = 2,
+  kInvalidInput = 3,
+  kProcessingFailure = 4,
+};
+
+using Runner = std::function<int()>;
+using Setup = std::function<Runner(CLI::App& sub)>;
+
+struct Command {
+  std::string name;
+  std::string description;
+  Setup setup;
+};
+
+std::vector<Command>& registry();
+
+struct Register {
+  Register(std::string name, std::string description, Setup setup);
+};
+
+}  // namespace semireg::tool

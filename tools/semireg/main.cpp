@@ -1,0 +1,60 @@
+// semireg: turn an irregular triangle mesh into a Loop multiresolution hierarchy.
+// Thin driver: parse arguments, run one subcommand, map errors to exit codes.
+#include <algorithm>
+#include <cstdio>
+#include <new>
+#include <utility>
+#include <vector>
+
+#include "command.hpp"
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/progress.hpp"
+#include "semireg/domain/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace semireg::tool;
+  CLI::App app{"semireg: irregular triangle meshes to Loop multiresolution hierarchies "
+               "(Boier-Martin, SGP 2003)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", semireg::version());
+  bool quiet = false;
+  app.add_flag("-q,--quiet", quiet, "No progress messages on stderr");
+
+  auto commands = registry();
+  std::sort(commands.begin(), commands.end(),
+            [](const Command& a, const Command& b) { return a.name < b.name; });
+  std::vector<std::pair<CLI::App*, Runner>> runners;
+  for (const Command& c : commands) {
+    CLI::App* sub = app.add_subcommand(c.name, c.description);
+    runners.emplace_back(sub, c.setup(*sub));
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);  // prints help / version / the usage error
+    return rc == 0 ? kOk : kUsageError;
+  }
+  semireg::set_progress_enabled(!quiet);
+
+  try {
+    for (auto& [sub, run] : runners)
+      if (sub->parsed()) return run();
+    return kUsageError;
+  } catch (const semireg::InvalidOptions& e) {
+    std::fprintf(stderr, "semireg: error: %s\n", e.what());
+    return kUsageError;
+  } catch (const semireg::InvalidInput& e) {
+    std::fprintf(stderr, "semireg: error: %s\n", e.what());
+    return kInvalidInput;
+  } catch (const semireg::ProcessingError& e) {
+    std::fprintf(stderr, "semireg: error: %s\n", e.what());
+    return kProcessingFailure;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "semireg: error: out of memory\n");
+    return kProcessingFailure;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "semireg: internal error: %s\n", e.what());
+    return kInternalError;
+  }
+}
