@@ -18,6 +18,7 @@ target_sources(semireg_domain PRIVATE
   ${SEMIREG_DOMAIN_IO_SOURCES}
   # surface queries and the Metro distance
   # decomposition (paper §3)
+  src/simplify.cpp
 )
 
 target_include_directories(semireg_domain PUBLIC

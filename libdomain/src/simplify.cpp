@@ -1,0 +1,355 @@
+// QEM simplification with OpenMesh's DecimaterT and one custom module that combines the
+// quadric cost (with boundary quadrics) and the topology / quality constraints.
+#include "semireg/domain/simplify.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+// QuadricT needs vector_traits from the mesh headers first.
+#include <OpenMesh/Core/Geometry/QuadricT.hh>
+#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/ModBaseT.hh>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/progress.hpp"
+
+namespace semireg::domain {
+namespace {
+
+struct OmTraits : public OpenMesh::DefaultTraits {
+  typedef OpenMesh::Vec3d Point;
+  typedef OpenMesh::Vec3d Normal;
+  VertexAttributes(OpenMesh::Attributes::Status);
+  EdgeAttributes(OpenMesh::Attributes::Status);
+  HalfedgeAttributes(OpenMesh::Attributes::Status | OpenMesh::Attributes::PrevHalfedge);
+  FaceAttributes(OpenMesh::Attributes::Status);
+};
+using OmMesh = OpenMesh::TriMesh_ArrayKernelT<OmTraits>;
+using Quadric = OpenMesh::Geometry::QuadricT<double>;
+constexpr double kPi = 3.14159265358979323846;
+
+double min_angle(const OpenMesh::Vec3d& a, const OpenMesh::Vec3d& b, const OpenMesh::Vec3d& c) {
+  auto angle = [](const OpenMesh::Vec3d& p, const OpenMesh::Vec3d& q, const OpenMesh::Vec3d& r) {
+    OpenMesh::Vec3d u = q - p, v = r - p;
+    double nu = u.norm(), nv = v.norm();
+    if (nu <= 0.0 || nv <= 0.0) return 0.0;
+    return std::acos(std::clamp(OpenMesh::dot(u, v) / (nu * nv), -1.0, 1.0));
+  };
+  return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
+}
+
+// Cost: quadric error at v1's position. Legality: boundary rules, loop length, normal turn,
+// smallest angle, no degenerate face.
+class ModSemireg : public OpenMesh::Decimater::ModBaseT<OmMesh> {
+ public:
+  using Base = OpenMesh::Decimater::ModBaseT<OmMesh>;
+  using CollapseInfo = OpenMesh::Decimater::CollapseInfoT<OmMesh>;
+
+  explicit ModSemireg(OmMesh& mesh) : Base(mesh, false), mesh_(mesh) {
+    mesh_.add_property(quadrics_);
+  }
+  ~ModSemireg() override { mesh_.remove_property(quadrics_); }
+
+  const std::string& name() const override {
+    static const std::string n("SemiregQuadric");
+    return n;
+  }
+
+  void set_boundary_weight(double w) { boundary_weight_ = w; }
+  void set_min_angle_deg(double d) { min_angle_ = d * kPi / 180.0; }
+  void set_max_normal_deviation_deg(double d) { min_cos_ = std::cos(d * kPi / 180.0); }
+
+  void initialize() override {
+    for (auto v : mesh_.vertices()) mesh_.property(quadrics_, v).clear();
+    for (auto f : mesh_.faces()) {
+      auto h = mesh_.halfedge_handle(f);
+      auto v0 = mesh_.to_vertex_handle(h);
+      auto v1 = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
+      auto v2 = mesh_.from_vertex_handle(h);
+      const auto &p0 = mesh_.point(v0), &p1 = mesh_.point(v1), &p2 = mesh_.point(v2);
+      OpenMesh::Vec3d n = OpenMesh::cross(p1 - p0, p2 - p0);
+      double len = n.norm();
+      if (len <= 0.0) continue;
+      n /= len;
+      Quadric q(n[0], n[1], n[2], -OpenMesh::dot(n, p0));
+      q *= 0.5 * len;
+      mesh_.property(quadrics_, v0) += q;
+      mesh_.property(quadrics_, v1) += q;
+      mesh_.property(quadrics_, v2) += q;
+    }
+    if (boundary_weight_ <= 0.0) return;
+    // Boundary edges: a plane through the edge, perpendicular to its face.
+    for (auto h : mesh_.halfedges()) {
+      if (!mesh_.is_boundary(h)) continue;
+      auto ho = mesh_.opposite_halfedge_handle(h);
+      auto f = mesh_.face_handle(ho);
+      auto a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
+      OpenMesh::Vec3d e = mesh_.point(b) - mesh_.point(a);
+      OpenMesh::Vec3d n = mesh_.calc_face_normal(f);
+      OpenMesh::Vec3d m = OpenMesh::cross(e, n);
+      double len = m.norm();
+      if (len <= 0.0) continue;
+      m /= len;
+      Quadric q(m[0], m[1], m[2], -OpenMesh::dot(m, mesh_.point(a)));
+      q *= boundary_weight_ * e.sqrnorm();
+      mesh_.property(quadrics_, a) += q;
+      mesh_.property(quadrics_, b) += q;
+    }
+  }
+
+  float collapse_priority(const CollapseInfo& ci) override {
+    if (!legal(ci)) return float(Base::ILLEGAL_COLLAPSE);
+    Quadric q = mesh_.property(quadrics_, ci.v0);
+    q += mesh_.property(quadrics_, ci.v1);
+    double err = std::max(0.0, q(ci.p1));
+    return float(err);
+  }
+
+  void postprocess_collapse(const CollapseInfo& ci) override {
+    mesh_.property(quadrics_, ci.v1) += mesh_.property(quadrics_, ci.v0);
+  }
+
+ private:
+  bool legal(const CollapseInfo& ci) {
+    const bool b0 = mesh_.is_boundary(ci.v0);
+    const bool edge_boundary = mesh_.is_boundary(ci.v0v1) || mesh_.is_boundary(ci.v1v0);
+    if (b0) {
+      // A boundary vertex moves only along the boundary.
+      if (!edge_boundary) return false;
+    }
+    if (edge_boundary) {
+      // Never shrink a boundary loop below 3 edges.
+      auto hb = mesh_.is_boundary(ci.v0v1) ? ci.v0v1 : ci.v1v0;
+      int len = 1;
+      for (auto h = mesh_.next_halfedge_handle(hb); h != hb && len <= 3;
+           h = mesh_.next_halfedge_handle(h))
+        ++len;
+      if (len <= 3) return false;
+    }
+    // Faces around v0 that survive, with v0 moved to p1.
+    double old_min = kPi, new_min = kPi;
+    for (auto h : mesh_.voh_range(ci.v0)) {
+      auto f = mesh_.face_handle(h);
+      if (!f.is_valid()) continue;
+      auto hn = mesh_.next_halfedge_handle(h);
+      auto va = mesh_.to_vertex_handle(h), vb = mesh_.to_vertex_handle(hn);
+      const auto &pa = mesh_.point(va), &pb = mesh_.point(vb);
+      old_min = std::min(old_min, min_angle(ci.p0, pa, pb));
+      if (f == ci.fl || f == ci.fr) continue;
+      OpenMesh::Vec3d n_old = OpenMesh::cross(pa - ci.p0, pb - ci.p0);
+      OpenMesh::Vec3d n_new = OpenMesh::cross(pa - ci.p1, pb - ci.p1);
+      double lo = n_old.norm(), ln = n_new.norm();
+      if (ln <= 1e-14 * (pa - pb).sqrnorm() || ln <= 0.0) return false;  // degenerate
+      if (lo > 0.0 && OpenMesh::dot(n_old, n_new) < min_cos_ * lo * ln) return false;
+      new_min = std::min(new_min, min_angle(ci.p1, pa, pb));
+    }
+    if (new_min < min_angle_ && new_min < old_min) return false;
+    return true;
+  }
+
+  OmMesh& mesh_;
+  double boundary_weight_ = 0.0;
+  double min_angle_ = 0.0;
+  double min_cos_ = 0.0;
+  OpenMesh::VPropHandleT<Quadric> quadrics_;
+};
+
+struct OmTopology {
+  int euler = 0;
+  int loops = 0;
+};
+
+OmTopology om_topology(OmMesh& m) {
+  OmTopology t;
+  int v = 0, e = 0, f = 0;
+  for (auto vh : m.vertices()) {
+    (void)vh;
+    ++v;
+  }
+  for (auto eh : m.edges()) {
+    (void)eh;
+    ++e;
+  }
+  for (auto fh : m.faces()) {
+    (void)fh;
+    ++f;
+  }
+  t.euler = v - e + f;
+  std::vector<char> visited(m.n_halfedges(), 0);
+  for (auto h : m.halfedges()) {
+    if (!m.is_boundary(h) || visited[h.idx()]) continue;
+    ++t.loops;
+    auto g = h;
+    do {
+      visited[g.idx()] = 1;
+      g = m.next_halfedge_handle(g);
+    } while (g != h);
+  }
+  return t;
+}
+
+}  // namespace
+
+void SimplifyOptions::validate() const {
+  auto fail = [](const std::string& field, double value, const std::string& rule) {
+    std::ostringstream s;
+    s << "simplify: option " << field << " = " << value << " breaks the rule " << rule;
+    throw InvalidOptions(s.str());
+  };
+  if (target_faces < 4) fail("target_faces", target_faces, ">= 4");
+  if (!(min_angle_deg >= 0.0 && min_angle_deg < 60.0)) fail("min_angle_deg", min_angle_deg, "[0, 60)");
+  if (!(max_normal_deviation_deg > 0.0 && max_normal_deviation_deg < 180.0))
+    fail("max_normal_deviation_deg", max_normal_deviation_deg, "(0, 180)");
+  if (!(boundary_weight >= 0.0) || !std::isfinite(boundary_weight))
+    fail("boundary_weight", boundary_weight, ">= 0 and finite");
+}
+
+std::string SimplifyReport::brief() const {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "simplify: %d -> %d faces (%d vertices), %d collapses, min angle %.1f deg, "
+                "%d relaxations, %.2f s",
+                input_faces, output_faces, output_vertices, num_collapses, min_angle_deg,
+                num_relaxations, seconds);
+  return buf;
+}
+
+TriMesh simplify_mesh(const TriMesh& mesh, const SimplifyOptions& options, SimplifyReport* report) {
+  Timer timer;
+  options.validate();
+  if (mesh.faces.empty()) throw InvalidInput("simplify: the mesh has no faces");
+  SimplifyReport rep;
+  rep.input_faces = mesh.num_faces();
+  rep.input_vertices = mesh.num_vertices();
+
+  OmMesh om;
+  std::vector<OmMesh::VertexHandle> vh(mesh.positions.size());
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    const Vec3& p = mesh.positions[i];
+    if (!p.allFinite()) {
+      throw InvalidInput("simplify: vertex " + std::to_string(i) + " has a non-finite position");
+    }
+    vh[i] = om.add_vertex(OpenMesh::Vec3d(p.x(), p.y(), p.z()));
+  }
+  {
+    // OpenMesh prints a line per rejected face; we report the first one ourselves.
+    omerr().disable();
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+      const Face& t = mesh.faces[f];
+      for (int k = 0; k < 3; ++k) {
+        if (t[k] < 0 || t[k] >= mesh.num_vertices())
+          throw InvalidInput("simplify: face " + std::to_string(f) + " has an invalid vertex index");
+      }
+      auto fh = om.add_face(vh[t[0]], vh[t[1]], vh[t[2]]);
+      if (!fh.is_valid()) {
+        omerr().enable();
+        throw InvalidInput("simplify: face " + std::to_string(f) +
+                           " makes the mesh non-manifold or inconsistently oriented");
+      }
+    }
+    omerr().enable();
+  }
+  for (auto v : om.vertices())
+    if (om.is_isolated(v)) om.delete_vertex(v, false);
+  om.garbage_collection();
+
+  OmTopology topo_in = om_topology(om);
+  rep.euler_characteristic_in = topo_in.euler;
+  rep.boundary_loops_in = topo_in.loops;
+
+  size_t target = static_cast<size_t>(options.target_faces);
+  double angle_now = options.min_angle_deg;
+  double max_dev = options.max_normal_deviation_deg;
+  if (om.n_faces() > target) {
+    OpenMesh::Decimater::DecimaterT<OmMesh> dec(om);
+    OpenMesh::Decimater::ModHandleT<ModSemireg> hmod;
+    dec.add(hmod);
+    dec.module(hmod).set_boundary_weight(options.boundary_weight);
+    dec.module(hmod).set_min_angle_deg(angle_now);
+    dec.module(hmod).set_max_normal_deviation_deg(max_dev);
+    if (!dec.initialize()) throw ProcessingError("simplify: the decimater did not initialise");
+    size_t faces = om.n_faces();
+    (void)faces;
+    for (;;) {
+      rep.num_collapses += static_cast<int>(dec.decimate_to_faces(0, target));
+      // n_faces() counts deleted faces until garbage collection; count live ones.
+      size_t live = 0;
+      for (auto f : om.faces()) {
+        (void)f;
+        ++live;
+      }
+      faces = live;
+      if (faces <= target || !options.relax_when_stalled) break;
+      if (angle_now > 1.0) {
+        angle_now *= 0.5;
+      } else if (angle_now > 0.0) {
+        angle_now = 0.0;
+      } else if (max_dev < 90.0) {
+        max_dev = 90.0;
+      } else if (max_dev < 120.0) {
+        max_dev = 120.0;
+      } else {
+        break;
+      }
+      ++rep.num_relaxations;
+      dec.module(hmod).set_min_angle_deg(angle_now);
+      dec.module(hmod).set_max_normal_deviation_deg(max_dev);
+    }
+    om.garbage_collection();
+    if (om.n_faces() > target) {
+      rep.warnings.push_back("simplify: stopped at " + std::to_string(om.n_faces()) +
+                             " faces above the target " + std::to_string(target) +
+                             " (no collapse keeps the topology and the constraints)");
+    }
+    if (rep.num_relaxations > 0) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "simplify: constraints relaxed %d times to reach the target (min angle "
+                    "%.2f deg, max normal turn %.0f deg)",
+                    rep.num_relaxations, angle_now, max_dev);
+      rep.warnings.push_back(buf);
+    }
+  }
+  rep.final_min_angle_deg = angle_now;
+
+  OmTopology topo_out = om_topology(om);
+  rep.euler_characteristic_out = topo_out.euler;
+  rep.boundary_loops_out = topo_out.loops;
+  if (topo_out.euler != topo_in.euler || topo_out.loops != topo_in.loops) {
+    throw ProcessingError("simplify: topology changed (Euler characteristic " +
+                          std::to_string(topo_in.euler) + " -> " + std::to_string(topo_out.euler) +
+                          ", boundary loops " + std::to_string(topo_in.loops) + " -> " +
+                          std::to_string(topo_out.loops) + ")");
+  }
+
+  TriMesh out;
+  out.positions.reserve(om.n_vertices());
+  for (auto v : om.vertices()) {
+    const auto& p = om.point(v);
+    out.positions.emplace_back(p[0], p[1], p[2]);
+  }
+  out.faces.reserve(om.n_faces());
+  double min_all = 180.0, sum_min = 0.0;
+  for (auto f : om.faces()) {
+    Face t;
+    int k = 0;
+    for (auto v : om.fv_range(f)) t[k++] = v.idx();
+    out.faces.push_back(t);
+    double a = min_angle(om.point(om.vertex_handle(t[0])), om.point(om.vertex_handle(t[1])),
+                         om.point(om.vertex_handle(t[2]))) * 180.0 / kPi;
+    min_all = std::min(min_all, a);
+    sum_min += a;
+  }
+  rep.output_faces = out.num_faces();
+  rep.output_vertices = out.num_vertices();
+  rep.min_angle_deg = out.faces.empty() ? 0.0 : min_all;
+  rep.mean_min_angle_deg = out.faces.empty() ? 0.0 : sum_min / out.num_faces();
+  rep.seconds = timer.seconds();
+  if (report) *report = rep;
+  return out;
+}
+
+}  // namespace semireg::domain
