@@ -7,6 +7,7 @@ set_target_properties(semireg_multires PROPERTIES EXPORT_NAME multires OUTPUT_NA
 target_sources(semireg_multires PRIVATE
   src/frames.cpp
   # refinement, analysis, synthesis, hierarchy file
+  src/loop_refiner.cpp
   # resampling, simplified base, conversion
 )
 

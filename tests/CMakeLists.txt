@@ -27,4 +27,5 @@ endfunction()
 # --- libdomain
 # --- libmultires
 semireg_add_test(frames_test SOURCES multires/frames_test.cpp LIBS semireg::multires LABELS multires)
+semireg_add_test(loop_refiner_test SOURCES multires/loop_refiner_test.cpp LIBS semireg::multires OpenSubdiv::osdCPU LABELS multires)
 # --- tools

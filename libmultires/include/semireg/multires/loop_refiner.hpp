@@ -1,0 +1,89 @@
+#pragma once
+//! \file loop_refiner.hpp
+//! Uniform Loop refinement of a base triangle mesh (paper §4), backed by OpenSubdiv's Far
+//! TopologyRefiner with Sdc::SCHEME_LOOP in double precision. Boundary rule: the boundary is a
+//! cubic B-spline curve (VTX_BOUNDARY_EDGE_AND_CORNER) and every boundary vertex with exactly one
+//! incident face is pinned (an infinitely sharp corner). The analysis, synthesis, tests and the
+//! level dumps all use these operators, so they agree with OpenSubdiv exactly.
+//!
+//! Numbering (checked against OpenSubdiv's TopologyLevel in loop_refiner_test): at every level
+//! the vertices of the coarser level keep their indices, then come the edge vertices in the
+//! coarser level's edge order; the children of face f are faces 4f..4f+3.
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "semireg/domain/mesh.hpp"
+
+namespace semireg::multires {
+
+struct LoopOptions {
+  //! L, the number of levels: level 0 is the base mesh, level L-1 the finest. Range [1, 8].
+  int num_levels = 5;
+  //! Throws InvalidOptions naming the field, the value and the rule.
+  void validate() const;
+};
+
+//! A base mesh refined uniformly to level L-1, with the limit evaluation and the subdivision
+//! matrices of that refinement. Immutable after construction; const members are thread-safe.
+class LoopRefiner {
+ public:
+  //! Builds and refines. Only the connectivity of `base` is used (positions, colours ignored).
+  //! \throws InvalidInput ("loop refiner: ...") for an empty mesh, a face index out of range, a
+  //!   degenerate face, a vertex used by no face, a non-manifold edge or vertex, inconsistent
+  //!   orientation, or any topology OpenSubdiv rejects (its error callback text is included).
+  //! \throws InvalidOptions for bad options.
+  explicit LoopRefiner(const domain::TriMesh& base, const LoopOptions& options = {});
+  ~LoopRefiner();
+  LoopRefiner(LoopRefiner&&) noexcept;
+  LoopRefiner& operator=(LoopRefiner&&) noexcept;
+
+  int num_levels() const;            //!< L
+  int finest_level() const { return num_levels() - 1; }
+  int num_vertices(int level) const;  //!< \pre 0 <= level < L
+  int num_faces(int level) const;     //!< = #F_0 * 4^level
+  //! The triangles of a level (orientation of the base kept); children of face f are 4f..4f+3.
+  const std::vector<domain::Face>& faces(int level) const;
+  //! `positions` as a mesh on the connectivity of `level` (#V_level rows).
+  domain::TriMesh mesh(int level, const Eigen::MatrixX3d& positions) const;
+
+  //! One Loop step: control points of `level` (#V_level x 3) -> those of level + 1.
+  //! \pre 0 <= level < L-1. Throws InvalidInput if the row count is wrong.
+  Eigen::MatrixX3d refine(int level, const Eigen::MatrixX3d& coarse) const;
+  //! Repeated refine() from `from_level` to `to_level` (>= from_level; equal returns a copy).
+  Eigen::MatrixX3d refine_to(int from_level, int to_level, const Eigen::MatrixX3d& coarse) const;
+
+  //! Limit positions and unit limit normals of the control points `finest` of level L-1.
+  void limit(const Eigen::MatrixX3d& finest, Eigen::MatrixX3d* positions,
+             Eigen::MatrixX3d* normals) const;
+  //! The same at any level: the limit surface of the control mesh `control` of `level`
+  //! (OpenSubdiv's limit masks on a refiner whose last level is `level`; built lazily).
+  //! Normals are (dP/du x dP/dv) normalised, outward for counter-clockwise faces; where the
+  //! tangents are degenerate the angle-weighted normal of the control mesh is used instead.
+  //! Either output pointer may be null.
+  void limit_at(int level, const Eigen::MatrixX3d& control, Eigen::MatrixX3d* positions,
+                Eigen::MatrixX3d* normals) const;
+
+  //! The subdivision matrix from level j to the finest level, #V_{L-1} x #V_j, so that
+  //! refine_to(j, L-1, X) == subdivision_matrix(j) * X. Built lazily from OpenSubdiv's
+  //! level-to-level stencils (read through sizes/offsets) and cached. j = L-1 gives identity.
+  const Eigen::SparseMatrix<double>& subdivision_matrix(int j) const;
+  //! One step as a matrix, #V_{j+1} x #V_j (OpenSubdiv stencils). \pre 0 <= j < L-1.
+  const Eigen::SparseMatrix<double>& step_matrix(int j) const;
+
+  //! The first neighbour of vertex v in `level` (the other end of its first incident edge in
+  //! OpenSubdiv's vertex-edge order); the reference direction of the local frames.
+  int first_neighbor(int level, int v) const;
+  //! Number of undirected edges of a level.
+  int num_edges(int level) const;
+  //! Boundary vertices of the base with exactly one incident face (pinned corners).
+  const std::vector<int>& pinned_corners() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace semireg::multires

@@ -1,0 +1,358 @@
+// Differential tests of LoopRefiner against an independently built OpenSubdiv refiner, plus the
+// topological invariants of uniform Loop refinement and the rejection of bad base meshes.
+#include "semireg/multires/loop_refiner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+
+#include "semireg/domain/error.hpp"
+
+namespace semireg::multires {
+namespace {
+
+namespace Far = OpenSubdiv::Far;
+namespace Sdc = OpenSubdiv::Sdc;
+using domain::TriMesh;
+using domain::Vec3;
+
+constexpr double kRelTol = 1e-12;  // differential tolerance, relative to the control-point scale
+
+TriMesh icosahedron() {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  TriMesh m;
+  m.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  m.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+             {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+             {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  return m;
+}
+
+// n x n vertices on [0,1]^2, z = small bump so positions are not all planar when asked.
+TriMesh grid(int n, bool bump = false) {
+  TriMesh m;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      double x = double(i) / (n - 1), y = double(j) / (n - 1);
+      m.positions.emplace_back(x, y, bump ? 0.1 * std::sin(3 * x) * std::cos(2 * y) : 0.0);
+    }
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      int a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+      m.faces.push_back({a, b, d});
+      m.faces.push_back({a, d, c});
+    }
+  return m;
+}
+
+TriMesh torus(int nu, int nv) {
+  TriMesh m;
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
+      m.positions.emplace_back((2 + 0.7 * std::cos(v)) * std::cos(u), (2 + 0.7 * std::cos(v)) * std::sin(u),
+                               0.7 * std::sin(v));
+    }
+  auto id = [&](int i, int j) { return ((j + nv) % nv) * nu + (i + nu) % nu; };
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+
+Eigen::MatrixX3d positions(const TriMesh& m) {
+  Eigen::MatrixX3d x(m.num_vertices(), 3);
+  for (int i = 0; i < m.num_vertices(); ++i) x.row(i) = m.positions[size_t(i)].transpose();
+  return x;
+}
+
+// The independent reference: OpenSubdiv set up the way stack-facts.md documents.
+struct P3 {
+  double v[3];
+  void Clear(void* = nullptr) { v[0] = v[1] = v[2] = 0; }
+  void AddWithWeight(const P3& s, double w) {
+    for (int c = 0; c < 3; ++c) v[c] += w * s.v[c];
+  }
+};
+
+std::unique_ptr<Far::TopologyRefiner> reference_refiner(const TriMesh& m, int max_level,
+                                                        std::vector<int>* storage, std::vector<int>* nverts,
+                                                        std::vector<int>* corners, std::vector<float>* cw) {
+  std::map<int, int> valence;
+  std::map<std::pair<int, int>, int> edge_use;
+  for (auto& f : m.faces)
+    for (int k = 0; k < 3; ++k) {
+      ++valence[f[k]];
+      auto e = std::minmax(f[k], f[(k + 1) % 3]);
+      ++edge_use[{e.first, e.second}];
+    }
+  std::set<int> on_boundary;
+  for (auto& [e, n] : edge_use)
+    if (n == 1) on_boundary.insert({e.first, e.second});
+  for (int v : on_boundary)
+    if (valence[v] == 1) corners->push_back(v);
+  cw->assign(corners->size(), Sdc::Crease::SHARPNESS_INFINITE);
+  for (auto& f : m.faces) storage->insert(storage->end(), f.begin(), f.end());
+  nverts->assign(m.faces.size(), 3);
+  Far::TopologyDescriptor d;
+  d.numVertices = m.num_vertices();
+  d.numFaces = m.num_faces();
+  d.numVertsPerFace = nverts->data();
+  d.vertIndicesPerFace = storage->data();
+  d.numCorners = int(corners->size());
+  d.cornerVertexIndices = corners->data();
+  d.cornerWeights = cw->data();
+  Sdc::Options o;
+  o.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+  using F = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+  std::unique_ptr<Far::TopologyRefiner> r(F::Create(d, F::Options(Sdc::SCHEME_LOOP, o)));
+  Far::TopologyRefiner::UniformOptions uo(max_level);
+  uo.fullTopologyInLastLevel = true;
+  r->RefineUniform(uo);
+  return r;
+}
+
+double scale(const Eigen::MatrixX3d& x) { return std::max(1.0, x.cwiseAbs().maxCoeff()); }
+
+struct Case {
+  const char* name;
+  TriMesh mesh;
+  int levels;
+};
+
+std::vector<Case> cases() {
+  return {{"icosahedron", icosahedron(), 5}, {"grid", grid(5, true), 4}, {"torus", torus(8, 6), 4}};
+}
+
+TEST(LoopRefiner, counts_and_euler_characteristic_per_level) {
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    LoopRefiner r(c.mesh, {c.levels});
+    ASSERT_EQ(r.num_levels(), c.levels);
+    const int euler0 = c.mesh.num_vertices() - domain::count_edges(c.mesh) + c.mesh.num_faces();
+    for (int l = 0; l < c.levels; ++l) {
+      EXPECT_EQ(r.num_faces(l), c.mesh.num_faces() << (2 * l));
+      EXPECT_EQ(int(r.faces(l).size()), r.num_faces(l));
+      TriMesh lm = r.mesh(l, Eigen::MatrixX3d::Zero(r.num_vertices(l), 3));
+      EXPECT_EQ(domain::count_edges(lm), r.num_edges(l));
+      EXPECT_EQ(r.num_vertices(l) - r.num_edges(l) + r.num_faces(l), euler0) << "level " << l;
+      if (l + 1 < c.levels) {
+        EXPECT_EQ(r.num_vertices(l + 1), r.num_vertices(l) + r.num_edges(l));
+      }
+    }
+  }
+}
+
+TEST(LoopRefiner, numbering_matches_opensubdiv_topology_levels) {
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    LoopRefiner r(c.mesh, {c.levels});
+    std::vector<int> s, nv, co;
+    std::vector<float> cw;
+    auto ref = reference_refiner(c.mesh, c.levels - 1, &s, &nv, &co, &cw);
+    EXPECT_EQ(co, r.pinned_corners());
+    for (int l = 0; l + 1 < c.levels; ++l) {
+      const Far::TopologyLevel& tl = ref->GetLevel(l);
+      for (int v = 0; v < tl.GetNumVertices(); ++v) ASSERT_EQ(tl.GetVertexChildVertex(v), v);
+      for (int e = 0; e < tl.GetNumEdges(); ++e) ASSERT_EQ(tl.GetEdgeChildVertex(e), tl.GetNumVertices() + e);
+      for (int f = 0; f < tl.GetNumFaces(); ++f) {
+        Far::ConstIndexArray ch = tl.GetFaceChildFaces(f);
+        ASSERT_EQ(ch.size(), 4);
+        for (int k = 0; k < 4; ++k) ASSERT_EQ(ch[k], 4 * f + k);
+      }
+    }
+    for (int l = 0; l < c.levels; ++l) {
+      const Far::TopologyLevel& tl = ref->GetLevel(l);
+      for (int f = 0; f < tl.GetNumFaces(); ++f) {
+        Far::ConstIndexArray fv = tl.GetFaceVertices(f);
+        const auto& mine = r.faces(l)[size_t(f)];
+        ASSERT_TRUE(fv[0] == mine[0] && fv[1] == mine[1] && fv[2] == mine[2]);
+      }
+    }
+  }
+}
+
+TEST(LoopRefiner, refinement_equals_opensubdiv_primvar_refiner) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> noise(-0.05, 0.05);
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    LoopRefiner r(c.mesh, {c.levels});
+    std::vector<int> s, nv, co;
+    std::vector<float> cw;
+    auto ref = reference_refiner(c.mesh, c.levels - 1, &s, &nv, &co, &cw);
+    Eigen::MatrixX3d x = positions(c.mesh);
+    for (Eigen::Index i = 0; i < x.rows(); ++i)
+      for (int k = 0; k < 3; ++k) x(i, k) += noise(rng);
+    // Reference: level by level with Far::PrimvarRefinerReal<double>.
+    std::vector<P3> cur(size_t(x.rows()));
+    for (Eigen::Index i = 0; i < x.rows(); ++i)
+      for (int k = 0; k < 3; ++k) cur[size_t(i)].v[k] = x(i, k);
+    Far::PrimvarRefinerReal<double> pr(*ref);
+    Eigen::MatrixX3d mine = x;
+    for (int l = 1; l < c.levels; ++l) {
+      std::vector<P3> next(size_t(ref->GetLevel(l).GetNumVertices()));
+      P3* out = next.data();
+      pr.Interpolate(l, cur.data(), out);
+      cur.swap(next);
+      mine = r.refine(l - 1, mine);
+      Eigen::MatrixX3d direct = r.refine_to(0, l, x);
+      ASSERT_EQ(mine.rows(), Eigen::Index(cur.size()));
+      double err = 0, err_direct = 0;
+      for (Eigen::Index i = 0; i < mine.rows(); ++i)
+        for (int k = 0; k < 3; ++k) {
+          err = std::max(err, std::abs(mine(i, k) - cur[size_t(i)].v[k]));
+          err_direct = std::max(err_direct, std::abs(direct(i, k) - cur[size_t(i)].v[k]));
+        }
+      EXPECT_LE(err, kRelTol * scale(x)) << "level " << l;
+      EXPECT_LE(err_direct, kRelTol * scale(x)) << "level " << l;
+    }
+    // Limit at the finest level against the reference Limit().
+    std::vector<P3> lp(cur.size()), t1(cur.size()), t2(cur.size());
+    P3 *o1 = lp.data(), *o2 = t1.data(), *o3 = t2.data();
+    pr.Limit(cur.data(), o1, o2, o3);
+    Eigen::MatrixX3d pos, nrm;
+    r.limit(mine, &pos, &nrm);
+    double err = 0, nerr = 0;
+    for (Eigen::Index i = 0; i < pos.rows(); ++i) {
+      Vec3 n = Vec3(t1[size_t(i)].v[0], t1[size_t(i)].v[1], t1[size_t(i)].v[2])
+                   .cross(Vec3(t2[size_t(i)].v[0], t2[size_t(i)].v[1], t2[size_t(i)].v[2]))
+                   .normalized();
+      nerr = std::max(nerr, (n - nrm.row(i).transpose()).norm());
+      for (int k = 0; k < 3; ++k) err = std::max(err, std::abs(pos(i, k) - lp[size_t(i)].v[k]));
+    }
+    EXPECT_LE(err, kRelTol * scale(x));
+    EXPECT_LE(nerr, 1e-10);
+  }
+}
+
+TEST(LoopRefiner, subdivision_matrices_equal_level_by_level_refinement) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    LoopRefiner r(c.mesh, {c.levels});
+    const int top = r.finest_level();
+    for (int j = 0; j <= top; ++j) {
+      Eigen::MatrixX3d xj(r.num_vertices(j), 3);
+      for (Eigen::Index i = 0; i < xj.rows(); ++i)
+        for (int k = 0; k < 3; ++k) xj(i, k) = u(rng);
+      const auto& s = r.subdivision_matrix(j);
+      ASSERT_EQ(s.rows(), r.num_vertices(top));
+      ASSERT_EQ(s.cols(), r.num_vertices(j));
+      Eigen::MatrixX3d a = s * xj, b = r.refine_to(j, top, xj);
+      EXPECT_LE((a - b).cwiseAbs().maxCoeff(), kRelTol) << "from level " << j;
+      // Affine invariance: rows sum to one.
+      Eigen::VectorXd ones = s * Eigen::VectorXd::Ones(s.cols());
+      EXPECT_LE((ones.array() - 1.0).abs().maxCoeff(), kRelTol);
+      if (j < top) {
+        Eigen::MatrixX3d step = r.step_matrix(j) * xj;
+        EXPECT_LE((step - r.refine(j, xj)).cwiseAbs().maxCoeff(), kRelTol);
+      }
+    }
+  }
+}
+
+TEST(LoopRefiner, boundary_corners_are_pinned_and_limit_is_consistent) {
+  TriMesh g = grid(5, true);
+  LoopRefiner r(g, {4});
+  // Corners with one incident face in this triangulation: (n-1, 0) and (0, n-1).
+  ASSERT_EQ(r.pinned_corners(), (std::vector<int>{4, 20}));
+  Eigen::MatrixX3d x = positions(g);
+  Eigen::MatrixX3d fine = r.refine_to(0, 3, x), pos, nrm;
+  r.limit(fine, &pos, &nrm);
+  for (int v : r.pinned_corners()) {
+    EXPECT_LE((fine.row(v) - x.row(v)).norm(), kRelTol);
+    EXPECT_LE((pos.row(v) - x.row(v)).norm(), kRelTol);
+  }
+  // Planar grid: limit normals are exactly +z everywhere (CCW faces seen from +z).
+  TriMesh flat = grid(5, false);
+  LoopRefiner rf(flat, {3});
+  Eigen::MatrixX3d ff = rf.refine_to(0, 2, positions(flat));
+  rf.limit(ff, &pos, &nrm);
+  for (Eigen::Index i = 0; i < nrm.rows(); ++i) EXPECT_NEAR(nrm(i, 2), 1.0, 1e-12);
+}
+
+TEST(LoopRefiner, limit_at_coarse_level_equals_limit_of_its_refinement) {
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    LoopRefiner r(c.mesh, {c.levels});
+    const int top = r.finest_level();
+    for (int j = 0; j < top; ++j) {
+      Eigen::MatrixX3d xj = r.refine_to(0, j, positions(c.mesh));
+      Eigen::MatrixX3d pj, nj, pf, nf;
+      r.limit_at(j, xj, &pj, &nj);
+      r.limit(r.refine_to(j, top, xj), &pf, &nf);
+      // Parent vertices keep their index, and refinement does not change the limit surface.
+      EXPECT_LE((pj - pf.topRows(pj.rows())).cwiseAbs().maxCoeff(), kRelTol * scale(xj));
+      EXPECT_LE((nj - nf.topRows(nj.rows())).cwiseAbs().maxCoeff(), 1e-10);
+    }
+  }
+  // Icosahedron: limit normals point outward.
+  LoopRefiner r(icosahedron(), {3});
+  Eigen::MatrixX3d p, n;
+  r.limit(r.refine_to(0, 2, positions(icosahedron())), &p, &n);
+  for (Eigen::Index i = 0; i < p.rows(); ++i) EXPECT_GT(n.row(i).dot(p.row(i).normalized()), 0.99);
+}
+
+TEST(LoopRefiner, first_neighbor_is_adjacent) {
+  LoopRefiner r(torus(8, 6), {3});
+  for (int l = 0; l < 3; ++l) {
+    std::set<std::pair<int, int>> edges;
+    for (auto& f : r.faces(l))
+      for (int k = 0; k < 3; ++k) edges.insert(std::minmax(f[k], f[(k + 1) % 3]));
+    for (int v = 0; v < r.num_vertices(l); ++v) {
+      int w = r.first_neighbor(l, v);
+      EXPECT_TRUE(edges.count(std::minmax(v, w))) << "level " << l << " vertex " << v;
+    }
+  }
+}
+
+TEST(LoopRefiner, rejects_bad_base_meshes_with_a_clear_error) {
+  auto expect_invalid = [](const TriMesh& m, const std::string& needle) {
+    try {
+      LoopRefiner r(m, {2});
+      ADD_FAILURE() << "accepted a bad mesh; expected: " << needle;
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  TriMesh empty;
+  expect_invalid(empty, "no faces");
+  TriMesh fin = grid(3);
+  fin.positions.emplace_back(5, 5, 5);
+  fin.faces.push_back({0, 1, 9});
+  fin.faces.push_back({1, 0, 9});  // a third face on edge (0,1)
+  expect_invalid(fin, "non-manifold");
+  TriMesh bow;  // two triangles sharing only vertex 0
+  bow.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}};
+  bow.faces = {{0, 1, 2}, {0, 3, 4}};
+  expect_invalid(bow, "vertex 0 is non-manifold");
+  TriMesh flipped = grid(3);
+  std::swap(flipped.faces[1][1], flipped.faces[1][2]);
+  expect_invalid(flipped, "orientation");
+  TriMesh oob = grid(3);
+  oob.faces[2][0] = 42;
+  expect_invalid(oob, "face 2 has vertex index 42");
+  TriMesh unused = grid(3);
+  unused.positions.emplace_back(1, 2, 3);
+  expect_invalid(unused, "vertex 9 is used by no face");
+  TriMesh degenerate = grid(3);
+  degenerate.faces[0][1] = degenerate.faces[0][0];
+  expect_invalid(degenerate, "face 0 repeats a vertex");
+  EXPECT_THROW(LoopRefiner(grid(3), {0}), InvalidOptions);
+  EXPECT_THROW(LoopRefiner(grid(3), {9}), InvalidOptions);
+}
+
+}  // namespace
+}  // namespace semireg::multires
