@@ -17,6 +17,7 @@ set(SEMIREG_DOMAIN_IO_SOURCES
 target_sources(semireg_domain PRIVATE
   ${SEMIREG_DOMAIN_IO_SOURCES}
   # surface queries and the Metro distance
+  src/surface_query.cpp
   # decomposition (paper §3)
   src/simplify.cpp
 )
