@@ -19,6 +19,8 @@ target_sources(semireg_domain PRIVATE
   # surface queries and the Metro distance
   src/surface_query.cpp
   # decomposition (paper §3)
+  src/quantize.cpp
+  src/edge_curves.cpp
   src/simplify.cpp
 )
 

@@ -25,6 +25,8 @@ function(semireg_add_test name)
 endfunction()
 
 # --- libdomain
+semireg_add_test(quantize_test SOURCES domain/quantize_test.cpp LABELS domain)
+semireg_add_test(edge_curves_test SOURCES domain/edge_curves_test.cpp LABELS domain)
 semireg_add_test(surface_query_test SOURCES domain/surface_query_test.cpp LIBS TBB::tbb LABELS domain)
 # --- libmultires
 semireg_add_test(frames_test SOURCES multires/frames_test.cpp LIBS semireg::multires LABELS multires)
