@@ -18,6 +18,7 @@ target_sources(semireg_domain PRIVATE
   ${SEMIREG_DOMAIN_IO_SOURCES}
   # surface queries and the Metro distance
   src/surface_query.cpp
+  src/compare.cpp
   # decomposition (paper §3)
   src/quantize.cpp
   src/edge_curves.cpp

@@ -1,0 +1,302 @@
+// The Metro distance: known answers (self, shifted plane, shifted sphere, shifted mushroom),
+// determinism, sampling, options.
+#include "semireg/domain/compare.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/progress.hpp"
+#include "semireg/domain/surface_query.hpp"
+#include "support/paths.hpp"
+
+namespace semireg::domain {
+namespace {
+
+// A minimal OFF reader (this test must not depend on the io stage): "OFF", counts, vertices,
+// polygon faces fanned into triangles.
+TriMesh read_off(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  std::stringstream text;
+  std::string line;
+  while (std::getline(in, line)) {
+    auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    text << line << '\n';
+  }
+  std::string magic;
+  int nv = 0, nf = 0, ne = 0;
+  text >> magic >> nv >> nf >> ne;
+  if (magic != "OFF") throw std::runtime_error(path + ": not a plain OFF file");
+  TriMesh m;
+  m.positions.resize(nv);
+  for (Vec3& p : m.positions) text >> p.x() >> p.y() >> p.z();
+  for (int f = 0; f < nf; ++f) {
+    int n = 0;
+    text >> n;
+    std::vector<int> idx(n);
+    for (int& i : idx) text >> i;
+    std::getline(text, line);  // optional colour
+    for (int k = 1; k + 1 < n; ++k) m.faces.push_back({idx[0], idx[k], idx[k + 1]});
+  }
+  if (!text) throw std::runtime_error(path + ": truncated");
+  return m;
+}
+
+TriMesh translated(TriMesh m, const Vec3& t) {
+  for (Vec3& p : m.positions) p += t;
+  return m;
+}
+
+TriMesh grid_patch(int n, double size) {
+  TriMesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) m.positions.emplace_back(size * i / n, size * j / n, 0.0);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+      m.faces.push_back({a, b, d});
+      m.faces.push_back({a, d, c});
+    }
+  return m;
+}
+
+// Icosahedron subdivided `levels` times (each face into 4), vertices projected to the sphere.
+TriMesh icosphere(int levels, double radius) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  TriMesh m;
+  m.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  m.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+             {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+             {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      m.positions.push_back((m.positions[a] + m.positions[b]) / 2);
+      return mid[key] = m.num_vertices() - 1;
+    };
+    std::vector<Face> next;
+    for (const Face& f : m.faces) {
+      int ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
+      next.push_back({f[0], ab, ca});
+      next.push_back({ab, f[1], bc});
+      next.push_back({ca, bc, f[2]});
+      next.push_back({ab, bc, ca});
+    }
+    m.faces = next;
+  }
+  for (Vec3& p : m.positions) p = p.normalized() * radius;
+  return m;
+}
+
+class CompareTest : public ::testing::Test {
+ protected:
+  void SetUp() override { set_progress_enabled(false); }
+};
+
+TEST_F(CompareTest, MeshAgainstItselfIsZero) {
+  TriMesh sphere = icosphere(3, 2.0);
+  CompareResult r = compare_meshes(sphere, sphere);
+  // Samples are barycentric combinations on the very triangles queried: only rounding remains.
+  const double tol = 1e-14 * r.diagonal;
+  EXPECT_LT(r.hausdorff, tol);
+  EXPECT_LT(r.reference_to_test.mean, tol);
+  EXPECT_LT(r.test_to_reference.rms, tol);
+  EXPECT_GT(r.psnr, 250.0);  // +inf or a huge number: no error at all
+  EXPECT_EQ(r.reference_to_test.num_samples, 200000);  // min_samples beats 10 x 1280 faces
+  EXPECT_EQ(r.reference_to_test.num_vertices, sphere.num_vertices());
+  EXPECT_NEAR(r.diagonal, 4.0 * std::sqrt(3.0), 0.1);  // bbox of a sphere of radius 2 (polyhedral)
+}
+
+TEST_F(CompareTest, PlanePatchMovedAlongItsNormal) {
+  TriMesh plane = grid_patch(30, 1.0);
+  const double d = 0.0137;
+  CompareResult r = compare_meshes(plane, translated(plane, Vec3(0, 0, d)));
+  // Every sample projects inside the other patch: its distance is d up to rounding.
+  constexpr double kTol = 1e-14;
+  for (const OneSidedDistance* s : {&r.reference_to_test, &r.test_to_reference}) {
+    EXPECT_NEAR(s->mean, d, kTol);
+    EXPECT_NEAR(s->rms, d, kTol);
+    EXPECT_NEAR(s->max, d, kTol);
+  }
+  EXPECT_NEAR(r.hausdorff, d, kTol);
+  EXPECT_NEAR(r.rms, d, kTol);
+  EXPECT_NEAR(r.psnr, 20 * std::log10(std::sqrt(2.0) / d), 1e-9);
+}
+
+TEST_F(CompareTest, SphereMovedByATenth) {
+  const double radius = 10.0, shift = 0.1;
+  TriMesh sphere = icosphere(6, radius);  // 81,920 faces, edge ~0.16
+  CompareOptions opt;
+  opt.samples_per_face = 4;  // 327,680 samples per side
+  CompareResult r = compare_meshes(sphere, translated(sphere, Vec3(shift, 0, 0)), opt);
+
+  // Exact values for two round spheres: d(theta) = |sqrt(r^2 + s^2 - 2 r s cos) - r| over the
+  // uniform sphere (cos uniform in [-1, 1]), by the midpoint rule.
+  double mean_exact = 0, ms_exact = 0;
+  const int steps = 200000;
+  for (int i = 0; i < steps; ++i) {
+    double c = -1.0 + 2.0 * (i + 0.5) / steps;
+    double dist = std::abs(std::sqrt(radius * radius + shift * shift - 2 * radius * shift * c) - radius);
+    mean_exact += dist / steps;
+    ms_exact += dist * dist / steps;
+  }
+  const double rms_exact = std::sqrt(ms_exact);
+  // Tolerance: each polyhedral sphere lies within `sag` of the round one (max over the face
+  // centroids, where the faces are farthest in), so every distance moves by at most 2 sag;
+  // plus 4 sigma of Monte-Carlo noise (sigma(d) <= shift / 2 over N samples).
+  double sag = 0;
+  for (const Face& f : sphere.faces)
+    sag = std::max(sag, radius - ((sphere.positions[f[0]] + sphere.positions[f[1]] +
+                                   sphere.positions[f[2]]) / 3).norm());
+  const double mc = 4 * (shift / 2) / std::sqrt(double(r.reference_to_test.num_samples));
+  const double tol = 2 * sag + mc;
+  std::printf("[sphere] exact mean %.7f rms %.7f (s/sqrt3 %.7f); Metro mean %.7f / %.7f, rms "
+              "%.7f / %.7f, max %.12f / %.12f; |error| mean %.2g rms %.2g; tol %.3g (sag %.3g); "
+              "%.2f s\n",
+              mean_exact, rms_exact, shift / std::sqrt(3.0), r.reference_to_test.mean,
+              r.test_to_reference.mean, r.reference_to_test.rms, r.test_to_reference.rms,
+              r.reference_to_test.max, r.test_to_reference.max,
+              std::max(std::abs(r.reference_to_test.mean - mean_exact),
+                       std::abs(r.test_to_reference.mean - mean_exact)),
+              std::max(std::abs(r.reference_to_test.rms - rms_exact),
+                       std::abs(r.test_to_reference.rms - rms_exact)),
+              tol, sag, r.seconds);
+  // The bound is rigorous but loose (both copies share one tessellation, so most of the sag
+  // cancels: the printed errors are far smaller); it stays below 5 % of the 0.05 checked.
+  EXPECT_LT(tol, 0.05 * 0.05);
+  for (const OneSidedDistance* s : {&r.reference_to_test, &r.test_to_reference}) {
+    EXPECT_NEAR(s->mean, mean_exact, tol);
+    EXPECT_NEAR(s->rms, rms_exact, tol);
+    // A translated copy attains the shift exactly at the extreme vertex in the shift direction
+    // and never exceeds it (p -> p + t): the max is the shift up to rounding.
+    EXPECT_NEAR(s->max, shift, 1e-12);
+  }
+  EXPECT_NEAR(mean_exact, 0.05, 1e-4);
+  EXPECT_NEAR(rms_exact, shift / std::sqrt(3.0), 1e-4);
+  EXPECT_NEAR(r.hausdorff, shift, 1e-12);
+  EXPECT_NEAR(r.rms, rms_exact, tol);
+}
+
+TEST_F(CompareTest, MushroomMovedByOnePercentOfItsDiagonal) {
+  TriMesh mushroom = read_off(test::mesh_path("mushroom.off"));
+  const double diag = bbox_diagonal(mushroom);
+  const Vec3 t = Vec3(1, 2, -1).normalized() * (0.01 * diag);
+  CompareResult r = compare_meshes(mushroom, translated(mushroom, t));
+  std::printf("[mushroom] %s\n", r.brief().c_str());
+  // Same argument as for the sphere: the Hausdorff distance of a translated copy is |t|,
+  // attained at a vertex. Tolerance: rounding of the coordinates (|p| ~ diag).
+  EXPECT_NEAR(r.percent(r.hausdorff), 1.0, 1e-10);
+  EXPECT_NEAR(r.reference_to_test.max, 0.01 * diag, 1e-12 * diag);
+  EXPECT_NEAR(r.test_to_reference.max, 0.01 * diag, 1e-12 * diag);
+  EXPECT_LT(r.reference_to_test.mean, 0.01 * diag);
+  EXPECT_GT(r.reference_to_test.mean, 0.0);
+  // Without the vertices the area samples only get close to the extreme point.
+  CompareOptions no_vertices;
+  no_vertices.include_vertices = false;
+  CompareResult s = compare_meshes(mushroom, translated(mushroom, t), no_vertices);
+  EXPECT_LE(s.hausdorff, r.hausdorff);
+  EXPECT_GT(s.percent(s.hausdorff), 0.95);
+  EXPECT_EQ(s.reference_to_test.num_vertices, 0);
+  EXPECT_EQ(s.reference_to_test.mean, r.reference_to_test.mean);  // vertices enter only the max
+}
+
+TEST_F(CompareTest, DeterministicForASeedWhateverTheThreadCount) {
+  TriMesh a = icosphere(4, 1.0);
+  TriMesh b = translated(icosphere(3, 1.02), Vec3(0.01, -0.02, 0.005));
+  CompareOptions opt;
+  opt.min_samples = 50000;
+  opt.seed = 42;
+  CompareResult r1 = compare_meshes(a, b, opt);
+  CompareResult r2;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    r2 = compare_meshes(a, b, opt);
+  }
+  for (auto [x, y] : {std::pair{r1.reference_to_test, r2.reference_to_test},
+                      std::pair{r1.test_to_reference, r2.test_to_reference}}) {
+    EXPECT_EQ(x.mean, y.mean);
+    EXPECT_EQ(x.rms, y.rms);
+    EXPECT_EQ(x.max, y.max);
+    EXPECT_EQ(x.num_samples, y.num_samples);
+  }
+  EXPECT_EQ(r1.psnr, r2.psnr);
+  // Another seed: other samples, a slightly different estimate of the same quantity.
+  opt.seed = 43;
+  CompareResult r3 = compare_meshes(a, b, opt);
+  EXPECT_NE(r3.reference_to_test.mean, r1.reference_to_test.mean);
+  EXPECT_NEAR(r3.reference_to_test.mean, r1.reference_to_test.mean, 0.02 * r1.reference_to_test.mean);
+  // The prebuilt-query overload gives the very same numbers.
+  opt.seed = 42;
+  SurfaceQuery qa(a);
+  CompareResult r4 = compare_meshes(a, qa, b, opt);
+  EXPECT_EQ(r4.reference_to_test.mean, r1.reference_to_test.mean);
+  EXPECT_EQ(r4.test_to_reference.rms, r1.test_to_reference.rms);
+  EXPECT_EQ(r4.hausdorff, r1.hausdorff);
+}
+
+TEST_F(CompareTest, SamplesAreAreaUniformAndOnTheSurface) {
+  TriMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {3, 0, 0}, {3, 3.5, 0}};
+  m.faces = {{0, 1, 2}, {1, 3, 4}};  // areas 0.5 and 3.5: 1 : 7, exact in binary
+  std::vector<Vec3> s = sample_surface(m, 8000, 5);
+  ASSERT_EQ(s.size(), 8000u);
+  int first = 0;
+  for (const Vec3& p : s) first += (p.x() + p.y() <= 1.0 + 1e-12 && p.x() <= 1.0) ? 1 : 0;
+  EXPECT_EQ(first, 1000);  // face order, counts proportional to area (exact here)
+  SurfaceQuery q(m);
+  for (double d : q.distances(s)) EXPECT_LT(d, 1e-15);
+  // Uniform inside a triangle: the mean of the first face's samples is its centroid.
+  Vec3 mean = Vec3::Zero();
+  for (int i = 0; i < 1000; ++i) mean += s[i] / 1000.0;
+  EXPECT_NEAR(mean.x(), 1.0 / 3, 0.02);
+  EXPECT_NEAR(mean.y(), 1.0 / 3, 0.02);
+  EXPECT_EQ(sample_surface(m, 8000, 5), s);
+  EXPECT_NE(sample_surface(m, 8000, 6), s);
+}
+
+TEST_F(CompareTest, JsonAndBrief) {
+  TriMesh plane = grid_patch(4, 1.0);
+  CompareOptions opt;
+  opt.min_samples = 1000;
+  CompareResult r = compare_meshes(plane, translated(plane, Vec3(0, 0, 0.1)), opt);
+  nlohmann::json j = nlohmann::json::parse(r.to_json());
+  EXPECT_NEAR(j["hausdorff"].get<double>(), 0.1, 1e-12);
+  EXPECT_NEAR(j["hausdorff_percent"].get<double>(), 100 * 0.1 / std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(j["reference_to_test"]["num_samples"].get<long>(), 1000);
+  EXPECT_NE(r.brief().find("Hausdorff 0.1 ("), std::string::npos) << r.brief();
+  CompareResult self = compare_meshes(plane, plane, opt);
+  EXPECT_TRUE(nlohmann::json::parse(self.to_json())["psnr_db"].is_null() ||
+              nlohmann::json::parse(self.to_json())["psnr_db"].get<double>() > 250);
+}
+
+TEST_F(CompareTest, BadOptionsAndInputs) {
+  TriMesh plane = grid_patch(2, 1.0);
+  CompareOptions o;
+  o.samples_per_face = -1;
+  EXPECT_THROW(compare_meshes(plane, plane, o), InvalidOptions);
+  o = {};
+  o.min_samples = 0;
+  EXPECT_THROW(o.validate(), InvalidOptions);
+  EXPECT_NO_THROW(CompareOptions{}.validate());
+  EXPECT_THROW(compare_meshes(TriMesh{}, plane), InvalidInput);
+  EXPECT_THROW(compare_meshes(plane, TriMesh{}), InvalidInput);
+  TriMesh flat = plane;
+  for (Vec3& p : flat.positions) p.y() = 0;  // every face collapses: zero area
+  EXPECT_THROW(compare_meshes(plane, flat), InvalidInput);
+}
+
+}  // namespace
+}  // namespace semireg::domain
