@@ -12,6 +12,13 @@ set(SEMIREG_DOMAIN_IO_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/atomic_file.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/progress.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_io.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io_off.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io_obj.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io_ply.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io_stl.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/topology.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/validate.cpp
   CACHE INTERNAL "")
 
 target_sources(semireg_domain PRIVATE

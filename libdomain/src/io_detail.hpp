@@ -1,0 +1,120 @@
+#pragma once
+// Internal to the mesh readers: the polygon soup a parser produces, text scanning helpers, and
+// the error helper. Not installed.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/mesh_io.hpp"
+
+namespace semireg::domain::detail {
+
+//! What a parser produces: positions, optional colours, polygons as a flat index list.
+struct PolygonSoup {
+  std::vector<Vec3> positions;
+  std::vector<Color> colors;       // empty or one per position
+  std::vector<int> indices;        // all polygons' corners, concatenated
+  std::vector<std::int64_t> offsets{0};  // polygon p is indices[offsets[p] .. offsets[p+1])
+  std::int64_t num_polygons() const { return static_cast<std::int64_t>(offsets.size()) - 1; }
+};
+
+[[noreturn]] inline void fail(const std::string& file, const std::string& message) {
+  throw InvalidInput(file + ": " + message);
+}
+
+std::string format_point(const Vec3& p);  // "(x, y, z)" with %.6g
+
+//! Checks that every polygon corner is in range, no polygon repeats a vertex, and every
+//! coordinate is finite; throws naming the first offender. `what_face` names faces ("face", "facet").
+void check_soup(const std::string& file, const PolygonSoup& soup, const char* what_face = "face");
+
+//! Reserve at most what the file could hold: a header's counts are not trusted.
+inline std::size_t capped(std::int64_t announced, std::size_t file_bytes, std::size_t min_bytes_each) {
+  std::size_t cap = file_bytes / (min_bytes_each ? min_bytes_each : 1) + 1;
+  return announced < 0 ? 0 : std::min<std::size_t>(static_cast<std::size_t>(announced), cap);
+}
+
+// ---- text scanning
+
+inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+
+//! Splits `line` at whitespace into `out` (views into `line`).
+inline void split(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
+  std::size_t i = 0, n = line.size();
+  while (i < n) {
+    while (i < n && is_space(line[i])) ++i;
+    std::size_t j = i;
+    while (j < n && !is_space(line[j])) ++j;
+    if (j > i) out.push_back(line.substr(i, j - i));
+    i = j;
+  }
+}
+
+//! Reads lines from a buffer, counting them (1-based) for messages.
+class LineReader {
+ public:
+  explicit LineReader(std::string_view text) : text_(text) {}
+  bool next(std::string_view& line) {
+    if (pos_ >= text_.size()) return false;
+    std::size_t end = text_.find('\n', pos_);
+    if (end == std::string_view::npos) end = text_.size();
+    line = text_.substr(pos_, end - pos_);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos_ = end + 1;
+    ++line_no_;
+    return true;
+  }
+  int line_no() const { return line_no_; }
+  std::size_t pos() const { return pos_; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  int line_no_ = 0;
+};
+
+//! Parses a whole token as a double (accepts a leading '+', "nan", "inf"). False if not a number.
+inline bool parse_double(std::string_view tok, double& out) {
+  if (!tok.empty() && tok.front() == '+') tok.remove_prefix(1);
+  if (tok.empty()) return false;
+  auto [p, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), out);
+  if (ec == std::errc::result_out_of_range) {
+    // Overflow to infinity / underflow to zero: keep the information, validation reports it.
+    out = (tok.front() == '-') ? -HUGE_VAL : HUGE_VAL;
+    bool underflow = tok.find_first_of("eE") != std::string_view::npos &&
+                     tok.find('-', tok.find_first_of("eE")) != std::string_view::npos;
+    if (underflow) out = 0.0;
+    return true;
+  }
+  return ec == std::errc() && p == tok.data() + tok.size();
+}
+
+//! Parses a whole token as an integer. False if not an integer (or beyond int64).
+inline bool parse_int(std::string_view tok, std::int64_t& out) {
+  if (!tok.empty() && tok.front() == '+') tok.remove_prefix(1);
+  if (tok.empty()) return false;
+  auto [p, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), out);
+  return ec == std::errc() && p == tok.data() + tok.size();
+}
+
+inline std::string quote(std::string_view tok) {
+  std::string s(tok.substr(0, 40));
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
+  return "'" + s + (tok.size() > 40 ? "...'" : "'");
+}
+
+// ---- the parsers (io_*.cpp). `text` is the whole file.
+PolygonSoup parse_off(const std::string& file, std::string_view text, ReadReport& report);
+PolygonSoup parse_obj(const std::string& file, std::string_view text, ReadReport& report);
+PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport& report);
+PolygonSoup parse_stl(const std::string& file, std::string_view text, ReadReport& report);
+
+}  // namespace semireg::domain::detail

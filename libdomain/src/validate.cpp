@@ -1,0 +1,540 @@
+// Validation and repair of an input mesh (docs/io.md describes each check and why).
+#include "semireg/domain/validate.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <unordered_map>
+
+#include <nlohmann/json.hpp>
+
+#include "io_detail.hpp"
+#include "mesh_graph.hpp"
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/progress.hpp"
+
+namespace semireg::domain {
+
+void ValidateOptions::validate() const {
+  if (!std::isfinite(zero_area_tolerance) || zero_area_tolerance < 0.0)
+    throw InvalidOptions("ValidateOptions.zero_area_tolerance = " + std::to_string(zero_area_tolerance) +
+                         ": must be finite and >= 0");
+}
+
+namespace {
+
+using detail::format_point;
+
+// A working copy that remembers, for every vertex and face, its index in the caller's mesh,
+// so that messages name elements the user can find in the file.
+struct Work {
+  TriMesh mesh;
+  std::vector<int> vertex_origin;
+  std::vector<int> face_origin;
+};
+
+std::string vertex_name(const Work& w, int v) {
+  return "vertex " + std::to_string(w.vertex_origin[v]) + " at " + format_point(w.mesh.positions[v]);
+}
+
+// Removes faces that repeat the vertex set of an earlier face; returns how many.
+int remove_duplicate_faces(Work& w) {
+  std::vector<std::pair<std::array<int, 3>, int>> keys(w.mesh.faces.size());
+  for (std::size_t f = 0; f < w.mesh.faces.size(); ++f) {
+    std::array<int, 3> k = w.mesh.faces[f];
+    std::sort(k.begin(), k.end());
+    keys[f] = {k, static_cast<int>(f)};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<char> drop(w.mesh.faces.size(), 0);
+  int n = 0;
+  for (std::size_t i = 1; i < keys.size(); ++i)
+    if (keys[i].first == keys[i - 1].first) {
+      drop[keys[i].second] = 1;  // the later face of the pair (sorted by index within equal keys)
+      ++n;
+    }
+  if (n == 0) return 0;
+  std::size_t out = 0;
+  for (std::size_t f = 0; f < w.mesh.faces.size(); ++f)
+    if (!drop[f]) {
+      w.mesh.faces[out] = w.mesh.faces[f];
+      w.face_origin[out] = w.face_origin[f];
+      ++out;
+    }
+  w.mesh.faces.resize(out);
+  w.face_origin.resize(out);
+  return n;
+}
+
+// Drops vertices no face references, renumbering faces; returns how many.
+int remove_unreferenced_vertices(Work& w) {
+  const int nv = w.mesh.num_vertices();
+  std::vector<int> remap(static_cast<std::size_t>(nv), -1);
+  for (const Face& t : w.mesh.faces)
+    for (int v : t) remap[v] = 0;
+  int next = 0;
+  for (int v = 0; v < nv; ++v)
+    if (remap[v] == 0) {
+      remap[v] = next;
+      w.mesh.positions[next] = w.mesh.positions[v];
+      if (w.mesh.has_colors()) w.mesh.colors[next] = w.mesh.colors[v];
+      w.vertex_origin[next] = w.vertex_origin[v];
+      ++next;
+    }
+  for (Face& t : w.mesh.faces)
+    for (int& v : t) v = remap[v];
+  w.mesh.positions.resize(next);
+  if (w.mesh.has_colors()) w.mesh.colors.resize(next);
+  w.vertex_origin.resize(next);
+  return nv - next;
+}
+
+struct NonManifoldEdges {
+  int count = 0;
+  int first = -1;  // edge id in the table
+  detail::EdgeTable table;
+};
+
+NonManifoldEdges find_nonmanifold_edges(const TriMesh& m) {
+  NonManifoldEdges r;
+  r.table = detail::build_edge_table(m);
+  for (int e = 0; e < r.table.num_edges(); ++e)
+    if (r.table.num_faces(e) > 2 && r.count++ == 0) r.first = e;
+  return r;
+}
+
+// Welds vertices with bit-identical positions (-0 == +0) into the first of them. Faces that
+// then repeat a vertex (they had a zero-length edge) are dropped. Returns the number of welded
+// vertices; `collapsed` gets the number of dropped faces.
+int weld_coincident(Work& w, int& collapsed) {
+  struct KeyHash {
+    std::size_t operator()(const std::array<std::uint64_t, 3>& k) const {
+      std::uint64_t h = k[0] * 0x9E3779B97F4A7C15ull;
+      h ^= k[1] + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      h ^= k[2] + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      return static_cast<std::size_t>(h);
+    }
+  };
+  std::unordered_map<std::array<std::uint64_t, 3>, int, KeyHash> first;
+  first.reserve(w.mesh.positions.size());
+  std::vector<int> rep(w.mesh.positions.size());
+  int welded = 0;
+  for (std::size_t v = 0; v < w.mesh.positions.size(); ++v) {
+    std::array<std::uint64_t, 3> key;
+    for (int k = 0; k < 3; ++k) {
+      double c = w.mesh.positions[v][k];
+      if (c == 0.0) c = 0.0;
+      std::memcpy(&key[k], &c, 8);
+    }
+    auto [it, inserted] = first.emplace(key, static_cast<int>(v));
+    rep[v] = it->second;
+    if (!inserted) ++welded;
+  }
+  collapsed = 0;
+  if (welded == 0) return 0;
+  std::size_t out = 0;
+  for (std::size_t f = 0; f < w.mesh.faces.size(); ++f) {
+    Face t = w.mesh.faces[f];
+    for (int& v : t) v = rep[v];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+      ++collapsed;
+      continue;
+    }
+    w.mesh.faces[out] = t;
+    w.face_origin[out] = w.face_origin[f];
+    ++out;
+  }
+  w.mesh.faces.resize(out);
+  w.face_origin.resize(out);
+  return welded;
+}
+
+// Gives every fan of a pinched vertex but the first its own copy. Returns #pinched vertices;
+// `added` gets the number of new vertices.
+int split_pinched(Work& w, int& added) {
+  const detail::EdgeTable et = detail::build_edge_table(w.mesh);
+  detail::UnionFind fans = detail::corner_fans(w.mesh, et);
+  const int nv = w.mesh.num_vertices();
+  std::vector<int> vertex_of_root(w.mesh.faces.size() * 3, -1);
+  std::vector<char> has_fan(static_cast<std::size_t>(nv), 0), pinched(static_cast<std::size_t>(nv), 0);
+  int num_pinched = 0;
+  added = 0;
+  for (std::size_t f = 0; f < w.mesh.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int v = w.mesh.faces[f][k];
+      const int r = fans.find(static_cast<int>(3 * f + k));
+      if (vertex_of_root[r] < 0) {
+        if (!has_fan[v]) {
+          has_fan[v] = 1;
+          vertex_of_root[r] = v;
+        } else {
+          if (!pinched[v]) {
+            pinched[v] = 1;
+            ++num_pinched;
+          }
+          vertex_of_root[r] = w.mesh.num_vertices();
+          w.mesh.positions.push_back(w.mesh.positions[v]);
+          if (w.mesh.has_colors()) w.mesh.colors.push_back(w.mesh.colors[v]);
+          w.vertex_origin.push_back(w.vertex_origin[v]);
+          ++added;
+        }
+      }
+      w.mesh.faces[f][k] = vertex_of_root[r];
+    }
+  return num_pinched;
+}
+
+// Flips faces so that each component is consistently oriented, keeping the orientation of the
+// majority of its faces. Returns #flipped; `nonorientable` / `first_bad_face` report failures.
+int orient(Work& w, bool apply, int& nonorientable, int& first_bad_face) {
+  const detail::EdgeTable et = detail::build_edge_table(w.mesh);
+  const int nf = w.mesh.num_faces();
+  std::vector<signed char> flip(static_cast<std::size_t>(nf), -1);
+  nonorientable = 0;
+  first_bad_face = -1;
+  int flipped = 0;
+  std::vector<int> members;
+  std::deque<int> queue;
+  for (int seed = 0; seed < nf; ++seed) {
+    if (flip[seed] >= 0) continue;
+    members.clear();
+    bool ok = true;
+    flip[seed] = 0;
+    queue.push_back(seed);
+    while (!queue.empty()) {
+      const int f = queue.front();
+      queue.pop_front();
+      members.push_back(f);
+      for (int k = 0; k < 3; ++k) {
+        const int h = 3 * f + k, e = et.edge_of[h];
+        if (et.num_faces(e) != 2) continue;
+        const int h0 = et.halfedges[et.start[e]], h1 = et.halfedges[et.start[e] + 1];
+        const int h2 = h0 == h ? h1 : h0, g = h2 / 3;
+        const bool same_dir = detail::halfedge_from(w.mesh, h) == detail::halfedge_from(w.mesh, h2);
+        const signed char want = static_cast<signed char>(flip[f] ^ (same_dir ? 1 : 0));
+        if (flip[g] < 0) {
+          flip[g] = want;
+          queue.push_back(g);
+        } else if (flip[g] != want && ok) {
+          ok = false;
+          if (nonorientable++ == 0) first_bad_face = g;
+        }
+      }
+    }
+    if (!ok) continue;
+    std::size_t num_flip = 0;
+    for (int f : members) num_flip += flip[f];
+    const bool invert = 2 * num_flip > members.size();
+    for (int f : members) {
+      if ((flip[f] != 0) != invert) {
+        if (apply) std::swap(w.mesh.faces[f][1], w.mesh.faces[f][2]);
+        ++flipped;
+      }
+    }
+  }
+  return flipped;
+}
+
+}  // namespace
+
+TriMesh validate_and_repair(TriMesh input, const std::string& name, const ValidateOptions& options,
+                            ValidationReport* report) {
+  options.validate();
+  Timer timer;
+  ValidationReport rep;
+  if (report) rep.read = report->read;
+  rep.name = name;
+  rep.num_input_vertices = input.num_vertices();
+  rep.num_input_faces = input.num_faces();
+  auto finish = [&] {
+    rep.seconds = timer.seconds();
+    if (report) *report = rep;
+  };
+  auto fail = [&](const std::string& message) {
+    rep.errors.push_back(message);
+    finish();
+    throw InvalidInput(name + ": " + message);
+  };
+
+  const int nv = input.num_vertices();
+  if (input.faces.empty())
+    fail(nv == 0 ? std::string("no vertices and no faces")
+                 : "no faces (" + std::to_string(nv) + " vertices only: a point cloud?)");
+  if (input.has_colors() && input.colors.size() != input.positions.size())
+    fail(std::to_string(input.colors.size()) + " colours for " + std::to_string(nv) + " vertices");
+
+  // Element checks that no repair can fix.
+  int first = -1;
+  for (int v = 0; v < nv; ++v)
+    if (!input.positions[v].allFinite() && rep.num_nonfinite_coordinates++ == 0) first = v;
+  if (rep.num_nonfinite_coordinates > 0)
+    fail(std::to_string(rep.num_nonfinite_coordinates) + " vertices with non-finite coordinates (first: vertex " +
+         std::to_string(first) + " at " + format_point(input.positions[first]) + ")");
+  std::string first_text;
+  for (int f = 0; f < input.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int i = input.faces[f][k];
+      if ((i < 0 || i >= nv) && rep.num_out_of_range_indices++ == 0)
+        first_text = "face " + std::to_string(f) + " corner " + std::to_string(k) + " = " + std::to_string(i) +
+                     ", the mesh has " + std::to_string(nv) + " vertices";
+    }
+  if (rep.num_out_of_range_indices > 0)
+    fail(std::to_string(rep.num_out_of_range_indices) + " vertex indices out of range (first: " + first_text + ")");
+  for (int f = 0; f < input.num_faces(); ++f) {
+    const Face& t = input.faces[f];
+    if ((t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) && rep.num_repeated_vertex_faces++ == 0)
+      first_text = "face " + std::to_string(f) + " = (" + std::to_string(t[0]) + ", " + std::to_string(t[1]) +
+                   ", " + std::to_string(t[2]) + ")";
+  }
+  if (rep.num_repeated_vertex_faces > 0)
+    fail(std::to_string(rep.num_repeated_vertex_faces) + " faces naming a vertex twice (first: " + first_text + ")");
+
+  rep.num_input_components = analyze_topology(input).num_components;
+  {
+    std::vector<char> referenced(static_cast<std::size_t>(nv), 0);
+    for (const Face& t : input.faces)
+      for (int v : t) referenced[v] = 1;
+    for (char r : referenced) rep.num_isolated_vertices += r ? 0 : 1;
+  }
+
+  Work w;
+  w.mesh = std::move(input);
+  w.vertex_origin.resize(static_cast<std::size_t>(nv));
+  std::iota(w.vertex_origin.begin(), w.vertex_origin.end(), 0);
+  w.face_origin.resize(w.mesh.faces.size());
+  std::iota(w.face_origin.begin(), w.face_origin.end(), 0);
+
+  // Welding stitches exactly coincident vertices (separately stored patches, seams). It is
+  // undone if it would create non-manifold edges the unwelded mesh does not have: then the
+  // coincidence is a touching of distinct sheets, not a seam.
+  int num_dup = 0;
+  if (options.weld_coincident_vertices) {
+    Work welded = w;
+    int collapsed = 0;
+    const int num_welded = weld_coincident(welded, collapsed);
+    if (num_welded > 0) {
+      const int dup_welded = options.remove_duplicate_faces ? remove_duplicate_faces(welded) : 0;
+      Work plain = w;
+      const int dup_plain = options.remove_duplicate_faces ? remove_duplicate_faces(plain) : 0;
+      const int nm_welded = find_nonmanifold_edges(welded.mesh).count;
+      const int nm_plain = find_nonmanifold_edges(plain.mesh).count;
+      if (nm_welded > nm_plain) {
+        rep.warnings.push_back("not welded: welding " + std::to_string(num_welded) +
+                               " coincident vertices would create " + std::to_string(nm_welded - nm_plain) +
+                               " non-manifold edges");
+        w = std::move(plain);
+        num_dup = dup_plain;
+      } else {
+        rep.num_coincident_vertices = num_welded;
+        std::string r = "welded " + std::to_string(num_welded) + " coincident vertices";
+        if (collapsed > 0) r += " (dropped " + std::to_string(collapsed) + " faces that collapsed to an edge)";
+        rep.repairs.push_back(r);
+        w = std::move(welded);
+        num_dup = dup_welded;
+      }
+    } else if (options.remove_duplicate_faces) {
+      num_dup = remove_duplicate_faces(w);
+    }
+  } else if (options.remove_duplicate_faces) {
+    num_dup = remove_duplicate_faces(w);
+  }
+  rep.num_duplicate_faces = num_dup;
+  if (num_dup > 0) rep.repairs.push_back("removed " + std::to_string(num_dup) + " duplicate faces");
+
+  // Unreferenced vertices: the isolated ones of the input plus those welding emptied.
+  if (options.remove_isolated_vertices || rep.num_coincident_vertices > 0) {
+    remove_unreferenced_vertices(w);
+    if (rep.num_isolated_vertices > 0)
+      rep.repairs.push_back("removed " + std::to_string(rep.num_isolated_vertices) + " isolated vertices");
+  }
+
+  {
+    const NonManifoldEdges nm = find_nonmanifold_edges(w.mesh);
+    rep.num_nonmanifold_edges = nm.count;
+    if (nm.count > 0) {
+      const int e = nm.first;
+      fail(std::to_string(nm.count) + " non-manifold edges (first: the edge between " + vertex_name(w, nm.table.v0[e]) +
+           " and " + vertex_name(w, nm.table.v1[e]) + ", shared by " + std::to_string(nm.table.num_faces(e)) +
+           " faces)");
+    }
+  }
+
+  if (options.split_pinched_vertices) {
+    int added = 0;
+    rep.num_nonmanifold_vertices = split_pinched(w, added);
+    rep.num_vertices_added_by_split = added;
+    if (rep.num_nonmanifold_vertices > 0)
+      rep.repairs.push_back("split " + std::to_string(rep.num_nonmanifold_vertices) +
+                            " pinched (non-manifold) vertices into " + std::to_string(added) + " new vertices");
+  } else {
+    const Topology t = analyze_topology(w.mesh);
+    rep.num_nonmanifold_vertices = t.num_nonmanifold_vertices;
+  }
+
+  {
+    int bad = 0, first_bad = -1;
+    const int flipped = orient(w, options.fix_orientation, bad, first_bad);
+    rep.num_nonorientable_components = bad;
+    if (bad > 0)
+      fail(std::to_string(bad) + " non-orientable components (first: the one with face " +
+           std::to_string(w.face_origin[first_bad]) + "), e.g. a Moebius strip");
+    if (options.fix_orientation) {
+      rep.num_flipped_faces = flipped;
+      if (flipped > 0)
+        rep.repairs.push_back("flipped " + std::to_string(flipped) + " faces to make the orientation consistent");
+    } else if (flipped > 0) {
+      rep.num_flipped_faces = 0;
+      rep.warnings.push_back(std::to_string(flipped) + " faces inconsistently oriented (not fixed)");
+    }
+  }
+
+  {
+    const double diag = bbox_diagonal(w.mesh);
+    const double threshold = options.zero_area_tolerance * diag * diag;
+    int first_zero = -1;
+    for (int f = 0; f < w.mesh.num_faces(); ++f)
+      if (face_area(w.mesh, f) <= threshold && rep.num_zero_area_faces++ == 0) first_zero = f;
+    if (rep.num_zero_area_faces > 0)
+      rep.warnings.push_back(std::to_string(rep.num_zero_area_faces) + " zero-area faces kept (first: face " +
+                             std::to_string(w.face_origin[first_zero]) + ")");
+  }
+
+  rep.topology = analyze_topology(w.mesh);
+  finish();
+  return std::move(w.mesh);
+}
+
+TriMesh load_mesh(const std::string& path, ValidationReport* report) {
+  ValidationReport rep;
+  rep.name = path;
+  TriMesh mesh;
+  try {
+    mesh = read_mesh(path, &rep.read);
+  } catch (const InvalidInput& e) {
+    rep.errors.push_back(e.what());
+    if (report) *report = rep;
+    throw;
+  }
+  try {
+    mesh = validate_and_repair(std::move(mesh), path, {}, &rep);
+  } catch (...) {
+    rep.warnings.insert(rep.warnings.begin(), rep.read.warnings.begin(), rep.read.warnings.end());
+    if (report) *report = rep;
+    throw;
+  }
+  rep.warnings.insert(rep.warnings.begin(), rep.read.warnings.begin(), rep.read.warnings.end());
+  if (report) *report = std::move(rep);
+  return mesh;
+}
+
+// ---- report output
+
+std::string ValidationReport::brief() const {
+  std::string s = name + ": ";
+  if (!errors.empty()) return s + "rejected: " + errors.front();
+  s += std::to_string(topology.num_vertices) + " vertices, " + std::to_string(topology.num_faces) + " faces, " +
+       std::to_string(topology.num_components) + " components, " + std::to_string(topology.num_boundary_loops) +
+       " boundary loops, euler " + std::to_string(topology.euler_characteristic) + ", genus " +
+       std::to_string(topology.genus);
+  if (!repairs.empty()) {
+    s += "; repairs:";
+    for (std::size_t i = 0; i < repairs.size(); ++i) s += (i ? ", " : " ") + repairs[i];
+  }
+  if (!warnings.empty()) s += "; " + std::to_string(warnings.size()) + " warnings";
+  return s;
+}
+
+std::string ValidationReport::to_text() const {
+  std::string s;
+  auto line = [&](const std::string& k, const std::string& v) { s += k + std::string(k.size() < 22 ? 22 - k.size() : 1, ' ') + v + "\n"; };
+  line("file", name);
+  if (!read.format.empty())
+    line("format", read.format + " (" + std::to_string(read.num_input_vertices) + " vertices, " +
+                       std::to_string(read.num_input_polygons) + " polygons" +
+                       (read.num_polygons_triangulated ? ", " + std::to_string(read.num_polygons_triangulated) + " triangulated" : "") +
+                       (read.num_welded_vertices ? ", " + std::to_string(read.num_welded_vertices) + " corners welded" : "") +
+                       (read.had_colors ? ", vertex colours" : "") + ")");
+  if (!errors.empty()) {
+    for (const auto& e : errors) line("error", e);
+    return s;
+  }
+  line("vertices", std::to_string(topology.num_vertices));
+  line("faces", std::to_string(topology.num_faces));
+  line("edges", std::to_string(topology.num_edges));
+  line("components", std::to_string(topology.num_components) +
+                         (num_input_components != topology.num_components
+                              ? " (" + std::to_string(num_input_components) + " before repair)" : ""));
+  line("boundary loops", std::to_string(topology.num_boundary_loops));
+  line("euler characteristic", std::to_string(topology.euler_characteristic));
+  line("genus", std::to_string(topology.genus));
+  const std::size_t shown = std::min<std::size_t>(topology.components.size(), 10);
+  for (std::size_t c = 0; c < shown; ++c) {
+    const ComponentTopology& ct = topology.components[c];
+    line("  component " + std::to_string(c),
+         std::to_string(ct.num_vertices) + " V, " + std::to_string(ct.num_edges) + " E, " +
+             std::to_string(ct.num_faces) + " F, " + std::to_string(ct.num_boundary_loops) + " boundary loops, euler " +
+             std::to_string(ct.euler_characteristic) + ", genus " + std::to_string(ct.genus));
+  }
+  if (shown < topology.components.size())
+    line("  ...", std::to_string(topology.components.size() - shown) + " more components (--json lists all)");
+  line("non-manifold vertices", std::to_string(num_nonmanifold_vertices) + (num_nonmanifold_vertices ? " (split)" : ""));
+  line("zero-area faces", std::to_string(num_zero_area_faces));
+  line("duplicate faces", std::to_string(num_duplicate_faces));
+  line("isolated vertices", std::to_string(num_isolated_vertices));
+  line("coincident vertices", std::to_string(num_coincident_vertices));
+  line("flipped faces", std::to_string(num_flipped_faces));
+  if (repairs.empty()) line("repairs", "none");
+  for (const auto& r : repairs) line("repair", r);
+  for (const auto& w : warnings) line("warning", w);
+  return s;
+}
+
+std::string ValidationReport::to_json() const {
+  using nlohmann::json;
+  json j;
+  j["file"] = name;
+  j["valid"] = errors.empty();
+  j["read"] = {{"format", read.format},
+               {"vertices", read.num_input_vertices},
+               {"polygons", read.num_input_polygons},
+               {"polygons_triangulated", read.num_polygons_triangulated},
+               {"welded_vertices", read.num_welded_vertices},
+               {"colors", read.had_colors}};
+  j["input"] = {{"vertices", num_input_vertices}, {"faces", num_input_faces}, {"components", num_input_components}};
+  j["vertices"] = topology.num_vertices;
+  j["faces"] = topology.num_faces;
+  j["edges"] = topology.num_edges;
+  j["components"] = topology.num_components;
+  j["boundary_loops"] = topology.num_boundary_loops;
+  j["euler_characteristic"] = topology.euler_characteristic;
+  j["genus"] = topology.genus;
+  j["oriented"] = topology.oriented;
+  json comps = json::array();
+  for (const ComponentTopology& ct : topology.components)
+    comps.push_back({{"vertices", ct.num_vertices},
+                     {"edges", ct.num_edges},
+                     {"faces", ct.num_faces},
+                     {"boundary_loops", ct.num_boundary_loops},
+                     {"euler_characteristic", ct.euler_characteristic},
+                     {"genus", ct.genus}});
+  j["per_component"] = comps;
+  j["checks"] = {{"nonfinite_coordinates", num_nonfinite_coordinates},
+                 {"out_of_range_indices", num_out_of_range_indices},
+                 {"repeated_vertex_faces", num_repeated_vertex_faces},
+                 {"nonmanifold_edges", num_nonmanifold_edges},
+                 {"nonmanifold_vertices", num_nonmanifold_vertices},
+                 {"vertices_added_by_split", num_vertices_added_by_split},
+                 {"coincident_vertices", num_coincident_vertices},
+                 {"duplicate_faces", num_duplicate_faces},
+                 {"isolated_vertices", num_isolated_vertices},
+                 {"flipped_faces", num_flipped_faces},
+                 {"nonorientable_components", num_nonorientable_components},
+                 {"zero_area_faces", num_zero_area_faces}};
+  j["repairs"] = repairs;
+  j["warnings"] = warnings;
+  j["errors"] = errors;
+  j["seconds"] = seconds;
+  return j.dump(2);
+}
+
+}  // namespace semireg::domain
