@@ -2,6 +2,7 @@
 add_executable(semireg
   semireg/main.cpp
   semireg/command.cpp
+  semireg/cmd_info.cpp
 )
 target_link_libraries(semireg PRIVATE semireg::multires semireg::domain CLI11::CLI11
                       nlohmann_json::nlohmann_json)

@@ -1,0 +1,34 @@
+// semireg info FILE [--json]: read and validate a mesh, print what was found and repaired.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "command.hpp"
+#include "semireg/domain/validate.hpp"
+
+namespace semireg::tool {
+namespace {
+
+struct InfoArgs {
+  std::string input;
+  bool json = false;
+};
+
+Register info_command(
+    "info", "Read and validate a mesh; print vertices, faces, components, boundary loops, genus, repairs",
+    [](CLI::App& sub) -> Runner {
+      auto args = std::make_shared<InfoArgs>();
+      sub.add_option("FILE", args->input, "Mesh file (.obj .off .ply .stl)")->required();
+      sub.add_flag("--json", args->json, "Machine-readable report on stdout (docs/cli.md lists the keys)");
+      return [args]() -> int {
+        domain::ValidationReport report;
+        domain::load_mesh(args->input, &report);  // throws InvalidInput -> exit 3, one line on stderr
+        const std::string out = args->json ? report.to_json() + "\n" : report.to_text();
+        std::fwrite(out.data(), 1, out.size(), stdout);
+        std::fflush(stdout);
+        return kOk;
+      };
+    });
+
+}  // namespace
+}  // namespace semireg::tool
