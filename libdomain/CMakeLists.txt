@@ -30,6 +30,9 @@ target_sources(semireg_domain PRIVATE
   src/quantize.cpp
   src/edge_curves.cpp
   src/simplify.cpp
+  # any topology (issue 5): cut graphs, components, ABF++
+  src/cut_graph.cpp
+  src/components.cpp
 )
 
 target_include_directories(semireg_domain PUBLIC
