@@ -8,6 +8,9 @@ target_sources(semireg_multires PRIVATE
   src/frames.cpp
   # refinement, analysis, synthesis, hierarchy file
   src/loop_refiner.cpp
+  src/synthesis.cpp
+  src/analysis.cpp
+  src/hierarchy.cpp
   # resampling, simplified base, conversion
 )
 

@@ -1,0 +1,67 @@
+#pragma once
+//! \file analysis.hpp
+//! Analysis (paper §4, eq. 1): for every level j < L-1 the control points
+//!   p^j = argmin_p  sum_w || p^{L-1}_w - [S_j p]_w ||^2      (S_j: level j -> finest, stencils)
+//! over the finest-level samples p^{L-1}, then details d^j = p^j - S p^{j-1} in local frames
+//! (synthesis.hpp). The three coordinates decouple, so one factorisation of S_j^T S_j (+ a tiny
+//! Tikhonov term for rank-deficient cases, applied around the sample centroid so the fit stays
+//! translation invariant) serves x, y and z. Solvers: CHOLMOD supernodal Cholesky through Eigen
+//! (default, fastest), or Ceres (analytic Jacobians, one scalar parameter block per control
+//! point and coordinate); the robust fit (Huber loss, for noisy scans) always uses Ceres.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "semireg/multires/loop_refiner.hpp"
+
+namespace semireg::multires {
+
+enum class FitSolver {
+  direct,  //!< CHOLMOD supernodal LLT of the normal equations (Eigen CholmodSupport)
+  ceres,   //!< Ceres SPARSE_NORMAL_CHOLESKY (SuiteSparse), one Gauss-Newton step when not robust
+};
+
+struct AnalysisOptions {
+  //! Linear solver of the least-squares fit; `robust` forces ceres.
+  FitSolver solver = FitSolver::direct;
+  //! Huber loss on each coordinate residual (noisy scans). Needs solver ceres or is forced to it.
+  bool robust = false;
+  //! Huber threshold, as a fraction of the samples' bounding-box diagonal. Range (0, 1].
+  double huber_delta = 1e-3;
+  //! Tikhonov weight relative to the mean diagonal of S^T S. Range [0, 1e-3].
+  double tikhonov = 1e-12;
+  //! Ceres threads. Range [1, 64].
+  int num_threads = 2;
+  //! Throws InvalidOptions naming the field, the value and the rule.
+  void validate() const;
+};
+
+struct AnalysisReport {
+  std::string solver;                   //!< "cholmod" or "ceres" (+ " huber")
+  std::vector<int> num_control;         //!< #V_j per level
+  std::vector<double> rms_residual;     //!< per level j: RMS of p^{L-1} - S_j p^j (world units)
+  std::vector<double> level_seconds;    //!< per level j: matrix + factorisation + solve
+  double matrix_seconds = 0;            //!< building the subdivision matrices
+  double seconds = 0;
+  std::vector<std::string> warnings;
+  std::string brief() const;
+};
+
+//! The fitted control points of every level: result[j] is #V_j x 3, result[L-1] = `finest`.
+//! \throws InvalidInput when `finest` does not have #V_{L-1} finite rows; SolverFailure when a
+//!   factorisation fails.
+std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen::MatrixX3d& finest,
+                                         const AnalysisOptions& options = {},
+                                         AnalysisReport* report = nullptr);
+
+//! The fit of one level j < L-1 (used by fit_levels and the benchmarks).
+Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::MatrixX3d& finest,
+                           const AnalysisOptions& options = {});
+
+//! Details of every level from fitted control points: result[0] = 0 x 3 (level 0 keeps its
+//! control points), result[j] = encode_details(j, control[j-1], control[j]).
+std::vector<Eigen::MatrixX3d> analyze_details(const LoopRefiner& refiner,
+                                              const std::vector<Eigen::MatrixX3d>& control);
+
+}  // namespace semireg::multires

@@ -1,0 +1,71 @@
+#pragma once
+//! \file hierarchy.hpp
+//! The Loop multiresolution hierarchy of one surface: base mesh (connectivity + level-0 control
+//! points), local details of levels 1..L-1, optional finest-level colours, provenance. The
+//! control points of every level are kept alongside (they follow from base + details by
+//! synthesis, and are what level dumps and editing use). Stored as a .smr file (hierarchy_io).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "semireg/domain/mesh.hpp"
+#include "semireg/multires/analysis.hpp"
+#include "semireg/multires/loop_refiner.hpp"
+
+namespace semireg::multires {
+
+//! Where a hierarchy came from (the .smr provenance JSON).
+struct Provenance {
+  std::string input_file;    //!< path of the converted input as given
+  std::string input_hash;    //!< "fnv1a64:<16 hex>" of the input file's bytes, or empty
+  std::string version;       //!< semireg version that wrote it
+  std::string options_json;  //!< a JSON object with the options of the run (free-form), or empty
+};
+
+struct Hierarchy {
+  domain::TriMesh base;                   //!< base connectivity; positions = p^0; no colours
+  int num_levels = 0;                     //!< L
+  std::vector<Eigen::MatrixX3d> details;  //!< [0]: 0 x 3; [j]: #V_j x 3 in (t, b, n)
+  std::vector<Eigen::MatrixX3d> control;  //!< [j]: p^j, #V_j x 3 (world)
+  std::vector<domain::Color> colors;      //!< empty or #V_{L-1} finest-level colours
+  Provenance provenance;
+  //! The refinement of `base` (shared, immutable). Set by every constructor function.
+  std::shared_ptr<const LoopRefiner> refiner;
+
+  const Eigen::MatrixX3d& finest() const { return control.back(); }
+  //! Level j as a mesh (control points on the level's connectivity; colours on the finest).
+  domain::TriMesh level_mesh(int level) const;
+  //! The limit surface of the finest level (limit positions, finest connectivity, colours).
+  domain::TriMesh limit_mesh() const;
+
+  //! Multiresolution editing: replace the control points of `level` by `new_control`
+  //! (#V_level x 3), keep the coarser levels, and rebuild every finer level with its details
+  //! re-applied in the new local frames. The details of `level` itself are re-encoded.
+  void edit(int level, const Eigen::MatrixX3d& new_control);
+  //! Recompute `control` from base positions + details (after changing them directly).
+  void resynthesize();
+  //! Structural checks (counts, finiteness); throws InvalidInput naming `what` and the problem.
+  void check(const std::string& what) const;
+};
+
+//! Builds the hierarchy of `finest_samples` (#V_{L-1} x 3, e.g. the resampled input) over the
+//! refinement of `base`: analysis (eq. 1) for all levels, details, control points.
+//! `refiner` must be a refinement of `base` (nullptr: built here with options_levels levels).
+Hierarchy build_hierarchy_from_samples(std::shared_ptr<const LoopRefiner> refiner,
+                                       const domain::TriMesh& base,
+                                       const Eigen::MatrixX3d& finest_samples,
+                                       const AnalysisOptions& options = {},
+                                       AnalysisReport* report = nullptr);
+//! Same, building the refiner for `num_levels` levels.
+Hierarchy build_hierarchy_from_samples(const domain::TriMesh& base, int num_levels,
+                                       const Eigen::MatrixX3d& finest_samples,
+                                       const AnalysisOptions& options = {},
+                                       AnalysisReport* report = nullptr);
+
+//! A hierarchy from level-0 control points and details (e.g. read from a file): synthesis.
+Hierarchy hierarchy_from_details(const domain::TriMesh& base, int num_levels,
+                                 std::vector<Eigen::MatrixX3d> details);
+
+}  // namespace semireg::multires

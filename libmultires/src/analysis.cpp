@@ -1,0 +1,235 @@
+#include "semireg/multires/analysis.hpp"
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCore>
+#include <ceres/ceres.h>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/progress.hpp"
+#include "semireg/multires/synthesis.hpp"
+
+namespace semireg::multires {
+
+using SpMat = Eigen::SparseMatrix<double>;
+using RowSpMat = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+
+void AnalysisOptions::validate() const {
+  if (!(huber_delta > 0.0 && huber_delta <= 1.0))
+    throw InvalidOptions("AnalysisOptions.huber_delta = " + std::to_string(huber_delta) + ": must be in (0, 1]");
+  if (!(tikhonov >= 0.0 && tikhonov <= 1e-3))
+    throw InvalidOptions("AnalysisOptions.tikhonov = " + std::to_string(tikhonov) + ": must be in [0, 1e-3]");
+  if (num_threads < 1 || num_threads > 64)
+    throw InvalidOptions("AnalysisOptions.num_threads = " + std::to_string(num_threads) + ": must be in [1, 64]");
+}
+
+std::string AnalysisReport::brief() const {
+  std::ostringstream os;
+  os << "analysis (" << solver << "): " << num_control.size() << " levels, " << seconds << " s";
+  for (size_t j = 0; j < rms_residual.size(); ++j)
+    os << (j ? ", " : "; rms residual ") << "L" << j << " " << rms_residual[j];
+  return os.str();
+}
+
+namespace {
+
+void check_samples(const LoopRefiner& refiner, const Eigen::MatrixX3d& finest) {
+  const int n = refiner.num_vertices(refiner.num_levels() - 1);
+  if (finest.rows() != n)
+    throw InvalidInput("analysis: " + std::to_string(finest.rows()) + " samples for a finest level of " +
+                       std::to_string(n) + " vertices");
+  for (Eigen::Index i = 0; i < finest.rows(); ++i)
+    if (!finest.row(i).allFinite())
+      throw InvalidInput("analysis: sample " + std::to_string(i) + " is not finite");
+}
+
+double diagonal_of(const Eigen::MatrixX3d& x) {
+  return (x.colwise().maxCoeff() - x.colwise().minCoeff()).norm();
+}
+
+// Direct: one CHOLMOD factorisation of S^T S + lambda I, three right-hand sides.
+Eigen::MatrixX3d solve_direct(const SpMat& s, const Eigen::MatrixX3d& centred, double tikhonov, int level) {
+  SpMat st = s.transpose();
+  SpMat a = st * s;
+  const double lambda = tikhonov * a.diagonal().mean();
+  if (lambda > 0) {
+    SpMat reg(a.rows(), a.cols());
+    reg.setIdentity();
+    a += lambda * reg;
+  }
+  Eigen::MatrixX3d rhs = st * centred;
+  Eigen::CholmodSupernodalLLT<SpMat> llt;
+  llt.compute(a);
+  if (llt.info() != Eigen::Success)
+    throw SolverFailure("analysis: CHOLMOD factorisation of level " + std::to_string(level) +
+                        " failed (normal matrix not positive definite)");
+  Eigen::MatrixX3d x = llt.solve(rhs);
+  if (llt.info() != Eigen::Success || !x.allFinite())
+    throw SolverFailure("analysis: CHOLMOD solve of level " + std::to_string(level) + " failed");
+  return x;
+}
+
+// One finest-level sample, one coordinate: r = b - sum_k w_k x_k (analytic Jacobian -w_k).
+class RowCost final : public ceres::CostFunction {
+ public:
+  RowCost(double b, std::vector<double> w) : b_(b), w_(std::move(w)) {
+    set_num_residuals(1);
+    mutable_parameter_block_sizes()->assign(w_.size(), 1);
+  }
+  bool Evaluate(double const* const* x, double* r, double** jac) const override {
+    double s = b_;
+    for (size_t k = 0; k < w_.size(); ++k) s -= w_[k] * x[k][0];
+    r[0] = s;
+    if (jac)
+      for (size_t k = 0; k < w_.size(); ++k)
+        if (jac[k]) jac[k][0] = -w_[k];
+    return true;
+  }
+
+ private:
+  double b_;
+  std::vector<double> w_;
+};
+
+// Tikhonov: r = sqrt(lambda) x.
+class RegCost final : public ceres::SizedCostFunction<1, 1> {
+ public:
+  explicit RegCost(double sqrt_lambda) : c_(sqrt_lambda) {}
+  bool Evaluate(double const* const* x, double* r, double** jac) const override {
+    r[0] = c_ * x[0][0];
+    if (jac && jac[0]) jac[0][0] = c_;
+    return true;
+  }
+
+ private:
+  double c_;
+};
+
+Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred, const Eigen::MatrixX3d* start,
+                             const AnalysisOptions& options, double delta, int level) {
+  RowSpMat rows = s;
+  double mean_diag = 0;
+  for (int k = 0; k < rows.outerSize(); ++k)
+    for (RowSpMat::InnerIterator it(rows, k); it; ++it) mean_diag += it.value() * it.value();
+  mean_diag /= std::max<Eigen::Index>(1, s.cols());
+  const double sqrt_lambda = std::sqrt(options.tikhonov * mean_diag);
+
+  Eigen::MatrixX3d x = start ? *start : Eigen::MatrixX3d::Zero(s.cols(), 3);
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> xc(static_cast<size_t>(s.cols()));
+    for (Eigen::Index k = 0; k < s.cols(); ++k) xc[static_cast<size_t>(k)] = x(k, c);
+    ceres::Problem::Options po;
+    ceres::Problem problem(po);
+    ceres::LossFunction* loss = options.robust ? new ceres::HuberLoss(delta) : nullptr;
+    for (Eigen::Index k = 0; k < s.cols(); ++k) problem.AddParameterBlock(&xc[static_cast<size_t>(k)], 1);
+    std::vector<double*> blocks;
+    for (int w = 0; w < rows.outerSize(); ++w) {
+      std::vector<double> wt;
+      blocks.clear();
+      for (RowSpMat::InnerIterator it(rows, w); it; ++it) {
+        wt.push_back(it.value());
+        blocks.push_back(&xc[static_cast<size_t>(it.col())]);
+      }
+      if (blocks.empty()) continue;
+      problem.AddResidualBlock(new RowCost(centred(w, c), std::move(wt)), loss, blocks);
+    }
+    if (sqrt_lambda > 0)
+      for (Eigen::Index k = 0; k < s.cols(); ++k)
+        problem.AddResidualBlock(new RegCost(sqrt_lambda), nullptr, &xc[static_cast<size_t>(k)]);
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    so.num_threads = options.num_threads;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    // Linear least squares: an (almost) undamped step is the Gauss-Newton solution.
+    so.initial_trust_region_radius = 1e12;
+    so.max_num_iterations = options.robust ? 50 : 10;
+    so.function_tolerance = 1e-15;
+    so.gradient_tolerance = 1e-16;
+    so.parameter_tolerance = 1e-14;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    if (!summary.IsSolutionUsable())
+      throw SolverFailure("analysis: Ceres fit of level " + std::to_string(level) + " failed: " + summary.message);
+    for (Eigen::Index k = 0; k < s.cols(); ++k) x(k, c) = xc[static_cast<size_t>(k)];
+  }
+  if (!x.allFinite()) throw SolverFailure("analysis: Ceres fit of level " + std::to_string(level) + " is not finite");
+  return x;
+}
+
+}  // namespace
+
+Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::MatrixX3d& finest,
+                           const AnalysisOptions& options) {
+  options.validate();
+  check_samples(refiner, finest);
+  const int top = refiner.num_levels() - 1;
+  if (level < 0 || level > top)
+    throw InvalidOptions("analysis: level " + std::to_string(level) + " outside [0, " + std::to_string(top) + "]");
+  if (level == top) return finest;
+  const SpMat& s = refiner.subdivision_matrix(level);
+  // Centre on the samples' centroid: the Tikhonov term then keeps translation invariance.
+  const Eigen::RowVector3d centroid = finest.colwise().mean();
+  Eigen::MatrixX3d centred = finest.rowwise() - centroid;
+  Eigen::MatrixX3d x;
+  if (options.solver == FitSolver::direct && !options.robust) {
+    x = solve_direct(s, centred, options.tikhonov, level);
+  } else if (options.robust) {
+    Eigen::MatrixX3d start = solve_direct(s, centred, options.tikhonov, level);
+    x = solve_ceres(s, centred, &start, options, options.huber_delta * diagonal_of(finest), level);
+  } else {
+    x = solve_ceres(s, centred, nullptr, options, 1.0, level);
+  }
+  return x.rowwise() + centroid;
+}
+
+std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen::MatrixX3d& finest,
+                                         const AnalysisOptions& options, AnalysisReport* report) {
+  Timer total;
+  options.validate();
+  check_samples(refiner, finest);
+  const int num_levels = refiner.num_levels();
+  AnalysisReport rep;
+  rep.solver = options.robust ? "ceres huber" : options.solver == FitSolver::direct ? "cholmod" : "ceres";
+  {
+    Timer t;
+    refiner.subdivision_matrix(0);  // builds (and caches) every level's matrix
+    rep.matrix_seconds = t.seconds();
+  }
+  std::vector<Eigen::MatrixX3d> control(static_cast<size_t>(num_levels));
+  for (int j = num_levels - 1; j >= 0; --j) {
+    Timer t;
+    control[static_cast<size_t>(j)] = fit_level(refiner, j, finest, options);
+    rep.level_seconds.insert(rep.level_seconds.begin(), t.seconds());
+    if (j < num_levels - 1)
+      progress("analysis", "level " + std::to_string(j) + ": " + std::to_string(refiner.num_vertices(j)) +
+                               " control points in " + std::to_string(t.seconds()) + " s");
+  }
+  for (int j = 0; j < num_levels; ++j) {
+    rep.num_control.push_back(refiner.num_vertices(j));
+    Eigen::MatrixX3d r = finest - refiner.subdivision_matrix(j) * control[static_cast<size_t>(j)];
+    rep.rms_residual.push_back(std::sqrt(r.squaredNorm() / std::max<Eigen::Index>(1, r.rows())));
+  }
+  rep.seconds = total.seconds();
+  if (report) *report = std::move(rep);
+  return control;
+}
+
+std::vector<Eigen::MatrixX3d> analyze_details(const LoopRefiner& refiner,
+                                              const std::vector<Eigen::MatrixX3d>& control) {
+  if (static_cast<int>(control.size()) != refiner.num_levels())
+    throw InvalidInput("analysis: control points for " + std::to_string(control.size()) + " levels, expected " +
+                       std::to_string(refiner.num_levels()));
+  std::vector<Eigen::MatrixX3d> details(control.size());
+  details[0].resize(0, 3);
+  for (int j = 1; j < refiner.num_levels(); ++j)
+    details[static_cast<size_t>(j)] =
+        encode_details(refiner, j, control[static_cast<size_t>(j - 1)], control[static_cast<size_t>(j)]);
+  return details;
+}
+
+}  // namespace semireg::multires

@@ -1,0 +1,189 @@
+// Analysis (eq. 1) and synthesis round trips, editing, and the agreement of the two solvers.
+#include "semireg/multires/analysis.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <Eigen/Geometry>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/multires/hierarchy.hpp"
+#include "semireg/multires/synthesis.hpp"
+#include "test_shapes.hpp"
+
+namespace semireg::multires {
+namespace {
+
+using namespace test_shapes;
+
+constexpr double kRoundTripTol = 1e-9;    // relative to the bounding-box diagonal
+constexpr double kSolverAgreeTol = 1e-7;  // Ceres vs CHOLMOD, relative to the diagonal
+
+double diag(const Eigen::MatrixX3d& x) { return (x.colwise().maxCoeff() - x.colwise().minCoeff()).norm(); }
+double max_dist(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
+  return (a - b).rowwise().norm().maxCoeff();
+}
+
+Eigen::MatrixX3d noisy(const Eigen::MatrixX3d& x, double amount, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, amount);
+  Eigen::MatrixX3d y = x;
+  for (Eigen::Index i = 0; i < y.rows(); ++i)
+    for (int c = 0; c < 3; ++c) y(i, c) += n(rng);
+  return y;
+}
+
+struct Case {
+  const char* name;
+  TriMesh mesh;
+  int levels;
+};
+std::vector<Case> cases() {
+  return {{"torus", torus(8, 6), 4}, {"grid", grid(5, true), 4}, {"icosahedron", icosahedron(), 4}};
+}
+
+TEST(Analysis, exact_subdivision_surface_is_recovered_at_every_level) {
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    auto r = std::make_shared<const LoopRefiner>(c.mesh, LoopOptions{c.levels});
+    Eigen::MatrixX3d p0 = noisy(positions(c.mesh), 0.05, 3);
+    Eigen::MatrixX3d finest = r->refine_to(0, r->finest_level(), p0);
+    Hierarchy h = build_hierarchy_from_samples(r, c.mesh, finest);
+    const double d = diag(finest);
+    for (int j = 0; j < c.levels; ++j) {
+      EXPECT_LE(max_dist(h.control[size_t(j)], r->refine_to(0, j, p0)), kRoundTripTol * d) << "level " << j;
+      if (j > 0) {
+        EXPECT_LE(h.details[size_t(j)].cwiseAbs().maxCoeff(), kRoundTripTol * d);
+      }
+    }
+    std::vector<Eigen::MatrixX3d> syn = synthesize(*r, h.control[0], h.details);
+    EXPECT_LE(max_dist(syn.back(), finest), kRoundTripTol * d);
+  }
+}
+
+TEST(Analysis, general_samples_round_trip_and_fit_is_least_squares) {
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    auto r = std::make_shared<const LoopRefiner>(c.mesh, LoopOptions{c.levels});
+    Eigen::MatrixX3d finest = noisy(r->refine_to(0, r->finest_level(), positions(c.mesh)), 0.01, 5);
+    AnalysisReport rep;
+    Hierarchy h = build_hierarchy_from_samples(r, c.mesh, finest, {}, &rep);
+    const double d = diag(finest);
+    // Synthesis from base + details gives the samples back.
+    Hierarchy again = hierarchy_from_details(h.base, h.num_levels, h.details);
+    EXPECT_LE(max_dist(again.finest(), finest), kRoundTripTol * d);
+    for (int j = 0; j < c.levels; ++j) EXPECT_LE(max_dist(again.control[size_t(j)], h.control[size_t(j)]), kRoundTripTol * d);
+    // Normal equations: the residual is orthogonal to the columns of S_j.
+    for (int j = 0; j + 1 < c.levels; ++j) {
+      const auto& s = r->subdivision_matrix(j);
+      Eigen::MatrixX3d res = finest - s * h.control[size_t(j)];
+      Eigen::MatrixX3d g = s.transpose() * res;
+      Eigen::MatrixX3d g0 = s.transpose() * (finest.rowwise() - finest.colwise().mean());
+      EXPECT_LE(g.cwiseAbs().maxCoeff(), 1e-8 * g0.cwiseAbs().maxCoeff()) << "level " << j;
+      // Perturbing the solution increases the residual.
+      Eigen::MatrixX3d other = noisy(h.control[size_t(j)], 1e-3, 9);
+      EXPECT_GT((finest - s * other).squaredNorm(), res.squaredNorm());
+    }
+    // Nested spaces: finer levels fit at least as well.
+    ASSERT_EQ(int(rep.rms_residual.size()), c.levels);
+    for (int j = 0; j + 1 < c.levels; ++j) EXPECT_GE(rep.rms_residual[size_t(j)] + 1e-15, rep.rms_residual[size_t(j + 1)]);
+    EXPECT_LE(rep.rms_residual.back(), 1e-15);
+    EXPECT_GT(rep.rms_residual.front(), 0.0);
+  }
+}
+
+TEST(Analysis, rigid_transform_of_level0_transforms_every_level) {
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    auto r = std::make_shared<const LoopRefiner>(c.mesh, LoopOptions{c.levels});
+    Eigen::MatrixX3d finest = noisy(r->refine_to(0, r->finest_level(), positions(c.mesh)), 0.02, 13);
+    Hierarchy h = build_hierarchy_from_samples(r, c.mesh, finest);
+    ASSERT_GT(h.details.back().cwiseAbs().maxCoeff(), 1e-4);  // real details, not a trivial case
+    Eigen::Matrix3d rot = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+    Eigen::RowVector3d shift(3.0, -1.5, 0.25);
+    auto transform = [&](const Eigen::MatrixX3d& x) -> Eigen::MatrixX3d {
+      return (x * rot.transpose()).rowwise() + shift;
+    };
+    const auto before = h.control;
+    h.edit(0, transform(h.control[0]));
+    const double d = diag(finest);
+    for (int j = 0; j < c.levels; ++j)
+      EXPECT_LE(max_dist(h.control[size_t(j)], transform(before[size_t(j)])), kRoundTripTol * d) << "level " << j;
+    // The same through a fresh synthesis from the stored data.
+    Hierarchy again = hierarchy_from_details(h.base, h.num_levels, h.details);
+    EXPECT_LE(max_dist(again.finest(), transform(finest)), kRoundTripTol * d);
+  }
+}
+
+TEST(Analysis, moving_a_vertex_keeps_coarser_levels_and_finer_details) {
+  Case c{"torus", torus(8, 6), 4};
+  auto r = std::make_shared<const LoopRefiner>(c.mesh, LoopOptions{c.levels});
+  Eigen::MatrixX3d finest = noisy(r->refine_to(0, 3, positions(c.mesh)), 0.02, 17);
+  Hierarchy h = build_hierarchy_from_samples(r, c.mesh, finest);
+  const auto before = h;
+  Eigen::MatrixX3d edited = h.control[1];
+  edited.row(7) += Eigen::RowVector3d(0, 0, 0.5);
+  h.edit(1, edited);
+  EXPECT_EQ((h.control[0] - before.control[0]).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(max_dist(h.control[1], edited), 0.0);
+  for (int j = 2; j < 4; ++j) EXPECT_EQ((h.details[size_t(j)] - before.details[size_t(j)]).cwiseAbs().maxCoeff(), 0.0);
+  // The edit moved the finer levels near vertex 7 only (it stays a vertex of every level).
+  EXPECT_NEAR((h.control[3].row(7) - before.control[3].row(7)).norm(), 0.5, 0.3);
+  Eigen::VectorXd moved = (h.control[3] - before.control[3]).rowwise().norm();
+  EXPECT_LT((moved.array() > 1e-12).count(), moved.size() / 2);
+  // And the result is what synthesis from the edited base + details gives.
+  Hierarchy again = hierarchy_from_details(h.base, h.num_levels, h.details);
+  EXPECT_LE(max_dist(again.finest(), h.finest()), kRoundTripTol * diag(finest));
+}
+
+TEST(Analysis, ceres_and_cholmod_agree) {
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    auto r = std::make_shared<const LoopRefiner>(c.mesh, LoopOptions{c.levels});
+    Eigen::MatrixX3d finest = noisy(r->refine_to(0, r->finest_level(), positions(c.mesh)), 0.01, 21);
+    AnalysisOptions ceres_opts;
+    ceres_opts.solver = FitSolver::ceres;
+    AnalysisReport a, b;
+    auto direct = fit_levels(*r, finest, {}, &a);
+    auto ceres = fit_levels(*r, finest, ceres_opts, &b);
+    EXPECT_EQ(a.solver, "cholmod");
+    EXPECT_EQ(b.solver, "ceres");
+    for (int j = 0; j < c.levels; ++j)
+      EXPECT_LE(max_dist(direct[size_t(j)], ceres[size_t(j)]), kSolverAgreeTol * diag(finest)) << "level " << j;
+  }
+}
+
+TEST(Analysis, robust_fit_resists_outliers) {
+  TriMesh m = torus(8, 6);
+  LoopRefiner r(m, {4});
+  Eigen::MatrixX3d p0 = positions(m);
+  Eigen::MatrixX3d clean = r.refine_to(0, 3, p0);
+  Eigen::MatrixX3d dirty = noisy(clean, 1e-4, 31);
+  std::mt19937 rng(37);
+  std::uniform_int_distribution<int> pick(0, int(dirty.rows()) - 1);
+  for (int k = 0; k < 40; ++k) dirty.row(pick(rng)) += Eigen::RowVector3d(0.8, -0.6, 1.0);
+  AnalysisOptions robust;
+  robust.robust = true;
+  robust.huber_delta = 1e-3;
+  Eigen::MatrixX3d ls = fit_level(r, 0, dirty), hub = fit_level(r, 0, dirty, robust);
+  const double err_ls = max_dist(ls, p0), err_hub = max_dist(hub, p0);
+  EXPECT_LT(err_hub, 0.2 * err_ls) << "least squares " << err_ls << ", Huber " << err_hub;
+}
+
+TEST(Analysis, rejects_bad_samples_and_options) {
+  LoopRefiner r(grid(3), {3});
+  EXPECT_THROW(fit_levels(r, Eigen::MatrixX3d::Zero(5, 3)), InvalidInput);
+  Eigen::MatrixX3d s = Eigen::MatrixX3d::Zero(r.num_vertices(2), 3);
+  s(3, 1) = std::nan("");
+  EXPECT_THROW(fit_levels(r, s), InvalidInput);
+  AnalysisOptions bad;
+  bad.tikhonov = -1;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+  bad = {};
+  bad.huber_delta = 0;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+}
+
+}  // namespace
+}  // namespace semireg::multires
