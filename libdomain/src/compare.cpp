@@ -70,14 +70,17 @@ OneSidedDistance one_sided(const TriMesh& from, const SurfaceQuery& to, const Co
   r.mean = sum.value() / n;
   r.rms = std::sqrt(std::max(0.0, sum2.value() / n));
   if (o.include_vertices) {
-    // Only vertices that some face uses: an isolated vertex is not part of the surface.
+    // Only vertices that some face uses (an isolated vertex is not part of the surface), in
+    // order of first use by the faces: neighbours follow each other, which speeds the batch up.
     std::vector<char> used(from.positions.size(), 0);
-    for (const Face& f : from.faces)
-      for (int v : f) used[v] = 1;
     std::vector<Vec3> verts;
     verts.reserve(from.positions.size());
-    for (size_t v = 0; v < from.positions.size(); ++v)
-      if (used[v]) verts.push_back(from.positions[v]);
+    for (const Face& f : from.faces)
+      for (int v : f)
+        if (!used[v]) {
+          used[v] = 1;
+          verts.push_back(from.positions[v]);
+        }
     for (double x : to.distances(verts)) {
       if (!std::isfinite(x))
         throw ProcessingError("compare: a vertex found no closest point on the other surface");

@@ -211,9 +211,12 @@ struct SurfaceQuery::Impl {
     return false;
   }
 
-  // Core closest-point query. `bound` is an upper bound on the answer known to the caller (or
-  // the user's max distance); returns face -1 when nothing lies within it.
-  SurfacePoint closest(const Vec3& p, double bound) const {
+  // Core closest-point query within `bound`; returns face -1 when nothing lies within it.
+  // `hint` (or -1) is a face likely to be (near) the closest one, e.g. the answer for the
+  // previous point of a batch: its exact distance is an upper bound on the answer, so Embree
+  // only has to look inside that (usually tiny) ball. The result does not depend on the hint:
+  // it is the lexicographic minimum of (distance, face) over all faces either way.
+  SurfacePoint closest(const Vec3& p, double bound, int hint = -1) const {
     SurfacePoint out;
     if (!p.allFinite() || !(bound >= 0.0)) return out;
     PointContext ctx{this, p, 0.0, 0.0};
@@ -222,12 +225,25 @@ struct SurfaceQuery::Impl {
     // the coordinate scale cover both, so the culling never drops the double-closest face.
     ctx.pad = 64.0 * FLT_EPSILON * scale + DBL_MIN;
     ctx.limit2 = bound == kInf ? kInf : bound * bound;
+    double radius = bound;
+    if (hint >= 0) {
+      const Face& t = mesh.faces[hint];
+      Vec3 bary;
+      const double d2 = triangle_closest(p, mesh.positions[t[0]], mesh.positions[t[1]],
+                                         mesh.positions[t[2]], &bary);
+      if (d2 <= ctx.limit2) {
+        ctx.best2 = d2;
+        ctx.best_face = hint;
+        ctx.best_bary = bary;
+        radius = std::sqrt(d2);
+      }
+    }
     RTCPointQuery query;
     query.x = static_cast<float>(p.x());
     query.y = static_cast<float>(p.y());
     query.z = static_cast<float>(p.z());
     query.time = 0.0f;
-    query.radius = float_radius_above(bound + ctx.pad);
+    query.radius = float_radius_above(radius + ctx.pad);
     RTCPointQueryContext qctx;
     rtcInitPointQueryContext(&qctx);
     rtcPointQuery(scene.get(), &query, &qctx, &Impl::point_query_callback, &ctx);
@@ -243,32 +259,14 @@ struct SurfaceQuery::Impl {
     return out;
   }
 
-  // Closest point given the answer for a previous point q (distance dq): by the triangle
-  // inequality the answer is at most dq + |p - q|, a much smaller search ball than max_distance.
-  SurfacePoint closest_with_hint(const Vec3& p, double max_distance, const Vec3& q,
-                                 double dq) const {
-    if (dq < kInf && p.allFinite()) {
-      const double bound = (dq + (p - q).norm()) * (1.0 + 1e-9) + DBL_MIN;
-      if (bound < max_distance) {
-        SurfacePoint sp = closest(p, bound);
-        if (sp.face >= 0) return sp;  // the true minimum is inside the ball: same answer
-      }
-    }
-    return closest(p, max_distance);
-  }
-
   template <class Store>
   void closest_batch(const std::vector<Vec3>& points, double max_distance, Store store) const {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 256),
                       [&](const tbb::blocked_range<size_t>& r) {
-                        Vec3 q = Vec3::Zero();
-                        double dq = kInf;
+                        int hint = -1;
                         for (size_t i = r.begin(); i != r.end(); ++i) {
-                          SurfacePoint sp = closest_with_hint(points[i], max_distance, q, dq);
-                          if (sp.face >= 0) {
-                            q = points[i];
-                            dq = sp.distance;
-                          }
+                          SurfacePoint sp = closest(points[i], max_distance, hint);
+                          if (sp.face >= 0) hint = sp.face;
                           store(i, sp);
                         }
                       });

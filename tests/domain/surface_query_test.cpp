@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -288,9 +289,11 @@ TEST_F(SurfaceQueryTest, Throughput) {
         Vec3(unit(rng), unit(rng), unit(rng)) * 1e-3;
   }
   for (Vec3& p : far) p = Vec3(unit(rng) * 3 - 1.5, unit(rng) * 3 - 1.5, unit(rng) - 0.5);
+  // Wall time and process CPU time (the machine is shared: CPU time is the steadier number).
   Timer t1;
+  std::clock_t c1 = std::clock();
   auto d1 = q.distances(near);
-  double near_s = t1.seconds();
+  double near_s = t1.seconds(), near_cpu = double(std::clock() - c1) / CLOCKS_PER_SEC;
   Timer t2;
   auto d2 = q.distances(far);
   double far_s = t2.seconds();
@@ -301,12 +304,13 @@ TEST_F(SurfaceQueryTest, Throughput) {
     dir[i] = Vec3(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
   }
   Timer t3;
+  std::clock_t c3 = std::clock();
   auto hits = q.intersect_all(o, dir);
-  double ray_s = t3.seconds();
-  std::printf("[throughput] torus %d faces: build %.3f s; closest point near surface %.2f M/s, "
-              "random in box %.2f M/s; rays %.2f M/s\n",
-              fine.num_faces(), build_s, near.size() / near_s / 1e6, far.size() / far_s / 1e6,
-              o.size() / ray_s / 1e6);
+  double ray_s = t3.seconds(), ray_cpu = double(std::clock() - c3) / CLOCKS_PER_SEC;
+  std::printf("[throughput] torus %d faces: build %.3f s; closest point near surface %.2f M/s "
+              "(%.2f M per CPU-s), random in box %.2f M/s; rays %.2f M/s (%.2f M per CPU-s)\n",
+              fine.num_faces(), build_s, near.size() / near_s / 1e6, near.size() / near_cpu / 1e6,
+              far.size() / far_s / 1e6, o.size() / ray_s / 1e6, o.size() / ray_cpu / 1e6);
   for (double d : d1) ASSERT_LT(d, 2e-3);
   for (auto& h : hits) ASSERT_TRUE(h.has_value());
   EXPECT_EQ(d2.size(), far.size());
