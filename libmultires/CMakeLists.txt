@@ -11,6 +11,7 @@ target_sources(semireg_multires PRIVATE
   src/synthesis.cpp
   src/analysis.cpp
   src/hierarchy.cpp
+  src/hierarchy_io.cpp
   # resampling, simplified base, conversion
 )
 

@@ -1,0 +1,142 @@
+// The .smr file: exact write/read, and every kind of damage detected as InvalidInput.
+#include "semireg/multires/hierarchy_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+
+#include "semireg/domain/error.hpp"
+#include "support/temp_dir.hpp"
+#include "test_shapes.hpp"
+
+namespace semireg::multires {
+namespace {
+
+using namespace test_shapes;
+
+Hierarchy sample_hierarchy(bool colours, const TriMesh& base = torus(6, 5), int levels = 3) {
+  auto r = std::make_shared<const LoopRefiner>(base, LoopOptions{levels});
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0, 0.01);
+  Eigen::MatrixX3d finest = r->refine_to(0, levels - 1, positions(base));
+  for (Eigen::Index i = 0; i < finest.rows(); ++i)
+    for (int c = 0; c < 3; ++c) finest(i, c) += n(rng);
+  Hierarchy h = build_hierarchy_from_samples(r, base, finest);
+  if (colours) {
+    h.colors.resize(size_t(finest.rows()));
+    for (size_t i = 0; i < h.colors.size(); ++i) h.colors[i] = {float(i % 7) / 7.f, 0.25f, float(i % 3) / 3.f};
+  }
+  h.provenance.input_file = "torus.obj";
+  h.provenance.input_hash = "fnv1a64:0123456789abcdef";
+  h.provenance.options_json = R"({"levels":3,"domain":"simplify"})";
+  return h;
+}
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void expect_identical(const Hierarchy& a, const Hierarchy& b) {
+  ASSERT_EQ(a.num_levels, b.num_levels);
+  EXPECT_EQ(a.base.faces, b.base.faces);
+  EXPECT_EQ(a.base.positions, b.base.positions);  // bitwise: == on doubles
+  for (int j = 0; j < a.num_levels; ++j) {
+    EXPECT_TRUE(a.details[size_t(j)] == b.details[size_t(j)]) << "details " << j;
+    EXPECT_TRUE(a.control[size_t(j)] == b.control[size_t(j)]) << "control " << j;
+  }
+  EXPECT_EQ(a.colors, b.colors);
+  EXPECT_EQ(a.provenance.input_file, b.provenance.input_file);
+  EXPECT_EQ(a.provenance.input_hash, b.provenance.input_hash);
+  EXPECT_EQ(a.provenance.options_json, b.provenance.options_json);
+}
+
+void expect_invalid(const std::string& path, const std::string& needle) {
+  try {
+    read_hierarchy(path);
+    ADD_FAILURE() << "read a damaged file; expected: " << needle;
+  } catch (const InvalidInput& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;  // names the file
+    EXPECT_NE(msg.find(needle), std::string::npos) << msg;
+  }
+}
+
+TEST(HierarchyIo, write_then_read_is_exact) {
+  test::TempDir dir;
+  for (bool colours : {false, true}) {
+    Hierarchy h = sample_hierarchy(colours);
+    const std::string p = dir.path(colours ? "c.smr" : "p.smr");
+    write_hierarchy(h, p);
+    Hierarchy back = read_hierarchy(p);
+    expect_identical(h, back);
+    // Writing what was read gives the same bytes.
+    write_hierarchy(back, dir.path("again.smr"));
+    EXPECT_EQ(slurp(p), slurp(dir.path("again.smr")));
+  }
+}
+
+TEST(HierarchyIo, without_control_points_the_reader_synthesises_them) {
+  test::TempDir dir;
+  Hierarchy h = sample_hierarchy(false, grid(4, true), 4);
+  SmrWriteOptions o;
+  o.include_control_points = false;
+  write_hierarchy(h, dir.path("d.smr"), o);
+  write_hierarchy(h, dir.path("full.smr"));
+  EXPECT_LT(std::filesystem::file_size(dir.path("d.smr")), 0.6 * std::filesystem::file_size(dir.path("full.smr")));
+  Hierarchy back = read_hierarchy(dir.path("d.smr"));
+  EXPECT_EQ(back.details.back(), h.details.back());
+  const double d = (h.finest().colwise().maxCoeff() - h.finest().colwise().minCoeff()).norm();
+  EXPECT_LE((back.finest() - h.finest()).rowwise().norm().maxCoeff(), 1e-12 * d);
+}
+
+TEST(HierarchyIo, truncated_and_flipped_files_are_rejected) {
+  test::TempDir dir;
+  Hierarchy h = sample_hierarchy(true);
+  const std::string p = dir.path("h.smr");
+  write_hierarchy(h, p);
+  const std::string bytes = slurp(p);
+  // Every truncation length tried at a few places, plus the empty file.
+  for (size_t len : {size_t(0), size_t(5), size_t(12), size_t(40), bytes.size() / 2, bytes.size() - 9,
+                     bytes.size() - 1}) {
+    std::string cut = dir.write("t.smr", bytes.substr(0, len));
+    expect_invalid(cut, len < 8 ? "bad magic" : len < 20 ? "truncated" : "checksum mismatch");
+  }
+  // A flipped byte anywhere after the magic and version is caught by the checksum.
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<size_t> at(12, bytes.size() - 1);
+  for (int k = 0; k < 25; ++k) {
+    std::string bad = bytes;
+    bad[at(rng)] ^= char(1 << (k % 8));
+    expect_invalid(dir.write("f.smr", bad), "checksum mismatch");
+  }
+  std::string wrong_version = bytes;
+  wrong_version[8] = 7;
+  expect_invalid(dir.write("v.smr", wrong_version), "format version 7");
+  std::string not_smr = bytes;
+  not_smr[0] = 'X';
+  expect_invalid(dir.write("m.smr", not_smr), "bad magic");
+  expect_invalid(dir.path("missing.smr"), "cannot open");
+}
+
+TEST(HierarchyIo, hash_file_is_fnv1a64) {
+  test::TempDir dir;
+  // FNV-1a 64 test vectors: "" -> cbf29ce484222325, "a" -> af63dc4c8601ec8c.
+  EXPECT_EQ(hash_file(dir.write("e", "")), "fnv1a64:cbf29ce484222325");
+  EXPECT_EQ(hash_file(dir.write("a", "a")), "fnv1a64:af63dc4c8601ec8c");
+  EXPECT_THROW(hash_file(dir.path("nope")), InvalidInput);
+}
+
+TEST(HierarchyIo, failed_write_leaves_no_file) {
+  test::TempDir dir;
+  Hierarchy h = sample_hierarchy(false);
+  h.details[1](0, 0) = std::nan("");
+  EXPECT_THROW(write_hierarchy(h, dir.path("x.smr")), InvalidInput);
+  EXPECT_FALSE(std::filesystem::exists(dir.path("x.smr")));
+}
+
+}  // namespace
+}  // namespace semireg::multires
