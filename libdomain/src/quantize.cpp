@@ -90,12 +90,16 @@ std::vector<Vec3> smooth_normals(const ShapeImage& image, double sigma_px) {
     src[4 * i + 3] = 1.f;
   }
   OIIO::ImageBuf in(spec, src.data());
-  // OIIO's "gaussian" of width w has sigma = w / 4 (truncated at 2 sigma).
+  // OIIO's "gaussian" of width w has sigma = w / 4 (truncated at 2 sigma). The Gaussian is
+  // separable: a row pass and a column pass cost 2w taps per pixel instead of w^2.
   const float width = static_cast<float>(4.0 * sigma_px);
-  OIIO::ImageBuf kernel = OIIO::ImageBufAlgo::make_kernel("gaussian", width, width);
-  OIIO::ImageBuf blurred;
-  if (!OIIO::ImageBufAlgo::convolve(blurred, in, kernel, true))
-    throw ProcessingError("quantize: Gaussian blur failed: " + blurred.geterror());
+  OIIO::ImageBuf krow = OIIO::ImageBufAlgo::make_kernel("gaussian", width, 1.0f);
+  OIIO::ImageBuf kcol = OIIO::ImageBufAlgo::make_kernel("gaussian", 1.0f, width);
+  OIIO::ImageBuf pass1, blurred;
+  if (!OIIO::ImageBufAlgo::convolve(pass1, in, krow, true) ||
+      !OIIO::ImageBufAlgo::convolve(blurred, pass1, kcol, true))
+    throw ProcessingError("quantize: Gaussian blur failed: " + pass1.geterror() +
+                          blurred.geterror());
   std::vector<float> dst(static_cast<size_t>(n) * 4, 0.f);
   if (!blurred.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 4), OIIO::TypeDesc::FLOAT, dst.data()))
     throw ProcessingError("quantize: reading the blurred image failed: " + blurred.geterror());
@@ -273,6 +277,7 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
   // --- smoothing
   progress("quantize", "smoothing " + std::to_string(w) + "x" + std::to_string(h));
   std::vector<Vec3> smooth = smooth_normals(image, options.blur_sigma_px);
+  progress("quantize", "smoothed in " + fmt(timer.seconds()) + " s");
   std::vector<Vec3> points(valid.size());
   for (size_t k = 0; k < valid.size(); ++k) points[k] = smooth[valid[k]];
 
@@ -282,28 +287,50 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
       kc == 14 ? cube_directions() : kmeanspp_seeds(points, kc, options.seed);
   std::vector<int> assign(points.size(), -1);
   const int np = static_cast<int>(points.size());
+  // Lloyd iterations with Hamerly's bounds (exactly the same assignments as the brute-force
+  // Voronoi partition, but late iterations skip almost every pixel): upper[i] bounds the
+  // distance to the assigned centre, lower[i] the distance to every other centre.
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> upper(np, inf), lower(np, 0.0);
+  std::vector<double> half_gap(kc, inf), moved(kc, 0.0);
+  const int block = 4096;
+  const int nblocks = (np + block - 1) / block;
+  std::vector<int> changed_per_block(nblocks, 0);
   for (rep.iterations = 0; rep.iterations < options.max_iterations;) {
+    const bool first = rep.iterations == 0;
     ++rep.iterations;
-    std::vector<int> changed_per_block;
-    const int block = 4096;
-    const int nblocks = (np + block - 1) / block;
-    changed_per_block.assign(nblocks, 0);
+    for (int c = 0; c < kc; ++c) {
+      half_gap[c] = inf;
+      for (int o = 0; o < kc; ++o)
+        if (o != c) half_gap[c] = std::min(half_gap[c], 0.5 * (centers[c] - centers[o]).norm());
+    }
     tbb::parallel_for(0, nblocks, [&](int b) {
       int changed = 0;
       for (int i = b * block; i < std::min(np, (b + 1) * block); ++i) {
+        if (!first) {
+          const double m = std::max(half_gap[assign[i]], lower[i]);
+          if (upper[i] <= m) continue;
+          upper[i] = (points[i] - centers[assign[i]]).norm();
+          if (upper[i] <= m) continue;
+        }
         int best = 0;
-        double best_d = (points[i] - centers[0]).squaredNorm();
+        double d1 = (points[i] - centers[0]).squaredNorm(), d2 = inf;
         for (int c = 1; c < kc; ++c) {
           double d = (points[i] - centers[c]).squaredNorm();
-          if (d < best_d) {
-            best_d = d;
+          if (d < d1) {
+            d2 = d1;
+            d1 = d;
             best = c;
+          } else if (d < d2) {
+            d2 = d;
           }
         }
         if (assign[i] != best) {
           assign[i] = best;
           ++changed;
         }
+        upper[i] = std::sqrt(d1);
+        lower[i] = std::sqrt(d2);
       }
       changed_per_block[b] = changed;
     });
@@ -318,8 +345,26 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
       sum[assign[i]] += points[i];
       ++count[assign[i]];
     }
-    for (int c = 0; c < kc; ++c)
-      if (count[c] > 0) centers[c] = sum[c] / count[c];  // empty clusters keep their centre
+    int far = -1;
+    double max1 = 0.0, max2 = 0.0;
+    for (int c = 0; c < kc; ++c) {
+      Vec3 next = count[c] > 0 ? Vec3(sum[c] / count[c]) : centers[c];  // empty: keep
+      moved[c] = (next - centers[c]).norm();
+      centers[c] = next;
+      if (moved[c] > max1) {
+        max2 = max1;
+        max1 = moved[c];
+        far = c;
+      } else if (moved[c] > max2) {
+        max2 = moved[c];
+      }
+    }
+    tbb::parallel_for(0, nblocks, [&](int b) {
+      for (int i = b * block; i < std::min(np, (b + 1) * block); ++i) {
+        upper[i] += moved[assign[i]];
+        lower[i] -= assign[i] == far ? max2 : max1;
+      }
+    });
   }
   if (!rep.converged) {
     // the last iteration moved pixels: one more assignment pass was not run, but `assign` is
@@ -328,6 +373,8 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
                            std::to_string(options.max_iterations) +
                            " iterations before converging");
   }
+  progress("quantize", "K-means: " + std::to_string(rep.iterations) + " iterations, " +
+                           fmt(timer.seconds()) + " s");
   {
     std::vector<int> count(kc, 0);
     for (int a : assign) ++count[a];

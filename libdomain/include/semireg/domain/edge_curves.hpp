@@ -60,7 +60,7 @@ struct CurveNetwork {
 };
 
 struct EdgeCurvesOptions {
-  double seam_match_px = 3.0;   //!< region curves meeting the two sides of a seam at seam
+  double seam_match_px = 8.0;   //!< region curves meeting the two sides of a seam at seam
                                 //!< points closer than this (pixels, in uv) share one seam
                                 //!< point (so no sliver seam piece appears); >= 0
   void validate() const;        //!< throws InvalidOptions naming the field, value and rule

@@ -16,7 +16,8 @@ struct QuantizeOptions {
   int num_clusters = 14;        //!< K, in [1, 64]; K = 14 seeds with the 14 cube directions
                                 //!< (paper), any other K with k-means++ (fixed `seed`)
   double blur_sigma_px = 1.5;   //!< Gaussian blur before clustering, in pixels; 0 = none, <= 20
-  int max_iterations = 100;     //!< K-means iteration cap, >= 1 (reported if reached)
+  int max_iterations = 300;     //!< K-means iteration cap, >= 1 (reported if reached; late
+                                //!< iterations are cheap: Hamerly bounds skip settled pixels)
   double min_region_area_fraction = 0.01;  //!< regions below this fraction of the total 3D
                                            //!< area merge into a neighbour; in [0, 0.5)
   std::uint64_t seed = 1;       //!< seed of the k-means++ initialisation (K != 14)
