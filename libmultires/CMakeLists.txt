@@ -13,6 +13,7 @@ target_sources(semireg_multires PRIVATE
   src/hierarchy.cpp
   src/hierarchy_io.cpp
   # resampling, simplified base, conversion
+  src/resample.cpp
 )
 
 target_include_directories(semireg_multires PUBLIC

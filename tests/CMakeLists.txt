@@ -29,9 +29,11 @@ semireg_add_test(quantize_test SOURCES domain/quantize_test.cpp LABELS domain)
 semireg_add_test(edge_curves_test SOURCES domain/edge_curves_test.cpp LABELS domain)
 semireg_add_test(surface_query_test SOURCES domain/surface_query_test.cpp LIBS TBB::tbb LABELS domain)
 semireg_add_test(compare_test SOURCES domain/compare_test.cpp LIBS TBB::tbb nlohmann_json::nlohmann_json LABELS domain)
+semireg_add_test(simplify_test SOURCES domain/simplify_test.cpp LABELS domain)
 # --- libmultires
 semireg_add_test(frames_test SOURCES multires/frames_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(loop_refiner_test SOURCES multires/loop_refiner_test.cpp LIBS semireg::multires OpenSubdiv::osdCPU LABELS multires)
 semireg_add_test(analysis_test SOURCES multires/analysis_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(hierarchy_io_test SOURCES multires/hierarchy_io_test.cpp LIBS semireg::multires LABELS multires)
+semireg_add_test(resample_test SOURCES multires/resample_test.cpp LIBS semireg::multires TBB::tbb LABELS multires)
 # --- tools

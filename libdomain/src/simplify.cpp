@@ -31,14 +31,20 @@ using OmMesh = OpenMesh::TriMesh_ArrayKernelT<OmTraits>;
 using Quadric = OpenMesh::Geometry::QuadricT<double>;
 constexpr double kPi = 3.14159265358979323846;
 
+// Cosine of the smallest angle of triangle abc (the largest of the three cosines); 1 when
+// degenerate. Comparing cosines avoids acos in the inner loop of the decimater.
+double max_cos(const OpenMesh::Vec3d& a, const OpenMesh::Vec3d& b, const OpenMesh::Vec3d& c) {
+  OpenMesh::Vec3d ab = b - a, bc = c - b, ca = a - c;
+  double lab = ab.sqrnorm(), lbc = bc.sqrnorm(), lca = ca.sqrnorm();
+  if (lab <= 0.0 || lbc <= 0.0 || lca <= 0.0) return 1.0;
+  double ca_ = -OpenMesh::dot(ab, ca) / std::sqrt(lab * lca);  // angle at a
+  double cb_ = -OpenMesh::dot(bc, ab) / std::sqrt(lbc * lab);  // angle at b
+  double cc_ = -OpenMesh::dot(ca, bc) / std::sqrt(lca * lbc);  // angle at c
+  return std::min(1.0, std::max({ca_, cb_, cc_}));
+}
+
 double min_angle(const OpenMesh::Vec3d& a, const OpenMesh::Vec3d& b, const OpenMesh::Vec3d& c) {
-  auto angle = [](const OpenMesh::Vec3d& p, const OpenMesh::Vec3d& q, const OpenMesh::Vec3d& r) {
-    OpenMesh::Vec3d u = q - p, v = r - p;
-    double nu = u.norm(), nv = v.norm();
-    if (nu <= 0.0 || nv <= 0.0) return 0.0;
-    return std::acos(std::clamp(OpenMesh::dot(u, v) / (nu * nv), -1.0, 1.0));
-  };
-  return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
+  return std::acos(std::clamp(max_cos(a, b, c), -1.0, 1.0));
 }
 
 // Cost: quadric error at v1's position. Legality: boundary rules, loop length, normal turn,
@@ -59,7 +65,7 @@ class ModSemireg : public OpenMesh::Decimater::ModBaseT<OmMesh> {
   }
 
   void set_boundary_weight(double w) { boundary_weight_ = w; }
-  void set_min_angle_deg(double d) { min_angle_ = d * kPi / 180.0; }
+  void set_min_angle_deg(double d) { max_cos_allowed_ = std::cos(d * kPi / 180.0); }
   void set_max_normal_deviation_deg(double d) { min_cos_ = std::cos(d * kPi / 180.0); }
 
   void initialize() override {
@@ -129,30 +135,38 @@ class ModSemireg : public OpenMesh::Decimater::ModBaseT<OmMesh> {
         ++len;
       if (len <= 3) return false;
     }
-    // Faces around v0 that survive, with v0 moved to p1.
-    double old_min = kPi, new_min = kPi;
+    // Faces around v0 that survive, with v0 moved to p1: no fold-over, no degenerate face, and
+    // no smallest angle below the threshold unless the faces around v0 were already worse.
+    double new_cos = -1.0;
     for (auto h : mesh_.voh_range(ci.v0)) {
       auto f = mesh_.face_handle(h);
-      if (!f.is_valid()) continue;
+      if (!f.is_valid() || f == ci.fl || f == ci.fr) continue;
       auto hn = mesh_.next_halfedge_handle(h);
-      auto va = mesh_.to_vertex_handle(h), vb = mesh_.to_vertex_handle(hn);
-      const auto &pa = mesh_.point(va), &pb = mesh_.point(vb);
-      old_min = std::min(old_min, min_angle(ci.p0, pa, pb));
-      if (f == ci.fl || f == ci.fr) continue;
+      const auto& pa = mesh_.point(mesh_.to_vertex_handle(h));
+      const auto& pb = mesh_.point(mesh_.to_vertex_handle(hn));
       OpenMesh::Vec3d n_old = OpenMesh::cross(pa - ci.p0, pb - ci.p0);
       OpenMesh::Vec3d n_new = OpenMesh::cross(pa - ci.p1, pb - ci.p1);
       double lo = n_old.norm(), ln = n_new.norm();
-      if (ln <= 1e-14 * (pa - pb).sqrnorm() || ln <= 0.0) return false;  // degenerate
+      if (!(ln > 1e-14 * (pa - pb).sqrnorm())) return false;  // degenerate
       if (lo > 0.0 && OpenMesh::dot(n_old, n_new) < min_cos_ * lo * ln) return false;
-      new_min = std::min(new_min, min_angle(ci.p1, pa, pb));
+      new_cos = std::max(new_cos, max_cos(ci.p1, pa, pb));
     }
-    if (new_min < min_angle_ && new_min < old_min) return false;
+    if (new_cos > max_cos_allowed_) {
+      double old_cos = -1.0;
+      for (auto h : mesh_.voh_range(ci.v0)) {
+        if (!mesh_.face_handle(h).is_valid()) continue;
+        const auto& pa = mesh_.point(mesh_.to_vertex_handle(h));
+        const auto& pb = mesh_.point(mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h)));
+        old_cos = std::max(old_cos, max_cos(ci.p0, pa, pb));
+      }
+      if (new_cos > old_cos) return false;
+    }
     return true;
   }
 
   OmMesh& mesh_;
   double boundary_weight_ = 0.0;
-  double min_angle_ = 0.0;
+  double max_cos_allowed_ = 1.0;
   double min_cos_ = 0.0;
   OpenMesh::VPropHandleT<Quadric> quadrics_;
 };

@@ -1,0 +1,101 @@
+#pragma once
+//! \file resample.hpp
+//! Resampling the input surface over the smooth domain (paper §4): for every finest-level vertex,
+//! the line through its limit position along its limit normal is intersected with the input in
+//! both directions and the closest hit is kept. With guards (method-notes.md, "Resampling and
+//! analysis"), per sample:
+//!  1. hit, accepted                       -> the hit point (on the surface);
+//!  2. hit farther than `wrong_sheet_factor` x the closest-point distance + `wrong_sheet_slack`
+//!     (wrong sheet of a thin part: ear rims, legs, tails)          -> the closest point;
+//!  3. hit face facing against the limit normal (dot < `min_normal_dot`) -> the closest point;
+//!  4. no hit (near open boundaries): the paper's fallback, the line meets the plane of the
+//!     closest input face. That plane point is kept if it lies within `max_plane_offset` of the
+//!     surface; otherwise (it lies beyond the boundary, off the surface) the closest point.
+//! Every case is counted in ResampleReport. Hits and closest points lie on an input triangle by
+//! construction (SurfaceQuery recomputes them in double precision on the face); plane points lie
+//! off the surface by their recorded offset.
+//! Colours: where the input has vertex colours, each sample gets the barycentric interpolation
+//! of the colours of the face it lies on (for plane points: at their closest surface point).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/surface_query.hpp"
+
+namespace semireg::multires {
+
+struct ResampleOptions {
+  //! A hit is the wrong sheet if its distance exceeds this factor times the closest-point
+  //! distance (plus the slack below); > 1.
+  double wrong_sheet_factor = 3.0;
+  //! Additive slack of that test, relative to the input's bounding-box diagonal; >= 0.
+  double wrong_sheet_slack = 1e-3;
+  //! A hit whose face normal has a dot product below this with the limit normal faces the
+  //! other way (a back sheet); in [-1, 1]. -1 disables the test.
+  double min_normal_dot = 0.0;
+  //! No-hit fallback: the plane point is kept only within this distance of the surface,
+  //! relative to the diagonal; >= 0. Larger plane offsets use the closest point instead.
+  //! A very large value (e.g. 1e30) gives the paper's plain plane fallback.
+  double max_plane_offset = 1e-6;
+  bool transfer_colors = true;  //!< interpolate input vertex colours at the samples
+  void validate() const;        //!< throws InvalidOptions naming the field, value and rule
+};
+
+//! What happened to one sample.
+enum class SampleKind : std::uint8_t {
+  kHit = 0,              //!< normal shooting hit, accepted
+  kWrongSheetFar = 1,    //!< hit too far compared with the closest point -> closest point
+  kWrongSheetFacing = 2, //!< hit face oriented against the limit normal -> closest point
+  kPlaneFallback = 3,    //!< no hit; point on the plane of the closest face (paper)
+  kClosestFallback = 4,  //!< no hit and the plane point was off the surface -> closest point
+  kNoNormal = 5,         //!< degenerate limit normal -> closest point
+};
+
+struct ResampleResult {
+  Eigen::MatrixX3d positions;          //!< #samples x 3, the finest-level control points
+  std::vector<domain::Color> colors;   //!< #samples, or empty when the input has no colours
+  std::vector<SampleKind> kinds;       //!< #samples
+  std::vector<int> faces;              //!< #samples, the input face each sample lies on / nearest
+  //! #samples: 0 for points placed on an input face, the measured offset for plane points.
+  std::vector<double> surface_distance;
+  std::vector<double> shift;           //!< #samples, distance from the limit position to the sample
+};
+
+struct ResampleReport {
+  int num_samples = 0;
+  int num_hits = 0;                 //!< accepted normal-shooting hits
+  int num_wrong_sheet_far = 0;      //!< guard: hit too far -> closest point
+  int num_wrong_sheet_facing = 0;   //!< guard: hit facing away -> closest point
+  int num_plane_fallbacks = 0;      //!< no hit -> plane point (kept, within max_plane_offset)
+  int num_closest_fallbacks = 0;    //!< no hit -> closest point (plane point was off-surface)
+  int num_no_normal = 0;            //!< degenerate limit normal -> closest point
+  int num_misses = 0;               //!< rays without any hit = plane + closest fallbacks
+  double max_plane_offset = 0.0;    //!< largest off-surface distance of the paper's plane points
+                                    //!< (all misses, kept or not), absolute units
+  double max_surface_distance = 0.0;  //!< largest sample-to-surface distance, absolute
+  double max_surface_distance_non_fallback = 0.0;  //!< the same over hits and guards only
+  double mean_shift = 0.0, max_shift = 0.0;  //!< limit position -> sample distance, absolute
+  double diagonal = 0.0;            //!< the input's bounding-box diagonal (the unit of the options)
+  bool colors_transferred = false;
+  std::vector<std::string> warnings;
+  double seconds = 0.0;
+  int num_guards() const { return num_wrong_sheet_far + num_wrong_sheet_facing + num_no_normal; }
+  int num_fallbacks() const { return num_plane_fallbacks + num_closest_fallbacks; }
+  std::string brief() const;
+};
+
+//! Resample `input` (through `query`, built from `input`; its colours, if any, are transferred)
+//! at the limit points `limit_positions` with unit limit normals `limit_normals` (both
+//! #samples x 3, e.g. LoopRefiner::limit of the finest level). Parallel (TBB) and
+//! deterministic: the result does not depend on the thread count.
+//! \throw InvalidInput if the sizes differ, a limit position is not finite or `query` does not
+//!        match `input` (face count); InvalidOptions for bad options.
+ResampleResult resample(const domain::TriMesh& input, const domain::SurfaceQuery& query,
+                        const Eigen::MatrixX3d& limit_positions,
+                        const Eigen::MatrixX3d& limit_normals, const ResampleOptions& options = {},
+                        ResampleReport* report = nullptr);
+
+}  // namespace semireg::multires

@@ -1,0 +1,246 @@
+// Resampling by normal shooting (paper §4): samples on the surface, the boundary fallback, the
+// wrong-sheet guards, determinism.
+#include "semireg/multires/resample.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include <tbb/global_control.h>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/surface_query.hpp"
+#include "semireg/multires/loop_refiner.hpp"
+
+namespace semireg::multires {
+namespace {
+
+using domain::Face;
+using domain::TriMesh;
+using domain::Vec3;
+
+constexpr double kOnSurface = 1e-6;  // relative to the diagonal
+
+TriMesh icosahedron() {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  TriMesh m;
+  m.positions = {{-1, t, 0}, {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  for (auto& p : m.positions) p.normalize();
+  m.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+             {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+             {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  return m;
+}
+
+// Midpoint subdivision projected onto the unit sphere.
+TriMesh icosphere(int levels) {
+  TriMesh m = icosahedron();
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      m.positions.push_back((m.positions[a] + m.positions[b]).normalized());
+      return mid[key] = m.num_vertices() - 1;
+    };
+    std::vector<Face> faces;
+    for (const Face& f : m.faces) {
+      int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
+      faces.push_back({f[0], a, c});
+      faces.push_back({f[1], b, a});
+      faces.push_back({f[2], c, b});
+      faces.push_back({a, b, c});
+    }
+    m.faces = faces;
+  }
+  return m;
+}
+
+// n x n grid of quads split into triangles over [x0, x1] x [y0, y1] at height z.
+TriMesh grid(int n, double x0, double x1, double y0, double y1, double z) {
+  TriMesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      m.positions.emplace_back(x0 + (x1 - x0) * i / n, y0 + (y1 - y0) * j / n, z);
+  auto id = [n](int i, int j) { return j * (n + 1) + i; };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+
+Eigen::MatrixX3d to_matrix(const std::vector<Vec3>& p) {
+  Eigen::MatrixX3d m(static_cast<Eigen::Index>(p.size()), 3);
+  for (size_t i = 0; i < p.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = p[i].transpose();
+  return m;
+}
+
+void limit_of(const TriMesh& base, int levels, Eigen::MatrixX3d* pos, Eigen::MatrixX3d* nrm) {
+  LoopOptions o;
+  o.num_levels = levels;
+  LoopRefiner r(base, o);
+  r.limit(r.refine_to(0, levels - 1, to_matrix(base.positions)), pos, nrm);
+}
+
+TEST(Resample, DefaultsAreValid) { EXPECT_NO_THROW(ResampleOptions{}.validate()); }
+
+TEST(Resample, BadOptionsAndSizes) {
+  ResampleOptions o;
+  o.wrong_sheet_factor = 0.5;
+  EXPECT_THROW(o.validate(), InvalidOptions);
+  TriMesh ico = icosahedron();
+  domain::SurfaceQuery q(ico);
+  Eigen::MatrixX3d p = Eigen::MatrixX3d::Zero(3, 3), n = Eigen::MatrixX3d::Zero(2, 3);
+  EXPECT_THROW(resample(ico, q, p, n), InvalidInput);
+  EXPECT_THROW(resample(icosphere(1), q, p, p), InvalidInput);  // query of another mesh
+}
+
+TEST(Resample, SphereSamplesLieOnTheSurface) {
+  TriMesh input = icosphere(4);  // 5120 faces
+  const double diag = domain::bbox_diagonal(input);
+  domain::SurfaceQuery q(input);
+  TriMesh base = icosahedron();
+  for (auto& p : base.positions) p *= 1.2;  // limit surface off the input: real shooting
+  Eigen::MatrixX3d pos, nrm;
+  limit_of(base, 4, &pos, &nrm);
+  ResampleReport rep;
+  ResampleResult r = resample(input, q, pos, nrm, {}, &rep);
+  ASSERT_EQ(r.positions.rows(), pos.rows());
+  EXPECT_EQ(rep.num_samples, pos.rows());
+  EXPECT_EQ(rep.num_hits, rep.num_samples);  // convex, closed: every ray hits, no guard
+  EXPECT_EQ(rep.num_guards() + rep.num_fallbacks(), 0);
+  for (Eigen::Index i = 0; i < r.positions.rows(); ++i) {
+    Vec3 s = r.positions.row(i).transpose();
+    EXPECT_LE(q.closest_point(s).distance, kOnSurface * diag) << i;
+    // The sample is on the line through the limit point along its normal.
+    Vec3 d = s - Vec3(pos.row(i).transpose());
+    EXPECT_LE(d.cross(Vec3(nrm.row(i).transpose())).norm(), 1e-9) << i;
+  }
+  EXPECT_TRUE(r.colors.empty());
+}
+
+TEST(Resample, DeterministicAcrossThreadCounts) {
+  TriMesh input = icosphere(3);
+  domain::SurfaceQuery q(input);
+  Eigen::MatrixX3d pos, nrm;
+  limit_of(icosahedron(), 4, &pos, &nrm);
+  ResampleResult a, b;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    a = resample(input, q, pos, nrm);
+  }
+  b = resample(input, q, pos, nrm);
+  EXPECT_EQ(a.positions, b.positions);
+  EXPECT_EQ(a.faces, b.faces);
+}
+
+TEST(Resample, OpenPatchBoundaryFallbackIsCounted) {
+  // Input: the unit square at z = 0. Domain: a larger square above it, so rays from its outer
+  // band miss the input.
+  TriMesh input = grid(20, 0, 1, 0, 1, 0);
+  const double diag = domain::bbox_diagonal(input);
+  domain::SurfaceQuery q(input);
+  Eigen::MatrixX3d pos, nrm;
+  limit_of(grid(4, -0.2, 1.2, -0.2, 1.2, 0.05), 4, &pos, &nrm);
+  int outside = 0;
+  for (Eigen::Index i = 0; i < pos.rows(); ++i) {
+    double x = pos(i, 0), y = pos(i, 1);
+    if (x < -1e-9 || x > 1 + 1e-9 || y < -1e-9 || y > 1 + 1e-9) ++outside;
+  }
+  ASSERT_GT(outside, 0);
+
+  // Default: plane points off the surface are replaced by the closest point.
+  ResampleReport rep;
+  ResampleResult r = resample(input, q, pos, nrm, {}, &rep);
+  EXPECT_EQ(rep.num_fallbacks(), outside);
+  EXPECT_EQ(rep.num_closest_fallbacks, outside);
+  EXPECT_EQ(rep.num_hits + rep.num_fallbacks() + rep.num_guards(), rep.num_samples);
+  EXPECT_GT(rep.max_plane_offset, 0.01);
+  for (Eigen::Index i = 0; i < r.positions.rows(); ++i)
+    EXPECT_LE(q.closest_point(r.positions.row(i).transpose()).distance, kOnSurface * diag);
+
+  // The paper's plain plane fallback: the line meets the plane z = 0, off the surface.
+  ResampleOptions paper;
+  paper.max_plane_offset = 1e30;
+  ResampleReport rep2;
+  ResampleResult r2 = resample(input, q, pos, nrm, paper, &rep2);
+  EXPECT_EQ(rep2.num_plane_fallbacks, outside);
+  EXPECT_EQ(rep2.num_closest_fallbacks, 0);
+  for (Eigen::Index i = 0; i < r2.positions.rows(); ++i) {
+    EXPECT_NEAR(r2.positions(i, 2), 0.0, 1e-12);
+    if (r2.kinds[static_cast<size_t>(i)] == SampleKind::kPlaneFallback) {
+      EXPECT_NEAR(r2.positions(i, 0), pos(i, 0), 1e-9);  // straight down
+      EXPECT_GT(r2.surface_distance[static_cast<size_t>(i)], 0.0);
+    }
+  }
+  EXPECT_NEAR(rep2.max_surface_distance, rep2.max_plane_offset, 1e-12);
+}
+
+TEST(Resample, WrongSheetGuardsTrigger) {
+  // Two sheets: A = [0,1]^2 at z = 0, B = [0,2] x [0,1] at z = 0.3 (facing down, towards A).
+  TriMesh a = grid(4, 0, 1, 0, 1, 0);
+  TriMesh b = grid(4, 0, 2, 0, 1, 0.3);
+  for (Face& f : b.faces) std::swap(f[1], f[2]);
+  TriMesh two = a;
+  const int off = a.num_vertices();
+  for (const Vec3& p : b.positions) two.positions.push_back(p);
+  for (Face f : b.faces) two.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
+  domain::SurfaceQuery q(two);
+
+  // Sample 0: just past A's edge, normal +z: the only hit is sheet B, far away -> guard (far).
+  // Sample 1: above A, normal -z (the domain is flipped there): the hit on A faces the other
+  //           way -> guard (facing).
+  // Sample 2: above A with normal +z: an ordinary hit on A (downwards, distance 0.01).
+  Eigen::MatrixX3d pos(3, 3), nrm(3, 3);
+  pos << 1.05, 0.5, 0.01, 0.5, 0.5, 0.01, 0.5, 0.5, 0.01;
+  nrm << 0, 0, 1, 0, 0, -1, 0, 0, 1;
+  ResampleReport rep;
+  ResampleResult r = resample(two, q, pos, nrm, {}, &rep);
+  EXPECT_EQ(r.kinds[0], SampleKind::kWrongSheetFar);
+  EXPECT_EQ(r.kinds[1], SampleKind::kWrongSheetFacing);
+  EXPECT_EQ(r.kinds[2], SampleKind::kHit);
+  EXPECT_EQ(rep.num_wrong_sheet_far, 1);
+  EXPECT_EQ(rep.num_wrong_sheet_facing, 1);
+  EXPECT_EQ(rep.num_hits, 1);
+  // Guarded samples take the closest point: on sheet A, not on B.
+  EXPECT_NEAR(r.positions(0, 2), 0.0, 1e-12);
+  EXPECT_NEAR(r.positions(0, 0), 1.0, 1e-12);
+  EXPECT_NEAR(r.positions(1, 2), 0.0, 1e-12);
+
+  // Without the guards (factor huge, no normal test) sample 0 lands on the wrong sheet.
+  ResampleOptions off_guard;
+  off_guard.wrong_sheet_factor = 1e9;
+  off_guard.min_normal_dot = -1.0;
+  ResampleResult r2 = resample(two, q, pos, nrm, off_guard);
+  EXPECT_EQ(r2.kinds[0], SampleKind::kHit);
+  EXPECT_NEAR(r2.positions(0, 2), 0.3, 1e-12);
+}
+
+TEST(Resample, ColoursAreInterpolatedAtTheSamples) {
+  TriMesh input = grid(10, 0, 1, 0, 1, 0);
+  for (const Vec3& p : input.positions)
+    input.colors.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), 0.5f});
+  domain::SurfaceQuery q(input);
+  Eigen::MatrixX3d pos(2, 3), nrm(2, 3);
+  pos << 0.25, 0.75, 0.1, 0.6, 0.3, -0.2;
+  nrm << 0, 0, 1, 0, 0, 1;
+  ResampleResult r = resample(input, q, pos, nrm);
+  ASSERT_EQ(r.colors.size(), 2u);
+  // Colours linear in x, y: barycentric interpolation reproduces them.
+  EXPECT_NEAR(r.colors[0][0], 0.25f, 1e-6);
+  EXPECT_NEAR(r.colors[0][1], 0.75f, 1e-6);
+  EXPECT_NEAR(r.colors[1][0], 0.6f, 1e-6);
+  EXPECT_NEAR(r.colors[1][1], 0.3f, 1e-6);
+  EXPECT_NEAR(r.colors[1][2], 0.5f, 1e-6);
+  ResampleOptions o;
+  o.transfer_colors = false;
+  EXPECT_TRUE(resample(input, q, pos, nrm, o).colors.empty());
+}
+
+}  // namespace
+}  // namespace semireg::multires
