@@ -3,6 +3,7 @@ add_executable(semireg
   semireg/main.cpp
   semireg/command.cpp
   semireg/cmd_info.cpp
+  semireg/cmd_levels.cpp
 )
 target_link_libraries(semireg PRIVATE semireg::multires semireg::domain CLI11::CLI11
                       nlohmann_json::nlohmann_json)

@@ -1,0 +1,118 @@
+// `semireg levels` as a user runs it: a small hierarchy written here, every level dumped.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "semireg/domain/mesh_io.hpp"
+#include "semireg/multires/hierarchy_io.hpp"
+#include "support/paths.hpp"
+#include "support/temp_dir.hpp"
+#include "../multires/test_shapes.hpp"
+
+namespace semireg::test {
+namespace {
+
+using multires::test_shapes::positions;
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct ToolRun {
+  int code = -1;
+  std::string err;
+};
+
+ToolRun run(const TempDir& dir, const std::string& args) {
+  const std::string err = dir.path("stderr.txt");
+  const std::string cmd = shell_quote(tool_path()) + " " + args + " >/dev/null 2>" + shell_quote(err);
+  const int status = std::system(cmd.c_str());
+  ToolRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::ifstream in(err);
+  std::stringstream s;
+  s << in.rdbuf();
+  r.err = s.str();
+  return r;
+}
+
+// A 3-level hierarchy of a noisy torus, with colours.
+std::string write_sample(const TempDir& dir, multires::Hierarchy* out = nullptr) {
+  domain::TriMesh base = multires::test_shapes::torus(6, 5);
+  auto r = std::make_shared<const multires::LoopRefiner>(base, multires::LoopOptions{3});
+  Eigen::MatrixX3d finest = r->refine_to(0, 2, positions(base));
+  for (Eigen::Index i = 0; i < finest.rows(); ++i) finest(i, 2) += 0.01 * std::sin(double(i));
+  multires::Hierarchy h = multires::build_hierarchy_from_samples(r, base, finest);
+  h.colors.resize(size_t(finest.rows()));
+  for (size_t i = 0; i < h.colors.size(); ++i) h.colors[i] = {float(i % 5) / 4.f, 0.5f, 1.0f};
+  const std::string p = dir.path("torus.smr");
+  multires::write_hierarchy(h, p);
+  if (out) *out = h;
+  return p;
+}
+
+TEST(LevelsTool, writes_every_level_with_four_times_the_faces) {
+  TempDir dir;
+  multires::Hierarchy h;
+  const std::string smr = write_sample(dir, &h);
+  const std::string out = dir.path("obj");
+  ToolRun r = run(dir, "levels " + shell_quote(smr) + " -o " + shell_quote(out) + " --limit");
+  ASSERT_EQ(r.code, 0) << r.err;
+  int faces = -1;
+  for (int j = 0; j < 3; ++j) {
+    const std::string p = out + "/level_" + std::to_string(j) + ".obj";
+    ASSERT_TRUE(std::filesystem::exists(p)) << p;
+    domain::TriMesh m = domain::read_mesh(p);
+    if (j == 0) {
+      EXPECT_EQ(m.num_faces(), 60);
+    } else {
+      EXPECT_EQ(m.num_faces(), 4 * faces);
+    }
+    faces = m.num_faces();
+    EXPECT_EQ(m.num_vertices(), h.refiner->num_vertices(j));
+    for (int v = 0; v < m.num_vertices(); ++v)
+      ASSERT_LE((m.positions[size_t(v)] - h.control[size_t(j)].row(v).transpose()).norm(), 1e-12);
+  }
+  domain::TriMesh lim = domain::read_mesh(out + "/limit.obj");
+  EXPECT_EQ(lim.num_faces(), faces);
+  EXPECT_FALSE(std::filesystem::exists(out + "/level_3.obj"));
+}
+
+TEST(LevelsTool, ply_keeps_the_colours) {
+  TempDir dir;
+  multires::Hierarchy h;
+  const std::string smr = write_sample(dir, &h);
+  ToolRun r = run(dir, "levels " + shell_quote(smr) + " -o " + shell_quote(dir.path("ply")) + " --format ply");
+  ASSERT_EQ(r.code, 0) << r.err;
+  domain::TriMesh fine = domain::read_mesh(dir.path("ply/level_2.ply"));
+  ASSERT_EQ(fine.colors.size(), h.colors.size());
+  for (size_t i = 0; i < h.colors.size(); ++i)
+    for (int k = 0; k < 3; ++k) ASSERT_NEAR(fine.colors[i][k], h.colors[i][k], 1.0 / 255.0);
+  EXPECT_FALSE(std::filesystem::exists(dir.path("ply/limit.ply")));
+}
+
+TEST(LevelsTool, damaged_file_exits_three_and_names_it) {
+  TempDir dir;
+  const std::string smr = write_sample(dir);
+  std::ifstream in(smr, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  bytes[bytes.size() / 2] ^= 0x10;
+  const std::string bad = dir.write("bad.smr", bytes);
+  ToolRun r = run(dir, "levels " + shell_quote(bad) + " -o " + shell_quote(dir.path("x")));
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("checksum"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("x/level_0.obj")));
+  EXPECT_EQ(run(dir, "levels " + shell_quote(dir.write("short.smr", bytes.substr(0, 30))) + " -o " +
+                         shell_quote(dir.path("y"))).code, 3);
+  EXPECT_EQ(run(dir, "levels " + shell_quote(smr) + " -o " + shell_quote(dir.path("z")) + " --format stl").code, 2);
+}
+
+}  // namespace
+}  // namespace semireg::test

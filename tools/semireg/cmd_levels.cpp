@@ -1,0 +1,61 @@
+// semireg levels FILE.smr -o DIR [--format obj|ply] [--limit]: dump a hierarchy for renderers:
+// the control mesh of every level (level_0.obj ...), with --limit also the limit surface on the
+// finest connectivity (limit.obj). PLY keeps the finest level's colours.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "command.hpp"
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/mesh_io.hpp"
+#include "semireg/domain/progress.hpp"
+#include "semireg/multires/hierarchy_io.hpp"
+
+namespace semireg::tool {
+namespace {
+
+struct LevelsArgs {
+  std::string input;
+  std::string out_dir;
+  std::string format = "obj";
+  bool limit = false;
+};
+
+Register levels_command(
+    "levels", "Write the control mesh of every level of a .smr hierarchy (and its limit surface)",
+    [](CLI::App& sub) -> Runner {
+      auto args = std::make_shared<LevelsArgs>();
+      sub.add_option("FILE", args->input, "Hierarchy file (.smr)")->required();
+      sub.add_option("-o,--output", args->out_dir, "Output directory (created if missing)")->required();
+      sub.add_option("--format", args->format, "Mesh format of the outputs")
+          ->check(CLI::IsMember({"obj", "ply"}))
+          ->capture_default_str();
+      sub.add_flag("--limit", args->limit, "Also write limit.<format>: the limit surface on the finest connectivity");
+      return [args]() -> int {
+        Timer timer;
+        multires::Hierarchy h = multires::read_hierarchy(args->input);  // InvalidInput -> exit 3
+        std::error_code ec;
+        std::filesystem::create_directories(args->out_dir, ec);
+        if (ec || !std::filesystem::is_directory(args->out_dir))
+          throw IoError(args->out_dir + ": cannot create output directory" + (ec ? ": " + ec.message() : ""));
+        const std::string ext = "." + args->format;
+        for (int j = 0; j < h.num_levels; ++j) {
+          const std::string path = (std::filesystem::path(args->out_dir) / ("level_" + std::to_string(j) + ext)).string();
+          domain::TriMesh m = h.level_mesh(j);
+          domain::write_mesh(m, path);
+          progress("levels", path + ": " + std::to_string(m.num_vertices()) + " vertices, " +
+                                 std::to_string(m.num_faces()) + " faces");
+        }
+        if (args->limit) {
+          const std::string path = (std::filesystem::path(args->out_dir) / ("limit" + ext)).string();
+          domain::write_mesh(h.limit_mesh(), path);
+          progress("levels", path + ": limit surface of level " + std::to_string(h.num_levels - 1));
+        }
+        progress("levels", std::to_string(h.num_levels) + " levels written in " + std::to_string(timer.seconds()) + " s");
+        return kOk;
+      };
+    });
+
+}  // namespace
+}  // namespace semireg::tool
