@@ -27,6 +27,10 @@ target_sources(semireg_domain PRIVATE
   src/surface_query.cpp
   src/compare.cpp
   # decomposition (paper §3)
+  src/cut.cpp
+  src/parameterize.cpp
+  src/shape_image.cpp
+  src/image_io.cpp
   src/quantize.cpp
   src/edge_curves.cpp
   src/simplify.cpp

@@ -25,6 +25,10 @@ function(semireg_add_test name)
 endfunction()
 
 # --- libdomain
+# decomposition stages 1-3 (cut, parameterize, shape image)
+semireg_add_test(cut_test SOURCES domain/cut_test.cpp LABELS domain)
+semireg_add_test(parameterize_test SOURCES domain/parameterize_test.cpp LABELS domain)
+semireg_add_test(shape_image_test SOURCES domain/shape_image_test.cpp LABELS domain)
 semireg_add_test(quantize_test SOURCES domain/quantize_test.cpp LABELS domain)
 semireg_add_test(edge_curves_test SOURCES domain/edge_curves_test.cpp LABELS domain)
 semireg_add_test(surface_query_test SOURCES domain/surface_query_test.cpp LIBS TBB::tbb LABELS domain)

@@ -1,0 +1,498 @@
+// Stage 1 (paper §3.1): cut a component to a topological disk, keeping the cut as seams.
+#include "semireg/domain/cut.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/progress.hpp"
+
+namespace semireg::domain {
+
+namespace {
+
+using Key = std::uint64_t;
+Key key(int a, int b) {
+  return (static_cast<Key>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+Key undirected_key(int a, int b) { return a < b ? key(a, b) : key(b, a); }
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // smallest index is the root
+  }
+};
+
+// Halfedge view of an indexed mesh: directed edge (a, b) -> corner 3f + k with faces[f][k] = a
+// and faces[f][k+1] = b. Built once, validates indices and orientation.
+struct Connectivity {
+  std::unordered_map<Key, int> corner_of;
+  std::vector<char> referenced;
+  int num_referenced = 0;
+  int num_edges = 0;
+
+  int opposite(int a, int b) const {  // corner of (b, a) or -1
+    auto it = corner_of.find(key(b, a));
+    return it == corner_of.end() ? -1 : it->second;
+  }
+};
+
+Connectivity build_connectivity(const TriMesh& m, const char* stage) {
+  Connectivity c;
+  const int nv = m.num_vertices();
+  c.referenced.assign(nv, 0);
+  c.corner_of.reserve(3 * m.faces.size());
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const Face& t = m.faces[f];
+    for (int k = 0; k < 3; ++k)
+      if (t[k] < 0 || t[k] >= nv)
+        throw InvalidInput(std::string(stage) + ": face " + std::to_string(f) +
+                           " has vertex index " + std::to_string(t[k]) + " out of range");
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
+      throw InvalidInput(std::string(stage) + ": face " + std::to_string(f) +
+                         " repeats a vertex");
+    for (int k = 0; k < 3; ++k) {
+      c.referenced[t[k]] = 1;
+      auto [it, inserted] = c.corner_of.emplace(key(t[k], t[(k + 1) % 3]), 3 * f + k);
+      if (!inserted)
+        throw InvalidInput(std::string(stage) + ": directed edge (" + std::to_string(t[k]) + ", " +
+                           std::to_string(t[(k + 1) % 3]) + ") is used by faces " +
+                           std::to_string(it->second / 3) + " and " + std::to_string(f) +
+                           ": the mesh is not an oriented 2-manifold");
+    }
+  }
+  c.num_referenced = static_cast<int>(std::count(c.referenced.begin(), c.referenced.end(), 1));
+  int half = 0, border = 0;
+  for (const auto& [k, corner] : c.corner_of) {
+    ++half;
+    const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
+    if (c.corner_of.find(key(b, a)) == c.corner_of.end()) ++border;
+  }
+  c.num_edges = (half - border) / 2 + border;
+  return c;
+}
+
+// Number of face-connected components (through shared edges).
+int count_components(const TriMesh& m, const Connectivity& c) {
+  UnionFind uf(m.num_faces());
+  for (const auto& [k, corner] : c.corner_of) {
+    const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
+    const int o = c.opposite(a, b);
+    if (o >= 0) uf.unite(corner / 3, o / 3);
+  }
+  int n = 0;
+  for (int f = 0; f < m.num_faces(); ++f) n += uf.find(f) == f;
+  return n;
+}
+
+// Boundary loops of an indexed mesh given as "next boundary vertex" per vertex (-1 = none).
+// Returns the number of loops, -1 if some vertex has two outgoing boundary edges (a pinch).
+struct BoundaryLoops {
+  int num_loops = 0;
+  bool pinched = false;
+  int num_boundary_edges = 0;
+  std::vector<int> first_loop;  // the loop that starts at the smallest boundary vertex
+};
+
+BoundaryLoops boundary_loops(const TriMesh& m, const Connectivity& c) {
+  BoundaryLoops out;
+  std::vector<int> next(m.num_vertices(), -1);
+  for (const auto& [k, corner] : c.corner_of) {
+    const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
+    if (c.opposite(a, b) >= 0) continue;
+    ++out.num_boundary_edges;
+    if (next[a] >= 0) out.pinched = true;
+    next[a] = b;
+  }
+  if (out.pinched) return out;
+  std::vector<char> seen(m.num_vertices(), 0);
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    if (next[v] < 0 || seen[v]) continue;
+    ++out.num_loops;
+    std::vector<int> loop;
+    for (int u = v; !seen[u]; u = next[u]) {
+      if (next[u] < 0) {  // an open chain cannot happen in a manifold; treat as pinched
+        out.pinched = true;
+        return out;
+      }
+      seen[u] = 1;
+      loop.push_back(u);
+    }
+    if (out.num_loops == 1) out.first_loop = std::move(loop);
+  }
+  return out;
+}
+
+// Dijkstra over the edge graph with 3D edge lengths from `source`.
+struct Paths {
+  std::vector<double> dist;
+  std::vector<int> parent;
+};
+
+Paths dijkstra(const TriMesh& m, const std::vector<std::vector<int>>& adj, int source) {
+  Paths p;
+  const int n = m.num_vertices();
+  p.dist.assign(n, std::numeric_limits<double>::infinity());
+  p.parent.assign(n, -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  p.dist[source] = 0.0;
+  queue.emplace(0.0, source);
+  while (!queue.empty()) {
+    auto [d, v] = queue.top();
+    queue.pop();
+    if (d > p.dist[v]) continue;
+    for (int w : adj[v]) {
+      const double nd = d + (m.positions[w] - m.positions[v]).norm();
+      if (nd < p.dist[w]) {
+        p.dist[w] = nd;
+        p.parent[w] = v;
+        queue.emplace(nd, w);
+      }
+    }
+  }
+  return p;
+}
+
+int farthest(const Paths& p) {
+  int best = -1;
+  for (int v = 0; v < static_cast<int>(p.dist.size()); ++v)
+    if (std::isfinite(p.dist[v]) && (best < 0 || p.dist[v] > p.dist[best])) best = v;
+  return best;
+}
+
+}  // namespace
+
+void CutOptions::validate() const {
+  if (num_diameter_sweeps < 2 || num_diameter_sweeps > 16)
+    throw InvalidOptions("cut: num_diameter_sweeps = " + std::to_string(num_diameter_sweeps) +
+                         ": must be in [2, 16]");
+}
+
+std::string CutReport::brief() const {
+  std::ostringstream s;
+  s << "cut: " << num_input_faces << " faces, " << num_boundary_loops << " boundary loop(s), genus "
+    << genus << "; " << num_cut_edges << " cut edges (length " << cut_length << "), " << num_seams
+    << " seam(s), M1 " << num_cut_vertices << " vertices, boundary " << num_boundary_vertices
+    << ", " << seconds << " s";
+  return s.str();
+}
+
+CutMesh cut_along_edges(const TriMesh& component, const std::vector<std::array<int, 2>>& cut_edges) {
+  const TriMesh& m = component;
+  const Connectivity conn = build_connectivity(m, "cut");
+  // The cut graph: undirected interior edges (real boundary edges are already "cut").
+  std::unordered_set<Key> cut;
+  std::vector<std::vector<int>> cut_adj(m.num_vertices());
+  for (const auto& e : cut_edges) {
+    const int a = e[0], b = e[1];
+    const bool ab = a >= 0 && b >= 0 && conn.corner_of.count(key(a, b));
+    const bool ba = a >= 0 && b >= 0 && conn.corner_of.count(key(b, a));
+    if (!ab && !ba)
+      throw InvalidInput("cut: cut edge (" + std::to_string(a) + ", " + std::to_string(b) +
+                         ") is not an edge of the mesh");
+    if (!(ab && ba)) continue;  // a real boundary edge
+    if (cut.insert(undirected_key(a, b)).second) {
+      cut_adj[a].push_back(b);
+      cut_adj[b].push_back(a);
+    }
+  }
+  // Split every vertex into fan wedges: corners are joined across interior, uncut edges.
+  const int nc = 3 * m.num_faces();
+  UnionFind uf(nc);
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const Face& t = m.faces[f];
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (a > b) continue;  // each interior edge once
+      const int o = conn.opposite(a, b);
+      if (o < 0 || cut.count(undirected_key(a, b))) continue;
+      const int g = o / 3, j = o % 3;  // faces[g][j] = b, faces[g][j+1] = a
+      uf.unite(3 * f + k, 3 * g + (j + 1) % 3);
+      uf.unite(3 * f + (k + 1) % 3, 3 * g + j);
+    }
+  }
+  // Cut-vertex ids: the first copy of the r-th referenced input vertex is r, extra copies follow.
+  std::vector<int> rank(m.num_vertices(), -1);
+  int num_ref = 0;
+  for (int v = 0; v < m.num_vertices(); ++v)
+    if (conn.referenced[v]) rank[v] = num_ref++;
+  std::vector<int> wedge_id(nc, -1);
+  std::vector<char> first_taken(m.num_vertices(), 0);
+  CutMesh out;
+  out.num_input_vertices = m.num_vertices();
+  out.input_vertex.assign(num_ref, -1);
+  int next_id = num_ref;
+  for (int c = 0; c < nc; ++c) {
+    const int r = uf.find(c);
+    if (wedge_id[r] >= 0) continue;
+    const int v = m.faces[c / 3][c % 3];
+    if (!first_taken[v]) {
+      first_taken[v] = 1;
+      wedge_id[r] = rank[v];
+      out.input_vertex[rank[v]] = v;
+    } else {
+      wedge_id[r] = next_id++;
+      out.input_vertex.push_back(v);
+    }
+  }
+  TriMesh& m1 = out.mesh;
+  m1.positions.resize(next_id);
+  if (m.has_colors()) m1.colors.resize(next_id);
+  for (int i = 0; i < next_id; ++i) {
+    m1.positions[i] = m.positions[out.input_vertex[i]];
+    if (m.has_colors()) m1.colors[i] = m.colors[out.input_vertex[i]];
+  }
+  m1.faces.resize(m.num_faces());
+  out.input_face.resize(m.num_faces());
+  for (int f = 0; f < m.num_faces(); ++f) {
+    for (int k = 0; k < 3; ++k) m1.faces[f][k] = wedge_id[uf.find(3 * f + k)];
+    out.input_face[f] = f;
+  }
+  // Disk check on M1.
+  Connectivity c1;
+  try {
+    c1 = build_connectivity(m1, "cut");
+  } catch (const InvalidInput& e) {
+    throw ProcessingError(std::string("cut: the cut graph does not give a valid mesh: ") + e.what());
+  }
+  const BoundaryLoops loops = boundary_loops(m1, c1);
+  const int chi = c1.num_referenced - c1.num_edges + m1.num_faces();
+  if (loops.pinched || loops.num_loops != 1 || chi != 1)
+    throw ProcessingError("cut: the cut mesh is not a topological disk (" +
+                          std::to_string(loops.num_loops) + " boundary loops, Euler characteristic " +
+                          std::to_string(chi) + (loops.pinched ? ", pinched boundary" : "") + ")");
+  out.boundary = loops.first_loop;
+  const int nb = static_cast<int>(out.boundary.size());
+  out.boundary_seam.assign(nb, -1);
+  out.boundary_seam_side.assign(nb, -1);
+  out.boundary_seam_index.assign(nb, -1);
+  std::unordered_map<Key, int> boundary_pos;
+  boundary_pos.reserve(2 * nb);
+  for (int i = 0; i < nb; ++i) boundary_pos[key(out.boundary[i], out.boundary[(i + 1) % nb])] = i;
+
+  // Seams: chains of the cut graph between nodes (degree != 2, or on the input boundary).
+  std::vector<char> on_input_boundary(m.num_vertices(), 0);
+  for (const auto& [k, corner] : conn.corner_of) {
+    const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
+    if (conn.opposite(a, b) < 0) on_input_boundary[a] = on_input_boundary[b] = 1;
+  }
+  for (auto& nbrs : cut_adj) std::sort(nbrs.begin(), nbrs.end());
+  auto is_node = [&](int v) { return cut_adj[v].size() != 2 || on_input_boundary[v]; };
+  std::unordered_set<Key> visited;
+  std::vector<std::vector<int>> chains;
+  auto walk = [&](int start, int second) {
+    std::vector<int> chain{start};
+    int prev = start, cur = second;
+    visited.insert(undirected_key(prev, cur));
+    chain.push_back(cur);
+    while (!is_node(cur) && cur != start) {
+      const int nxt = cut_adj[cur][0] == prev ? cut_adj[cur][1] : cut_adj[cur][0];
+      if (!visited.insert(undirected_key(cur, nxt)).second) break;
+      prev = cur;
+      cur = nxt;
+      chain.push_back(cur);
+    }
+    chains.push_back(std::move(chain));
+  };
+  for (int v = 0; v < m.num_vertices(); ++v)
+    if (!cut_adj[v].empty() && is_node(v))
+      for (int w : cut_adj[v])
+        if (!visited.count(undirected_key(v, w))) walk(v, w);
+  for (int v = 0; v < m.num_vertices(); ++v)  // closed cycles without a node
+    for (int w : cut_adj[v])
+      if (!visited.count(undirected_key(v, w))) walk(v, w);
+
+  for (const auto& chain : chains) {
+    const int s = static_cast<int>(out.seams.size());
+    Seam seam;
+    seam.input_vertices = chain;
+    const int k = static_cast<int>(chain.size());
+    seam.sides[0].assign(k, -1);
+    seam.sides[1].assign(k, -1);
+    for (int i = 0; i + 1 < k; ++i) {
+      const int a = chain[i], b = chain[i + 1];
+      const int fwd = conn.corner_of.at(key(a, b)), bwd = conn.corner_of.at(key(b, a));
+      const int u0 = m1.faces[fwd / 3][fwd % 3], u1 = m1.faces[fwd / 3][(fwd % 3 + 1) % 3];
+      const int w1 = m1.faces[bwd / 3][bwd % 3], w0 = m1.faces[bwd / 3][(bwd % 3 + 1) % 3];
+      const int sides_new[2][2] = {{u0, u1}, {w0, w1}};
+      for (int sd = 0; sd < 2; ++sd) {
+        if (seam.sides[sd][i] >= 0 && seam.sides[sd][i] != sides_new[sd][0])
+          throw ProcessingError("cut: seam " + std::to_string(s) + " side " + std::to_string(sd) +
+                                " is not a chain at input vertex " + std::to_string(a));
+        seam.sides[sd][i] = sides_new[sd][0];
+        seam.sides[sd][i + 1] = sides_new[sd][1];
+      }
+      // side 0 runs along the loop in seam order, side 1 against it
+      const auto p0 = boundary_pos.find(key(u0, u1));
+      const auto p1 = boundary_pos.find(key(w1, w0));
+      if (p0 == boundary_pos.end() || p1 == boundary_pos.end())
+        throw ProcessingError("cut: seam edge (" + std::to_string(a) + ", " + std::to_string(b) +
+                              ") is not on the disk boundary");
+      out.boundary_seam[p0->second] = s;
+      out.boundary_seam_side[p0->second] = 0;
+      out.boundary_seam_index[p0->second] = i;
+      out.boundary_seam[p1->second] = s;
+      out.boundary_seam_side[p1->second] = 1;
+      out.boundary_seam_index[p1->second] = i;
+    }
+    out.seams.push_back(std::move(seam));
+  }
+  return out;
+}
+
+CutMesh cut_to_disk(const TriMesh& component, const CutOptions& options, CutReport* report) {
+  options.validate();
+  const Timer timer;
+  const TriMesh& m = component;
+  if (m.num_faces() == 0) throw InvalidInput("cut: the mesh has no faces");
+  const Connectivity conn = build_connectivity(m, "cut");
+  const int num_components = count_components(m, conn);
+  if (num_components != 1)
+    throw InvalidInput("cut: expected one connected component, got " +
+                       std::to_string(num_components) + " (decompose components separately)");
+  const BoundaryLoops loops = boundary_loops(m, conn);
+  if (loops.pinched)
+    throw InvalidInput("cut: the mesh has a non-manifold boundary vertex");
+  CutReport rep;
+  rep.num_input_vertices = conn.num_referenced;
+  rep.num_input_faces = m.num_faces();
+  rep.num_boundary_loops = loops.num_loops;
+  const int chi = conn.num_referenced - conn.num_edges + m.num_faces();
+  rep.genus = (2 - chi - loops.num_loops) / 2;
+  if (rep.genus != 0 || loops.num_loops > 1)
+    throw ProcessingError("cut: the component has genus " + std::to_string(rep.genus) + " and " +
+                          std::to_string(loops.num_loops) +
+                          " boundary loops; only disks and closed genus-0 meshes are cut so far "
+                          "(genus > 0 and several boundaries come with the any-topology issue)");
+
+  std::vector<std::array<int, 2>> cut_edges;
+  if (loops.num_loops == 0) {
+    // Closed genus 0: cut along the shortest path between the ends of an approximate diameter.
+    // A long cut spreads the disk boundary over the surface; a short one forces the whole
+    // sphere through a tiny boundary and explodes the area distortion near it.
+    std::vector<std::vector<int>> adj(m.num_vertices());
+    for (const auto& [k, corner] : conn.corner_of) {
+      const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
+      adj[a].push_back(b);
+    }
+    for (auto& nbrs : adj) std::sort(nbrs.begin(), nbrs.end());
+    int source = static_cast<int>(std::find(conn.referenced.begin(), conn.referenced.end(), 1) -
+                                  conn.referenced.begin());
+    Paths paths;
+    int target = source;
+    for (int sweep = 0; sweep < options.num_diameter_sweeps; ++sweep) {
+      if (sweep > 0) source = target;
+      paths = dijkstra(m, adj, source);
+      target = farthest(paths);
+    }
+    std::vector<int> path;
+    for (int v = target; v >= 0; v = paths.parent[v]) path.push_back(v);
+    std::reverse(path.begin(), path.end());  // source ... target
+    if (path.size() == 2) {
+      // One edge would be cut to a 2-gon: extend by an edge to another neighbour.
+      for (int w : adj[path[1]])
+        if (w != path[0]) {
+          path.push_back(w);
+          break;
+        }
+    }
+    if (path.size() < 3) throw ProcessingError("cut: no cut path of two edges exists");
+    for (size_t i = 0; i + 1 < path.size(); ++i) {
+      cut_edges.push_back({path[i], path[i + 1]});
+      rep.cut_length += (m.positions[path[i + 1]] - m.positions[path[i]]).norm();
+    }
+  }
+  CutMesh out = cut_along_edges(m, cut_edges);
+  rep.num_cut_edges = static_cast<int>(cut_edges.size());
+  rep.num_seams = static_cast<int>(out.seams.size());
+  rep.num_cut_vertices = out.mesh.num_vertices();
+  rep.num_boundary_vertices = static_cast<int>(out.boundary.size());
+  rep.seconds = timer.seconds();
+  if (report) *report = rep;
+  return out;
+}
+
+std::string check_cut_mesh(const CutMesh& cut) {
+  const TriMesh& m1 = cut.mesh;
+  const int nv = m1.num_vertices(), nf = m1.num_faces(), nb = cut.num_boundary_edges();
+  if (nf == 0) return "no faces";
+  if (static_cast<int>(cut.input_vertex.size()) != nv) return "input_vertex size != #V(M1)";
+  if (static_cast<int>(cut.input_face.size()) != nf) return "input_face size != #F(M1)";
+  if (static_cast<int>(cut.boundary_seam.size()) != nb) return "boundary_seam size != boundary size";
+  const bool has_side = !cut.boundary_seam_side.empty();
+  if (has_side && (static_cast<int>(cut.boundary_seam_side.size()) != nb ||
+                   static_cast<int>(cut.boundary_seam_index.size()) != nb))
+    return "boundary_seam_side/index size != boundary size";
+  Connectivity c;
+  try {
+    c = build_connectivity(m1, "cut");
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  if (c.num_referenced != nv) return "M1 has unreferenced vertices";
+  const BoundaryLoops loops = boundary_loops(m1, c);
+  if (loops.pinched || loops.num_loops != 1) return "M1 does not have exactly one boundary loop";
+  if (nv - c.num_edges + nf != 1) return "Euler characteristic of M1 != 1";
+  if (loops.num_boundary_edges != nb) return "boundary loop does not cover all boundary edges";
+  for (int i = 0; i < nb; ++i) {
+    const auto e = cut.boundary_edge(i);
+    if (e[0] < 0 || e[0] >= nv) return "boundary vertex out of range";
+    if (!c.corner_of.count(key(e[0], e[1])) || c.opposite(e[0], e[1]) >= 0)
+      return "boundary edge " + std::to_string(i) + " is not a counter-clockwise border edge of M1";
+  }
+  std::vector<int> seam_edges(cut.seams.size(), 0);
+  for (int i = 0; i < nb; ++i) {
+    const int s = cut.boundary_seam[i];
+    if (s < -1 || s >= static_cast<int>(cut.seams.size())) return "boundary_seam out of range";
+    if (s >= 0) ++seam_edges[s];
+  }
+  for (size_t s = 0; s < cut.seams.size(); ++s) {
+    const Seam& seam = cut.seams[s];
+    const size_t k = seam.input_vertices.size();
+    if (k < 2) return "seam " + std::to_string(s) + " has fewer than two vertices";
+    if (static_cast<size_t>(seam_edges[s]) != 2 * (k - 1))
+      return "seam " + std::to_string(s) + " does not appear twice on the boundary";
+    for (int sd = 0; sd < 2; ++sd) {
+      if (seam.sides[sd].size() != k) return "seam " + std::to_string(s) + " side size mismatch";
+      for (size_t i = 0; i < k; ++i) {
+        const int v = seam.sides[sd][i];
+        if (v < 0 || v >= nv || cut.input_vertex[v] != seam.input_vertices[i])
+          return "seam " + std::to_string(s) + " side " + std::to_string(sd) + " vertex " +
+                 std::to_string(i) + " does not copy its input vertex";
+      }
+    }
+  }
+  if (has_side)
+    for (int i = 0; i < nb; ++i) {
+      const int s = cut.boundary_seam[i];
+      if (s < 0) continue;
+      const int sd = cut.boundary_seam_side[i], j = cut.boundary_seam_index[i];
+      const auto& side = cut.seams[s].sides[sd < 0 ? 0 : sd];
+      if (sd < 0 || sd > 1 || j < 0 || j + 1 >= static_cast<int>(side.size()))
+        return "boundary edge " + std::to_string(i) + " has a bad seam side/index";
+      const auto e = cut.boundary_edge(i);
+      const std::array<int, 2> want = sd == 0 ? std::array<int, 2>{side[j], side[j + 1]}
+                                              : std::array<int, 2>{side[j + 1], side[j]};
+      if (e != want) return "boundary edge " + std::to_string(i) + " is not its seam side's edge";
+    }
+  return {};
+}
+
+}  // namespace semireg::domain

@@ -1,0 +1,184 @@
+// Stage 1 (paper §3.1): cut_to_disk / cut_along_edges.
+#include "semireg/domain/cut.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "param_fixtures.hpp"
+#include "semireg/domain/error.hpp"
+
+namespace semireg::domain {
+namespace {
+
+using test::flat_grid;
+using test::icosphere;
+using test::read_off_mesh;
+
+// V - E + F of an indexed mesh.
+int euler_characteristic(const TriMesh& m) {
+  std::set<std::pair<int, int>> edges;
+  std::set<int> verts;
+  for (const Face& f : m.faces)
+    for (int k = 0; k < 3; ++k) {
+      verts.insert(f[k]);
+      edges.insert(std::minmax(f[k], f[(k + 1) % 3]));
+    }
+  return static_cast<int>(verts.size()) - static_cast<int>(edges.size()) + m.num_faces();
+}
+
+// The invariants every cut must satisfy, checked independently of check_cut_mesh.
+void expect_consistent(const TriMesh& input, const CutMesh& cut) {
+  EXPECT_EQ(check_cut_mesh(cut), "");
+  ASSERT_EQ(cut.mesh.num_faces(), input.num_faces());
+  ASSERT_EQ(static_cast<int>(cut.input_face.size()), input.num_faces());
+  ASSERT_EQ(cut.input_vertex.size(), cut.mesh.positions.size());
+  for (int f = 0; f < cut.mesh.num_faces(); ++f) {
+    const Face& in = input.faces[cut.input_face[f]];
+    for (int k = 0; k < 3; ++k) {
+      const int v = cut.mesh.faces[f][k];
+      EXPECT_EQ(cut.input_vertex[v], in[k]) << "face " << f;
+      EXPECT_EQ(cut.mesh.positions[v], input.positions[in[k]]);
+    }
+  }
+  EXPECT_EQ(euler_characteristic(cut.mesh), 1);
+  EXPECT_EQ(cut.boundary_seam.size(), cut.boundary.size());
+}
+
+TEST(Cut, disk_is_used_as_is) {
+  const TriMesh grid = flat_grid(6, 4);
+  CutReport report;
+  const CutMesh cut = cut_to_disk(grid, {}, &report);
+  expect_consistent(grid, cut);
+  EXPECT_EQ(cut.mesh.positions, grid.positions);
+  EXPECT_EQ(cut.mesh.faces, grid.faces);
+  for (int v = 0; v < grid.num_vertices(); ++v) EXPECT_EQ(cut.input_vertex[v], v);
+  EXPECT_TRUE(cut.seams.empty());
+  EXPECT_EQ(cut.boundary.size(), 2u * (6 + 4));
+  for (int s : cut.boundary_seam) EXPECT_EQ(s, -1);
+  EXPECT_EQ(report.num_boundary_loops, 1);
+  EXPECT_EQ(report.num_cut_edges, 0);
+  // counter-clockwise: the signed area of the boundary polygon (in xy) is positive
+  double area2 = 0;
+  for (int i = 0; i < cut.num_boundary_edges(); ++i) {
+    const auto e = cut.boundary_edge(i);
+    const Vec3 &a = cut.mesh.positions[e[0]], &b = cut.mesh.positions[e[1]];
+    area2 += a.x() * b.y() - a.y() * b.x();
+  }
+  EXPECT_NEAR(area2, 2.0, 1e-12);
+}
+
+TEST(Cut, mushroom_disk_is_untouched) {
+  const TriMesh m = read_off_mesh("mushroom.off");
+  const CutMesh cut = cut_to_disk(m);
+  expect_consistent(m, cut);
+  EXPECT_EQ(cut.mesh.faces, m.faces);
+  EXPECT_TRUE(cut.seams.empty());
+}
+
+void expect_closed_cut(const TriMesh& m) {
+  CutReport report;
+  const CutMesh cut = cut_to_disk(m, {}, &report);
+  expect_consistent(m, cut);
+  EXPECT_EQ(report.num_boundary_loops, 0);
+  EXPECT_EQ(report.genus, 0);
+  ASSERT_EQ(cut.seams.size(), 1u);
+  const Seam& seam = cut.seams[0];
+  const int k = static_cast<int>(seam.input_vertices.size());
+  EXPECT_EQ(k - 1, report.num_cut_edges);
+  EXPECT_GE(k, 3);
+  // Both sides copy the same input vertices; the path's ends are not duplicated, its interior is.
+  for (int i = 0; i < k; ++i) {
+    EXPECT_EQ(cut.input_vertex[seam.sides[0][i]], seam.input_vertices[i]);
+    EXPECT_EQ(cut.input_vertex[seam.sides[1][i]], seam.input_vertices[i]);
+    if (i == 0 || i == k - 1)
+      EXPECT_EQ(seam.sides[0][i], seam.sides[1][i]);
+    else
+      EXPECT_NE(seam.sides[0][i], seam.sides[1][i]);
+  }
+  EXPECT_EQ(cut.mesh.num_vertices(), m.num_vertices() + (k - 2));
+  // The whole boundary is the seam, twice.
+  EXPECT_EQ(cut.num_boundary_edges(), 2 * (k - 1));
+  for (int i = 0; i < cut.num_boundary_edges(); ++i) {
+    EXPECT_EQ(cut.boundary_seam[i], 0);
+    EXPECT_NE(cut.boundary_seam_side[i], -1);
+  }
+  // The cut runs between far-apart vertices: at least the distance of the closest-to-diameter
+  // pair we can see cheaply, i.e. a good fraction of the bounding-box diagonal.
+  const Vec3 ends = m.positions[seam.input_vertices.front()] - m.positions[seam.input_vertices.back()];
+  EXPECT_GT(ends.norm(), 0.5 * bbox_diagonal(m));
+}
+
+TEST(Cut, closed_icosphere_becomes_a_disk) { expect_closed_cut(icosphere(3)); }
+TEST(Cut, closed_sphere966_becomes_a_disk) { expect_closed_cut(read_off_mesh("sphere966.off")); }
+TEST(Cut, closed_bunny00_becomes_a_disk) { expect_closed_cut(read_off_mesh("bunny00.off")); }
+
+TEST(Cut, tiny_closed_mesh_gets_a_two_edge_cut) {
+  // An octahedron's diameter is one edge... no: opposite vertices are two edges apart. A
+  // tetrahedron's diameter is one edge, which is extended to two.
+  TriMesh tet;
+  tet.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  tet.faces = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  const CutMesh cut = cut_to_disk(tet);
+  expect_consistent(tet, cut);
+  EXPECT_EQ(cut.seams.size(), 1u);
+  EXPECT_EQ(cut.seams[0].input_vertices.size(), 3u);
+}
+
+TEST(Cut, genus_one_is_rejected_for_now) {
+  EXPECT_THROW(cut_to_disk(test::torus(12, 8)), ProcessingError);
+}
+
+TEST(Cut, several_components_are_rejected) {
+  TriMesh two = flat_grid(2, 2);
+  const TriMesh other = flat_grid(2, 2);
+  const int off = two.num_vertices();
+  for (const auto& p : other.positions) two.positions.push_back(p + Vec3(5, 0, 0));
+  for (const auto& f : other.faces) two.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
+  EXPECT_THROW(cut_to_disk(two), InvalidInput);
+}
+
+TEST(Cut, misoriented_mesh_is_rejected) {
+  TriMesh m = flat_grid(2, 2);
+  std::swap(m.faces[0][1], m.faces[0][2]);
+  EXPECT_THROW(cut_to_disk(m), InvalidInput);
+  EXPECT_THROW(cut_to_disk(TriMesh{}), InvalidInput);
+}
+
+TEST(Cut, cut_along_edges_rejects_bad_graphs) {
+  const TriMesh sphere = icosphere(1);
+  EXPECT_THROW(cut_along_edges(sphere, {{0, 0}}), InvalidInput);
+  // A closed loop (the link of vertex 0) separates the sphere: not a disk.
+  std::vector<std::array<int, 2>> loop;
+  for (const Face& f : sphere.faces)
+    for (int k = 0; k < 3; ++k)
+      if (f[k] == 0) loop.push_back({f[(k + 1) % 3], f[(k + 2) % 3]});
+  EXPECT_THROW(cut_along_edges(sphere, loop), ProcessingError);
+}
+
+TEST(Cut, cut_graph_with_a_branch_gives_three_seams) {
+  // A Y-shaped cut graph on a closed sphere: the centre has degree 3, so three seams meet there.
+  const TriMesh sphere = icosphere(2);
+  // Vertex 0 and three of its neighbours' onward edges (picked from the faces around vertex 0).
+  std::vector<int> ring;
+  for (const Face& f : sphere.faces)
+    for (int k = 0; k < 3; ++k)
+      if (f[k] == 0) ring.push_back(f[(k + 1) % 3]);
+  ASSERT_GE(ring.size(), 5u);
+  const std::vector<std::array<int, 2>> y = {{0, ring[0]}, {0, ring[2]}, {0, ring[4]}};
+  const CutMesh cut = cut_along_edges(sphere, y);
+  expect_consistent(sphere, cut);
+  EXPECT_EQ(cut.seams.size(), 3u);
+  EXPECT_EQ(cut.num_boundary_edges(), 6);
+  EXPECT_EQ(cut.mesh.num_vertices(), sphere.num_vertices() + 2);  // centre split into 3 wedges
+}
+
+TEST(Cut, options_validate) {
+  CutOptions o;
+  EXPECT_NO_THROW(o.validate());
+  o.num_diameter_sweeps = 1;
+  EXPECT_THROW(o.validate(), InvalidOptions);
+}
+
+}  // namespace
+}  // namespace semireg::domain
