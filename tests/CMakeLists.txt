@@ -41,4 +41,5 @@ semireg_add_test(analysis_test SOURCES multires/analysis_test.cpp LIBS semireg::
 semireg_add_test(hierarchy_io_test SOURCES multires/hierarchy_io_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(resample_test SOURCES multires/resample_test.cpp LIBS semireg::multires TBB::tbb LABELS multires)
 # --- tools
+semireg_add_test(compare_tool_test SOURCES tools/compare_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(levels_test SOURCES tools/levels_test.cpp LIBS semireg::multires LABELS tools)
