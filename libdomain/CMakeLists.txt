@@ -33,6 +33,9 @@ target_sources(semireg_domain PRIVATE
   src/image_io.cpp
   src/quantize.cpp
   src/edge_curves.cpp
+  src/simplify_curves.cpp
+  src/triangulate.cpp
+  src/base_mesh.cpp
   src/simplify.cpp
   # any topology (issue 5): cut graphs, components, ABF++
   src/cut_graph.cpp

@@ -25,6 +25,9 @@ function(semireg_add_test name)
 endfunction()
 
 # --- libdomain
+semireg_add_test(simplify_curves_test SOURCES domain/simplify_curves_test.cpp LABELS domain)
+semireg_add_test(triangulate_test SOURCES domain/triangulate_test.cpp LABELS domain)
+semireg_add_test(base_mesh_test SOURCES domain/base_mesh_test.cpp LABELS domain)
 # decomposition stages 1-3 (cut, parameterize, shape image)
 semireg_add_test(cut_test SOURCES domain/cut_test.cpp LABELS domain)
 semireg_add_test(parameterize_test SOURCES domain/parameterize_test.cpp LABELS domain)

@@ -1,0 +1,530 @@
+// Paper §3.5, §3.6: constrained Delaunay triangulation in uv (the one CGAL TU of the
+// triangulation stage), Steiner points at approximate maximal-ball centres, quality pass.
+#include "semireg/domain/triangulate.hpp"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Constrained_triangulation_face_base_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/image_io.hpp"
+#include "semireg/domain/progress.hpp"
+
+namespace semireg::domain {
+
+void TriangulateOptions::validate() const {
+  auto fail = [](const std::string& field, double v, const std::string& rule) {
+    std::ostringstream s;
+    s << "triangulate: " << field << " = " << v << " " << rule;
+    throw InvalidOptions(s.str());
+  };
+  if (!(steiner_distance_factor > 0.0) || !std::isfinite(steiner_distance_factor))
+    fail("steiner_distance_factor", steiner_distance_factor, "must be > 0");
+  if (max_steiner_per_region < 0) fail("max_steiner_per_region", max_steiner_per_region, "must be >= 0");
+  if (!(min_angle_deg >= 0.0 && min_angle_deg < 30.0))
+    fail("min_angle_deg", min_angle_deg, "must be in [0, 30)");
+  if (!(fold_angle_deg > 0.0 && fold_angle_deg <= 180.0))
+    fail("fold_angle_deg", fold_angle_deg, "must be in (0, 180]");
+  if (max_quality_rounds < 0) fail("max_quality_rounds", max_quality_rounds, "must be >= 0");
+}
+
+std::string TriangulateReport::brief() const {
+  std::ostringstream s;
+  s << num_triangles << " triangles, " << num_constraints << " constraints, " << num_steiner
+    << " Steiner + " << num_quality_steiner << " quality points, min angle " << min_angle_deg
+    << " deg, " << num_bad_angle_faces << " faces < min angle, " << num_folded_faces << " folded";
+  return s.str();
+}
+
+double min_triangle_angle_deg(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 p[3] = {a, b, c};
+  double best = 180.0;
+  for (int i = 0; i < 3; ++i) {
+    Vec3 u = p[(i + 1) % 3] - p[i], v = p[(i + 2) % 3] - p[i];
+    double nu = u.norm(), nv = v.norm();
+    if (nu == 0.0 || nv == 0.0) return 0.0;
+    double ang = std::atan2(u.cross(v).norm(), u.dot(v)) * 180.0 / M_PI;
+    best = std::min(best, ang);
+  }
+  return best;
+}
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+struct FaceInfo {
+  int state = 0;       // 0 unknown, 1 outside, 2 inside
+  int component = -1;  // inside faces: component bounded by constraints
+};
+using Fbi = CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<K, Fbi>;
+using TDS = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, TDS, CGAL::Exact_predicates_tag>;
+using Point = K::Point_2;
+
+// Uniform grid of items (M1 faces or vertices) by their uv bounding boxes.
+class UvGrid {
+ public:
+  UvGrid(Vec2 lo, Vec2 hi, int n) : lo_(lo), n_(n), cells_(static_cast<size_t>(n) * n) {
+    Vec2 ext = (hi - lo).cwiseMax(Vec2(1e-12, 1e-12));
+    inv_ = Vec2(n / ext.x(), n / ext.y());
+  }
+  void add(int item, const Vec2& a, const Vec2& b) {
+    for (int y = cy(a.y()); y <= cy(b.y()); ++y)
+      for (int x = cx(a.x()); x <= cx(b.x()); ++x) cells_[static_cast<size_t>(y) * n_ + x].push_back(item);
+  }
+  const std::vector<int>& at(const Vec2& p) const {
+    return cells_[static_cast<size_t>(cy(p.y())) * n_ + cx(p.x())];
+  }
+  template <class F>
+  void for_box(const Vec2& a, const Vec2& b, F&& f) const {
+    for (int y = cy(a.y()); y <= cy(b.y()); ++y)
+      for (int x = cx(a.x()); x <= cx(b.x()); ++x)
+        for (int i : cells_[static_cast<size_t>(y) * n_ + x]) f(i);
+  }
+
+ private:
+  int cx(double x) const { return std::clamp(static_cast<int>((x - lo_.x()) * inv_.x()), 0, n_ - 1); }
+  int cy(double y) const { return std::clamp(static_cast<int>((y - lo_.y()) * inv_.y()), 0, n_ - 1); }
+  Vec2 lo_, inv_;
+  int n_;
+  std::vector<std::vector<int>> cells_;
+};
+
+double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+bool barycentric(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c, Vec3* w) {
+  double d = cross2(b - a, c - a);
+  if (d == 0.0) return false;
+  double w1 = cross2(p - a, c - a) / d, w2 = cross2(b - a, p - a) / d;
+  *w = Vec3(1.0 - w1 - w2, w1, w2);
+  return true;
+}
+
+double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  Vec3 d = b - a;
+  double l2 = d.squaredNorm();
+  double t = l2 > 0.0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * d)).norm();
+}
+
+class Builder {
+ public:
+  Builder(const SimplifiedNetwork& net, const CutMesh& cut, const std::vector<Vec2>& uv,
+          const std::vector<int>& face_region, int num_regions)
+      : net_(net), cut_(cut), uv_(uv), face_region_(face_region), num_regions_(num_regions) {
+    const TriMesh& m = cut.mesh;
+    Vec2 lo = uv[0], hi = uv[0];
+    for (const Vec2& p : uv) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    int n = std::clamp(static_cast<int>(std::sqrt(m.num_faces() / 2.0)), 4, 512);
+    face_grid_ = std::make_unique<UvGrid>(lo, hi, n);
+    vertex_grid_ = std::make_unique<UvGrid>(lo, hi, n);
+    for (int f = 0; f < m.num_faces(); ++f) {
+      const Face& t = m.faces[f];
+      Vec2 a = uv[t[0]].cwiseMin(uv[t[1]]).cwiseMin(uv[t[2]]);
+      Vec2 b = uv[t[0]].cwiseMax(uv[t[1]]).cwiseMax(uv[t[2]]);
+      face_grid_->add(f, a, b);
+    }
+    for (int v = 0; v < m.num_vertices(); ++v) vertex_grid_->add(v, uv[v], uv[v]);
+    // Region mean normals (area weighted) and the region of interior M1 vertices.
+    region_normal_.assign(std::max(num_regions, 0), Vec3::Zero());
+    vertex_region_.assign(m.num_vertices(), -2);
+    for (int f = 0; f < m.num_faces(); ++f) {
+      int r = face_region[f];
+      if (r >= 0 && r < num_regions) region_normal_[r] += face_normal_area(m, f);
+      for (int v : m.faces[f]) {
+        int& vr = vertex_region_[v];
+        vr = (vr == -2) ? r : (vr == r ? vr : -1);
+      }
+    }
+    for (Vec3& nrm : region_normal_) {
+      double l = nrm.norm();
+      if (l > 0) nrm /= l;
+    }
+    for (int v : cut.boundary) vertex_region_[v] = -1;
+    for (int& vr : vertex_region_)
+      if (vr == -2) vr = -1;
+    vertices_ = net.vertices;
+    steiner_.assign(vertices_.size(), 0);
+  }
+
+  void build(TriangulateReport& rep) {
+    std::vector<CDT::Vertex_handle> handles(vertices_.size());
+    for (size_t i = 0; i < vertices_.size(); ++i) {
+      const Vec2& p = vertices_[i].uv;
+      size_t before = cdt_.number_of_vertices();
+      auto h = cdt_.insert(Point(p.x(), p.y()));
+      if (cdt_.number_of_vertices() == before) {
+        std::ostringstream s;
+        s << "triangulate: simplified vertices " << h->info() << " and " << i
+          << " coincide in uv at (" << p.x() << ", " << p.y() << ")";
+        throw ProcessingError(s.str());
+      }
+      h->info() = static_cast<int>(i);
+      handles[i] = h;
+    }
+    std::set<std::pair<int, int>> seen;
+    for (const SimplifiedCurve& c : net_.curves)
+      for (size_t k = 1; k < c.vertices.size(); ++k) {
+        int a = c.vertices[k - 1], b = c.vertices[k];
+        if (a == b) continue;
+        if (!seen.insert({std::min(a, b), std::max(a, b)}).second) continue;
+        cdt_.insert_constraint(handles[a], handles[b]);
+        constraints_.push_back({a, b});
+      }
+    rep.num_constraint_vertices = static_cast<int>(vertices_.size());
+    rep.num_constraints = static_cast<int>(constraints_.size());
+    if (cdt_.number_of_vertices() != vertices_.size()) {
+      std::ostringstream s;
+      s << "triangulate: the simplified curves intersect (" << cdt_.number_of_vertices() - vertices_.size()
+        << " intersection vertices created)";
+      throw ProcessingError(s.str());
+    }
+    mark();
+  }
+
+  // Outside faces by flood fill from the infinite faces across unconstrained edges; then the
+  // inside components and their regions.
+  void mark() {
+    for (auto f = cdt_.all_faces_begin(); f != cdt_.all_faces_end(); ++f) f->info() = FaceInfo{};
+    std::deque<CDT::Face_handle> q;
+    for (auto f = cdt_.all_faces_begin(); f != cdt_.all_faces_end(); ++f)
+      if (cdt_.is_infinite(f)) {
+        f->info().state = 1;
+        q.push_back(f);
+      }
+    auto flood = [&](int state, int comp) {
+      while (!q.empty()) {
+        auto f = q.front();
+        q.pop_front();
+        for (int i = 0; i < 3; ++i) {
+          if (cdt_.is_constrained(CDT::Edge(f, i))) continue;
+          auto g = f->neighbor(i);
+          if (g->info().state != 0) continue;
+          g->info().state = state;
+          g->info().component = comp;
+          q.push_back(g);
+        }
+      }
+    };
+    flood(1, -1);
+    num_components_ = 0;
+    for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
+      if (f->info().state != 0) continue;
+      f->info().state = 2;
+      f->info().component = num_components_;
+      q.push_back(f);
+      flood(2, num_components_);
+      ++num_components_;
+    }
+    // Region of each component: uv-area-weighted vote of the M1 face region at the centroids.
+    std::vector<std::map<int, double>> votes(num_components_);
+    for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
+      if (f->info().state != 2) continue;
+      Vec2 a = uvof(f->vertex(0)), b = uvof(f->vertex(1)), c = uvof(f->vertex(2));
+      double area = 0.5 * std::abs(cross2(b - a, c - a));
+      int r = region_at((a + b + c) / 3.0);
+      if (r >= 0) votes[f->info().component][r] += area + 1e-300;
+    }
+    component_region_.assign(num_components_, -1);
+    for (int c = 0; c < num_components_; ++c) {
+      double best = -1;
+      for (auto [r, w] : votes[c])
+        if (w > best) best = w, component_region_[c] = r;
+    }
+  }
+
+  // §3.6: per region, the interior M1 vertex farthest (3D) from the region's simplified
+  // boundary and earlier Steiner points, while that distance >= threshold.
+  int add_steiner(double threshold, int max_per_region) {
+    const TriMesh& m = cut_.mesh;
+    std::vector<std::vector<int>> candidates(num_regions_);
+    for (int v = 0; v < m.num_vertices(); ++v)
+      if (vertex_region_[v] >= 0 && vertex_region_[v] < num_regions_)
+        candidates[vertex_region_[v]].push_back(v);
+    std::vector<std::vector<std::array<int, 2>>> boundary(num_regions_);
+    for (const SimplifiedCurve& c : net_.curves)
+      for (size_t k = 1; k < c.vertices.size(); ++k)
+        for (int r : {c.region_left, c.region_right})
+          if (r >= 0 && r < num_regions_) boundary[r].push_back({c.vertices[k - 1], c.vertices[k]});
+    int added = 0;
+    std::vector<Vec2> new_points;
+    for (int r = 0; r < num_regions_; ++r) {
+      auto& cand = candidates[r];
+      if (cand.empty() || max_per_region == 0) continue;
+      std::vector<double> d(cand.size(), std::numeric_limits<double>::infinity());
+      for (size_t i = 0; i < cand.size(); ++i) {
+        const Vec3& p = m.positions[cand[i]];
+        for (auto [a, b] : boundary[r])
+          d[i] = std::min(d[i], point_segment_distance(p, vertices_[a].position, vertices_[b].position));
+        // Only vertices whose uv lies in a triangulation component of region r.
+        if (component_region_at(uv_[cand[i]]) != r) d[i] = -1.0;
+      }
+      for (int k = 0; k < max_per_region; ++k) {
+        size_t best = std::max_element(d.begin(), d.end()) - d.begin();
+        if (!(d[best] >= threshold) || !std::isfinite(d[best])) break;
+        int v = cand[best];
+        insert_m1_vertex(v);
+        ++added;
+        const Vec3& p = m.positions[v];
+        for (size_t i = 0; i < cand.size(); ++i)
+          d[i] = std::min(d[i], (m.positions[cand[i]] - p).norm());
+      }
+    }
+    if (added) mark();
+    return added;
+  }
+
+  // Quality pass: Steiner points inside folded faces and faces with a small 3D angle.
+  int quality_round(double min_angle, double fold_cos, int* bad_angle, int* folded) {
+    std::vector<int> chosen;
+    std::set<int> chosen_set;
+    *bad_angle = 0;
+    *folded = 0;
+    for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
+      if (f->info().state != 2) continue;
+      int i0 = f->vertex(0)->info(), i1 = f->vertex(1)->info(), i2 = f->vertex(2)->info();
+      const Vec3 &a = vertices_[i0].position, &b = vertices_[i1].position, &c = vertices_[i2].position;
+      double ang = min_triangle_angle_deg(a, b, c);
+      int r = component_region_[f->info().component];
+      bool fold = false;
+      Vec3 n = (b - a).cross(c - a);
+      if (r >= 0 && n.norm() > 0 && region_normal_[r].norm() > 0)
+        fold = n.normalized().dot(region_normal_[r]) < fold_cos;
+      bool bad = ang < min_angle;
+      if (!bad && !fold) continue;
+      *bad_angle += bad;
+      *folded += fold;
+      int v = best_inner_m1_vertex(uvof(f->vertex(0)), uvof(f->vertex(1)), uvof(f->vertex(2)), a, b, c);
+      if (v >= 0 && chosen_set.insert(v).second) chosen.push_back(v);
+    }
+    for (int v : chosen) insert_m1_vertex(v);
+    if (!chosen.empty()) mark();
+    return static_cast<int>(chosen.size());
+  }
+
+  void stats(double min_angle, double fold_cos, TriangulateReport& rep) const {
+    rep.min_angle_deg = 180.0;
+    rep.num_bad_angle_faces = rep.num_folded_faces = 0;
+    for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
+      if (f->info().state != 2) continue;
+      const Vec3& a = vertices_[f->vertex(0)->info()].position;
+      const Vec3& b = vertices_[f->vertex(1)->info()].position;
+      const Vec3& c = vertices_[f->vertex(2)->info()].position;
+      double ang = min_triangle_angle_deg(a, b, c);
+      rep.min_angle_deg = std::min(rep.min_angle_deg, ang);
+      rep.num_bad_angle_faces += ang < min_angle;
+      int r = component_region_[f->info().component];
+      Vec3 n = (b - a).cross(c - a);
+      if (r >= 0 && n.norm() > 0 && region_normal_[r].norm() > 0)
+        rep.num_folded_faces += n.normalized().dot(region_normal_[r]) < fold_cos;
+    }
+  }
+
+  PlanarTriangulation result(TriangulateReport& rep) const {
+    PlanarTriangulation t;
+    t.vertices = vertices_;
+    t.steiner = steiner_;
+    t.constraints = constraints_;
+    for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
+      if (f->info().state != 2) {
+        ++rep.num_removed_outside;
+        continue;
+      }
+      t.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+      t.triangle_region.push_back(component_region_[f->info().component]);
+    }
+    rep.num_triangles = static_cast<int>(t.triangles.size());
+    return t;
+  }
+
+ private:
+  Vec2 uvof(CDT::Vertex_handle v) const { return Vec2(v->point().x(), v->point().y()); }
+
+  int region_at(const Vec2& p) const {
+    const TriMesh& m = cut_.mesh;
+    int best = -1;
+    double best_w = -1e300;
+    for (int f : face_grid_->at(p)) {
+      const Face& t = m.faces[f];
+      Vec3 w;
+      if (!barycentric(p, uv_[t[0]], uv_[t[1]], uv_[t[2]], &w)) continue;
+      double mn = w.minCoeff();
+      if (mn > best_w) best_w = mn, best = f;
+      if (mn >= 0) break;
+    }
+    if (best < 0 || best_w < -1e-6) return -1;
+    return face_region_[best];
+  }
+
+  int component_region_at(const Vec2& p) const {
+    auto f = cdt_.locate(Point(p.x(), p.y()));
+    if (f == nullptr || cdt_.is_infinite(f) || f->info().state != 2) return -1;
+    return component_region_[f->info().component];
+  }
+
+  void insert_m1_vertex(int v) {
+    SimplifiedVertex sv;
+    sv.uv = uv_[v];
+    sv.position = cut_.mesh.positions[v];
+    sv.cut_vertex = v;
+    size_t before = cdt_.number_of_vertices();
+    auto h = cdt_.insert(Point(sv.uv.x(), sv.uv.y()));
+    if (cdt_.number_of_vertices() == before) return;  // already a vertex there
+    int id = static_cast<int>(vertices_.size());
+    vertices_.push_back(sv);
+    steiner_.push_back(1);
+    h->info() = id;
+  }
+
+  // The interior M1 vertex strictly inside uv triangle (pa, pb, pc) farthest (3D) from its corners.
+  int best_inner_m1_vertex(const Vec2& pa, const Vec2& pb, const Vec2& pc, const Vec3& a,
+                           const Vec3& b, const Vec3& c) const {
+    int best = -1;
+    double best_d = 0.0;
+    Vec2 lo = pa.cwiseMin(pb).cwiseMin(pc), hi = pa.cwiseMax(pb).cwiseMax(pc);
+    vertex_grid_->for_box(lo, hi, [&](int v) {
+      if (vertex_region_[v] == -1 && is_boundary(v)) return;
+      Vec3 w;
+      if (!barycentric(uv_[v], pa, pb, pc, &w) || w.minCoeff() <= 1e-6) return;
+      const Vec3& p = cut_.mesh.positions[v];
+      double d = std::min({(p - a).norm(), (p - b).norm(), (p - c).norm()});
+      if (d > best_d) best_d = d, best = v;
+    });
+    return best;
+  }
+
+  bool is_boundary(int v) const {
+    if (boundary_set_.empty())
+      for (int b : cut_.boundary) boundary_set_.insert(b);
+    return boundary_set_.count(v) > 0;
+  }
+
+  const SimplifiedNetwork& net_;
+  const CutMesh& cut_;
+  const std::vector<Vec2>& uv_;
+  const std::vector<int>& face_region_;
+  int num_regions_;
+  std::unique_ptr<UvGrid> face_grid_, vertex_grid_;
+  std::vector<Vec3> region_normal_;
+  std::vector<int> vertex_region_;
+  std::vector<SimplifiedVertex> vertices_;
+  std::vector<char> steiner_;
+  std::vector<std::array<int, 2>> constraints_;
+  mutable std::set<int> boundary_set_;
+  CDT cdt_;
+  int num_components_ = 0;
+  std::vector<int> component_region_;
+};
+
+}  // namespace
+
+PlanarTriangulation triangulate(const SimplifiedNetwork& network, const CutMesh& cut,
+                                const std::vector<Vec2>& uv, const std::vector<int>& face_region,
+                                int num_regions, const TriangulateOptions& options,
+                                TriangulateReport* report) {
+  Timer timer;
+  options.validate();
+  if (static_cast<int>(uv.size()) != cut.mesh.num_vertices())
+    throw InvalidInput("triangulate: " + std::to_string(uv.size()) + " uv coordinates for " +
+                       std::to_string(cut.mesh.num_vertices()) + " cut-mesh vertices");
+  if (static_cast<int>(face_region.size()) != cut.mesh.num_faces())
+    throw InvalidInput("triangulate: face_region has " + std::to_string(face_region.size()) +
+                       " entries for " + std::to_string(cut.mesh.num_faces()) + " faces");
+  if (network.vertices.size() < 3) throw ProcessingError("triangulate: fewer than 3 vertices");
+  for (const SimplifiedCurve& c : network.curves)
+    for (int v : c.vertices)
+      if (v < 0 || v >= static_cast<int>(network.vertices.size()))
+        throw InvalidInput("triangulate: curve " + std::to_string(c.curve) + " has vertex " +
+                           std::to_string(v) + " out of range");
+
+  TriangulateReport rep;
+  Builder b(network, cut, uv, face_region, num_regions);
+  b.build(rep);
+  rep.num_steiner = b.add_steiner(options.steiner_distance_factor * network.epsilon,
+                                  options.max_steiner_per_region);
+  const double fold_cos = std::cos(options.fold_angle_deg * M_PI / 180.0);
+  for (int round = 0; round < options.max_quality_rounds; ++round) {
+    int bad = 0, folded = 0;
+    int added = b.quality_round(options.min_angle_deg, fold_cos, &bad, &folded);
+    rep.num_quality_steiner += added;
+    if (added == 0) break;
+  }
+  b.stats(options.min_angle_deg, fold_cos, rep);
+  PlanarTriangulation t = b.result(rep);
+  if (t.triangles.empty()) throw ProcessingError("triangulate: no triangle inside the domain");
+  if (rep.num_bad_angle_faces > 0)
+    rep.warnings.push_back(std::to_string(rep.num_bad_angle_faces) + " faces keep a 3D angle below " +
+                           std::to_string(options.min_angle_deg) + " degrees");
+  if (rep.num_folded_faces > 0)
+    rep.warnings.push_back(std::to_string(rep.num_folded_faces) + " faces fold against their region normal");
+  rep.seconds = timer.seconds();
+  if (report) *report = std::move(rep);
+  return t;
+}
+
+namespace {
+// A distinct colour per region (golden-ratio hue walk), grey for -1.
+Color tint(int region) {
+  if (region < 0) return {0.5f, 0.5f, 0.5f};
+  double h = std::fmod(0.13 + region * 0.618033988749895, 1.0) * 6.0;
+  int i = static_cast<int>(h);
+  float f = static_cast<float>(h - i), v = 0.95f, s = 0.65f;
+  float p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+  switch (i % 6) {
+    case 0: return {v, t, p};
+    case 1: return {q, v, p};
+    case 2: return {p, v, t};
+    case 3: return {p, q, v};
+    case 4: return {t, p, v};
+    default: return {v, p, q};
+  }
+}
+}  // namespace
+
+void write_triangulation_png(const std::string& path, const PlanarTriangulation& tri, int image_size) {
+  if (tri.vertices.empty()) throw InvalidInput("triangulation.png: empty triangulation");
+  Vec2 lo = tri.vertices[0].uv, hi = lo;
+  for (const auto& v : tri.vertices) lo = lo.cwiseMin(v.uv), hi = hi.cwiseMax(v.uv);
+  Vec2 ext = (hi - lo).cwiseMax(Vec2(1e-12, 1e-12));
+  const int margin = 8;
+  double scale = (image_size - 2 * margin) / std::max(ext.x(), ext.y());
+  int w = static_cast<int>(std::ceil(ext.x() * scale)) + 2 * margin;
+  int h = static_cast<int>(std::ceil(ext.y() * scale)) + 2 * margin;
+  RgbImage img(w, h, {0.f, 0.f, 0.f});
+  auto px = [&](const Vec2& p) -> Vec2 { return Vec2(margin, margin) + (p - lo) * scale; };
+  for (size_t f = 0; f < tri.triangles.size(); ++f) {
+    Color c = tint(tri.triangle_region.empty() ? -1 : tri.triangle_region[f]);
+    Rgb dim{c[0] * 0.45f, c[1] * 0.45f, c[2] * 0.45f};
+    const Face& t = tri.triangles[f];
+    img.fill_triangle(px(tri.vertices[t[0]].uv), px(tri.vertices[t[1]].uv), px(tri.vertices[t[2]].uv), dim);
+  }
+  std::set<std::pair<int, int>> constrained;
+  for (auto [a, b] : tri.constraints) constrained.insert({std::min(a, b), std::max(a, b)});
+  std::set<std::pair<int, int>> drawn;
+  for (const Face& t : tri.triangles)
+    for (int i = 0; i < 3; ++i) {
+      int a = t[i], b = t[(i + 1) % 3];
+      std::pair<int, int> e{std::min(a, b), std::max(a, b)};
+      if (!drawn.insert(e).second || constrained.count(e)) continue;
+      img.draw_line(px(tri.vertices[a].uv), px(tri.vertices[b].uv), {0.75f, 0.75f, 0.75f}, 4.0);
+    }
+  for (auto [a, b] : tri.constraints)
+    img.draw_line(px(tri.vertices[a].uv), px(tri.vertices[b].uv), {1.f, 1.f, 1.f});
+  for (size_t v = 0; v < tri.vertices.size(); ++v)
+    if (!tri.steiner.empty() && tri.steiner[v]) img.draw_dot(px(tri.vertices[v].uv), 2, {1.f, 0.2f, 0.2f});
+  img.write(path);
+}
+
+}  // namespace semireg::domain

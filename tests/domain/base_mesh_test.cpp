@@ -1,0 +1,83 @@
+// Stage 8 (paper §3.5): lifting, seam stitching, cleaning and topology checks.
+#include "semireg/domain/base_mesh.hpp"
+
+#include <gtest/gtest.h>
+
+#include "semireg/domain/cut.hpp"
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/topology.hpp"
+
+namespace semireg::domain {
+namespace {
+
+TriMesh octahedron() {
+  TriMesh m;
+  m.positions = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  m.faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  return m;
+}
+
+// The planar triangulation whose triangles are exactly the faces of M1 (every vertex a cut vertex).
+PlanarTriangulation triangulation_of(const CutMesh& cut) {
+  PlanarTriangulation t;
+  for (int v = 0; v < cut.mesh.num_vertices(); ++v) {
+    SimplifiedVertex sv;
+    sv.position = cut.mesh.positions[v];
+    sv.cut_vertex = v;
+    sv.uv = Vec2(v, 0.5 * v);
+    t.vertices.push_back(sv);
+    t.steiner.push_back(0);
+  }
+  t.triangles = cut.mesh.faces;
+  t.triangle_region.assign(t.triangles.size(), 0);
+  return t;
+}
+
+TEST(BaseMesh, StitchesSeamCopiesBackIntoTheInput) {
+  TriMesh input = octahedron();
+  CutMesh cut = cut_along_edges(input, {{4, 0}, {0, 5}});  // a two-edge seam over vertex 0
+  ASSERT_GT(cut.mesh.num_vertices(), input.num_vertices());
+  BaseMeshReport rep;
+  BaseMesh base = build_base_mesh(triangulation_of(cut), cut, input, {}, &rep);
+  EXPECT_EQ(base.mesh.num_vertices(), input.num_vertices());
+  EXPECT_EQ(base.mesh.num_faces(), input.num_faces());
+  EXPECT_EQ(rep.num_stitched, cut.mesh.num_vertices() - input.num_vertices());
+  Topology t = analyze_topology(base.mesh);
+  EXPECT_TRUE(t.is_manifold());
+  EXPECT_TRUE(t.oriented);
+  EXPECT_EQ(t.euler_characteristic, 2);
+  EXPECT_EQ(t.num_boundary_loops, 0);
+  ASSERT_EQ(base.face_uv.size(), base.mesh.faces.size());
+  ASSERT_EQ(base.face_region.size(), base.mesh.faces.size());
+  for (int v = 0; v < base.mesh.num_vertices(); ++v)
+    EXPECT_EQ(base.mesh.positions[v], input.positions[base.input_vertex[v]]);  // exact positions
+}
+
+TEST(BaseMesh, TopologyFailuresAreProcessingErrors) {
+  TriMesh input = octahedron();
+  CutMesh cut = cut_along_edges(input, {{4, 0}, {0, 5}});
+  // A lost face: a boundary appears on a closed input.
+  PlanarTriangulation holed = triangulation_of(cut);
+  holed.triangles.pop_back();
+  holed.triangle_region.pop_back();
+  EXPECT_THROW(build_base_mesh(holed, cut, input), ProcessingError);
+  // Inconsistent orientation.
+  PlanarTriangulation flipped = triangulation_of(cut);
+  std::swap(flipped.triangles[0][1], flipped.triangles[0][2]);
+  EXPECT_THROW(build_base_mesh(flipped, cut, input), ProcessingError);
+  // Everything flipped: consistent, but the signed volume changes sign.
+  PlanarTriangulation inverted = triangulation_of(cut);
+  for (Face& f : inverted.triangles) std::swap(f[1], f[2]);
+  EXPECT_THROW(build_base_mesh(inverted, cut, input), ProcessingError);
+  // Degenerate faces are dropped (and then the topology check catches the hole).
+  PlanarTriangulation degenerate = triangulation_of(cut);
+  degenerate.triangles.push_back({0, 0, 1});
+  degenerate.triangle_region.push_back(0);
+  BaseMeshReport rep;
+  BaseMesh b = build_base_mesh(degenerate, cut, input, {}, &rep);
+  EXPECT_EQ(rep.num_degenerate_removed, 1);
+  EXPECT_EQ(b.mesh.num_faces(), input.num_faces());
+}
+
+}  // namespace
+}  // namespace semireg::domain
