@@ -7,6 +7,8 @@ include(GoogleTest)
 # Support library: the mesh catalog over data/meshes and procedural shapes.
 add_library(semireg_test_support STATIC
   support/paths.cpp
+  support/shapes.cpp
+  support/mesh_catalog.cpp
 )
 target_include_directories(semireg_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(semireg_test_support PUBLIC semireg::domain GTest::gtest)
@@ -25,9 +27,25 @@ function(semireg_add_test name)
 endfunction()
 
 # --- libdomain
-semireg_add_test(simplify_curves_test SOURCES domain/simplify_curves_test.cpp LABELS domain)
-semireg_add_test(triangulate_test SOURCES domain/triangulate_test.cpp LABELS domain)
-semireg_add_test(base_mesh_test SOURCES domain/base_mesh_test.cpp LABELS domain)
+# foundation: mesh io, validation, topology (catalog_counts_test is the one CGAL test TU)
+semireg_add_test(mesh_io_test SOURCES domain/mesh_io_test.cpp LABELS domain)
+semireg_add_test(validate_test SOURCES domain/validate_test.cpp LIBS nlohmann_json::nlohmann_json LABELS domain)
+semireg_add_test(topology_test SOURCES domain/topology_test.cpp LABELS domain)
+semireg_add_test(catalog_counts_test SOURCES domain/catalog_counts_test.cpp LIBS CGAL::CGAL LABELS domain)
+if(SEMIREG_SANITIZE)
+  # The io/validate tests compiled with SEMIREG_DOMAIN_IO_SOURCES directly: no libdomain, no CGAL,
+  # so the sanitizer build (scripts/test.sh, build-asan) compiles only this.
+  add_executable(io_sanitize_test ${SEMIREG_DOMAIN_IO_SOURCES}
+    domain/mesh_io_test.cpp domain/validate_test.cpp domain/topology_test.cpp
+    support/paths.cpp support/shapes.cpp)
+  target_include_directories(io_sanitize_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+    ${PROJECT_SOURCE_DIR}/libdomain/include)
+  target_compile_definitions(io_sanitize_test PRIVATE
+    SEMIREG_MESH_DIR="${PROJECT_SOURCE_DIR}/data/meshes" SEMIREG_TOOL_PATH="")
+  target_link_libraries(io_sanitize_test PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json GTest::gtest_main)
+  gtest_discover_tests(io_sanitize_test TEST_PREFIX "sanitize." PROPERTIES LABELS "domain;sanitize"
+                       DISCOVERY_TIMEOUT 60)
+endif()
 # decomposition stages 1-3 (cut, parameterize, shape image)
 semireg_add_test(cut_test SOURCES domain/cut_test.cpp LABELS domain)
 semireg_add_test(parameterize_test SOURCES domain/parameterize_test.cpp LABELS domain)
@@ -44,5 +62,5 @@ semireg_add_test(analysis_test SOURCES multires/analysis_test.cpp LIBS semireg::
 semireg_add_test(hierarchy_io_test SOURCES multires/hierarchy_io_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(resample_test SOURCES multires/resample_test.cpp LIBS semireg::multires TBB::tbb LABELS multires)
 # --- tools
-semireg_add_test(compare_tool_test SOURCES tools/compare_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
+semireg_add_test(info_test SOURCES tools/info_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(levels_test SOURCES tools/levels_test.cpp LIBS semireg::multires LABELS tools)

@@ -66,6 +66,8 @@ PolygonSoup parse_off(const std::string& file, std::string_view text, ReadReport
     fail(file, "header announces " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
                    " faces, more than semireg can index");
 
+  // A short last line is a cut file, not a syntax error: say so.
+  auto cut = [&] { return lines.pos() >= text.size() ? std::string("truncated: ") : std::string(); };
   PolygonSoup soup;
   // Every vertex line holds at least "0 0 0\n" (6 bytes), every face line "3 0 0 0\n" (8 bytes).
   soup.positions.reserve(capped(nv, text.size(), 6));
@@ -76,7 +78,7 @@ PolygonSoup parse_off(const std::string& file, std::string_view text, ReadReport
       fail(file, "truncated: file ends after " + std::to_string(v) + " of " + std::to_string(nv) +
                      " vertices announced by the header (first missing: vertex " + std::to_string(v) + ")");
     Vec3 p;
-    if (tok.size() < 3) fail(file, "vertex " + std::to_string(v) + " (line " + std::to_string(lines.line_no()) +
+    if (tok.size() < 3) fail(file, cut() + "vertex " + std::to_string(v) + " (line " + std::to_string(lines.line_no()) +
                                        ") has " + std::to_string(tok.size()) + " numbers, expected 3 coordinates");
     for (int k = 0; k < 3; ++k)
       if (!parse_double(tok[k], p[k]))
@@ -120,8 +122,8 @@ PolygonSoup parse_off(const std::string& file, std::string_view text, ReadReport
                      "): vertex count " + quote(tok[0]) + " is not an integer");
     if (n < 3) fail(file, "face " + std::to_string(f) + " (line " + std::to_string(lines.line_no()) + ") has " +
                              std::to_string(n) + " vertices (at least 3 needed)");
-    if (static_cast<std::int64_t>(tok.size()) < n + 1)
-      fail(file, "face " + std::to_string(f) + " (line " + std::to_string(lines.line_no()) + ") announces " +
+    if (static_cast<std::int64_t>(tok.size()) - 1 < n)
+      fail(file, cut() + "face " + std::to_string(f) + " (line " + std::to_string(lines.line_no()) + ") announces " +
                      std::to_string(n) + " vertices but lists " + std::to_string(tok.size() - 1));
     for (std::int64_t k = 1; k <= n; ++k) {
       std::int64_t i;
@@ -133,7 +135,7 @@ PolygonSoup parse_off(const std::string& file, std::string_view text, ReadReport
       soup.indices.push_back(static_cast<int>(i));
     }
     soup.offsets.push_back(static_cast<std::int64_t>(soup.indices.size()));
-    if (static_cast<std::int64_t>(tok.size()) > n + 1) ++num_face_colors;
+    if (static_cast<std::int64_t>(tok.size()) - 1 > n) ++num_face_colors;
   }
   if (num_face_colors > 0)
     report.warnings.push_back(std::to_string(num_face_colors) + " face colours ignored");

@@ -63,8 +63,8 @@ class Body {
       if (tok.empty()) fail(file_, "truncated: file ends inside " + what);
       double v;
       if (!parse_double(tok, v)) fail(file_, what + ": " + quote(tok) + " is not a number");
-      if (!is_float(t) && v != std::floor(v))
-        fail(file_, what + ": " + quote(tok) + " is not an integer");
+      if (!is_float(t) && (v != std::floor(v) || std::fabs(v) > 4294967295.0))
+        fail(file_, what + ": " + quote(tok) + " is not an integer of the declared type");
       return v;
     }
     const std::size_t n = type_size(t);

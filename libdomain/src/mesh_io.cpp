@@ -173,6 +173,13 @@ TriMesh read_mesh(const std::string& path, ReadReport* report) {
     fail(path, "unsupported extension " + (ext.empty() ? std::string("(none)") : quote(ext)) +
                    " (supported: .obj .off .ply .stl)");
   const std::string text = read_whole_file(path);
+  return read_mesh_text(path, ext, text, report);
+}
+
+namespace detail {
+
+TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::string_view text, ReadReport* report) {
+  if (text.empty()) fail(path, "empty file");
   if (ext == ".off" || ext == ".obj") {
     const void* nul = std::memchr(text.data(), 0, text.size());
     if (nul)
@@ -215,6 +222,8 @@ TriMesh read_mesh(const std::string& path, ReadReport* report) {
   if (report) *report = std::move(rep);
   return mesh;
 }
+
+}  // namespace detail
 
 // ---- writers
 

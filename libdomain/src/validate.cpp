@@ -411,7 +411,9 @@ TriMesh load_mesh(const std::string& path, ValidationReport* report) {
   try {
     mesh = read_mesh(path, &rep.read);
   } catch (const InvalidInput& e) {
-    rep.errors.push_back(e.what());
+    std::string message = e.what();  // "<path>: <problem>"; errors hold the problem only
+    if (message.rfind(path + ": ", 0) == 0) message.erase(0, path.size() + 2);
+    rep.errors.push_back(message);
     if (report) *report = rep;
     throw;
   }

@@ -1,0 +1,114 @@
+// `semireg info` as a user runs it: exit codes, one-line error messages, JSON that parses.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/paths.hpp"
+#include "support/temp_dir.hpp"
+
+namespace semireg::test {
+namespace {
+
+struct ToolRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+ToolRun run(const TempDir& dir, const std::string& args) {
+  const std::string out = dir.path("stdout.txt"), err = dir.path("stderr.txt");
+  const std::string cmd = shell_quote(tool_path()) + " " + args + " >" + shell_quote(out) + " 2>" + shell_quote(err);
+  const int status = std::system(cmd.c_str());
+  ToolRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+void expect_invalid_input(const TempDir& dir, const std::string& file) {
+  SCOPED_TRACE(file);
+  const ToolRun r = run(dir, "info " + shell_quote(file));
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(r.err.rfind("semireg: error: " + file + ": ", 0), 0u) << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "exactly one line: " << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(InfoTool, BadInputsExitThreeWithOneLine) {
+  TempDir dir;
+  expect_invalid_input(dir, dir.path("missing.off"));
+  std::filesystem::create_directories(dir.path("folder.off"));
+  expect_invalid_input(dir, dir.path("folder.off"));
+  expect_invalid_input(dir, dir.write("empty.off", ""));
+  std::mt19937 rng(7);
+  std::string bytes(4096, '\0');
+  for (char& c : bytes) c = static_cast<char>(rng() & 0xff);
+  for (const char* ext : {".off", ".obj", ".ply", ".stl"}) expect_invalid_input(dir, dir.write(std::string("random") + ext, bytes));
+  expect_invalid_input(dir, dir.write("truncated.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n"));
+  expect_invalid_input(dir, dir.write("lying.off", "OFF\n1000000000 1 0\n0 0 0\n"));
+  expect_invalid_input(dir, dir.write("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n"));
+  expect_invalid_input(dir, dir.write("range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"));
+  expect_invalid_input(dir, dir.write("negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"));
+  expect_invalid_input(dir, dir.write("repeated.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1\n"));
+  expect_invalid_input(dir, dir.write("fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n"));
+  expect_invalid_input(dir, dir.write("mesh.xyz", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+  expect_invalid_input(dir, dir.write("short.stl", std::string(84, '\0') + "xx"));
+}
+
+TEST(InfoTool, UsageErrorsExitTwo) {
+  TempDir dir;
+  EXPECT_EQ(run(dir, "info").code, 2);
+  EXPECT_EQ(run(dir, "info --no-such-flag " + shell_quote(mesh_path("mushroom.off"))).code, 2);
+  EXPECT_EQ(run(dir, "no-such-command").code, 2);
+  EXPECT_EQ(run(dir, "").code, 2);
+  EXPECT_EQ(run(dir, "info --help").code, 0);
+}
+
+TEST(InfoTool, JsonParsesAndCountsAreRight) {
+  TempDir dir;
+  const ToolRun r = run(dir, "info --json " + shell_quote(mesh_path("mushroom.off")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["vertices"], 2337);
+  EXPECT_EQ(j["faces"], 4608);
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_EQ(j["boundary_loops"], 1);
+  EXPECT_EQ(j["euler_characteristic"], 1);
+  EXPECT_EQ(j["genus"], 0);
+  ASSERT_EQ(j["per_component"].size(), 1u);
+  EXPECT_TRUE(j["repairs"].is_array());
+  EXPECT_EQ(j["valid"], true);
+
+  const ToolRun pig = run(dir, "info --json " + shell_quote(mesh_path("pig.stl")));
+  ASSERT_EQ(pig.code, 0) << pig.err;
+  const auto jp = nlohmann::json::parse(pig.out);
+  EXPECT_EQ(jp["checks"]["nonmanifold_vertices"], 421);
+  ASSERT_FALSE(jp["repairs"].empty());
+
+  const ToolRun text = run(dir, "info " + shell_quote(mesh_path("torus_quad.off")));
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("genus"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace semireg::test
