@@ -241,6 +241,12 @@ TEST_F(SurfaceQueryTest, RaysFromOutsideMatchBruteForceAndCanMiss) {
   EXPECT_FALSE(q.intersect(Vec3(1, 0, 2), Vec3(0, 0, -1), 0.0, 1.0).has_value());
   EXPECT_TRUE(q.intersect(Vec3(1, 0, 2), Vec3(0, 0, -1), 0.0, 1.7).has_value());
   EXPECT_FALSE(q.intersect(Vec3(1, 0, 2), Vec3(0, 0, 0)).has_value());
+  // The whole line (t in [-inf, inf]): the first hit is the farthest one behind the origin.
+  const Vec3 o(1, 0, 0), d(1, 0.01, 0.02);
+  auto line = q.intersect(o, d, -std::numeric_limits<double>::infinity());
+  ASSERT_TRUE(line.has_value());
+  EXPECT_NEAR(line->distance, brute_ray(torus_, o, d, -1e30, 1e30) * d.norm(), 1e-6);
+  EXPECT_LT(line->distance, -2.0);  // the far side of the ring, near x = -1.35
 }
 
 TEST_F(SurfaceQueryTest, BadMeshesAreInvalidInput) {
