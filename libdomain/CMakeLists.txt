@@ -40,6 +40,7 @@ target_sources(semireg_domain PRIVATE
   # any topology (issue 5): cut graphs, components, ABF++
   src/cut_graph.cpp
   src/components.cpp
+  src/abf.cpp
 )
 
 target_include_directories(semireg_domain PUBLIC

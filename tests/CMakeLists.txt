@@ -55,6 +55,11 @@ semireg_add_test(edge_curves_test SOURCES domain/edge_curves_test.cpp LABELS dom
 semireg_add_test(surface_query_test SOURCES domain/surface_query_test.cpp LIBS TBB::tbb LABELS domain)
 semireg_add_test(compare_test SOURCES domain/compare_test.cpp LIBS TBB::tbb nlohmann_json::nlohmann_json LABELS domain)
 semireg_add_test(simplify_test SOURCES domain/simplify_test.cpp LABELS domain)
+# any topology (issue 5): cut graphs, components, ABF++
+semireg_add_test(cut_graph_test SOURCES domain/cut_graph_test.cpp LABELS domain)
+semireg_add_test(abf_test SOURCES domain/abf_test.cpp LABELS domain)
+semireg_add_test(components_test SOURCES domain/components_test.cpp LABELS domain)
+semireg_add_test(abf_compare_test SOURCES domain/abf_compare_test.cpp LABELS domain slow bench)
 # --- libmultires
 semireg_add_test(frames_test SOURCES multires/frames_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(loop_refiner_test SOURCES multires/loop_refiner_test.cpp LIBS semireg::multires OpenSubdiv::osdCPU LABELS multires)
