@@ -66,6 +66,7 @@ using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
 struct FaceInfo {
   int state = 0;       // 0 unknown, 1 outside, 2 inside
   int component = -1;  // inside faces: component bounded by constraints
+  int index = -1;      // inside faces: 0..num_inside-1 (set by mark())
 };
 using Fbi = CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>;
 using Fb = CGAL::Constrained_triangulation_face_base_2<K, Fbi>;
@@ -228,6 +229,9 @@ class Builder {
       flood(2, num_components_);
       ++num_components_;
     }
+    num_inside_ = 0;
+    for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f)
+      if (f->info().state == 2) f->info().index = num_inside_++;
     // Region of each component: uv-area-weighted vote of the M1 face region at the centroids.
     std::vector<std::map<int, double>> votes(num_components_);
     for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
@@ -286,22 +290,58 @@ class Builder {
     return added;
   }
 
+  // Input normal over each inside face's footprint: the area-weighted normal of the M1 faces
+  // whose uv centroid falls inside it (or, for faces that hold no centroid, the M1 face under
+  // the face's own centroid).
+  std::vector<Vec3> footprint_normals() const {
+    const TriMesh& m = cut_.mesh;
+    std::vector<Vec3> n(num_inside_, Vec3::Zero());
+    CDT::Face_handle hint;
+    for (int f = 0; f < m.num_faces(); ++f) {
+      const Face& t = m.faces[f];
+      Vec2 g = (uv_[t[0]] + uv_[t[1]] + uv_[t[2]]) / 3.0;
+      auto h = hint == CDT::Face_handle() ? cdt_.locate(Point(g.x(), g.y()))
+                                          : cdt_.locate(Point(g.x(), g.y()), hint);
+      if (h == CDT::Face_handle() || cdt_.is_infinite(h)) continue;
+      hint = h;
+      if (h->info().state == 2) n[h->info().index] += face_normal_area(m, f);
+    }
+    for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
+      if (f->info().state != 2) continue;
+      Vec3& v = n[f->info().index];
+      if (v.norm() == 0.0) {
+        int mf = m1_face_at((uvof(f->vertex(0)) + uvof(f->vertex(1)) + uvof(f->vertex(2))) / 3.0);
+        if (mf >= 0) v = face_normal_area(m, mf);
+      }
+      double l = v.norm();
+      if (l > 0) v /= l;
+    }
+    return n;
+  }
+
+  bool is_folded(CDT::Face_handle f, const std::vector<Vec3>& footprint, double fold_cos) const {
+    const Vec3& a = vertices_[f->vertex(0)->info()].position;
+    const Vec3& b = vertices_[f->vertex(1)->info()].position;
+    const Vec3& c = vertices_[f->vertex(2)->info()].position;
+    Vec3 n = (b - a).cross(c - a);
+    const Vec3& ref = footprint[f->info().index];
+    if (n.norm() == 0.0 || ref.norm() == 0.0) return false;
+    return n.normalized().dot(ref) < fold_cos;
+  }
+
   // Quality pass: Steiner points inside folded faces and faces with a small 3D angle.
   int quality_round(double min_angle, double fold_cos, int* bad_angle, int* folded) {
     std::vector<int> chosen;
     std::set<int> chosen_set;
     *bad_angle = 0;
     *folded = 0;
+    const std::vector<Vec3> footprint = footprint_normals();
     for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
       if (f->info().state != 2) continue;
       int i0 = f->vertex(0)->info(), i1 = f->vertex(1)->info(), i2 = f->vertex(2)->info();
       const Vec3 &a = vertices_[i0].position, &b = vertices_[i1].position, &c = vertices_[i2].position;
       double ang = min_triangle_angle_deg(a, b, c);
-      int r = component_region_[f->info().component];
-      bool fold = false;
-      Vec3 n = (b - a).cross(c - a);
-      if (r >= 0 && n.norm() > 0 && region_normal_[r].norm() > 0)
-        fold = n.normalized().dot(region_normal_[r]) < fold_cos;
+      bool fold = is_folded(f, footprint, fold_cos);
       bool bad = ang < min_angle;
       if (!bad && !fold) continue;
       *bad_angle += bad;
@@ -317,6 +357,7 @@ class Builder {
   void stats(double min_angle, double fold_cos, TriangulateReport& rep) const {
     rep.min_angle_deg = 180.0;
     rep.num_bad_angle_faces = rep.num_folded_faces = 0;
+    const std::vector<Vec3> footprint = footprint_normals();
     for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
       if (f->info().state != 2) continue;
       const Vec3& a = vertices_[f->vertex(0)->info()].position;
@@ -325,10 +366,7 @@ class Builder {
       double ang = min_triangle_angle_deg(a, b, c);
       rep.min_angle_deg = std::min(rep.min_angle_deg, ang);
       rep.num_bad_angle_faces += ang < min_angle;
-      int r = component_region_[f->info().component];
-      Vec3 n = (b - a).cross(c - a);
-      if (r >= 0 && n.norm() > 0 && region_normal_[r].norm() > 0)
-        rep.num_folded_faces += n.normalized().dot(region_normal_[r]) < fold_cos;
+      rep.num_folded_faces += is_folded(f, footprint, fold_cos);
     }
   }
 
@@ -353,6 +391,11 @@ class Builder {
   Vec2 uvof(CDT::Vertex_handle v) const { return Vec2(v->point().x(), v->point().y()); }
 
   int region_at(const Vec2& p) const {
+    int f = m1_face_at(p);
+    return f < 0 ? -1 : face_region_[f];
+  }
+
+  int m1_face_at(const Vec2& p) const {
     const TriMesh& m = cut_.mesh;
     int best = -1;
     double best_w = -1e300;
@@ -365,7 +408,7 @@ class Builder {
       if (mn >= 0) break;
     }
     if (best < 0 || best_w < -1e-6) return -1;
-    return face_region_[best];
+    return best;
   }
 
   int component_region_at(const Vec2& p) const {
@@ -425,6 +468,7 @@ class Builder {
   mutable std::set<int> boundary_set_;
   CDT cdt_;
   int num_components_ = 0;
+  int num_inside_ = 0;
   std::vector<int> component_region_;
 };
 
