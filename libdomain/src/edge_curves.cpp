@@ -9,6 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -83,6 +86,9 @@ struct Chain {
 void EdgeCurvesOptions::validate() const {
   if (!(seam_match_px >= 0.0 && std::isfinite(seam_match_px)))
     throw InvalidOptions("edge_curves: seam_match_px = " + fmt(seam_match_px) +
+                         " must be finite and >= 0");
+  if (!(merge_nodes_px >= 0.0 && std::isfinite(merge_nodes_px)))
+    throw InvalidOptions("edge_curves: merge_nodes_px = " + fmt(merge_nodes_px) +
                          " must be finite and >= 0");
 }
 
@@ -432,6 +438,67 @@ CurveNetwork extract_edge_curves(const RegionMap& regions, const ShapeImage& ima
           }
         }
       }
+    }
+  }
+  // Nodes joined by a very short region curve (two junction cells next to each other where four
+  // regions meet, a junction one pixel from the boundary) become one node: such curves would
+  // only give the base mesh a tiny edge. A merged set keeps at most one boundary node, which
+  // then decides the position; otherwise the junctions' mean is used.
+  if (options.merge_nodes_px > 0.0) {
+    const double limit = options.merge_nodes_px * upp;
+    std::vector<int> parent(net.nodes.size());
+    for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+    std::function<int(int)> find = [&](int a) { return parent[a] == a ? a : parent[a] = find(parent[a]); };
+    std::vector<int> num_boundary(net.nodes.size(), 0);
+    for (size_t i = 0; i < net.nodes.size(); ++i)
+      num_boundary[i] = net.nodes[i].kind == NodeKind::Boundary;
+    std::vector<std::pair<double, int>> short_curves;
+    for (int i = 0; i < static_cast<int>(net.curves.size()); ++i) {
+      const EdgeCurve& c = net.curves[i];
+      if (c.from < 0 || c.from == c.to) continue;
+      double l = 0.0;
+      for (size_t k = 0; k + 1 < c.uv.size(); ++k) l += (c.uv[k + 1] - c.uv[k]).norm();
+      if (l < limit) short_curves.emplace_back(l, i);
+    }
+    std::sort(short_curves.begin(), short_curves.end());
+    std::vector<char> collapsed(net.curves.size(), 0);
+    for (const auto& [l, i] : short_curves) {
+      int a = find(net.curves[i].from), b = find(net.curves[i].to);
+      if (a == b || num_boundary[a] + num_boundary[b] > 1) continue;
+      if (num_boundary[b] > num_boundary[a]) std::swap(a, b);  // the boundary node survives
+      parent[b] = a;
+      if (std::getenv("SEMIREG_DEBUG_MERGE"))
+        fprintf(stderr, "merge %d -> %d len %g px curve %d (%d -> %d, %zu pts)\n", b, a, l / upp, i,
+                net.curves[i].from, net.curves[i].to, net.curves[i].uv.size());
+      num_boundary[a] += num_boundary[b];
+      collapsed[i] = 1;
+      ++rep.num_merged_nodes;
+    }
+    if (rep.num_merged_nodes > 0) {
+      std::vector<Vec2> sum(net.nodes.size(), Vec2::Zero());
+      std::vector<int> count(net.nodes.size(), 0);
+      for (size_t i = 0; i < net.nodes.size(); ++i) {
+        int r = find(static_cast<int>(i));
+        sum[r] += net.nodes[i].uv;
+        ++count[r];
+      }
+      for (size_t i = 0; i < net.nodes.size(); ++i)
+        if (find(static_cast<int>(i)) == static_cast<int>(i) &&
+            net.nodes[i].kind == NodeKind::Junction)
+          net.nodes[i].uv = sum[i] / count[i];
+      std::vector<EdgeCurve> kept;
+      for (size_t i = 0; i < net.curves.size(); ++i) {
+        if (collapsed[i]) continue;
+        EdgeCurve& c = net.curves[i];
+        if (c.from >= 0) {
+          c.from = find(c.from);
+          c.to = find(c.to);
+          c.uv.front() = net.nodes[c.from].uv;
+          c.uv.back() = net.nodes[c.to].uv;
+        }
+        kept.push_back(std::move(c));
+      }
+      net.curves = std::move(kept);
     }
   }
   // Drop curves that became degenerate, and nodes no curve uses.

@@ -106,6 +106,9 @@ TEST(EdgeCurves, DefaultsAreValid) {
   EdgeCurvesOptions o;
   o.seam_match_px = -1;
   EXPECT_THROW(o.validate(), InvalidOptions);
+  o = {};
+  o.merge_nodes_px = std::nan("");
+  EXPECT_THROW(o.validate(), InvalidOptions);
 }
 
 // A disk of region 1 inside region 0: one closed curve about as long as the circle, and the
@@ -271,6 +274,33 @@ TEST(EdgeCurves, SaddlesAreResolvedBySmallerLabel) {
     EXPECT_TRUE(c->closed());
     // four straight sides of 15 px between the pixel-centre rows, four corner cuts of sqrt(1/2)
     EXPECT_NEAR(length(*c), (4 * 15.0 + 4 * std::sqrt(0.5)) / kSize, 1e-9);
+  }
+}
+
+// Four regions whose vertical split is offset by one pixel between the bottom and the top half:
+// two junction cells one pixel apart joined by a one-pixel curve. Node merging makes them one
+// junction with four curves; without it there are two junctions and five curves.
+TEST(EdgeCurves, MergesNodesAlongTinyCurves) {
+  GridDomain g = make_grid(8, flat);
+  auto im = rasterize(g, kSize, [](const Vec2&) { return Vec3(0, 0, 1); });
+  auto r = label_map(g, im, [](const Vec2& p) {
+    if (p.y() < 0.5) return p.x() < 0.5 ? 0 : 1;
+    return p.x() < 0.5 + 1.0 / kSize ? 2 : 3;
+  });
+  for (double merge_px : {0.0, 3.0}) {
+    SCOPED_TRACE(merge_px);
+    EdgeCurvesOptions o;
+    o.merge_nodes_px = merge_px;
+    EdgeCurvesReport rep;
+    CurveNetwork net = domain::extract_edge_curves(r, im, g.cut, g.uv, o, &rep);
+    check_network(net, g);
+    EXPECT_EQ(rep.num_junctions, merge_px > 0 ? 1 : 2);
+    EXPECT_EQ(rep.num_region_curves, merge_px > 0 ? 4 : 5);
+    EXPECT_EQ(rep.num_merged_nodes, merge_px > 0 ? 1 : 0);
+    for (const auto& n : net.nodes)
+      if (n.kind == NodeKind::Junction && merge_px > 0) {
+        EXPECT_NEAR((n.uv - Vec2(0.5 + 0.5 / kSize, 0.5)).norm(), 0.0, kExact);
+      }
   }
 }
 

@@ -63,6 +63,9 @@ struct EdgeCurvesOptions {
   double seam_match_px = 8.0;   //!< region curves meeting the two sides of a seam at seam
                                 //!< points closer than this (pixels, in uv) share one seam
                                 //!< point (so no sliver seam piece appears); >= 0
+  double merge_nodes_px = 3.0;  //!< two nodes joined by a region curve shorter than this (pixels,
+                                //!< in uv) merge into one and the curve is dropped; a boundary
+                                //!< node keeps its place, junctions meet at their mean; >= 0
   void validate() const;        //!< throws InvalidOptions naming the field, value and rule
 };
 
@@ -76,6 +79,7 @@ struct EdgeCurvesReport {
   int num_seam_curves = 0;
   int num_saddles = 0;             //!< two-label saddle cells resolved by the saddle rule
   int num_dropped_points = 0;      //!< marching-squares points outside the uv domain, dropped
+  int num_merged_nodes = 0;        //!< node merges along curves shorter than merge_nodes_px
   int num_dropped_curves = 0;      //!< degenerate region curves dropped (e.g. both ends snapped
                                    //!< to one boundary vertex with nothing in between)
   std::vector<std::string> warnings;
