@@ -145,15 +145,18 @@ struct Paths {
   std::vector<int> parent;
 };
 
-Paths dijkstra(const TriMesh& m, const std::vector<std::vector<int>>& adj, int source) {
+Paths dijkstra(const TriMesh& m, const std::vector<std::vector<int>>& adj,
+               const std::vector<int>& sources) {
   Paths p;
   const int n = m.num_vertices();
   p.dist.assign(n, std::numeric_limits<double>::infinity());
   p.parent.assign(n, -1);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  p.dist[source] = 0.0;
-  queue.emplace(0.0, source);
+  for (int source : sources) {
+    p.dist[source] = 0.0;
+    queue.emplace(0.0, source);
+  }
   while (!queue.empty()) {
     auto [d, v] = queue.top();
     queue.pop();
@@ -183,6 +186,9 @@ void CutOptions::validate() const {
   if (num_diameter_sweeps < 2 || num_diameter_sweeps > 16)
     throw InvalidOptions("cut: num_diameter_sweeps = " + std::to_string(num_diameter_sweeps) +
                          ": must be in [2, 16]");
+  if (num_extremities < 2 || num_extremities > 64)
+    throw InvalidOptions("cut: num_extremities = " + std::to_string(num_extremities) +
+                         ": must be in [2, 64]");
 }
 
 std::string CutReport::brief() const {
@@ -399,7 +405,7 @@ CutMesh cut_to_disk(const TriMesh& component, const CutOptions& options, CutRepo
     int target = source;
     for (int sweep = 0; sweep < options.num_diameter_sweeps; ++sweep) {
       if (sweep > 0) source = target;
-      paths = dijkstra(m, adj, source);
+      paths = dijkstra(m, adj, {source});
       target = farthest(paths);
     }
     std::vector<int> path;
@@ -417,6 +423,18 @@ CutMesh cut_to_disk(const TriMesh& component, const CutOptions& options, CutRepo
     for (size_t i = 0; i + 1 < path.size(); ++i) {
       cut_edges.push_back({path[i], path[i + 1]});
       rep.cut_length += (m.positions[path[i + 1]] - m.positions[path[i]]).norm();
+    }
+    // More extremities: join the vertex farthest from the cut tree by its shortest path.
+    std::vector<int> tree = path;
+    for (int e = 2; e < options.num_extremities; ++e) {
+      const Paths from_tree = dijkstra(m, adj, tree);
+      const int x = farthest(from_tree);
+      if (x < 0 || !(from_tree.dist[x] > 0)) break;
+      for (int v = x; from_tree.parent[v] >= 0; v = from_tree.parent[v]) {
+        cut_edges.push_back({v, from_tree.parent[v]});
+        rep.cut_length += (m.positions[v] - m.positions[from_tree.parent[v]]).norm();
+        tree.push_back(v);
+      }
     }
   }
   CutMesh out = cut_along_edges(m, cut_edges);

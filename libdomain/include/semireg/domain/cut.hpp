@@ -58,6 +58,9 @@ enum class ClosedCut {
 struct CutOptions {
   ClosedCut closed_cut = ClosedCut::diameter_path;  //!< cut-path rule for closed genus-0 components
   int num_diameter_sweeps = 2;  //!< Dijkstra sweeps approximating the diameter's ends; in [2, 16]
+  int num_extremities = 2;      //!< closed genus 0: the cut is a tree of shortest paths joining
+                                //!< this many far-apart vertices (2 = the diameter path, then
+                                //!< farthest-point sampling); in [2, 64]
   void validate() const;        //!< throws InvalidOptions naming the field, value and rule
 };
 
@@ -79,7 +82,9 @@ struct CutReport {
 //! Stage 1 (paper §3.1): cut `component` to a topological disk.
 //! A component with one boundary loop (a disk) is used as is: M1 = the mesh, identity maps, no
 //! seams, boundary_seam all -1. A closed genus-0 component is cut along the shortest edge path
-//! between the ends of an approximate diameter (double Dijkstra sweep), which becomes one seam.
+//! between the ends of an approximate diameter (double Dijkstra sweep), which becomes one seam;
+//! with num_extremities > 2, the farthest vertex from the cut so far is joined to it by its
+//! shortest path, repeatedly (a tree: one seam per branch).
 //! \pre one connected, oriented 2-manifold component (what validation guarantees).
 //! \throw InvalidInput if the mesh is empty, not oriented/manifold or has several components.
 //! \throw ProcessingError for genus > 0 or several boundary loops (the any-topology issue).
