@@ -336,6 +336,7 @@ Parameterization parameterize(const CutMesh& cut, const ParameterizeOptions& opt
   ParamMethod used = options.method;
   rep.num_flipped = dist.num_flipped;
   rep.num_degenerate = dist.num_degenerate;
+  rep.requested = dist;
   const bool ok = failure.empty() && dist.bijective();
   if (!ok) {
     std::ostringstream why;

@@ -295,7 +295,14 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
   std::vector<double> half_gap(kc, inf), moved(kc, 0.0);
   const int block = 4096;
   const int nblocks = (np + block - 1) / block;
-  std::vector<int> changed_per_block(nblocks, 0);
+  struct Change {
+    int pixel, from, to;
+  };
+  std::vector<std::vector<Change>> changes(nblocks);
+  std::vector<Vec3> sum(kc, Vec3::Zero());
+  std::vector<int> count(kc, 0);
+  int far = -1;  // the centre that moved most, and the two largest moves
+  double max1 = 0.0, max2 = 0.0;
   for (rep.iterations = 0; rep.iterations < options.max_iterations;) {
     const bool first = rep.iterations == 0;
     ++rep.iterations;
@@ -305,9 +312,11 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
         if (o != c) half_gap[c] = std::min(half_gap[c], 0.5 * (centers[c] - centers[o]).norm());
     }
     tbb::parallel_for(0, nblocks, [&](int b) {
-      int changed = 0;
+      changes[b].clear();
       for (int i = b * block; i < std::min(np, (b + 1) * block); ++i) {
-        if (!first) {
+        if (!first) {  // bounds follow the centres' last moves, then the Hamerly tests
+          upper[i] += moved[assign[i]];
+          lower[i] -= assign[i] == far ? max2 : max1;
           const double m = std::max(half_gap[assign[i]], lower[i]);
           if (upper[i] <= m) continue;
           upper[i] = (points[i] - centers[assign[i]]).norm();
@@ -326,27 +335,31 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
           }
         }
         if (assign[i] != best) {
+          changes[b].push_back({i, assign[i], best});
           assign[i] = best;
-          ++changed;
         }
         upper[i] = std::sqrt(d1);
         lower[i] = std::sqrt(d2);
       }
-      changed_per_block[b] = changed;
     });
-    int changed = std::accumulate(changed_per_block.begin(), changed_per_block.end(), 0);
+    size_t changed = 0;
+    for (const auto& ch : changes) changed += ch.size();
     if (changed == 0) {
       rep.converged = true;
       break;
     }
-    std::vector<Vec3> sum(kc, Vec3::Zero());
-    std::vector<int> count(kc, 0);
-    for (int i = 0; i < np; ++i) {
-      sum[assign[i]] += points[i];
-      ++count[assign[i]];
-    }
-    int far = -1;
-    double max1 = 0.0, max2 = 0.0;
+    // cluster sums updated by the moved pixels only, in pixel order (deterministic)
+    for (const auto& ch : changes)
+      for (const Change& c : ch) {
+        if (c.from >= 0) {
+          sum[c.from] -= points[c.pixel];
+          --count[c.from];
+        }
+        sum[c.to] += points[c.pixel];
+        ++count[c.to];
+      }
+    far = -1;
+    max1 = max2 = 0.0;
     for (int c = 0; c < kc; ++c) {
       Vec3 next = count[c] > 0 ? Vec3(sum[c] / count[c]) : centers[c];  // empty: keep
       moved[c] = (next - centers[c]).norm();
@@ -359,12 +372,6 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
         max2 = moved[c];
       }
     }
-    tbb::parallel_for(0, nblocks, [&](int b) {
-      for (int i = b * block; i < std::min(np, (b + 1) * block); ++i) {
-        upper[i] += moved[assign[i]];
-        lower[i] -= assign[i] == far ? max2 : max1;
-      }
-    });
   }
   if (!rep.converged) {
     // the last iteration moved pixels: one more assignment pass was not run, but `assign` is
@@ -375,12 +382,8 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
   }
   progress("quantize", "K-means: " + std::to_string(rep.iterations) + " iterations, " +
                            fmt(timer.seconds()) + " s");
-  {
-    std::vector<int> count(kc, 0);
-    for (int a : assign) ++count[a];
-    rep.num_clusters_used =
-        static_cast<int>(std::count_if(count.begin(), count.end(), [](int c) { return c > 0; }));
-  }
+  rep.num_clusters_used =
+      static_cast<int>(std::count_if(count.begin(), count.end(), [](int c) { return c > 0; }));
 
   RegionMap out;
   out.width = w;

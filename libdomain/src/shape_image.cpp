@@ -155,8 +155,9 @@ InverseMap::InverseMap(const CutMesh& cut, const Parameterization& param) {
     const Vec2& b = param.uv[cut.boundary[(i + 1) % nb]];
     boxes[i] = {a.cwiseMin(b), a.cwiseMax(b)};
   }
-  // Roughly a few boundary edges per non-empty cell along a boundary of nb edges.
-  const double n_side = std::clamp(nb / 2.0, 4.0, 1024.0);
+  // 4 sqrt(nb) cells a side: a few edges per cell along the boundary (a boundary of nb edges
+  // crosses about 4 sqrt(nb) * pi cells), while a query far outside still visits few rings.
+  const double n_side = std::clamp(4.0 * std::sqrt(static_cast<double>(nb)), 4.0, 1024.0);
   impl->edge_grid.setup(impl->uv_lo, impl->uv_hi, n_side * n_side);
   impl->edge_grid.fill(boxes);
   impl_ = std::move(impl);
@@ -518,7 +519,8 @@ void write_param_panel(const std::string& path, const CutMesh& cut, const Parame
       const int side = cut.boundary_seam_side.empty() ? 0 : std::max(0, cut.boundary_seam_side[i]);
       c = seam_side[side];
     }
-    img.draw_line(px(e[0]), px(e[1]), c);
+    for (const Vec2& d : {Vec2(0, 0), Vec2(1, 0), Vec2(0, 1)})  // 2 px wide: visible over the wireframe
+      img.draw_line(px(e[0]) + d, px(e[1]) + d, c);
   }
   img.write(path);
 }

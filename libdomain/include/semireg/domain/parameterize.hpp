@@ -74,6 +74,7 @@ struct ParameterizeReport {
   double stretch_l2 = 1.0;     //!< of the returned map
   double stretch_linf = 1.0;   //!< of the returned map
   double area_distortion = 1.0;//!< of the returned map
+  Distortion requested;        //!< full measures of the requested method's own result (before fallback)
   double seconds = 0.0;
   std::vector<std::string> warnings;
   std::string brief() const;
