@@ -27,15 +27,17 @@ target_sources(semireg_domain PRIVATE
   src/surface_query.cpp
   src/compare.cpp
   # decomposition (paper §3)
+  src/quantize.cpp
+  src/edge_curves.cpp
+  src/decomposition_dumps.cpp
+  src/simplify_curves.cpp
+  src/triangulate.cpp
+  src/base_mesh.cpp
+  src/decompose.cpp
   src/cut.cpp
   src/parameterize.cpp
   src/shape_image.cpp
   src/image_io.cpp
-  src/quantize.cpp
-  src/edge_curves.cpp
-  src/simplify_curves.cpp
-  src/triangulate.cpp
-  src/base_mesh.cpp
   src/simplify.cpp
   # any topology (issue 5): cut graphs, components, ABF++
   src/cut_graph.cpp

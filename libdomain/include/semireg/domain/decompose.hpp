@@ -1,0 +1,63 @@
+#pragma once
+//! \file decompose.hpp
+//! Paper §3: the whole image-space domain decomposition, input mesh -> base mesh:
+//! cut -> parameterize -> shape image -> quantize -> edge curves -> simplify curves ->
+//! triangulate (+ Steiner points) -> base mesh. Per-stage options, reports and times; optional
+//! dump folder with the paper's Figure 5 panels.
+#include <string>
+#include <vector>
+
+#include "semireg/domain/base_mesh.hpp"
+#include "semireg/domain/cut.hpp"
+#include "semireg/domain/edge_curves.hpp"
+#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/parameterize.hpp"
+#include "semireg/domain/quantize.hpp"
+#include "semireg/domain/shape_image.hpp"
+#include "semireg/domain/simplify_curves.hpp"
+#include "semireg/domain/triangulate.hpp"
+
+namespace semireg::domain {
+
+struct DecomposeOptions {
+  CutOptions cut;                  //!< stage 1
+  ParameterizeOptions param;       //!< stage 2 (`--param`)
+  ShapeImageOptions image;         //!< stage 3 (`--image-size`, `--shape`)
+  QuantizeOptions quantize;        //!< stage 4 (`--clusters`)
+  EdgeCurvesOptions curves;        //!< stage 5
+  SimplifyCurvesOptions simplify;  //!< stage 6 (`--epsilon`)
+  TriangulateOptions triangulate;  //!< stage 7
+  BaseMeshOptions base;            //!< stage 8
+  //! If not empty: write param.png, shape.png, quantized.png, regions.png, curves.png,
+  //! triangulation.png, base.obj, wireframe.obj and partition.ply there (created if missing).
+  std::string dump_dir;
+  void validate() const;  //!< validates every stage's options (InvalidOptions)
+};
+
+struct DecomposeReport {
+  CutReport cut;
+  ParameterizeReport param;
+  ShapeImageReport image;
+  QuantizeReport quantize;
+  EdgeCurvesReport curves;
+  SimplifyCurvesReport simplify;
+  TriangulateReport triangulate;
+  BaseMeshReport base;
+  double dump_seconds = 0.0;
+  double seconds = 0.0;                  //!< whole pipeline, dumps included
+  std::vector<std::string> dumped_files;  //!< files written to dump_dir
+  std::vector<std::string> warnings;      //!< all stages' warnings, prefixed with the stage
+  std::string brief() const;
+  //! {"stages": {"cut": {...seconds...}, ...}, "base": {...}, "seconds": ..., "warnings": [...]}
+  std::string to_json() const;
+};
+
+//! Decompose `input` into a base mesh (paper §3).
+//! \pre `input` is a validated mesh (load_mesh / validate_and_repair).
+//! \throw InvalidOptions for bad options; ProcessingError when the input is not one closed
+//!        genus-0 or one-boundary-loop component (other topologies come with a later issue), or
+//!        when a stage cannot produce a correct result (never a wrong mesh); IoError for dumps.
+BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options = {},
+                   DecomposeReport* report = nullptr);
+
+}  // namespace semireg::domain
