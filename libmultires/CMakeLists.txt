@@ -14,6 +14,7 @@ target_sources(semireg_multires PRIVATE
   src/hierarchy_io.cpp
   # resampling, simplified base, conversion
   src/resample.cpp
+  src/convert.cpp
 )
 
 target_include_directories(semireg_multires PUBLIC

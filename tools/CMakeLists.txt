@@ -2,9 +2,11 @@
 add_executable(semireg
   semireg/main.cpp
   semireg/command.cpp
-  semireg/cmd_compare.cpp
   semireg/cmd_info.cpp
   semireg/cmd_levels.cpp
+  semireg/cmd_compare.cpp
+  semireg/cmd_convert.cpp
+  semireg/cmd_decompose.cpp
 )
 target_link_libraries(semireg PRIVATE semireg::multires semireg::domain CLI11::CLI11
                       nlohmann_json::nlohmann_json)

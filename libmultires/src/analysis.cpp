@@ -7,6 +7,7 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
 #include <ceres/ceres.h>
+#include <tbb/task_group.h>
 
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
@@ -50,17 +51,14 @@ double diagonal_of(const Eigen::MatrixX3d& x) {
   return (x.colwise().maxCoeff() - x.colwise().minCoeff()).norm();
 }
 
-// Direct: one CHOLMOD factorisation of S^T S + lambda I, three right-hand sides.
-Eigen::MatrixX3d solve_direct(const SpMat& s, const Eigen::MatrixX3d& centred, double tikhonov, int level) {
-  SpMat st = s.transpose();
-  SpMat a = st * s;
+// Direct: one CHOLMOD factorisation of A + lambda I, three right-hand sides.
+Eigen::MatrixX3d solve_normal(SpMat a, const Eigen::MatrixX3d& rhs, double tikhonov, int level) {
   const double lambda = tikhonov * a.diagonal().mean();
   if (lambda > 0) {
     SpMat reg(a.rows(), a.cols());
     reg.setIdentity();
     a += lambda * reg;
   }
-  Eigen::MatrixX3d rhs = st * centred;
   Eigen::CholmodSupernodalLLT<SpMat> llt;
   llt.compute(a);
   if (llt.info() != Eigen::Success)
@@ -71,6 +69,34 @@ Eigen::MatrixX3d solve_direct(const SpMat& s, const Eigen::MatrixX3d& centred, d
     throw SolverFailure("analysis: CHOLMOD solve of level " + std::to_string(level) + " failed");
   return x;
 }
+
+// The normal equations of level j, S_j^T S_j x = S_j^T b, built by the recursion
+// A_{L-1} = I, b_{L-1} = b, A_j = R_j^T A_{j+1} R_j, b_j = R_j^T b_{j+1} (R_j: one step as a matrix).
+// Same matrices as forming the tall S_j = R_{L-2} ... R_j, at a fraction of the cost: every A_j is
+// as sparse as a two-ring stencil, whereas S_j of a coarse level has long rows.
+class NormalEquations {
+ public:
+  NormalEquations(const LoopRefiner& r, const Eigen::MatrixX3d& b)
+      : r_(r), level_(r.num_levels() - 1), b_(b) {}
+  int level() const { return level_; }
+  void step_down() {
+    const SpMat& step = r_.step_matrix(level_ - 1);
+    SpMat st = step.transpose();
+    a_ = identity_ ? SpMat(st * step) : SpMat(st * SpMat(a_ * step));
+    identity_ = false;
+    b_ = st * b_;
+    --level_;
+  }
+  const SpMat& a() const { return a_; }
+  const Eigen::MatrixX3d& b() const { return b_; }
+
+ private:
+  const LoopRefiner& r_;
+  int level_;
+  bool identity_ = true;
+  SpMat a_;
+  Eigen::MatrixX3d b_;
+};
 
 // One finest-level sample, one coordinate: r = b - sum_k w_k x_k (analytic Jacobian -w_k).
 class RowCost final : public ceres::CostFunction {
@@ -171,18 +197,20 @@ Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::M
   if (level < 0 || level > top)
     throw InvalidOptions("analysis: level " + std::to_string(level) + " outside [0, " + std::to_string(top) + "]");
   if (level == top) return finest;
-  const SpMat& s = refiner.subdivision_matrix(level);
   // Centre on the samples' centroid: the Tikhonov term then keeps translation invariance.
   const Eigen::RowVector3d centroid = finest.colwise().mean();
   Eigen::MatrixX3d centred = finest.rowwise() - centroid;
   Eigen::MatrixX3d x;
-  if (options.solver == FitSolver::direct && !options.robust) {
-    x = solve_direct(s, centred, options.tikhonov, level);
-  } else if (options.robust) {
-    Eigen::MatrixX3d start = solve_direct(s, centred, options.tikhonov, level);
-    x = solve_ceres(s, centred, &start, options, options.huber_delta * diagonal_of(finest), level);
-  } else {
-    x = solve_ceres(s, centred, nullptr, options, 1.0, level);
+  if (options.solver == FitSolver::direct || options.robust) {
+    NormalEquations ne(refiner, centred);
+    while (ne.level() > level) ne.step_down();
+    x = solve_normal(ne.a(), ne.b(), options.tikhonov, level);
+  }
+  if (options.robust) {
+    x = solve_ceres(refiner.subdivision_matrix(level), centred, &x, options,
+                    options.huber_delta * diagonal_of(finest), level);
+  } else if (options.solver == FitSolver::ceres) {
+    x = solve_ceres(refiner.subdivision_matrix(level), centred, nullptr, options, 1.0, level);
   }
   return x.rowwise() + centroid;
 }
@@ -195,23 +223,48 @@ std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen
   const int num_levels = refiner.num_levels();
   AnalysisReport rep;
   rep.solver = options.robust ? "ceres huber" : options.solver == FitSolver::direct ? "cholmod" : "ceres";
-  {
-    Timer t;
-    refiner.subdivision_matrix(0);  // builds (and caches) every level's matrix
-    rep.matrix_seconds = t.seconds();
-  }
+  const int top = num_levels - 1;
   std::vector<Eigen::MatrixX3d> control(static_cast<size_t>(num_levels));
-  for (int j = num_levels - 1; j >= 0; --j) {
+  control[static_cast<size_t>(top)] = finest;
+  rep.level_seconds.assign(static_cast<size_t>(num_levels), 0.0);
+  if (options.solver == FitSolver::ceres || options.robust) {
     Timer t;
-    control[static_cast<size_t>(j)] = fit_level(refiner, j, finest, options);
-    rep.level_seconds.insert(rep.level_seconds.begin(), t.seconds());
-    if (j < num_levels - 1)
+    refiner.subdivision_matrix(0);  // Ceres works on the tall S_j: build (and cache) them all
+    rep.matrix_seconds = t.seconds();
+    for (int j = top - 1; j >= 0; --j) {
+      Timer tl;
+      control[static_cast<size_t>(j)] = fit_level(refiner, j, finest, options);
+      rep.level_seconds[static_cast<size_t>(j)] = tl.seconds();
       progress("analysis", "level " + std::to_string(j) + ": " + std::to_string(refiner.num_vertices(j)) +
-                               " control points in " + std::to_string(t.seconds()) + " s");
+                               " control points in " + std::to_string(tl.seconds()) + " s (" + rep.solver + ")");
+    }
+  } else if (top > 0) {
+    Timer t;
+    refiner.step_matrix(0);  // OpenSubdiv's one-step stencils as matrices
+    rep.matrix_seconds = t.seconds();
+    const Eigen::RowVector3d centroid = finest.colwise().mean();
+    NormalEquations ne(refiner, finest.rowwise() - centroid);
+    // Factorise level j while the normal equations of level j-1 are formed.
+    tbb::task_group solves;
+    for (int j = top - 1; j >= 0; --j) {
+      Timer tl;
+      ne.step_down();
+      const double build_s = tl.seconds();
+      solves.run([&, j, build_s, a = ne.a(), b = ne.b()]() {
+        Timer ts;
+        control[static_cast<size_t>(j)] = solve_normal(a, b, options.tikhonov, j).rowwise() + centroid;
+        rep.level_seconds[static_cast<size_t>(j)] = build_s + ts.seconds();
+      });
+    }
+    solves.wait();
+    for (int j = top - 1; j >= 0; --j)
+      progress("analysis", "level " + std::to_string(j) + ": " + std::to_string(refiner.num_vertices(j)) +
+                               " control points in " + std::to_string(rep.level_seconds[static_cast<size_t>(j)]) +
+                               " s (cholmod)");
   }
   for (int j = 0; j < num_levels; ++j) {
     rep.num_control.push_back(refiner.num_vertices(j));
-    Eigen::MatrixX3d r = finest - refiner.subdivision_matrix(j) * control[static_cast<size_t>(j)];
+    Eigen::MatrixX3d r = finest - refiner.refine_to(j, top, control[static_cast<size_t>(j)]);
     rep.rms_residual.push_back(std::sqrt(r.squaredNorm() / std::max<Eigen::Index>(1, r.rows())));
   }
   rep.seconds = total.seconds();

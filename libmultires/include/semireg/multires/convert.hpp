@@ -1,0 +1,118 @@
+#pragma once
+//! \file convert.hpp
+//! The conversion pipeline (paper §4 on a base domain): input mesh -> base domain -> Loop
+//! refinement -> resampling of the input at the finest level's limit points -> analysis
+//! (eq. 1) -> hierarchy, with per-level approximation errors. docs/convert.md describes the
+//! defaults and the measured quality.
+#include <string>
+#include <vector>
+
+#include "semireg/domain/compare.hpp"
+#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/simplify.hpp"
+#include "semireg/multires/analysis.hpp"
+#include "semireg/multires/hierarchy.hpp"
+#include "semireg/multires/resample.hpp"
+
+namespace semireg::multires {
+
+//! How the base domain K^0 is obtained.
+enum class BaseDomain {
+  simplify,  //!< QEM simplification of the input to base_faces faces (paper Figure 7 (f), (g))
+};
+
+//! Which levels get an approximation error (Metro distance of their limit surface vs the input).
+enum class LevelErrors { none, finest, all };
+
+struct ConvertOptions {
+  int num_levels = 5;  //!< L; level 0 is the base, level L-1 the finest; [1, 10]
+  BaseDomain domain = BaseDomain::simplify;  //!< base-domain method
+  //! Base size for `simplify`; 0 = automatic: round(3.5 * #F_input / 4^(L-1)) clamped to
+  //! [20, 20000] (the finest level then has about 3.5 times the input's faces, enough samples to
+  //! resolve it; bunny00 with L = 6 gives 258, the paper's bunny base had 262). >= 0; 1..3 invalid.
+  int base_faces = 0;
+  domain::SimplifyOptions simplify;  //!< target_faces is overwritten by base_faces
+  //! Move the base control points so that the limit surface of the base passes through the base
+  //! vertices (which lie on the input): fixed-point iterations p += b - Lim(p). Without it the
+  //! Loop limit shrinks away from the input (about 1 % of the diagonal on bunny00 with 262
+  //! faces), and thin parts (ear tips) are out of reach of the rays. [0, 1000] iterations.
+  int base_interpolation_iterations = 30;
+  ResampleOptions resample;
+  //! Extra resampling passes: fit level `reshoot_level` to the samples, and shoot again from
+  //! the limit surface of that fit (closer to the input than the base's limit surface, so fewer
+  //! wrong-sheet hits and a better spread of samples on thin parts). [0, 5].
+  int reshoot_passes = 2;
+  int reshoot_level = 2;  //!< level fitted for a reshoot pass; [0, L-2] (clamped to L-2)
+  AnalysisOptions analysis;
+  LevelErrors level_errors = LevelErrors::all;
+  //! Area samples per surface and direction for the level errors (plus all vertices for the max);
+  //! [1000, 1e8].
+  long error_samples = 30000;
+  //! Also measure the unfitted hierarchy (level j = the samples at its vertices, no fit), to show
+  //! the gain of the fit. Costs one more comparison per measured level.
+  bool compare_unfitted = false;
+  void validate() const;  //!< throws InvalidOptions naming the field, value and rule
+};
+
+//! Both directions of a Metro comparison, absolute units (see compare.hpp).
+struct LevelError {
+  double mean_to_input = 0, rms_to_input = 0, max_to_input = 0;        //!< remesh -> input
+  double mean_from_input = 0, rms_from_input = 0, max_from_input = 0;  //!< input -> remesh
+  double hausdorff = 0;
+  bool measured = false;
+};
+
+struct LevelStats {
+  int level = 0;
+  int num_vertices = 0;
+  int num_faces = 0;
+  LevelError limit;           //!< limit surface of the fitted level j vs the input
+  LevelError limit_unfitted;  //!< the same without the fit (compare_unfitted)
+  double fit_rms_residual = 0;  //!< RMS of p^{L-1} - S_j p^j (analysis), absolute
+};
+
+struct ConvertReport {
+  std::string input_name;
+  int input_vertices = 0, input_faces = 0;
+  bool input_has_colors = false;
+  double diagonal = 0;  //!< input bounding-box diagonal: the unit of every percentage
+  std::string domain;   //!< "simplify"
+  int base_faces_requested = 0;
+  int base_vertices = 0, base_faces = 0;
+  double base_interpolation_residual = 0;  //!< max |b - Lim(p)| after the iterations, absolute
+  int num_levels = 0;
+  domain::SimplifyReport simplify;
+  ResampleReport resample;          //!< the last resampling pass
+  ResampleReport resample_first;    //!< the first pass (from the base's limit surface)
+  AnalysisReport analysis;
+  std::vector<LevelStats> levels;
+  LevelError finest_control;  //!< the finest control mesh (the remesh itself) vs the input
+  double max_sample_distance = 0;  //!< largest distance of a non-fallback sample to the input
+  // Per-stage wall times, seconds.
+  double base_seconds = 0, refine_seconds = 0, query_seconds = 0, resample_seconds = 0,
+         analysis_seconds = 0, error_seconds = 0, seconds = 0;
+  std::vector<std::string> warnings;  //!< all stages' warnings
+  std::string brief() const;
+  std::string to_json() const;  //!< machine-readable report (docs/convert.md lists the keys)
+};
+
+struct ConvertResult {
+  Hierarchy hierarchy;      //!< colours set when the input had colours
+  ResampleResult samples;   //!< the finest-level samples and what happened to each
+};
+
+//! Converts `input` (a validated mesh: load_mesh) into an L-level Loop hierarchy.
+//! \throw InvalidOptions for bad options, InvalidInput for an empty input or a base domain the
+//!        Loop refiner rejects, ProcessingError / SolverFailure when a stage fails.
+ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& options = {},
+                      ConvertReport* report = nullptr);
+
+//! The automatic base size of ConvertOptions::base_faces for an input of `input_faces` faces.
+int automatic_base_faces(int input_faces, int num_levels);
+
+//! Limit surface of level `level` of `control` sampled at the finest level's vertices, as a mesh
+//! on the finest connectivity (used for the level errors and the tests).
+domain::TriMesh level_limit_mesh(const LoopRefiner& refiner, int level,
+                                 const Eigen::MatrixX3d& control);
+
+}  // namespace semireg::multires

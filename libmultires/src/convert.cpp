@@ -1,0 +1,317 @@
+// The conversion pipeline: base domain, refinement, resampling, analysis, level errors.
+#include "semireg/multires/convert.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/progress.hpp"
+#include "semireg/domain/surface_query.hpp"
+
+namespace semireg::multires {
+namespace {
+
+LevelError to_level_error(const domain::CompareResult& c) {
+  LevelError e;
+  e.mean_to_input = c.test_to_reference.mean;
+  e.rms_to_input = c.test_to_reference.rms;
+  e.max_to_input = c.test_to_reference.max;
+  e.mean_from_input = c.reference_to_test.mean;
+  e.rms_from_input = c.reference_to_test.rms;
+  e.max_from_input = c.reference_to_test.max;
+  e.hausdorff = c.hausdorff;
+  e.measured = true;
+  return e;
+}
+
+nlohmann::json error_json(const LevelError& e, double diag) {
+  if (!e.measured) return nullptr;
+  auto pct = [diag](double d) { return diag > 0 ? 100.0 * d / diag : 0.0; };
+  nlohmann::json j;
+  j["remesh_to_input"] = {{"mean", e.mean_to_input},
+                          {"rms", e.rms_to_input},
+                          {"max", e.max_to_input},
+                          {"mean_percent", pct(e.mean_to_input)},
+                          {"rms_percent", pct(e.rms_to_input)},
+                          {"max_percent", pct(e.max_to_input)}};
+  j["input_to_remesh"] = {{"mean", e.mean_from_input},
+                          {"rms", e.rms_from_input},
+                          {"max", e.max_from_input},
+                          {"mean_percent", pct(e.mean_from_input)},
+                          {"rms_percent", pct(e.rms_from_input)},
+                          {"max_percent", pct(e.max_from_input)}};
+  j["hausdorff"] = e.hausdorff;
+  j["hausdorff_percent"] = pct(e.hausdorff);
+  return j;
+}
+
+Eigen::MatrixX3d to_matrix(const std::vector<domain::Vec3>& p) {
+  Eigen::MatrixX3d m(static_cast<Eigen::Index>(p.size()), 3);
+  for (size_t i = 0; i < p.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = p[i].transpose();
+  return m;
+}
+
+}  // namespace
+
+void ConvertOptions::validate() const {
+  auto fail = [](const char* field, double value, const char* rule) {
+    std::ostringstream s;
+    s << "convert: option " << field << " = " << value << " breaks the rule " << rule;
+    throw InvalidOptions(s.str());
+  };
+  if (num_levels < 1 || num_levels > 10) fail("num_levels", num_levels, "[1, 10]");
+  if (base_faces < 0 || (base_faces > 0 && base_faces < 4))
+    fail("base_faces", base_faces, "0 (automatic) or >= 4");
+  if (base_interpolation_iterations < 0 || base_interpolation_iterations > 1000)
+    fail("base_interpolation_iterations", base_interpolation_iterations, "[0, 1000]");
+  if (reshoot_passes < 0 || reshoot_passes > 5) fail("reshoot_passes", reshoot_passes, "[0, 5]");
+  if (reshoot_level < 0) fail("reshoot_level", reshoot_level, ">= 0");
+  if (error_samples < 1000 || error_samples > 100000000)
+    fail("error_samples", static_cast<double>(error_samples), "[1000, 1e8]");
+  domain::SimplifyOptions s = simplify;
+  s.target_faces = std::max(4, s.target_faces);
+  s.validate();
+  resample.validate();
+  analysis.validate();
+}
+
+int automatic_base_faces(int input_faces, int num_levels) {
+  const double finest_factor = std::pow(4.0, std::max(0, num_levels - 1));
+  const double n = std::round(3.5 * static_cast<double>(input_faces) / finest_factor);
+  return static_cast<int>(std::clamp(n, 20.0, 20000.0));
+}
+
+domain::TriMesh level_limit_mesh(const LoopRefiner& refiner, int level,
+                                 const Eigen::MatrixX3d& control) {
+  const int finest = refiner.finest_level();
+  Eigen::MatrixX3d fine = refiner.refine_to(level, finest, control);
+  Eigen::MatrixX3d pos;
+  refiner.limit(fine, &pos, nullptr);
+  return refiner.mesh(finest, pos);
+}
+
+std::string ConvertReport::brief() const {
+  char buf[512];
+  double h = levels.empty() || !levels.back().limit.measured ? -1.0 : levels.back().limit.hausdorff;
+  std::snprintf(buf, sizeof buf,
+                "convert: %d faces -> base %d faces, %d levels, %d samples (%d guards, %d "
+                "fallbacks), finest limit Hausdorff %.4g %% of the diagonal, %.2f s",
+                input_faces, base_faces, num_levels, resample.num_samples, resample.num_guards(),
+                resample.num_fallbacks(), h >= 0 && diagonal > 0 ? 100.0 * h / diagonal : -1.0,
+                seconds);
+  return buf;
+}
+
+std::string ConvertReport::to_json() const {
+  nlohmann::json j;
+  j["input"] = {{"name", input_name},
+                {"vertices", input_vertices},
+                {"faces", input_faces},
+                {"has_colors", input_has_colors},
+                {"diagonal", diagonal}};
+  j["base"] = {{"domain", domain},
+               {"faces_requested", base_faces_requested},
+               {"faces", base_faces},
+               {"vertices", base_vertices},
+               {"interpolation_residual", base_interpolation_residual},
+               {"simplify",
+                {{"collapses", simplify.num_collapses},
+                 {"relaxations", simplify.num_relaxations},
+                 {"min_angle_deg", simplify.min_angle_deg},
+                 {"mean_min_angle_deg", simplify.mean_min_angle_deg},
+                 {"euler_characteristic", simplify.euler_characteristic_out},
+                 {"boundary_loops", simplify.boundary_loops_out}}}};
+  j["num_levels"] = num_levels;
+  j["resample_first_pass"] = {{"hits", resample_first.num_hits},
+                              {"guards", resample_first.num_guards()},
+                              {"fallbacks", resample_first.num_fallbacks()},
+                              {"mean_shift", resample_first.mean_shift}};
+  j["resample"] = {{"samples", resample.num_samples},
+                   {"hits", resample.num_hits},
+                   {"guards",
+                    {{"total", resample.num_guards()},
+                     {"wrong_sheet_far", resample.num_wrong_sheet_far},
+                     {"wrong_sheet_facing", resample.num_wrong_sheet_facing},
+                     {"no_normal", resample.num_no_normal}}},
+                   {"fallbacks",
+                    {{"total", resample.num_fallbacks()},
+                     {"plane", resample.num_plane_fallbacks},
+                     {"closest_point", resample.num_closest_fallbacks}}},
+                   {"max_plane_offset", resample.max_plane_offset},
+                   {"max_sample_distance_non_fallback", max_sample_distance},
+                   {"mean_shift", resample.mean_shift},
+                   {"max_shift", resample.max_shift},
+                   {"colors_transferred", resample.colors_transferred}};
+  j["analysis"] = {{"solver", analysis.solver},
+                   {"seconds", analysis.seconds},
+                   {"matrix_seconds", analysis.matrix_seconds},
+                   {"level_seconds", analysis.level_seconds}};
+  nlohmann::json lv = nlohmann::json::array();
+  for (const LevelStats& s : levels) {
+    nlohmann::json l;
+    l["level"] = s.level;
+    l["vertices"] = s.num_vertices;
+    l["faces"] = s.num_faces;
+    l["fit_rms_residual"] = s.fit_rms_residual;
+    l["limit_error"] = error_json(s.limit, diagonal);
+    if (s.limit_unfitted.measured) l["limit_error_unfitted"] = error_json(s.limit_unfitted, diagonal);
+    lv.push_back(l);
+  }
+  j["levels"] = lv;
+  j["finest_control_error"] = error_json(finest_control, diagonal);
+  j["seconds"] = {{"base", base_seconds},       {"refine", refine_seconds},
+                  {"query", query_seconds},     {"resample", resample_seconds},
+                  {"analysis", analysis_seconds}, {"errors", error_seconds},
+                  {"total", seconds}};
+  j["warnings"] = warnings;
+  return j.dump(2);
+}
+
+ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& options,
+                      ConvertReport* report) {
+  Timer total;
+  options.validate();
+  if (input.faces.empty()) throw InvalidInput("convert: the input mesh has no faces");
+  ConvertReport rep;
+  rep.input_vertices = input.num_vertices();
+  rep.input_faces = input.num_faces();
+  rep.input_has_colors = input.has_colors();
+  rep.diagonal = domain::bbox_diagonal(input);
+  rep.num_levels = options.num_levels;
+  const int L = options.num_levels;
+
+  // 1. Base domain. The decomposition plugs in here as another BaseDomain case.
+  Timer t;
+  domain::TriMesh base;
+  switch (options.domain) {
+    case BaseDomain::simplify: {
+      rep.domain = "simplify";
+      domain::SimplifyOptions so = options.simplify;
+      so.target_faces = options.base_faces > 0 ? options.base_faces
+                                                : automatic_base_faces(input.num_faces(), L);
+      rep.base_faces_requested = so.target_faces;
+      progress("convert", "base domain: simplifying " + std::to_string(input.num_faces()) +
+                              " faces to " + std::to_string(so.target_faces));
+      base = domain::simplify_mesh(input, so, &rep.simplify);
+      for (const auto& w : rep.simplify.warnings) rep.warnings.push_back(w);
+      break;
+    }
+  }
+  base.colors.clear();
+  rep.base_faces = base.num_faces();
+  rep.base_vertices = base.num_vertices();
+  rep.base_seconds = t.seconds();
+
+  // 2. Refinement and the smooth domain K^{L-1}: limit positions and normals.
+  t = Timer();
+  progress("convert", "Loop refinement to level " + std::to_string(L - 1));
+  LoopOptions lo;
+  lo.num_levels = L;
+  auto refiner = std::make_shared<const LoopRefiner>(base, lo);
+  Eigen::MatrixX3d base_pos = to_matrix(base.positions);
+  if (options.base_interpolation_iterations > 0) {
+    const Eigen::MatrixX3d target = base_pos;
+    const double tol = 1e-9 * rep.diagonal;
+    Eigen::MatrixX3d lim;
+    for (int it = 0; it < options.base_interpolation_iterations; ++it) {
+      refiner->limit_at(0, base_pos, &lim, nullptr);
+      const Eigen::MatrixX3d r = target - lim;
+      rep.base_interpolation_residual = r.rowwise().norm().maxCoeff();
+      if (rep.base_interpolation_residual <= tol) break;
+      base_pos += r;
+    }
+    if (!base_pos.allFinite()) throw ProcessingError("convert: base interpolation diverged");
+    for (int v = 0; v < base.num_vertices(); ++v) base.positions[static_cast<size_t>(v)] = base_pos.row(v).transpose();
+  }
+  Eigen::MatrixX3d lim_pos, lim_nrm;
+  refiner->limit(refiner->refine_to(0, L - 1, base_pos), &lim_pos, &lim_nrm);
+  rep.refine_seconds = t.seconds();
+
+  // 3. Resampling the input.
+  t = Timer();
+  domain::SurfaceQuery query(input);
+  rep.query_seconds = t.seconds();
+  t = Timer();
+  progress("convert", "resampling " + std::to_string(lim_pos.rows()) + " samples");
+  ConvertResult result;
+  result.samples = resample(input, query, lim_pos, lim_nrm, options.resample, &rep.resample);
+  rep.resample_first = rep.resample;
+  const int reshoot_level = std::min(options.reshoot_level, L - 2);
+  for (int pass = 0; pass < options.reshoot_passes && reshoot_level >= 0; ++pass) {
+    progress("convert", "reshooting from the limit surface of a level-" +
+                            std::to_string(reshoot_level) + " fit");
+    Eigen::MatrixX3d fit = fit_level(*refiner, reshoot_level, result.samples.positions, options.analysis);
+    refiner->limit(refiner->refine_to(reshoot_level, L - 1, fit), &lim_pos, &lim_nrm);
+    result.samples = resample(input, query, lim_pos, lim_nrm, options.resample, &rep.resample);
+  }
+  for (const auto& w : rep.resample.warnings) rep.warnings.push_back(w);
+  rep.resample_seconds = t.seconds();
+
+  // 4. Analysis.
+  t = Timer();
+  progress("convert", "analysis (" + std::string(options.analysis.robust ? "robust " : "") +
+                          "least-squares fit of " + std::to_string(L - 1) + " levels)");
+  result.hierarchy = build_hierarchy_from_samples(refiner, base, result.samples.positions,
+                                                  options.analysis, &rep.analysis);
+  result.hierarchy.colors = result.samples.colors;
+  for (const auto& w : rep.analysis.warnings) rep.warnings.push_back(w);
+  rep.analysis_seconds = t.seconds();
+
+  // 5. Level statistics and errors.
+  t = Timer();
+  const Hierarchy& h = result.hierarchy;
+  for (int j = 0; j < L; ++j) {
+    LevelStats s;
+    s.level = j;
+    s.num_vertices = refiner->num_vertices(j);
+    s.num_faces = refiner->num_faces(j);
+    if (j < static_cast<int>(rep.analysis.rms_residual.size()))
+      s.fit_rms_residual = rep.analysis.rms_residual[static_cast<size_t>(j)];
+    rep.levels.push_back(s);
+  }
+  if (options.level_errors != LevelErrors::none) {
+    domain::CompareOptions co;
+    co.samples_per_face = 0;
+    co.min_samples = options.error_samples;
+    co.include_vertices = true;
+    const int first = options.level_errors == LevelErrors::all ? 0 : L - 1;
+    for (int j = first; j < L; ++j) {
+      progress("convert", "error of level " + std::to_string(j));
+      domain::TriMesh lim = level_limit_mesh(*refiner, j, h.control[static_cast<size_t>(j)]);
+      rep.levels[static_cast<size_t>(j)].limit =
+          to_level_error(domain::compare_meshes(input, query, lim, co));
+      if (options.compare_unfitted && j < L - 1) {
+        // Unfitted: level j keeps the samples at its own vertices (parents keep their indices).
+        Eigen::MatrixX3d sub = h.finest().topRows(refiner->num_vertices(j));
+        domain::TriMesh lim_u = level_limit_mesh(*refiner, j, sub);
+        rep.levels[static_cast<size_t>(j)].limit_unfitted =
+            to_level_error(domain::compare_meshes(input, query, lim_u, co));
+      } else if (options.compare_unfitted) {
+        rep.levels[static_cast<size_t>(j)].limit_unfitted = rep.levels[static_cast<size_t>(j)].limit;
+      }
+    }
+    domain::TriMesh remesh = refiner->mesh(L - 1, h.finest());
+    rep.finest_control = to_level_error(domain::compare_meshes(input, query, remesh, co));
+    // Independent check that the samples lie on the input (hits and guards; fallbacks may not).
+    std::vector<domain::Vec3> pts;
+    pts.reserve(static_cast<size_t>(h.finest().rows()));
+    for (Eigen::Index i = 0; i < h.finest().rows(); ++i) {
+      SampleKind k = result.samples.kinds[static_cast<size_t>(i)];
+      if (k != SampleKind::kPlaneFallback && k != SampleKind::kClosestFallback)
+        pts.push_back(h.finest().row(i).transpose());
+    }
+    for (double d : query.distances(pts)) rep.max_sample_distance = std::max(rep.max_sample_distance, d);
+  }
+  rep.error_seconds = t.seconds();
+  rep.seconds = total.seconds();
+  progress("convert", rep.brief());
+  if (report) *report = rep;
+  return result;
+}
+
+}  // namespace semireg::multires

@@ -1,0 +1,95 @@
+// The conversion pipeline: level counts, samples on the surface, approximation error, report.
+// The bunny quality check of issue 4 is convert_quality_test.cpp (label slow).
+#include "semireg/multires/convert.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/surface_query.hpp"
+#include "semireg/domain/topology.hpp"
+#include "semireg/domain/validate.hpp"
+#include "support/paths.hpp"
+
+namespace semireg::multires {
+namespace {
+
+using domain::TriMesh;
+using domain::Vec3;
+
+constexpr double kOnSurface = 1e-6;  // samples vs input, relative to the diagonal
+
+bool is_fallback(SampleKind k) {
+  return k == SampleKind::kPlaneFallback || k == SampleKind::kClosestFallback;
+}
+
+// Largest distance of a non-fallback finest-level vertex to the input, relative.
+double max_sample_distance(const TriMesh& input, const ConvertResult& r) {
+  domain::SurfaceQuery q(input);
+  double mx = 0.0;
+  const Eigen::MatrixX3d& fin = r.hierarchy.finest();
+  for (Eigen::Index i = 0; i < fin.rows(); ++i) {
+    if (is_fallback(r.samples.kinds[static_cast<size_t>(i)])) continue;
+    mx = std::max(mx, q.closest_point(fin.row(i).transpose()).distance);
+  }
+  return mx / domain::bbox_diagonal(input);
+}
+
+TEST(Convert, DefaultsAreValid) { EXPECT_NO_THROW(ConvertOptions{}.validate()); }
+
+TEST(Convert, BadOptions) {
+  ConvertOptions o;
+  o.num_levels = 0;
+  EXPECT_THROW(o.validate(), InvalidOptions);
+  o = {};
+  o.base_faces = 2;
+  EXPECT_THROW(o.validate(), InvalidOptions);
+  EXPECT_THROW(convert(TriMesh{}), InvalidInput);
+}
+
+TEST(Convert, AutomaticBaseSize) {
+  EXPECT_EQ(automatic_base_faces(75408, 6), 258);
+  EXPECT_EQ(automatic_base_faces(100, 6), 20);
+  EXPECT_EQ(automatic_base_faces(4608, 4), 252);
+}
+
+TEST(Convert, MushroomQuick) {
+  TriMesh input = domain::load_mesh(test::mesh_path("mushroom.off"));
+  ConvertOptions o;
+  o.num_levels = 4;
+  o.base_faces = 120;
+  o.error_samples = 20000;
+  ConvertReport rep;
+  ConvertResult r = convert(input, o, &rep);
+  const Hierarchy& h = r.hierarchy;
+  ASSERT_EQ(h.num_levels, 4);
+  EXPECT_LE(rep.base_faces, 120);
+  EXPECT_EQ(rep.levels.size(), 4u);
+  const domain::Topology ti = domain::analyze_topology(input);
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_EQ(rep.levels[j].num_faces, rep.base_faces << (2 * j));
+    domain::Topology tj = domain::analyze_topology(h.level_mesh(j));
+    EXPECT_EQ(tj.euler_characteristic, ti.euler_characteristic) << j;
+    EXPECT_EQ(tj.num_boundary_loops, ti.num_boundary_loops) << j;
+    EXPECT_TRUE(rep.levels[j].limit.measured);
+  }
+  EXPECT_EQ(rep.resample.num_samples, h.finest().rows());
+  EXPECT_LE(max_sample_distance(input, r), kOnSurface);
+  EXPECT_LE(rep.max_sample_distance / rep.diagonal, kOnSurface);
+  // A fine enough hierarchy approximates the input: finest limit surface within 1 % (Hausdorff).
+  EXPECT_LT(rep.levels.back().limit.hausdorff / rep.diagonal, 0.01);
+  // Coarser levels are (weakly) worse than the finest.
+  EXPECT_GE(rep.levels[0].limit.rms_to_input, rep.levels.back().limit.rms_to_input);
+  // The report is valid JSON with the documented keys.
+  nlohmann::json j = nlohmann::json::parse(rep.to_json());
+  EXPECT_EQ(j["levels"].size(), 4u);
+  EXPECT_EQ(j["base"]["faces"], rep.base_faces);
+  EXPECT_TRUE(j["levels"][3]["limit_error"]["remesh_to_input"].contains("mean"));
+  EXPECT_TRUE(j["seconds"].contains("analysis"));
+}
+
+}  // namespace
+}  // namespace semireg::multires

@@ -1,0 +1,92 @@
+// `semireg convert` end to end: output and report on a small mesh, exit codes, no partial files.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include "semireg/multires/hierarchy_io.hpp"
+#include "support/paths.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int run(const std::string& args) {
+  const std::string cmd = "'" + semireg::test::tool_path() + "' " + args + " 2>/dev/null";
+  int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+fs::path temp_dir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("semireg_convert_tool_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(ConvertTool, SmallMeshEndToEnd) {
+  fs::path d = temp_dir("ok");
+  fs::path out = d / "mushroom.smr", rep = d / "report.json";
+  ASSERT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
+                "' --levels 3 --base-faces 100 --report '" + rep.string() + "'"),
+            0);
+  ASSERT_TRUE(fs::exists(out));
+  ASSERT_TRUE(fs::exists(rep));
+  std::ifstream in(rep);
+  nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["num_levels"], 3);
+  EXPECT_LE(j["base"]["faces"].get<int>(), 100);
+  EXPECT_EQ(j["levels"].size(), 3u);
+  EXPECT_TRUE(j["levels"][0]["limit_error"].is_object());  // --report measures every level
+  EXPECT_TRUE(j.contains("validation"));
+  EXPECT_GT(j["resample"]["samples"].get<int>(), 0);
+  semireg::multires::Hierarchy h = semireg::multires::read_hierarchy(out.string());
+  EXPECT_EQ(h.num_levels, 3);
+  EXPECT_EQ(h.base.num_faces(), j["base"]["faces"].get<int>());
+  fs::remove_all(d);
+}
+
+TEST(ConvertTool, BadInputExitsWith3AndWritesNothing) {
+  fs::path d = temp_dir("bad");
+  fs::path bad = d / "broken.off", out = d / "out.smr", rep = d / "report.json";
+  {
+    std::ofstream f(bad);
+    f << "OFF\n3 1 0\n0 0 0\n1 0 0\n";  // truncated
+  }
+  EXPECT_EQ(run("convert '" + bad.string() + "' -o '" + out.string() + "' --report '" +
+                rep.string() + "'"),
+            3);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(rep));
+  EXPECT_EQ(run("convert '" + (d / "missing.off").string() + "' -o '" + out.string() + "'"), 3);
+  EXPECT_FALSE(fs::exists(out));
+  // No temporary files left behind either.
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(d)) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 1);  // broken.off only
+  fs::remove_all(d);
+}
+
+TEST(ConvertTool, BadOptionsExitWith2) {
+  fs::path d = temp_dir("opt");
+  fs::path out = d / "out.smr";
+  EXPECT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
+                "' --levels 0"),
+            2);
+  EXPECT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
+                "' --base-faces 2"),
+            2);
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(d);
+}
+
+}  // namespace

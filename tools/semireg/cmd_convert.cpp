@@ -1,0 +1,111 @@
+// semireg convert INPUT -o OUT.smr: mesh -> Loop multiresolution hierarchy (.smr).
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "semireg/domain/atomic_file.hpp"
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/progress.hpp"
+#include "semireg/domain/validate.hpp"
+#include "semireg/domain/version.hpp"
+#include "semireg/multires/convert.hpp"
+#include "semireg/multires/hierarchy_io.hpp"
+
+namespace semireg::tool {
+namespace {
+
+struct ConvertArgs {
+  std::string input;
+  std::string output;
+  std::string report;
+  int levels = 5;
+  std::string domain = "simplify";
+  int base_faces = 0;
+  bool robust = false;
+  std::string solver = "direct";
+  std::string errors;  // empty: "all" with --report, else "finest"
+  bool unfitted = false;
+};
+
+int run_convert(const ConvertArgs& a) {
+  Timer timer;
+  multires::ConvertOptions o;
+  o.num_levels = a.levels;
+  o.base_faces = a.base_faces;
+  o.domain = multires::BaseDomain::simplify;  // the only choice until the decomposition lands
+  o.analysis.robust = a.robust;
+  o.analysis.solver = a.solver == "ceres" ? multires::FitSolver::ceres : multires::FitSolver::direct;
+  const std::string errors = a.errors.empty() ? (a.report.empty() ? "finest" : "all") : a.errors;
+  o.level_errors = errors == "none"     ? multires::LevelErrors::none
+                   : errors == "finest" ? multires::LevelErrors::finest
+                                        : multires::LevelErrors::all;
+  o.compare_unfitted = a.unfitted;
+  o.validate();
+
+  progress("convert", "reading " + a.input);
+  domain::ValidationReport vrep;
+  domain::TriMesh input = domain::load_mesh(a.input, &vrep);
+  progress("convert", vrep.brief());
+
+  multires::ConvertReport rep;
+  rep.input_name = a.input;
+  multires::ConvertResult result = multires::convert(input, o, &rep);
+
+  nlohmann::json opts = {{"levels", a.levels},         {"domain", a.domain},
+                         {"base_faces", a.base_faces}, {"base_faces_used", rep.base_faces},
+                         {"robust", a.robust},         {"solver", a.solver}};
+  result.hierarchy.provenance.input_file = a.input;
+  result.hierarchy.provenance.input_hash = multires::hash_file(a.input);
+  result.hierarchy.provenance.version = version();
+  result.hierarchy.provenance.options_json = opts.dump();
+
+  progress("convert", "writing " + a.output);
+  multires::write_hierarchy(result.hierarchy, a.output);
+  if (!a.report.empty()) {
+    nlohmann::json j = nlohmann::json::parse(rep.to_json());
+    j["validation"] = nlohmann::json::parse(vrep.to_json());
+    j["options"] = opts;
+    j["output"] = a.output;
+    j["version"] = version();
+    j["seconds"]["tool_total"] = timer.seconds();
+    const std::string text = j.dump(2) + "\n";
+    write_file_atomically(a.report, [&](std::ostream& out) { out << text; });
+  }
+  for (const std::string& w : rep.warnings) progress("convert", "warning: " + w);
+  progress("convert", "done in " + std::to_string(timer.seconds()) + " s");
+  return kOk;
+}
+
+const Register reg(
+    "convert", "Convert a triangle mesh into a Loop multiresolution hierarchy (.smr)",
+    [](CLI::App& sub) -> Runner {
+      auto a = std::make_shared<ConvertArgs>();
+      sub.add_option("input", a->input, "Input mesh (OBJ, OFF, PLY, STL)")->required();
+      sub.add_option("-o,--output", a->output, "Output hierarchy file (.smr)")->required();
+      sub.add_option("--levels", a->levels, "Number of levels L (L-1 subdivision steps)")
+          ->check(CLI::Range(1, 10))
+          ->capture_default_str();
+      sub.add_option("--domain", a->domain, "Base domain: simplify (QEM)")
+          ->check(CLI::IsMember({"simplify"}))
+          ->capture_default_str();
+      sub.add_option("--base-faces", a->base_faces,
+                     "Base mesh faces for --domain simplify (0: about 3.5 x input faces / 4^(L-1))")
+          ->check(CLI::Range(0, 10000000))
+          ->capture_default_str();
+      sub.add_flag("--robust", a->robust, "Robust (Huber) least-squares fit (Ceres), for noisy scans");
+      sub.add_option("--solver", a->solver, "Fit solver: direct (CHOLMOD) or ceres")
+          ->check(CLI::IsMember({"direct", "ceres"}))
+          ->capture_default_str();
+      sub.add_option("--errors", a->errors,
+                     "Levels whose limit-surface error is measured: none, finest, all "
+                     "(default: all with --report, else finest)")
+          ->check(CLI::IsMember({"none", "finest", "all"}));
+      sub.add_flag("--unfitted", a->unfitted, "Also measure the errors without the fit");
+      sub.add_option("--report", a->report, "Write a JSON report to this file");
+      return [a] { return run_convert(*a); };
+    });
+
+}  // namespace
+}  // namespace semireg::tool
