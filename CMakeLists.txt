@@ -40,6 +40,9 @@ if(SEMIREG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+if(SEMIREG_FUZZ)
+  add_subdirectory(fuzz)  # libFuzzer targets for the readers (clang)
+endif()
 
 # Package config so another CMake project can find_package(semireg) and link semireg::multires.
 include(CMakePackageConfigHelpers)

@@ -10,3 +10,34 @@ labels=(-LE slow)
 
 bash "$here/scripts/setup.sh"
 ctest --test-dir "$here/build" "${labels[@]}" --output-on-failure -j"$(nproc)" --timeout 600
+
+# Sanitizers: the input/validation tests under AddressSanitizer + UndefinedBehaviorSanitizer.
+# Only one target (io_sanitize_test: the io/validate/topology tests compiled with the CGAL-free
+# SEMIREG_DOMAIN_IO_SOURCES), so this costs about a minute, not a second full build.
+asan="$here/build-asan"
+echo "test: sanitizer build of the io/validation tests in $asan" >&2
+cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEMIREG_SANITIZE=ON >&2
+cmake --build "$asan" --target io_sanitize_test -j"$(nproc)" >&2
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  "$asan/tests/io_sanitize_test" --gtest_brief=1
+
+# Fuzzing: one libFuzzer target per reader, ~15 s each on the seed corpus in fuzz/corpus/.
+# Needs clang and libclang-rt-14-dev (setup.sh installs both); skipped with a note otherwise.
+if command -v clang++ >/dev/null 2>&1 && ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
+  fuzz="$here/build-fuzz"
+  echo "test: fuzzing the readers (build in $fuzz)" >&2
+  CC=clang CXX=clang++ cmake -S "$here" -B "$fuzz" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DSEMIREG_FUZZ=ON -DSEMIREG_BUILD_TESTS=OFF >&2
+  cmake --build "$fuzz" --target fuzz_off fuzz_obj fuzz_ply fuzz_stl -j"$(nproc)" >&2
+  for fmt in off obj ply stl; do
+    work="$fuzz/corpus/$fmt"
+    mkdir -p "$work"
+    # New inputs go to $work; the checked-in seeds stay read-only. A crash stops the script.
+    "$fuzz/fuzz/fuzz_$fmt" -max_total_time="${SEMIREG_FUZZ_SECONDS:-15}" -max_len=65536 -rss_limit_mb=2048 \
+      -timeout=10 -artifact_prefix="$fuzz/crash-$fmt-" -print_final_stats=0 "$work" "$here/fuzz/corpus/$fmt" \
+      2>"$fuzz/fuzz_$fmt.log" || { tail -50 "$fuzz/fuzz_$fmt.log" >&2; echo "test: fuzz_$fmt FAILED" >&2; exit 1; }
+    echo "test: fuzz_$fmt ok ($(grep -o 'Done [0-9]* runs in [0-9]* second(s)' "$fuzz/fuzz_$fmt.log" | tail -1))" >&2
+  done
+else
+  echo "test: clang/libFuzzer not found, fuzzing skipped" >&2
+fi

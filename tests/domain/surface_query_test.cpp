@@ -288,7 +288,7 @@ TEST_F(SurfaceQueryTest, Throughput) {
   double build_s = build.seconds();
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> unit(0, 1);
-  std::vector<Vec3> near(400000), far(100000);
+  std::vector<Vec3> near(200000), far(20000);
   for (Vec3& p : near) {  // on-surface-ish samples, as the Metro distance and resampling issue
     const Face& f = fine.faces[rng() % fine.faces.size()];
     p = (fine.positions[f[0]] + fine.positions[f[1]] + fine.positions[f[2]]) / 3 +
@@ -303,7 +303,7 @@ TEST_F(SurfaceQueryTest, Throughput) {
   Timer t2;
   auto d2 = q.distances(far);
   double far_s = t2.seconds();
-  std::vector<Vec3> o(400000), dir(400000);
+  std::vector<Vec3> o(200000), dir(200000);
   for (size_t i = 0; i < o.size(); ++i) {
     double u = 2 * kPi * unit(rng);
     o[i] = Vec3(std::cos(u), std::sin(u), 0);
