@@ -165,7 +165,7 @@ InverseMap::InverseMap(const CutMesh& cut, const Parameterization& param) {
 
 int InverseMap::num_faces() const { return static_cast<int>(impl_->faces.size()); }
 
-bool InverseMap::locate_inside(const Vec2& p, SurfacePoint* out) const {
+bool InverseMap::locate_inside(const Vec2& p, CutSurfacePoint* out) const {
   const Impl& im = *impl_;
   const Grid& g = im.tri_grid;
   const double slack = 1e-12;
@@ -238,8 +238,8 @@ Vec2 InverseMap::closest_boundary_point(const Vec2& p, int* edge, double* t) con
   return best_q;
 }
 
-SurfacePoint InverseMap::locate(const Vec2& uv) const {
-  SurfacePoint sp;
+CutSurfacePoint InverseMap::locate(const Vec2& uv) const {
+  CutSurfacePoint sp;
   if (locate_inside(uv, &sp)) return sp;
   const Impl& im = *impl_;
   // pi: the closest point of dD, then onto M1 along that boundary edge.
@@ -258,9 +258,9 @@ SurfacePoint InverseMap::locate(const Vec2& uv) const {
   return sp;
 }
 
-SurfacePoint InverseMap::locate_pixel(const ShapeImage& image, int x, int y) const {
+CutSurfacePoint InverseMap::locate_pixel(const ShapeImage& image, int x, int y) const {
   const int idx = image.index(x, y);
-  SurfacePoint sp;
+  CutSurfacePoint sp;
   sp.face = image.face[idx];
   const auto& b = image.bary[idx];
   sp.bary = Vec3(1.0 - b[0] - b[1], b[0], b[1]);
@@ -270,7 +270,7 @@ SurfacePoint InverseMap::locate_pixel(const ShapeImage& image, int x, int y) con
 
 Vec2 InverseMap::uv_of_vertex(int cut_vertex) const { return impl_->uv[cut_vertex]; }
 
-Vec2 InverseMap::uv_of(const SurfacePoint& point) const {
+Vec2 InverseMap::uv_of(const CutSurfacePoint& point) const {
   const Face& t = impl_->faces[point.face];
   return point.bary[0] * impl_->uv[t[0]] + point.bary[1] * impl_->uv[t[1]] +
          point.bary[2] * impl_->uv[t[2]];
@@ -455,7 +455,7 @@ ShapeImage render_shape_image(const CutMesh& cut, const Parameterization& param,
   tbb::parallel_for(tbb::blocked_range<int>(0, img.height), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y)
       for (int x = 0; x < img.width; ++x) {
-        SurfacePoint sp;
+        CutSurfacePoint sp;
         if (!map.locate_inside(img.pixel_center(x, y), &sp)) continue;
         const int idx = img.index(x, y);
         img.face[idx] = sp.face;

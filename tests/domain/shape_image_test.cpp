@@ -60,9 +60,9 @@ TEST(ShapeImage, p_of_p_inverse_is_identity_on_pixel_centres) {
     for (int x = 0; x < img.width; ++x) {
       if (img.is_background(x, y)) continue;
       ++n;
-      const SurfacePoint sp = map.locate_pixel(img, x, y);
+      const CutSurfacePoint sp = map.locate_pixel(img, x, y);
       ASSERT_LT((map.uv_of(sp) - img.pixel_center(x, y)).norm(), kUvTol) << x << "," << y;
-      const SurfacePoint direct = map.locate(img.pixel_center(x, y));
+      const CutSurfacePoint direct = map.locate(img.pixel_center(x, y));
       EXPECT_FALSE(direct.on_boundary_map);
       EXPECT_LT((direct.position - sp.position).norm(), 1e-5 * bbox_diagonal(f.input));
     }
@@ -74,7 +74,7 @@ TEST(ShapeImage, p_inverse_of_p_is_identity_on_vertices) {
     const InverseMap map(f->cut, f->param);
     const double tol = kPositionTol * bbox_diagonal(f->input);
     for (int v = 0; v < f->cut.mesh.num_vertices(); ++v) {
-      const SurfacePoint sp = map.locate(map.uv_of_vertex(v));
+      const CutSurfacePoint sp = map.locate(map.uv_of_vertex(v));
       ASSERT_GE(sp.face, 0);
       ASSERT_LT((sp.position - f->cut.mesh.positions[v]).norm(), tol) << "vertex " << v;
       EXPECT_LT((map.uv_of(sp) - f->param.uv[v]).norm(), 1e-12);
@@ -90,7 +90,7 @@ TEST(ShapeImage, outside_points_use_the_closest_boundary_point) {
   int outside = 0;
   for (int i = 0; i < 2000; ++i) {
     const Vec2 q(coord(rng), coord(rng));
-    const SurfacePoint sp = map.locate(q);
+    const CutSurfacePoint sp = map.locate(q);
     if (!sp.on_boundary_map) continue;
     ++outside;
     // brute force closest point on the boundary polygon

@@ -73,7 +73,7 @@ std::vector<Vec3> cut_vertex_normals(const CutMesh& cut);
 std::vector<double> cut_vertex_mean_curvature(const CutMesh& cut);
 
 //! A point of M1: a face and barycentric weights of its three vertices, and the 3D position.
-struct SurfacePoint {
+struct CutSurfacePoint {
   int face = -1;                //!< face of M1
   Vec3 bary = Vec3::Zero();     //!< weights of mesh.faces[face][0..2], sum 1
   Vec3 position = Vec3::Zero(); //!< 3D position on M1
@@ -91,19 +91,19 @@ class InverseMap {
   //! p^-1(uv): the face containing uv (barycentric tolerance 1e-9) or, if none, the boundary
   //! map pi: the closest point on the boundary polygon dD, mapped to M1 along that edge.
   //! O(1) on average.
-  SurfacePoint locate(const Vec2& uv) const;
+  CutSurfacePoint locate(const Vec2& uv) const;
   //! Only the point-location part: false (and `out` untouched) if uv is in no triangle.
-  bool locate_inside(const Vec2& uv, SurfacePoint* out) const;
+  bool locate_inside(const Vec2& uv, CutSurfacePoint* out) const;
   //! The closest point of dD to uv: boundary edge index i (joining boundary[i], boundary[i+1])
   //! and the parameter t in [0, 1] along it. O(1) on average.
   Vec2 closest_boundary_point(const Vec2& uv, int* edge = nullptr, double* t = nullptr) const;
   //! O(1) lookup through the shape image's face/bary buffer. \pre pixel is not background.
-  SurfacePoint locate_pixel(const ShapeImage& image, int x, int y) const;
+  CutSurfacePoint locate_pixel(const ShapeImage& image, int x, int y) const;
 
   //! p(v) for a cut vertex.
   Vec2 uv_of_vertex(int cut_vertex) const;
   //! p of a surface point (barycentric interpolation of the face's uv).
-  Vec2 uv_of(const SurfacePoint& point) const;
+  Vec2 uv_of(const CutSurfacePoint& point) const;
   //! 3D position of face f at barycentrics b.
   Vec3 position(int face, const Vec3& bary) const;
 
