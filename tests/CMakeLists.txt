@@ -9,6 +9,7 @@ add_library(semireg_test_support STATIC
   support/paths.cpp
   support/shapes.cpp
   support/mesh_catalog.cpp
+  support/tool_run.cpp
 )
 target_include_directories(semireg_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(semireg_test_support PUBLIC semireg::domain GTest::gtest)

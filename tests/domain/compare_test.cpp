@@ -16,6 +16,7 @@
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/surface_query.hpp"
 #include "support/paths.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::domain {
 namespace {
@@ -69,37 +70,7 @@ TriMesh grid_patch(int n, double size) {
   return m;
 }
 
-// Icosahedron subdivided `levels` times (each face into 4), vertices projected to the sphere.
-TriMesh icosphere(int levels, double radius) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  TriMesh m;
-  m.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  m.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-             {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-             {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      m.positions.push_back((m.positions[a] + m.positions[b]) / 2);
-      return mid[key] = m.num_vertices() - 1;
-    };
-    std::vector<Face> next;
-    for (const Face& f : m.faces) {
-      int ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
-      next.push_back({f[0], ab, ca});
-      next.push_back({ab, f[1], bc});
-      next.push_back({ca, bc, f[2]});
-      next.push_back({ab, bc, ca});
-    }
-    m.faces = next;
-  }
-  for (Vec3& p : m.positions) p = p.normalized() * radius;
-  return m;
-}
+using test::icosphere;
 
 class CompareTest : public ::testing::Test {
  protected:

@@ -16,54 +16,18 @@
 #include <nlohmann/json.hpp>
 
 #include "support/paths.hpp"
+#include "support/temp_dir.hpp"
+#include "support/tool_run.hpp"
 
 namespace semireg::test {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct ToolRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 class CompareToolTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string tmpl = (fs::temp_directory_path() / "semireg_compare_XXXXXX").string();
-    ASSERT_NE(mkdtemp(tmpl.data()), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  ToolRun run(const std::string& args) const {
-    const std::string out = path("stdout.txt"), err = path("stderr.txt");
-    const std::string cmd = quote(tool_path()) + " -q compare " + args + " >" + quote(out) +
-                            " 2>" + quote(err);
-    const int status = std::system(cmd.c_str());
-    ToolRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
+  std::string path(const std::string& name) const { return dir_.path(name); }
+  ToolRun run(const std::string& args) const { return run_tool(dir_, "-q compare " + args); }
 
   // mushroom.off translated by `fraction` of its bounding-box diagonal along (1, 2, -1).
   std::string translated_mushroom(double fraction) const {
@@ -94,11 +58,11 @@ class CompareToolTest : public ::testing::Test {
     return out_path;
   }
 
-  fs::path dir_;
+  TempDir dir_;
 };
 
 TEST_F(CompareToolTest, SelfCompareJsonIsZero) {
-  const std::string m = quote(mesh_path("mushroom.off"));
+  const std::string m = shell_quote(mesh_path("mushroom.off"));
   ToolRun r = run(m + " " + m + " --json --samples 20000");
   ASSERT_EQ(r.code, 0) << r.err;
   nlohmann::json j = nlohmann::json::parse(r.out);
@@ -112,7 +76,7 @@ TEST_F(CompareToolTest, SelfCompareJsonIsZero) {
 
 TEST_F(CompareToolTest, MovedMushroomIsOnePercent) {
   const std::string moved = translated_mushroom(0.01);
-  ToolRun r = run(quote(mesh_path("mushroom.off")) + " " + quote(moved) + " --json --seed 7");
+  ToolRun r = run(shell_quote(mesh_path("mushroom.off")) + " " + shell_quote(moved) + " --json --seed 7");
   ASSERT_EQ(r.code, 0) << r.err;
   nlohmann::json j = nlohmann::json::parse(r.out);
   // The translated copy's Hausdorff distance is the translation, attained at a vertex; the
@@ -120,11 +84,11 @@ TEST_F(CompareToolTest, MovedMushroomIsOnePercent) {
   EXPECT_NEAR(j["hausdorff_percent"].get<double>(), 1.0, 1e-9);
   EXPECT_GT(j["psnr_db"].get<double>(), 0.0);
   // Same seed, same numbers; the table mode prints them too.
-  ToolRun again = run(quote(mesh_path("mushroom.off")) + " " + quote(moved) + " --json --seed 7");
+  ToolRun again = run(shell_quote(mesh_path("mushroom.off")) + " " + shell_quote(moved) + " --json --seed 7");
   nlohmann::json k = nlohmann::json::parse(again.out);
   EXPECT_EQ(j["reference_to_test"]["mean"], k["reference_to_test"]["mean"]);
   EXPECT_EQ(j["test_to_reference"]["rms"], k["test_to_reference"]["rms"]);
-  ToolRun table = run(quote(mesh_path("mushroom.off")) + " " + quote(moved));
+  ToolRun table = run(shell_quote(mesh_path("mushroom.off")) + " " + shell_quote(moved));
   ASSERT_EQ(table.code, 0) << table.err;
   EXPECT_NE(table.out.find("Hausdorff"), std::string::npos) << table.out;
   EXPECT_NE(table.out.find("(1.00000 % of the diagonal)"), std::string::npos) << table.out;
@@ -132,8 +96,8 @@ TEST_F(CompareToolTest, MovedMushroomIsOnePercent) {
 }
 
 TEST_F(CompareToolTest, BadFilesExitThree) {
-  const std::string good = quote(mesh_path("mushroom.off"));
-  ToolRun missing = run(good + " " + quote(path("missing.off")));
+  const std::string good = shell_quote(mesh_path("mushroom.off"));
+  ToolRun missing = run(good + " " + shell_quote(path("missing.off")));
   EXPECT_EQ(missing.code, 3) << missing.err;
   EXPECT_NE(missing.err.find("missing.off"), std::string::npos) << missing.err;
   EXPECT_TRUE(missing.out.empty());
@@ -141,13 +105,13 @@ TEST_F(CompareToolTest, BadFilesExitThree) {
     std::ofstream junk(path("junk.off"), std::ios::binary);
     junk << "OFF\n3 1 0\n0 0 0\n1 0 nan\n";
   }
-  ToolRun bad = run(quote(path("junk.off")) + " " + good);
+  ToolRun bad = run(shell_quote(path("junk.off")) + " " + good);
   EXPECT_EQ(bad.code, 3) << bad.err;
   EXPECT_NE(bad.err.find("junk.off"), std::string::npos) << bad.err;
 }
 
 TEST_F(CompareToolTest, BadOptionsExitTwo) {
-  const std::string m = quote(mesh_path("mushroom.off"));
+  const std::string m = shell_quote(mesh_path("mushroom.off"));
   EXPECT_EQ(run(m + " " + m + " --samples 0").code, 2);
   EXPECT_EQ(run(m + " " + m + " --samples-per-face -3").code, 2);
   EXPECT_EQ(run(m).code, 2);  // TEST missing

@@ -11,38 +11,12 @@
 
 #include "support/paths.hpp"
 #include "support/temp_dir.hpp"
+#include "support/tool_run.hpp"
 
 namespace semireg::test {
 namespace {
 
-struct ToolRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-ToolRun run(const TempDir& dir, const std::string& args) {
-  const std::string out = dir.path("stdout.txt"), err = dir.path("stderr.txt");
-  const std::string cmd = shell_quote(tool_path()) + " " + args + " >" + shell_quote(out) + " 2>" + shell_quote(err);
-  const int status = std::system(cmd.c_str());
-  ToolRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+ToolRun run(const TempDir& dir, const std::string& args) { return run_tool(dir, args); }
 
 void expect_invalid_input(const TempDir& dir, const std::string& file) {
   SCOPED_TRACE(file);
