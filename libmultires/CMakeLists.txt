@@ -15,6 +15,7 @@ target_sources(semireg_multires PRIVATE
   # resampling, simplified base, conversion
   src/resample.cpp
   src/convert.cpp
+  src/convert_base.cpp  # the decomposition base (its own TU: see convert.hpp)
 )
 
 target_include_directories(semireg_multires PUBLIC

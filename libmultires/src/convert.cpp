@@ -12,6 +12,7 @@
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/surface_query.hpp"
+#include "convert_base.hpp"
 
 namespace semireg::multires {
 namespace {
@@ -58,6 +59,22 @@ Eigen::MatrixX3d to_matrix(const std::vector<domain::Vec3>& p) {
 
 }  // namespace
 
+std::string to_string(BaseDomain d) {
+  switch (d) {
+    case BaseDomain::decompose:
+      return "decompose";
+    case BaseDomain::simplify:
+      return "simplify";
+  }
+  return "unknown";
+}
+
+BaseDomain parse_base_domain(const std::string& name) {
+  if (name == "decompose") return BaseDomain::decompose;
+  if (name == "simplify") return BaseDomain::simplify;
+  throw InvalidOptions("convert: unknown base domain '" + name + "' (decompose or simplify)");
+}
+
 void ConvertOptions::validate() const {
   auto fail = [](const char* field, double value, const char* rule) {
     std::ostringstream s;
@@ -78,6 +95,7 @@ void ConvertOptions::validate() const {
   s.validate();
   resample.validate();
   analysis.validate();
+  if (domain == BaseDomain::decompose) validate_decompose_options(decompose.get());
 }
 
 int automatic_base_faces(int input_faces, int num_levels) {
@@ -118,14 +136,17 @@ std::string ConvertReport::to_json() const {
                {"faces_requested", base_faces_requested},
                {"faces", base_faces},
                {"vertices", base_vertices},
-               {"interpolation_residual", base_interpolation_residual},
-               {"simplify",
-                {{"collapses", simplify.num_collapses},
-                 {"relaxations", simplify.num_relaxations},
-                 {"min_angle_deg", simplify.min_angle_deg},
-                 {"mean_min_angle_deg", simplify.mean_min_angle_deg},
-                 {"euler_characteristic", simplify.euler_characteristic_out},
-                 {"boundary_loops", simplify.boundary_loops_out}}}};
+               {"interpolation_residual", base_interpolation_residual}};
+  if (domain == "simplify")
+    j["base"]["simplify"] = {{"collapses", simplify.num_collapses},
+                             {"relaxations", simplify.num_relaxations},
+                             {"min_angle_deg", simplify.min_angle_deg},
+                             {"mean_min_angle_deg", simplify.mean_min_angle_deg},
+                             {"euler_characteristic", simplify.euler_characteristic_out},
+                             {"boundary_loops", simplify.boundary_loops_out}};
+  if (domain == "decompose")
+    j["base"]["decompose"] = decomposition_json.empty() ? nlohmann::json(nullptr)
+                                                         : nlohmann::json::parse(decomposition_json);
   j["num_levels"] = num_levels;
   j["resample_first_pass"] = {{"hits", resample_first.num_hits},
                               {"guards", resample_first.num_guards()},
@@ -185,10 +206,22 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
   rep.num_levels = options.num_levels;
   const int L = options.num_levels;
 
-  // 1. Base domain. The decomposition plugs in here as another BaseDomain case.
+  // 1. Base domain.
   Timer t;
   domain::TriMesh base;
   switch (options.domain) {
+    case BaseDomain::decompose: {
+      rep.domain = "decompose";
+      progress("convert", "base domain: decomposing " + std::to_string(input.num_faces()) +
+                              " faces (paper §3)");
+      DecomposedBase d = decompose_base(input, options.decompose.get());
+      base = std::move(d.mesh);
+      rep.decomposition_brief = std::move(d.brief);
+      rep.decomposition_json = std::move(d.json);
+      rep.base_regions = d.num_regions;
+      for (const auto& w : d.warnings) rep.warnings.push_back("decompose: " + w);
+      break;
+    }
     case BaseDomain::simplify: {
       rep.domain = "simplify";
       domain::SimplifyOptions so = options.simplify;

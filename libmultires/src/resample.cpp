@@ -13,6 +13,7 @@
 
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
+#include "semireg/domain/surface_query.hpp"
 
 namespace semireg::multires {
 namespace {

@@ -38,6 +38,7 @@ class BunnyQuality : public ::testing::Test {
                                 static_cast<float>(0.5 * (v.z() + 1))});
     ConvertOptions o;
     o.num_levels = 6;
+    o.domain = BaseDomain::simplify;
     o.base_faces = 262;
     o.error_samples = 200000;
     report_ = new ConvertReport;

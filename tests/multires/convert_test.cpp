@@ -60,6 +60,7 @@ TEST(Convert, MushroomQuick) {
   TriMesh input = domain::load_mesh(test::mesh_path("mushroom.off"));
   ConvertOptions o;
   o.num_levels = 4;
+  o.domain = BaseDomain::simplify;
   o.base_faces = 120;
   o.error_samples = 20000;
   ConvertReport rep;

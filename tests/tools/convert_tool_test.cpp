@@ -10,8 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "semireg/domain/mesh_io.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 #include "support/paths.hpp"
+#include "support/shapes.hpp"
 
 namespace {
 
@@ -34,7 +36,7 @@ TEST(ConvertTool, SmallMeshEndToEnd) {
   fs::path d = temp_dir("ok");
   fs::path out = d / "mushroom.smr", rep = d / "report.json";
   ASSERT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
-                "' --levels 3 --base-faces 100 --report '" + rep.string() + "'"),
+                "' --levels 3 --domain simplify --base-faces 100 --report '" + rep.string() + "'"),
             0);
   ASSERT_TRUE(fs::exists(out));
   ASSERT_TRUE(fs::exists(rep));
@@ -83,9 +85,58 @@ TEST(ConvertTool, BadOptionsExitWith2) {
                 "' --levels 0"),
             2);
   EXPECT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
-                "' --base-faces 2"),
+                "' --domain simplify --base-faces 2"),
+            2);
+  // --base-faces sizes a simplified base only; the decomposition options need --domain decompose.
+  EXPECT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
+                "' --base-faces 100"),
+            2);
+  EXPECT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
+                "' --domain simplify --clusters 8"),
+            2);
+  EXPECT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
+                "' --domain voronoi"),
             2);
   EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(d);
+}
+
+TEST(ConvertTool, DefaultDomainIsTheDecomposition) {
+  fs::path d = temp_dir("dec");
+  fs::path out = d / "mushroom.smr", rep = d / "report.json", dump = d / "panels";
+  ASSERT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
+                "' --levels 3 --errors finest --dump-dir '" + dump.string() + "' --report '" +
+                rep.string() + "'"),
+            0);
+  std::ifstream in(rep);
+  nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["base"]["domain"], "decompose");
+  EXPECT_TRUE(j["base"]["decompose"].is_object());
+  EXPECT_GT(j["base"]["faces"].get<int>(), 0);
+  EXPECT_TRUE(fs::exists(dump / "regions.png"));
+  EXPECT_TRUE(fs::exists(dump / "base.obj"));
+  semireg::multires::Hierarchy h = semireg::multires::read_hierarchy(out.string());
+  EXPECT_EQ(h.base.num_faces(), j["base"]["faces"].get<int>());
+  fs::remove_all(d);
+}
+
+TEST(ConvertTool, DecompositionFailureExitsWith4AndWritesNothing) {
+  // Two separate spheres: the decomposition takes one connected component; the conversion
+  // stops with exit 4 (no silent fallback to --domain simplify, which does work).
+  fs::path d = temp_dir("two");
+  fs::path in = d / "two.off", out = d / "two.smr";
+  semireg::domain::TriMesh m = semireg::test::icosphere(3);
+  semireg::domain::TriMesh other = semireg::test::icosphere(3);
+  const int nv = m.num_vertices();
+  for (auto p : other.positions) m.positions.push_back(p + semireg::domain::Vec3(3, 0, 0));
+  for (auto f : other.faces) m.faces.push_back({f[0] + nv, f[1] + nv, f[2] + nv});
+  semireg::domain::write_mesh(m, in.string());
+  EXPECT_EQ(run("convert '" + in.string() + "' -o '" + out.string() + "' --levels 2"), 4);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run("convert '" + in.string() + "' -o '" + out.string() +
+                "' --levels 2 --domain simplify --base-faces 100"),
+            0);
+  EXPECT_TRUE(fs::exists(out));
   fs::remove_all(d);
 }
 

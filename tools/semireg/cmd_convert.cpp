@@ -6,6 +6,7 @@
 
 #include "command.hpp"
 #include "semireg/domain/atomic_file.hpp"
+#include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/validate.hpp"
@@ -21,8 +22,15 @@ struct ConvertArgs {
   std::string output;
   std::string report;
   int levels = 5;
-  std::string domain = "simplify";
+  std::string domain = "decompose";
   int base_faces = 0;
+  // --domain decompose
+  std::string dump_dir;
+  std::string param;
+  int image_size = domain::ShapeImageOptions{}.image_size;
+  std::string shape = "normal";
+  int clusters = domain::QuantizeOptions{}.num_clusters;
+  double epsilon = domain::SimplifyCurvesOptions{}.epsilon_percent;
   bool robust = false;
   std::string solver = "direct";
   std::string errors;  // empty: "all" with --report, else "finest"
@@ -34,7 +42,24 @@ int run_convert(const ConvertArgs& a) {
   multires::ConvertOptions o;
   o.num_levels = a.levels;
   o.base_faces = a.base_faces;
-  o.domain = multires::BaseDomain::simplify;  // the only choice until the decomposition lands
+  o.domain = multires::parse_base_domain(a.domain);
+  if (o.domain != multires::BaseDomain::simplify && a.base_faces != 0)
+    throw InvalidOptions("convert: --base-faces sets the size of a simplified base; use it with "
+                         "--domain simplify (the decomposition's size follows from its regions)");
+  if (o.domain != multires::BaseDomain::decompose &&
+      (!a.dump_dir.empty() || !a.param.empty() || a.clusters != domain::QuantizeOptions{}.num_clusters ||
+       a.epsilon != domain::SimplifyCurvesOptions{}.epsilon_percent ||
+       a.image_size != domain::ShapeImageOptions{}.image_size || a.shape != "normal"))
+    throw InvalidOptions("convert: --clusters, --epsilon, --param, --image-size, --shape and "
+                         "--dump-dir are options of --domain decompose");
+  auto dec = std::make_shared<domain::DecomposeOptions>();
+  if (!a.param.empty()) dec->param.method = domain::parse_param_method(a.param);
+  dec->image.image_size = a.image_size;
+  dec->image.shape = domain::parse_shape_descriptor(a.shape);
+  dec->quantize.num_clusters = a.clusters;
+  dec->simplify.epsilon_percent = a.epsilon;
+  dec->dump_dir = a.dump_dir;
+  o.decompose = dec;
   o.analysis.robust = a.robust;
   o.analysis.solver = a.solver == "ceres" ? multires::FitSolver::ceres : multires::FitSolver::direct;
   const std::string errors = a.errors.empty() ? (a.report.empty() ? "finest" : "all") : a.errors;
@@ -56,6 +81,13 @@ int run_convert(const ConvertArgs& a) {
   nlohmann::json opts = {{"levels", a.levels},         {"domain", a.domain},
                          {"base_faces", a.base_faces}, {"base_faces_used", rep.base_faces},
                          {"robust", a.robust},         {"solver", a.solver}};
+  if (o.domain == multires::BaseDomain::decompose)
+    opts["decompose"] = {{"param", domain::to_string(dec->param.method)},
+                         {"image_size", a.image_size},
+                         {"shape", a.shape},
+                         {"clusters", a.clusters},
+                         {"epsilon", a.epsilon},
+                         {"dump_dir", a.dump_dir}};
   result.hierarchy.provenance.input_file = a.input;
   result.hierarchy.provenance.input_hash = multires::hash_file(a.input);
   result.hierarchy.provenance.version = version();
@@ -87,13 +119,37 @@ const Register reg(
       sub.add_option("--levels", a->levels, "Number of levels L (L-1 subdivision steps)")
           ->check(CLI::Range(1, 10))
           ->capture_default_str();
-      sub.add_option("--domain", a->domain, "Base domain: simplify (QEM)")
-          ->check(CLI::IsMember({"simplify"}))
+      sub.add_option("--domain", a->domain,
+                     "Base domain: decompose (image-space decomposition, paper §3; closed genus 0 "
+                     "or one boundary loop) or simplify (QEM, any topology)")
+          ->check(CLI::IsMember({"decompose", "simplify"}))
           ->capture_default_str();
       sub.add_option("--base-faces", a->base_faces,
                      "Base mesh faces for --domain simplify (0: about 3.5 x input faces / 4^(L-1))")
           ->check(CLI::Range(0, 10000000))
           ->capture_default_str();
+      std::string methods;
+      for (const auto& m : domain::param_method_names()) methods += (methods.empty() ? "" : ", ") + m;
+      sub.add_option("--param", a->param,
+                     "decompose: parameterization, " + methods + " (default " +
+                         domain::to_string(domain::ParameterizeOptions{}.method) + ")")
+          ->check(CLI::IsMember(domain::param_method_names()));
+      sub.add_option("--clusters", a->clusters, "decompose: k-means clusters K")
+          ->check(CLI::Range(1, 64))
+          ->capture_default_str();
+      sub.add_option("--epsilon", a->epsilon,
+                     "decompose: curve simplification tolerance, percent of the diagonal")
+          ->check(CLI::PositiveNumber)
+          ->capture_default_str();
+      sub.add_option("--image-size", a->image_size, "decompose: shape image size in pixels")
+          ->check(CLI::Range(8, 16384))
+          ->capture_default_str();
+      sub.add_option("--shape", a->shape, "decompose: shape descriptor, normal or curvature")
+          ->check(CLI::IsMember({"normal", "curvature"}))
+          ->capture_default_str();
+      sub.add_option("--dump-dir", a->dump_dir,
+                     "decompose: write the Figure 5 panels (param, shape, regions, curves, "
+                     "triangulation .png; base.obj, wireframe.obj, partition.ply) here");
       sub.add_flag("--robust", a->robust, "Robust (Huber) least-squares fit (Ceres), for noisy scans");
       sub.add_option("--solver", a->solver, "Fit solver: direct (CHOLMOD) or ceres")
           ->check(CLI::IsMember({"direct", "ceres"}))

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
 #include "semireg/domain/compare.hpp"
 #include "semireg/domain/mesh.hpp"
 #include "semireg/domain/simplify.hpp"
@@ -14,20 +16,40 @@
 #include "semireg/multires/hierarchy.hpp"
 #include "semireg/multires/resample.hpp"
 
+// The decomposition's headers are not included here: shape_image.hpp (pulled in by decompose.hpp)
+// and surface_query.hpp both define a semireg::domain::SurfacePoint, so no TU can include both.
+// The decomposition runs in convert_base.cpp; its options travel as an opaque pointer.
+namespace semireg::domain {
+struct DecomposeOptions;
+}
+
 namespace semireg::multires {
 
 //! How the base domain K^0 is obtained.
 enum class BaseDomain {
+  //! The image-space domain decomposition (paper §3, semireg::domain::decompose); the default.
+  //! A decomposition failure is an error (ProcessingError naming the stage and suggesting
+  //! `--domain simplify`), never a silent fallback to another base.
+  decompose,
   simplify,  //!< QEM simplification of the input to base_faces faces (paper Figure 7 (f), (g))
 };
+
+//! "decompose" or "simplify".
+std::string to_string(BaseDomain d);
+//! Inverse of to_string. \throw InvalidOptions for another name.
+BaseDomain parse_base_domain(const std::string& name);
 
 //! Which levels get an approximation error (Metro distance of their limit surface vs the input).
 enum class LevelErrors { none, finest, all };
 
 struct ConvertOptions {
   int num_levels = 5;  //!< L; level 0 is the base, level L-1 the finest; [1, 10]
-  BaseDomain domain = BaseDomain::simplify;  //!< base-domain method
-  //! Base size for `simplify`; 0 = automatic: round(3.5 * #F_input / 4^(L-1)) clamped to
+  BaseDomain domain = BaseDomain::decompose;  //!< base-domain method
+  //! Options of the decomposition (`decompose`: clusters, curve tolerance, parameterization,
+  //! dump folder of the Figure 5 panels, ...); null = domain::DecomposeOptions{} (include
+  //! semireg/domain/decompose.hpp to build one).
+  std::shared_ptr<const domain::DecomposeOptions> decompose;
+  //! Base size for `simplify` (ignored by `decompose`, whose size follows from the regions); 0 = automatic: round(3.5 * #F_input / 4^(L-1)) clamped to
   //! [20, 20000] (the finest level then has about 3.5 times the input's faces, enough samples to
   //! resolve it; bunny00 with L = 6 gives 258, the paper's bunny base had 262). >= 0; 1..3 invalid.
   int base_faces = 0;
@@ -76,12 +98,15 @@ struct ConvertReport {
   int input_vertices = 0, input_faces = 0;
   bool input_has_colors = false;
   double diagonal = 0;  //!< input bounding-box diagonal: the unit of every percentage
-  std::string domain;   //!< "simplify"
+  std::string domain;   //!< "decompose" or "simplify"
   int base_faces_requested = 0;
   int base_vertices = 0, base_faces = 0;
   double base_interpolation_residual = 0;  //!< max |b - Lim(p)| after the iterations, absolute
   int num_levels = 0;
-  domain::SimplifyReport simplify;
+  domain::SimplifyReport simplify;       //!< domain == simplify
+  //! domain == decompose: domain::DecomposeReport::brief() and to_json() of the decomposition.
+  std::string decomposition_brief, decomposition_json;
+  int base_regions = 0;  //!< decompose: regions of the quantized shape image
   ResampleReport resample;          //!< the last resampling pass
   ResampleReport resample_first;    //!< the first pass (from the base's limit surface)
   AnalysisReport analysis;

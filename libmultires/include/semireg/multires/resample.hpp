@@ -23,7 +23,13 @@
 #include <Eigen/Core>
 
 #include "semireg/domain/mesh.hpp"
-#include "semireg/domain/surface_query.hpp"
+
+// Forward declaration only: include semireg/domain/surface_query.hpp to build a SurfaceQuery
+// (not included here, so that users of convert.hpp may include decompose.hpp, whose
+// shape_image.hpp has another domain::SurfacePoint).
+namespace semireg::domain {
+class SurfaceQuery;
+}
 
 namespace semireg::multires {
 

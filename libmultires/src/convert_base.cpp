@@ -1,0 +1,32 @@
+// The decomposition base of convert() (paper §3 via semireg::domain::decompose).
+#include "convert_base.hpp"
+
+#include "semireg/domain/decompose.hpp"
+#include "semireg/domain/error.hpp"
+
+namespace semireg::multires {
+
+void validate_decompose_options(const domain::DecomposeOptions* options) {
+  if (options) options->validate();
+}
+
+DecomposedBase decompose_base(const domain::TriMesh& input, const domain::DecomposeOptions* options) {
+  const domain::DecomposeOptions defaults;
+  domain::DecomposeReport rep;
+  domain::BaseMesh bm;
+  try {
+    bm = domain::decompose(input, options ? *options : defaults, &rep);
+  } catch (const ProcessingError& e) {
+    throw ProcessingError(std::string("convert: the domain decomposition failed: ") + e.what() +
+                          " (use --domain simplify for a base by QEM simplification)");
+  }
+  DecomposedBase out;
+  out.mesh = std::move(bm.mesh);
+  out.num_regions = rep.quantize.num_regions;
+  out.brief = rep.brief();
+  out.json = rep.to_json();
+  out.warnings = rep.warnings;
+  return out;
+}
+
+}  // namespace semireg::multires
