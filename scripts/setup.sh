@@ -24,7 +24,7 @@ sudo_cmd=""
 packages=(build-essential cmake ninja-build pkg-config ccache clang libclang-rt-14-dev
   libosd-dev libopenmesh-dev libcgal-dev libopenimageio-dev openimageio-tools
   libembree-dev libceres-dev libeigen3-dev libtbb-dev libsuitesparse-dev
-  libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev)
+  libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev python3 time)
 
 missing=()
 for p in "${packages[@]}"; do
