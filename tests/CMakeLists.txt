@@ -85,3 +85,7 @@ semireg_add_test(levels_test SOURCES tools/levels_test.cpp LIBS semireg::multire
 semireg_add_test(compare_tool_test SOURCES tools/compare_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(info_test SOURCES tools/info_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(convert_tool_test SOURCES tools/convert_tool_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS tools)
+# decomposition end to end (issue 3): mushroom (fast) and every catalog mesh in scope (slow)
+semireg_add_test(decompose_test SOURCES domain/decompose_test.cpp LABELS domain)
+semireg_add_test(decompose_catalog_test SOURCES domain/decompose_test.cpp LABELS domain slow)
+target_compile_definitions(decompose_catalog_test PRIVATE SEMIREG_DECOMPOSE_CATALOG=1)

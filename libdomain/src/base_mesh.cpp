@@ -1,13 +1,17 @@
 // Paper §3.5: lift the planar triangulation, stitch the seams, clean and check the topology.
 #include "semireg/domain/base_mesh.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 #include <sstream>
 #include <unordered_map>
 
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/topology.hpp"
+#include "semireg/domain/triangulate.hpp"
 
 namespace semireg::domain {
 
@@ -17,13 +21,19 @@ void BaseMeshOptions::validate() const {
     s << "base_mesh: degenerate_area_tolerance = " << degenerate_area_tolerance << " must be >= 0";
     throw InvalidOptions(s.str());
   }
+  if (!(min_angle_deg >= 0.0 && min_angle_deg < 30.0)) {
+    std::ostringstream s;
+    s << "base_mesh: min_angle_deg = " << min_angle_deg << " must be in [0, 30)";
+    throw InvalidOptions(s.str());
+  }
 }
 
 std::string BaseMeshReport::brief() const {
   std::ostringstream s;
   s << num_vertices << " vertices, " << num_faces << " faces, chi " << euler_characteristic
     << ", " << num_boundary_loops << " boundary loops, " << num_stitched << " stitched, "
-    << num_degenerate_removed << " degenerate removed, min angle " << min_angle_deg << " deg";
+    << num_degenerate_removed << " degenerate removed, " << num_angle_repairs
+    << " angle repairs, min angle " << min_angle_deg << " deg";
   return s.str();
 }
 
@@ -38,6 +48,196 @@ double signed_volume(const TriMesh& m) {
     v += (m.positions[f[0]] - c).dot((m.positions[f[1]] - c).cross(m.positions[f[2]] - c));
   return v / 6.0;
 }
+
+
+double face_min_angle(const TriMesh& m, const Face& f) {
+  return min_triangle_angle_deg(m.positions[f[0]], m.positions[f[1]], m.positions[f[2]]);
+}
+
+double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Local repair of faces with a small 3D angle (paper §3.6 leaves the base quality to the
+// triangulation; the constraints can still force needles and caps): collapse the shortest edge
+// of a needle into one of its endpoints, or flip the longest edge of a cap. Vertices never move
+// (they stay exactly on the input surface); an operation is taken only if it keeps the topology
+// (link condition, boundary untouched), keeps every touched face's 3D normal and uv orientation,
+// and raises the smallest angle of the faces it touches. Returns the number of operations.
+class AngleRepair {
+ public:
+  AngleRepair(BaseMesh& b, std::vector<char>& on_boundary) : b_(b), bnd_(on_boundary) {}
+
+  int run(double min_angle, int max_ops) {
+    int ops = 0;
+    std::vector<char> stuck;
+    while (ops < max_ops) {
+      build();
+      stuck.resize(b_.mesh.faces.size(), 0);
+      int worst = -1;
+      double worst_ang = min_angle;
+      for (size_t f = 0; f < b_.mesh.faces.size(); ++f) {
+        if (stuck[f]) continue;
+        double a = face_min_angle(b_.mesh, b_.mesh.faces[f]);
+        if (a < worst_ang) worst_ang = a, worst = static_cast<int>(f);
+      }
+      if (worst < 0) break;
+      if (try_collapse(worst) || try_flip(worst)) {
+        ++ops;
+        stuck.assign(b_.mesh.faces.size(), 0);
+      } else {
+        stuck[worst] = 1;
+      }
+    }
+    return ops;
+  }
+
+ private:
+  void build() {
+    const int nv = b_.mesh.num_vertices();
+    vf_.assign(nv, {});
+    for (size_t f = 0; f < b_.mesh.faces.size(); ++f)
+      for (int v : b_.mesh.faces[f]) vf_[v].push_back(static_cast<int>(f));
+  }
+  const Vec3& P(int v) const { return b_.mesh.positions[v]; }
+  Vec3 normal(const Face& f) const { return (P(f[1]) - P(f[0])).cross(P(f[2]) - P(f[0])); }
+  static int corner(const Face& f, int v) {
+    for (int i = 0; i < 3; ++i)
+      if (f[i] == v) return i;
+    return -1;
+  }
+  // Faces containing the directed or undirected edge (a, b).
+  std::vector<int> edge_faces(int a, int b) const {
+    std::vector<int> out;
+    for (int f : vf_[a])
+      if (corner(b_.mesh.faces[f], b) >= 0) out.push_back(f);
+    return out;
+  }
+  std::set<int> neighbours(int v) const {
+    std::set<int> n;
+    for (int f : vf_[v])
+      for (int w : b_.mesh.faces[f])
+        if (w != v) n.insert(w);
+    return n;
+  }
+  bool is_boundary_edge(int a, int b) const { return edge_faces(a, b).size() == 1; }
+
+  bool try_collapse(int f) {
+    const Face t = b_.mesh.faces[f];
+    int k = 0;
+    double best = 1e300;
+    for (int i = 0; i < 3; ++i) {
+      double l = (P(t[(i + 1) % 3]) - P(t[i])).norm();
+      if (l < best) best = l, k = i;
+    }
+    const int a = t[k], c = t[(k + 1) % 3];
+    // Prefer removing the vertex without an input vertex (a lifted region-curve point).
+    std::array<std::pair<int, int>, 2> dirs{{{a, c}, {c, a}}};
+    if (b_.input_vertex[a] >= 0 && b_.input_vertex[c] < 0) std::swap(dirs[0], dirs[1]);
+    for (auto [u, w] : dirs)
+      if (collapse(u, w, face_min_angle(b_.mesh, t))) return true;
+    return false;
+  }
+
+  // Collapse u into w (u disappears).
+  bool collapse(int u, int w, double old_min) {
+    std::vector<int> shared = edge_faces(u, w);
+    if (shared.empty() || shared.size() > 2) return false;
+    const bool edge_bnd = shared.size() == 1;
+    if (bnd_[u] && !edge_bnd) return false;  // the boundary must not move
+    if (bnd_[u] && bnd_[w] && !edge_bnd) return false;
+    if (!bnd_[u] && bnd_[w] && edge_bnd) return false;
+    // Link condition.
+    std::set<int> nu = neighbours(u), nw = neighbours(w), opp;
+    for (int g : shared)
+      for (int x : b_.mesh.faces[g])
+        if (x != u && x != w) opp.insert(x);
+    for (int x : nu)
+      if (x != w && nw.count(x) && !opp.count(x)) return false;
+    if (static_cast<int>(b_.mesh.num_vertices()) <= 4) return false;
+    // uv copies of w (one per face corner).
+    std::vector<Vec2> w_uv;
+    for (int g : vf_[w]) w_uv.push_back(b_.face_uv[g][corner(b_.mesh.faces[g], w)]);
+    // Candidate faces.
+    std::vector<std::pair<int, Face>> changed;
+    std::vector<std::array<Vec2, 3>> changed_uv;
+    double new_min = 180.0;
+    for (int g : vf_[u]) {
+      if (std::find(shared.begin(), shared.end(), g) != shared.end()) continue;
+      Face nf = b_.mesh.faces[g];
+      const int cu = corner(nf, u);
+      std::array<Vec2, 3> uv = b_.face_uv[g];
+      const Vec2 from = uv[cu];
+      double bd = 1e300;
+      Vec2 to = from;
+      for (const Vec2& q : w_uv)
+        if ((q - from).squaredNorm() < bd) bd = (q - from).squaredNorm(), to = q;
+      uv[cu] = to;
+      const Vec3 n_old = normal(nf);
+      nf[cu] = w;
+      const Vec3 n_new = normal(nf);
+      if (!(n_new.norm() > 0.0) || n_new.dot(n_old) <= 0.5 * n_new.norm() * n_old.norm()) return false;
+      if (!(cross2(uv[1] - uv[0], uv[2] - uv[0]) > 0.0)) return false;
+      new_min = std::min(new_min, face_min_angle(b_.mesh, nf));
+      changed.emplace_back(g, nf);
+      changed_uv.push_back(uv);
+    }
+    if (!(new_min > old_min)) return false;
+    for (size_t i = 0; i < changed.size(); ++i) {
+      b_.mesh.faces[changed[i].first] = changed[i].second;
+      b_.face_uv[changed[i].first] = changed_uv[i];
+    }
+    std::vector<int> drop = shared;
+    std::sort(drop.rbegin(), drop.rend());
+    for (int g : drop) {
+      b_.mesh.faces.erase(b_.mesh.faces.begin() + g);
+      b_.face_uv.erase(b_.face_uv.begin() + g);
+      b_.face_region.erase(b_.face_region.begin() + g);
+    }
+    // u stays as an unused vertex; build_base_mesh drops unused vertices afterwards.
+    return true;
+  }
+
+  bool try_flip(int f) {
+    const Face t = b_.mesh.faces[f];
+    int k = 0;
+    double best = -1;
+    for (int i = 0; i < 3; ++i) {
+      double l = (P(t[(i + 1) % 3]) - P(t[i])).norm();
+      if (l > best) best = l, k = i;
+    }
+    const int a = t[k], bb = t[(k + 1) % 3], c = t[(k + 2) % 3];
+    std::vector<int> sh = edge_faces(a, bb);
+    if (sh.size() != 2) return false;
+    const int g = sh[0] == f ? sh[1] : sh[0];
+    const Face& o = b_.mesh.faces[g];
+    const int cb = corner(o, bb), ca = corner(o, a);
+    if (ca < 0 || cb < 0 || (cb + 1) % 3 != ca) return false;  // o must be (bb, a, d)
+    const int d = o[(ca + 1) % 3];
+    if (d == c || neighbours(c).count(d)) return false;  // edge (c, d) exists already
+    // Both faces must see a and bb at the same uv (not across a seam).
+    const auto& uf = b_.face_uv[f];
+    const auto& ug = b_.face_uv[g];
+    const Vec2 ua = uf[k], ub = uf[(k + 1) % 3], uc = uf[(k + 2) % 3], ud = ug[(ca + 1) % 3];
+    if ((ug[ca] - ua).norm() > 1e-12 || (ug[cb] - ub).norm() > 1e-12) return false;
+    const Face n1{a, d, c}, n2{bb, c, d};
+    const std::array<Vec2, 3> v1{ua, ud, uc}, v2{ub, uc, ud};
+    if (!(cross2(v1[1] - v1[0], v1[2] - v1[0]) > 0.0) || !(cross2(v2[1] - v2[0], v2[2] - v2[0]) > 0.0))
+      return false;
+    const double old_min = std::min(face_min_angle(b_.mesh, t), face_min_angle(b_.mesh, o));
+    const double new_min = std::min(face_min_angle(b_.mesh, n1), face_min_angle(b_.mesh, n2));
+    if (!(new_min > old_min)) return false;
+    const Vec3 ref = normal(t).normalized() + normal(o).normalized();
+    if (normal(n1).dot(ref) <= 0.0 || normal(n2).dot(ref) <= 0.0) return false;
+    b_.mesh.faces[f] = n1;
+    b_.face_uv[f] = v1;
+    b_.mesh.faces[g] = n2;
+    b_.face_uv[g] = v2;
+    return true;
+  }
+
+  BaseMesh& b_;
+  std::vector<char>& bnd_;
+  std::vector<std::vector<int>> vf_;
+};
 
 }  // namespace
 
@@ -100,6 +300,26 @@ BaseMesh build_base_mesh(const PlanarTriangulation& tri, const CutMesh& cut, con
   }
   if (out.mesh.faces.empty()) throw ProcessingError("base_mesh: no face left after cleaning");
 
+  // Small-angle repair (before unused vertices are dropped: collapses leave their vertex unused).
+  if (options.min_angle_deg > 0.0) {
+    Topology t0 = analyze_topology(out.mesh);
+    if (t0.is_manifold() && t0.oriented) {
+      std::vector<char> on_boundary(out.mesh.num_vertices(), 0);
+      {
+        std::map<std::pair<int, int>, int> count;
+        for (const Face& f : out.mesh.faces)
+          for (int i = 0; i < 3; ++i) {
+            int a = f[i], b = f[(i + 1) % 3];
+            ++count[{std::min(a, b), std::max(a, b)}];
+          }
+        for (auto& [e, n] : count)
+          if (n == 1) on_boundary[e.first] = on_boundary[e.second] = 1;
+      }
+      AngleRepair repair(out, on_boundary);
+      rep.num_angle_repairs = repair.run(options.min_angle_deg, 4 * static_cast<int>(out.mesh.faces.size()) + 16);
+    }
+  }
+
   // Drop vertices no face uses (e.g. a vertex whose faces were all degenerate).
   {
     std::vector<int> used(out.mesh.num_vertices(), -1);
@@ -137,6 +357,18 @@ BaseMesh build_base_mesh(const PlanarTriangulation& tri, const CutMesh& cut, con
     why << bt.num_boundary_loops << " boundary loops instead of the input's " << in.num_boundary_loops;
   else if (in.num_boundary_loops == 0 && signed_volume(input) * signed_volume(out.mesh) <= 0.0)
     why << "orientation flipped (signed volume changed sign)";
+  if (why.str().empty() && options.min_angle_deg > 0.0) {
+    int bad = 0;
+    double worst = 180.0;
+    for (const Face& f : out.mesh.faces) {
+      double a = face_min_angle(out.mesh, f);
+      bad += a < options.min_angle_deg;
+      worst = std::min(worst, a);
+    }
+    if (bad > 0)
+      why << bad << " faces keep a 3D angle below " << options.min_angle_deg << " degrees (smallest "
+          << worst << ") after " << rep.num_angle_repairs << " collapses/flips";
+  }
   if (!why.str().empty())
     throw ProcessingError("base_mesh: the lifted triangulation is not a valid base mesh: " + why.str() +
                           " (" + std::to_string(out.mesh.num_faces()) + " faces)");

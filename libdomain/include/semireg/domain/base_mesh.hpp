@@ -26,6 +26,9 @@ struct BaseMesh {
 struct BaseMeshOptions {
   //! A face is degenerate when its 3D area <= this * diagonal^2; >= 0.
   double degenerate_area_tolerance = 1e-14;
+  //! Smallest 3D face angle (degrees) the base may have: faces below it are repaired by edge
+  //! collapses / flips that move no vertex; if some remain, ProcessingError. In [0, 30), 0 = off.
+  double min_angle_deg = 2.0;
   void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
@@ -34,6 +37,7 @@ struct BaseMeshReport {
   int num_faces = 0;
   int num_stitched = 0;            //!< triangulation vertices merged into another copy (seams)
   int num_degenerate_removed = 0;  //!< faces dropped (repeated vertex or zero area)
+  int num_angle_repairs = 0;       //!< edge collapses + flips against angles < min_angle_deg
   int euler_characteristic = 0;
   int num_boundary_loops = 0;
   double min_angle_deg = 0.0;      //!< smallest 3D angle

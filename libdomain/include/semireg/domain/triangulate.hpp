@@ -16,8 +16,10 @@ namespace semireg::domain {
 struct TriangulateOptions {
   //! Steiner points go in while the largest minimum 3D distance of a region vertex to the
   //! region's simplified boundary and earlier Steiner points is at least this many times the
-  //! simplification tolerance epsilon; > 0 (large values: fewer Steiner points).
-  double steiner_distance_factor = 3.0;
+  //! simplification tolerance epsilon; > 0 (large values: fewer Steiner points). Default 5:
+  //! bunny00 384 base faces with the base within 3.7 % of the diagonal of the input (Hausdorff);
+  //! 6 drops the last Steiner points of the bunny's large regions (8.3 %); docs/decomposition.md.
+  double steiner_distance_factor = 5.0;
   int max_steiner_per_region = 64;   //!< cap per region; >= 0 (0 = no Steiner points)
   //! Quality pass: a face whose smallest 3D angle is below this (degrees) gets a Steiner point
   //! inside it when an M1 vertex lies there; in [0, 30).

@@ -1,0 +1,175 @@
+// The whole decomposition (paper §3) end to end: every qualifying catalog mesh gives a correct
+// base mesh or a clean ProcessingError, never a wrong mesh (issue 3, "Done when").
+#include "semireg/domain/decompose.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/surface_query.hpp"
+#include "semireg/domain/topology.hpp"
+#include "semireg/domain/triangulate.hpp"
+#include "support/mesh_catalog.hpp"
+#include "support/paths.hpp"
+
+namespace semireg::domain {
+namespace {
+
+using test::CatalogMesh;
+
+// The meshes issue 3 covers: one component, closed genus 0 or one boundary loop, >= 100 faces,
+// and no defect left after validation (manifold, oriented, no zero-area faces). Computed from the
+// catalog's validation reports, not listed by hand.
+bool in_scope(const CatalogMesh& m) {
+  const Topology& t = m.report.topology;
+  return t.num_components == 1 && t.genus == 0 && t.num_boundary_loops <= 1 && t.is_manifold() &&
+         t.oriented && m.report.num_zero_area_faces == 0 && m.mesh.num_faces() >= 100;
+}
+
+double signed_volume(const TriMesh& m) {
+  double v = 0.0;
+  for (const Face& f : m.faces)
+    v += m.positions[f[0]].dot(m.positions[f[1]].cross(m.positions[f[2]]));
+  return v / 6.0;
+}
+
+// Every property "Done when" asks of a base mesh; returns "" or what failed.
+std::string check_base(const TriMesh& input, const BaseMesh& base) {
+  const Topology in = analyze_topology(input);
+  const Topology bt = analyze_topology(base.mesh);
+  if (!bt.is_manifold()) return "not a 2-manifold";
+  if (!bt.oriented) return "not consistently oriented";
+  if (bt.num_components != 1) return std::to_string(bt.num_components) + " components";
+  if (bt.euler_characteristic != in.euler_characteristic)
+    return "Euler characteristic " + std::to_string(bt.euler_characteristic) + " != " +
+           std::to_string(in.euler_characteristic);
+  if (bt.num_boundary_loops != in.num_boundary_loops)
+    return std::to_string(bt.num_boundary_loops) + " boundary loops != " +
+           std::to_string(in.num_boundary_loops);
+  if (base.face_region.size() != base.mesh.faces.size() || base.face_uv.size() != base.mesh.faces.size())
+    return "face_region / face_uv sizes";
+  const double diag = bbox_diagonal(input);
+  SurfaceQuery q(input);
+  const std::vector<double> d = q.distances(base.mesh.positions);
+  for (size_t v = 0; v < d.size(); ++v)
+    if (!(d[v] <= 1e-6 * diag))
+      return "base vertex " + std::to_string(v) + " is " + std::to_string(d[v] / diag) +
+             " diagonals off the input surface";
+  // Orientation against the input: closed meshes by the signed volume, open ones by the
+  // area-weighted agreement of each base face's normal with the input normal under its centroid.
+  if (in.num_boundary_loops == 0) {
+    if (signed_volume(input) * signed_volume(base.mesh) <= 0.0) return "orientation flipped (volume)";
+  } else {
+    double agree = 0.0;
+    for (const Face& f : base.mesh.faces) {
+      const Vec3 &a = base.mesh.positions[f[0]], &b = base.mesh.positions[f[1]], &c = base.mesh.positions[f[2]];
+      SurfacePoint p = q.closest_point((a + b + c) / 3.0);
+      if (p.face < 0) continue;
+      const Face& g = input.faces[p.face];
+      Vec3 n = (input.positions[g[1]] - input.positions[g[0]]).cross(input.positions[g[2]] - input.positions[g[0]]);
+      if (n.norm() > 0) agree += (b - a).cross(c - a).dot(n.normalized());
+    }
+    if (!(agree > 0.0)) return "orientation flipped (normals)";
+  }
+  for (size_t f = 0; f < base.mesh.faces.size(); ++f) {
+    const Face& t = base.mesh.faces[f];
+    double ang = min_triangle_angle_deg(base.mesh.positions[t[0]], base.mesh.positions[t[1]],
+                                        base.mesh.positions[t[2]]);
+    if (!(ang >= 2.0)) return "face " + std::to_string(f) + " has a " + std::to_string(ang) + " degree angle";
+  }
+  return "";
+}
+
+struct Outcome {
+  bool ok = false;        // a base mesh that passed every check
+  bool rejected = false;  // a clean ProcessingError
+  std::string what;       // failed check or error message
+  int faces = 0;
+  double seconds = 0.0;
+};
+
+Outcome run(const TriMesh& input, const DecomposeOptions& o = {}) {
+  Outcome out;
+  auto t0 = std::chrono::steady_clock::now();
+  try {
+    DecomposeReport rep;
+    BaseMesh base = decompose(input, o, &rep);
+    out.faces = base.mesh.num_faces();
+    out.what = check_base(input, base);
+    out.ok = out.what.empty();
+  } catch (const ProcessingError& e) {
+    out.rejected = true;
+    out.what = e.what();
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+#if !SEMIREG_DECOMPOSE_CATALOG
+TEST(Decompose, MushroomDefaultsGiveACorrectBase) {
+  const CatalogMesh* m = test::catalog().find("mushroom.off");
+  ASSERT_NE(m, nullptr);
+  ASSERT_TRUE(in_scope(*m));
+  Outcome o = run(m->mesh);
+  EXPECT_TRUE(o.ok) << o.what;
+  EXPECT_GE(o.faces, 20);
+}
+
+TEST(Decompose, MushroomSixClustersAndSteiner8GivesTensOfFaces) {
+  const CatalogMesh* m = test::catalog().find("mushroom.off");
+  ASSERT_NE(m, nullptr);
+  DecomposeOptions opt;
+  opt.quantize.num_clusters = 6;
+  opt.triangulate.steiner_distance_factor = 8.0;  // fewer maximal-ball points (docs/decomposition.md)
+  DecomposeReport rep;
+  BaseMesh base = decompose(m->mesh, opt, &rep);
+  EXPECT_EQ(check_base(m->mesh, base), "");
+  EXPECT_GE(base.mesh.num_faces(), 10);
+  EXPECT_LT(base.mesh.num_faces(), 100);
+  EXPECT_GE(rep.quantize.num_regions, 2);  // at least cap and stem
+}
+
+TEST(Decompose, LargerEpsilonNeverGivesMoreFacesOnMushroom) {
+  const CatalogMesh* m = test::catalog().find("mushroom.off");
+  ASSERT_NE(m, nullptr);
+  int previous = -1;
+  for (double eps : {0.75, 1.5, 3.0, 6.0}) {
+    DecomposeOptions opt;
+    opt.simplify.epsilon_percent = eps;
+    BaseMesh base = decompose(m->mesh, opt);
+    EXPECT_EQ(check_base(m->mesh, base), "") << "epsilon " << eps;
+    if (previous >= 0) EXPECT_LE(base.mesh.num_faces(), previous) << "epsilon " << eps;
+    previous = base.mesh.num_faces();
+  }
+}
+
+#else
+// The whole catalog (slow): a correct base or a clean ProcessingError for every mesh in scope.
+TEST(DecomposeCatalog, EveryMeshInScopeGivesACorrectBaseOrAProcessingError) {
+  std::vector<const CatalogMesh*> meshes;
+  for (const CatalogMesh& m : test::catalog().all())
+    if (in_scope(m)) meshes.push_back(&m);
+  ASSERT_GE(meshes.size(), 7u);  // mushroom, bunny00, fandisk, cow, blobby, mannequin-devil, sphere966, ...
+  int ok = 0;
+  for (const CatalogMesh* m : meshes) {
+    Outcome o = run(m->mesh);
+    std::printf("decompose %-28s %6d faces  %-9s %3d base faces  %6.2f s  %s\n", m->name.c_str(),
+                m->mesh.num_faces(), o.ok ? "ok" : (o.rejected ? "rejected" : "WRONG"), o.faces,
+                o.seconds, o.what.c_str());
+    std::fflush(stdout);
+    EXPECT_TRUE(o.ok || o.rejected) << m->name << ": wrong base mesh: " << o.what;
+    EXPECT_LT(o.seconds, 60.0) << m->name;
+    ok += o.ok;
+  }
+  // Rejections are allowed but must stay the exception.
+  EXPECT_GE(ok, static_cast<int>(meshes.size()) * 3 / 4);
+}
+#endif
+
+}  // namespace
+}  // namespace semireg::domain
