@@ -123,7 +123,8 @@ std::vector<CurveToSimplify> curves_to_simplify(const CurveNetwork& net, const C
 
 }  // namespace
 
-BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, DecomposeReport* report) {
+BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, DecomposeReport* report,
+                   InverseParameterization* inverse_out) {
   Timer total;
   options.validate();
   DecomposeReport rep;
@@ -183,6 +184,12 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
   CurveNetwork network = extract_edge_curves(regions, image, cut, param.uv, options.curves, &rep.curves);
   warn("edge_curves", rep.curves.warnings);
   InverseMap inverse(cut, param);
+  if (inverse_out) {
+    *inverse_out = [inverse, input_face = cut.input_face](const Vec2& uv) {
+      const auto s = inverse.locate(uv);
+      return InputPoint{input_face.at(static_cast<size_t>(s.face)), s.bary, s.position, s.on_boundary_map};
+    };
+  }
   dump_file("curves.png", [&](const std::string& p) { write_curves_png(p, regions, image, network); });
   dump_file("wireframe.obj", [&](const std::string& p) {
     write_wireframe_obj(p, network, cut, [&](const Vec2& uv) { return inverse.locate(uv).position; });

@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
@@ -57,7 +59,142 @@ Eigen::MatrixX3d to_matrix(const std::vector<domain::Vec3>& p) {
   return m;
 }
 
+// `--resample param`: every finest-level vertex at p^-1 of its dyadic point in the parametric
+// triangle of its base face. The barycentric coordinates of the finest vertices in their base
+// face follow the refinement: children of face f are 4f..4f+3, a parent vertex keeps its index,
+// and an edge-child vertex is the midpoint of the two parents with the largest weights of its
+// row in the step matrix (3/8, 3/8 inside; 1/2, 1/2 on the boundary). Every step is checked.
+ResampleResult param_resample(const domain::TriMesh& input, const LoopRefiner& refiner,
+                              const DecomposedBase& base, const Eigen::MatrixX3d& lim_pos,
+                              double diagonal, bool transfer_colors, ResampleReport* report) {
+  Timer timer;
+  const int finest = refiner.finest_level();
+  const int nf0 = refiner.num_faces(0);
+  if (static_cast<int>(base.face_uv.size()) != nf0 || !base.inverse)
+    throw ProcessingError("convert: --resample param needs the parametric triangle of every base face");
+  using Corners = std::array<domain::Vec3, 3>;  // barycentrics of a face's corners in its base face
+  std::vector<Corners> cur(static_cast<size_t>(nf0));
+  for (auto& c : cur) c = {domain::Vec3(1, 0, 0), domain::Vec3(0, 1, 0), domain::Vec3(0, 0, 1)};
+  for (int j = 0; j < finest; ++j) {
+    const auto& pf = refiner.faces(j);
+    const auto& cf = refiner.faces(j + 1);
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> step = refiner.step_matrix(j);
+    const int nvj = refiner.num_vertices(j);
+    std::vector<Corners> next(cf.size());
+    for (size_t c = 0; c < cf.size(); ++c) {
+      const size_t f = c / 4;
+      for (int k = 0; k < 3; ++k) {
+        const int v = cf[c][static_cast<size_t>(k)];
+        auto corner_of = [&](int pv) {
+          for (int m = 0; m < 3; ++m)
+            if (pf[f][static_cast<size_t>(m)] == pv) return m;
+          return -1;
+        };
+        domain::Vec3 b;
+        if (v < nvj) {
+          const int m = corner_of(v);
+          if (m < 0) throw ProcessingError("convert: param resampling: unexpected refinement order");
+          b = cur[f][static_cast<size_t>(m)];
+        } else {
+          int p1 = -1, p2 = -1;
+          double w1 = -1, w2 = -1;
+          for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(step, v); it; ++it) {
+            const double w = it.value();
+            const int col = static_cast<int>(it.col());
+            if (w > w1) {
+              p2 = p1, w2 = w1, p1 = col, w1 = w;
+            } else if (w > w2) {
+              p2 = col, w2 = w;
+            }
+          }
+          const int m1 = corner_of(p1), m2 = corner_of(p2);
+          if (m1 < 0 || m2 < 0 || m1 == m2)
+            throw ProcessingError("convert: param resampling: an edge vertex is not on its parent face");
+          b = 0.5 * (cur[f][static_cast<size_t>(m1)] + cur[f][static_cast<size_t>(m2)]);
+        }
+        next[c][static_cast<size_t>(k)] = b;
+      }
+    }
+    cur.swap(next);
+  }
+  // One (base face, barycentrics) per finest vertex: the first face met.
+  const int nv = refiner.num_vertices(finest);
+  const auto& ff = refiner.faces(finest);
+  std::vector<domain::Vec2> uv(static_cast<size_t>(nv));
+  std::vector<char> seen(static_cast<size_t>(nv), 0);
+  const int shift = 2 * finest;
+  for (size_t c = 0; c < ff.size(); ++c) {
+    const auto& tri = base.face_uv[c >> shift];
+    for (int k = 0; k < 3; ++k) {
+      const int v = ff[c][static_cast<size_t>(k)];
+      if (seen[static_cast<size_t>(v)]) continue;
+      seen[static_cast<size_t>(v)] = 1;
+      const domain::Vec3& b = cur[c][static_cast<size_t>(k)];
+      uv[static_cast<size_t>(v)] = b[0] * tri[0] + b[1] * tri[1] + b[2] * tri[2];
+    }
+  }
+  int inverted = 0;
+  for (const auto& t : base.face_uv) {
+    const domain::Vec2 e1 = t[1] - t[0], e2 = t[2] - t[0];
+    if (e1.x() * e2.y() - e1.y() * e2.x() <= 0) ++inverted;
+  }
+  ResampleResult res;
+  res.positions.resize(nv, 3);
+  res.kinds.assign(static_cast<size_t>(nv), SampleKind::kParametric);
+  res.faces.assign(static_cast<size_t>(nv), -1);
+  res.surface_distance.assign(static_cast<size_t>(nv), 0.0);
+  res.shift.assign(static_cast<size_t>(nv), 0.0);
+  const bool colors = transfer_colors && input.has_colors();
+  if (colors) res.colors.assign(static_cast<size_t>(nv), domain::Color{0.f, 0.f, 0.f});
+  std::vector<char> boundary(static_cast<size_t>(nv), 0);
+  tbb::parallel_for(tbb::blocked_range<int>(0, nv), [&](const tbb::blocked_range<int>& r) {
+    for (int v = r.begin(); v < r.end(); ++v) {
+      const size_t s = static_cast<size_t>(v);
+      const ParamPoint p = base.inverse(uv[s]);
+      res.positions.row(v) = p.position.transpose();
+      res.faces[s] = p.face;
+      boundary[s] = p.on_boundary_map ? 1 : 0;
+      res.shift[s] = (lim_pos.row(v).transpose() - p.position).norm();
+      if (colors) {
+        const domain::Face& t = input.faces[static_cast<size_t>(p.face)];
+        domain::Color col{0.f, 0.f, 0.f};
+        for (int k = 0; k < 3; ++k)
+          for (int ch = 0; ch < 3; ++ch)
+            col[static_cast<size_t>(ch)] += static_cast<float>(p.bary[k]) *
+                                             input.colors[static_cast<size_t>(t[static_cast<size_t>(k)])][static_cast<size_t>(ch)];
+        for (float& x : col) x = std::clamp(x, 0.f, 1.f);
+        res.colors[s] = col;
+      }
+    }
+  });
+  ResampleReport rep;
+  rep.num_samples = nv;
+  rep.num_parametric = nv;
+  rep.diagonal = diagonal;
+  rep.colors_transferred = colors;
+  for (int v = 0; v < nv; ++v) {
+    rep.num_boundary_map += boundary[static_cast<size_t>(v)];
+    rep.mean_shift += res.shift[static_cast<size_t>(v)];
+    rep.max_shift = std::max(rep.max_shift, res.shift[static_cast<size_t>(v)]);
+  }
+  if (nv > 0) rep.mean_shift /= nv;
+  if (inverted > 0)
+    rep.warnings.push_back("param resampling: " + std::to_string(inverted) +
+                           " base faces have a degenerate or inverted parametric triangle");
+  rep.seconds = timer.seconds();
+  if (report) *report = rep;
+  return res;
+}
+
 }  // namespace
+
+std::string to_string(ResampleMode m) { return m == ResampleMode::param ? "param" : "shoot"; }
+
+ResampleMode parse_resample_mode(const std::string& name) {
+  if (name == "shoot") return ResampleMode::shoot;
+  if (name == "param") return ResampleMode::param;
+  throw InvalidOptions("convert: unknown resampling mode '" + name + "' (shoot or param)");
+}
 
 std::string to_string(BaseDomain d) {
   switch (d) {
@@ -96,6 +233,9 @@ void ConvertOptions::validate() const {
   resample.validate();
   analysis.validate();
   if (domain == BaseDomain::decompose) validate_decompose_options(decompose.get());
+  if (resample_mode == ResampleMode::param && domain != BaseDomain::decompose)
+    throw InvalidOptions("convert: resampling mode param needs the decomposition's parametric "
+                         "triangles (domain decompose)");
 }
 
 int automatic_base_faces(int input_faces, int num_levels) {
@@ -152,7 +292,10 @@ std::string ConvertReport::to_json() const {
                               {"guards", resample_first.num_guards()},
                               {"fallbacks", resample_first.num_fallbacks()},
                               {"mean_shift", resample_first.mean_shift}};
-  j["resample"] = {{"samples", resample.num_samples},
+  j["resample"] = {{"mode", resample_mode},
+                   {"samples", resample.num_samples},
+                   {"parametric", resample.num_parametric},
+                   {"boundary_map", resample.num_boundary_map},
                    {"hits", resample.num_hits},
                    {"guards",
                     {{"total", resample.num_guards()},
@@ -209,13 +352,16 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
   // 1. Base domain.
   Timer t;
   domain::TriMesh base;
+  DecomposedBase decomposed;
+  rep.resample_mode = to_string(options.resample_mode);
   switch (options.domain) {
     case BaseDomain::decompose: {
       rep.domain = "decompose";
       progress("convert", "base domain: decomposing " + std::to_string(input.num_faces()) +
                               " faces (paper §3)");
-      DecomposedBase d = decompose_base(input, options.decompose.get());
-      base = std::move(d.mesh);
+      decomposed = decompose_base(input, options.decompose.get());
+      DecomposedBase& d = decomposed;
+      base = d.mesh;
       rep.decomposition_brief = std::move(d.brief);
       rep.decomposition_json = std::move(d.json);
       rep.base_regions = d.num_regions;
@@ -272,10 +418,15 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
   t = Timer();
   progress("convert", "resampling " + std::to_string(lim_pos.rows()) + " samples");
   ConvertResult result;
-  result.samples = resample(input, query, lim_pos, lim_nrm, options.resample, &rep.resample);
+  const bool param = options.resample_mode == ResampleMode::param;
+  if (param)
+    result.samples = param_resample(input, *refiner, decomposed, lim_pos, rep.diagonal,
+                                    options.resample.transfer_colors, &rep.resample);
+  else
+    result.samples = resample(input, query, lim_pos, lim_nrm, options.resample, &rep.resample);
   rep.resample_first = rep.resample;
   const int reshoot_level = std::min(options.reshoot_level, L - 2);
-  for (int pass = 0; pass < options.reshoot_passes && reshoot_level >= 0; ++pass) {
+  for (int pass = 0; !param && pass < options.reshoot_passes && reshoot_level >= 0; ++pass) {
     progress("convert", "reshooting from the limit surface of a level-" +
                             std::to_string(reshoot_level) + " fit");
     Eigen::MatrixX3d fit = fit_level(*refiner, reshoot_level, result.samples.positions, options.analysis);

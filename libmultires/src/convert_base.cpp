@@ -14,14 +14,20 @@ DecomposedBase decompose_base(const domain::TriMesh& input, const domain::Decomp
   const domain::DecomposeOptions defaults;
   domain::DecomposeReport rep;
   domain::BaseMesh bm;
+  domain::InverseParameterization inverse;
   try {
-    bm = domain::decompose(input, options ? *options : defaults, &rep);
+    bm = domain::decompose(input, options ? *options : defaults, &rep, &inverse);
   } catch (const ProcessingError& e) {
     throw ProcessingError(std::string("convert: the domain decomposition failed: ") + e.what() +
                           " (use --domain simplify for a base by QEM simplification)");
   }
   DecomposedBase out;
   out.mesh = std::move(bm.mesh);
+  out.face_uv = std::move(bm.face_uv);
+  out.inverse = [inverse](const domain::Vec2& uv) {
+    const domain::InputPoint p = inverse(uv);
+    return ParamPoint{p.face, p.bary, p.position, p.on_boundary_map};
+  };
   out.num_regions = rep.quantize.num_regions;
   out.brief = rep.brief();
   out.json = rep.to_json();

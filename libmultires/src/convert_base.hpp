@@ -1,5 +1,7 @@
 #pragma once
 // Private to convert.cpp: the decomposition base, in its own TU (see convert.hpp on SurfacePoint).
+#include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -11,8 +13,18 @@ struct DecomposeOptions;
 
 namespace semireg::multires {
 
+//! domain::InputPoint, mirrored (decompose.hpp cannot be included next to surface_query.hpp).
+struct ParamPoint {
+  int face = -1;
+  domain::Vec3 bary = domain::Vec3::Zero();
+  domain::Vec3 position = domain::Vec3::Zero();
+  bool on_boundary_map = false;
+};
+
 struct DecomposedBase {
   domain::TriMesh mesh;
+  std::vector<std::array<domain::Vec2, 3>> face_uv;     //!< BaseMesh::face_uv
+  std::function<ParamPoint(const domain::Vec2&)> inverse;  //!< p^-1 (domain::InverseParameterization)
   int num_regions = 0;
   std::string brief, json;
   std::vector<std::string> warnings;

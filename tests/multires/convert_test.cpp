@@ -92,5 +92,41 @@ TEST(Convert, MushroomQuick) {
   EXPECT_TRUE(j["seconds"].contains("analysis"));
 }
 
+TEST(Convert, DecompositionBaseWithParametricResampling) {
+  TriMesh input = domain::load_mesh(test::mesh_path("mushroom.off"));
+  ConvertOptions o;
+  o.num_levels = 3;
+  ASSERT_EQ(o.domain, BaseDomain::decompose);  // the default
+  o.resample_mode = ResampleMode::param;
+  o.level_errors = LevelErrors::finest;
+  o.error_samples = 20000;
+  ConvertReport rep;
+  ConvertResult r = convert(input, o, &rep);
+  EXPECT_EQ(rep.domain, "decompose");
+  EXPECT_FALSE(rep.decomposition_json.empty());
+  EXPECT_EQ(rep.levels[2].num_faces, rep.base_faces * 16);
+  // Every sample placed through p^-1, exactly on the input, no rays.
+  EXPECT_EQ(rep.resample.num_parametric, rep.resample.num_samples);
+  EXPECT_EQ(rep.resample.num_hits, 0);
+  for (SampleKind k : r.samples.kinds) ASSERT_EQ(k, SampleKind::kParametric);
+  EXPECT_LE(max_sample_distance(input, r), kOnSurface);
+  // The faces reported for the samples are the input faces they lie on.
+  for (size_t i = 0; i < r.samples.faces.size(); i += 97) {
+    const int f = r.samples.faces[i];
+    ASSERT_GE(f, 0);
+    ASSERT_LT(f, input.num_faces());
+    const auto& t = input.faces[static_cast<size_t>(f)];
+    const Vec3 p = r.hierarchy.finest().row(static_cast<Eigen::Index>(i)).transpose();
+    const Vec3 n = (input.positions[t[1]] - input.positions[t[0]]).cross(input.positions[t[2]] - input.positions[t[0]]);
+    EXPECT_LE(std::abs(n.normalized().dot(p - input.positions[t[0]])), 1e-9 * rep.diagonal) << i;
+  }
+  // Parametric resampling needs the decomposition's parametric triangles.
+  o.domain = BaseDomain::simplify;
+  EXPECT_THROW(o.validate(), InvalidOptions);
+  EXPECT_EQ(parse_base_domain("decompose"), BaseDomain::decompose);
+  EXPECT_THROW(parse_base_domain("voronoi"), InvalidOptions);
+  EXPECT_THROW(parse_resample_mode("rays"), InvalidOptions);
+}
+
 }  // namespace
 }  // namespace semireg::multires

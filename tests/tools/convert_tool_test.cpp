@@ -97,6 +97,9 @@ TEST(ConvertTool, BadOptionsExitWith2) {
   EXPECT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
                 "' --domain voronoi"),
             2);
+  EXPECT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
+                "' --domain simplify --resample param"),
+            2);
   EXPECT_FALSE(fs::exists(out));
   fs::remove_all(d);
 }

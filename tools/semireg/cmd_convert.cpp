@@ -31,6 +31,7 @@ struct ConvertArgs {
   std::string shape = "normal";
   int clusters = domain::QuantizeOptions{}.num_clusters;
   double epsilon = domain::SimplifyCurvesOptions{}.epsilon_percent;
+  std::string resample = "shoot";
   bool robust = false;
   std::string solver = "direct";
   std::string errors;  // empty: "all" with --report, else "finest"
@@ -60,6 +61,7 @@ int run_convert(const ConvertArgs& a) {
   dec->simplify.epsilon_percent = a.epsilon;
   dec->dump_dir = a.dump_dir;
   o.decompose = dec;
+  o.resample_mode = multires::parse_resample_mode(a.resample);
   o.analysis.robust = a.robust;
   o.analysis.solver = a.solver == "ceres" ? multires::FitSolver::ceres : multires::FitSolver::direct;
   const std::string errors = a.errors.empty() ? (a.report.empty() ? "finest" : "all") : a.errors;
@@ -80,7 +82,8 @@ int run_convert(const ConvertArgs& a) {
 
   nlohmann::json opts = {{"levels", a.levels},         {"domain", a.domain},
                          {"base_faces", a.base_faces}, {"base_faces_used", rep.base_faces},
-                         {"robust", a.robust},         {"solver", a.solver}};
+                         {"robust", a.robust},         {"solver", a.solver},
+                         {"resample", a.resample}};
   if (o.domain == multires::BaseDomain::decompose)
     opts["decompose"] = {{"param", domain::to_string(dec->param.method)},
                          {"image_size", a.image_size},
@@ -150,6 +153,12 @@ const Register reg(
       sub.add_option("--dump-dir", a->dump_dir,
                      "decompose: write the Figure 5 panels (param, shape, regions, curves, "
                      "triangulation .png; base.obj, wireframe.obj, partition.ply) here");
+      sub.add_option("--resample", a->resample,
+                     "Sample placement: shoot (rays along the limit normals, with guards) or param "
+                     "(--domain decompose only: p^-1 of the dyadic points of the base faces' "
+                     "parametric triangles, no rays)")
+          ->check(CLI::IsMember({"shoot", "param"}))
+          ->capture_default_str();
       sub.add_flag("--robust", a->robust, "Robust (Huber) least-squares fit (Ceres), for noisy scans");
       sub.add_option("--solver", a->solver, "Fit solver: direct (CHOLMOD) or ceres")
           ->check(CLI::IsMember({"direct", "ceres"}))

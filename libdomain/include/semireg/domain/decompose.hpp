@@ -4,6 +4,7 @@
 //! cut -> parameterize -> shape image -> quantize -> edge curves -> simplify curves ->
 //! triangulate (+ Steiner points) -> base mesh. Per-stage options, reports and times; optional
 //! dump folder with the paper's Figure 5 panels.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -52,12 +53,26 @@ struct DecomposeReport {
   std::string to_json() const;
 };
 
+//! A point of the input surface reached through p^-1 (for parametric resampling).
+struct InputPoint {
+  int face = -1;                 //!< face of the input mesh
+  Vec3 bary = Vec3::Zero();      //!< weights of input.faces[face][0..2], sum 1
+  Vec3 position = Vec3::Zero();  //!< on that input face
+  bool on_boundary_map = false;  //!< uv was outside every flat triangle: the boundary map pi
+};
+
+//! p^-1 of the decomposition's flat domain: uv in the frame of BaseMesh::face_uv -> the input
+//! surface. Self-contained (shares the built point-location grids, not the input), read-only and
+//! safe for concurrent calls.
+using InverseParameterization = std::function<InputPoint(const Vec2& uv)>;
+
 //! Decompose `input` into a base mesh (paper §3).
+//! \param inverse if not null, receives p^-1 of the flat domain the base was triangulated in.
 //! \pre `input` is a validated mesh (load_mesh / validate_and_repair).
 //! \throw InvalidOptions for bad options; ProcessingError when the input is not one closed
 //!        genus-0 or one-boundary-loop component (other topologies come with a later issue), or
 //!        when a stage cannot produce a correct result (never a wrong mesh); IoError for dumps.
 BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options = {},
-                   DecomposeReport* report = nullptr);
+                   DecomposeReport* report = nullptr, InverseParameterization* inverse = nullptr);
 
 }  // namespace semireg::domain

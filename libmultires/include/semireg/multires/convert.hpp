@@ -39,6 +39,16 @@ std::string to_string(BaseDomain d);
 //! Inverse of to_string. \throw InvalidOptions for another name.
 BaseDomain parse_base_domain(const std::string& name);
 
+//! How the finest-level samples are placed on the input.
+enum class ResampleMode {
+  shoot,  //!< rays along the limit normals of the base (then of a fit), with guards (paper §4)
+  //! Only with BaseDomain::decompose: p^-1 of the dyadic points of each base face's parametric
+  //! triangle (BaseMesh::face_uv) -- exact surface points, no rays, no wrong sheets.
+  param,
+};
+std::string to_string(ResampleMode m);
+ResampleMode parse_resample_mode(const std::string& name);  //!< \throw InvalidOptions
+
 //! Which levels get an approximation error (Metro distance of their limit surface vs the input).
 enum class LevelErrors { none, finest, all };
 
@@ -59,6 +69,7 @@ struct ConvertOptions {
   //! Loop limit shrinks away from the input (about 1 % of the diagonal on bunny00 with 262
   //! faces), and thin parts (ear tips) are out of reach of the rays. [0, 1000] iterations.
   int base_interpolation_iterations = 30;
+  ResampleMode resample_mode = ResampleMode::shoot;
   ResampleOptions resample;
   //! Extra resampling passes: fit level `reshoot_level` to the samples, and shoot again from
   //! the limit surface of that fit (closer to the input than the base's limit surface, so fewer
@@ -99,6 +110,7 @@ struct ConvertReport {
   bool input_has_colors = false;
   double diagonal = 0;  //!< input bounding-box diagonal: the unit of every percentage
   std::string domain;   //!< "decompose" or "simplify"
+  std::string resample_mode;  //!< "shoot" or "param"
   int base_faces_requested = 0;
   int base_vertices = 0, base_faces = 0;
   double base_interpolation_residual = 0;  //!< max |b - Lim(p)| after the iterations, absolute

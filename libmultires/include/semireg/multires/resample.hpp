@@ -58,6 +58,8 @@ enum class SampleKind : std::uint8_t {
   kPlaneFallback = 3,    //!< no hit; point on the plane of the closest face (paper)
   kClosestFallback = 4,  //!< no hit and the plane point was off the surface -> closest point
   kNoNormal = 5,         //!< degenerate limit normal -> closest point
+  kParametric = 6,       //!< `--resample param`: p^-1 of a dyadic point of the base face's
+                         //!< parametric triangle (exact surface point, no ray)
 };
 
 struct ResampleResult {
@@ -78,6 +80,8 @@ struct ResampleReport {
   int num_plane_fallbacks = 0;      //!< no hit -> plane point (kept, within max_plane_offset)
   int num_closest_fallbacks = 0;    //!< no hit -> closest point (plane point was off-surface)
   int num_no_normal = 0;            //!< degenerate limit normal -> closest point
+  int num_parametric = 0;           //!< `--resample param`: samples placed through p^-1
+  int num_boundary_map = 0;         //!< of those, uv outside the flat mesh (boundary map pi)
   int num_misses = 0;               //!< rays without any hit = plane + closest fallbacks
   double max_plane_offset = 0.0;    //!< largest off-surface distance of the paper's plane points
                                     //!< (all misses, kept or not), absolute units
