@@ -12,6 +12,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "semireg/domain/cut_graph.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 
@@ -382,14 +383,17 @@ CutMesh cut_to_disk(const TriMesh& component, const CutOptions& options, CutRepo
   rep.num_boundary_loops = loops.num_loops;
   const int chi = conn.num_referenced - conn.num_edges + m.num_faces();
   rep.genus = (2 - chi - loops.num_loops) / 2;
-  if (rep.genus != 0 || loops.num_loops > 1)
-    throw ProcessingError("cut: the component has genus " + std::to_string(rep.genus) + " and " +
-                          std::to_string(loops.num_loops) +
-                          " boundary loops; only disks and closed genus-0 meshes are cut so far "
-                          "(genus > 0 and several boundaries come with the any-topology issue)");
-
   std::vector<std::array<int, 2>> cut_edges;
-  if (loops.num_loops == 0) {
+  if (rep.genus != 0 || loops.num_loops > 1) {
+    // Any other topology: tree-cotree cut graph (2g shortest loops through a root plus
+    // shortest paths joining the boundary loops, pruned); see cut_graph.hpp.
+    CutGraphOptions graph_options;
+    graph_options.num_diameter_sweeps = options.num_diameter_sweeps;
+    CutGraphReport graph_report;
+    cut_edges = compute_cut_graph(m, graph_options, &graph_report);
+    rep.cut_length = graph_report.cut_length;
+    for (const auto& w : graph_report.warnings) rep.warnings.push_back("cut graph: " + w);
+  } else if (loops.num_loops == 0) {
     // Closed genus 0: cut along the shortest path between the ends of an approximate diameter.
     // A long cut spreads the disk boundary over the surface; a short one forces the whole
     // sphere through a tiny boundary and explodes the area distortion near it.

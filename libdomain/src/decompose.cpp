@@ -133,12 +133,6 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
   if (topo.num_components != 1 || !topo.is_manifold() || !topo.oriented)
     throw ProcessingError("decompose: the input must be one connected, oriented 2-manifold (it has " +
                           std::to_string(topo.num_components) + " components)");
-  if (!topo.components.empty() && topo.components[0].genus != 0)
-    throw ProcessingError("decompose: genus " + std::to_string(topo.components[0].genus) +
-                          " is not supported yet (closed genus 0 or one boundary loop only)");
-  if (topo.num_boundary_loops > 1)
-    throw ProcessingError("decompose: " + std::to_string(topo.num_boundary_loops) +
-                          " boundary loops are not supported yet (closed genus 0 or one boundary loop only)");
 
   namespace fs = std::filesystem;
   const bool dump = !options.dump_dir.empty();

@@ -97,6 +97,7 @@ struct Unit {
   std::vector<char> keep;
   std::vector<Side> sides;  // 1 or 2
   bool closed = false;
+  std::vector<int> input_id;  // per point: the input vertex (seam / domain-boundary units), else empty
 };
 
 struct Seg {
@@ -289,9 +290,23 @@ class Builder {
     work.push_back(s1);
   }
 
+  // 3D identity of a segment whose ends are input vertices (seam / domain-boundary units):
+  // the unordered input-vertex pair, or 0 when it has none. Two such segments with the same
+  // pair would be one 3D edge after stitching (e.g. two seams between the same two nodes of a
+  // genus > 0 cut graph, or a closed seam simplified to root-X-root), although far apart in uv.
+  std::uint64_t key3d(const Seg& s) const {
+    const Unit& un = units_[s.unit];
+    if (un.input_id.empty()) return 0;
+    const int a = un.input_id[s.a], b = un.input_id[s.b];
+    if (a < 0 || b < 0) return 0;
+    const auto lo = static_cast<std::uint64_t>(std::min(a, b)), hi = static_cast<std::uint64_t>(std::max(a, b));
+    return ((lo << 32) | hi) + 1;
+  }
+
   void insert(int sid) {
     const Seg& s = segs_[sid];
     Unit& un = units_[s.unit];
+    if (const std::uint64_t k = key3d(s)) by_edge3d_[k].push_back(sid);
     for (int side = 0; side < static_cast<int>(un.sides.size()); ++side) {
       const Vec2& p = un.sides[side].uv[s.a];
       const Vec2& q = un.sides[side].uv[s.b];
@@ -329,6 +344,15 @@ class Builder {
       // a single segment whose two copies share both ends).
       if (side == 1) test(sid, 0);
     }
+    if (const std::uint64_t k = key3d(s)) {
+      const Unit& un = units_[s.unit];
+      // Both ends copy one input vertex (a small hole's loop or a closed seam as one segment).
+      if (un.input_id[s.a] == un.input_id[s.b]) out.push_back(sid);
+      auto it = by_edge3d_.find(k);
+      if (it != by_edge3d_.end())
+        for (int t : it->second)
+          if (t != sid && segs_[t].alive) out.push_back(t);
+    }
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
@@ -341,6 +365,7 @@ class Builder {
   int refinements_ = 0;
   std::vector<Seg> segs_;
   std::unordered_map<int, int> by_key_;
+  std::unordered_map<std::uint64_t, std::vector<int>> by_edge3d_;  // key3d -> inserted segments
   std::vector<std::uint64_t> seen_;  // per (segment, side): last query stamp that tested it
   std::uint64_t stamp_ = 0;
 };
@@ -428,6 +453,7 @@ SimplifiedNetwork simplify_curves(const std::vector<CurveToSimplify>& curves, co
       for (int i = 0; i < n; ++i) where[side][seam.sides[side][i]] = i;
     }
     for (int i = 0; i < n; ++i) un.pos[i] = cut.mesh.positions.at(seam.sides[0][i]);
+    un.input_id = seam.input_vertices;
     for (size_t c = 0; c < curves.size(); ++c) {
       const CurveToSimplify& cv = curves[c];
       if (cv.kind != SimplifyCurveKind::Seam || cv.seam != static_cast<int>(s)) continue;
@@ -490,6 +516,9 @@ SimplifiedNetwork simplify_curves(const std::vector<CurveToSimplify>& curves, co
     un.sides[0].key.resize(n);
     un.sides[0].id.assign(n, -1);
     for (int i = 0; i < n; ++i) un.sides[0].key[i] = key_of(cv, i);
+    if (cv.kind == SimplifyCurveKind::DomainBoundary &&
+        cut.input_vertex.size() == static_cast<size_t>(nv_cut))
+      for (int v : cv.cut_vertex) un.input_id.push_back(cut.input_vertex.at(v));
     CurveMap& m = maps[c];
     m.unit = static_cast<int>(units.size());
     for (int i = 0; i < n; ++i) m.index.push_back(i);

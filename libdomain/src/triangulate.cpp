@@ -354,6 +354,96 @@ class Builder {
     return static_cast<int>(chosen.size());
   }
 
+  // Stitch pass (any topology): base_mesh merges the two uv copies of every seam vertex, so an
+  // inside face whose corners copy the same input vertex, or a 3D edge (pair of stitched
+  // vertices) used by more than two faces (a vertex whose fan reaches both copies of a seam
+  // segment, common near the short loops of a genus > 0 cut graph), would give a degenerate or
+  // non-manifold base mesh. Such faces get the interior M1 vertex farthest from their corners.
+  // Returns the number of points added; *bad = offending faces found.
+  int stitch_round(int* bad) {
+    *bad = 0;
+    auto ident = [&](int i) {
+      const int cv = vertices_[i].cut_vertex;
+      return cv >= 0 ? cut_.input_vertex[cv] : -2 - i;
+    };
+    std::map<std::pair<int, int>, std::vector<CDT::Face_handle>> edge_faces;
+    // (face, offending identity pair)
+    std::vector<std::pair<CDT::Face_handle, std::pair<int, int>>> offending;
+    for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
+      if (f->info().state != 2) continue;
+      const int id[3] = {ident(f->vertex(0)->info()), ident(f->vertex(1)->info()),
+                         ident(f->vertex(2)->info())};
+      bool collapsed = false;
+      for (int k = 0; k < 3; ++k)
+        if (id[k] == id[(k + 1) % 3]) {
+          offending.push_back({f, {id[k], id[k]}});
+          collapsed = true;
+        }
+      if (collapsed) continue;
+      for (int k = 0; k < 3; ++k) edge_faces[std::minmax(id[k], id[(k + 1) % 3])].push_back(f);
+    }
+    // Real boundary segments keep one face each (else a hole of the input gets closed).
+    std::set<std::pair<int, int>> real_boundary;
+    for (const SimplifiedCurve& c : net_.curves)
+      if (c.kind == SimplifyCurveKind::DomainBoundary)
+        for (size_t k = 1; k < c.vertices.size(); ++k)
+          real_boundary.insert(std::minmax(ident(c.vertices[k - 1]), ident(c.vertices[k])));
+    for (const auto& [e, fs] : edge_faces)
+      if (fs.size() > (real_boundary.count(e) ? 1u : 2u))
+        for (CDT::Face_handle f : fs) offending.push_back({f, e});
+    *bad = static_cast<int>(offending.size());
+    // Prefer an interior M1 vertex inside the face (exact position); else split the offending
+    // unconstrained uv edge at its midpoint (position p^-1 of the midpoint).
+    std::vector<int> chosen;
+    std::set<int> chosen_set;
+    std::set<std::pair<int, int>> split_set;
+    std::vector<Vec2> splits;
+    for (const auto& [f, e] : offending) {
+      const Vec3& a = vertices_[f->vertex(0)->info()].position;
+      const Vec3& b = vertices_[f->vertex(1)->info()].position;
+      const Vec3& c = vertices_[f->vertex(2)->info()].position;
+      int v = best_inner_m1_vertex(uvof(f->vertex(0)), uvof(f->vertex(1)), uvof(f->vertex(2)), a, b, c);
+      if (v >= 0) {
+        if (chosen_set.insert(v).second) chosen.push_back(v);
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) {
+        const int i = f->vertex((k + 1) % 3)->info(), j = f->vertex((k + 2) % 3)->info();
+        if (std::minmax(ident(i), ident(j)) != std::minmax(e.first, e.second)) continue;
+        if (cdt_.is_constrained(CDT::Edge(f, k))) continue;
+        if (!split_set.insert(std::minmax(i, j)).second) continue;
+        splits.push_back(0.5 * (vertices_[i].uv + vertices_[j].uv));
+      }
+    }
+    for (int v : chosen) insert_m1_vertex(v);
+    int added = static_cast<int>(chosen.size());
+    for (const Vec2& p : splits) added += insert_uv_point(p);
+    if (added > 0) mark();
+    return added;
+  }
+
+  // A Steiner point at uv p with position p^-1(p) (barycentric on the M1 face under it).
+  int insert_uv_point(const Vec2& p) {
+    const int f = m1_face_at(p);
+    if (f < 0) return 0;
+    const Face& t = cut_.mesh.faces[f];
+    Vec3 w;
+    if (!barycentric(p, uv_[t[0]], uv_[t[1]], uv_[t[2]], &w)) return 0;
+    w = w.cwiseMax(0.0);
+    w /= w.sum();
+    SimplifiedVertex sv;
+    sv.uv = p;
+    sv.position = w[0] * cut_.mesh.positions[t[0]] + w[1] * cut_.mesh.positions[t[1]] +
+                  w[2] * cut_.mesh.positions[t[2]];
+    const size_t before = cdt_.number_of_vertices();
+    auto h = cdt_.insert(Point(p.x(), p.y()));
+    if (cdt_.number_of_vertices() == before) return 0;
+    h->info() = static_cast<int>(vertices_.size());
+    vertices_.push_back(sv);
+    steiner_.push_back(1);
+    return 1;
+  }
+
   void stats(double min_angle, double fold_cos, TriangulateReport& rep) const {
     rep.min_angle_deg = 180.0;
     rep.num_bad_angle_faces = rep.num_folded_faces = 0;
@@ -504,6 +594,17 @@ PlanarTriangulation triangulate(const SimplifiedNetwork& network, const CutMesh&
     int added = b.quality_round(options.min_angle_deg, fold_cos, &bad, &folded);
     rep.num_quality_steiner += added;
     if (added == 0) break;
+  }
+  for (int round = 0; round < 32; ++round) {
+    int bad = 0;
+    const int added = b.stitch_round(&bad);
+    rep.num_quality_steiner += added;
+    if (added == 0) {
+      if (bad > 0)
+        rep.warnings.push_back(std::to_string(bad) +
+                               " faces would be degenerate or non-manifold after seam stitching");
+      break;
+    }
   }
   b.stats(options.min_angle_deg, fold_cos, rep);
   PlanarTriangulation t = b.result(rep);

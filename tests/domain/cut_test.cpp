@@ -125,8 +125,45 @@ TEST(Cut, tiny_closed_mesh_gets_a_two_edge_cut) {
   EXPECT_EQ(cut.seams[0].input_vertices.size(), 3u);
 }
 
-TEST(Cut, genus_one_is_rejected_for_now) {
-  EXPECT_THROW(cut_to_disk(test::torus(12, 8)), ProcessingError);
+// Every seam is copied twice on the disk boundary, through the same input vertices.
+void expect_seams_pair_up(const CutMesh& cut) {
+  for (const Seam& seam : cut.seams)
+    for (int sd = 0; sd < 2; ++sd)
+      for (size_t i = 0; i < seam.input_vertices.size(); ++i)
+        EXPECT_EQ(cut.input_vertex[seam.sides[sd][i]], seam.input_vertices[i]);
+}
+
+TEST(Cut, torus_is_cut_by_the_tree_cotree_graph) {
+  const TriMesh torus = test::torus(12, 8);
+  CutReport report;
+  const CutMesh cut = cut_to_disk(torus, {}, &report);
+  expect_consistent(torus, cut);
+  expect_seams_pair_up(cut);
+  EXPECT_EQ(report.genus, 1);
+  EXPECT_EQ(report.num_boundary_loops, 0);
+  EXPECT_GE(report.num_seams, 2);  // two loops through the root (each a seam, or split at nodes)
+  EXPECT_GT(report.cut_length, 0.0);
+}
+
+TEST(Cut, several_boundary_loops_are_joined) {
+  // A grid with three square holes: four boundary loops, genus 0.
+  TriMesh grid = flat_grid(9, 9);
+  std::set<int> drop;
+  for (int h = 0; h < 3; ++h) drop.insert(2 * (9 * (2 + 2 * h) + 4));  // one quad's two faces
+  TriMesh holed;
+  holed.positions = grid.positions;
+  for (int f = 0; f < grid.num_faces(); ++f)
+    if (!drop.count(f) && !drop.count(f - 1)) holed.faces.push_back(grid.faces[f]);
+  CutReport report;
+  const CutMesh cut = cut_to_disk(holed, {}, &report);
+  expect_consistent(holed, cut);
+  expect_seams_pair_up(cut);
+  EXPECT_EQ(report.genus, 0);
+  EXPECT_EQ(report.num_boundary_loops, 4);
+  EXPECT_GE(report.num_seams, 3);
+  int real = 0;
+  for (int s : cut.boundary_seam) real += s < 0;
+  EXPECT_GT(real, 0);  // the real boundary stays on the disk boundary
 }
 
 TEST(Cut, several_components_are_rejected) {
