@@ -89,3 +89,4 @@ semireg_add_test(convert_tool_test SOURCES tools/convert_tool_test.cpp LIBS semi
 semireg_add_test(decompose_test SOURCES domain/decompose_test.cpp LABELS domain)
 semireg_add_test(decompose_catalog_test SOURCES domain/decompose_test.cpp LABELS domain slow)
 target_compile_definitions(decompose_catalog_test PRIVATE SEMIREG_DECOMPOSE_CATALOG=1)
+semireg_add_test(decompose_tool_test SOURCES tools/decompose_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
