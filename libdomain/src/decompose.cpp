@@ -1,11 +1,14 @@
 // Paper §3: the decomposition pipeline, stage by stage, with reports, times and dumps.
 #include "semireg/domain/decompose.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "semireg/domain/components.hpp"
 #include "semireg/domain/decomposition_dumps.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/mesh_io.hpp"
@@ -23,10 +26,15 @@ void DecomposeOptions::validate() const {
   simplify.validate();
   triangulate.validate();
   base.validate();
+  if (min_component_faces < 0 || min_component_faces > 1000000)
+    throw InvalidOptions("decompose: min_component_faces = " + std::to_string(min_component_faces) +
+                         ": must be in [0, 1000000]");
 }
 
 std::string DecomposeReport::brief() const {
   std::ostringstream s;
+  if (num_components > 1)
+    s << num_components << " components (" << num_components_as_is << " used as is), ";
   s << base.num_faces << " base faces, " << base.num_vertices << " vertices, "
     << quantize.num_regions << " regions, " << simplify.points_after << " curve points; "
     << seconds << " s (cut " << cut.seconds << ", param " << param.seconds << ", image "
@@ -70,6 +78,9 @@ std::string DecomposeReport::to_json() const {
                {"euler_characteristic", base.euler_characteristic},
                {"num_boundary_loops", base.num_boundary_loops},
                {"min_angle_deg", base.min_angle_deg}};
+  j["num_components"] = num_components;
+  j["num_components_as_is"] = num_components_as_is;
+  j["components"] = component_briefs;
   j["dump_seconds"] = dump_seconds;
   j["dumped_files"] = dumped_files;
   j["seconds"] = seconds;
@@ -121,18 +132,45 @@ std::vector<CurveToSimplify> curves_to_simplify(const CurveNetwork& net, const C
   return out;
 }
 
-}  // namespace
-
-BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, DecomposeReport* report,
-                   InverseParameterization* inverse_out) {
+// A component too small to decompose is its own base mesh: it is still cut and flattened (so
+// every face has a parametric triangle and p^-1 exists), but not quantized or simplified.
+BaseMesh component_as_is(const TriMesh& input, const DecomposeOptions& options, DecomposeReport& rep,
+                         InverseParameterization* inverse_out) {
   Timer total;
-  options.validate();
-  DecomposeReport rep;
+  CutMesh cut = cut_to_disk(input, options.cut, &rep.cut);
+  Parameterization param = parameterize(cut, options.param, &rep.param);
+  BaseMesh base;
+  base.mesh = input;
+  base.input_vertex.resize(input.num_vertices());
+  for (int v = 0; v < input.num_vertices(); ++v) base.input_vertex[v] = v;
+  base.face_region.assign(input.num_faces(), -1);
+  base.face_uv.resize(input.num_faces());
+  for (int f = 0; f < cut.mesh.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) base.face_uv[cut.input_face[f]][k] = param.uv[cut.mesh.faces[f][k]];
+  if (inverse_out) {
+    InverseMap inverse(cut, param);
+    *inverse_out = [inverse, input_face = cut.input_face](const Vec2& uv) {
+      const auto s = inverse.locate(uv);
+      return InputPoint{input_face.at(static_cast<size_t>(s.face)), s.bary, s.position, s.on_boundary_map};
+    };
+  }
+  const Topology t = analyze_topology(base.mesh);
+  rep.base.num_vertices = t.num_vertices;
+  rep.base.num_faces = t.num_faces;
+  rep.base.euler_characteristic = t.euler_characteristic;
+  rep.base.num_boundary_loops = t.num_boundary_loops;
+  rep.base.min_angle_deg = 180.0;
+  for (const Face& f : base.mesh.faces)
+    rep.base.min_angle_deg = std::min(rep.base.min_angle_deg,
+        min_triangle_angle_deg(base.mesh.positions[f[0]], base.mesh.positions[f[1]], base.mesh.positions[f[2]]));
+  rep.seconds = total.seconds();
+  return base;
+}
 
-  Topology topo = analyze_topology(input);
-  if (topo.num_components != 1 || !topo.is_manifold() || !topo.oriented)
-    throw ProcessingError("decompose: the input must be one connected, oriented 2-manifold (it has " +
-                          std::to_string(topo.num_components) + " components)");
+// The §3 pipeline on one connected component.
+BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& options,
+                             DecomposeReport& rep, InverseParameterization* inverse_out) {
+  Timer total;
 
   namespace fs = std::filesystem;
   const bool dump = !options.dump_dir.empty();
@@ -208,6 +246,136 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
   warn("base_mesh", rep.base.warnings);
   dump_file("base.obj", [&](const std::string& p) { write_mesh(base.mesh, p); });
 
+  rep.seconds = total.seconds();
+  return base;
+}
+
+}  // namespace
+
+BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, DecomposeReport* report,
+                   InverseParameterization* inverse_out) {
+  Timer total;
+  options.validate();
+  const Topology topo = analyze_topology(input);
+  if (topo.num_faces == 0) throw ProcessingError("decompose: the input has no faces");
+  if (!topo.is_manifold() || !topo.oriented)
+    throw ProcessingError("decompose: the input must be an oriented 2-manifold (" +
+                          std::to_string(topo.num_nonmanifold_edges) + " non-manifold edges, " +
+                          std::to_string(topo.num_nonmanifold_vertices) + " non-manifold vertices" +
+                          (topo.oriented ? "" : ", not consistently oriented") + ")");
+  std::vector<Component> components = split_components(input);
+  const int nc = static_cast<int>(components.size());
+  DecomposeReport rep;
+  rep.num_components = nc;
+  std::vector<BaseMesh> bases(nc);
+  std::vector<InverseParameterization> inverses(inverse_out ? nc : 0);
+  size_t largest = 0;
+  for (int c = 0; c < nc; ++c)
+    if (components[c].mesh.num_faces() > components[largest].mesh.num_faces()) largest = c;
+  std::vector<DecomposeReport> reps(nc);
+  for (int c = 0; c < nc; ++c) {
+    const TriMesh& mesh = components[c].mesh;
+    DecomposeOptions o = options;
+    if (nc > 1 && !o.dump_dir.empty())
+      o.dump_dir = (std::filesystem::path(options.dump_dir) / ("component_" + std::to_string(c))).string();
+    InverseParameterization* inv = inverse_out ? &inverses[c] : nullptr;
+    const std::string name = nc > 1 ? "component " + std::to_string(c) + ": " : std::string();
+    if (nc > 1)
+      progress("decompose", "component " + std::to_string(c) + " of " + std::to_string(nc) + " (" +
+                                std::to_string(mesh.num_faces()) + " faces)");
+    if (mesh.num_faces() < options.min_component_faces) {
+      bases[c] = component_as_is(mesh, o, reps[c], inv);
+      ++rep.num_components_as_is;
+      reps[c].warnings.push_back("component has " + std::to_string(mesh.num_faces()) + " < " +
+                                 std::to_string(options.min_component_faces) +
+                                 " faces: used as is (its own base mesh)");
+    } else {
+      bases[c] = decompose_component(mesh, o, reps[c], inv);
+    }
+    for (const auto& w : reps[c].warnings) rep.warnings.push_back(name + w);
+    rep.component_briefs.push_back(name + std::to_string(mesh.num_faces()) + " faces -> " +
+                                   std::to_string(bases[c].mesh.num_faces()) + " base faces");
+  }
+  // The stage reports are those of the largest component; times add up.
+  {
+    std::vector<std::string> warnings = std::move(rep.warnings);
+    std::vector<std::string> briefs = std::move(rep.component_briefs);
+    const int as_is = rep.num_components_as_is;
+    DecomposeReport& big = reps[largest];
+    double dump_seconds = 0.0;
+    std::vector<std::string> dumped;
+    for (const auto& r : reps) {
+      dump_seconds += r.dump_seconds;
+      dumped.insert(dumped.end(), r.dumped_files.begin(), r.dumped_files.end());
+    }
+    rep = std::move(big);
+    rep.warnings = std::move(warnings);
+    rep.component_briefs = std::move(briefs);
+    rep.num_components = nc;
+    rep.num_components_as_is = as_is;
+    rep.dump_seconds = dump_seconds;
+    rep.dumped_files = std::move(dumped);
+  }
+
+  BaseMesh base;
+  if (nc == 1) {
+    base = std::move(bases[0]);
+    for (int& v : base.input_vertex)
+      if (v >= 0) v = components[0].vertex_map[v];
+    base.face_component.assign(base.mesh.num_faces(), 0);
+    if (inverse_out) *inverse_out = std::move(inverses[0]);
+  } else {
+    // Merge: vertices and faces in component order; regions renumbered to be unique; the
+    // parametric triangles of component c shifted by (component_uv_offset * c, 0).
+    std::vector<TriMesh> meshes;
+    for (const BaseMesh& b : bases) meshes.push_back(b.mesh);
+    base.mesh = merge_components(meshes);
+    int region_offset = 0;
+    for (int c = 0; c < nc; ++c) {
+      const BaseMesh& b = bases[c];
+      for (int v : b.input_vertex) base.input_vertex.push_back(v >= 0 ? components[c].vertex_map[v] : -1);
+      int num_regions = 0;
+      for (int r : b.face_region) {
+        base.face_region.push_back(r >= 0 ? r + region_offset : -1);
+        num_regions = std::max(num_regions, r + 1);
+      }
+      region_offset += num_regions;
+      const Vec2 shift(component_uv_offset * c, 0.0);
+      for (const auto& t : b.face_uv) base.face_uv.push_back({t[0] + shift, t[1] + shift, t[2] + shift});
+      base.face_component.insert(base.face_component.end(), b.mesh.num_faces(), c);
+    }
+    if (inverse_out) {
+      std::vector<std::vector<int>> face_maps;
+      for (const Component& comp : components) face_maps.push_back(comp.face_map);
+      *inverse_out = [inverses = std::move(inverses), face_maps = std::move(face_maps)](const Vec2& uv) {
+        const int n = static_cast<int>(inverses.size());
+        const int c = std::clamp(uv_component(uv), 0, n - 1);
+        InputPoint p = inverses[c](uv - Vec2(component_uv_offset * c, 0.0));
+        p.face = face_maps[c].at(static_cast<size_t>(p.face));
+        return p;
+      };
+    }
+  }
+  // The result must have the input's topology (each component's base was checked on its own).
+  const Topology bt = analyze_topology(base.mesh);
+  if (bt.num_components != topo.num_components || bt.euler_characteristic != topo.euler_characteristic ||
+      bt.num_boundary_loops != topo.num_boundary_loops || !bt.is_manifold())
+    throw ProcessingError("decompose: the merged base mesh has " + std::to_string(bt.num_components) +
+                          " components, Euler characteristic " + std::to_string(bt.euler_characteristic) +
+                          " and " + std::to_string(bt.num_boundary_loops) + " boundary loops; the input " +
+                          std::to_string(topo.num_components) + ", " +
+                          std::to_string(topo.euler_characteristic) + " and " +
+                          std::to_string(topo.num_boundary_loops));
+  rep.base.num_vertices = bt.num_vertices;
+  rep.base.num_faces = bt.num_faces;
+  rep.base.euler_characteristic = bt.euler_characteristic;
+  rep.base.num_boundary_loops = bt.num_boundary_loops;
+  if (nc > 1) {
+    rep.base.min_angle_deg = 180.0;
+    for (const Face& f : base.mesh.faces)
+      rep.base.min_angle_deg = std::min(rep.base.min_angle_deg,
+          min_triangle_angle_deg(base.mesh.positions[f[0]], base.mesh.positions[f[1]], base.mesh.positions[f[2]]));
+  }
   rep.seconds = total.seconds();
   progress("decompose", rep.brief());
   if (report) *report = std::move(rep);

@@ -27,6 +27,7 @@ struct DecomposeArgs {
   double epsilon = domain::SimplifyCurvesOptions{}.epsilon_percent;
   double steiner = domain::TriangulateOptions{}.steiner_distance_factor;
   std::string report;
+  int min_component_faces = domain::DecomposeOptions{}.min_component_faces;
 };
 
 int run_decompose(const DecomposeArgs& a) {
@@ -39,6 +40,7 @@ int run_decompose(const DecomposeArgs& a) {
   o.simplify.epsilon_percent = a.epsilon;
   o.triangulate.steiner_distance_factor = a.steiner;
   o.dump_dir = a.dump_dir;
+  o.min_component_faces = a.min_component_faces;
   o.validate();
 
   progress("decompose", "reading " + a.input);
@@ -72,7 +74,7 @@ const Register reg(
     "decompose", "Image-space domain decomposition (paper §3): input mesh -> base mesh",
     [](CLI::App& sub) -> Runner {
       auto a = std::make_shared<DecomposeArgs>();
-      sub.add_option("input", a->input, "Input mesh (OBJ, OFF, PLY, STL): closed genus 0 or one boundary loop")
+      sub.add_option("input", a->input, "Input mesh (OBJ, OFF, PLY, STL): an oriented 2-manifold (any genus, boundary loops, components)")
           ->required();
       sub.add_option("-o,--output", a->output, "Output base mesh (OBJ, OFF, PLY)")->required();
       sub.add_option("--dump-dir", a->dump_dir,
@@ -103,6 +105,10 @@ const Register reg(
           ->check(CLI::PositiveNumber)
           ->capture_default_str();
       sub.add_option("--report", a->report, "Write a JSON report to this file");
+      sub.add_option("--min-component-faces", a->min_component_faces,
+                     "Components with fewer faces are their own base mesh (not decomposed)")
+          ->check(CLI::Range(0, 1000000))
+          ->capture_default_str();
       return [a] { return run_decompose(*a); };
     });
 

@@ -21,6 +21,8 @@ struct BaseMesh {
                                              //!< in the flat domain), for parametric resampling
   std::vector<int> input_vertex;             //!< #V input vertex the base vertex sits on, or -1
                                              //!< (a region-curve point lifted with p^-1)
+  std::vector<int> face_component;           //!< #F connected component of the input the face
+                                             //!< belongs to (set by decompose(); empty = all 0)
 };
 
 struct BaseMeshOptions {

@@ -4,6 +4,7 @@
 //! cut -> parameterize -> shape image -> quantize -> edge curves -> simplify curves ->
 //! triangulate (+ Steiner points) -> base mesh. Per-stage options, reports and times; optional
 //! dump folder with the paper's Figure 5 panels.
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -32,6 +33,12 @@ struct DecomposeOptions {
   //! If not empty: write param.png, shape.png, quantized.png, regions.png, curves.png,
   //! triangulation.png, base.obj, wireframe.obj and partition.ply there (created if missing).
   std::string dump_dir;
+  //! Several components (issue 5): each is decomposed on its own and the bases merged. A
+  //! component with fewer faces than this is its own base mesh (cut and flattened for its
+  //! parametric triangles, not simplified): the §3 pipeline needs a few hundred faces to form
+  //! regions of several pixels and curves of several points. In [0, 1e6]; 0 = always decompose.
+  //! (`--min-component-faces`)
+  int min_component_faces = 100;
   void validate() const;  //!< validates every stage's options (InvalidOptions)
 };
 
@@ -48,6 +55,12 @@ struct DecomposeReport {
   double seconds = 0.0;                  //!< whole pipeline, dumps included
   std::vector<std::string> dumped_files;  //!< files written to dump_dir
   std::vector<std::string> warnings;      //!< all stages' warnings, prefixed with the stage
+                                          //!< (and "component c: " with several components)
+  // Several components: the stage reports above are those of the largest component; `base`
+  // describes the merged base mesh; times are the whole run's.
+  int num_components = 1;
+  int num_components_as_is = 0;           //!< components below min_component_faces
+  std::vector<std::string> component_briefs;  //!< per component: "N faces -> M base faces"
   std::string brief() const;
   //! {"stages": {"cut": {...seconds...}, ...}, "base": {...}, "seconds": ..., "warnings": [...]}
   std::string to_json() const;
@@ -66,12 +79,24 @@ struct InputPoint {
 //! safe for concurrent calls.
 using InverseParameterization = std::function<InputPoint(const Vec2& uv)>;
 
-//! Decompose `input` into a base mesh (paper §3).
+//! Several components: BaseMesh::face_uv of component c's faces is shifted by
+//! (component_uv_offset * c, 0) (each component's domain lies in [0, 1]^2), so one uv frame
+//! holds them all; uv_component(uv) gives c back (the nearest shifted unit square).
+inline constexpr double component_uv_offset = 2.0;
+inline int uv_component(const Vec2& uv) {
+  return static_cast<int>(std::floor((uv.x() + 0.5 * component_uv_offset) / component_uv_offset));
+}
+
+//! Decompose `input` into a base mesh (paper §3): every connected component on its own (see
+//! DecomposeOptions::min_component_faces), the bases merged in component order (vertices, faces,
+//! regions renumbered to be unique, BaseMesh::face_component set).
 //! \param inverse if not null, receives p^-1 of the flat domain the base was triangulated in.
 //! \pre `input` is a validated mesh (load_mesh / validate_and_repair).
-//! \throw InvalidOptions for bad options; ProcessingError when the input is not one closed
-//!        genus-0 or one-boundary-loop component (other topologies come with a later issue), or
-//!        when a stage cannot produce a correct result (never a wrong mesh); IoError for dumps.
+//! Any genus and number of boundary loops (tree-cotree cut graph, cut.hpp / cut_graph.hpp).
+//! The merged base has the input's Euler characteristic, boundary count and component count.
+//! \throw InvalidOptions for bad options; ProcessingError when the input is not an oriented
+//!        2-manifold, or when a stage cannot produce a correct result (never a wrong mesh);
+//!        IoError for dumps (with several components: dump_dir/component_<c>/).
 BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options = {},
                    DecomposeReport* report = nullptr, InverseParameterization* inverse = nullptr);
 
