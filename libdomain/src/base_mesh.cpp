@@ -120,39 +120,41 @@ class AngleRepair {
   }
   bool is_boundary_edge(int a, int b) const { return edge_faces(a, b).size() == 1; }
 
+  // Every edge of the bad face, both directions: the valid collapse with the best result.
   bool try_collapse(int f) {
     const Face t = b_.mesh.faces[f];
-    int k = 0;
-    double best = 1e300;
-    for (int i = 0; i < 3; ++i) {
-      double l = (P(t[(i + 1) % 3]) - P(t[i])).norm();
-      if (l < best) best = l, k = i;
-    }
-    const int a = t[k], c = t[(k + 1) % 3];
-    // Prefer removing the vertex without an input vertex (a lifted region-curve point).
-    std::array<std::pair<int, int>, 2> dirs{{{a, c}, {c, a}}};
-    if (b_.input_vertex[a] >= 0 && b_.input_vertex[c] < 0) std::swap(dirs[0], dirs[1]);
-    for (auto [u, w] : dirs)
-      if (collapse(u, w, face_min_angle(b_.mesh, t))) return true;
-    return false;
+    const double old_min = face_min_angle(b_.mesh, t);
+    double best = old_min;
+    int bu = -1, bw = -1;
+    for (int i = 0; i < 3; ++i)
+      for (int dir = 0; dir < 2; ++dir) {
+        const int u = dir ? t[(i + 1) % 3] : t[i], w = dir ? t[i] : t[(i + 1) % 3];
+        const double r = collapse(u, w, best, false);
+        // Prefer removing a lifted region-curve point (no input vertex) on ties.
+        if (r > best || (bu >= 0 && r == best && b_.input_vertex[u] < 0 && b_.input_vertex[bu] >= 0))
+          best = r, bu = u, bw = w;
+      }
+    return bu >= 0 && collapse(bu, bw, old_min, true) > old_min;
   }
 
   // Collapse u into w (u disappears).
-  bool collapse(int u, int w, double old_min) {
+  // Returns the smallest angle of the changed faces (-1 if the collapse is not valid or not
+  // better than old_min); applies it only if `apply`.
+  double collapse(int u, int w, double old_min, bool apply) {
     std::vector<int> shared = edge_faces(u, w);
-    if (shared.empty() || shared.size() > 2) return false;
+    if (shared.empty() || shared.size() > 2) return -1.0;
     const bool edge_bnd = shared.size() == 1;
-    if (bnd_[u] && !edge_bnd) return false;  // the boundary must not move
-    if (bnd_[u] && bnd_[w] && !edge_bnd) return false;
-    if (!bnd_[u] && bnd_[w] && edge_bnd) return false;
+    if (bnd_[u] && !edge_bnd) return -1.0;  // the boundary must not move
+    if (bnd_[u] && bnd_[w] && !edge_bnd) return -1.0;
+    if (!bnd_[u] && bnd_[w] && edge_bnd) return -1.0;
     // Link condition.
     std::set<int> nu = neighbours(u), nw = neighbours(w), opp;
     for (int g : shared)
       for (int x : b_.mesh.faces[g])
         if (x != u && x != w) opp.insert(x);
     for (int x : nu)
-      if (x != w && nw.count(x) && !opp.count(x)) return false;
-    if (static_cast<int>(b_.mesh.num_vertices()) <= 4) return false;
+      if (x != w && nw.count(x) && !opp.count(x)) return -1.0;
+    if (static_cast<int>(b_.mesh.num_vertices()) <= 4) return -1.0;
     // uv copies of w (one per face corner).
     std::vector<Vec2> w_uv;
     for (int g : vf_[w]) w_uv.push_back(b_.face_uv[g][corner(b_.mesh.faces[g], w)]);
@@ -174,13 +176,14 @@ class AngleRepair {
       const Vec3 n_old = normal(nf);
       nf[cu] = w;
       const Vec3 n_new = normal(nf);
-      if (!(n_new.norm() > 0.0) || n_new.dot(n_old) <= 0.5 * n_new.norm() * n_old.norm()) return false;
-      if (!(cross2(uv[1] - uv[0], uv[2] - uv[0]) > 0.0)) return false;
+      if (!(n_new.norm() > 0.0) || n_new.dot(n_old) <= 0.5 * n_new.norm() * n_old.norm()) return -1.0;
+      if (!(cross2(uv[1] - uv[0], uv[2] - uv[0]) > 0.0)) return -1.0;
       new_min = std::min(new_min, face_min_angle(b_.mesh, nf));
       changed.emplace_back(g, nf);
       changed_uv.push_back(uv);
     }
-    if (!(new_min > old_min)) return false;
+    if (!(new_min > old_min)) return -1.0;
+    if (!apply) return new_min;
     for (size_t i = 0; i < changed.size(); ++i) {
       b_.mesh.faces[changed[i].first] = changed[i].second;
       b_.face_uv[changed[i].first] = changed_uv[i];
@@ -193,45 +196,52 @@ class AngleRepair {
       b_.face_region.erase(b_.face_region.begin() + g);
     }
     // u stays as an unused vertex; build_base_mesh drops unused vertices afterwards.
-    return true;
+    return new_min;
   }
 
+  // Every edge of the bad face: the valid flip with the best result.
   bool try_flip(int f) {
-    const Face t = b_.mesh.faces[f];
-    int k = 0;
-    double best = -1;
-    for (int i = 0; i < 3; ++i) {
-      double l = (P(t[(i + 1) % 3]) - P(t[i])).norm();
-      if (l > best) best = l, k = i;
+    double best = -1.0;
+    int bk = -1;
+    for (int k = 0; k < 3; ++k) {
+      const double r = flip(f, k, false);
+      if (r > best) best = r, bk = k;
     }
+    return bk >= 0 && flip(f, bk, true) > 0.0;
+  }
+
+  // Flip edge k of face f (corners k, k+1); the new smallest angle, or -1 if not valid/better.
+  double flip(int f, int k, bool apply) {
+    const Face t = b_.mesh.faces[f];
     const int a = t[k], bb = t[(k + 1) % 3], c = t[(k + 2) % 3];
     std::vector<int> sh = edge_faces(a, bb);
-    if (sh.size() != 2) return false;
+    if (sh.size() != 2) return -1.0;
     const int g = sh[0] == f ? sh[1] : sh[0];
     const Face& o = b_.mesh.faces[g];
     const int cb = corner(o, bb), ca = corner(o, a);
-    if (ca < 0 || cb < 0 || (cb + 1) % 3 != ca) return false;  // o must be (bb, a, d)
+    if (ca < 0 || cb < 0 || (cb + 1) % 3 != ca) return -1.0;  // o must be (bb, a, d)
     const int d = o[(ca + 1) % 3];
-    if (d == c || neighbours(c).count(d)) return false;  // edge (c, d) exists already
+    if (d == c || neighbours(c).count(d)) return -1.0;  // edge (c, d) exists already
     // Both faces must see a and bb at the same uv (not across a seam).
     const auto& uf = b_.face_uv[f];
     const auto& ug = b_.face_uv[g];
     const Vec2 ua = uf[k], ub = uf[(k + 1) % 3], uc = uf[(k + 2) % 3], ud = ug[(ca + 1) % 3];
-    if ((ug[ca] - ua).norm() > 1e-12 || (ug[cb] - ub).norm() > 1e-12) return false;
+    if ((ug[ca] - ua).norm() > 1e-12 || (ug[cb] - ub).norm() > 1e-12) return -1.0;
     const Face n1{a, d, c}, n2{bb, c, d};
     const std::array<Vec2, 3> v1{ua, ud, uc}, v2{ub, uc, ud};
     if (!(cross2(v1[1] - v1[0], v1[2] - v1[0]) > 0.0) || !(cross2(v2[1] - v2[0], v2[2] - v2[0]) > 0.0))
-      return false;
+      return -1.0;
     const double old_min = std::min(face_min_angle(b_.mesh, t), face_min_angle(b_.mesh, o));
     const double new_min = std::min(face_min_angle(b_.mesh, n1), face_min_angle(b_.mesh, n2));
-    if (!(new_min > old_min)) return false;
+    if (!(new_min > old_min)) return -1.0;
     const Vec3 ref = normal(t).normalized() + normal(o).normalized();
-    if (normal(n1).dot(ref) <= 0.0 || normal(n2).dot(ref) <= 0.0) return false;
+    if (normal(n1).dot(ref) <= 0.0 || normal(n2).dot(ref) <= 0.0) return -1.0;
+    if (!apply) return new_min;
     b_.mesh.faces[f] = n1;
     b_.face_uv[f] = v1;
     b_.mesh.faces[g] = n2;
     b_.face_uv[g] = v2;
-    return true;
+    return new_min;
   }
 
   BaseMesh& b_;

@@ -79,5 +79,81 @@ TEST(BaseMesh, TopologyFailuresAreProcessingErrors) {
   EXPECT_EQ(b.mesh.num_faces(), input.num_faces());
 }
 
+
+// A unit square fanned around two vertices 0.001 apart: four needles with angles far below 2
+// degrees. The repair collapses the short edge (no vertex moves) and the base passes its checks.
+TEST(BaseMesh, SmallAnglesAreRepairedWithoutMovingVertices) {
+  TriMesh input;
+  input.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(0.5, 0.5, 0),
+                     Vec3(0.501, 0.5, 0)};
+  input.faces = {{0, 1, 5}, {1, 2, 5}, {2, 3, 4}, {3, 0, 4}, {0, 5, 4}, {5, 2, 4}};
+  CutMesh cut = cut_along_edges(input, {});  // one boundary loop: no seam
+  ASSERT_EQ(cut.mesh.num_vertices(), input.num_vertices());
+  PlanarTriangulation t;
+  for (int v = 0; v < cut.mesh.num_vertices(); ++v) {
+    SimplifiedVertex sv;
+    sv.position = cut.mesh.positions[v];
+    sv.cut_vertex = v;
+    sv.uv = Vec2(sv.position.x(), sv.position.y());
+    t.vertices.push_back(sv);
+    t.steiner.push_back(0);
+  }
+  t.triangles = cut.mesh.faces;
+  t.triangle_region.assign(t.triangles.size(), 0);
+
+  BaseMeshOptions off;
+  off.min_angle_deg = 0.0;
+  BaseMeshReport rep_off;
+  BaseMesh kept = build_base_mesh(t, cut, input, off, &rep_off);
+  EXPECT_EQ(kept.mesh.num_faces(), 6);
+  EXPECT_EQ(rep_off.num_angle_repairs, 0);
+  EXPECT_LT(rep_off.min_angle_deg, 1.0);
+
+  BaseMeshReport rep;
+  BaseMesh base = build_base_mesh(t, cut, input, {}, &rep);
+  EXPECT_GE(rep.num_angle_repairs, 1);
+  EXPECT_GE(rep.min_angle_deg, 2.0);
+  EXPECT_EQ(base.mesh.num_faces(), 4);
+  Topology topo = analyze_topology(base.mesh);
+  EXPECT_TRUE(topo.is_manifold());
+  EXPECT_TRUE(topo.oriented);
+  EXPECT_EQ(topo.euler_characteristic, 1);
+  EXPECT_EQ(topo.num_boundary_loops, 1);
+  ASSERT_EQ(base.face_uv.size(), base.mesh.faces.size());
+  for (size_t f = 0; f < base.mesh.faces.size(); ++f) {
+    const auto& uv = base.face_uv[f];
+    EXPECT_GT((uv[1] - uv[0]).x() * (uv[2] - uv[0]).y() - (uv[1] - uv[0]).y() * (uv[2] - uv[0]).x(), 0.0);
+    for (int k = 0; k < 3; ++k)  // each corner's uv is its vertex's uv (flat input: uv = xy)
+      EXPECT_EQ(uv[k], Vec2(base.mesh.positions[base.mesh.faces[f][k]].x(),
+                            base.mesh.positions[base.mesh.faces[f][k]].y()));
+  }
+  for (int v = 0; v < base.mesh.num_vertices(); ++v)
+    EXPECT_EQ(base.mesh.positions[v], input.positions[base.input_vertex[v]]);
+}
+
+// When no operation can lift a bad angle, the result is a ProcessingError, not a bad mesh.
+TEST(BaseMesh, UnrepairableSmallAngleIsAProcessingError) {
+  // A single sliver triangle: nothing to collapse into or flip with.
+  TriMesh input;
+  input.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 0.001, 0)};
+  input.faces = {{0, 1, 2}};
+  CutMesh cut = cut_along_edges(input, {});
+  PlanarTriangulation t;
+  for (int v = 0; v < 3; ++v) {
+    SimplifiedVertex sv;
+    sv.position = input.positions[v];
+    sv.cut_vertex = v;
+    sv.uv = Vec2(sv.position.x(), sv.position.y());
+    t.vertices.push_back(sv);
+    t.steiner.push_back(0);
+  }
+  t.triangles = input.faces;
+  t.triangle_region = {0};
+  EXPECT_THROW(build_base_mesh(t, cut, input), ProcessingError);
+  BaseMeshOptions off;
+  off.min_angle_deg = 0.0;
+  EXPECT_NO_THROW(build_base_mesh(t, cut, input, off));
+}
+
 }  // namespace
 }  // namespace semireg::domain
