@@ -224,6 +224,8 @@ void ConvertOptions::validate() const {
   if (base_interpolation_iterations < 0 || base_interpolation_iterations > 1000)
     fail("base_interpolation_iterations", base_interpolation_iterations, "[0, 1000]");
   if (reshoot_passes < 0 || reshoot_passes > 5) fail("reshoot_passes", reshoot_passes, "[0, 5]");
+  if (param_reshoot_passes < 0 || param_reshoot_passes > 5)
+    fail("param_reshoot_passes", param_reshoot_passes, "[0, 5]");
   if (reshoot_level < 0) fail("reshoot_level", reshoot_level, ">= 0");
   if (error_samples < 1000 || error_samples > 100000000)
     fail("error_samples", static_cast<double>(error_samples), "[1000, 1e8]");
@@ -426,7 +428,8 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
     result.samples = resample(input, query, lim_pos, lim_nrm, options.resample, &rep.resample);
   rep.resample_first = rep.resample;
   const int reshoot_level = std::min(options.reshoot_level, L - 2);
-  for (int pass = 0; !param && pass < options.reshoot_passes && reshoot_level >= 0; ++pass) {
+  const int reshoot_passes = param ? options.param_reshoot_passes : options.reshoot_passes;
+  for (int pass = 0; pass < reshoot_passes && reshoot_level >= 0; ++pass) {
     progress("convert", "reshooting from the limit surface of a level-" +
                             std::to_string(reshoot_level) + " fit");
     Eigen::MatrixX3d fit = fit_level(*refiner, reshoot_level, result.samples.positions, options.analysis);

@@ -32,6 +32,10 @@ struct ConvertArgs {
   int clusters = domain::QuantizeOptions{}.num_clusters;
   double epsilon = domain::SimplifyCurvesOptions{}.epsilon_percent;
   std::string resample = "shoot";
+  int reshoot_passes = multires::ConvertOptions{}.reshoot_passes;
+  int reshoot_level = multires::ConvertOptions{}.reshoot_level;
+  int param_reshoot_passes = multires::ConvertOptions{}.param_reshoot_passes;
+  int base_interpolation = multires::ConvertOptions{}.base_interpolation_iterations;
   bool robust = false;
   std::string solver = "direct";
   std::string errors;  // empty: "all" with --report, else "finest"
@@ -62,6 +66,10 @@ int run_convert(const ConvertArgs& a) {
   dec->dump_dir = a.dump_dir;
   o.decompose = dec;
   o.resample_mode = multires::parse_resample_mode(a.resample);
+  o.reshoot_passes = a.reshoot_passes;
+  o.param_reshoot_passes = a.param_reshoot_passes;
+  o.reshoot_level = a.reshoot_level;
+  o.base_interpolation_iterations = a.base_interpolation;
   o.analysis.robust = a.robust;
   o.analysis.solver = a.solver == "ceres" ? multires::FitSolver::ceres : multires::FitSolver::direct;
   const std::string errors = a.errors.empty() ? (a.report.empty() ? "finest" : "all") : a.errors;
@@ -83,7 +91,9 @@ int run_convert(const ConvertArgs& a) {
   nlohmann::json opts = {{"levels", a.levels},         {"domain", a.domain},
                          {"base_faces", a.base_faces}, {"base_faces_used", rep.base_faces},
                          {"robust", a.robust},         {"solver", a.solver},
-                         {"resample", a.resample}};
+                         {"resample", a.resample},     {"reshoot_passes", a.reshoot_passes},
+                         {"reshoot_level", a.reshoot_level},
+                         {"base_interpolation", a.base_interpolation}};
   if (o.domain == multires::BaseDomain::decompose)
     opts["decompose"] = {{"param", domain::to_string(dec->param.method)},
                          {"image_size", a.image_size},
@@ -158,6 +168,23 @@ const Register reg(
                      "(--domain decompose only: p^-1 of the dyadic points of the base faces' "
                      "parametric triangles, no rays)")
           ->check(CLI::IsMember({"shoot", "param"}))
+          ->capture_default_str();
+      sub.add_option("--reshoot-passes", a->reshoot_passes,
+                     "shoot: extra passes shooting from the limit surface of a fit to the samples")
+          ->check(CLI::Range(0, 5))
+          ->capture_default_str();
+      sub.add_option("--param-reshoot-passes", a->param_reshoot_passes,
+                     "param: reshoot passes after the parametric samples (0: exact p^-1 points only)")
+          ->check(CLI::Range(0, 5))
+          ->capture_default_str();
+      sub.add_option("--reshoot-level", a->reshoot_level,
+                     "shoot: level fitted for a reshoot pass (clamped to L-2)")
+          ->check(CLI::Range(0, 9))
+          ->capture_default_str();
+      sub.add_option("--base-interpolation", a->base_interpolation,
+                     "Iterations moving the base control points so that the base's limit surface "
+                     "passes through the base vertices (0: off)")
+          ->check(CLI::Range(0, 1000))
           ->capture_default_str();
       sub.add_flag("--robust", a->robust, "Robust (Huber) least-squares fit (Ceres), for noisy scans");
       sub.add_option("--solver", a->solver, "Fit solver: direct (CHOLMOD) or ceres")

@@ -75,6 +75,8 @@ struct ConvertOptions {
   //! the limit surface of that fit (closer to the input than the base's limit surface, so fewer
   //! wrong-sheet hits and a better spread of samples on thin parts). [0, 5].
   int reshoot_passes = 2;
+  //! The same after `--resample param` (0: the samples stay exact p^-1 points, no rays). [0, 5].
+  int param_reshoot_passes = 0;
   int reshoot_level = 2;  //!< level fitted for a reshoot pass; [0, L-2] (clamped to L-2)
   AnalysisOptions analysis;
   LevelErrors level_errors = LevelErrors::all;
