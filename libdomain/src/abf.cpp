@@ -354,7 +354,7 @@ Parameterization parameterize_abf(const CutMesh& cut, const AbfOptions& options,
                            (d.boundary_simple ? "" : ", self-intersecting boundary"));
   Parameterization out;
   out.uv = std::move(uv);
-  out.method = ParamMethod::lscm;  // until ParamMethod has an ABF++ value (see abf.hpp)
+  out.method = ParamMethod::abf;
   out.extent = (hi_uv - lo_uv) / side;
   rep.seconds = timer.seconds();
   if (report) *report = rep;

@@ -22,6 +22,7 @@
 #include <CGAL/Surface_mesh_parameterization/Two_vertices_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/parameterize.h>
 
+#include "semireg/domain/abf.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 
@@ -35,7 +36,8 @@ using VertexIndex = SurfaceMesh::Vertex_index;
 using HalfedgeIndex = SurfaceMesh::Halfedge_index;
 namespace SMP = CGAL::Surface_mesh_parameterization;
 
-const char* const kMethodNames[] = {"tutte", "mvc", "dcm", "lscm", "arap"};
+const char* const kMethodNames[] = {"tutte", "mvc", "dcm", "lscm", "arap", "abf"};
+constexpr int kNumMethods = sizeof(kMethodNames) / sizeof(kMethodNames[0]);
 
 // Twice the signed area of the uv triangle.
 double signed_area2(const Vec2& a, const Vec2& b, const Vec2& c) {
@@ -202,10 +204,10 @@ std::vector<std::string> param_method_names() {
 }
 
 ParamMethod parse_param_method(const std::string& name) {
-  for (int i = 0; i < 5; ++i)
+  for (int i = 0; i < kNumMethods; ++i)
     if (name == kMethodNames[i]) return static_cast<ParamMethod>(i);
   throw InvalidOptions("--param: unknown method '" + name +
-                       "' (accepted: tutte, mvc, dcm, lscm, arap)");
+                       "' (accepted: tutte, mvc, dcm, lscm, arap, abf)");
 }
 
 bool is_fixed_boundary(ParamMethod method) {
@@ -221,6 +223,9 @@ void ParameterizeOptions::validate() const {
   if (!(arap_lambda >= 0.0) || !std::isfinite(arap_lambda))
     throw InvalidOptions("parameterize: arap_lambda = " + std::to_string(arap_lambda) +
                          ": must be finite and >= 0");
+  if (abf_iterations < 1 || abf_iterations > 1000)
+    throw InvalidOptions("parameterize: abf_iterations = " + std::to_string(abf_iterations) +
+                         ": must be in [1, 1000]");
   if (arap_iterations < 1 || arap_iterations > 1000)
     throw InvalidOptions("parameterize: arap_iterations = " + std::to_string(arap_iterations) +
                          ": must be in [1, 1000]");
@@ -318,7 +323,15 @@ Parameterization parameterize(const CutMesh& cut, const ParameterizeOptions& opt
   auto attempt = [&](ParamMethod method, Distortion* dist, std::string* failure) {
     std::vector<Vec2> uv;
     try {
-      uv = flatten(cut, method, options);
+      if (method == ParamMethod::abf) {
+        AbfOptions abf;
+        abf.max_iterations = options.abf_iterations;
+        AbfReport abf_rep;
+        uv = parameterize_abf(cut, abf, &abf_rep).uv;
+        for (const auto& w : abf_rep.warnings) rep.warnings.push_back("abf: " + w);
+      } else {
+        uv = flatten(cut, method, options);
+      }
     } catch (const SolverFailure& e) {
       *failure = e.what();
       return uv;

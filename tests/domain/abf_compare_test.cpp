@@ -37,7 +37,7 @@ void compare(const std::string& name, const TriMesh& mesh) {
   const CutMesh cut = disk_of(mesh);
   for (ParamMethod method : {ParamMethod::tutte_square, ParamMethod::mean_value_circle,
                              ParamMethod::discrete_conformal, ParamMethod::lscm,
-                             ParamMethod::arap}) {
+                             ParamMethod::arap, ParamMethod::abf}) {
     if (method == ParamMethod::arap && mesh.num_faces() > 20000) {
       print_row(name, "arap", 0, 0, 0, 0, 0, 0, "skipped (> 20k faces)");
       continue;
@@ -59,7 +59,7 @@ void compare(const std::string& name, const TriMesh& mesh) {
   }
   AbfReport rep;
   parameterize_abf(cut, {}, &rep);
-  print_row(name, "abf++", rep.stretch_l2, rep.stretch_linf, rep.area_distortion,
+  print_row(name, "abf++ direct", rep.stretch_l2, rep.stretch_linf, rep.area_distortion,
             rep.mean_angle_error_deg, rep.num_flipped, rep.seconds,
             std::to_string(rep.iterations) + " it, residual " + std::to_string(rep.final_residual) +
                 ", solve " + std::to_string(rep.solve_seconds) + " s");

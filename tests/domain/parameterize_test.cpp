@@ -148,7 +148,8 @@ TEST(Parameterize, rejects_a_non_disk_and_bad_options) {
   o = {};
   o.arap_iterations = 0;
   EXPECT_THROW(o.validate(), InvalidOptions);
-  EXPECT_THROW(parse_param_method("abf"), InvalidOptions);
+  EXPECT_EQ(parse_param_method("abf"), ParamMethod::abf);
+  EXPECT_THROW(parse_param_method("abf++"), InvalidOptions);
   for (const std::string& name : param_method_names())
     EXPECT_EQ(to_string(parse_param_method(name)), name);
 }

@@ -56,8 +56,8 @@ std::pair<double, double> angle_error_deg(const TriMesh& mesh, const std::vector
 //! pinned), oriented like M1 and normalised to the unit square as parameterize() does.
 //! No fallback here: a non-bijective result is returned with num_flipped / num_degenerate /
 //! boundary_simple set and a warning (parameterize()'s fallback policy applies when wired in).
-//! `Parameterization::method` is ParamMethod::lscm until the enum has an ABF++ value
-//! (docs/any_topology.md, "Wiring").
+//! `Parameterization::method` is ParamMethod::abf; parameterize() with method abf calls this and
+//! applies its bijectivity check / fallback policy.
 //! \pre check_cut_mesh(cut) is empty.
 //! \throw InvalidOptions for bad options; InvalidInput if `cut` is not a disk;
 //!        SolverFailure if a linear solve fails or produces non-finite values.

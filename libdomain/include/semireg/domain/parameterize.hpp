@@ -16,9 +16,10 @@ enum class ParamMethod {
   discrete_conformal,  //!< fixed boundary (circle), discrete conformal map (cotangent weights)
   lscm,                //!< natural boundary, least-squares conformal (two pinned vertices)
   arap,                //!< natural boundary, as-rigid-as-possible (Liu et al. 2008), LSCM start
+  abf,                 //!< natural boundary, ABF++ (Sheffer et al. 2005; abf.hpp), the paper's choice
 };
 
-//! "tutte", "mvc", "dcm", "lscm", "arap".
+//! "tutte", "mvc", "dcm", "lscm", "arap", "abf".
 std::string to_string(ParamMethod method);
 //! Inverse of to_string. \throw InvalidOptions naming `--param` and the accepted names.
 ParamMethod parse_param_method(const std::string& name);
@@ -33,6 +34,7 @@ struct ParameterizeOptions {
   ParamMethod fallback_method = ParamMethod::mean_value_circle;  //!< must be fixed-boundary
   double arap_lambda = 1000.0;       //!< ARAP shape/angle trade-off (CGAL's lambda); >= 0
   int arap_iterations = 50;          //!< ARAP local/global iterations cap; in [1, 1000]
+  int abf_iterations = 30;           //!< ABF++ Lagrange-Newton iterations cap; in [1, 1000]
   void validate() const;             //!< throws InvalidOptions naming the field, value and rule
 };
 
