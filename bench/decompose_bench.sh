@@ -1,0 +1,51 @@
+#!/bin/sh
+# Decomposition benchmark (issue 3): per-stage times of `semireg decompose` on bunny00.off at the
+# defaults (median of N runs, no dumps), and the epsilon table (base faces for epsilon from coarse
+# to fine on three meshes, checked for monotonicity).
+# Usage: bench/decompose_bench.sh [BUILD_DIR] [RUNS]   (default build, 3 runs)
+set -eu
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$here/build}
+runs=${2:-3}
+tool=$build/tools/semireg
+meshes=$here/data/meshes
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+echo "== bunny00.off stage times, median of $runs (seconds)"
+i=0
+while [ $i -lt "$runs" ]; do
+  "$tool" -q decompose "$meshes/bunny00.off" -o "$tmp/b.obj" --report "$tmp/r$i.json"
+  i=$((i + 1))
+done
+python3 - "$tmp" "$runs" <<'PY'
+import json, statistics, sys
+tmp, runs = sys.argv[1], int(sys.argv[2])
+reps = [json.load(open(f"{tmp}/r{i}.json")) for i in range(runs)]
+stages = list(reps[0]["stages"].keys())
+for s in stages:
+    print(f"{s:16s} {statistics.median(r['stages'][s]['seconds'] for r in reps):.3f}")
+print(f"{'decompose':16s} {statistics.median(r['seconds'] for r in reps):.3f}")
+print(f"{'tool (w/ load)':16s} {statistics.median(r['tool_seconds'] for r in reps):.3f}")
+print(f"base faces       {reps[0]['base']['num_faces']}")
+PY
+
+echo "== epsilon table (base faces; '-' = ProcessingError)"
+eps="6 4 3 2 1.5 1 0.75 0.5"
+printf "%-14s" mesh; for e in $eps; do printf " %6s" "$e%"; done; echo
+for m in mushroom.off bunny00.off fandisk.off; do
+  printf "%-14s" "$m"
+  prev=0
+  for e in $eps; do
+    if "$tool" -q decompose "$meshes/$m" -o "$tmp/e.obj" --epsilon "$e" --report "$tmp/e.json" 2>/dev/null; then
+      f=$(python3 -c "import json;print(json.load(open('$tmp/e.json'))['base']['num_faces'])")
+      mark=""; [ "$prev" -gt 0 ] && [ "$f" -lt "$prev" ] && mark="!"
+      printf " %6s" "$f$mark"; prev=$f
+    else
+      printf " %6s" "-"
+    fi
+    rm -f "$tmp/e.json"
+  done
+  echo
+done
+echo "('!' marks a finer epsilon giving fewer faces than the coarser one before it: not monotone)"
