@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
-# The main job on the default mesh (README command 1): set up, then run semireg on
-# data/meshes/mushroom.off and leave the results in out/.
+# The main job on the default mesh (README command 1): set up (packages, meshes, Release build),
+# then convert data/meshes/mushroom.off into a Loop multiresolution hierarchy and dump its levels.
+# Results go to out/ (git-ignored):
+#   out/mushroom.smr          the hierarchy (docs/format.md)
+#   out/mushroom_report.json  conversion report: base, samples, per-stage times, per-level errors
+#   out/mushroom_panels/      the decomposition's Figure 5 panels (param, regions, curves, base)
+#   out/mushroom_levels/      level_0.ply ... (control meshes) and limit.ply (limit surface)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$here/scripts/setup.sh"
@@ -9,3 +14,13 @@ mesh="$here/data/meshes/mushroom.off"
 out="$here/out"
 mkdir -p "$out"
 "$semireg" info "$mesh"
+"$semireg" convert "$mesh" -o "$out/mushroom.smr" --report "$out/mushroom_report.json" \
+  --dump-dir "$out/mushroom_panels"
+"$semireg" levels "$out/mushroom.smr" -o "$out/mushroom_levels" --format ply --limit
+echo
+echo "Results in $out:"
+echo "  hierarchy        $out/mushroom.smr"
+echo "  report (JSON)    $out/mushroom_report.json"
+echo "  decomposition    $out/mushroom_panels/ (regions.png, curves.png, triangulation.png, base.obj, ...)"
+echo "  levels           $out/mushroom_levels/ (level_0.ply ... level_4.ply control meshes, limit.ply limit surface)"
+echo "Open the .ply/.obj files in MeshLab or Blender."
