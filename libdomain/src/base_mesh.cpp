@@ -120,15 +120,17 @@ class AngleRepair {
   }
   bool is_boundary_edge(int a, int b) const { return edge_faces(a, b).size() == 1; }
 
-  // Every edge of the bad face, both directions: the valid collapse with the best result.
+  // The valid collapse of a corner of the bad face with the best result.
   bool try_collapse(int f) {
     const Face t = b_.mesh.faces[f];
     const double old_min = face_min_angle(b_.mesh, t);
     double best = old_min;
     int bu = -1, bw = -1;
+    // A corner of the bad face collapses into any neighbour: an edge of the face removes a
+    // needle's short edge, another neighbour re-fans a cap's star without its flat vertex.
     for (int i = 0; i < 3; ++i)
-      for (int dir = 0; dir < 2; ++dir) {
-        const int u = dir ? t[(i + 1) % 3] : t[i], w = dir ? t[i] : t[(i + 1) % 3];
+      for (int w : neighbours(t[i])) {
+        const int u = t[i];
         const double r = collapse(u, w, best, false);
         // Prefer removing a lifted region-curve point (no input vertex) on ties.
         if (r > best || (bu >= 0 && r == best && b_.input_vertex[u] < 0 && b_.input_vertex[bu] >= 0))
