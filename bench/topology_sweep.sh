@@ -5,7 +5,9 @@
 # faces, whether the base keeps chi / loops / components, decompose time, convert outcome + time.
 #
 # Usage: bench/topology_sweep.sh [BUILD_DIR] [OUT.md] [-- extra decompose/convert options]
-#   SWEEP_CONVERT=0 skips convert; SWEEP_MESHES="a.off b.off" restricts the set; SWEEP_TIMEOUT=60.
+#   SWEEP_CONVERT=0 skips convert; SWEEP_MESHES="a.off b.off" restricts the set; SWEEP_TIMEOUT=60;
+#   SWEEP_TOOL=path runs that semireg binary instead of BUILD_DIR/tools/semireg (e.g. a snapshot
+#   copy with its libraries on LD_LIBRARY_PATH, so a rebuild does not change a running sweep).
 set -u
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
@@ -13,7 +15,7 @@ out="${2:-/dev/stdout}"
 shift $(( $# >= 2 ? 2 : $# ))
 [ "${1:-}" = "--" ] && shift
 extra=("$@")
-tool="$build/tools/semireg"
+tool="${SWEEP_TOOL:-$build/tools/semireg}"
 limit="${SWEEP_TIMEOUT:-60}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
@@ -23,7 +25,7 @@ field() {  # field NAME FILE -> value of "NAME   value" from `semireg info`
   awk -v k="$1" '$0 ~ "^"k" " { sub("^"k" +", ""); print; exit }' "$2"
 }
 first_error() {  # the tool's error line, shortened for a table cell
-  grep -m1 -E "error" "$1" | sed -e 's/^semireg: error: //' -e 's/|/\//g' | cut -c1-150
+  { grep -m1 "^semireg: error" "$1" || grep -m1 -i "error" "$1"; } | sed -e 's/^semireg: error: //' -e 's/|/\//g' | cut -c1-150
 }
 
 {

@@ -43,6 +43,7 @@ target_sources(semireg_domain PRIVATE
   src/cut_graph.cpp
   src/components.cpp
   src/abf.cpp
+  src/decompose_project.cpp
 )
 
 target_include_directories(semireg_domain PUBLIC

@@ -3,12 +3,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "semireg/domain/components.hpp"
+#include "semireg/domain/simplify.hpp"
 #include "semireg/domain/decomposition_dumps.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/mesh_io.hpp"
@@ -16,6 +19,11 @@
 #include "semireg/domain/topology.hpp"
 
 namespace semireg::domain {
+
+namespace detail {
+// decompose_project.cpp (its own TU: surface_query.hpp's SurfacePoint clashes with shape_image.hpp's)
+std::function<void(const Vec3&, int*, Vec3*, Vec3*)> make_closest_point(const TriMesh& mesh);
+}  // namespace detail
 
 void DecomposeOptions::validate() const {
   cut.validate();
@@ -26,6 +34,9 @@ void DecomposeOptions::validate() const {
   simplify.validate();
   triangulate.validate();
   base.validate();
+  if (decompose_faces < 0 || decompose_faces > 10000000 || (decompose_faces > 0 && decompose_faces < 100))
+    throw InvalidOptions("decompose: decompose_faces = " + std::to_string(decompose_faces) +
+                         ": must be 0 (off) or in [100, 10000000]");
   if (min_component_faces < 0 || min_component_faces > 1000000)
     throw InvalidOptions("decompose: min_component_faces = " + std::to_string(min_component_faces) +
                          ": must be in [0, 1000000]");
@@ -81,6 +92,8 @@ std::string DecomposeReport::to_json() const {
   j["num_components"] = num_components;
   j["num_components_as_is"] = num_components_as_is;
   j["components"] = component_briefs;
+  j["decompose_copy_faces"] = decompose_copy_faces;
+  j["copy_seconds"] = copy_seconds;
   j["dump_seconds"] = dump_seconds;
   j["dumped_files"] = dumped_files;
   j["seconds"] = seconds;
@@ -250,6 +263,58 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
   return base;
 }
 
+// §5: decompose a QEM-simplified copy of a large component (options.decompose_faces).
+BaseMesh decompose_maybe_on_copy(const TriMesh& input, const DecomposeOptions& options,
+                                 DecomposeReport& rep, InverseParameterization* inverse_out) {
+  if (options.decompose_faces <= 0 || input.num_faces() <= options.decompose_faces)
+    return decompose_component(input, options, rep, inverse_out);
+  Timer t_copy;
+  progress("decompose", "simplifying " + std::to_string(input.num_faces()) + " faces to about " +
+                            std::to_string(options.decompose_faces) + " for the decomposition");
+  SimplifyOptions so;
+  so.target_faces = options.decompose_faces;
+  SimplifyReport srep;
+  const TriMesh copy = simplify_mesh(input, so, &srep);
+  double copy_seconds = t_copy.seconds();
+  InverseParameterization on_copy;
+  BaseMesh base = decompose_component(copy, options, rep, inverse_out ? &on_copy : nullptr);
+  Timer t_proj;
+  rep.decompose_copy_faces = copy.num_faces();
+  for (const auto& w : srep.warnings) rep.warnings.push_back("simplified copy: " + w);
+  // Copy vertices sit at input vertex positions (halfedge collapses move no vertex).
+  std::map<std::array<double, 3>, int> by_position;
+  for (int v = 0; v < input.num_vertices(); ++v)
+    by_position.emplace(std::array<double, 3>{input.positions[v].x(), input.positions[v].y(),
+                                              input.positions[v].z()}, v);
+  const auto closest = detail::make_closest_point(input);
+  for (size_t v = 0; v < base.input_vertex.size(); ++v) {
+    int& iv = base.input_vertex[v];
+    if (iv >= 0) {
+      const Vec3& p = copy.positions[iv];
+      const auto it = by_position.find({p.x(), p.y(), p.z()});
+      iv = it == by_position.end() ? -1 : it->second;
+    }
+    if (iv < 0) {  // a region-curve point on the copy: onto the input
+      int face;
+      Vec3 bary, position;
+      closest(base.mesh.positions[v], &face, &bary, &position);
+      base.mesh.positions[v] = position;
+    }
+  }
+  if (inverse_out)
+    *inverse_out = [on_copy = std::move(on_copy), closest](const Vec2& uv) {
+      const InputPoint c = on_copy(uv);
+      InputPoint p;
+      closest(c.position, &p.face, &p.bary, &p.position);
+      p.on_boundary_map = c.on_boundary_map;
+      return p;
+    };
+  copy_seconds += t_proj.seconds();
+  rep.copy_seconds = copy_seconds;
+  rep.seconds += copy_seconds;
+  return base;
+}
+
 }  // namespace
 
 BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, DecomposeReport* report,
@@ -290,7 +355,7 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
                                  std::to_string(options.min_component_faces) +
                                  " faces: used as is (its own base mesh)");
     } else {
-      bases[c] = decompose_component(mesh, o, reps[c], inv);
+      bases[c] = decompose_maybe_on_copy(mesh, o, reps[c], inv);
     }
     for (const auto& w : reps[c].warnings) rep.warnings.push_back(name + w);
     rep.component_briefs.push_back(name + std::to_string(mesh.num_faces()) + " faces -> " +
@@ -315,6 +380,9 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
     rep.num_components_as_is = as_is;
     rep.dump_seconds = dump_seconds;
     rep.dumped_files = std::move(dumped);
+    double copy_seconds = 0.0;
+    for (const auto& r : reps) copy_seconds += r.copy_seconds;
+    rep.copy_seconds = copy_seconds;
   }
 
   BaseMesh base;

@@ -112,10 +112,34 @@ TEST(DecomposeTopology, tiny_component_is_used_as_is) {
   EXPECT_EQ(small_faces, small.num_faces());
 }
 
+TEST(DecomposeTopology, decomposition_on_a_simplified_copy) {
+  const TriMesh input = load("knot1.off");  // 6400 faces, genus 1
+  DecomposeOptions o;
+  o.decompose_faces = 1500;
+  DecomposeReport rep;
+  InverseParameterization inverse;
+  const BaseMesh base = decompose(input, o, &rep, &inverse);
+  expect_same_topology(input, base);
+  expect_inverse_in_component(input, base, inverse);
+  EXPECT_GT(rep.decompose_copy_faces, 0);
+  EXPECT_LE(rep.decompose_copy_faces, 1500);
+  EXPECT_EQ(rep.cut.num_input_faces, rep.decompose_copy_faces);  // the pipeline ran on the copy
+  // p^-1 lands on the full input: the returned point lies on its input face.
+  const auto& t = base.face_uv[0];
+  const InputPoint p = inverse((t[0] + t[1] + t[2]) / 3.0);
+  const Face& f = input.faces[p.face];
+  const Vec3 q = p.bary[0] * input.positions[f[0]] + p.bary[1] * input.positions[f[1]] +
+                 p.bary[2] * input.positions[f[2]];
+  EXPECT_LT((q - p.position).norm(), 1e-9);
+}
+
 TEST(DecomposeTopology, bad_min_component_faces_is_rejected) {
   DecomposeOptions o;
   o.min_component_faces = -1;
   EXPECT_THROW(o.validate(), InvalidOptions);
+  DecomposeOptions o2;
+  o2.decompose_faces = 50;
+  EXPECT_THROW(o2.validate(), InvalidOptions);
 }
 
 }  // namespace

@@ -28,6 +28,7 @@ struct DecomposeArgs {
   double steiner = domain::TriangulateOptions{}.steiner_distance_factor;
   std::string report;
   int min_component_faces = domain::DecomposeOptions{}.min_component_faces;
+  int decompose_faces = domain::DecomposeOptions{}.decompose_faces;
 };
 
 int run_decompose(const DecomposeArgs& a) {
@@ -41,6 +42,7 @@ int run_decompose(const DecomposeArgs& a) {
   o.triangulate.steiner_distance_factor = a.steiner;
   o.dump_dir = a.dump_dir;
   o.min_component_faces = a.min_component_faces;
+  o.decompose_faces = a.decompose_faces;
   o.validate();
 
   progress("decompose", "reading " + a.input);
@@ -108,6 +110,10 @@ const Register reg(
       sub.add_option("--min-component-faces", a->min_component_faces,
                      "Components with fewer faces are their own base mesh (not decomposed)")
           ->check(CLI::Range(0, 1000000))
+          ->capture_default_str();
+      sub.add_option("--decompose-faces", a->decompose_faces,
+                     "Decompose a QEM-simplified copy of about this many faces (paper §5; 0 = off)")
+          ->check(CLI::Range(0, 10000000))
           ->capture_default_str();
       return [a] { return run_decompose(*a); };
     });

@@ -39,6 +39,12 @@ struct DecomposeOptions {
   //! regions of several pixels and curves of several points. In [0, 1e6]; 0 = always decompose.
   //! (`--min-component-faces`)
   int min_component_faces = 100;
+  //! §5: a component with more faces than this is QEM-simplified (simplify.hpp) to about this
+  //! many faces and the decomposition runs on that copy; base vertices not on an input vertex and
+  //! p^-1 are projected onto the full input (closest point). 0 = off (the default; see
+  //! docs/any_topology.md for the measured effect of the paper's ~1,700). In [0, 1e7], != 1..99.
+  //! (`--decompose-faces`)
+  int decompose_faces = 0;
   void validate() const;  //!< validates every stage's options (InvalidOptions)
 };
 
@@ -61,6 +67,9 @@ struct DecomposeReport {
   int num_components = 1;
   int num_components_as_is = 0;           //!< components below min_component_faces
   std::vector<std::string> component_briefs;  //!< per component: "N faces -> M base faces"
+  int decompose_copy_faces = 0;           //!< faces of the simplified copy of the largest
+                                          //!< component (0 = decomposed on the input itself)
+  double copy_seconds = 0.0;              //!< QEM simplification + projection, all components
   std::string brief() const;
   //! {"stages": {"cut": {...seconds...}, ...}, "base": {...}, "seconds": ..., "warnings": [...]}
   std::string to_json() const;
