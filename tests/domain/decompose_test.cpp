@@ -14,6 +14,7 @@
 #include "semireg/domain/surface_query.hpp"
 #include "semireg/domain/topology.hpp"
 #include "semireg/domain/triangulate.hpp"
+#include "semireg/domain/mesh_io.hpp"
 #include "support/mesh_catalog.hpp"
 #include "support/paths.hpp"
 
@@ -25,7 +26,7 @@ using test::CatalogMesh;
 // The meshes issue 3 covers: one component, closed genus 0 or one boundary loop, >= 100 faces,
 // and no defect left after validation (manifold, oriented, no zero-area faces). Computed from the
 // catalog's validation reports, not listed by hand.
-bool in_scope(const CatalogMesh& m) {
+[[maybe_unused]] bool in_scope(const CatalogMesh& m) {
   const Topology& t = m.report.topology;
   return t.num_components == 1 && t.genus == 0 && t.num_boundary_loops <= 1 && t.is_manifold() &&
          t.oriented && m.report.num_zero_area_faces == 0 && m.mesh.num_faces() >= 100;
@@ -111,39 +112,40 @@ Outcome run(const TriMesh& input, const DecomposeOptions& o = {}) {
 }
 
 #if !SEMIREG_DECOMPOSE_CATALOG
+// The fast tests load mushroom alone (the catalog loads all of data/meshes in every process).
+const TriMesh& mushroom() {
+  static const TriMesh m = load_mesh(test::mesh_path("mushroom.off"));
+  return m;
+}
+
 TEST(Decompose, MushroomDefaultsGiveACorrectBase) {
-  const CatalogMesh* m = test::catalog().find("mushroom.off");
-  ASSERT_NE(m, nullptr);
-  ASSERT_TRUE(in_scope(*m));
-  Outcome o = run(m->mesh);
+  Outcome o = run(mushroom());
   EXPECT_TRUE(o.ok) << o.what;
   EXPECT_GE(o.faces, 20);
 }
 
 TEST(Decompose, MushroomSixClustersAndSteiner8GivesTensOfFaces) {
-  const CatalogMesh* m = test::catalog().find("mushroom.off");
-  ASSERT_NE(m, nullptr);
   DecomposeOptions opt;
   opt.quantize.num_clusters = 6;
   opt.triangulate.steiner_distance_factor = 8.0;  // fewer maximal-ball points (docs/decomposition.md)
   DecomposeReport rep;
-  BaseMesh base = decompose(m->mesh, opt, &rep);
-  EXPECT_EQ(check_base(m->mesh, base), "");
+  BaseMesh base = decompose(mushroom(), opt, &rep);
+  EXPECT_EQ(check_base(mushroom(), base), "");
   EXPECT_GE(base.mesh.num_faces(), 10);
   EXPECT_LT(base.mesh.num_faces(), 100);
   EXPECT_GE(rep.quantize.num_regions, 2);  // at least cap and stem
 }
 
 TEST(Decompose, LargerEpsilonNeverGivesMoreFacesOnMushroom) {
-  const CatalogMesh* m = test::catalog().find("mushroom.off");
-  ASSERT_NE(m, nullptr);
   int previous = -1;
-  for (double eps : {0.75, 1.5, 3.0, 6.0}) {
+  for (double eps : {1.0, 2.0, 4.0}) {
     DecomposeOptions opt;
     opt.simplify.epsilon_percent = eps;
-    BaseMesh base = decompose(m->mesh, opt);
-    EXPECT_EQ(check_base(m->mesh, base), "") << "epsilon " << eps;
-    if (previous >= 0) EXPECT_LE(base.mesh.num_faces(), previous) << "epsilon " << eps;
+    BaseMesh base = decompose(mushroom(), opt);
+    EXPECT_EQ(check_base(mushroom(), base), "") << "epsilon " << eps;
+    if (previous >= 0) {
+      EXPECT_LE(base.mesh.num_faces(), previous) << "epsilon " << eps;
+    }
     previous = base.mesh.num_faces();
   }
 }

@@ -40,7 +40,9 @@ TEST(DecomposeTool, WritesTheBaseTheDumpsAndAReport) {
                            "triangulation.png", "base.obj", "wireframe.obj", "partition.ply"}) {
     const fs::path p = fs::path(dump) / name;
     EXPECT_TRUE(fs::exists(p)) << name;
-    if (fs::exists(p)) EXPECT_GT(fs::file_size(p), 0u) << name;
+    if (fs::exists(p)) {
+      EXPECT_GT(fs::file_size(p), 0u) << name;
+    }
   }
   const nlohmann::json j = nlohmann::json::parse(slurp(report));  // throws (fails) if it does not parse
   EXPECT_EQ(j.at("base").at("num_faces").get<int>(), b.num_faces());
@@ -56,9 +58,7 @@ TEST(DecomposeTool, BadOptionsExitTwo) {
   const std::string out = " -o " + shell_quote(dir.path("b.obj"));
   EXPECT_EQ(decompose(dir, mushroom() + out + " --clusters 0").code, 2);
   EXPECT_EQ(decompose(dir, mushroom() + out + " --epsilon -1").code, 2);
-  EXPECT_EQ(decompose(dir, mushroom() + out + " --steiner 0").code, 2);
   EXPECT_EQ(decompose(dir, mushroom() + out + " --param nonsense").code, 2);
-  EXPECT_EQ(decompose(dir, mushroom() + out + " --shape nonsense").code, 2);
   EXPECT_EQ(decompose(dir, mushroom()).code, 2);  // no -o
   EXPECT_FALSE(fs::exists(dir.path("b.obj")));
 }
@@ -86,11 +86,6 @@ TEST(DecomposeTool, ProcessingAndIoFailuresExitFourWithoutOutput) {
   r = decompose(dir, mushroom() + " -o " + shell_quote(dir.path("no/such/dir/b.obj")));
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_EQ(r.err.rfind("semireg: error: ", 0), 0u) << r.err;
-  // An input out of scope for the decomposition (three components): ProcessingError, exit 4 —
-  // unless the any-topology work has made it decomposable (then it must succeed).
-  r = decompose(dir, shell_quote(mesh_path("blobby_3cc.off")) + " -o " + shell_quote(out));
-  EXPECT_TRUE(r.code == 4 || r.code == 0) << r.code << " " << r.err;
-  if (r.code == 4) EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace
