@@ -64,7 +64,16 @@ double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x
 // and raises the smallest angle of the faces it touches. Returns the number of operations.
 class AngleRepair {
  public:
-  AngleRepair(BaseMesh& b, std::vector<char>& on_boundary) : b_(b), bnd_(on_boundary) {}
+  AngleRepair(BaseMesh& b, std::vector<char>& on_boundary, const CutMesh& cut)
+      : b_(b), bnd_(on_boundary), cut_(cut) {
+    // Real-boundary M1 vertices by input vertex (seam copies are not real boundary).
+    const int nb = cut.num_boundary_edges();
+    for (int i = 0; i < nb; ++i) {
+      const bool real = cut.boundary_seam.empty() || cut.boundary_seam[i] < 0;
+      const bool real_prev = cut.boundary_seam.empty() || cut.boundary_seam[(i + nb - 1) % nb] < 0;
+      if (real && real_prev) loop_index_[cut.input_vertex[cut.boundary[i]]] = i;
+    }
+  }
 
   int run(double min_angle, int max_ops) {
     int ops = 0;
@@ -80,7 +89,7 @@ class AngleRepair {
         if (a < worst_ang) worst_ang = a, worst = static_cast<int>(f);
       }
       if (worst < 0) break;
-      if (try_collapse(worst) || try_flip(worst)) {
+      if (try_collapse(worst) || try_flip(worst) || try_split_boundary(worst)) {
         ++ops;
         stuck.assign(b_.mesh.faces.size(), 0);
       } else {
@@ -246,8 +255,73 @@ class AngleRepair {
     return new_min;
   }
 
+
+  // A cap whose long edge is a real boundary edge: split that edge at the input boundary vertex
+  // between its ends that gives the best angles (its uv goes on the uv chord at the same
+  // arc-length fraction, like the rest of the base boundary, which follows chords in uv).
+  bool try_split_boundary(int f) {
+    const Face t = b_.mesh.faces[f];
+    const double old_min = face_min_angle(b_.mesh, t);
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], bb = t[(k + 1) % 3], c = t[(k + 2) % 3];
+      if (!is_boundary_edge(a, bb)) continue;
+      const int ia = b_.input_vertex[a], ib = b_.input_vertex[bb];
+      auto fa = loop_index_.find(ia), fb = loop_index_.find(ib);
+      if (ia < 0 || ib < 0 || fa == loop_index_.end() || fb == loop_index_.end()) continue;
+      const int nb = cut_.num_boundary_edges();
+      // The shorter arc between them (the base edge's chain of input boundary vertices).
+      const int fwd = (fb->second - fa->second + nb) % nb;
+      const int dir = fwd <= nb - fwd ? 1 : -1;
+      const int len = dir > 0 ? fwd : nb - fwd;
+      if (len < 2) continue;
+      std::vector<int> chain;  // M1 vertices from a to b
+      for (int s = 0; s <= len; ++s) chain.push_back(cut_.boundary[((fa->second + dir * s) % nb + nb) % nb]);
+      std::vector<double> arc(chain.size(), 0.0);
+      for (size_t s = 1; s < chain.size(); ++s)
+        arc[s] = arc[s - 1] + (cut_.mesh.positions[chain[s]] - cut_.mesh.positions[chain[s - 1]]).norm();
+      if (!(arc.back() > 0.0)) continue;
+      const Vec2 ua = b_.face_uv[f][k], ub = b_.face_uv[f][(k + 1) % 3], uc = b_.face_uv[f][(k + 2) % 3];
+      const Vec3 n_old = normal(t);
+      double best = old_min;
+      int best_s = -1;
+      for (size_t s = 1; s + 1 < chain.size(); ++s) {
+        const int iv = cut_.input_vertex[chain[s]];
+        if (used_input(iv)) continue;
+        const Vec3& m = cut_.mesh.positions[chain[s]];
+        const Vec2 um = ua + (arc[s] / arc.back()) * (ub - ua);
+        const Vec3 n1 = (m - P(a)).cross(P(c) - P(a)), n2 = (P(bb) - m).cross(P(c) - m);
+        if (n1.dot(n_old) <= 0.5 * n1.norm() * n_old.norm() || n2.dot(n_old) <= 0.5 * n2.norm() * n_old.norm())
+          continue;
+        if (!(cross2(um - ua, uc - ua) > 0.0) || !(cross2(ub - um, uc - um) > 0.0)) continue;
+        const double r = std::min(min_triangle_angle_deg(P(a), m, P(c)), min_triangle_angle_deg(m, P(bb), P(c)));
+        if (r > best) best = r, best_s = static_cast<int>(s);
+      }
+      if (best_s < 0) continue;
+      const int mv = b_.mesh.num_vertices();
+      b_.mesh.positions.push_back(cut_.mesh.positions[chain[best_s]]);
+      b_.input_vertex.push_back(cut_.input_vertex[chain[best_s]]);
+      bnd_.push_back(1);
+      const Vec2 um = ua + (arc[best_s] / arc.back()) * (ub - ua);
+      b_.mesh.faces[f] = {a, mv, c};
+      b_.face_uv[f] = {ua, um, uc};
+      b_.mesh.faces.push_back({mv, bb, c});
+      b_.face_uv.push_back({um, ub, uc});
+      b_.face_region.push_back(b_.face_region[f]);
+      return true;
+    }
+    return false;
+  }
+
+  bool used_input(int iv) const {
+    for (int v : b_.input_vertex)
+      if (v == iv) return true;
+    return false;
+  }
+
   BaseMesh& b_;
   std::vector<char>& bnd_;
+  const CutMesh& cut_;
+  std::unordered_map<int, int> loop_index_;  // input vertex -> index in cut.boundary (real boundary)
   std::vector<std::vector<int>> vf_;
 };
 
@@ -327,7 +401,7 @@ BaseMesh build_base_mesh(const PlanarTriangulation& tri, const CutMesh& cut, con
         for (auto& [e, n] : count)
           if (n == 1) on_boundary[e.first] = on_boundary[e.second] = 1;
       }
-      AngleRepair repair(out, on_boundary);
+      AngleRepair repair(out, on_boundary, cut);
       rep.num_angle_repairs = repair.run(options.min_angle_deg, 4 * static_cast<int>(out.mesh.faces.size()) + 16);
     }
   }
