@@ -189,6 +189,102 @@ Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred, co
 
 }  // namespace
 
+struct DirectFitter::Impl {
+  const LoopRefiner& r;
+  double tikhonov;
+  int top;
+  std::vector<SpMat> a;  // a[j]: normal matrix of level j, built for j >= lowest_built
+  int lowest_built;      // top: none built yet (A_top = I)
+  std::vector<std::unique_ptr<Eigen::CholmodSupernodalLLT<SpMat>>> llt;
+  std::vector<SpMat> st;  // st[j]: transposed step matrix of level j (empty until used)
+
+  Impl(const LoopRefiner& refiner, double t)
+      : r(refiner), tikhonov(t), top(refiner.num_levels() - 1), a(static_cast<size_t>(top + 1)),
+        lowest_built(top), llt(static_cast<size_t>(top + 1)), st(static_cast<size_t>(top + 1)) {}
+
+  const SpMat& transposed_step(int j) {
+    SpMat& t = st[static_cast<size_t>(j)];
+    if (t.size() == 0) t = r.step_matrix(j).transpose();
+    return t;
+  }
+
+  // The same products as NormalEquations::step_down.
+  void build_down_to(int level) {
+    while (lowest_built > level) {
+      const int j = lowest_built - 1;
+      const SpMat& step = r.step_matrix(j);
+      const SpMat& t = transposed_step(j);
+      a[static_cast<size_t>(j)] =
+          j == top - 1 ? SpMat(t * step) : SpMat(t * SpMat(a[static_cast<size_t>(j + 1)] * step));
+      lowest_built = j;
+    }
+  }
+  // The same factorisation as solve_normal.
+  void factor(int j) {
+    if (llt[static_cast<size_t>(j)]) return;
+    SpMat m = a[static_cast<size_t>(j)];
+    const double lambda = tikhonov * m.diagonal().mean();
+    if (lambda > 0) {
+      SpMat reg(m.rows(), m.cols());
+      reg.setIdentity();
+      m += lambda * reg;
+    }
+    auto f = std::make_unique<Eigen::CholmodSupernodalLLT<SpMat>>();
+    f->compute(m);
+    if (f->info() != Eigen::Success)
+      throw SolverFailure("analysis: CHOLMOD factorisation of level " + std::to_string(j) +
+                          " failed (normal matrix not positive definite)");
+    llt[static_cast<size_t>(j)] = std::move(f);
+  }
+  Eigen::MatrixX3d solve(int j, const Eigen::MatrixX3d& rhs) const {
+    Eigen::MatrixX3d x = llt[static_cast<size_t>(j)]->solve(rhs);
+    if (llt[static_cast<size_t>(j)]->info() != Eigen::Success || !x.allFinite())
+      throw SolverFailure("analysis: CHOLMOD solve of level " + std::to_string(j) + " failed");
+    return x;
+  }
+};
+
+DirectFitter::DirectFitter(const LoopRefiner& refiner, const AnalysisOptions& options) {
+  options.validate();
+  impl_ = std::make_unique<Impl>(refiner, options.tikhonov);
+}
+DirectFitter::~DirectFitter() = default;
+
+void DirectFitter::prepare(int lowest, std::vector<double>* level_seconds) {
+  Impl& m = *impl_;
+  lowest = std::max(0, lowest);
+  if (lowest >= m.top) return;
+  // Factorise level j while the normal matrix of level j-1 is formed.
+  tbb::task_group tasks;
+  for (int j = m.top - 1; j >= lowest; --j) {
+    Timer tb;
+    m.build_down_to(j);
+    const double build_s = tb.seconds();
+    if (level_seconds) (*level_seconds)[static_cast<size_t>(j)] += build_s;
+    if (m.llt[static_cast<size_t>(j)]) continue;
+    tasks.run([&m, j, level_seconds]() {
+      Timer tf;
+      m.factor(j);
+      if (level_seconds) (*level_seconds)[static_cast<size_t>(j)] += tf.seconds();
+    });
+  }
+  tasks.wait();
+}
+
+Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
+  Impl& m = *impl_;
+  check_samples(m.r, finest);
+  if (level < 0 || level > m.top)
+    throw InvalidOptions("analysis: level " + std::to_string(level) + " outside [0, " + std::to_string(m.top) + "]");
+  if (level == m.top) return finest;
+  m.build_down_to(level);
+  m.factor(level);
+  const Eigen::RowVector3d centroid = finest.colwise().mean();
+  Eigen::MatrixX3d b = finest.rowwise() - centroid;
+  for (int j = m.top - 1; j >= level; --j) b = m.transposed_step(j) * b;
+  return m.solve(level, b).rowwise() + centroid;
+}
+
 Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::MatrixX3d& finest,
                            const AnalysisOptions& options) {
   options.validate();
@@ -216,7 +312,8 @@ Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::M
 }
 
 std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen::MatrixX3d& finest,
-                                         const AnalysisOptions& options, AnalysisReport* report) {
+                                         const AnalysisOptions& options, AnalysisReport* report,
+                                         DirectFitter* fitter) {
   Timer total;
   options.validate();
   check_samples(refiner, finest);
@@ -242,21 +339,17 @@ std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen
     Timer t;
     refiner.step_matrix(0);  // OpenSubdiv's one-step stencils as matrices
     rep.matrix_seconds = t.seconds();
-    const Eigen::RowVector3d centroid = finest.colwise().mean();
-    NormalEquations ne(refiner, finest.rowwise() - centroid);
-    // Factorise level j while the normal equations of level j-1 are formed.
-    tbb::task_group solves;
-    for (int j = top - 1; j >= 0; --j) {
-      Timer tl;
-      ne.step_down();
-      const double build_s = tl.seconds();
-      solves.run([&, j, build_s, a = ne.a(), b = ne.b()]() {
-        Timer ts;
-        control[static_cast<size_t>(j)] = solve_normal(a, b, options.tikhonov, j).rowwise() + centroid;
-        rep.level_seconds[static_cast<size_t>(j)] = build_s + ts.seconds();
-      });
+    std::unique_ptr<DirectFitter> own;
+    if (!fitter) {
+      own = std::make_unique<DirectFitter>(refiner, options);
+      fitter = own.get();
     }
-    solves.wait();
+    fitter->prepare(0, &rep.level_seconds);
+    for (int j = top - 1; j >= 0; --j) {
+      Timer ts;
+      control[static_cast<size_t>(j)] = fitter->fit(j, finest);
+      rep.level_seconds[static_cast<size_t>(j)] += ts.seconds();
+    }
     for (int j = top - 1; j >= 0; --j)
       progress("analysis", "level " + std::to_string(j) + ": " + std::to_string(refiner.num_vertices(j)) +
                                " control points in " + std::to_string(rep.level_seconds[static_cast<size_t>(j)]) +

@@ -419,6 +419,11 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
   rep.query_seconds = t.seconds();
   t = Timer();
   progress("convert", "resampling " + std::to_string(lim_pos.rows()) + " samples");
+  // The direct fits share their normal matrices and factorisations between the reshoot passes
+  // and the final analysis (they depend on the refinement only).
+  std::unique_ptr<DirectFitter> fitter;
+  if (options.analysis.solver == FitSolver::direct && !options.analysis.robust)
+    fitter = std::make_unique<DirectFitter>(*refiner, options.analysis);
   ConvertResult result;
   const bool param = options.resample_mode == ResampleMode::param;
   if (param)
@@ -432,7 +437,8 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
   for (int pass = 0; pass < reshoot_passes && reshoot_level >= 0; ++pass) {
     progress("convert", "reshooting from the limit surface of a level-" +
                             std::to_string(reshoot_level) + " fit");
-    Eigen::MatrixX3d fit = fit_level(*refiner, reshoot_level, result.samples.positions, options.analysis);
+    Eigen::MatrixX3d fit = fitter ? fitter->fit(reshoot_level, result.samples.positions)
+                                  : fit_level(*refiner, reshoot_level, result.samples.positions, options.analysis);
     refiner->limit(refiner->refine_to(reshoot_level, L - 1, fit), &lim_pos, &lim_nrm);
     result.samples = resample(input, query, lim_pos, lim_nrm, options.resample, &rep.resample);
   }
@@ -444,7 +450,7 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
   progress("convert", "analysis (" + std::string(options.analysis.robust ? "robust " : "") +
                           "least-squares fit of " + std::to_string(L - 1) + " levels)");
   result.hierarchy = build_hierarchy_from_samples(refiner, base, result.samples.positions,
-                                                  options.analysis, &rep.analysis);
+                                                  options.analysis, &rep.analysis, fitter.get());
   result.hierarchy.colors = result.samples.colors;
   for (const auto& w : rep.analysis.warnings) rep.warnings.push_back(w);
   rep.analysis_seconds = t.seconds();

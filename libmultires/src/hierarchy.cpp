@@ -87,14 +87,14 @@ void Hierarchy::edit(int level, const Eigen::MatrixX3d& new_control) {
 
 Hierarchy build_hierarchy_from_samples(std::shared_ptr<const LoopRefiner> refiner, const domain::TriMesh& base,
                                        const Eigen::MatrixX3d& finest_samples, const AnalysisOptions& options,
-                                       AnalysisReport* report) {
+                                       AnalysisReport* report, DirectFitter* fitter) {
   if (!refiner) throw InvalidOptions("build_hierarchy_from_samples: no refiner given");
   Hierarchy h;
   h.refiner = std::move(refiner);
   h.num_levels = h.refiner->num_levels();
   h.base.faces = base.faces;
   h.base.positions = base.positions;
-  h.control = fit_levels(*h.refiner, finest_samples, options, report);
+  h.control = fit_levels(*h.refiner, finest_samples, options, report, fitter);
   set_base_positions(&h.base, h.control[0]);
   Timer t;
   h.details = analyze_details(*h.refiner, h.control);

@@ -100,12 +100,21 @@ ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery&
       const size_t s = static_cast<size_t>(i);
       const Vec3 x = limit_positions.row(i).transpose();
       Vec3 nrm = limit_normals.row(i).transpose();
-      const SurfacePoint cp = input.closest_point(x);
-      SurfacePoint chosen = cp;
+      // The closest point is only needed for the far-hit test of a hit beyond the slack (a
+      // nearer hit passes it whatever the closest distance), for misses and for no normal:
+      // computed lazily, the result is the same.
+      SurfacePoint cp;
+      bool have_cp = false;
+      auto closest = [&]() -> const SurfacePoint& {
+        if (!have_cp) cp = input.closest_point(x), have_cp = true;
+        return cp;
+      };
+      SurfacePoint chosen;
       SampleKind kind = SampleKind::kHit;
       double nlen = nrm.norm();
       if (!(nlen > 1e-12) || !nrm.allFinite()) {
         kind = SampleKind::kNoNormal;
+        chosen = closest();
       } else {
         nrm /= nlen;
         // Both directions: the closest hit wins; on a tie the one in front.
@@ -114,15 +123,19 @@ ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery&
         if (back && (!best || back->distance < best->distance)) best = back;
         if (best) {
           const Vec3 fn = domain::face_normal(mesh, best->face);
-          if (best->distance > options.wrong_sheet_factor * cp.distance + slack) {
+          if (best->distance > slack &&
+              best->distance > options.wrong_sheet_factor * closest().distance + slack) {
+            chosen = closest();
             kind = SampleKind::kWrongSheetFar;
           } else if (fn.dot(nrm) < options.min_normal_dot) {
             kind = SampleKind::kWrongSheetFacing;
+            chosen = closest();
           } else {
             chosen = *best;
           }
         } else {
           // Paper: intersect the line with the plane of the closest input face.
+          chosen = closest();
           const Vec3 fn = domain::face_normal(mesh, cp.face);
           const double denom = fn.dot(nrm);
           bool plane_ok = false;
@@ -166,6 +179,7 @@ ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery&
       case SampleKind::kPlaneFallback: ++rep.num_plane_fallbacks; break;
       case SampleKind::kClosestFallback: ++rep.num_closest_fallbacks; break;
       case SampleKind::kNoNormal: ++rep.num_no_normal; break;
+      case SampleKind::kParametric: ++rep.num_parametric; break;
     }
     if (res.kinds[s] == SampleKind::kPlaneFallback || res.kinds[s] == SampleKind::kClosestFallback)
       rep.max_plane_offset = std::max(rep.max_plane_offset, plane_offset[s]);

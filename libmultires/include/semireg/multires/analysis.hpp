@@ -8,6 +8,7 @@
 //! translation invariant) serves x, y and z. Solvers: CHOLMOD supernodal Cholesky through Eigen
 //! (default, fastest), or Ceres (analytic Jacobians, one scalar parameter block per control
 //! point and coordinate); the robust fit (Huber loss, for noisy scans) always uses Ceres.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -48,12 +49,37 @@ struct AnalysisReport {
   std::string brief() const;
 };
 
+//! The direct (CHOLMOD) fits of one refiner for any number of sample sets: the normal matrices
+//! A_j = S_j^T S_j (built by the one-step recursion, shared down the levels) and their
+//! factorisations are made once, on first use, and reused (convert: the reshoot passes, then the
+//! final analysis). Results equal fit_level / fit_levels with FitSolver::direct bit for bit.
+//! Not for concurrent use; the refiner must outlive it.
+class DirectFitter {
+ public:
+  //! \throws InvalidOptions for bad options (only tikhonov matters here).
+  DirectFitter(const LoopRefiner& refiner, const AnalysisOptions& options = {});
+  ~DirectFitter();
+  DirectFitter(const DirectFitter&) = delete;
+  DirectFitter& operator=(const DirectFitter&) = delete;
+  //! The fit of level j < L-1 of `finest` (#V_{L-1} x 3). \throws as fit_level.
+  Eigen::MatrixX3d fit(int level, const Eigen::MatrixX3d& finest);
+  //! Normal matrices and factorisations of levels [lowest, L-2] made ahead (factorisations in
+  //! parallel); per-level seconds of that work are added to `level_seconds` if not null.
+  void prepare(int lowest, std::vector<double>* level_seconds = nullptr);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 //! The fitted control points of every level: result[j] is #V_j x 3, result[L-1] = `finest`.
 //! \throws InvalidInput when `finest` does not have #V_{L-1} finite rows; SolverFailure when a
-//!   factorisation fails.
+//!   factorisation fails. `fitter` (direct solver only; null = a fresh one) reuses the normal
+//!   matrices and factorisations of earlier fits of the same refiner.
 std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen::MatrixX3d& finest,
                                          const AnalysisOptions& options = {},
-                                         AnalysisReport* report = nullptr);
+                                         AnalysisReport* report = nullptr,
+                                         DirectFitter* fitter = nullptr);
 
 //! The fit of one level j < L-1 (used by fit_levels and the benchmarks).
 Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::MatrixX3d& finest,

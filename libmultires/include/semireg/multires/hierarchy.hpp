@@ -57,7 +57,8 @@ Hierarchy build_hierarchy_from_samples(std::shared_ptr<const LoopRefiner> refine
                                        const domain::TriMesh& base,
                                        const Eigen::MatrixX3d& finest_samples,
                                        const AnalysisOptions& options = {},
-                                       AnalysisReport* report = nullptr);
+                                       AnalysisReport* report = nullptr,
+                                       DirectFitter* fitter = nullptr);
 //! Same, building the refiner for `num_levels` levels.
 Hierarchy build_hierarchy_from_samples(const domain::TriMesh& base, int num_levels,
                                        const Eigen::MatrixX3d& finest_samples,
