@@ -30,6 +30,8 @@ void TriangulateOptions::validate() const {
   };
   if (!(steiner_distance_factor > 0.0) || !std::isfinite(steiner_distance_factor))
     fail("steiner_distance_factor", steiner_distance_factor, "must be > 0");
+  if (!(steiner_flat_factor >= 0.0) || !std::isfinite(steiner_flat_factor))
+    fail("steiner_flat_factor", steiner_flat_factor, "must be >= 0");
   if (max_steiner_per_region < 0) fail("max_steiner_per_region", max_steiner_per_region, "must be >= 0");
   if (!(min_angle_deg >= 0.0 && min_angle_deg < 30.0))
     fail("min_angle_deg", min_angle_deg, "must be in [0, 30)");
@@ -249,9 +251,24 @@ class Builder {
     }
   }
 
+  // 3D distance of M1 vertex v to the plane of the lifted triangulation face over its uv.
+  double deviation_from_triangulation(int v) const {
+    const Vec2& p = uv_[v];
+    auto f = cdt_.locate(Point(p.x(), p.y()));
+    if (f == nullptr || cdt_.is_infinite(f)) return std::numeric_limits<double>::infinity();
+    const Vec3& a = vertices_[f->vertex(0)->info()].position;
+    const Vec3& b = vertices_[f->vertex(1)->info()].position;
+    const Vec3& c = vertices_[f->vertex(2)->info()].position;
+    Vec3 n = (b - a).cross(c - a);
+    if (!(n.norm() > 0.0)) return std::numeric_limits<double>::infinity();
+    return std::abs((cut_.mesh.positions[v] - a).dot(n.normalized()));
+  }
+
   // §3.6: per region, the interior M1 vertex farthest (3D) from the region's simplified
-  // boundary and earlier Steiner points, while that distance >= threshold.
-  int add_steiner(double threshold, int max_per_region) {
+  // boundary and earlier Steiner points, while that distance >= threshold; a candidate that the
+  // current triangulation already follows within flat_tolerance (3D distance to the plane of the
+  // lifted face over it) is skipped for the next farthest.
+  int add_steiner(double threshold, int max_per_region, double flat_tolerance) {
     const TriMesh& m = cut_.mesh;
     std::vector<std::vector<int>> candidates(num_regions_);
     for (int v = 0; v < m.num_vertices(); ++v)
@@ -275,10 +292,15 @@ class Builder {
         // Only vertices whose uv lies in a triangulation component of region r.
         if (component_region_at(uv_[cand[i]]) != r) d[i] = -1.0;
       }
-      for (int k = 0; k < max_per_region; ++k) {
+      for (int k = 0; k < max_per_region;) {
         size_t best = std::max_element(d.begin(), d.end()) - d.begin();
         if (!(d[best] >= threshold) || !std::isfinite(d[best])) break;
         int v = cand[best];
+        if (flat_tolerance > 0.0 && deviation_from_triangulation(v) < flat_tolerance) {
+          d[best] = -1.0;  // the current triangulation already follows the surface here
+          continue;
+        }
+        ++k;
         insert_m1_vertex(v);
         ++added;
         const Vec3& p = m.positions[v];
@@ -587,7 +609,8 @@ PlanarTriangulation triangulate(const SimplifiedNetwork& network, const CutMesh&
   Builder b(network, cut, uv, face_region, num_regions);
   b.build(rep);
   rep.num_steiner = b.add_steiner(options.steiner_distance_factor * network.epsilon,
-                                  options.max_steiner_per_region);
+                                  options.max_steiner_per_region,
+                                  options.steiner_flat_factor * network.epsilon);
   const double fold_cos = std::cos(options.fold_angle_deg * M_PI / 180.0);
   for (int round = 0; round < options.max_quality_rounds; ++round) {
     int bad = 0, folded = 0;

@@ -124,10 +124,9 @@ TEST(Decompose, MushroomDefaultsGiveACorrectBase) {
   EXPECT_GE(o.faces, 20);
 }
 
-TEST(Decompose, MushroomSixClustersAndSteiner8GivesTensOfFaces) {
+TEST(Decompose, MushroomSixClustersGivesTensOfFaces) {
   DecomposeOptions opt;
   opt.quantize.num_clusters = 6;
-  opt.triangulate.steiner_distance_factor = 8.0;  // fewer maximal-ball points (docs/decomposition.md)
   DecomposeReport rep;
   BaseMesh base = decompose(mushroom(), opt, &rep);
   EXPECT_EQ(check_base(mushroom(), base), "");

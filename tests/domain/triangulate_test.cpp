@@ -121,6 +121,7 @@ TEST(Triangulate, SteinerPointsAtMaximalBallCentres) {
   TriangulateOptions none, some;
   none.max_steiner_per_region = 0;
   some.steiner_distance_factor = 0.2 / net.epsilon;  // stop below 3D distance 0.2
+  some.steiner_flat_factor = 0.0;                    // the paper's maximal-ball rule alone
   TriangulateReport r0, r1;
   PlanarTriangulation t0 = triangulate(net, fx.cut, fx.uv, fx.face_region, 2, none, &r0);
   PlanarTriangulation t1 = triangulate(net, fx.cut, fx.uv, fx.face_region, 2, some, &r1);
@@ -171,6 +172,27 @@ TEST(Triangulate, RejectsMismatchedSizes) {
 TEST(Triangulate, MinAngle) {
   EXPECT_NEAR(min_triangle_angle_deg(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, std::sqrt(3) / 2, 0)), 60.0, 1e-9);
   EXPECT_EQ(min_triangle_angle_deg(Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(1, 0, 0)), 0.0);
+}
+
+// The flatness skip: a flat region needs no Steiner point (the triangulation already lies on
+// it); a curved one still gets them.
+TEST(Triangulate, FlatRegionsGetNoSteinerPointsCurvedOnesDo) {
+  SimplifyCurvesOptions so;
+  so.epsilon_percent = 1.0;
+  TriangulateOptions o;
+  o.steiner_distance_factor = 0.2 / (0.01 * std::sqrt(2.0));
+  ASSERT_GT(o.steiner_flat_factor, 0.0);  // on by default
+  GridFixture flat(0.0), bumpy(0.3);
+  SimplifiedNetwork nf = simplify_curves(flat.curves, flat.cut, std::sqrt(2.0), so);
+  SimplifiedNetwork nb = simplify_curves(bumpy.curves, bumpy.cut, std::sqrt(2.0), so);
+  TriangulateReport rf, rb;
+  triangulate(nf, flat.cut, flat.uv, flat.face_region, 2, o, &rf);
+  triangulate(nb, bumpy.cut, bumpy.uv, bumpy.face_region, 2, o, &rb);
+  EXPECT_EQ(rf.num_steiner, 0);
+  EXPECT_GE(rb.num_steiner, 2);  // at least one per half
+  TriangulateOptions bad;
+  bad.steiner_flat_factor = -1.0;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
 }
 
 }  // namespace

@@ -26,6 +26,7 @@ struct DecomposeArgs {
   int clusters = 14;
   double epsilon = domain::SimplifyCurvesOptions{}.epsilon_percent;
   double steiner = domain::TriangulateOptions{}.steiner_distance_factor;
+  double steiner_flat = domain::TriangulateOptions{}.steiner_flat_factor;
   std::string report;
   int min_component_faces = domain::DecomposeOptions{}.min_component_faces;
   int decompose_faces = domain::DecomposeOptions{}.decompose_faces;
@@ -40,6 +41,7 @@ int run_decompose(const DecomposeArgs& a) {
   o.quantize.num_clusters = a.clusters;
   o.simplify.epsilon_percent = a.epsilon;
   o.triangulate.steiner_distance_factor = a.steiner;
+  o.triangulate.steiner_flat_factor = a.steiner_flat;
   o.dump_dir = a.dump_dir;
   o.min_component_faces = a.min_component_faces;
   o.decompose_faces = a.decompose_faces;
@@ -58,7 +60,7 @@ int run_decompose(const DecomposeArgs& a) {
     nlohmann::json j = nlohmann::json::parse(rep.to_json());
     j["validation"] = nlohmann::json::parse(vrep.to_json());
     j["options"] = {{"param", domain::to_string(o.param.method)}, {"image_size", a.image_size},
-                    {"shape", a.shape}, {"clusters", a.clusters}, {"epsilon", a.epsilon}, {"steiner", a.steiner},
+                    {"shape", a.shape}, {"clusters", a.clusters}, {"epsilon", a.epsilon}, {"steiner", a.steiner}, {"steiner_flat", a.steiner_flat},
                     {"dump_dir", a.dump_dir}};
     j["input"] = a.input;
     j["output"] = a.output;
@@ -105,6 +107,11 @@ const Register reg(
                      "Steiner points while a region vertex is this many epsilons from the "
                      "region's boundary and earlier Steiner points")
           ->check(CLI::PositiveNumber)
+          ->capture_default_str();
+      sub.add_option("--steiner-flat", a->steiner_flat,
+                     "Skip Steiner candidates the base already follows within this many epsilons "
+                     "(0: the paper's maximal-ball rule alone)")
+          ->check(CLI::NonNegativeNumber)
           ->capture_default_str();
       sub.add_option("--report", a->report, "Write a JSON report to this file");
       sub.add_option("--min-component-faces", a->min_component_faces,

@@ -16,10 +16,14 @@ namespace semireg::domain {
 struct TriangulateOptions {
   //! Steiner points go in while the largest minimum 3D distance of a region vertex to the
   //! region's simplified boundary and earlier Steiner points is at least this many times the
-  //! simplification tolerance epsilon; > 0 (large values: fewer Steiner points). Default 5:
-  //! bunny00 384 base faces with the base within 3.7 % of the diagonal of the input (Hausdorff);
-  //! 6 drops the last Steiner points of the bunny's large regions (8.3 %); docs/decomposition.md.
+  //! simplification tolerance epsilon; > 0 (large values: fewer Steiner points). Default 5
+  //! (docs/decomposition.md: with the flatness skip below, bunny00 370 faces within 3.7 % of the
+  //! diagonal, mushroom --clusters 6 86 faces).
   double steiner_distance_factor = 5.0;
+  //! A Steiner candidate whose 3D distance to the current lifted triangulation (the plane of the
+  //! face over it in uv) is below this many epsilons is skipped: the base already follows the
+  //! surface there. >= 0; 0 = the paper's rule alone. Default 1.5 (docs/decomposition.md).
+  double steiner_flat_factor = 1.5;
   int max_steiner_per_region = 64;   //!< cap per region; >= 0 (0 = no Steiner points)
   //! Quality pass: a face whose smallest 3D angle is below this (degrees) gets a Steiner point
   //! inside it when an M1 vertex lies there; in [0, 30).
