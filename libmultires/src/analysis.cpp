@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <Eigen/CholmodSupport>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
 #include <ceres/ceres.h>
 #include <tbb/task_group.h>
@@ -23,6 +24,10 @@ void AnalysisOptions::validate() const {
     throw InvalidOptions("AnalysisOptions.huber_delta = " + std::to_string(huber_delta) + ": must be in (0, 1]");
   if (!(tikhonov >= 0.0 && tikhonov <= 1e-3))
     throw InvalidOptions("AnalysisOptions.tikhonov = " + std::to_string(tikhonov) + ": must be in [0, 1e-3]");
+  if (cg_min_unknowns < 0)
+    throw InvalidOptions("AnalysisOptions.cg_min_unknowns = " + std::to_string(cg_min_unknowns) + ": must be >= 0");
+  if (!(cg_tolerance > 0.0 && cg_tolerance <= 1e-6))
+    throw InvalidOptions("AnalysisOptions.cg_tolerance = " + std::to_string(cg_tolerance) + ": must be in (0, 1e-6]");
   if (num_threads < 1 || num_threads > 64)
     throw InvalidOptions("AnalysisOptions.num_threads = " + std::to_string(num_threads) + ": must be in [1, 64]");
 }
@@ -197,10 +202,16 @@ struct DirectFitter::Impl {
   int lowest_built;      // top: none built yet (A_top = I)
   std::vector<std::unique_ptr<Eigen::CholmodSupernodalLLT<SpMat>>> llt;
   std::vector<SpMat> st;  // st[j]: transposed step matrix of level j (empty until used)
+  int cg_min_unknowns;
+  double cg_tolerance;
+  int cg_fallbacks = 0;
 
-  Impl(const LoopRefiner& refiner, double t)
-      : r(refiner), tikhonov(t), top(refiner.num_levels() - 1), a(static_cast<size_t>(top + 1)),
-        lowest_built(top), llt(static_cast<size_t>(top + 1)), st(static_cast<size_t>(top + 1)) {}
+  Impl(const LoopRefiner& refiner, const AnalysisOptions& o)
+      : r(refiner), tikhonov(o.tikhonov), top(refiner.num_levels() - 1), a(static_cast<size_t>(top + 1)),
+        lowest_built(top), llt(static_cast<size_t>(top + 1)), st(static_cast<size_t>(top + 1)),
+        cg_min_unknowns(o.cg_min_unknowns), cg_tolerance(o.cg_tolerance) {}
+
+  bool use_cg(int j) const { return cg_min_unknowns > 0 && r.num_vertices(j) > cg_min_unknowns && cg_fallbacks == 0; }
 
   const SpMat& transposed_step(int j) {
     SpMat& t = st[static_cast<size_t>(j)];
@@ -246,7 +257,7 @@ struct DirectFitter::Impl {
 
 DirectFitter::DirectFitter(const LoopRefiner& refiner, const AnalysisOptions& options) {
   options.validate();
-  impl_ = std::make_unique<Impl>(refiner, options.tikhonov);
+  impl_ = std::make_unique<Impl>(refiner, options);
 }
 DirectFitter::~DirectFitter() = default;
 
@@ -261,7 +272,7 @@ void DirectFitter::prepare(int lowest, std::vector<double>* level_seconds) {
     m.build_down_to(j);
     const double build_s = tb.seconds();
     if (level_seconds) (*level_seconds)[static_cast<size_t>(j)] += build_s;
-    if (m.llt[static_cast<size_t>(j)]) continue;
+    if (m.llt[static_cast<size_t>(j)] || m.use_cg(j)) continue;
     tasks.run([&m, j, level_seconds]() {
       Timer tf;
       m.factor(j);
@@ -278,10 +289,30 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
     throw InvalidOptions("analysis: level " + std::to_string(level) + " outside [0, " + std::to_string(m.top) + "]");
   if (level == m.top) return finest;
   m.build_down_to(level);
-  m.factor(level);
   const Eigen::RowVector3d centroid = finest.colwise().mean();
   Eigen::MatrixX3d b = finest.rowwise() - centroid;
   for (int j = m.top - 1; j >= level; --j) b = m.transposed_step(j) * b;
+  if (m.use_cg(level)) {
+    // Conjugate gradients on the normal equations (symmetric positive definite, well
+    // conditioned for the fine levels), warm-started from the samples at the level's own
+    // vertices (parents keep their indices). Falls back to CHOLMOD if it does not converge.
+    const SpMat& a = m.a[static_cast<size_t>(level)];
+    Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper> cg;
+    cg.setTolerance(m.cg_tolerance);
+    cg.setMaxIterations(std::max<Eigen::Index>(200, a.rows() / 50));
+    cg.compute(a);
+    const Eigen::Index nl = a.rows();
+    const Eigen::MatrixX3d x0 = finest.topRows(nl).rowwise() - centroid;
+    Eigen::MatrixX3d x(nl, 3);
+    bool ok = true;
+    for (int c = 0; c < 3 && ok; ++c) {
+      x.col(c) = cg.solveWithGuess(b.col(c), x0.col(c));
+      ok = cg.info() == Eigen::Success;
+    }
+    if (ok && x.allFinite()) return x.rowwise() + centroid;
+    m.cg_fallbacks++;
+  }
+  m.factor(level);
   return m.solve(level, b).rowwise() + centroid;
 }
 
@@ -319,7 +350,13 @@ std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen
   check_samples(refiner, finest);
   const int num_levels = refiner.num_levels();
   AnalysisReport rep;
-  rep.solver = options.robust ? "ceres huber" : options.solver == FitSolver::direct ? "cholmod" : "ceres";
+  rep.solver = options.robust ? "ceres huber"
+               : options.solver == FitSolver::direct
+                   ? (options.cg_min_unknowns > 0 && num_levels >= 2 &&
+                              refiner.num_vertices(num_levels - 2) > options.cg_min_unknowns
+                          ? "cholmod + cg"
+                          : "cholmod")
+                   : "ceres";
   const int top = num_levels - 1;
   std::vector<Eigen::MatrixX3d> control(static_cast<size_t>(num_levels));
   control[static_cast<size_t>(top)] = finest;
@@ -353,7 +390,7 @@ std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen
     for (int j = top - 1; j >= 0; --j)
       progress("analysis", "level " + std::to_string(j) + ": " + std::to_string(refiner.num_vertices(j)) +
                                " control points in " + std::to_string(rep.level_seconds[static_cast<size_t>(j)]) +
-                               " s (cholmod)");
+                               " s (" + rep.solver + ")");
   }
   for (int j = 0; j < num_levels; ++j) {
     rep.num_control.push_back(refiner.num_vertices(j));

@@ -32,6 +32,14 @@ struct AnalysisOptions {
   double huber_delta = 1e-3;
   //! Tikhonov weight relative to the mean diagonal of S^T S. Range [0, 1e-3].
   double tikhonov = 1e-12;
+  //! Direct solver, fit_levels / DirectFitter: levels with more control points than this are
+  //! solved by conjugate gradients on the same normal equations (warm start: the samples at the
+  //! level's vertices; relative residual cg_tolerance), the others by CHOLMOD; a CG that does
+  //! not converge falls back to CHOLMOD. 0 = CHOLMOD everywhere. >= 0. (bunny00, L = 6: CG
+  //! needs 45 iterations on level 4, 0.12 s against 1.0 s for the factorisation; the control
+  //! points differ by ~3e-12 relative.) fit_level() always uses CHOLMOD.
+  int cg_min_unknowns = 5000;
+  double cg_tolerance = 1e-13;  //!< (0, 1e-6]
   //! Ceres threads. Range [1, 64].
   int num_threads = 2;
   //! Throws InvalidOptions naming the field, the value and the rule.
