@@ -451,6 +451,45 @@ CutMesh cut_to_disk(const TriMesh& component, const CutOptions& options, CutRepo
   return out;
 }
 
+CutMesh augment_cut(const TriMesh& component, const CutMesh& cut, int from, double* path_length) {
+  const TriMesh& m = component;
+  if (from < 0 || from >= m.num_vertices())
+    throw InvalidInput("cut: augmentation vertex " + std::to_string(from) + " out of range");
+  std::vector<std::array<int, 2>> edges;
+  for (const Seam& seam : cut.seams)
+    for (size_t i = 0; i + 1 < seam.input_vertices.size(); ++i)
+      edges.push_back({seam.input_vertices[i], seam.input_vertices[i + 1]});
+  std::vector<int> sources;
+  std::vector<char> on_boundary(m.num_vertices(), 0);
+  for (int b : cut.boundary) {
+    const int v = cut.input_vertex.at(b);
+    if (!on_boundary[v]) sources.push_back(v);
+    on_boundary[v] = 1;
+  }
+  if (on_boundary[from])
+    throw InvalidInput("cut: augmentation vertex " + std::to_string(from) + " is on the cut already");
+  std::vector<std::vector<int>> adj(m.num_vertices());
+  for (const Face& f : m.faces)
+    for (int k = 0; k < 3; ++k) {
+      adj[f[k]].push_back(f[(k + 1) % 3]);
+      adj[f[(k + 1) % 3]].push_back(f[k]);
+    }
+  for (auto& nbrs : adj) {
+    std::sort(nbrs.begin(), nbrs.end());
+    nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
+  }
+  const Paths paths = dijkstra(m, adj, sources);
+  if (!std::isfinite(paths.dist[from]))
+    throw InvalidInput("cut: augmentation vertex " + std::to_string(from) + " is not connected to the cut");
+  double length = 0.0;
+  for (int v = from; paths.parent[v] >= 0; v = paths.parent[v]) {
+    edges.push_back({v, paths.parent[v]});
+    length += (m.positions[v] - m.positions[paths.parent[v]]).norm();
+  }
+  if (path_length) *path_length = length;
+  return cut_along_edges(m, edges);
+}
+
 std::string check_cut_mesh(const CutMesh& cut) {
   const TriMesh& m1 = cut.mesh;
   const int nv = m1.num_vertices(), nf = m1.num_faces(), nb = cut.num_boundary_edges();

@@ -37,6 +37,9 @@ void DecomposeOptions::validate() const {
   if (decompose_faces < 0 || decompose_faces > 10000000 || (decompose_faces > 0 && decompose_faces < 100))
     throw InvalidOptions("decompose: decompose_faces = " + std::to_string(decompose_faces) +
                          ": must be 0 (off) or in [100, 10000000]");
+  if (augment_cut_iterations < 0 || augment_cut_iterations > 32)
+    throw InvalidOptions("decompose: augment_cut_iterations = " + std::to_string(augment_cut_iterations) +
+                         ": must be in [0, 32]");
   if (min_component_faces < 0 || min_component_faces > 1000000)
     throw InvalidOptions("decompose: min_component_faces = " + std::to_string(min_component_faces) +
                          ": must be in [0, 1000000]");
@@ -94,6 +97,9 @@ std::string DecomposeReport::to_json() const {
   j["components"] = component_briefs;
   j["decompose_copy_faces"] = decompose_copy_faces;
   j["copy_seconds"] = copy_seconds;
+  j["cut_augmentation"] = {{"accepted", num_cut_augmentations},
+                           {"stretch_before", stretch_before_augmentation},
+                           {"seconds", augmentation_seconds}};
   j["dump_seconds"] = dump_seconds;
   j["dumped_files"] = dumped_files;
   j["seconds"] = seconds;
@@ -211,6 +217,50 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
   progress("decompose", "parameterize");
   Parameterization param = parameterize(cut, options.param, &rep.param);
   warn("parameterize", rep.param.warnings);
+  rep.stretch_before_augmentation = rep.param.stretch_l2;
+  if (options.augment_cut_iterations > 0) {
+    // Cut augmentation: a slit from the worst-stretched vertex to the cut, while L2 improves.
+    Timer t_aug;
+    for (int it = 0; it < options.augment_cut_iterations; ++it) {
+      // The worst-stretched face with a vertex off the cut; the path starts at that vertex.
+      const std::vector<double> s = face_stretch(cut.mesh, param.uv);
+      std::vector<char> on_boundary(cut.mesh.num_vertices(), 0);
+      for (int b : cut.boundary) on_boundary[b] = 1;
+      int from = -1;
+      double worst = -1.0;
+      for (int f = 0; f < cut.mesh.num_faces(); ++f) {
+        if (!(s[f] > worst)) continue;
+        for (int v : cut.mesh.faces[f])
+          if (!on_boundary[v]) {
+            from = cut.input_vertex[v];
+            worst = s[f];
+            break;
+          }
+      }
+      if (from < 0) break;
+      CutMesh next;
+      Parameterization next_param;
+      ParameterizeReport next_rep;
+      try {
+        next = augment_cut(input, cut, from);
+        next_param = parameterize(next, options.param, &next_rep);
+      } catch (const Error& e) {
+        rep.warnings.push_back(std::string("cut augmentation stopped: ") + e.what());
+        break;
+      }
+      if (!(next_rep.stretch_l2 < rep.param.stretch_l2)) break;
+      cut = std::move(next);
+      param = std::move(next_param);
+      rep.param = next_rep;
+      ++rep.num_cut_augmentations;
+      progress("decompose", "cut augmentation " + std::to_string(rep.num_cut_augmentations) +
+                                ": L2 stretch " + std::to_string(rep.param.stretch_l2));
+    }
+    rep.cut.num_seams = static_cast<int>(cut.seams.size());
+    rep.cut.num_cut_vertices = cut.mesh.num_vertices();
+    rep.cut.num_boundary_vertices = static_cast<int>(cut.boundary.size());
+    rep.augmentation_seconds = t_aug.seconds();
+  }
   dump_file("param.png", [&](const std::string& p) { write_param_panel(p, cut, param); });
 
   progress("decompose", "shape image");

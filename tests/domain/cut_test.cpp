@@ -145,6 +145,28 @@ TEST(Cut, torus_is_cut_by_the_tree_cotree_graph) {
   EXPECT_GT(report.cut_length, 0.0);
 }
 
+TEST(Cut, augmentation_adds_a_slit_and_stays_a_disk) {
+  const TriMesh sphere = icosphere(3);
+  const CutMesh cut = cut_to_disk(sphere);
+  std::set<int> on_cut;
+  for (int b : cut.boundary) on_cut.insert(cut.input_vertex[b]);
+  int from = -1;
+  for (int v = 0; v < sphere.num_vertices() && from < 0; ++v)
+    if (!on_cut.count(v)) from = v;
+  ASSERT_GE(from, 0);
+  double length = 0.0;
+  const CutMesh more = augment_cut(sphere, cut, from, &length);
+  expect_consistent(sphere, more);
+  expect_seams_pair_up(more);
+  EXPECT_GT(length, 0.0);
+  EXPECT_GT(more.boundary.size(), cut.boundary.size());
+  bool reached = false;
+  for (int b : more.boundary) reached |= more.input_vertex[b] == from;
+  EXPECT_TRUE(reached);
+  EXPECT_THROW(augment_cut(sphere, cut, cut.input_vertex[cut.boundary[0]]), InvalidInput);
+  EXPECT_THROW(augment_cut(sphere, cut, -1), InvalidInput);
+}
+
 TEST(Cut, several_boundary_loops_are_joined) {
   // A grid with three square holes: four boundary loops, genus 0.
   TriMesh grid = flat_grid(9, 9);

@@ -133,6 +133,18 @@ TEST(DecomposeTopology, decomposition_on_a_simplified_copy) {
   EXPECT_LT((q - p.position).norm(), 1e-9);
 }
 
+TEST(DecomposeTopology, cut_augmentation_never_raises_the_stretch) {
+  const TriMesh input = load("mushroom.off");
+  DecomposeOptions o;
+  o.augment_cut_iterations = 4;
+  DecomposeReport rep;
+  const BaseMesh base = decompose(input, o, &rep);
+  expect_same_topology(input, base);
+  EXPECT_LE(rep.param.stretch_l2, rep.stretch_before_augmentation);
+  EXPECT_LE(rep.num_cut_augmentations, 4);
+  if (rep.num_cut_augmentations > 0) EXPECT_LT(rep.param.stretch_l2, rep.stretch_before_augmentation);
+}
+
 TEST(DecomposeTopology, bad_min_component_faces_is_rejected) {
   DecomposeOptions o;
   o.min_component_faces = -1;
@@ -140,6 +152,9 @@ TEST(DecomposeTopology, bad_min_component_faces_is_rejected) {
   DecomposeOptions o2;
   o2.decompose_faces = 50;
   EXPECT_THROW(o2.validate(), InvalidOptions);
+  DecomposeOptions o3;
+  o3.augment_cut_iterations = 33;
+  EXPECT_THROW(o3.validate(), InvalidOptions);
 }
 
 }  // namespace

@@ -30,6 +30,7 @@ struct DecomposeArgs {
   std::string report;
   int min_component_faces = domain::DecomposeOptions{}.min_component_faces;
   int decompose_faces = domain::DecomposeOptions{}.decompose_faces;
+  int augment_cut = domain::DecomposeOptions{}.augment_cut_iterations;
 };
 
 int run_decompose(const DecomposeArgs& a) {
@@ -45,6 +46,7 @@ int run_decompose(const DecomposeArgs& a) {
   o.dump_dir = a.dump_dir;
   o.min_component_faces = a.min_component_faces;
   o.decompose_faces = a.decompose_faces;
+  o.augment_cut_iterations = a.augment_cut;
   o.validate();
 
   progress("decompose", "reading " + a.input);
@@ -121,6 +123,10 @@ const Register reg(
       sub.add_option("--decompose-faces", a->decompose_faces,
                      "Decompose a QEM-simplified copy of about this many faces (paper §5; 0 = off)")
           ->check(CLI::Range(0, 10000000))
+          ->capture_default_str();
+      sub.add_option("--augment-cut", a->augment_cut,
+                     "Cut augmentation: up to N cut paths to the worst-stretched vertex, kept while the L2 stretch drops (0 = off)")
+          ->check(CLI::Range(0, 32))
           ->capture_default_str();
       return [a] { return run_decompose(*a); };
     });

@@ -100,6 +100,14 @@ CutMesh cut_to_disk(const TriMesh& component, const CutOptions& options = {},
 //! \throw ProcessingError if the result is not a topological disk (one boundary loop, chi = 1).
 CutMesh cut_along_edges(const TriMesh& component, const std::vector<std::array<int, 2>>& cut_edges);
 
+//! Cut augmentation (Gu, Gortler, Hoppe 2002): the cut of `cut` (its seams' input edges) plus the
+//! shortest edge path (3D lengths) from input vertex `from` to the nearest input vertex on the
+//! disk boundary of `cut`, cut again with cut_along_edges (still a disk: the path is a slit).
+//! `*path_length` (optional) receives the path's 3D length.
+//! \throw InvalidInput if `from` is out of range or already on the disk boundary.
+CutMesh augment_cut(const TriMesh& component, const CutMesh& cut, int from,
+                    double* path_length = nullptr);
+
 //! Checks the invariants of a CutMesh (sizes, maps, boundary loop, seams pair up vertex for
 //! vertex through input_vertex, disk topology). Returns an empty string if all hold, else the
 //! first violated one. Used by tests and as a debug guard by later stages.

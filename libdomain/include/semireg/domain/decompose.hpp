@@ -45,6 +45,11 @@ struct DecomposeOptions {
   //! docs/any_topology.md for the measured effect of the paper's ~1,700). In [0, 1e7], != 1..99.
   //! (`--decompose-faces`)
   int decompose_faces = 0;
+  //! Cut augmentation (Gu, Gortler, Hoppe 2002; issue 5 item 2): up to this many times, add a
+  //! cut path from the vertex of worst stretch (largest per-face L2 stretch) to the cut and
+  //! re-flatten, kept while the L2 stretch of the map decreases. In [0, 32]; 0 = off (default).
+  //! (`--augment-cut`)
+  int augment_cut_iterations = 0;
   void validate() const;  //!< validates every stage's options (InvalidOptions)
 };
 
@@ -70,6 +75,9 @@ struct DecomposeReport {
   int decompose_copy_faces = 0;           //!< faces of the simplified copy of the largest
                                           //!< component (0 = decomposed on the input itself)
   double copy_seconds = 0.0;              //!< QEM simplification + projection, all components
+  int num_cut_augmentations = 0;          //!< accepted augmentation paths (largest component)
+  double stretch_before_augmentation = 0.0;  //!< L2 stretch of the first flattening
+  double augmentation_seconds = 0.0;
   std::string brief() const;
   //! {"stages": {"cut": {...seconds...}, ...}, "base": {...}, "seconds": ..., "warnings": [...]}
   std::string to_json() const;
