@@ -35,7 +35,7 @@ for name in $meshes; do
   mesh="$here/data/meshes/$name"
   [ -f "$mesh" ] || continue
   "$tool" info "$mesh" > "$work/info.txt" 2> "$work/info.err"
-  faces="$(field faces "$work/info.txt")"; comps="$(field components "$work/info.txt")"
+  faces="$(field faces "$work/info.txt")"; comps="$(field components "$work/info.txt")"; comps="${comps%% *}"
   genus="$(field genus "$work/info.txt")"; loops="$(field 'boundary loops' "$work/info.txt")"
   chi="$(field 'euler characteristic' "$work/info.txt")"
   rm -f "$work/base.obj" "$work/report.json"
