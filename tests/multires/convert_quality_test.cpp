@@ -126,9 +126,9 @@ TEST(BunnyQuality, Decomposition) {
   expect_samples_on_surface(run(Config::decompose));
   expect_colours_match(run(Config::decompose).result);
   // GAP: issue 4 asks for mean remesh->input < 0.0015 % and Hausdorff < 0.5 % with this base.
-  // Measured (2026-12-15): input->remesh mean 0.0013-0.0027 % (the base has 384-524 faces, so
-  // more samples than the QEM 262 base), but remesh->input mean 0.008-0.009 % and Hausdorff
-  // 2.0-2.4 %: the base has long sliver triangles (edges up to ~40 % of the diagonal, min angle
+  // Measured (2026-12-15): input->remesh mean 0.0013-0.0034 % (the base has 370-524 faces, so
+  // more samples than the QEM 262 base), but remesh->input mean 0.007-0.009 % and Hausdorff
+  // 1.7-2.4 %: the base has long sliver triangles (edges up to ~40 % of the diagonal, min angle
   // ~3.5 deg) whose limit surface lies far from the input at the bunny's underside and ear
   // base; rays from it land on folded sample layouts there and the remesh gets stretched
   // triangles (~200 edges > 0.02). The decomposition's triangle quality is the bound, not the
