@@ -1,6 +1,5 @@
 // Issue 5 (§5, decomposition on a simplified copy): closest-point projection onto the full
-// input, in its own translation unit because surface_query.hpp and shape_image.hpp (included by
-// decompose.hpp) both define domain::SurfacePoint.
+// input. Its own translation unit keeps Embree's surface queries out of the decomposition TU.
 #include <functional>
 #include <memory>
 

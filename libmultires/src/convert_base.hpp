@@ -1,5 +1,6 @@
 #pragma once
-// Private to convert.cpp: the decomposition base, in its own TU (see convert.hpp on SurfacePoint).
+// Private to convert.cpp: the decomposition base, in its own TU (the decomposition headers stay
+// out of the resampling and analysis code).
 #include <array>
 #include <functional>
 #include <string>

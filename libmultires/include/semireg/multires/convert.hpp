@@ -16,9 +16,9 @@
 #include "semireg/multires/hierarchy.hpp"
 #include "semireg/multires/resample.hpp"
 
-// The decomposition's headers are not included here: shape_image.hpp (pulled in by decompose.hpp)
-// and surface_query.hpp both define a semireg::domain::SurfacePoint, so no TU can include both.
-// The decomposition runs in convert_base.cpp; its options travel as an opaque pointer.
+// The decomposition's headers (every §3 stage) are not included here: users of convert.hpp need
+// only its options, which travel as a pointer to the forward-declared DecomposeOptions; the
+// decomposition itself runs in convert_base.cpp.
 namespace semireg::domain {
 struct DecomposeOptions;
 }
