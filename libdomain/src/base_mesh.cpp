@@ -89,7 +89,8 @@ class AngleRepair {
         if (a < worst_ang) worst_ang = a, worst = static_cast<int>(f);
       }
       if (worst < 0) break;
-      if (try_collapse(worst) || try_flip(worst) || try_split_boundary(worst)) {
+      if (try_collapse(worst) || try_flip(worst) || try_split_boundary(worst) ||
+          try_flip_collapse(worst, min_angle)) {
         ++ops;
         stuck.assign(b_.mesh.faces.size(), 0);
       } else {
@@ -221,8 +222,71 @@ class AngleRepair {
     return bk >= 0 && flip(f, bk, true) > 0.0;
   }
 
-  // Flip edge k of face f (corners k, k+1); the new smallest angle, or -1 if not valid/better.
-  double flip(int f, int k, bool apply) {
+  // Faces below min_angle and the smallest angle of the whole base.
+  void stats(double min_angle, int* bad, double* smallest) const {
+    *bad = 0;
+    *smallest = 180.0;
+    for (const Face& g : b_.mesh.faces) {
+      const double a = face_min_angle(b_.mesh, g);
+      *bad += a < min_angle;
+      *smallest = std::min(*smallest, a);
+    }
+  }
+
+  // Two steps when no single operation helps: a flip in the star of a corner of the bad face
+  // (typically the face that would fold in uv or 3D) that need not raise its own two faces'
+  // angles, then a collapse of a corner of the bad face. Kept only if, together, they reduce the
+  // number of faces below min_angle and do not lower the smallest angle of the base; both steps
+  // keep the topology (link condition, no existing edge re-created, no flip across a seam).
+  bool try_flip_collapse(int f, double min_angle) {
+    const Face t = b_.mesh.faces[f];
+    int bad0 = 0;
+    double small0 = 0.0;
+    stats(min_angle, &bad0, &small0);
+    const auto faces0 = b_.mesh.faces;
+    const auto uv0 = b_.face_uv;
+    const auto region0 = b_.face_region;
+    auto restore = [&](const std::vector<Face>& fc, const std::vector<std::array<Vec2, 3>>& uv,
+                       const std::vector<int>& rg) {
+      b_.mesh.faces = fc;
+      b_.face_uv = uv;
+      b_.face_region = rg;
+      build();
+    };
+    std::set<std::pair<int, int>> tried;
+    for (int i = 0; i < 3; ++i) {
+      const std::vector<int> star = vf_[t[i]];
+      for (int g : star)
+        for (int k = 0; k < 3; ++k) {
+          const Face& fg = b_.mesh.faces[g];
+          const int a = fg[k], bb = fg[(k + 1) % 3];
+          if (!tried.insert({std::min(a, bb), std::max(a, bb)}).second) continue;
+          if (!(flip(g, k, true, false) > 0.0)) continue;
+          build();
+          const auto faces1 = b_.mesh.faces;
+          const auto uv1 = b_.face_uv;
+          const auto region1 = b_.face_region;
+          for (int j = 0; j < 3; ++j) {
+            const int u = t[j];
+            for (int w : neighbours(u)) {
+              if (!(collapse(u, w, -1.0, true) > -1.0)) continue;
+              build();
+              int bad1 = 0;
+              double small1 = 0.0;
+              stats(min_angle, &bad1, &small1);
+              if (bad1 < bad0 && small1 >= small0) return true;
+              restore(faces1, uv1, region1);
+            }
+          }
+          restore(faces0, uv0, region0);
+        }
+    }
+    return false;
+  }
+
+  // Flip edge k of face f (corners k, k+1); the new smallest angle, or -1 if not valid/better
+  // (better is not asked when !require_better: the first step of try_flip_collapse).
+  double flip(int f, int k, bool apply, bool require_better = true) {
     const Face t = b_.mesh.faces[f];
     const int a = t[k], bb = t[(k + 1) % 3], c = t[(k + 2) % 3];
     std::vector<int> sh = edge_faces(a, bb);
@@ -244,7 +308,8 @@ class AngleRepair {
       return -1.0;
     const double old_min = std::min(face_min_angle(b_.mesh, t), face_min_angle(b_.mesh, o));
     const double new_min = std::min(face_min_angle(b_.mesh, n1), face_min_angle(b_.mesh, n2));
-    if (!(new_min > old_min)) return -1.0;
+    if (require_better && !(new_min > old_min)) return -1.0;
+    if (!(new_min > 0.0)) return -1.0;
     const Vec3 ref = normal(t).normalized() + normal(o).normalized();
     if (normal(n1).dot(ref) <= 0.0 || normal(n2).dot(ref) <= 0.0) return -1.0;
     if (!apply) return new_min;
