@@ -89,8 +89,15 @@ class AngleRepair {
         if (a < worst_ang) worst_ang = a, worst = static_cast<int>(f);
       }
       if (worst < 0) break;
-      if (try_collapse(worst) || try_flip(worst) || try_split_boundary(worst) ||
-          try_flip_collapse(worst, min_angle)) {
+      bool done = try_collapse(worst) || try_flip(worst) || try_split_boundary(worst) ||
+                  try_flip_collapse(worst, min_angle);
+      if (!done) {
+        // Last resort: let a changed face's normal turn by up to 90 degrees (not 60).
+        min_normal_cos_ = 0.0;
+        done = try_collapse(worst) || try_split_boundary(worst) || try_flip_collapse(worst, min_angle);
+        min_normal_cos_ = 0.5;
+      }
+      if (done) {
         ++ops;
         stuck.assign(b_.mesh.faces.size(), 0);
       } else {
@@ -188,7 +195,7 @@ class AngleRepair {
       const Vec3 n_old = normal(nf);
       nf[cu] = w;
       const Vec3 n_new = normal(nf);
-      if (!(n_new.norm() > 0.0) || n_new.dot(n_old) <= 0.5 * n_new.norm() * n_old.norm()) return -1.0;
+      if (!(n_new.norm() > 0.0) || n_new.dot(n_old) <= min_normal_cos_ * n_new.norm() * n_old.norm()) return -1.0;
       if (!(cross2(uv[1] - uv[0], uv[2] - uv[0]) > 0.0)) return -1.0;
       new_min = std::min(new_min, face_min_angle(b_.mesh, nf));
       changed.emplace_back(g, nf);
@@ -355,7 +362,7 @@ class AngleRepair {
         const Vec3& m = cut_.mesh.positions[chain[s]];
         const Vec2 um = ua + (arc[s] / arc.back()) * (ub - ua);
         const Vec3 n1 = (m - P(a)).cross(P(c) - P(a)), n2 = (P(bb) - m).cross(P(c) - m);
-        if (n1.dot(n_old) <= 0.5 * n1.norm() * n_old.norm() || n2.dot(n_old) <= 0.5 * n2.norm() * n_old.norm())
+        if (n1.dot(n_old) <= min_normal_cos_ * n1.norm() * n_old.norm() || n2.dot(n_old) <= min_normal_cos_ * n2.norm() * n_old.norm())
           continue;
         if (!(cross2(um - ua, uc - ua) > 0.0) || !(cross2(ub - um, uc - um) > 0.0)) continue;
         const double r = std::min(min_triangle_angle_deg(P(a), m, P(c)), min_triangle_angle_deg(m, P(bb), P(c)));
@@ -383,6 +390,7 @@ class AngleRepair {
     return false;
   }
 
+  double min_normal_cos_ = 0.5;  // a changed face's normal may turn by at most acos(this)
   BaseMesh& b_;
   std::vector<char>& bnd_;
   const CutMesh& cut_;
