@@ -227,6 +227,7 @@ void ConvertOptions::validate() const {
   if (param_reshoot_passes < 0 || param_reshoot_passes > 5)
     fail("param_reshoot_passes", param_reshoot_passes, "[0, 5]");
   if (reshoot_level < 0) fail("reshoot_level", reshoot_level, ">= 0");
+  if (!(warn_hausdorff_percent > 0)) fail("warn_hausdorff_percent", warn_hausdorff_percent, "> 0");
   if (error_samples < 1000 || error_samples > 100000000)
     fail("error_samples", static_cast<double>(error_samples), "[1000, 1e8]");
   domain::SimplifyOptions s = simplify;
@@ -499,6 +500,20 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
         pts.push_back(h.finest().row(i).transpose());
     }
     for (double d : query.distances(pts)) rep.max_sample_distance = std::max(rep.max_sample_distance, d);
+    // A finest level far from the input means the base left part of it out of reach of the
+    // samples (seen with decomposition bases whose long faces span a concavity): say so.
+    const LevelError& fin = rep.levels.back().limit;
+    const double percent = rep.diagonal > 0 ? 100.0 * fin.hausdorff / rep.diagonal : 0.0;
+    if (fin.measured && percent > options.warn_hausdorff_percent) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "the finest limit surface is %.2f %% of the diagonal from the input at worst "
+                    "(Hausdorff; input -> remesh mean %.3f %%): the %s base leaves part of the "
+                    "input out of reach%s",
+                    percent, 100.0 * fin.mean_from_input / rep.diagonal, rep.domain.c_str(),
+                    rep.domain == "simplify" ? "" : "; compare with --domain simplify");
+      rep.warnings.push_back(buf);
+    }
   }
   rep.error_seconds = t.seconds();
   rep.seconds = total.seconds();

@@ -90,6 +90,20 @@ TEST(Convert, MushroomQuick) {
   EXPECT_EQ(j["base"]["faces"], rep.base_faces);
   EXPECT_TRUE(j["levels"][3]["limit_error"]["remesh_to_input"].contains("mean"));
   EXPECT_TRUE(j["seconds"].contains("analysis"));
+  // Within the 1 % Hausdorff above: no far-from-input warning at the default threshold.
+  auto far_warning = [](const ConvertReport& r) {
+    for (const std::string& w : r.warnings)
+      if (w.find("out of reach") != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_FALSE(far_warning(rep));
+  // The same hierarchy measured against a threshold below its Hausdorff distance warns.
+  o.warn_hausdorff_percent = 0.5 * 100.0 * rep.levels.back().limit.hausdorff / rep.diagonal;
+  ConvertReport strict;
+  convert(input, o, &strict);
+  EXPECT_TRUE(far_warning(strict));
+  o.warn_hausdorff_percent = 0.0;
+  EXPECT_THROW(o.validate(), InvalidOptions);
 }
 
 TEST(Convert, DecompositionBaseWithParametricResampling) {

@@ -86,6 +86,9 @@ struct ConvertOptions {
   //! Also measure the unfitted hierarchy (level j = the samples at its vertices, no fit), to show
   //! the gain of the fit. Costs one more comparison per measured level.
   bool compare_unfitted = false;
+  //! Warn when the finest level's limit surface is farther than this from the input (Hausdorff,
+  //! percent of the diagonal; needs level errors). > 0.
+  double warn_hausdorff_percent = 1.0;
   void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
