@@ -171,9 +171,9 @@ def paper_and_baseline(args, results):
     if "baseline" not in args.only:
         return
     print("\n## Side by side: decomposition base vs QEM simplification at the same base size (finest level)\n")
-    print("| mesh | base faces | domain | min angle ° | valences (count) | guards | fallbacks | finest mean → input % | "
-          "finest Hausdorff % | total s |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| mesh | base faces | domain | base min angle ° | fitted level-0 min angle ° | valences (count) | guards | "
+          "fallbacks | finest mean → input % | finest Hausdorff % | total s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name in PAPER_SET:
         mesh = find_mesh(args.meshes, name)
         dec = get(results, name, "decompose")
@@ -185,14 +185,19 @@ def paper_and_baseline(args, results):
         results[name]["simplify"] = {k: v for k, v in s.items() if k != "report"} | {"levels": level_errors(s.get("report"))}
         for tag, rep, smr in (("decompose", drep, dec["smr"]), ("simplify", s.get("report"), s.get("smr"))):
             if rep is None:
-                print(f"| {name} | | simplify | {s.get('error')} | | | | | | |")
+                print(f"| {name} | | simplify | {s.get('error')} | | | | | | | |")
                 continue
             q = base_quality(args, smr) or {}
+            # The base's own smallest angle (level 0 of the .smr holds the fitted control points).
+            q["base_min_angle_deg"] = get(rep, "base", "decompose", "base", "min_angle_deg",
+                                          default=get(rep, "base", "simplify", "min_angle_deg"))
             results[name][tag]["base_quality"] = q
             lv = level_errors(rep)
             fin = lv[-1] if lv else None
             val = ", ".join(f"{k}:{v}" for k, v in q.get("valence", {}).items())
-            print(f"| {name} | {get(rep, 'base', 'faces')} | {tag} | {q.get('min_angle_deg', float('nan')):.1f} | {val} | "
+            bma = q.get("base_min_angle_deg")
+            print(f"| {name} | {get(rep, 'base', 'faces')} | {tag} | {'—' if bma is None else f'{bma:.1f}'} | "
+                  f"{q.get('min_angle_deg', float('nan')):.1f} | {val} | "
                   f"{get(rep, 'resample', 'guards', 'total')} | {get(rep, 'resample', 'fallbacks', 'total')} | "
                   f"{pct(fin[2] if fin else None)} | {pct(fin[6] if fin else None)} | {get(rep, 'seconds', 'total'):.2f} |")
 
