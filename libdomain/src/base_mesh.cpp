@@ -78,8 +78,13 @@ class AngleRepair {
   int run(double min_angle, int max_ops) {
     int ops = 0;
     std::vector<char> stuck;
+    const Topology ref = analyze_topology(b_.mesh);
     while (ops < max_ops) {
       build();
+      // Every operation is meant to keep the topology; one that does not anyway (a case the
+      // local tests miss) is undone, and its face counts as stuck.
+      const BaseMesh before = b_;
+      const std::vector<char> bnd_before = bnd_;
       stuck.resize(b_.mesh.faces.size(), 0);
       int worst = -1;
       double worst_ang = min_angle;
@@ -90,14 +95,24 @@ class AngleRepair {
       }
       if (worst < 0) break;
       bool done = try_collapse(worst) || try_flip(worst) || try_split_boundary(worst) ||
-                  try_flip_collapse(worst, min_angle);
+                  try_remove_vertex(worst) || try_flip_collapse(worst, min_angle);
       if (!done) {
         // Last resort: let a changed face's normal turn by up to 90 degrees (not 60).
         min_normal_cos_ = 0.0;
-        done = try_collapse(worst) || try_split_boundary(worst) || try_flip_collapse(worst, min_angle);
+        done = try_collapse(worst) || try_split_boundary(worst) || try_remove_vertex(worst) ||
+               try_flip_collapse(worst, min_angle);
         min_normal_cos_ = 0.5;
       }
       if (done) {
+        const Topology now = analyze_topology(b_.mesh);
+        if (!now.is_manifold() || !now.oriented || now.euler_characteristic != ref.euler_characteristic ||
+            now.num_boundary_loops != ref.num_boundary_loops || now.num_components != ref.num_components) {
+          b_ = before;
+          bnd_ = bnd_before;
+          ++num_undone_;
+          stuck[worst] = 1;
+          continue;
+        }
         ++ops;
         stuck.assign(b_.mesh.faces.size(), 0);
       } else {
@@ -227,6 +242,121 @@ class AngleRepair {
       if (r > best) best = r, bk = k;
     }
     return bk >= 0 && flip(f, bk, true) > 0.0;
+  }
+
+  // Remove an interior corner of the bad face and re-triangulate its star polygon with the
+  // triangulation (over the polygon's diagonals, in uv) that maximises the smallest 3D angle.
+  // A generalised collapse (a collapse is the fan from one neighbour): the star must not cross a
+  // seam (one uv per vertex), every new triangle is positive in uv (so they tile the star
+  // polygon, which is star-shaped around the removed vertex), no diagonal is an existing edge,
+  // and no new normal turns more than allowed from the star's mean normal.
+  bool try_remove_vertex(int f) {
+    const Face t = b_.mesh.faces[f];
+    const double old_min = face_min_angle(b_.mesh, t);
+    double best = old_min;
+    int best_u = -1;
+    for (int u : t) {
+      const double r = remove_vertex(u, false);
+      if (r > best) best = r, best_u = u;
+    }
+    return best_u >= 0 && remove_vertex(best_u, true) > old_min;
+  }
+
+  double remove_vertex(int u, bool apply) {
+    if (bnd_[u] || b_.mesh.num_vertices() <= 4) return -1.0;
+    const std::vector<int> star = vf_[u];
+    const int n = static_cast<int>(star.size());
+    if (n < 3 || n > 24) return -1.0;
+    // Link cycle (ccw) with one uv per vertex.
+    std::unordered_map<int, std::pair<int, int>> next;  // a -> (b, face) for face (u, a, b)
+    std::unordered_map<int, Vec2> uv_of;
+    Vec2 uv_u = Vec2::Zero();
+    Vec3 n_avg = Vec3::Zero();
+    for (size_t s = 0; s < star.size(); ++s) {
+      const int g = star[s];
+      const Face& fg = b_.mesh.faces[g];
+      const int c = corner(fg, u);
+      const int a = fg[(c + 1) % 3], bb = fg[(c + 2) % 3];
+      const auto& fu = b_.face_uv[g];
+      if (s == 0) uv_u = fu[c];
+      if ((fu[c] - uv_u).norm() > 1e-12) return -1.0;
+      for (auto [x, q] : {std::pair<int, Vec2>{a, fu[(c + 1) % 3]}, std::pair<int, Vec2>{bb, fu[(c + 2) % 3]}}) {
+        auto it = uv_of.find(x);
+        if (it == uv_of.end()) uv_of.emplace(x, q);
+        else if ((it->second - q).norm() > 1e-12) return -1.0;
+      }
+      if (!next.emplace(a, std::make_pair(bb, g)).second) return -1.0;
+      n_avg += normal(fg);
+    }
+    std::vector<int> poly, poly_face;
+    int x = b_.mesh.faces[star[0]][(corner(b_.mesh.faces[star[0]], u) + 1) % 3];
+    for (int s = 0; s < n; ++s) {
+      auto it = next.find(x);
+      if (it == next.end()) return -1.0;
+      poly.push_back(x);
+      poly_face.push_back(it->second.second);
+      x = it->second.first;
+    }
+    if (x != poly[0]) return -1.0;
+    {
+      std::vector<int> sorted = poly;
+      std::sort(sorted.begin(), sorted.end());
+      if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return -1.0;
+    }
+    // best[i][j]: the best smallest angle triangulating poly[i..j] (closing edge j-i).
+    std::vector<std::vector<double>> best(n, std::vector<double>(n, -1.0));
+    std::vector<std::vector<int>> split(n, std::vector<int>(n, -1));
+    auto diagonal_ok = [&](int i, int j) {
+      if (j == i + 1 || (i == 0 && j == n - 1)) return true;
+      return neighbours(poly[i]).count(poly[j]) == 0;
+    };
+    for (int i = 0; i + 1 < n; ++i) best[i][i + 1] = 180.0;
+    for (int len = 2; len < n; ++len)
+      for (int i = 0; i + len < n; ++i) {
+        const int j = i + len;
+        if (!diagonal_ok(i, j)) continue;
+        for (int k = i + 1; k < j; ++k) {
+          if (best[i][k] < 0.0 || best[k][j] < 0.0) continue;
+          const Vec2 &a = uv_of[poly[i]], &b = uv_of[poly[k]], &c = uv_of[poly[j]];
+          if (!(cross2(b - a, c - a) > 0.0)) continue;
+          const Vec3& pa = P(poly[i]);
+          const Vec3 nn = (P(poly[k]) - pa).cross(P(poly[j]) - pa);
+          if (!(nn.norm() > 0.0) || nn.dot(n_avg) <= min_normal_cos_ * nn.norm() * n_avg.norm()) continue;
+          const double r = std::min({best[i][k], best[k][j], min_triangle_angle_deg(pa, P(poly[k]), P(poly[j]))});
+          if (r > best[i][j]) best[i][j] = r, split[i][j] = k;
+        }
+      }
+    const double result = best[0][n - 1];
+    if (!(result > 0.0) || result >= 180.0) return -1.0;
+    if (!apply) return result;
+    std::vector<Face> nf;
+    std::vector<std::array<Vec2, 3>> nuv;
+    std::vector<int> nreg;
+    std::vector<std::pair<int, int>> todo{{0, n - 1}};
+    while (!todo.empty()) {
+      auto [i, j] = todo.back();
+      todo.pop_back();
+      if (j - i < 2) continue;
+      const int k = split[i][j];
+      nf.push_back({poly[i], poly[k], poly[j]});
+      nuv.push_back({uv_of[poly[i]], uv_of[poly[k]], uv_of[poly[j]]});
+      nreg.push_back(b_.face_region[poly_face[i]]);
+      todo.push_back({i, k});
+      todo.push_back({k, j});
+    }
+    std::vector<int> slots = star;
+    std::sort(slots.begin(), slots.end());
+    for (size_t s = 0; s < nf.size(); ++s) {
+      b_.mesh.faces[slots[s]] = nf[s];
+      b_.face_uv[slots[s]] = nuv[s];
+      b_.face_region[slots[s]] = nreg[s];
+    }
+    for (size_t s = slots.size(); s-- > nf.size();) {
+      b_.mesh.faces.erase(b_.mesh.faces.begin() + slots[s]);
+      b_.face_uv.erase(b_.face_uv.begin() + slots[s]);
+      b_.face_region.erase(b_.face_region.begin() + slots[s]);
+    }
+    return result;
   }
 
   // Faces below min_angle and the smallest angle of the whole base.
@@ -390,6 +520,7 @@ class AngleRepair {
     return false;
   }
 
+  int num_undone_ = 0;
   double min_normal_cos_ = 0.5;  // a changed face's normal may turn by at most acos(this)
   BaseMesh& b_;
   std::vector<char>& bnd_;
