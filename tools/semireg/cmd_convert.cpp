@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "decompose_cli.hpp"
 #include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
@@ -24,13 +25,7 @@ struct ConvertArgs {
   int levels = 5;
   std::string domain = "decompose";
   int base_faces = 0;
-  // --domain decompose
-  std::string dump_dir;
-  std::string param;
-  int image_size = domain::ShapeImageOptions{}.image_size;
-  std::string shape = "normal";
-  int clusters = domain::QuantizeOptions{}.num_clusters;
-  double epsilon = domain::SimplifyCurvesOptions{}.epsilon_percent;
+  DecomposeCli decomposition;  // --domain decompose
   std::string resample = "shoot";
   int reshoot_passes = multires::ConvertOptions{}.reshoot_passes;
   int reshoot_level = multires::ConvertOptions{}.reshoot_level;
@@ -51,19 +46,10 @@ int run_convert(const ConvertArgs& a) {
   if (o.domain != multires::BaseDomain::simplify && a.base_faces != 0)
     throw InvalidOptions("convert: --base-faces sets the size of a simplified base; use it with "
                          "--domain simplify (the decomposition's size follows from its regions)");
-  if (o.domain != multires::BaseDomain::decompose &&
-      (!a.dump_dir.empty() || !a.param.empty() || a.clusters != domain::QuantizeOptions{}.num_clusters ||
-       a.epsilon != domain::SimplifyCurvesOptions{}.epsilon_percent ||
-       a.image_size != domain::ShapeImageOptions{}.image_size || a.shape != "normal"))
-    throw InvalidOptions("convert: --clusters, --epsilon, --param, --image-size, --shape and "
-                         "--dump-dir are options of --domain decompose");
-  auto dec = std::make_shared<domain::DecomposeOptions>();
-  if (!a.param.empty()) dec->param.method = domain::parse_param_method(a.param);
-  dec->image.image_size = a.image_size;
-  dec->image.shape = domain::parse_shape_descriptor(a.shape);
-  dec->quantize.num_clusters = a.clusters;
-  dec->simplify.epsilon_percent = a.epsilon;
-  dec->dump_dir = a.dump_dir;
+  if (o.domain != multires::BaseDomain::decompose && a.decomposition.any_set())
+    throw InvalidOptions("convert: the decomposition's options (--clusters, --epsilon, --param, "
+                         "--dump-dir, ...) belong to --domain decompose");
+  auto dec = std::make_shared<domain::DecomposeOptions>(a.decomposition.options());
   o.decompose = dec;
   o.resample_mode = multires::parse_resample_mode(a.resample);
   o.reshoot_passes = a.reshoot_passes;
@@ -95,12 +81,7 @@ int run_convert(const ConvertArgs& a) {
                          {"reshoot_level", a.reshoot_level},
                          {"base_interpolation", a.base_interpolation}};
   if (o.domain == multires::BaseDomain::decompose)
-    opts["decompose"] = {{"param", domain::to_string(dec->param.method)},
-                         {"image_size", a.image_size},
-                         {"shape", a.shape},
-                         {"clusters", a.clusters},
-                         {"epsilon", a.epsilon},
-                         {"dump_dir", a.dump_dir}};
+    opts["decompose"] = a.decomposition.to_json();
   result.hierarchy.provenance.input_file = a.input;
   result.hierarchy.provenance.input_hash = multires::hash_file(a.input);
   result.hierarchy.provenance.version = version();
@@ -133,36 +114,15 @@ const Register reg(
           ->check(CLI::Range(1, 10))
           ->capture_default_str();
       sub.add_option("--domain", a->domain,
-                     "Base domain: decompose (image-space decomposition, paper §3; closed genus 0 "
-                     "or one boundary loop) or simplify (QEM, any topology)")
+                     "Base domain: decompose (image-space decomposition, paper §3) or simplify (QEM "
+                     "simplification to --base-faces)")
           ->check(CLI::IsMember({"decompose", "simplify"}))
           ->capture_default_str();
       sub.add_option("--base-faces", a->base_faces,
                      "Base mesh faces for --domain simplify (0: about 3.5 x input faces / 4^(L-1))")
           ->check(CLI::Range(0, 10000000))
           ->capture_default_str();
-      std::string methods;
-      for (const auto& m : domain::param_method_names()) methods += (methods.empty() ? "" : ", ") + m;
-      sub.add_option("--param", a->param,
-                     "decompose: parameterization, " + methods + " (default " +
-                         domain::to_string(domain::ParameterizeOptions{}.method) + ")")
-          ->check(CLI::IsMember(domain::param_method_names()));
-      sub.add_option("--clusters", a->clusters, "decompose: k-means clusters K")
-          ->check(CLI::Range(1, 64))
-          ->capture_default_str();
-      sub.add_option("--epsilon", a->epsilon,
-                     "decompose: curve simplification tolerance, percent of the diagonal")
-          ->check(CLI::PositiveNumber)
-          ->capture_default_str();
-      sub.add_option("--image-size", a->image_size, "decompose: shape image size in pixels")
-          ->check(CLI::Range(8, 16384))
-          ->capture_default_str();
-      sub.add_option("--shape", a->shape, "decompose: shape descriptor, normal or curvature")
-          ->check(CLI::IsMember({"normal", "curvature"}))
-          ->capture_default_str();
-      sub.add_option("--dump-dir", a->dump_dir,
-                     "decompose: write the Figure 5 panels (param, shape, regions, curves, "
-                     "triangulation .png; base.obj, wireframe.obj, partition.ply) here");
+      a->decomposition.add_options(sub, "decompose: ");
       sub.add_option("--resample", a->resample,
                      "Sample placement: shoot (rays along the limit normals, with guards) or param "
                      "(--domain decompose only: p^-1 of the dyadic points of the base faces' "

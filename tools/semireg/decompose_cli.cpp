@@ -1,0 +1,97 @@
+#include "decompose_cli.hpp"
+
+#include <vector>
+
+#include "semireg/domain/parameterize.hpp"
+
+namespace semireg::tool {
+
+void DecomposeCli::add_options(CLI::App& sub, const std::string& p) {
+  sub.add_option("--dump-dir", dump_dir,
+                 p + "write the Figure 5 panels (param, shape, quantized, regions, curves, "
+                     "triangulation .png; base.obj, wireframe.obj, partition.ply) here");
+  std::string methods;
+  for (const auto& m : domain::param_method_names()) methods += (methods.empty() ? "" : ", ") + m;
+  sub.add_option("--param", param,
+                 p + "parameterization: " + methods + " (default " +
+                     domain::to_string(domain::ParameterizeOptions{}.method) + ")")
+      ->check(CLI::IsMember(domain::param_method_names()));
+  sub.add_option("--image-size", image_size, p + "shape image size in pixels (longest side)")
+      ->check(CLI::Range(8, 16384))
+      ->capture_default_str();
+  sub.add_option("--shape", shape, p + "shape descriptor: normal or curvature")
+      ->check(CLI::IsMember({"normal", "curvature"}))
+      ->capture_default_str();
+  sub.add_option("--clusters", clusters, p + "K-means clusters K (14: the cube directions)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  sub.add_option("--epsilon", epsilon,
+                 p + "curve simplification tolerance, percent of the bounding-box diagonal")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub.add_option("--steiner", steiner,
+                 p + "Steiner points while a region vertex is this many epsilons from the "
+                     "region's boundary and earlier Steiner points")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub.add_option("--steiner-flat", steiner_flat,
+                 p + "skip Steiner candidates the base already follows within this many epsilons "
+                     "(0: the paper's maximal-ball rule alone)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub.add_option("--min-component-faces", min_component_faces,
+                 p + "components with fewer faces are their own base mesh (not decomposed)")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
+  sub.add_option("--decompose-faces", decompose_faces,
+                 p + "decompose a QEM-simplified copy of about this many faces (paper §5; 0 = off)")
+      ->check(CLI::Range(0, 10000000))
+      ->capture_default_str();
+  sub.add_option("--augment-cut", augment_cut,
+                 p + "cut augmentation: up to N cut paths to the worst-stretched vertex, kept "
+                     "while the L2 stretch drops (0 = off)")
+      ->check(CLI::Range(0, 32))
+      ->capture_default_str();
+}
+
+bool DecomposeCli::any_set() const {
+  const DecomposeCli d;
+  return dump_dir != d.dump_dir || param != d.param || image_size != d.image_size ||
+         shape != d.shape || clusters != d.clusters || epsilon != d.epsilon ||
+         steiner != d.steiner || steiner_flat != d.steiner_flat ||
+         min_component_faces != d.min_component_faces || decompose_faces != d.decompose_faces ||
+         augment_cut != d.augment_cut;
+}
+
+domain::DecomposeOptions DecomposeCli::options() const {
+  domain::DecomposeOptions o;
+  if (!param.empty()) o.param.method = domain::parse_param_method(param);
+  o.image.image_size = image_size;
+  o.image.shape = domain::parse_shape_descriptor(shape);
+  o.quantize.num_clusters = clusters;
+  o.simplify.epsilon_percent = epsilon;
+  o.triangulate.steiner_distance_factor = steiner;
+  o.triangulate.steiner_flat_factor = steiner_flat;
+  o.dump_dir = dump_dir;
+  o.min_component_faces = min_component_faces;
+  o.decompose_faces = decompose_faces;
+  o.augment_cut_iterations = augment_cut;
+  return o;
+}
+
+nlohmann::json DecomposeCli::to_json() const {
+  const domain::DecomposeOptions o = options();
+  return {{"param", domain::to_string(o.param.method)},
+          {"image_size", image_size},
+          {"shape", shape},
+          {"clusters", clusters},
+          {"epsilon", epsilon},
+          {"steiner", steiner},
+          {"steiner_flat", steiner_flat},
+          {"min_component_faces", min_component_faces},
+          {"decompose_faces", decompose_faces},
+          {"augment_cut", augment_cut},
+          {"dump_dir", dump_dir}};
+}
+
+}  // namespace semireg::tool
