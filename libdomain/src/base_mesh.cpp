@@ -403,17 +403,27 @@ class AngleRepair {
           const auto faces1 = b_.mesh.faces;
           const auto uv1 = b_.face_uv;
           const auto region1 = b_.face_region;
+          auto better = [&]() {
+            build();
+            int bad1 = 0;
+            double small1 = 0.0;
+            stats(min_angle, &bad1, &small1);
+            if (bad1 < bad0 && small1 >= small0) return true;
+            restore(faces1, uv1, region1);
+            return false;
+          };
           for (int j = 0; j < 3; ++j) {
             const int u = t[j];
-            for (int w : neighbours(u)) {
-              if (!(collapse(u, w, -1.0, true) > -1.0)) continue;
-              build();
-              int bad1 = 0;
-              double small1 = 0.0;
-              stats(min_angle, &bad1, &small1);
-              if (bad1 < bad0 && small1 >= small0) return true;
-              restore(faces1, uv1, region1);
-            }
+            for (int w : neighbours(u))
+              if (collapse(u, w, -1.0, true) > -1.0 && better()) return true;
+            if (remove_vertex(u, true) > 0.0 && better()) return true;
+          }
+          // Or a second flip in the same stars.
+          for (int j = 0; j < 3; ++j) {
+            const std::vector<int> star2 = vf_[t[j]];
+            for (int g2 : star2)
+              for (int k2 = 0; k2 < 3; ++k2)
+                if (flip(g2, k2, true, false) > 0.0 && better()) return true;
           }
           restore(faces0, uv0, region0);
         }
