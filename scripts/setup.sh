@@ -63,5 +63,7 @@ fi
 
 if [ "$do_build" -eq 1 ]; then
   cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSEMIREG_SANITIZE="$sanitize" >&2
+  build_start=$(date +%s)
   cmake --build "$build_dir" -j"$(nproc)" >&2
+  echo "setup: build done in $(( $(date +%s) - build_start )) s ($build_dir)" >&2
 fi

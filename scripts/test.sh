@@ -9,7 +9,9 @@ labels=(-LE slow)
 [ "${1:-}" = "--slow" ] && labels=()
 
 bash "$here/scripts/setup.sh"
+tests_start=$(date +%s)
 ctest --test-dir "$here/build" "${labels[@]}" --output-on-failure -j"$(nproc)" --timeout 600
+echo "test: ctest done in $(( $(date +%s) - tests_start )) s" >&2
 
 # Sanitizers: the input/validation tests under AddressSanitizer + UndefinedBehaviorSanitizer.
 # Only one target (io_sanitize_test: the io/validate/topology tests compiled with the CGAL-free
