@@ -38,12 +38,16 @@ void TriangulateOptions::validate() const {
   if (!(fold_angle_deg > 0.0 && fold_angle_deg <= 180.0))
     fail("fold_angle_deg", fold_angle_deg, "must be in (0, 180]");
   if (max_quality_rounds < 0) fail("max_quality_rounds", max_quality_rounds, "must be >= 0");
+  if (!(fidelity_factor >= 0.0) || !std::isfinite(fidelity_factor))
+    fail("fidelity_factor", fidelity_factor, "must be >= 0");
+  if (max_fidelity_rounds < 0) fail("max_fidelity_rounds", max_fidelity_rounds, "must be >= 0");
 }
 
 std::string TriangulateReport::brief() const {
   std::ostringstream s;
   s << num_triangles << " triangles, " << num_constraints << " constraints, " << num_steiner
-    << " Steiner + " << num_quality_steiner << " quality points, min angle " << min_angle_deg
+    << " Steiner + " << num_fidelity_steiner << " fidelity + " << num_quality_steiner
+    << " quality points, min angle " << min_angle_deg
     << " deg, " << num_bad_angle_faces << " faces < min angle, " << num_folded_faces << " folded";
   return s.str();
 }
@@ -310,6 +314,39 @@ class Builder {
     }
     if (added) mark();
     return added;
+  }
+
+  // Fidelity pass: per inside face, the interior M1 vertex strictly inside it farthest from the
+  // plane of the lifted face; inserted when farther than `tolerance`. Returns the number added;
+  // *max_dev = the largest deviation found (before insertion).
+  int fidelity_round(double tolerance, double* max_dev) {
+    std::vector<int> chosen;
+    *max_dev = 0.0;
+    for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
+      if (f->info().state != 2) continue;
+      const Vec2 pa = uvof(f->vertex(0)), pb = uvof(f->vertex(1)), pc = uvof(f->vertex(2));
+      const Vec3& a = vertices_[f->vertex(0)->info()].position;
+      const Vec3& b = vertices_[f->vertex(1)->info()].position;
+      const Vec3& c = vertices_[f->vertex(2)->info()].position;
+      Vec3 n = (b - a).cross(c - a);
+      if (!(n.norm() > 0.0)) continue;
+      n.normalize();
+      int best = -1;
+      double best_d = 0.0;
+      const Vec2 lo = pa.cwiseMin(pb).cwiseMin(pc), hi = pa.cwiseMax(pb).cwiseMax(pc);
+      vertex_grid_->for_box(lo, hi, [&](int v) {
+        if (vertex_region_[v] == -1 && is_boundary(v)) return;
+        Vec3 w;
+        if (!barycentric(uv_[v], pa, pb, pc, &w) || w.minCoeff() <= 1e-6) return;
+        const double d = std::abs((cut_.mesh.positions[v] - a).dot(n));
+        if (d > best_d) best_d = d, best = v;
+      });
+      *max_dev = std::max(*max_dev, best_d);
+      if (best >= 0 && best_d > tolerance) chosen.push_back(best);
+    }
+    for (int v : chosen) insert_m1_vertex(v);
+    if (!chosen.empty()) mark();
+    return static_cast<int>(chosen.size());
   }
 
   // Input normal over each inside face's footprint: the area-weighted normal of the M1 faces
@@ -611,6 +648,13 @@ PlanarTriangulation triangulate(const SimplifiedNetwork& network, const CutMesh&
   rep.num_steiner = b.add_steiner(options.steiner_distance_factor * network.epsilon,
                                   options.max_steiner_per_region,
                                   options.steiner_flat_factor * network.epsilon);
+  if (options.fidelity_factor > 0.0) {
+    for (int round = 0; round < options.max_fidelity_rounds; ++round) {
+      const int added = b.fidelity_round(options.fidelity_factor * network.epsilon, &rep.max_deviation);
+      rep.num_fidelity_steiner += added;
+      if (added == 0) break;
+    }
+  }
   const double fold_cos = std::cos(options.fold_angle_deg * M_PI / 180.0);
   for (int round = 0; round < options.max_quality_rounds; ++round) {
     int bad = 0, folded = 0;

@@ -6,6 +6,7 @@
 #include <set>
 #include <string>
 
+#include "semireg/domain/compare.hpp"
 #include "semireg/domain/components.hpp"
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
@@ -61,6 +62,26 @@ TEST(DecomposeTopology, genus_one_knot) {
   expect_inverse_in_component(input, base, inverse);
   EXPECT_EQ(rep.cut.genus, 1);
   EXPECT_LT(base.mesh.num_faces(), input.num_faces() / 4);
+}
+
+// femur (genus 2): without the fidelity pass one long base face spans the concavity between the
+// condyles and the base is 23 % of the diagonal from the input (Metro Hausdorff); with it, < 8 %.
+TEST(DecomposeTopology, fidelity_pass_keeps_a_genus_two_base_close) {
+  const TriMesh input = load("femur.off");
+  CompareOptions co;
+  co.min_samples = 20000;
+  DecomposeOptions o;
+  DecomposeReport rep;
+  const BaseMesh base = decompose(input, o, &rep);
+  expect_same_topology(input, base);
+  EXPECT_GT(rep.triangulate.num_fidelity_steiner, 0);
+  EXPECT_LT(rep.triangulate.max_deviation, o.triangulate.fidelity_factor * o.simplify.epsilon_percent / 100 *
+                                               bbox_diagonal(input) * 1.0001);
+  const double with = compare_meshes(input, base.mesh, co).hausdorff / bbox_diagonal(input);
+  EXPECT_LT(with, 0.08);
+  o.triangulate.fidelity_factor = 0.0;
+  const BaseMesh without = decompose(input, o);
+  EXPECT_GT(compare_meshes(input, without.mesh, co).hausdorff / bbox_diagonal(input), with);
 }
 
 TEST(DecomposeTopology, three_boundary_loops) {

@@ -39,6 +39,11 @@ void DecomposeCli::add_options(CLI::App& sub, const std::string& p) {
                      "(0: the paper's maximal-ball rule alone)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  sub.add_option("--fidelity", fidelity,
+                 p + "fidelity pass: insert the input vertex inside a base face while it is more "
+                     "than this many epsilons from the face's plane (0 = off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   sub.add_option("--min-component-faces", min_component_faces,
                  p + "components with fewer faces are their own base mesh (not decomposed)")
       ->check(CLI::Range(0, 1000000))
@@ -58,7 +63,7 @@ bool DecomposeCli::any_set() const {
   const DecomposeCli d;
   return dump_dir != d.dump_dir || param != d.param || image_size != d.image_size ||
          shape != d.shape || clusters != d.clusters || epsilon != d.epsilon ||
-         steiner != d.steiner || steiner_flat != d.steiner_flat ||
+         steiner != d.steiner || steiner_flat != d.steiner_flat || fidelity != d.fidelity ||
          min_component_faces != d.min_component_faces || decompose_faces != d.decompose_faces ||
          augment_cut != d.augment_cut;
 }
@@ -72,6 +77,7 @@ domain::DecomposeOptions DecomposeCli::options() const {
   o.simplify.epsilon_percent = epsilon;
   o.triangulate.steiner_distance_factor = steiner;
   o.triangulate.steiner_flat_factor = steiner_flat;
+  o.triangulate.fidelity_factor = fidelity;
   o.dump_dir = dump_dir;
   o.min_component_faces = min_component_faces;
   o.decompose_faces = decompose_faces;
@@ -88,6 +94,7 @@ nlohmann::json DecomposeCli::to_json() const {
           {"epsilon", epsilon},
           {"steiner", steiner},
           {"steiner_flat", steiner_flat},
+          {"fidelity", fidelity},
           {"min_component_faces", min_component_faces},
           {"decompose_faces", decompose_faces},
           {"augment_cut", augment_cut},

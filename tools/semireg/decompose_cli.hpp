@@ -19,6 +19,7 @@ struct DecomposeCli {
   double epsilon = domain::SimplifyCurvesOptions{}.epsilon_percent;
   double steiner = domain::TriangulateOptions{}.steiner_distance_factor;
   double steiner_flat = domain::TriangulateOptions{}.steiner_flat_factor;
+  double fidelity = domain::TriangulateOptions{}.fidelity_factor;
   int min_component_faces = domain::DecomposeOptions{}.min_component_faces;
   int decompose_faces = domain::DecomposeOptions{}.decompose_faces;
   int augment_cut = domain::DecomposeOptions{}.augment_cut_iterations;

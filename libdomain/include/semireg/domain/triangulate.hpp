@@ -25,6 +25,12 @@ struct TriangulateOptions {
   //! surface there. >= 0; 0 = the paper's rule alone. Default 1.5 (docs/decomposition.md).
   double steiner_flat_factor = 1.5;
   int max_steiner_per_region = 64;   //!< cap per region; >= 0 (0 = no Steiner points)
+  //! Fidelity pass: while the M1 vertex inside a face lies farther than this many epsilons from
+  //! the plane of the lifted face, it is inserted (the farthest one per face and round). Catches
+  //! long faces spanning a concavity, which the region-wise maximal-ball rule misses (femur: base
+  //! 23 % of the diagonal from the input without it). >= 0; 0 = off.
+  double fidelity_factor = 3.0;
+  int max_fidelity_rounds = 6;       //!< rounds of the fidelity pass; >= 0
   //! Quality pass: a face whose smallest 3D angle is below this (degrees) gets a Steiner point
   //! inside it when an M1 vertex lies there; in [0, 30).
   double min_angle_deg = 2.0;
@@ -41,6 +47,8 @@ struct TriangulateReport {
   int num_constraints = 0;           //!< constrained segments inserted
   int num_steiner = 0;               //!< maximal-ball Steiner points (§3.6)
   int num_quality_steiner = 0;       //!< Steiner points added against folds / small angles
+  int num_fidelity_steiner = 0;      //!< Steiner points added by the fidelity pass
+  double max_deviation = 0.0;        //!< largest M1-vertex distance to its lifted face (absolute)
   int num_triangles = 0;
   int num_removed_outside = 0;       //!< CDT faces outside the domain
   int num_bad_angle_faces = 0;       //!< faces left with a 3D angle below min_angle_deg
