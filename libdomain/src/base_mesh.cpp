@@ -377,6 +377,12 @@ class AngleRepair {
   // keep the topology (link condition, no existing edge re-created, no flip across a seam).
   bool try_flip_collapse(int f, double min_angle) {
     const Face t = b_.mesh.faces[f];
+    // Costly (whole-base checks per candidate): tried at most once per face and normal limit,
+    // and at most max_two_step_ times per run, so a base with hundreds of bad faces stays fast.
+    std::array<int, 4> key{t[0], t[1], t[2], min_normal_cos_ > 0.25 ? 1 : 0};
+    std::sort(key.begin(), key.begin() + 3);
+    if (two_step_calls_ >= max_two_step_ || !two_step_failed_.insert(key).second) return false;
+    ++two_step_calls_;
     int bad0 = 0;
     double small0 = 0.0;
     stats(min_angle, &bad0, &small0);
@@ -531,6 +537,9 @@ class AngleRepair {
   }
 
   int num_undone_ = 0;
+  int two_step_calls_ = 0;
+  static constexpr int max_two_step_ = 64;
+  std::set<std::array<int, 4>> two_step_failed_;
   double min_normal_cos_ = 0.5;  // a changed face's normal may turn by at most acos(this)
   BaseMesh& b_;
   std::vector<char>& bnd_;
