@@ -175,7 +175,7 @@ bool InverseMap::locate_inside(const Vec2& p, CutSurfacePoint* out) const {
   const int c = g.cy(p.y()) * g.nx + g.cx(p.x());
   int best = -1;
   double best_min = -kBaryTolerance;
-  Vec3 best_b = Vec3::Zero(), b;
+  Vec3 best_b = Vec3::Zero(), b = Vec3::Zero();
   for (int k = g.start[c]; k < g.start[c + 1]; ++k) {
     const int f = g.items[k];
     const double mn = im.bary(f, p, &b);
