@@ -139,13 +139,8 @@ ResampleResult param_resample(const domain::TriMesh& input, const LoopRefiner& r
     if (e1.x() * e2.y() - e1.y() * e2.x() <= 0) ++inverted;
   }
   ResampleResult res;
-  res.positions.resize(nv, 3);
-  res.kinds.assign(static_cast<size_t>(nv), SampleKind::kParametric);
-  res.faces.assign(static_cast<size_t>(nv), -1);
-  res.surface_distance.assign(static_cast<size_t>(nv), 0.0);
-  res.shift.assign(static_cast<size_t>(nv), 0.0);
   const bool colors = transfer_colors && input.has_colors();
-  if (colors) res.colors.assign(static_cast<size_t>(nv), domain::Color{0.f, 0.f, 0.f});
+  res.reset(nv, SampleKind::kParametric, colors);
   std::vector<char> boundary(static_cast<size_t>(nv), 0);
   tbb::parallel_for(tbb::blocked_range<int>(0, nv), [&](const tbb::blocked_range<int>& r) {
     for (int v = r.begin(); v < r.end(); ++v) {

@@ -35,6 +35,17 @@ domain::Color interpolate_color(const domain::TriMesh& mesh, const SurfacePoint&
 
 }  // namespace
 
+void ResampleResult::reset(int n, SampleKind kind, bool with_colors) {
+  const auto count = static_cast<size_t>(n);
+  positions.setZero(n, 3);
+  kinds.assign(count, kind);
+  faces.assign(count, -1);
+  surface_distance.assign(count, 0.0);
+  shift.assign(count, 0.0);
+  colors.clear();
+  if (with_colors) colors.assign(count, domain::Color{0.f, 0.f, 0.f});
+}
+
 void ResampleOptions::validate() const {
   auto fail = [](const char* field, double value, const char* rule) {
     std::ostringstream s;
@@ -87,12 +98,7 @@ ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery&
   const bool colors = options.transfer_colors && mesh.has_colors();
 
   ResampleResult res;
-  res.positions.resize(n, 3);
-  res.kinds.assign(static_cast<size_t>(n), SampleKind::kHit);
-  res.faces.assign(static_cast<size_t>(n), -1);
-  res.surface_distance.assign(static_cast<size_t>(n), 0.0);
-  res.shift.assign(static_cast<size_t>(n), 0.0);
-  if (colors) res.colors.assign(static_cast<size_t>(n), domain::Color{0.f, 0.f, 0.f});
+  res.reset(n, SampleKind::kHit, colors);
   std::vector<double> plane_offset(static_cast<size_t>(n), 0.0);
 
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, 256), [&](const auto& range) {

@@ -91,8 +91,8 @@ TEST(Convert, MushroomQuick) {
   EXPECT_TRUE(j["levels"][3]["limit_error"]["remesh_to_input"].contains("mean"));
   EXPECT_TRUE(j["seconds"].contains("analysis"));
   // Within the 1 % Hausdorff above: no far-from-input warning at the default threshold.
-  auto far_warning = [](const ConvertReport& r) {
-    for (const std::string& w : r.warnings)
+  auto far_warning = [](const ConvertReport& report) {
+    for (const std::string& w : report.warnings)
       if (w.find("out of reach") != std::string::npos) return true;
     return false;
   };

@@ -70,6 +70,8 @@ struct ResampleResult {
   //! #samples: 0 for points placed on an input face, the measured offset for plane points.
   std::vector<double> surface_distance;
   std::vector<double> shift;           //!< #samples, distance from the limit position to the sample
+  //! `n` samples of `kind`, no face, zero distances; black colours when `with_colors`.
+  void reset(int n, SampleKind kind, bool with_colors);
 };
 
 struct ResampleReport {
