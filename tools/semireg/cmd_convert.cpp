@@ -1,12 +1,12 @@
 // semireg convert INPUT -o OUT.smr: mesh -> Loop multiresolution hierarchy (.smr).
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
 #include "decompose_cli.hpp"
-#include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
@@ -89,18 +89,14 @@ int run_convert(const ConvertArgs& a) {
 
   progress("convert", "writing " + a.output);
   multires::write_hierarchy(result.hierarchy, a.output);
+  nlohmann::json j;
   if (!a.report.empty()) {
-    nlohmann::json j = nlohmann::json::parse(rep.to_json());
+    j = nlohmann::json::parse(rep.to_json());
     j["validation"] = nlohmann::json::parse(vrep.to_json());
     j["options"] = opts;
     j["output"] = a.output;
-    j["version"] = version();
-    j["seconds"]["tool_total"] = timer.seconds();
-    const std::string text = j.dump(2) + "\n";
-    write_file_atomically(a.report, [&](std::ostream& out) { out << text; });
   }
-  for (const std::string& w : rep.warnings) progress("convert", "warning: " + w);
-  progress("convert", "done in " + std::to_string(timer.seconds()) + " s");
+  finish_command("convert", a.report, std::move(j), rep.warnings, timer.seconds());
   return kOk;
 }
 

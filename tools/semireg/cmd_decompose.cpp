@@ -1,18 +1,17 @@
 // semireg decompose INPUT -o BASE.obj: image-space domain decomposition (paper §3) -> base mesh.
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
 #include "decompose_cli.hpp"
-#include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/mesh_io.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/validate.hpp"
-#include "semireg/domain/version.hpp"
 
 namespace semireg::tool {
 namespace {
@@ -38,19 +37,15 @@ int run_decompose(const DecomposeArgs& a) {
   domain::BaseMesh base = domain::decompose(input, o, &rep);
   progress("decompose", "writing " + a.output);
   domain::write_mesh(base.mesh, a.output);
+  nlohmann::json j;
   if (!a.report.empty()) {
-    nlohmann::json j = nlohmann::json::parse(rep.to_json());
+    j = nlohmann::json::parse(rep.to_json());
     j["validation"] = nlohmann::json::parse(vrep.to_json());
     j["options"] = a.decomposition.to_json();
     j["input"] = a.input;
     j["output"] = a.output;
-    j["version"] = version();
-    j["tool_seconds"] = timer.seconds();
-    const std::string text = j.dump(2) + "\n";
-    write_file_atomically(a.report, [&](std::ostream& out) { out << text; });
   }
-  for (const std::string& w : rep.warnings) progress("decompose", "warning: " + w);
-  progress("decompose", "done in " + std::to_string(timer.seconds()) + " s");
+  finish_command("decompose", a.report, std::move(j), rep.warnings, timer.seconds());
   return kOk;
 }
 

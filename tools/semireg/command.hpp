@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 namespace semireg::tool {
 
@@ -33,5 +34,11 @@ std::vector<Command>& registry();
 struct Register {
   Register(std::string name, std::string description, Setup setup);
 };
+
+//! The end of a command that wrote its output: the `--report` JSON (if `report_path` is not empty;
+//! written atomically, with the tool's version and total time added), then the warnings and the
+//! total time as progress lines.
+void finish_command(const std::string& command, const std::string& report_path, nlohmann::json report,
+                    const std::vector<std::string>& warnings, double seconds);
 
 }  // namespace semireg::tool
