@@ -222,6 +222,19 @@ class Builder {
         insert(sid);
         continue;
       }
+      // An inserted shortcut that crosses this segment's own chain (the curve between its ends)
+      // is the one to refine: refining this segment cannot clear it, it only walks down the
+      // chain one point per step until a single input edge is left.
+      bool culprit = false;
+      for (int c : conflicts)
+        if (c != sid && segs_[c].alive && splittable(c) && chord_crosses_chain(c, sid)) {
+          split(c, work);
+          culprit = true;
+        }
+      if (culprit) {
+        work.push_back(sid);
+        continue;
+      }
       if (splittable(sid)) {
         split(sid, work);
         continue;
@@ -273,6 +286,102 @@ class Builder {
     return static_cast<int>(segs_.size()) - 1;
   }
 
+  // The point at which a conflicting segment is refined. Douglas-Peucker's next point (the
+  // farthest in 3D) need not resolve a crossing in uv: a shortcut that crosses another curve in
+  // uv was refined down the 3D split tree until it happened to clear it, one point per level
+  // (fandisk at epsilon 6 %: 21 refinements, more points than at 3 %). Instead, among the chain's
+  // points (all of them, or an even sample of kMaxCandidates), take the one whose two halves
+  // cross the fewest inserted segments; ties go to the larger 3D distance from the chord, so
+  // when the Douglas-Peucker point resolves the crossing it is the one chosen.
+  int refinement_point(const Seg& s) {
+    constexpr int kMaxCandidates = 48;
+    const Unit& un = units_[s.unit];
+    const int inner = s.b - s.a - 1;
+    std::vector<int> cand;
+    if (inner <= kMaxCandidates) {
+      for (int i = s.a + 1; i < s.b; ++i) cand.push_back(i);
+    } else {
+      for (int j = 0; j < kMaxCandidates; ++j)
+        cand.push_back(s.a + 1 + static_cast<int>((static_cast<long long>(j) * (inner - 1)) / (kMaxCandidates - 1)));
+      cand.push_back(farthest(un, s.a, s.b));
+    }
+    int best = -1, best_conf = 0;
+    double best_d = -1.0;
+    for (int k : cand) {
+      const double d = point_segment_distance(un.pos[k], un.pos[s.a], un.pos[s.b]);
+      // A conflict count cannot beat 0; skip the count when it cannot win.
+      if (best >= 0 && best_conf == 0 && d <= best_d) continue;
+      const int conf = count_conflicts(s.unit, s.a, k) + count_conflicts(s.unit, k, s.b);
+      if (best < 0 || conf < best_conf || (conf == best_conf && d > best_d))
+        best = k, best_conf = conf, best_d = d;
+    }
+    return best;
+  }
+
+  // Vertex id of point i on side s of unit u without creating it (a fresh point gets an id no
+  // other point has): only for the shared-endpoint test of a candidate segment.
+  int peek_vertex(int u, int s, int i) const {
+    if (units_[u].closed && i + 1 == static_cast<int>(units_[u].pos.size())) i = 0;
+    const Side& side = units_[u].sides[s];
+    if (side.id[i] >= 0) return side.id[i];
+    if (side.key[i] >= 0) {
+      auto it = by_key_.find(side.key[i]);
+      if (it != by_key_.end()) return it->second;
+      return -3 - side.key[i];  // distinct from every real id and from fresh points
+    }
+    return -(1 << 30) - i;  // a fresh point of this unit (candidates are compared within one unit)
+  }
+
+  // Does segment t's chord (in uv, on either side) conflict with an edge of segment s's chain?
+  bool chord_crosses_chain(int tid, int sid) const {
+    const Seg& t = segs_[tid];
+    const Seg& s = segs_[sid];
+    const Unit& tu = units_[t.unit];
+    const Unit& su = units_[s.unit];
+    for (int tside = 0; tside < static_cast<int>(tu.sides.size()); ++tside) {
+      const Vec2& p = tu.sides[tside].uv[t.a];
+      const Vec2& q = tu.sides[tside].uv[t.b];
+      const int ip = peek_vertex(t.unit, tside, t.a), iq = peek_vertex(t.unit, tside, t.b);
+      const Vec2 lo = p.cwiseMin(q), hi = p.cwiseMax(q);
+      for (int side = 0; side < static_cast<int>(su.sides.size()); ++side) {
+        const Side& ss = su.sides[side];
+        for (int i = s.a; i < s.b; ++i) {
+          const Vec2& r = ss.uv[i];
+          const Vec2& w = ss.uv[i + 1];
+          if (std::max(r.x(), w.x()) < lo.x() || std::min(r.x(), w.x()) > hi.x() ||
+              std::max(r.y(), w.y()) < lo.y() || std::min(r.y(), w.y()) > hi.y())
+            continue;
+          if (segments_conflict(p, q, ip, iq, r, w, peek_vertex(s.unit, side, i),
+                                peek_vertex(s.unit, side, i + 1)))
+            return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  // Number of inserted segments that the candidate segment (u, a, b) would conflict with.
+  int count_conflicts(int u, int a, int b) {
+    const Unit& un = units_[u];
+    std::vector<int> hits;
+    const int nsides = static_cast<int>(un.sides.size());
+    for (int side = 0; side < nsides; ++side) {
+      const Vec2 p = un.sides[side].uv[a], q = un.sides[side].uv[b];
+      const int ip = peek_vertex(u, side, a), iq = peek_vertex(u, side, b);
+      grid_.for_cells(p, q, [&](Grid::Cell& c) {
+        for (auto [tid, tside] : c) {
+          if (!segs_[tid].alive) continue;
+          const Seg& t = segs_[tid];
+          const Side& ts = units_[t.unit].sides[tside];
+          const int ir = peek_vertex(t.unit, tside, t.a), it = peek_vertex(t.unit, tside, t.b);
+          if (segments_conflict(p, q, ip, iq, ts.uv[t.a], ts.uv[t.b], ir, it)) hits.push_back(tid);
+        }
+      });
+    }
+    std::sort(hits.begin(), hits.end());
+    return static_cast<int>(std::unique(hits.begin(), hits.end()) - hits.begin());
+  }
+
   void split(int sid, std::vector<int>& work) {
     if (++refinements_ > max_refinements_)
       throw ProcessingError("simplify_curves: more than " + std::to_string(max_refinements_) +
@@ -280,9 +389,7 @@ class Builder {
     Seg s = segs_[sid];
     segs_[sid].alive = false;
     Unit& un = units_[s.unit];
-    int k = farthest(un, s.a, s.b);
-    // All points on the chord (distance 0): split in the middle of the index range.
-    if (k < 0) k = (s.a + s.b) / 2;
+    const int k = refinement_point(s);
     un.keep[k] = 1;
     int s2 = add_seg(s.unit, k, s.b);
     int s1 = add_seg(s.unit, s.a, k);
