@@ -222,6 +222,7 @@ void ConvertOptions::validate() const {
   if (param_reshoot_passes < 0 || param_reshoot_passes > 5)
     fail("param_reshoot_passes", param_reshoot_passes, "[0, 5]");
   if (reshoot_level < 0) fail("reshoot_level", reshoot_level, ">= 0");
+  relax.validate();
   if (!(warn_hausdorff_percent > 0)) fail("warn_hausdorff_percent", warn_hausdorff_percent, "> 0");
   if (error_samples < 1000 || error_samples > 100000000)
     fail("error_samples", static_cast<double>(error_samples), "[1000, 1e8]");
@@ -286,6 +287,11 @@ std::string ConvertReport::to_json() const {
     j["base"]["decompose"] = decomposition_json.empty() ? nlohmann::json(nullptr)
                                                          : nlohmann::json::parse(decomposition_json);
   j["num_levels"] = num_levels;
+  j["relax"] = {{"iterations", relax.iterations}, {"moved_last", relax.num_moved},
+                {"rejected_last", relax.num_rejected}, {"fixed", relax.num_fixed},
+                {"mean_move", relax.mean_move}, {"max_move", relax.max_move},
+                {"area_ratio_before", relax.area_ratio_before},
+                {"area_ratio_after", relax.area_ratio_after}, {"seconds", relax.seconds}};
   j["resample_first_pass"] = {{"hits", resample_first.num_hits},
                               {"guards", resample_first.num_guards()},
                               {"fallbacks", resample_first.num_fallbacks()},
@@ -437,6 +443,11 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
                                   : fit_level(*refiner, reshoot_level, result.samples.positions, options.analysis);
     refiner->limit(refiner->refine_to(reshoot_level, L - 1, fit), &lim_pos, &lim_nrm);
     result.samples = resample(input, query, lim_pos, lim_nrm, options.resample, &rep.resample);
+  }
+  if (options.relax.iterations > 0) {
+    progress("convert", "relaxing the samples on the input (" +
+                            std::to_string(options.relax.iterations) + " iterations)");
+    relax_samples(input, query, refiner->faces(L - 1), options.relax, &result.samples, &rep.relax);
   }
   for (const auto& w : rep.resample.warnings) rep.warnings.push_back(w);
   rep.resample_seconds = t.seconds();

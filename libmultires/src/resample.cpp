@@ -211,4 +211,150 @@ ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery&
   return res;
 }
 
+
+void RelaxOptions::validate() const {
+  if (iterations < 0 || iterations > 100)
+    throw InvalidOptions("relax: option iterations = " + std::to_string(iterations) +
+                         " breaks the rule [0, 100]");
+  if (!(step > 0.0 && step <= 1.0))
+    throw InvalidOptions("relax: option step = " + std::to_string(step) + " breaks the rule (0, 1]");
+}
+
+std::string RelaxReport::brief() const {
+  char buf[240];
+  std::snprintf(buf, sizeof buf,
+                "relax: %d iterations, last moved %d (rejected %d, fixed %d), mean move %.3g, "
+                "face area max/median %.1f -> %.1f, %.2f s",
+                iterations, num_moved, num_rejected, num_fixed, mean_move, area_ratio_before,
+                area_ratio_after, seconds);
+  return buf;
+}
+
+namespace {
+
+double max_over_median_area(const Eigen::MatrixX3d& x, const std::vector<domain::Face>& faces) {
+  if (faces.empty()) return 0.0;
+  std::vector<double> a(faces.size());
+  for (size_t f = 0; f < faces.size(); ++f) {
+    const Vec3 p = x.row(faces[f][0]).transpose(), q = x.row(faces[f][1]).transpose(),
+               r = x.row(faces[f][2]).transpose();
+    a[f] = 0.5 * (q - p).cross(r - p).norm();
+  }
+  const double mx = *std::max_element(a.begin(), a.end());
+  std::nth_element(a.begin(), a.begin() + static_cast<long>(a.size() / 2), a.end());
+  const double med = a[a.size() / 2];
+  return med > 0.0 ? mx / med : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+void relax_samples(const domain::TriMesh& input, const domain::SurfaceQuery& query,
+                   const std::vector<domain::Face>& faces, const RelaxOptions& options,
+                   ResampleResult* samples, RelaxReport* report) {
+  Timer timer;
+  options.validate();
+  ResampleResult& res = *samples;
+  const Eigen::Index n = res.positions.rows();
+  for (const domain::Face& t : faces)
+    for (int v : t)
+      if (v < 0 || v >= n)
+        throw InvalidInput("relax: a finest face has vertex " + std::to_string(v) + " of " +
+                           std::to_string(n) + " samples");
+  RelaxReport rep;
+  rep.area_ratio_before = max_over_median_area(res.positions, faces);
+
+  // Vertex -> incident faces (CSR), and the fixed samples: ends of boundary edges (an edge
+  // with one face) and plane points, which lie off the surface by design.
+  std::vector<int> start(static_cast<size_t>(n) + 1, 0), incident(3 * faces.size());
+  for (const domain::Face& t : faces)
+    for (int v : t) ++start[static_cast<size_t>(v) + 1];
+  for (Eigen::Index v = 0; v < n; ++v) start[v + 1] += start[v];
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (size_t f = 0; f < faces.size(); ++f)
+      for (int v : faces[f]) incident[static_cast<size_t>(fill[static_cast<size_t>(v)]++)] = static_cast<int>(f);
+  }
+  std::vector<char> fixed(static_cast<size_t>(n), 0);
+  {
+    std::vector<std::pair<int, int>> edges;
+    edges.reserve(3 * faces.size());
+    for (const domain::Face& t : faces)
+      for (int k = 0; k < 3; ++k) edges.emplace_back(std::minmax(t[k], t[(k + 1) % 3]));
+    std::sort(edges.begin(), edges.end());
+    for (size_t i = 0; i < edges.size();) {
+      size_t j = i;
+      while (j < edges.size() && edges[j] == edges[i]) ++j;
+      if (j - i == 1) fixed[static_cast<size_t>(edges[i].first)] = fixed[static_cast<size_t>(edges[i].second)] = 1;
+      i = j;
+    }
+  }
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (res.kinds[static_cast<size_t>(v)] == SampleKind::kPlaneFallback) fixed[static_cast<size_t>(v)] = 1;
+  rep.num_fixed = static_cast<int>(std::count(fixed.begin(), fixed.end(), 1));
+
+  const bool colors = !res.colors.empty() && input.has_colors();
+  std::vector<double> moved(static_cast<size_t>(n), 0.0);
+  for (int it = 0; it < options.iterations; ++it) {
+    const Eigen::MatrixX3d x = res.positions;  // Jacobi: every move reads the previous sweep
+    std::vector<char> state(static_cast<size_t>(n), 0);  // 1 moved, 2 rejected
+    tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, 512), [&](const auto& range) {
+      for (Eigen::Index v = range.begin(); v != range.end(); ++v) {
+        const size_t s = static_cast<size_t>(v);
+        if (fixed[s]) continue;
+        const Vec3 p = x.row(v).transpose();
+        Vec3 centroid = Vec3::Zero(), normal = Vec3::Zero();
+        double area = 0.0;
+        for (int k = start[s]; k < start[s + 1]; ++k) {
+          const domain::Face& t = faces[static_cast<size_t>(incident[static_cast<size_t>(k)])];
+          const Vec3 a = x.row(t[0]).transpose(), b = x.row(t[1]).transpose(), c = x.row(t[2]).transpose();
+          const Vec3 an = (b - a).cross(c - a);
+          const double ar = 0.5 * an.norm();
+          centroid += ar * (a + b + c) / 3.0;
+          normal += an;
+          area += ar;
+        }
+        if (!(area > 0.0) || !(normal.norm() > 0.0)) continue;
+        normal.normalize();
+        Vec3 d = centroid / area - p;
+        d -= d.dot(normal) * normal;
+        const double len = options.step * d.norm();
+        if (!(len > 0.0)) continue;
+        const SurfacePoint sp = query.closest_point(p + options.step * d);
+        // The projection must stay near the tangent move (not another sheet) and no incident
+        // face may flip against its current orientation.
+        bool ok = sp.face >= 0 && sp.distance <= len;
+        for (int k = start[s]; ok && k < start[s + 1]; ++k) {
+          const domain::Face& t = faces[static_cast<size_t>(incident[static_cast<size_t>(k)])];
+          Vec3 q[3];
+          for (int m = 0; m < 3; ++m) q[m] = x.row(t[m]).transpose();
+          const Vec3 before = (q[1] - q[0]).cross(q[2] - q[0]);
+          for (int m = 0; m < 3; ++m)
+            if (t[m] == v) q[m] = sp.position;
+          const Vec3 after = (q[1] - q[0]).cross(q[2] - q[0]);
+          ok = after.dot(before) > 0.25 * before.squaredNorm();  // < ~75 degrees of turn
+        }
+        if (!ok) {
+          state[s] = 2;
+          continue;
+        }
+        state[s] = 1;
+        moved[s] += (sp.position - p).norm();
+        res.positions.row(v) = sp.position.transpose();
+        res.faces[s] = sp.face;
+        res.surface_distance[s] = 0.0;
+        if (colors) res.colors[s] = interpolate_color(input, sp);
+      }
+    });
+    rep.iterations = it + 1;
+    rep.num_moved = static_cast<int>(std::count(state.begin(), state.end(), 1));
+    rep.num_rejected = static_cast<int>(std::count(state.begin(), state.end(), 2));
+  }
+  double sum = 0.0;
+  for (double m : moved) sum += m, rep.max_move = std::max(rep.max_move, m);
+  rep.mean_move = n > 0 ? sum / static_cast<double>(n) : 0.0;
+  rep.area_ratio_after = max_over_median_area(res.positions, faces);
+  rep.seconds = timer.seconds();
+  if (report) *report = rep;
+}
+
 }  // namespace semireg::multires

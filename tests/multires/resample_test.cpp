@@ -242,5 +242,67 @@ TEST(Resample, ColoursAreInterpolatedAtTheSamples) {
   EXPECT_TRUE(resample(input, q, pos, nrm, o).colors.empty());
 }
 
+// Relaxation: samples bunched toward a pole of a sphere spread out, stay on the input and keep
+// every face's orientation; the result does not depend on the thread count.
+TEST(Relax, SpreadsBunchedSamplesOnTheSurface) {
+  const TriMesh input = icosphere(4);
+  domain::SurfaceQuery q(input);
+  const TriMesh coarse = icosphere(2);
+  const auto n = static_cast<Eigen::Index>(coarse.num_vertices());
+  auto bunched = [&] {
+    ResampleResult r;
+    r.reset(static_cast<int>(n), SampleKind::kHit, false);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Vec3 d = (coarse.positions[static_cast<size_t>(i)] + Vec3(0, 0, 0.7)).normalized();
+      const domain::SurfacePoint sp = q.closest_point(d);
+      r.positions.row(i) = sp.position.transpose();
+      r.faces[static_cast<size_t>(i)] = sp.face;
+    }
+    return r;
+  };
+  ResampleResult r = bunched();
+  RelaxOptions o;
+  o.iterations = 20;
+  RelaxReport rep;
+  relax_samples(input, q, coarse.faces, o, &r, &rep);
+  EXPECT_EQ(rep.iterations, 20);
+  EXPECT_EQ(rep.num_fixed, 0);  // closed mesh, no plane points
+  EXPECT_GT(rep.mean_move, 0.0);
+  EXPECT_LT(rep.area_ratio_after, 0.7 * rep.area_ratio_before);
+  const double diag = domain::bbox_diagonal(input);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vec3 p = r.positions.row(i).transpose();
+    EXPECT_LT(q.closest_point(p).distance, kOnSurface * diag) << "sample " << i;
+  }
+  for (const Face& f : coarse.faces) {
+    const Vec3 a = r.positions.row(f[0]).transpose(), b = r.positions.row(f[1]).transpose(),
+               c = r.positions.row(f[2]).transpose();
+    EXPECT_GT((b - a).cross(c - a).dot(a + b + c), 0.0);  // still facing outwards
+  }
+  ResampleResult serial = bunched();
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    relax_samples(input, q, coarse.faces, o, &serial);
+  }
+  EXPECT_EQ((serial.positions - r.positions).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(Relax, RejectsBadOptionsAndFaces) {
+  const TriMesh input = icosphere(1);
+  domain::SurfaceQuery q(input);
+  ResampleResult r;
+  r.reset(input.num_vertices(), SampleKind::kHit, false);
+  RelaxOptions o;
+  o.iterations = 101;
+  EXPECT_THROW(relax_samples(input, q, input.faces, o, &r), InvalidOptions);
+  o.iterations = 1;
+  o.step = 0.0;
+  EXPECT_THROW(relax_samples(input, q, input.faces, o, &r), InvalidOptions);
+  o.step = 0.5;
+  std::vector<Face> bad = input.faces;
+  bad[3][1] = input.num_vertices();
+  EXPECT_THROW(relax_samples(input, q, bad, o, &r), InvalidInput);
+}
+
 }  // namespace
 }  // namespace semireg::multires

@@ -29,6 +29,7 @@ struct ConvertArgs {
   std::string resample = "shoot";
   int reshoot_passes = multires::ConvertOptions{}.reshoot_passes;
   int reshoot_level = multires::ConvertOptions{}.reshoot_level;
+  int relax = multires::ConvertOptions{}.relax.iterations;
   int param_reshoot_passes = multires::ConvertOptions{}.param_reshoot_passes;
   int base_interpolation = multires::ConvertOptions{}.base_interpolation_iterations;
   bool robust = false;
@@ -55,6 +56,7 @@ int run_convert(const ConvertArgs& a) {
   o.reshoot_passes = a.reshoot_passes;
   o.param_reshoot_passes = a.param_reshoot_passes;
   o.reshoot_level = a.reshoot_level;
+  o.relax.iterations = a.relax;
   o.base_interpolation_iterations = a.base_interpolation;
   o.analysis.robust = a.robust;
   o.analysis.solver = a.solver == "ceres" ? multires::FitSolver::ceres : multires::FitSolver::direct;
@@ -79,6 +81,7 @@ int run_convert(const ConvertArgs& a) {
                          {"robust", a.robust},         {"solver", a.solver},
                          {"resample", a.resample},     {"reshoot_passes", a.reshoot_passes},
                          {"reshoot_level", a.reshoot_level},
+                         {"relax", a.relax},
                          {"base_interpolation", a.base_interpolation}};
   if (o.domain == multires::BaseDomain::decompose)
     opts["decompose"] = a.decomposition.to_json();
@@ -136,6 +139,11 @@ const Register reg(
       sub.add_option("--reshoot-level", a->reshoot_level,
                      "shoot: level fitted for a reshoot pass (clamped to L-2)")
           ->check(CLI::Range(0, 9))
+          ->capture_default_str();
+      sub.add_option("--relax", a->relax,
+                     "Iterations of tangential relaxation of the final samples on the input "
+                     "(evens out the finest faces; 0: off)")
+          ->check(CLI::Range(0, 100))
           ->capture_default_str();
       sub.add_option("--base-interpolation", a->base_interpolation,
                      "Iterations moving the base control points so that the base's limit surface "

@@ -78,6 +78,8 @@ struct ConvertOptions {
   //! The same after `--resample param` (0: the samples stay exact p^-1 points, no rays). [0, 5].
   int param_reshoot_passes = 0;
   int reshoot_level = 2;  //!< level fitted for a reshoot pass; [0, L-2] (clamped to L-2)
+  //! Tangential relaxation of the final samples on the input (resample.hpp, relax_samples).
+  RelaxOptions relax;
   AnalysisOptions analysis;
   LevelErrors level_errors = LevelErrors::all;
   //! Area samples per surface and direction for the level errors (plus all vertices for the max);
@@ -126,6 +128,7 @@ struct ConvertReport {
   int base_regions = 0;  //!< decompose: regions of the quantized shape image
   ResampleReport resample;          //!< the last resampling pass
   ResampleReport resample_first;    //!< the first pass (from the base's limit surface)
+  RelaxReport relax;                //!< the relaxation of the final samples
   AnalysisReport analysis;
   std::vector<LevelStats> levels;
   LevelError finest_control;  //!< the finest control mesh (the remesh itself) vs the input

@@ -110,4 +110,39 @@ ResampleResult resample(const domain::TriMesh& input, const domain::SurfaceQuery
                         const Eigen::MatrixX3d& limit_normals, const ResampleOptions& options = {},
                         ResampleReport* report = nullptr);
 
+//! Tangential relaxation of the resampled finest level (an addition to paper §4). Normal
+//! shooting from a coarse smooth domain bunches samples where the domain is far from the input
+//! (guards take the closest point, which piles up on ridges) and leaves thin tips (bunny ears)
+//! under-covered. Each iteration moves every interior sample part of the way to the area-weighted
+//! centroid of its one-ring, within the tangent plane of the finest mesh there, and projects it
+//! back onto the input: samples stay exact surface points, the connectivity is unchanged, and
+//! the finest faces even out, so the fit sees the whole input. A move is rejected if it flips an
+//! incident face or if the projection lands farther than the move itself (another sheet).
+
+struct RelaxOptions {
+  int iterations = 0;     //!< 0 disables; in [0, 100]
+  double step = 0.5;      //!< fraction of the way to the one-ring centroid; in (0, 1]
+  void validate() const;  //!< throws InvalidOptions naming the field, value and rule
+};
+
+struct RelaxReport {
+  int iterations = 0;
+  int num_moved = 0;         //!< samples moved in the last iteration
+  int num_rejected = 0;      //!< moves rejected in the last iteration (flip or far projection)
+  int num_fixed = 0;         //!< boundary samples and off-surface plane points, never moved
+  double mean_move = 0.0;    //!< mean distance a sample moved over all iterations (absolute)
+  double max_move = 0.0;
+  double area_ratio_before = 0.0;  //!< largest / median finest face area, before
+  double area_ratio_after = 0.0;   //!< the same, after
+  double seconds = 0.0;
+  std::string brief() const;
+};
+
+//! Relax `samples` (the finest control points, `faces` their triangles) on the input surface
+//! `query` (built from `input`, whose colours are re-interpolated at the moved samples).
+//! Deterministic (Jacobi sweeps, parallel over samples).
+void relax_samples(const domain::TriMesh& input, const domain::SurfaceQuery& query,
+                   const std::vector<domain::Face>& faces, const RelaxOptions& options,
+                   ResampleResult* samples, RelaxReport* report = nullptr);
+
 }  // namespace semireg::multires
