@@ -52,7 +52,8 @@ target_include_directories(semireg_domain PUBLIC
 target_link_libraries(semireg_domain
   PUBLIC Eigen3::Eigen
   PRIVATE TBB::tbb embree OpenMeshCore OpenMeshTools OpenImageIO::OpenImageIO
-          CGAL::CGAL CGAL::Eigen3_support nlohmann_json::nlohmann_json)
+          CGAL::CGAL CGAL::Eigen3_support nlohmann_json::nlohmann_json
+          SuiteSparse::CHOLMOD)  # parameterize.cpp: the fixed-border solves
 semireg_warnings(semireg_domain)
 target_link_options(semireg_domain PRIVATE -Wl,--no-undefined)
 

@@ -1,6 +1,7 @@
-// Stage 2 (paper §3.1): flatten the cut mesh with CGAL's Surface_mesh_parameterization.
-// The one CGAL translation unit of the cut/parameterize/shape-image stages: everything CGAL
-// stays in this file behind parameterize.hpp.
+// Stage 2 (paper §3.1): flatten the cut mesh. The fixed-border methods (tutte, mvc, dcm) are
+// assembled here and solved with CHOLMOD / SparseLU; LSCM and ARAP go through CGAL's
+// Surface_mesh_parameterization. The one CGAL translation unit of the cut/parameterize/
+// shape-image stages: everything CGAL (and CHOLMOD) stays in this file behind parameterize.hpp.
 #include "semireg/domain/parameterize.hpp"
 
 #include <algorithm>
@@ -8,6 +9,10 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
@@ -117,8 +122,10 @@ SMP::Error_code run(SurfaceMesh& sm, Parameterizer param, HalfedgeIndex bhd, UvM
   return SMP::parameterize(sm, param, bhd, uvmap);
 }
 
-// Flatten with one method; returns the raw (un-normalised) uv per cut vertex, or throws.
-std::vector<Vec2> flatten(const CutMesh& cut, ParamMethod method, const ParameterizeOptions& opt) {
+// Flatten with one method through CGAL's parameterizers; returns the raw (un-normalised) uv per
+// cut vertex, or throws. parameterize() uses it for LSCM and ARAP; for the fixed-border methods
+// it is the reference of the differential test (detail::flatten_with_cgal).
+std::vector<Vec2> flatten_cgal(const CutMesh& cut, ParamMethod method, const ParameterizeOptions& opt) {
   SurfaceMesh sm;
   const TriMesh& m = cut.mesh;
   sm.reserve(m.num_vertices(), m.num_vertices() + m.num_faces(), m.num_faces());
@@ -161,6 +168,8 @@ std::vector<Vec2> flatten(const CutMesh& cut, ParamMethod method, const Paramete
                   bhd, uvmap);
         break;
       }
+      case ParamMethod::abf:  // parameterize_abf, not CGAL
+        throw InvalidOptions("parameterize: abf has no CGAL parameterizer");
     }
   } catch (const CGAL::Failure_exception& e) {
     throw SolverFailure("parameterize: " + to_string(method) + ": CGAL failure: " + e.what());
@@ -177,6 +186,274 @@ std::vector<Vec2> flatten(const CutMesh& cut, ParamMethod method, const Paramete
   }
   return uv;
 }
+
+// --- The fixed-border methods (tutte, mvc, dcm): our own assembly and one sparse factorisation.
+// CGAL's Fixed_border_parameterizer_3 solves the whole #V x #V system (border rows = identity)
+// twice with BiCGSTAB + ILUT, which dominated the decomposition time (issues 3 and 6). Here the
+// border goes to the right-hand side; for dcm and tutte the interior block is the Dirichlet
+// energy's Hessian with the border fixed, symmetric positive definite, and one CHOLMOD
+// factorisation solves u and v; mvc's matrix is not symmetric and gets one SparseLU. The border
+// placement and the weights follow CGAL 5.5's headers (Circular_border_parameterizer_3.h,
+// Square_border_parameterizer_3.h, Discrete_conformal_map_parameterizer_3.h,
+// Mean_value_coordinates_parameterizer_3.h, Barycentric_mapping_parameterizer_3.h), so both
+// paths agree to rounding (tests/domain/param_solver_test.cpp).
+
+constexpr double kPi = 3.14159265358979323846;  // CGAL_PI
+
+double distance3(const Vec3& a, const Vec3& b) {  // CGAL's sqrt(v * v), same summation order
+  const double x = b.x() - a.x(), y = b.y() - a.y(), z = b.z() - a.z();
+  return std::sqrt(x * x + y * y + z * z);
+}
+
+// CGAL's border walk: the border halfedge from boundary[0] to boundary.back() and its successors
+// around the hole, i.e. the loop reversed starting at boundary[0].
+std::vector<int> cgal_border_walk(const std::vector<int>& boundary) {
+  std::vector<int> walk{boundary[0]};
+  walk.reserve(boundary.size());
+  for (size_t i = boundary.size() - 1; i >= 1; --i) walk.push_back(boundary[i]);
+  return walk;
+}
+
+// Circular_border_arc_length_parameterizer_3: the circle of radius 1/2 about (1/2, 1/2), walked
+// clockwise from angle 0 at arc length proportional to the 3D border edge lengths.
+void place_on_circle(const TriMesh& m, const std::vector<int>& walk, std::vector<Vec2>& uv,
+                     const std::string& name) {
+  const int n = static_cast<int>(walk.size());
+  std::vector<double> len(n);
+  double total = 0.0;
+  for (int e = 0; e < n; ++e) {
+    len[e] = distance3(m.positions[walk[e]], m.positions[walk[(e + 1) % n]]);
+    total += len[e];
+  }
+  if (!(total > 0) || !std::isfinite(total))
+    throw SolverFailure("parameterize: " + name + ": the border has no length");
+  const double scale = 2 * kPi / total;
+  double at = 0.0;
+  for (int e = 0; e < n; ++e) {
+    const double angle = at * scale;
+    uv[walk[e]] = Vec2(0.5 + 0.5 * std::cos(-angle), 0.5 + 0.5 * std::sin(-angle));
+    at += len[e];
+  }
+}
+
+// Square_border_arc_length_parameterizer_3 without given corners: the unit square walked
+// counter-clockwise from (0, 0) = walk[0]; the other corners are the border vertices whose
+// arc-length offsets (in [0, 4)) are closest to 1, 2, 3, snapped to them; the vertices between
+// two corners are spread by arc length on that side.
+void place_on_square(const TriMesh& m, const std::vector<int>& walk, std::vector<Vec2>& uv,
+                     const std::string& name) {
+  const int n = static_cast<int>(walk.size());
+  std::vector<double> len(n);
+  double total = 0.0;
+  for (int e = 0; e < n; ++e) {
+    len[e] = distance3(m.positions[walk[e]], m.positions[walk[(e + 1) % n]]);
+    total += len[e];
+  }
+  if (!(total > 0) || !std::isfinite(total))
+    throw SolverFailure("parameterize: " + name + ": the border has no length");
+  if (n < 4) throw SolverFailure("parameterize: " + name + ": the border has fewer than 4 vertices");
+  std::vector<double> offset(n);
+  double at = 0.0;
+  for (int e = 0; e < n; ++e) {
+    offset[e] = 4.0 * at / total;
+    at += len[e];
+  }
+  offset[0] = 0;
+  std::vector<char> corner(n, 0);
+  corner[0] = 1;
+  for (double value : {1.0, 2.0, 3.0}) {
+    int best = -1;
+    double min = std::numeric_limits<double>::max();
+    for (int e = 0; e < n; ++e) {
+      const double d = std::abs(offset[e] - value);
+      if (d < min) {
+        best = e;
+        min = d;
+      }
+    }
+    offset[best] = value;
+    corner[best] = 1;
+  }
+  int corners_seen = 0;
+  for (int e = 0; e < n; ++e) {
+    const double o = offset[e];
+    switch (corners_seen) {
+      case 0: uv[walk[e]] = Vec2(o, 0.0); break;
+      case 1: uv[walk[e]] = Vec2(1.0, o - 1.0); break;
+      case 2: uv[walk[e]] = Vec2(3.0 - o, 1.0); break;
+      default: uv[walk[e]] = Vec2(0.0, 4.0 - o); break;
+    }
+    if (corner[(e + 1) % n]) ++corners_seen;
+  }
+}
+
+// A 3D face whose area is negligible against its size contributes no weight: its cotangents (or
+// mean-value half-angle tangents) are rounding noise of unbounded size, and CGAL's own guard
+// (a zero cross product) catches exact zeros only.
+bool degenerate_3d(const Vec3& a, const Vec3& b, const Vec3& c, double* area2) {
+  const Vec3 e1 = b - a, e2 = c - a;
+  const double l2 = std::max({e1.squaredNorm(), e2.squaredNorm(), (c - b).squaredNorm()});
+  *area2 = e1.cross(e2).norm();
+  return !(*area2 > 1e-12 * l2) || !std::isfinite(l2);
+}
+
+// Angle between two 3D vectors as CGAL's Weights::internal::angle_3 computes it (each vector
+// normalised, the cosine clamped); a zero vector stays zero.
+double angle_between(Vec3 v1, Vec3 v2) {
+  const double l1 = v1.norm(), l2 = v2.norm();
+  if (l1 != 0) v1 /= l1;
+  if (l2 != 0) v2 /= l2;
+  const double dot = v1.x() * v2.x() + v1.y() * v2.y() + v1.z() * v2.z();
+  return std::acos(std::clamp(dot, -1.0, 1.0));
+}
+
+}  // namespace
+
+namespace detail {
+
+std::vector<Vec2> flatten_fixed_border(const CutMesh& cut, ParamMethod method) {
+  if (!is_fixed_boundary(method))
+    throw InvalidOptions("parameterize: " + to_string(method) + " is not a fixed-border method");
+  const std::string name = to_string(method);
+  const TriMesh& m = cut.mesh;
+  const int nv = m.num_vertices();
+  if (cut.boundary.size() < 3)
+    throw InvalidInput("parameterize: the cut mesh's boundary has fewer than 3 vertices");
+  std::vector<Vec2> uv(nv, Vec2::Zero());
+  const std::vector<int> walk = cgal_border_walk(cut.boundary);
+  if (method == ParamMethod::tutte_square)
+    place_on_square(m, walk, uv, name);
+  else
+    place_on_circle(m, walk, uv, name);
+
+  std::vector<int> index(nv, 0);  // interior unknown of a vertex, -1 on the border
+  for (int b : cut.boundary) index[b] = -1;
+  int ni = 0;
+  for (int v = 0; v < nv; ++v)
+    if (index[v] == 0) index[v] = ni++;
+  if (ni == 0) return uv;
+
+  using SpMat = Eigen::SparseMatrix<double>;
+  using Triplet = Eigen::Triplet<double>;
+  std::vector<Triplet> triplets;
+  std::vector<double> diag(ni, 0.0);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(ni, 2);
+  const bool symmetric = method != ParamMethod::mean_value_circle;
+  triplets.reserve((symmetric ? 3 : 6) * static_cast<size_t>(m.num_faces()) + ni);
+
+  // Row i of the system: sum_j w_ij (x_i - x_j) = 0 for every interior vertex i; border x_j are
+  // known and move to the right-hand side. Symmetric methods store the lower triangle only.
+  auto add_row_term = [&](int i, int j, double w) {  // w_ij into row i (mvc)
+    const int ii = index[i], jj = index[j];
+    if (ii < 0) return;
+    diag[ii] += w;
+    if (jj >= 0)
+      triplets.emplace_back(ii, jj, -w);
+    else
+      rhs.row(ii) += w * uv[j].transpose();
+  };
+  auto add_edge = [&](int a, int b, double w) {  // w_ab = w_ba into rows a and b (dcm, tutte)
+    const int ia = index[a], ib = index[b];
+    if (ia >= 0) {
+      diag[ia] += w;
+      if (ib < 0) rhs.row(ia) += w * uv[b].transpose();
+    }
+    if (ib >= 0) {
+      diag[ib] += w;
+      if (ia < 0) rhs.row(ib) += w * uv[a].transpose();
+    }
+    if (ia >= 0 && ib >= 0) triplets.emplace_back(std::max(ia, ib), std::min(ia, ib), -w);
+  };
+
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const Face& t = m.faces[f];
+    switch (method) {
+      case ParamMethod::tutte_square:
+        // Barycentric_mapping: w_ij = 1 per edge; each interior edge has two faces.
+        for (int k = 0; k < 3; ++k) add_edge(t[k], t[(k + 1) % 3], 0.5);
+        break;
+      case ParamMethod::discrete_conformal: {
+        // w_ij = cot(alpha_ij) + cot(beta_ij), the angles opposite edge ij (CGAL's
+        // cotangent_weight / 2); the cotangent at corner k goes to the opposite edge.
+        const Vec3* p[3] = {&m.positions[t[0]], &m.positions[t[1]], &m.positions[t[2]]};
+        double area2 = 0.0;
+        if (degenerate_3d(*p[0], *p[1], *p[2], &area2)) break;
+        for (int k = 0; k < 3; ++k) {
+          const Vec3 v1 = *p[(k + 1) % 3] - *p[k], v2 = *p[(k + 2) % 3] - *p[k];
+          const double dot = v1.x() * v2.x() + v1.y() * v2.y() + v1.z() * v2.z();
+          add_edge(t[(k + 1) % 3], t[(k + 2) % 3], dot / area2);
+        }
+        break;
+      }
+      case ParamMethod::mean_value_circle: {
+        // w_ij = (tan(alpha/2) + tan(beta/2)) / |x_j - x_i|, alpha and beta the angles at i of
+        // the two faces on edge ij (CGAL's tangent_weight / 2): corner k gives tan(angle_k / 2)
+        // to its two edges.
+        const Vec3* p[3] = {&m.positions[t[0]], &m.positions[t[1]], &m.positions[t[2]]};
+        double area2 = 0.0;
+        if (degenerate_3d(*p[0], *p[1], *p[2], &area2)) break;
+        for (int k = 0; k < 3; ++k) {
+          const int j = (k + 1) % 3, l = (k + 2) % 3;
+          const Vec3 vj = *p[j] - *p[k], vl = *p[l] - *p[k];
+          const double half_tan = std::tan(angle_between(vj, vl) / 2.0);
+          const double lj = distance3(*p[k], *p[j]), ll = distance3(*p[k], *p[l]);
+          add_row_term(t[k], t[j], half_tan / lj);
+          add_row_term(t[k], t[l], half_tan / ll);
+        }
+        break;
+      }
+      default:
+        break;
+    }
+  }
+  for (int i = 0; i < ni; ++i) {
+    if (!std::isfinite(diag[i]) || !rhs.row(i).allFinite())
+      throw SolverFailure("parameterize: " + name + ": non-finite weights");
+    triplets.emplace_back(i, i, diag[i]);
+  }
+  SpMat a(ni, ni);
+  a.setFromTriplets(triplets.begin(), triplets.end());
+  std::vector<Triplet>().swap(triplets);
+
+  Eigen::MatrixXd x;
+  if (symmetric) {
+    Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> llt;
+    llt.compute(a);
+    if (llt.info() != Eigen::Success)
+      throw SolverFailure("parameterize: " + name +
+                          ": CHOLMOD factorisation failed (the interior system is not positive "
+                          "definite: degenerate faces?)");
+    x = llt.solve(rhs);
+    if (llt.info() != Eigen::Success)
+      throw SolverFailure("parameterize: " + name + ": CHOLMOD solve failed");
+  } else {
+    Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
+    lu.compute(a);
+    if (lu.info() != Eigen::Success)
+      throw SolverFailure("parameterize: " + name + ": SparseLU factorisation failed: " +
+                          lu.lastErrorMessage());
+    x = lu.solve(rhs);
+    if (lu.info() != Eigen::Success)
+      throw SolverFailure("parameterize: " + name + ": SparseLU solve failed");
+  }
+  for (int v = 0; v < nv; ++v) {
+    if (index[v] >= 0) uv[v] = x.row(index[v]).transpose();
+    if (!uv[v].allFinite())
+      throw SolverFailure("parameterize: " + name + ": non-finite uv at cut vertex " +
+                          std::to_string(v));
+  }
+  return uv;
+}
+
+std::vector<Vec2> flatten_with_cgal(const CutMesh& cut, ParamMethod method) {
+  if (!is_fixed_boundary(method))
+    throw InvalidOptions("parameterize: " + to_string(method) + " is not a fixed-border method");
+  return flatten_cgal(cut, method, ParameterizeOptions{});
+}
+
+}  // namespace detail
+
+namespace {
 
 // Orient (mirror if the map reverses orientation overall) and normalise to the unit square.
 Vec2 orient_and_normalise(const TriMesh& m, std::vector<Vec2>& uv) {
@@ -330,7 +607,8 @@ Parameterization parameterize(const CutMesh& cut, const ParameterizeOptions& opt
         uv = parameterize_abf(cut, abf, &abf_rep).uv;
         for (const auto& w : abf_rep.warnings) rep.warnings.push_back("abf: " + w);
       } else {
-        uv = flatten(cut, method, options);
+        uv = is_fixed_boundary(method) ? detail::flatten_fixed_border(cut, method)
+                                       : flatten_cgal(cut, method, options);
       }
     } catch (const SolverFailure& e) {
       *failure = e.what();

@@ -1,7 +1,8 @@
 #pragma once
 //! \file parameterize.hpp
-//! Paper §3.1, stage 2: the parameterization p : M1 -> D in the plane (CGAL Surface_mesh
-//! parameterization behind this CGAL-free header), its bijectivity check and distortion measures.
+//! Paper §3.1, stage 2: the parameterization p : M1 -> D in the plane (own sparse solves for the
+//! fixed-border methods, CGAL Surface_mesh_parameterization for LSCM/ARAP, both behind this
+//! CGAL-free header), its bijectivity check and distortion measures.
 #include <string>
 #include <vector>
 
@@ -91,5 +92,16 @@ struct ParameterizeReport {
 //!        SolverFailure if CGAL fails or no bijective map was found.
 Parameterization parameterize(const CutMesh& cut, const ParameterizeOptions& options = {},
                               ParameterizeReport* report = nullptr);
+
+namespace detail {
+//! The raw (un-normalised, un-oriented) uv of a fixed-border method (tutte, mvc, dcm) as
+//! parameterize() computes it: CGAL's border placement and weights, the border moved to the
+//! right-hand side, one CHOLMOD factorisation (tutte, dcm) or SparseLU (mvc) for u and v.
+//! \throw InvalidOptions for another method; SolverFailure if the factorisation fails.
+std::vector<Vec2> flatten_fixed_border(const CutMesh& cut, ParamMethod method);
+//! The same map solved by CGAL's Fixed_border_parameterizer_3 (BiCGSTAB + ILUT on the full
+//! system; slow): the reference of the differential test.
+std::vector<Vec2> flatten_with_cgal(const CutMesh& cut, ParamMethod method);
+}  // namespace detail
 
 }  // namespace semireg::domain
