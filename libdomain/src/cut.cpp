@@ -8,6 +8,7 @@
 #include <limits>
 #include <numeric>
 #include <queue>
+#include <tuple>
 #include <sstream>
 #include <unordered_map>
 #include <unordered_set>
@@ -41,60 +42,159 @@ struct UnionFind {
 };
 
 // Halfedge view of an indexed mesh: directed edge (a, b) -> corner 3f + k with faces[f][k] = a
-// and faces[f][k+1] = b. Built once, validates indices and orientation.
+// and faces[f][k+1] = b, stored per source vertex (CSR; a vertex has few outgoing edges, so a
+// lookup is a short scan, much cheaper than the hash map this replaced on 1M-face meshes).
+// Built once, validates indices and orientation.
 struct Connectivity {
-  std::unordered_map<Key, int> corner_of;
+  std::vector<int> first;    // #V + 1: range of a vertex's outgoing edges in `target`/`corner_at`
+  std::vector<int> target;   // per outgoing edge: its head vertex
+  std::vector<int> corner_at;  // per outgoing edge: its corner
+  // Within a vertex the edges are sorted by (target, corner): a short linear scan for the usual
+  // degree, a binary search around a high-degree vertex (a fan apex).
   std::vector<char> referenced;
   int num_referenced = 0;
   int num_edges = 0;
 
-  int opposite(int a, int b) const {  // corner of (b, a) or -1
-    auto it = corner_of.find(key(b, a));
-    return it == corner_of.end() ? -1 : it->second;
+  int corner(int a, int b) const {  // corner of (a, b) or -1
+    const int lo = first[a], hi = first[a + 1];
+    if (hi - lo <= 16) {
+      for (int i = lo; i < hi; ++i)
+        if (target[i] == b) return corner_at[i];
+      return -1;
+    }
+    const auto it = std::lower_bound(target.begin() + lo, target.begin() + hi, b);
+    return it != target.begin() + hi && *it == b ? corner_at[it - target.begin()] : -1;
   }
+  int opposite(int a, int b) const { return corner(b, a); }  // corner of (b, a) or -1
+  int num_corners() const { return static_cast<int>(target.size()); }
 };
+
+// Corner c's directed edge (faces[f][k], faces[f][k+1]).
+std::array<int, 2> corner_edge(const TriMesh& m, int c) {
+  const Face& t = m.faces[c / 3];
+  return {t[c % 3], t[(c % 3 + 1) % 3]};
+}
 
 Connectivity build_connectivity(const TriMesh& m, const char* stage) {
   Connectivity c;
-  const int nv = m.num_vertices();
-  c.referenced.assign(nv, 0);
-  c.corner_of.reserve(3 * m.faces.size());
-  for (int f = 0; f < m.num_faces(); ++f) {
+  const int nv = m.num_vertices(), nf = m.num_faces();
+  // Faces are checked in order; an edge used twice is reported at the first face that reuses
+  // it, unless a face before that has a bad index (the order the checks always had).
+  int bad_face = nf;
+  std::string bad_message;
+  for (int f = 0; f < nf && bad_face == nf; ++f) {
     const Face& t = m.faces[f];
     for (int k = 0; k < 3; ++k)
-      if (t[k] < 0 || t[k] >= nv)
-        throw InvalidInput(std::string(stage) + ": face " + std::to_string(f) +
-                           " has vertex index " + std::to_string(t[k]) + " out of range");
-    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
-      throw InvalidInput(std::string(stage) + ": face " + std::to_string(f) +
-                         " repeats a vertex");
-    for (int k = 0; k < 3; ++k) {
-      c.referenced[t[k]] = 1;
-      auto [it, inserted] = c.corner_of.emplace(key(t[k], t[(k + 1) % 3]), 3 * f + k);
-      if (!inserted)
-        throw InvalidInput(std::string(stage) + ": directed edge (" + std::to_string(t[k]) + ", " +
-                           std::to_string(t[(k + 1) % 3]) + ") is used by faces " +
-                           std::to_string(it->second / 3) + " and " + std::to_string(f) +
-                           ": the mesh is not an oriented 2-manifold");
+      if (t[k] < 0 || t[k] >= nv) {
+        bad_face = f;
+        bad_message = std::string(stage) + ": face " + std::to_string(f) + " has vertex index " +
+                      std::to_string(t[k]) + " out of range";
+        break;
+      }
+    if (bad_face == nf && (t[0] == t[1] || t[1] == t[2] || t[2] == t[0])) {
+      bad_face = f;
+      bad_message = std::string(stage) + ": face " + std::to_string(f) + " repeats a vertex";
     }
   }
-  c.num_referenced = static_cast<int>(std::count(c.referenced.begin(), c.referenced.end(), 1));
-  int half = 0, border = 0;
-  for (const auto& [k, corner] : c.corner_of) {
-    ++half;
-    const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
-    if (c.corner_of.find(key(b, a)) == c.corner_of.end()) ++border;
+  c.referenced.assign(nv, 0);
+  c.first.assign(nv + 1, 0);
+  for (int f = 0; f < bad_face; ++f)
+    for (int k = 0; k < 3; ++k) {
+      ++c.first[m.faces[f][k] + 1];
+      c.referenced[m.faces[f][k]] = 1;
+    }
+  for (int v = 0; v < nv; ++v) c.first[v + 1] += c.first[v];
+  c.target.resize(3 * static_cast<size_t>(bad_face));
+  c.corner_at.resize(3 * static_cast<size_t>(bad_face));
+  {
+    std::vector<int> fill(c.first.begin(), c.first.end() - 1);
+    for (int corner = 0; corner < 3 * bad_face; ++corner) {
+      const auto e = corner_edge(m, corner);
+      const int i = fill[e[0]]++;
+      c.target[i] = e[1];
+      c.corner_at[i] = corner;
+    }
   }
-  c.num_edges = (half - border) / 2 + border;
+  // Sort each vertex's edges by (target, corner); a directed edge used twice shows as a run of
+  // equal targets, and the earliest reuse (smallest second corner of a run) is reported.
+  std::vector<std::pair<int, int>> scratch;
+  for (int v = 0; v < nv; ++v) {
+    const int lo = c.first[v], hi = c.first[v + 1];
+    scratch.clear();
+    for (int i = lo; i < hi; ++i) scratch.emplace_back(c.target[i], c.corner_at[i]);
+    std::sort(scratch.begin(), scratch.end());
+    for (int i = lo; i < hi; ++i) std::tie(c.target[i], c.corner_at[i]) = scratch[i - lo];
+  }
+  int reuse = -1, reused = -1;
+  for (int v = 0; v < nv; ++v)
+    for (int i = c.first[v] + 1; i < c.first[v + 1]; ++i)
+      if (c.target[i] == c.target[i - 1] && (i == c.first[v] + 1 || c.target[i - 2] != c.target[i]) &&
+          (reuse < 0 || c.corner_at[i] < reuse)) {
+        reuse = c.corner_at[i];
+        reused = c.corner_at[i - 1];
+      }
+  if (reuse >= 0) {
+    const auto e = corner_edge(m, reuse);
+    throw InvalidInput(std::string(stage) + ": directed edge (" + std::to_string(e[0]) + ", " +
+                       std::to_string(e[1]) + ") is used by faces " + std::to_string(reused / 3) +
+                       " and " + std::to_string(reuse / 3) +
+                       ": the mesh is not an oriented 2-manifold");
+  }
+  if (bad_face < nf) throw InvalidInput(bad_message);
+  c.num_referenced = static_cast<int>(std::count(c.referenced.begin(), c.referenced.end(), 1));
+  int border = 0;
+  for (int corner = 0; corner < c.num_corners(); ++corner) {
+    const auto e = corner_edge(m, corner);
+    if (c.opposite(e[0], e[1]) < 0) ++border;
+  }
+  c.num_edges = (c.num_corners() - border) / 2 + border;
   return c;
+}
+
+// Neighbours of every vertex, ascending (CSR): the edge graph the Dijkstra sweeps walk.
+struct Graph {
+  std::vector<int> first;  // #V + 1
+  std::vector<int> nbr;
+};
+
+// Both directions of every face edge, deduplicated and sorted per vertex.
+Graph edge_graph(const TriMesh& m) {
+  const int nv = m.num_vertices();
+  Graph g;
+  g.first.assign(nv + 1, 0);
+  for (const Face& f : m.faces)
+    for (int k = 0; k < 3; ++k) {
+      ++g.first[f[k] + 1];
+      ++g.first[f[(k + 1) % 3] + 1];
+    }
+  for (int v = 0; v < nv; ++v) g.first[v + 1] += g.first[v];
+  std::vector<int> raw(g.first.back());
+  std::vector<int> fill(g.first.begin(), g.first.end() - 1);
+  for (const Face& f : m.faces)
+    for (int k = 0; k < 3; ++k) {
+      const int a = f[k], b = f[(k + 1) % 3];
+      raw[fill[a]++] = b;
+      raw[fill[b]++] = a;
+    }
+  g.nbr.reserve(raw.size() / 2 + nv);
+  std::vector<int> first(nv + 1, 0);
+  for (int v = 0; v < nv; ++v) {
+    auto b = raw.begin() + g.first[v], e = raw.begin() + g.first[v + 1];
+    std::sort(b, e);
+    e = std::unique(b, e);
+    g.nbr.insert(g.nbr.end(), b, e);
+    first[v + 1] = static_cast<int>(g.nbr.size());
+  }
+  g.first = std::move(first);
+  return g;
 }
 
 // Number of face-connected components (through shared edges).
 int count_components(const TriMesh& m, const Connectivity& c) {
   UnionFind uf(m.num_faces());
-  for (const auto& [k, corner] : c.corner_of) {
-    const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
-    const int o = c.opposite(a, b);
+  for (int corner = 0; corner < c.num_corners(); ++corner) {
+    const auto e = corner_edge(m, corner);
+    const int o = c.opposite(e[0], e[1]);
     if (o >= 0) uf.unite(corner / 3, o / 3);
   }
   int n = 0;
@@ -114,8 +214,8 @@ struct BoundaryLoops {
 BoundaryLoops boundary_loops(const TriMesh& m, const Connectivity& c) {
   BoundaryLoops out;
   std::vector<int> next(m.num_vertices(), -1);
-  for (const auto& [k, corner] : c.corner_of) {
-    const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
+  for (int corner = 0; corner < c.num_corners(); ++corner) {
+    const auto [a, b] = corner_edge(m, corner);
     if (c.opposite(a, b) >= 0) continue;
     ++out.num_boundary_edges;
     if (next[a] >= 0) out.pinched = true;
@@ -146,8 +246,7 @@ struct Paths {
   std::vector<int> parent;
 };
 
-Paths dijkstra(const TriMesh& m, const std::vector<std::vector<int>>& adj,
-               const std::vector<int>& sources) {
+Paths dijkstra(const TriMesh& m, const Graph& adj, const std::vector<int>& sources) {
   Paths p;
   const int n = m.num_vertices();
   p.dist.assign(n, std::numeric_limits<double>::infinity());
@@ -162,7 +261,8 @@ Paths dijkstra(const TriMesh& m, const std::vector<std::vector<int>>& adj,
     auto [d, v] = queue.top();
     queue.pop();
     if (d > p.dist[v]) continue;
-    for (int w : adj[v]) {
+    for (int i = adj.first[v]; i < adj.first[v + 1]; ++i) {
+      const int w = adj.nbr[i];
       const double nd = d + (m.positions[w] - m.positions[v]).norm();
       if (nd < p.dist[w]) {
         p.dist[w] = nd;
@@ -204,18 +304,23 @@ std::string CutReport::brief() const {
 CutMesh cut_along_edges(const TriMesh& component, const std::vector<std::array<int, 2>>& cut_edges) {
   const TriMesh& m = component;
   const Connectivity conn = build_connectivity(m, "cut");
-  // The cut graph: undirected interior edges (real boundary edges are already "cut").
-  std::unordered_set<Key> cut;
-  std::vector<std::vector<int>> cut_adj(m.num_vertices());
+  // The cut graph: undirected interior edges (real boundary edges are already "cut"), as
+  // per-vertex neighbour lists (empty for almost every vertex).
+  const int nv = m.num_vertices();
+  std::vector<std::vector<int>> cut_adj(nv);
+  auto is_cut = [&](int a, int b) {
+    return std::find(cut_adj[a].begin(), cut_adj[a].end(), b) != cut_adj[a].end();
+  };
   for (const auto& e : cut_edges) {
     const int a = e[0], b = e[1];
-    const bool ab = a >= 0 && b >= 0 && conn.corner_of.count(key(a, b));
-    const bool ba = a >= 0 && b >= 0 && conn.corner_of.count(key(b, a));
+    const bool valid = a >= 0 && b >= 0 && a < nv && b < nv;
+    const bool ab = valid && conn.corner(a, b) >= 0;
+    const bool ba = valid && conn.corner(b, a) >= 0;
     if (!ab && !ba)
       throw InvalidInput("cut: cut edge (" + std::to_string(a) + ", " + std::to_string(b) +
                          ") is not an edge of the mesh");
     if (!(ab && ba)) continue;  // a real boundary edge
-    if (cut.insert(undirected_key(a, b)).second) {
+    if (!is_cut(a, b)) {
       cut_adj[a].push_back(b);
       cut_adj[b].push_back(a);
     }
@@ -229,7 +334,7 @@ CutMesh cut_along_edges(const TriMesh& component, const std::vector<std::array<i
       const int a = t[k], b = t[(k + 1) % 3];
       if (a > b) continue;  // each interior edge once
       const int o = conn.opposite(a, b);
-      if (o < 0 || cut.count(undirected_key(a, b))) continue;
+      if (o < 0 || (!cut_adj[a].empty() && is_cut(a, b))) continue;
       const int g = o / 3, j = o % 3;  // faces[g][j] = b, faces[g][j+1] = a
       uf.unite(3 * f + k, 3 * g + (j + 1) % 3);
       uf.unite(3 * f + (k + 1) % 3, 3 * g + j);
@@ -290,14 +395,19 @@ CutMesh cut_along_edges(const TriMesh& component, const std::vector<std::array<i
   out.boundary_seam.assign(nb, -1);
   out.boundary_seam_side.assign(nb, -1);
   out.boundary_seam_index.assign(nb, -1);
-  std::unordered_map<Key, int> boundary_pos;
-  boundary_pos.reserve(2 * nb);
-  for (int i = 0; i < nb; ++i) boundary_pos[key(out.boundary[i], out.boundary[(i + 1) % nb])] = i;
+  // Position of boundary edge (u, w) in the loop: the loop is not pinched, so u has one
+  // outgoing boundary edge.
+  std::vector<int> boundary_from(m1.num_vertices(), -1);
+  for (int i = 0; i < nb; ++i) boundary_from[out.boundary[i]] = i;
+  auto boundary_pos = [&](int u, int w) {
+    const int i = boundary_from[u];
+    return i >= 0 && out.boundary[(i + 1) % nb] == w ? i : -1;
+  };
 
   // Seams: chains of the cut graph between nodes (degree != 2, or on the input boundary).
   std::vector<char> on_input_boundary(m.num_vertices(), 0);
-  for (const auto& [k, corner] : conn.corner_of) {
-    const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
+  for (int corner = 0; corner < conn.num_corners(); ++corner) {
+    const auto [a, b] = corner_edge(m, corner);
     if (conn.opposite(a, b) < 0) on_input_boundary[a] = on_input_boundary[b] = 1;
   }
   for (auto& nbrs : cut_adj) std::sort(nbrs.begin(), nbrs.end());
@@ -335,7 +445,7 @@ CutMesh cut_along_edges(const TriMesh& component, const std::vector<std::array<i
     seam.sides[1].assign(k, -1);
     for (int i = 0; i + 1 < k; ++i) {
       const int a = chain[i], b = chain[i + 1];
-      const int fwd = conn.corner_of.at(key(a, b)), bwd = conn.corner_of.at(key(b, a));
+      const int fwd = conn.corner(a, b), bwd = conn.corner(b, a);  // cut edges are interior
       const int u0 = m1.faces[fwd / 3][fwd % 3], u1 = m1.faces[fwd / 3][(fwd % 3 + 1) % 3];
       const int w1 = m1.faces[bwd / 3][bwd % 3], w0 = m1.faces[bwd / 3][(bwd % 3 + 1) % 3];
       const int sides_new[2][2] = {{u0, u1}, {w0, w1}};
@@ -347,17 +457,17 @@ CutMesh cut_along_edges(const TriMesh& component, const std::vector<std::array<i
         seam.sides[sd][i + 1] = sides_new[sd][1];
       }
       // side 0 runs along the loop in seam order, side 1 against it
-      const auto p0 = boundary_pos.find(key(u0, u1));
-      const auto p1 = boundary_pos.find(key(w1, w0));
-      if (p0 == boundary_pos.end() || p1 == boundary_pos.end())
+      const int p0 = boundary_pos(u0, u1);
+      const int p1 = boundary_pos(w1, w0);
+      if (p0 < 0 || p1 < 0)
         throw ProcessingError("cut: seam edge (" + std::to_string(a) + ", " + std::to_string(b) +
                               ") is not on the disk boundary");
-      out.boundary_seam[p0->second] = s;
-      out.boundary_seam_side[p0->second] = 0;
-      out.boundary_seam_index[p0->second] = i;
-      out.boundary_seam[p1->second] = s;
-      out.boundary_seam_side[p1->second] = 1;
-      out.boundary_seam_index[p1->second] = i;
+      out.boundary_seam[p0] = s;
+      out.boundary_seam_side[p0] = 0;
+      out.boundary_seam_index[p0] = i;
+      out.boundary_seam[p1] = s;
+      out.boundary_seam_side[p1] = 1;
+      out.boundary_seam_index[p1] = i;
     }
     out.seams.push_back(std::move(seam));
   }
@@ -397,12 +507,7 @@ CutMesh cut_to_disk(const TriMesh& component, const CutOptions& options, CutRepo
     // Closed genus 0: cut along the shortest path between the ends of an approximate diameter.
     // A long cut spreads the disk boundary over the surface; a short one forces the whole
     // sphere through a tiny boundary and explodes the area distortion near it.
-    std::vector<std::vector<int>> adj(m.num_vertices());
-    for (const auto& [k, corner] : conn.corner_of) {
-      const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
-      adj[a].push_back(b);
-    }
-    for (auto& nbrs : adj) std::sort(nbrs.begin(), nbrs.end());
+    const Graph adj = edge_graph(m);  // closed: the outgoing edges are all the edges
     int source = static_cast<int>(std::find(conn.referenced.begin(), conn.referenced.end(), 1) -
                                   conn.referenced.begin());
     Paths paths;
@@ -417,9 +522,9 @@ CutMesh cut_to_disk(const TriMesh& component, const CutOptions& options, CutRepo
     std::reverse(path.begin(), path.end());  // source ... target
     if (path.size() == 2) {
       // One edge would be cut to a 2-gon: extend by an edge to another neighbour.
-      for (int w : adj[path[1]])
-        if (w != path[0]) {
-          path.push_back(w);
+      for (int i = adj.first[path[1]]; i < adj.first[path[1] + 1]; ++i)
+        if (adj.nbr[i] != path[0]) {
+          path.push_back(adj.nbr[i]);
           break;
         }
     }
@@ -468,16 +573,7 @@ CutMesh augment_cut(const TriMesh& component, const CutMesh& cut, int from, doub
   }
   if (on_boundary[from])
     throw InvalidInput("cut: augmentation vertex " + std::to_string(from) + " is on the cut already");
-  std::vector<std::vector<int>> adj(m.num_vertices());
-  for (const Face& f : m.faces)
-    for (int k = 0; k < 3; ++k) {
-      adj[f[k]].push_back(f[(k + 1) % 3]);
-      adj[f[(k + 1) % 3]].push_back(f[k]);
-    }
-  for (auto& nbrs : adj) {
-    std::sort(nbrs.begin(), nbrs.end());
-    nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
-  }
+  const Graph adj = edge_graph(m);
   const Paths paths = dijkstra(m, adj, sources);
   if (!std::isfinite(paths.dist[from]))
     throw InvalidInput("cut: augmentation vertex " + std::to_string(from) + " is not connected to the cut");
@@ -515,7 +611,7 @@ std::string check_cut_mesh(const CutMesh& cut) {
   for (int i = 0; i < nb; ++i) {
     const auto e = cut.boundary_edge(i);
     if (e[0] < 0 || e[0] >= nv) return "boundary vertex out of range";
-    if (!c.corner_of.count(key(e[0], e[1])) || c.opposite(e[0], e[1]) >= 0)
+    if (e[1] < 0 || e[1] >= nv || c.corner(e[0], e[1]) < 0 || c.opposite(e[0], e[1]) >= 0)
       return "boundary edge " + std::to_string(i) + " is not a counter-clockwise border edge of M1";
   }
   std::vector<int> seam_edges(cut.seams.size(), 0);
