@@ -388,12 +388,28 @@ class Builder {
     return n.normalized().dot(ref) < fold_cos;
   }
 
-  // Quality pass: Steiner points inside folded faces and faces with a small 3D angle.
+  // Quality pass: Steiner points inside folded faces and faces with a small 3D angle. A point is
+  // kept only when it repairs its face: the faces the insertion creates (all incident to the new
+  // vertex) must not fold and must reach the angle bound (a folded face: min(bound, its own
+  // smallest angle)); otherwise it is removed again and the next candidate is tried (interior M1
+  // vertices inside the face, farthest from its corners first, up to kQualityTries). The pass is
+  // the one tolerance-free step of the triangulation, and without this test it could add points
+  // that cannot help: next to a long constrained edge, a face with that edge and the new point
+  // stays a sliver or fold however many points go in, and each round added one more (fandisk at
+  // epsilon 6 %: 16 points along one simplified curve, more faces than at 4 %). What it cannot
+  // repair stays for the base-mesh angle repair (stage 8) and is reported.
   int quality_round(double min_angle, double fold_cos, int* bad_angle, int* folded) {
-    std::vector<int> chosen;
-    std::set<int> chosen_set;
+    constexpr int kQualityTries = 8;
     *bad_angle = 0;
     *folded = 0;
+    struct Bad {
+      CDT::Vertex_handle v[3];
+      int component;
+      bool fold;
+      double angle;
+      std::vector<int> candidates;
+    };
+    std::vector<Bad> bads;
     const std::vector<Vec3> footprint = footprint_normals();
     for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
       if (f->info().state != 2) continue;
@@ -405,12 +421,91 @@ class Builder {
       if (!bad && !fold) continue;
       *bad_angle += bad;
       *folded += fold;
-      int v = best_inner_m1_vertex(uvof(f->vertex(0)), uvof(f->vertex(1)), uvof(f->vertex(2)), a, b, c);
-      if (v >= 0 && chosen_set.insert(v).second) chosen.push_back(v);
+      Bad item{{f->vertex(0), f->vertex(1), f->vertex(2)}, f->info().component, fold, ang, {}};
+      item.candidates = inner_m1_vertices_by_distance(uvof(f->vertex(0)), uvof(f->vertex(1)),
+                                                      uvof(f->vertex(2)), a, b, c, kQualityTries);
+      bads.push_back(std::move(item));
     }
-    for (int v : chosen) insert_m1_vertex(v);
-    if (!chosen.empty()) mark();
-    return static_cast<int>(chosen.size());
+    int added = 0;
+    bool changed = false;
+    for (const Bad& item : bads) {
+      CDT::Face_handle fh;
+      if (!cdt_.is_face(item.v[0], item.v[1], item.v[2], fh)) continue;  // changed this round
+      const double need = item.fold ? std::min(min_angle, item.angle) : min_angle;
+      for (int v : item.candidates) {
+        CDT::Vertex_handle h = insert_m1_vertex(v);
+        if (h == CDT::Vertex_handle()) continue;
+        changed = true;
+        bool ok = true;
+        auto fc = cdt_.incident_faces(h), done = fc;
+        do {
+          if (cdt_.is_infinite(fc)) { ok = false; break; }
+          fc->info().state = 2;
+          fc->info().component = item.component;
+          const Vec3& a = vertices_[fc->vertex(0)->info()].position;
+          const Vec3& b = vertices_[fc->vertex(1)->info()].position;
+          const Vec3& c = vertices_[fc->vertex(2)->info()].position;
+          if (min_triangle_angle_deg(a, b, c) < need) { ok = false; break; }
+          const Vec3 ref = footprint_normal(uvof(fc->vertex(0)), uvof(fc->vertex(1)), uvof(fc->vertex(2)));
+          const Vec3 n = (b - a).cross(c - a);
+          if (ref.norm() > 0.0 && n.norm() > 0.0 && n.normalized().dot(ref) < fold_cos) { ok = false; break; }
+        } while (++fc != done);
+        if (ok) {
+          ++added;
+          break;
+        }
+        cdt_.remove(h);
+        vertices_.pop_back();
+        steiner_.pop_back();
+      }
+    }
+    if (changed) mark();
+    return added;
+  }
+
+  // Input normal over the footprint of uv triangle (pa, pb, pc), as footprint_normals() has it
+  // for a face of the triangulation: the area-weighted normal of the M1 faces whose uv centroid
+  // lies inside it, else the normal of the M1 face under its centroid; unit or zero.
+  Vec3 footprint_normal(const Vec2& pa, const Vec2& pb, const Vec2& pc) const {
+    const TriMesh& m = cut_.mesh;
+    Vec3 n = Vec3::Zero();
+    std::set<int> seen;
+    const Vec2 lo = pa.cwiseMin(pb).cwiseMin(pc), hi = pa.cwiseMax(pb).cwiseMax(pc);
+    face_grid_->for_box(lo, hi, [&](int f) {
+      if (!seen.insert(f).second) return;
+      const Face& t = m.faces[f];
+      const Vec2 g = (uv_[t[0]] + uv_[t[1]] + uv_[t[2]]) / 3.0;
+      Vec3 w;
+      if (barycentric(g, pa, pb, pc, &w) && w.minCoeff() >= 0.0) n += face_normal_area(m, f);
+    });
+    if (n.norm() == 0.0) {
+      const int mf = m1_face_at((pa + pb + pc) / 3.0);
+      if (mf >= 0) n = face_normal_area(m, mf);
+    }
+    const double l = n.norm();
+    return l > 0.0 ? Vec3(n / l) : n;
+  }
+
+  // Up to `limit` interior M1 vertices strictly inside uv triangle (pa, pb, pc), farthest (3D)
+  // from its corners first.
+  std::vector<int> inner_m1_vertices_by_distance(const Vec2& pa, const Vec2& pb, const Vec2& pc,
+                                                 const Vec3& a, const Vec3& b, const Vec3& c,
+                                                 int limit) const {
+    std::vector<std::pair<double, int>> found;
+    Vec2 lo = pa.cwiseMin(pb).cwiseMin(pc), hi = pa.cwiseMax(pb).cwiseMax(pc);
+    vertex_grid_->for_box(lo, hi, [&](int v) {
+      if (vertex_region_[v] == -1 && is_boundary(v)) return;
+      Vec3 w;
+      if (!barycentric(uv_[v], pa, pb, pc, &w) || w.minCoeff() <= 1e-6) return;
+      const Vec3& p = cut_.mesh.positions[v];
+      found.push_back({std::min({(p - a).norm(), (p - b).norm(), (p - c).norm()}), v});
+    });
+    const size_t k = std::min(found.size(), static_cast<size_t>(std::max(limit, 0)));
+    std::partial_sort(found.begin(), found.begin() + k, found.end(),
+                      [](const auto& x, const auto& y) { return x.first > y.first || (x.first == y.first && x.second < y.second); });
+    std::vector<int> out;
+    for (size_t i = 0; i < k; ++i) out.push_back(found[i].second);
+    return out;
   }
 
   // Stitch pass (any topology): base_mesh merges the two uv copies of every seam vertex, so an
@@ -566,18 +661,21 @@ class Builder {
     return component_region_[f->info().component];
   }
 
-  void insert_m1_vertex(int v) {
+  // Inserts M1 vertex v as a Steiner point; returns its handle, or a null handle when a vertex
+  // is already there.
+  CDT::Vertex_handle insert_m1_vertex(int v) {
     SimplifiedVertex sv;
     sv.uv = uv_[v];
     sv.position = cut_.mesh.positions[v];
     sv.cut_vertex = v;
     size_t before = cdt_.number_of_vertices();
     auto h = cdt_.insert(Point(sv.uv.x(), sv.uv.y()));
-    if (cdt_.number_of_vertices() == before) return;  // already a vertex there
+    if (cdt_.number_of_vertices() == before) return CDT::Vertex_handle();  // already a vertex there
     int id = static_cast<int>(vertices_.size());
     vertices_.push_back(sv);
     steiner_.push_back(1);
     h->info() = id;
+    return h;
   }
 
   // The interior M1 vertex strictly inside uv triangle (pa, pb, pc) farthest (3D) from its corners.
