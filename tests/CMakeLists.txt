@@ -90,6 +90,8 @@ semireg_add_test(convert_tool_test SOURCES tools/convert_tool_test.cpp LIBS semi
 semireg_add_test(decompose_test SOURCES domain/decompose_test.cpp LABELS domain)
 semireg_add_test(decompose_catalog_test SOURCES domain/decompose_test.cpp LABELS domain slow)
 target_compile_definitions(decompose_catalog_test PRIVATE SEMIREG_DECOMPOSE_CATALOG=1)
+# a larger epsilon never gives more base faces: the crossing refinement, fandisk and part (~4 s)
+semireg_add_test(epsilon_monotone_test SOURCES domain/epsilon_monotone_test.cpp LABELS domain)
 # any topology (issue 5): genus 1, 3 boundary loops, two components, a tiny component as is
 semireg_add_test(decompose_topology_test SOURCES domain/decompose_topology_test.cpp LABELS domain)
 semireg_add_test(decompose_tool_test SOURCES tools/decompose_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)

@@ -223,12 +223,13 @@ class Builder {
         continue;
       }
       // An inserted shortcut that crosses this segment's own chain (the curve between its ends)
-      // is the one to refine: refining this segment cannot clear it, it only walks down the
-      // chain one point per step until a single input edge is left.
+      // is the one to refine: refining this segment cannot clear it, it only walked down the
+      // chain one point per step until a single input edge was left (fandisk at epsilon 6 %:
+      // 21 refinements, 17 of them such walks; the network had more points than at 3 %).
       bool culprit = false;
       for (int c : conflicts)
         if (c != sid && segs_[c].alive && splittable(c) && chord_crosses_chain(c, sid)) {
-          split(c, work);
+          split(c, work, sid);
           culprit = true;
         }
       if (culprit) {
@@ -287,13 +288,13 @@ class Builder {
   }
 
   // The point at which a conflicting segment is refined. Douglas-Peucker's next point (the
-  // farthest in 3D) need not resolve a crossing in uv: a shortcut that crosses another curve in
-  // uv was refined down the 3D split tree until it happened to clear it, one point per level
-  // (fandisk at epsilon 6 %: 21 refinements, more points than at 3 %). Instead, among the chain's
-  // points (all of them, or an even sample of kMaxCandidates), take the one whose two halves
-  // cross the fewest inserted segments; ties go to the larger 3D distance from the chord, so
-  // when the Douglas-Peucker point resolves the crossing it is the one chosen.
-  int refinement_point(const Seg& s) {
+  // farthest in 3D) need not resolve a crossing in uv, where the parameterization's distortion
+  // separates the two metrics. Among the chain's points (all of them, or an even sample of
+  // kMaxCandidates plus the farthest), take the one whose two halves cross the fewest inserted
+  // segments and, when `avoid` >= 0 (a segment whose own chain this one crosses), that chain;
+  // ties go to the larger 3D distance from the chord, so when the Douglas-Peucker point resolves
+  // the crossing it is the one chosen.
+  int refinement_point(const Seg& s, int avoid) {
     constexpr int kMaxCandidates = 48;
     const Unit& un = units_[s.unit];
     const int inner = s.b - s.a - 1;
@@ -311,7 +312,9 @@ class Builder {
       const double d = point_segment_distance(un.pos[k], un.pos[s.a], un.pos[s.b]);
       // A conflict count cannot beat 0; skip the count when it cannot win.
       if (best >= 0 && best_conf == 0 && d <= best_d) continue;
-      const int conf = count_conflicts(s.unit, s.a, k) + count_conflicts(s.unit, k, s.b);
+      int conf = count_conflicts(s.unit, s.a, k) + count_conflicts(s.unit, k, s.b);
+      if (avoid >= 0)
+        conf += chord_crosses_chain(Seg{s.unit, s.a, k}, avoid) + chord_crosses_chain(Seg{s.unit, k, s.b}, avoid);
       if (best < 0 || conf < best_conf || (conf == best_conf && d > best_d))
         best = k, best_conf = conf, best_d = d;
     }
@@ -333,8 +336,8 @@ class Builder {
   }
 
   // Does segment t's chord (in uv, on either side) conflict with an edge of segment s's chain?
-  bool chord_crosses_chain(int tid, int sid) const {
-    const Seg& t = segs_[tid];
+  bool chord_crosses_chain(int tid, int sid) const { return chord_crosses_chain(segs_[tid], sid); }
+  bool chord_crosses_chain(const Seg& t, int sid) const {
     const Seg& s = segs_[sid];
     const Unit& tu = units_[t.unit];
     const Unit& su = units_[s.unit];
@@ -382,14 +385,14 @@ class Builder {
     return static_cast<int>(std::unique(hits.begin(), hits.end()) - hits.begin());
   }
 
-  void split(int sid, std::vector<int>& work) {
+  void split(int sid, std::vector<int>& work, int avoid = -1) {
     if (++refinements_ > max_refinements_)
       throw ProcessingError("simplify_curves: more than " + std::to_string(max_refinements_) +
                             " conflict refinements; the curve network is too tangled");
     Seg s = segs_[sid];
     segs_[sid].alive = false;
     Unit& un = units_[s.unit];
-    const int k = refinement_point(s);
+    const int k = refinement_point(s, avoid);
     un.keep[k] = 1;
     int s2 = add_seg(s.unit, k, s.b);
     int s1 = add_seg(s.unit, s.a, k);

@@ -32,11 +32,12 @@ struct TriangulateOptions {
   double fidelity_factor = 3.0;
   int max_fidelity_rounds = 6;       //!< rounds of the fidelity pass; >= 0
   //! Quality pass: a face whose smallest 3D angle is below this (degrees) gets a Steiner point
-  //! inside it when an M1 vertex lies there; in [0, 30).
+  //! inside it (an M1 vertex there) when one repairs it: the faces the point creates neither
+  //! fold nor stay below this angle (else the point is removed again); in [0, 30).
   double min_angle_deg = 2.0;
   //! A face folds when its 3D normal is more than this angle (degrees) away from the input
   //! normal over its footprint (area-weighted normal of the M1 faces whose uv centroid lies in
-  //! the face); it then gets a Steiner point inside it; in (0, 180].
+  //! the face); it then gets a Steiner point inside it, under the same repair test; in (0, 180].
   double fold_angle_deg = 90.0;
   int max_quality_rounds = 8;        //!< rounds of the quality pass; >= 0
   void validate() const;             //!< throws InvalidOptions naming the field, value and rule
