@@ -417,8 +417,15 @@ std::vector<Vec2> flatten_fixed_border(const CutMesh& cut, ParamMethod method) {
 
   Eigen::MatrixXd x;
   if (symmetric) {
+    // CHOLMOD's default ordering (AMD; METIS only when AMD's fill is very poor). Forcing METIS
+    // measured slower even at 1.2M faces: 4.4 s to order + 3.8 s to factor vs AMD's 1.0 + 4.7 s.
     Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> llt;
-    llt.compute(a);
+    llt.cholmod().print = 0;  // failures are reported below, not printed by CHOLMOD
+    llt.analyzePattern(a);
+    if (llt.cholmod().status < CHOLMOD_OK)
+      throw SolverFailure("parameterize: " + name + ": CHOLMOD analysis failed (status " +
+                          std::to_string(llt.cholmod().status) + ")");
+    llt.factorize(a);
     if (llt.info() != Eigen::Success)
       throw SolverFailure("parameterize: " + name +
                           ": CHOLMOD factorisation failed (the interior system is not positive "
