@@ -124,8 +124,9 @@ TEST(ConvertTool, DefaultDomainIsTheDecomposition) {
 }
 
 TEST(ConvertTool, DecompositionFailureExitsWith4AndWritesNothing) {
-  // Two separate spheres: the decomposition takes one connected component; the conversion
-  // stops with exit 4 (no silent fallback to --domain simplify, which does work).
+  // Two separate spheres decomposed from an 8-pixel shape image: the curves cannot be simplified
+  // without crossings, so the conversion stops with exit 4 (no silent fallback to --domain
+  // simplify, which does work). (At the default image size the spheres decompose now.)
   fs::path d = temp_dir("two");
   fs::path in = d / "two.off", out = d / "two.smr";
   semireg::domain::TriMesh m = semireg::test::icosphere(3);
@@ -134,7 +135,7 @@ TEST(ConvertTool, DecompositionFailureExitsWith4AndWritesNothing) {
   for (auto p : other.positions) m.positions.push_back(p + semireg::domain::Vec3(3, 0, 0));
   for (auto f : other.faces) m.faces.push_back({f[0] + nv, f[1] + nv, f[2] + nv});
   semireg::domain::write_mesh(m, in.string());
-  EXPECT_EQ(run("convert '" + in.string() + "' -o '" + out.string() + "' --levels 2"), 4);
+  EXPECT_EQ(run("convert '" + in.string() + "' -o '" + out.string() + "' --levels 2 --image-size 8"), 4);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(run("convert '" + in.string() + "' -o '" + out.string() +
                 "' --levels 2 --domain simplify --base-faces 100"),
