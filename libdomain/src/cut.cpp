@@ -301,9 +301,12 @@ std::string CutReport::brief() const {
   return s.str();
 }
 
-CutMesh cut_along_edges(const TriMesh& component, const std::vector<std::array<int, 2>>& cut_edges) {
+namespace {
+
+// cut_along_edges with the input's connectivity already built (cut_to_disk has it).
+CutMesh cut_along_edges(const TriMesh& component, const Connectivity& conn,
+                        const std::vector<std::array<int, 2>>& cut_edges) {
   const TriMesh& m = component;
-  const Connectivity conn = build_connectivity(m, "cut");
   // The cut graph: undirected interior edges (real boundary edges are already "cut"), as
   // per-vertex neighbour lists (empty for almost every vertex).
   const int nv = m.num_vertices();
@@ -474,6 +477,12 @@ CutMesh cut_along_edges(const TriMesh& component, const std::vector<std::array<i
   return out;
 }
 
+}  // namespace
+
+CutMesh cut_along_edges(const TriMesh& component, const std::vector<std::array<int, 2>>& cut_edges) {
+  return cut_along_edges(component, build_connectivity(component, "cut"), cut_edges);
+}
+
 CutMesh cut_to_disk(const TriMesh& component, const CutOptions& options, CutReport* report) {
   options.validate();
   const Timer timer;
@@ -546,7 +555,7 @@ CutMesh cut_to_disk(const TriMesh& component, const CutOptions& options, CutRepo
       }
     }
   }
-  CutMesh out = cut_along_edges(m, cut_edges);
+  CutMesh out = cut_along_edges(m, conn, cut_edges);
   rep.num_cut_edges = static_cast<int>(cut_edges.size());
   rep.num_seams = static_cast<int>(out.seams.size());
   rep.num_cut_vertices = out.mesh.num_vertices();
