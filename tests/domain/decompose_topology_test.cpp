@@ -29,8 +29,11 @@ void expect_same_topology(const TriMesh& input, const BaseMesh& base) {
   ASSERT_EQ(base.face_uv.size(), base.mesh.faces.size());
   ASSERT_EQ(base.face_region.size(), base.mesh.faces.size());
   ASSERT_EQ(base.input_vertex.size(), base.mesh.positions.size());
-  for (size_t v = 0; v < base.input_vertex.size(); ++v)
-    if (base.input_vertex[v] >= 0) EXPECT_EQ(base.mesh.positions[v], input.positions[base.input_vertex[v]]);
+  for (size_t v = 0; v < base.input_vertex.size(); ++v) {
+    if (base.input_vertex[v] >= 0) {
+      EXPECT_EQ(base.mesh.positions[v], input.positions[base.input_vertex[v]]);
+    }
+  }
 }
 
 // Every base face's parametric triangle maps back (p^-1) into the input component it came from.
@@ -163,7 +166,9 @@ TEST(DecomposeTopology, cut_augmentation_never_raises_the_stretch) {
   expect_same_topology(input, base);
   EXPECT_LE(rep.param.stretch_l2, rep.stretch_before_augmentation);
   EXPECT_LE(rep.num_cut_augmentations, 4);
-  if (rep.num_cut_augmentations > 0) EXPECT_LT(rep.param.stretch_l2, rep.stretch_before_augmentation);
+  if (rep.num_cut_augmentations > 0) {
+    EXPECT_LT(rep.param.stretch_l2, rep.stretch_before_augmentation);
+  }
 }
 
 TEST(DecomposeTopology, bad_min_component_faces_is_rejected) {
