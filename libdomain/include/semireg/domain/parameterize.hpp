@@ -89,7 +89,7 @@ struct ParameterizeReport {
 //! convex border) and warn.
 //! \pre `cut` is a topological disk (check_cut_mesh passes).
 //! \throw InvalidOptions for bad options; InvalidInput if `cut` is not a disk;
-//!        SolverFailure if CGAL fails or no bijective map was found.
+//!        SolverFailure if a solve (CHOLMOD, SparseLU, CGAL) fails or no bijective map was found.
 Parameterization parameterize(const CutMesh& cut, const ParameterizeOptions& options = {},
                               ParameterizeReport* report = nullptr);
 
