@@ -288,11 +288,21 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
   std::vector<int> assign(points.size(), -1);
   const int np = static_cast<int>(points.size());
   // Lloyd iterations with Hamerly's bounds (exactly the same assignments as the brute-force
-  // Voronoi partition, but late iterations skip almost every pixel): upper[i] bounds the
-  // distance to the assigned centre, lower[i] the distance to every other centre.
+  // Voronoi partition, but late iterations skip almost every pixel): upper bounds the distance
+  // to the assigned centre, lower the distance to every other centre. The bounds are stored
+  // relative to per-cluster cumulative moves, so a pixel's bounds are current without touching
+  // it: upper = ub[i] + cum_up[a], lower = lb[i] - cum_low[a] (cum_up[c] sums moved[c],
+  // cum_low[c] the shrink of the other-centre bound, max1 or max2). Pixel-level skipping on top:
+  // at a visit, margin = max(half_gap[a], lower) - upper; per iteration upper grows and both
+  // half_gap and lower shrink by at most max1, so while the summed 2 * max1 since the visit
+  // stays below the margin the Hamerly test passes without being evaluated and the pixel is not
+  // read at all (only its threshold `wake`, compared with the running drift sum).
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> upper(np, inf), lower(np, 0.0);
-  std::vector<double> half_gap(kc, inf), moved(kc, 0.0);
+  std::vector<double> ub(np, inf), lb(np, 0.0), wake(np, -inf);
+  std::vector<double> half_gap(kc, inf), moved(kc, 0.0), cum_up(kc, 0.0), cum_low(kc, 0.0);
+  double drift = 0.0;  // sum over iterations of 2 * max1
+  // Slack against rounding in the bounds (distances are O(1): points are unit normals).
+  constexpr double kWakeSlack = 1e-10;
   const int block = 4096;
   const int nblocks = (np + block - 1) / block;
   struct Change {
@@ -313,14 +323,23 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
     }
     tbb::parallel_for(0, nblocks, [&](int b) {
       changes[b].clear();
-      for (int i = b * block; i < std::min(np, (b + 1) * block); ++i) {
-        if (!first) {  // bounds follow the centres' last moves, then the Hamerly tests
-          upper[i] += moved[assign[i]];
-          lower[i] -= assign[i] == far ? max2 : max1;
-          const double m = std::max(half_gap[assign[i]], lower[i]);
-          if (upper[i] <= m) continue;
-          upper[i] = (points[i] - centers[assign[i]]).norm();
-          if (upper[i] <= m) continue;
+      const int end = std::min(np, (b + 1) * block);
+      for (int i = b * block; i < end; ++i) {
+        if (wake[i] > drift) continue;  // margin at the last visit exceeds the drift since
+        double upper, lower, m;
+        int a = assign[i];
+        if (!first) {  // bounds follow the centres' moves, then the Hamerly tests
+          upper = ub[i] + cum_up[a];
+          lower = lb[i] - cum_low[a];
+          m = std::max(half_gap[a], lower);
+          if (upper > m) {
+            upper = (points[i] - centers[a]).norm();
+            ub[i] = upper - cum_up[a];
+          }
+          if (upper <= m) {
+            wake[i] = m - upper + drift - kWakeSlack;
+            continue;
+          }
         }
         int best = 0;
         double d1 = (points[i] - centers[0]).squaredNorm(), d2 = inf;
@@ -334,12 +353,16 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
             d2 = d;
           }
         }
-        if (assign[i] != best) {
-          changes[b].push_back({i, assign[i], best});
+        if (a != best) {
+          changes[b].push_back({i, a, best});
           assign[i] = best;
         }
-        upper[i] = std::sqrt(d1);
-        lower[i] = std::sqrt(d2);
+        upper = std::sqrt(d1);
+        lower = std::sqrt(d2);
+        ub[i] = upper - cum_up[best];
+        lb[i] = lower + cum_low[best];
+        m = std::max(half_gap[best], lower);
+        wake[i] = m - upper + drift - kWakeSlack;
       }
     });
     size_t changed = 0;
@@ -372,6 +395,11 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
         max2 = moved[c];
       }
     }
+    for (int c = 0; c < kc; ++c) {
+      cum_up[c] += moved[c];
+      cum_low[c] += c == far ? max2 : max1;
+    }
+    drift += 2.0 * max1;
   }
   if (!rep.converged) {
     // the last iteration moved pixels: one more assignment pass was not run, but `assign` is
