@@ -13,20 +13,21 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 echo "== bunny00.off stage times, median of $runs (seconds)"
-i=0
-while [ $i -lt "$runs" ]; do
-  "$tool" -q decompose "$meshes/bunny00.off" -o "$tmp/b.obj" --report "$tmp/r$i.json"
-  i=$((i + 1))
-done
-python3 - "$tmp" "$runs" <<'PY'
-import json, statistics, sys
-tmp, runs = sys.argv[1], int(sys.argv[2])
+python3 - "$tmp" "$runs" "$tool" "$meshes/bunny00.off" <<'PY'
+import json, statistics, subprocess, sys, time
+tmp, runs, tool, mesh = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4]
+walls = []
+for i in range(runs):  # wall time of the whole command: process start, read, decompose, write
+    t = time.perf_counter()
+    subprocess.run([tool, "-q", "decompose", mesh, "-o", f"{tmp}/b.obj", "--report", f"{tmp}/r{i}.json"], check=True)
+    walls.append(time.perf_counter() - t)
 reps = [json.load(open(f"{tmp}/r{i}.json")) for i in range(runs)]
 stages = list(reps[0]["stages"].keys())
 for s in stages:
     print(f"{s:16s} {statistics.median(r['stages'][s]['seconds'] for r in reps):.3f}")
 print(f"{'decompose':16s} {statistics.median(r['seconds'] for r in reps):.3f}")
 print(f"{'tool (w/ load)':16s} {statistics.median(r['tool_seconds'] for r in reps):.3f}")
+print(f"{'command wall':16s} {statistics.median(walls):.3f}  (runs: {' '.join(f'{w:.2f}' for w in walls)})")
 print(f"base faces       {reps[0]['base']['num_faces']}")
 PY
 
