@@ -287,84 +287,102 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
       kc == 14 ? cube_directions() : kmeanspp_seeds(points, kc, options.seed);
   std::vector<int> assign(points.size(), -1);
   const int np = static_cast<int>(points.size());
-  // Lloyd iterations with Hamerly's bounds (exactly the same assignments as the brute-force
-  // Voronoi partition, but late iterations skip almost every pixel): upper bounds the distance
-  // to the assigned centre, lower the distance to every other centre. The bounds are stored
-  // relative to per-cluster cumulative moves, so a pixel's bounds are current without touching
-  // it: upper = ub[i] + cum_up[a], lower = lb[i] - cum_low[a] (cum_up[c] sums moved[c],
-  // cum_low[c] the shrink of the other-centre bound, max1 or max2). Pixel-level skipping on top:
-  // at a visit, margin = max(half_gap[a], lower) - upper; per iteration upper grows and both
-  // half_gap and lower shrink by at most max1, so while the summed 2 * max1 since the visit
-  // stays below the margin the Hamerly test passes without being evaluated and the pixel is not
-  // read at all (only its threshold `wake`, compared with the running drift sum).
+  // Lloyd iterations, with the pixels that provably keep their centre skipped (exactly the
+  // same assignments as the brute-force Voronoi partition of every iteration). A full search
+  // gives the distances d1 <= d2 <= d3 to the nearest centre a, the second nearest s and the
+  // third nearest. Since then the distance to a has grown by at most up[a], the one to s shrunk
+  // by at most up[s], every other one by at most ex[a, s] (up[c]: summed moves of centre c;
+  // ex[a, s]: summed largest move among the centres other than a and s, per iteration). So
+  // while d2 - d1 > up[a] + up[s] and d3 - d1 > up[a] + ex[a, s] (both since the search) a is
+  // still strictly nearest and the pixel is not searched: the gates g2, g3 hold these margins
+  // plus the counters at the search, compared with the running counters e2, e3 of its (a, s).
+  // Unlike Hamerly's bounds, a pixel whose gate opens is searched in full, which re-tightens
+  // all its margins (loosened bounds otherwise keep late iterations visiting most pixels).
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> ub(np, inf), lb(np, 0.0), wake(np, -inf);
-  std::vector<double> half_gap(kc, inf), moved(kc, 0.0), cum_up(kc, 0.0), cum_low(kc, 0.0);
-  double drift = 0.0;  // sum over iterations of 2 * max1
-  // Slack against rounding in the bounds (distances are O(1): points are unit normals).
-  constexpr double kWakeSlack = 1e-10;
+  const int kk = kc * kc;
+  std::vector<double> g2(np, -inf), g3(np, -inf);
+  std::vector<int> pair(np, 0);  // a * kc + s of the last search
+  std::vector<double> moved(kc, 0.0), up(kc, 0.0), ex(kk, 0.0);
+  std::vector<double> e2(kk, 0.0), e3(kk, 0.0);  // up[a] + up[s], up[a] + ex[a, s]
+  // Slack against rounding in the margins (distances are O(1): points are unit normals).
+  constexpr double kGateSlack = 1e-10;
+  constexpr long kParallelPixels = 32768;  // fewer pixels to check: scan in this thread
   const int block = 4096;
   const int nblocks = (np + block - 1) / block;
+  const int gate = 16;  // pixels per gate block (divides block)
+  const int ngates = (np + gate - 1) / gate;
+  // Coarse gates: every margin above shrinks by at most the sum of the two largest moves per
+  // iteration; drift sums that, wake[i] is a pixel's remaining margin plus drift at its last
+  // check, gate_wake the minimum over a gate block: a gate block above drift is not read.
+  std::vector<double> wake(np, -inf), gate_wake(ngates, -inf);
+  double drift = 0.0;
   struct Change {
     int pixel, from, to;
   };
   std::vector<std::vector<Change>> changes(nblocks);
   std::vector<Vec3> sum(kc, Vec3::Zero());
   std::vector<int> count(kc, 0);
-  int far = -1;  // the centre that moved most, and the two largest moves
-  double max1 = 0.0, max2 = 0.0;
   for (rep.iterations = 0; rep.iterations < options.max_iterations;) {
-    const bool first = rep.iterations == 0;
     ++rep.iterations;
-    for (int c = 0; c < kc; ++c) {
-      half_gap[c] = inf;
-      for (int o = 0; o < kc; ++o)
-        if (o != c) half_gap[c] = std::min(half_gap[c], 0.5 * (centers[c] - centers[o]).norm());
-    }
-    tbb::parallel_for(0, nblocks, [&](int b) {
+    auto scan = [&](int b) {
       changes[b].clear();
-      const int end = std::min(np, (b + 1) * block);
-      for (int i = b * block; i < end; ++i) {
-        if (wake[i] > drift) continue;  // margin at the last visit exceeds the drift since
-        double upper, lower, m;
-        int a = assign[i];
-        if (!first) {  // bounds follow the centres' moves, then the Hamerly tests
-          upper = ub[i] + cum_up[a];
-          lower = lb[i] - cum_low[a];
-          m = std::max(half_gap[a], lower);
-          if (upper > m) {
-            upper = (points[i] - centers[a]).norm();
-            ub[i] = upper - cum_up[a];
-          }
-          if (upper <= m) {
-            wake[i] = m - upper + drift - kWakeSlack;
+      const int gend = std::min(ngates, (b + 1) * (block / gate));
+      for (int gb = b * (block / gate); gb < gend; ++gb) {
+        if (gate_wake[gb] > drift) continue;  // no pixel of the gate block can need a search
+        double next_wake = inf;
+        const int end = std::min(np, (gb + 1) * gate);
+        for (int i = gb * gate; i < end; ++i) {
+          if (wake[i] > drift) {
+            next_wake = std::min(next_wake, wake[i]);
             continue;
           }
-        }
-        int best = 0;
-        double d1 = (points[i] - centers[0]).squaredNorm(), d2 = inf;
-        for (int c = 1; c < kc; ++c) {
-          double d = (points[i] - centers[c]).squaredNorm();
-          if (d < d1) {
-            d2 = d1;
-            d1 = d;
-            best = c;
-          } else if (d < d2) {
-            d2 = d;
+          const int p = pair[i];
+          if (g2[i] > e2[p] && g3[i] > e3[p]) {  // still strictly nearest
+            wake[i] = std::min(g2[i] - e2[p], g3[i] - e3[p]) + drift;
+            next_wake = std::min(next_wake, wake[i]);
+            continue;
           }
+          int best = 0, second = 0;
+          double d1 = (points[i] - centers[0]).squaredNorm(), d2 = inf, d3 = inf;
+          for (int c = 1; c < kc; ++c) {
+            double d = (points[i] - centers[c]).squaredNorm();
+            if (d < d1) {
+              d3 = d2;
+              d2 = d1;
+              second = best;
+              d1 = d;
+              best = c;
+            } else if (d < d2) {
+              d3 = d2;
+              d2 = d;
+              second = c;
+            } else if (d < d3) {
+              d3 = d;
+            }
+          }
+          if (assign[i] != best) {
+            changes[b].push_back({i, assign[i], best});
+            assign[i] = best;
+          }
+          const int q = best * kc + second;
+          pair[i] = q;
+          const double r1 = std::sqrt(d1);
+          g2[i] = std::sqrt(d2) - r1 + e2[q] - kGateSlack;
+          g3[i] = std::sqrt(d3) - r1 + e3[q] - kGateSlack;
+          wake[i] = std::min(g2[i] - e2[q], g3[i] - e3[q]) + drift;
+          next_wake = std::min(next_wake, wake[i]);
         }
-        if (a != best) {
-          changes[b].push_back({i, a, best});
-          assign[i] = best;
-        }
-        upper = std::sqrt(d1);
-        lower = std::sqrt(d2);
-        ub[i] = upper - cum_up[best];
-        lb[i] = lower + cum_low[best];
-        m = std::max(half_gap[best], lower);
-        wake[i] = m - upper + drift - kWakeSlack;
+        gate_wake[gb] = next_wake;
       }
-    });
+    };
+    // Late iterations read a few gate blocks: waking the worker threads would cost more (and
+    // on a loaded machine much more) than the scan. Same result either way.
+    const long awake = std::count_if(gate_wake.begin(), gate_wake.end(),
+                                     [&](double wk) { return !(wk > drift); });
+    if (awake * gate < kParallelPixels)
+      for (int b = 0; b < nblocks; ++b) scan(b);
+    else
+      tbb::parallel_for(0, nblocks, scan);
     size_t changed = 0;
     for (const auto& ch : changes) changed += ch.size();
     if (changed == 0) {
@@ -381,25 +399,27 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
         sum[c.to] += points[c.pixel];
         ++count[c.to];
       }
-    far = -1;
-    max1 = max2 = 0.0;
+    int top[3] = {-1, -1, -1};  // the three largest moves, largest first
     for (int c = 0; c < kc; ++c) {
       Vec3 next = count[c] > 0 ? Vec3(sum[c] / count[c]) : centers[c];  // empty: keep
       moved[c] = (next - centers[c]).norm();
       centers[c] = next;
-      if (moved[c] > max1) {
-        max2 = max1;
-        max1 = moved[c];
-        far = c;
-      } else if (moved[c] > max2) {
-        max2 = moved[c];
+      up[c] += moved[c];
+      for (int t = 0, c2 = c; t < 3 && c2 >= 0; ++t)
+        if (top[t] < 0 || moved[c2] > moved[top[t]]) std::swap(c2, top[t]);
+    }
+    for (int a = 0; a < kc; ++a)
+      for (int s = 0; s < kc; ++s) {
+        const int q = a * kc + s;
+        for (int t : top)
+          if (t >= 0 && t != a && t != s) {
+            ex[q] += moved[t];
+            break;
+          }
+        e2[q] = up[a] + up[s];
+        e3[q] = up[a] + ex[q];
       }
-    }
-    for (int c = 0; c < kc; ++c) {
-      cum_up[c] += moved[c];
-      cum_low[c] += c == far ? max2 : max1;
-    }
-    drift += 2.0 * max1;
+    drift += (top[0] >= 0 ? moved[top[0]] : 0.0) + (top[1] >= 0 ? moved[top[1]] : 0.0);
   }
   if (!rep.converged) {
     // the last iteration moved pixels: one more assignment pass was not run, but `assign` is

@@ -121,6 +121,95 @@ TEST(Quantize, IteratesUntilNoPixelChanges) {
   EXPECT_FALSE(rep.warnings.empty());
 }
 
+// Plain Lloyd as the paper states it: every pixel to its nearest centre (lowest index on a
+// tie), centres the means of their pixels (sums updated by the moved pixels in pixel order, an
+// empty cluster keeps its centre), until no pixel changes or the cap.
+struct LloydResult {
+  std::vector<int> assign;
+  std::vector<Vec3> centers;
+  int iterations = 0;
+  bool converged = false;
+};
+LloydResult brute_force_lloyd(const std::vector<Vec3>& points, std::vector<Vec3> centers,
+                              int max_iterations) {
+  const int k = static_cast<int>(centers.size());
+  LloydResult r;
+  r.assign.assign(points.size(), -1);
+  std::vector<Vec3> sum(k, Vec3::Zero());
+  std::vector<int> count(k, 0);
+  while (r.iterations < max_iterations) {
+    ++r.iterations;
+    bool changed = false;
+    for (size_t i = 0; i < points.size(); ++i) {
+      int best = 0;
+      double d1 = (points[i] - centers[0]).squaredNorm();
+      for (int c = 1; c < k; ++c) {
+        double d = (points[i] - centers[c]).squaredNorm();
+        if (d < d1) {
+          d1 = d;
+          best = c;
+        }
+      }
+      if (best == r.assign[i]) continue;
+      changed = true;
+      if (r.assign[i] >= 0) {
+        sum[r.assign[i]] -= points[i];
+        --count[r.assign[i]];
+      }
+      sum[best] += points[i];
+      ++count[best];
+      r.assign[i] = best;
+    }
+    if (!changed) {
+      r.converged = true;
+      break;
+    }
+    for (int c = 0; c < k; ++c)
+      if (count[c] > 0) centers[c] = sum[c] / count[c];
+  }
+  r.centers = centers;
+  return r;
+}
+
+// The K-means skips pixels that provably keep their centre; the assignments must still be those
+// of brute-force Lloyd after every iteration. A smooth field whose clusters drift slowly over
+// many iterations, each cap from 1 to convergence compared with the reference.
+TEST(Quantize, KMeansMatchesBruteForceLloydEveryIteration) {
+  GridDomain g = make_grid(8, flat);
+  auto im = rasterize(g, 96, [](const Vec2& p) {
+    double a = 2.6 * p.x() + 0.4 * std::sin(7 * p.y()), b = 1.9 * p.y() - 0.8;
+    return Vec3(std::cos(a) * std::cos(b), std::sin(a) * std::cos(b), std::sin(b));
+  });
+  std::vector<Vec3> points;  // blur_sigma_px = 0: the unit normals of the valid pixels
+  std::vector<int> pixel;
+  for (size_t i = 0; i < im.face.size(); ++i)
+    if (im.face[i] >= 0) {
+      Vec3 v(im.values[i][0], im.values[i][1], im.values[i][2]);
+      points.push_back(v / v.norm());
+      pixel.push_back(static_cast<int>(i));
+    }
+  QuantizeOptions o;
+  o.blur_sigma_px = 0.0;
+  o.min_region_area_fraction = 0.0;
+  LloydResult full = brute_force_lloyd(points, domain::cube_directions(), o.max_iterations);
+  ASSERT_TRUE(full.converged);
+  ASSERT_GT(full.iterations, 20);  // a slow drift, not a one-step partition
+  for (int cap = 1; cap <= full.iterations; ++cap) {
+    SCOPED_TRACE(cap);
+    LloydResult ref = brute_force_lloyd(points, domain::cube_directions(), cap);
+    o.max_iterations = cap;
+    QuantizeReport rep;
+    RegionMap r = domain::quantize(im, g.cut, g.uv, o, &rep);
+    EXPECT_EQ(rep.iterations, ref.iterations);
+    EXPECT_EQ(rep.converged, ref.converged);
+    int mismatches = 0;
+    for (size_t k = 0; k < points.size(); ++k) mismatches += r.cluster[pixel[k]] != ref.assign[k];
+    EXPECT_EQ(mismatches, 0);
+    ASSERT_EQ(r.cluster_centers.size(), ref.centers.size());
+    for (size_t c = 0; c < ref.centers.size(); ++c) EXPECT_EQ(r.cluster_centers[c], ref.centers[c]);
+  }
+}
+
 // Two blobs of equal pixel size: one where the parameterization compresses the surface 20x
 // (large in 3D), one where it does not (small in 3D). Only the second is merged away.
 TEST(Quantize, MergesSmallRegionsBy3DArea) {
