@@ -214,19 +214,28 @@ std::vector<int> cgal_border_walk(const std::vector<int>& boundary) {
   return walk;
 }
 
+// The 3D lengths of the border edges walk[e] -> walk[e + 1] and their sum (CGAL's order).
+std::vector<double> border_lengths(const TriMesh& m, const std::vector<int>& walk,
+                                   const std::string& name, double* total) {
+  const int n = static_cast<int>(walk.size());
+  std::vector<double> len(n);
+  *total = 0.0;
+  for (int e = 0; e < n; ++e) {
+    len[e] = distance3(m.positions[walk[e]], m.positions[walk[(e + 1) % n]]);
+    *total += len[e];
+  }
+  if (!(*total > 0) || !std::isfinite(*total))
+    throw SolverFailure("parameterize: " + name + ": the border has no length");
+  return len;
+}
+
 // Circular_border_arc_length_parameterizer_3: the circle of radius 1/2 about (1/2, 1/2), walked
 // clockwise from angle 0 at arc length proportional to the 3D border edge lengths.
 void place_on_circle(const TriMesh& m, const std::vector<int>& walk, std::vector<Vec2>& uv,
                      const std::string& name) {
   const int n = static_cast<int>(walk.size());
-  std::vector<double> len(n);
   double total = 0.0;
-  for (int e = 0; e < n; ++e) {
-    len[e] = distance3(m.positions[walk[e]], m.positions[walk[(e + 1) % n]]);
-    total += len[e];
-  }
-  if (!(total > 0) || !std::isfinite(total))
-    throw SolverFailure("parameterize: " + name + ": the border has no length");
+  const std::vector<double> len = border_lengths(m, walk, name, &total);
   const double scale = 2 * kPi / total;
   double at = 0.0;
   for (int e = 0; e < n; ++e) {
@@ -243,14 +252,8 @@ void place_on_circle(const TriMesh& m, const std::vector<int>& walk, std::vector
 void place_on_square(const TriMesh& m, const std::vector<int>& walk, std::vector<Vec2>& uv,
                      const std::string& name) {
   const int n = static_cast<int>(walk.size());
-  std::vector<double> len(n);
   double total = 0.0;
-  for (int e = 0; e < n; ++e) {
-    len[e] = distance3(m.positions[walk[e]], m.positions[walk[(e + 1) % n]]);
-    total += len[e];
-  }
-  if (!(total > 0) || !std::isfinite(total))
-    throw SolverFailure("parameterize: " + name + ": the border has no length");
+  const std::vector<double> len = border_lengths(m, walk, name, &total);
   if (n < 4) throw SolverFailure("parameterize: " + name + ": the border has fewer than 4 vertices");
   std::vector<double> offset(n);
   double at = 0.0;
