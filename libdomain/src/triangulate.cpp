@@ -333,11 +333,7 @@ class Builder {
       n.normalize();
       int best = -1;
       double best_d = 0.0;
-      const Vec2 lo = pa.cwiseMin(pb).cwiseMin(pc), hi = pa.cwiseMax(pb).cwiseMax(pc);
-      vertex_grid_->for_box(lo, hi, [&](int v) {
-        if (vertex_region_[v] == -1 && is_boundary(v)) return;
-        Vec3 w;
-        if (!barycentric(uv_[v], pa, pb, pc, &w) || w.minCoeff() <= 1e-6) return;
+      for_each_inner_m1_vertex(pa, pb, pc, [&](int v) {
         const double d = std::abs((cut_.mesh.positions[v] - a).dot(n));
         if (d > best_d) best_d = d, best = v;
       });
@@ -492,11 +488,7 @@ class Builder {
                                                  const Vec3& a, const Vec3& b, const Vec3& c,
                                                  int limit) const {
     std::vector<std::pair<double, int>> found;
-    Vec2 lo = pa.cwiseMin(pb).cwiseMin(pc), hi = pa.cwiseMax(pb).cwiseMax(pc);
-    vertex_grid_->for_box(lo, hi, [&](int v) {
-      if (vertex_region_[v] == -1 && is_boundary(v)) return;
-      Vec3 w;
-      if (!barycentric(uv_[v], pa, pb, pc, &w) || w.minCoeff() <= 1e-6) return;
+    for_each_inner_m1_vertex(pa, pb, pc, [&](int v) {
       const Vec3& p = cut_.mesh.positions[v];
       found.push_back({std::min({(p - a).norm(), (p - b).norm(), (p - c).norm()}), v});
     });
@@ -683,16 +675,25 @@ class Builder {
                            const Vec3& b, const Vec3& c) const {
     int best = -1;
     double best_d = 0.0;
-    Vec2 lo = pa.cwiseMin(pb).cwiseMin(pc), hi = pa.cwiseMax(pb).cwiseMax(pc);
-    vertex_grid_->for_box(lo, hi, [&](int v) {
-      if (vertex_region_[v] == -1 && is_boundary(v)) return;
-      Vec3 w;
-      if (!barycentric(uv_[v], pa, pb, pc, &w) || w.minCoeff() <= 1e-6) return;
+    for_each_inner_m1_vertex(pa, pb, pc, [&](int v) {
       const Vec3& p = cut_.mesh.positions[v];
       double d = std::min({(p - a).norm(), (p - b).norm(), (p - c).norm()});
       if (d > best_d) best_d = d, best = v;
     });
     return best;
+  }
+
+  // Calls f(v) for every M1 vertex strictly inside uv triangle (pa, pb, pc) that is not on the
+  // domain boundary (the candidates of the Steiner, fidelity and quality passes), in grid order.
+  template <typename F>
+  void for_each_inner_m1_vertex(const Vec2& pa, const Vec2& pb, const Vec2& pc, F&& f) const {
+    const Vec2 lo = pa.cwiseMin(pb).cwiseMin(pc), hi = pa.cwiseMax(pb).cwiseMax(pc);
+    vertex_grid_->for_box(lo, hi, [&](int v) {
+      if (vertex_region_[v] == -1 && is_boundary(v)) return;
+      Vec3 w;
+      if (!barycentric(uv_[v], pa, pb, pc, &w) || w.minCoeff() <= 1e-6) return;
+      f(v);
+    });
   }
 
   bool is_boundary(int v) const {
