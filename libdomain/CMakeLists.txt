@@ -44,6 +44,7 @@ target_sources(semireg_domain PRIVATE
   src/components.cpp
   src/abf.cpp
   src/decompose_project.cpp
+  src/zoom_lens.cpp  # §5 layered parameterization
 )
 
 target_include_directories(semireg_domain PUBLIC

@@ -30,6 +30,7 @@ void DecomposeOptions::validate() const {
   param.validate();
   image.validate();
   quantize.validate();
+  zoom.validate();
   curves.validate();
   simplify.validate();
   triangulate.validate();
@@ -88,6 +89,21 @@ std::string DecomposeReport::to_json() const {
                                 {"num_quality_steiner", triangulate.num_quality_steiner},
                                 {"min_angle_deg", triangulate.min_angle_deg}};
   j["stages"]["base_mesh"] = {{"seconds", base.seconds}, {"brief", base.brief()}};
+  {
+    json lenses = json::array();
+    for (const ZoomLensInfo& l : zoom.lenses)
+      lenses.push_back({{"num_faces", l.num_faces}, {"area_fraction", l.area_fraction},
+                        {"uv_area_fraction", l.uv_area_fraction}, {"compression", l.compression},
+                        {"num_loop_vertices", l.num_loop_vertices}, {"num_regions", l.num_regions},
+                        {"num_lens_curves", l.num_lens_curves},
+                        {"num_global_curves_attached", l.num_global_curves_attached},
+                        {"num_loop_curves", l.num_loop_curves}, {"param", l.param_brief}});
+    j["stages"]["zoom_lens"] = {{"seconds", zoom.seconds}, {"brief", zoom.brief()},
+                                {"applied", zoom_applied}, {"median_ratio", zoom.median_ratio},
+                                {"max_compression", zoom.max_compression},
+                                {"num_masked_pixels", zoom.num_masked_pixels},
+                                {"lenses", lenses}};
+  }
   j["base"] = {{"num_vertices", base.num_vertices}, {"num_faces", base.num_faces},
                {"euler_characteristic", base.euler_characteristic},
                {"num_boundary_loops", base.num_boundary_loops},
@@ -124,7 +140,14 @@ std::vector<CurveToSimplify> curves_to_simplify(const CurveNetwork& net, const C
     s.region_left = e.regions[0];
     s.region_right = e.regions[1];
     s.seam = e.seam;
-    if (e.kind == CurveKind::RegionBoundary) {
+    if (e.kind == CurveKind::RegionBoundary && !e.cut_vertices.empty()) {
+      // A zoom-lens loop piece: every point is an M1 vertex (exact 3D, shared by key).
+      s.kind = SimplifyCurveKind::Region;
+      if (e.cut_vertices.size() != e.uv.size())
+        throw ProcessingError("decompose: lens curve " + std::to_string(c) + " has a broken vertex chain");
+      s.cut_vertex = e.cut_vertices;
+      for (int v : e.cut_vertices) s.position.push_back(cut.mesh.positions.at(v));
+    } else if (e.kind == CurveKind::RegionBoundary) {
       s.kind = SimplifyCurveKind::Region;
       s.cut_vertex.assign(e.uv.size(), -1);
       for (const Vec2& p : e.uv) s.position.push_back(inverse.locate(p).position);
@@ -285,23 +308,65 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
       return InputPoint{input_face.at(static_cast<size_t>(s.face)), s.bary, s.position, s.on_boundary_map};
     };
   }
-  dump_file("curves.png", [&](const std::string& p) { write_curves_png(p, regions, image, network); });
+
+  // §5 zoom lens: the severely compressed parts decomposed on their own, curves merged.
+  ZoomLensResult zoom;
+  if (options.zoom.compression > 0.0) {
+    progress("decompose", "zoom lens");
+    zoom = apply_zoom_lens(cut, param, image, regions, options.zoom, options.param, options.image,
+                           options.quantize, options.curves, &rep.zoom);
+    warn("zoom_lens", rep.zoom.warnings);
+    progress("zoom_lens", rep.zoom.brief());
+    if (!zoom.log_compression.empty()) {
+      dump_file("stretch.png", [&](const std::string& p) { write_stretch_png(p, image, zoom); });
+      dump_file("zoom_mask.png", [&](const std::string& p) { write_zoom_mask_png(p, image, zoom); });
+    }
+    for (size_t k = 0; k < zoom.lenses.size(); ++k) {
+      const auto& lens = zoom.lenses[k];
+      const std::string stem = "lens_" + std::to_string(k);
+      dump_file(stem + "_shape.png", [&](const std::string& p) { write_shape_panel(p, lens.image); });
+      dump_file(stem + "_regions.png", [&](const std::string& p) { write_regions_png(p, lens.regions); });
+      dump_file(stem + "_curves.png", [&](const std::string& p) {
+        write_curves_png(p, lens.regions, lens.image, lens.network);
+      });
+      dump_file(stem + ".obj", [&](const std::string& p) { write_mesh(lens.mesh, p); });
+    }
+  }
+  const RegionMap& used_regions = zoom.applied ? zoom.regions : regions;
+  const CurveNetwork& used_network = zoom.applied ? zoom.network : network;
+  dump_file("curves.png", [&](const std::string& p) { write_curves_png(p, used_regions, image, used_network); });
   dump_file("wireframe.obj", [&](const std::string& p) {
-    write_wireframe_obj(p, network, cut, [&](const Vec2& uv) { return inverse.locate(uv).position; });
+    write_wireframe_obj(p, used_network, cut, [&](const Vec2& uv) { return inverse.locate(uv).position; });
   });
 
-  progress("decompose", "simplify curves");
   const double diag = bbox_diagonal(input);
-  SimplifiedNetwork simplified = simplify_curves(curves_to_simplify(network, cut, inverse), cut, diag,
-                                                 options.simplify, &rep.simplify);
+  auto simplify_and_triangulate = [&](const CurveNetwork& net, const RegionMap& reg) {
+    progress("decompose", "simplify curves");
+    SimplifiedNetwork simplified = simplify_curves(curves_to_simplify(net, cut, inverse), cut, diag,
+                                                   options.simplify, &rep.simplify);
+    progress("simplify_curves", rep.simplify.brief());
+    progress("decompose", "triangulate");
+    PlanarTriangulation t = triangulate(simplified, cut, param.uv, reg.face_region,
+                                        reg.num_regions, options.triangulate, &rep.triangulate);
+    progress("triangulate", rep.triangulate.brief());
+    return t;
+  };
+  PlanarTriangulation tri;
+  if (zoom.applied) {
+    try {
+      tri = simplify_and_triangulate(zoom.network, zoom.regions);
+      rep.zoom_applied = true;
+    } catch (const ProcessingError& e) {
+      // The merged curves could not be simplified or triangulated (e.g. a lens curve crossing
+      // the loop after mapping): the base is still built, without the lens, and says so.
+      rep.warnings.push_back(std::string("zoom_lens: not applied, the merged curves failed: ") + e.what());
+      tri = simplify_and_triangulate(network, regions);
+    }
+  } else {
+    tri = simplify_and_triangulate(network, regions);
+  }
   warn("simplify_curves", rep.simplify.warnings);
-  progress("simplify_curves", rep.simplify.brief());
-
-  progress("decompose", "triangulate");
-  PlanarTriangulation tri = triangulate(simplified, cut, param.uv, regions.face_region,
-                                        regions.num_regions, options.triangulate, &rep.triangulate);
   warn("triangulate", rep.triangulate.warnings);
-  progress("triangulate", rep.triangulate.brief());
   dump_file("triangulation.png", [&](const std::string& p) { write_triangulation_png(p, tri); });
 
   progress("decompose", "base mesh");

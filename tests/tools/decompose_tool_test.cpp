@@ -37,7 +37,8 @@ TEST(DecomposeTool, WritesTheBaseTheDumpsAndAReport) {
   EXPECT_EQ(t.euler_characteristic, in.euler_characteristic);
   EXPECT_EQ(t.num_boundary_loops, in.num_boundary_loops);
   for (const char* name : {"param.png", "shape.png", "quantized.png", "regions.png", "curves.png",
-                           "triangulation.png", "base.obj", "wireframe.obj", "partition.ply"}) {
+                           "triangulation.png", "base.obj", "wireframe.obj", "partition.ply",
+                           "stretch.png", "zoom_mask.png"}) {
     const fs::path p = fs::path(dump) / name;
     EXPECT_TRUE(fs::exists(p)) << name;
     if (fs::exists(p)) {
@@ -48,9 +49,10 @@ TEST(DecomposeTool, WritesTheBaseTheDumpsAndAReport) {
   EXPECT_EQ(j.at("base").at("num_faces").get<int>(), b.num_faces());
   EXPECT_EQ(j.at("options").at("clusters").get<int>(), 6);
   for (const char* stage : {"cut", "parameterize", "shape_image", "quantize", "edge_curves",
-                            "simplify_curves", "triangulate", "base_mesh"})
+                            "simplify_curves", "triangulate", "base_mesh", "zoom_lens"})
     EXPECT_GE(j.at("stages").at(stage).at("seconds").get<double>(), 0.0) << stage;
-  EXPECT_EQ(j.at("dumped_files").size(), 9u);
+  // The nine panels of Figure 5 plus the zoom lens's stretch map and mask (mushroom has no lens).
+  EXPECT_EQ(j.at("dumped_files").size(), 11u);
 }
 
 TEST(DecomposeTool, BadOptionsExitTwo) {
@@ -59,6 +61,7 @@ TEST(DecomposeTool, BadOptionsExitTwo) {
   EXPECT_EQ(decompose(dir, mushroom() + out + " --clusters 0").code, 2);
   EXPECT_EQ(decompose(dir, mushroom() + out + " --epsilon -1").code, 2);
   EXPECT_EQ(decompose(dir, mushroom() + out + " --param nonsense").code, 2);
+  EXPECT_EQ(decompose(dir, mushroom() + out + " --zoom-lens 1.5").code, 2);  // 0 or >= 2
   EXPECT_EQ(decompose(dir, mushroom()).code, 2);  // no -o
   EXPECT_FALSE(fs::exists(dir.path("b.obj")));
 }

@@ -57,6 +57,14 @@ void DecomposeCli::add_options(CLI::App& sub, const std::string& p) {
                      "while the L2 stretch drops (0 = off)")
       ->check(CLI::Range(0, 32))
       ->capture_default_str();
+  sub.add_option("--zoom-lens", zoom_lens,
+                 p + "zoom lens (paper §5): parts the flattening compresses more than this factor "
+                     "(area, against the median) are decomposed on their own (0 = off; >= 2)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub.add_option("--zoom-param", zoom_param, p + "parameterization of each zoom lens")
+      ->check(CLI::IsMember(domain::param_method_names()))
+      ->capture_default_str();
 }
 
 bool DecomposeCli::any_set() const {
@@ -65,7 +73,7 @@ bool DecomposeCli::any_set() const {
          shape != d.shape || clusters != d.clusters || epsilon != d.epsilon ||
          steiner != d.steiner || steiner_flat != d.steiner_flat || fidelity != d.fidelity ||
          min_component_faces != d.min_component_faces || decompose_faces != d.decompose_faces ||
-         augment_cut != d.augment_cut;
+         augment_cut != d.augment_cut || zoom_lens != d.zoom_lens || zoom_param != d.zoom_param;
 }
 
 domain::DecomposeOptions DecomposeCli::options() const {
@@ -82,6 +90,8 @@ domain::DecomposeOptions DecomposeCli::options() const {
   o.min_component_faces = min_component_faces;
   o.decompose_faces = decompose_faces;
   o.augment_cut_iterations = augment_cut;
+  o.zoom.compression = zoom_lens;
+  o.zoom.param_method = domain::parse_param_method(zoom_param);
   return o;
 }
 
@@ -98,6 +108,8 @@ nlohmann::json DecomposeCli::to_json() const {
           {"min_component_faces", min_component_faces},
           {"decompose_faces", decompose_faces},
           {"augment_cut", augment_cut},
+          {"zoom_lens", zoom_lens},
+          {"zoom_param", zoom_param},
           {"dump_dir", dump_dir}};
 }
 

@@ -23,6 +23,8 @@ struct DecomposeCli {
   int min_component_faces = domain::DecomposeOptions{}.min_component_faces;
   int decompose_faces = domain::DecomposeOptions{}.decompose_faces;
   int augment_cut = domain::DecomposeOptions{}.augment_cut_iterations;
+  double zoom_lens = domain::ZoomLensOptions{}.compression;
+  std::string zoom_param = domain::to_string(domain::ZoomLensOptions{}.param_method);
 
   //! Adds the options to `sub`; `help_prefix` starts every help text (e.g. "decompose: ").
   void add_options(CLI::App& sub, const std::string& help_prefix = "");

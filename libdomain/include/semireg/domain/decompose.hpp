@@ -18,6 +18,7 @@
 #include "semireg/domain/shape_image.hpp"
 #include "semireg/domain/simplify_curves.hpp"
 #include "semireg/domain/triangulate.hpp"
+#include "semireg/domain/zoom_lens.hpp"
 
 namespace semireg::domain {
 
@@ -28,10 +29,13 @@ struct DecomposeOptions {
   QuantizeOptions quantize;        //!< stage 4 (`--clusters`)
   EdgeCurvesOptions curves;        //!< stage 5
   SimplifyCurvesOptions simplify;  //!< stage 6 (`--epsilon`)
+  ZoomLensOptions zoom;            //!< stage 4b, §5 layered parameterization (`--zoom-lens`)
   TriangulateOptions triangulate;  //!< stage 7
   BaseMeshOptions base;            //!< stage 8
   //! If not empty: write param.png, shape.png, quantized.png, regions.png, curves.png,
-  //! triangulation.png, base.obj, wireframe.obj and partition.ply there (created if missing).
+  //! triangulation.png, base.obj, wireframe.obj and partition.ply there (created if missing);
+  //! with the zoom lens also stretch.png, zoom_mask.png and per lens k lens_k_shape.png,
+  //! lens_k_regions.png, lens_k_curves.png and lens_k.obj (the lens submesh in 3D).
   std::string dump_dir;
   //! Several components (issue 5): each is decomposed on its own and the bases merged. A
   //! component with fewer faces than this is its own base mesh (cut and flattened for its
@@ -58,6 +62,10 @@ struct DecomposeReport {
   ParameterizeReport param;
   ShapeImageReport image;
   QuantizeReport quantize;
+  ZoomLensReport zoom;
+  //! The zoom lens was applied to the base (false when off, when no lens qualified, or when the
+  //! simplification / triangulation of the merged curves failed and the run fell back without it).
+  bool zoom_applied = false;
   EdgeCurvesReport curves;
   SimplifyCurvesReport simplify;
   TriangulateReport triangulate;

@@ -1,0 +1,757 @@
+// Paper §5, layered parameterization: stretch image -> mask -> lens submeshes decomposed on their
+// own up to edge curves -> merged with the global curves along the exact lens boundary loops.
+#include "semireg/domain/zoom_lens.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <unordered_map>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/image_io.hpp"
+#include "semireg/domain/progress.hpp"
+#include "semireg/domain/topology.hpp"
+
+namespace semireg::domain {
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::uint64_t directed_key(int a, int b) {
+  return static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32 |
+         static_cast<std::uint32_t>(b);
+}
+
+double uv_area(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+}
+
+// Separable Gaussian over the valid pixels only (renormalised by the blurred validity), so the
+// background does not pull values down at the domain's border.
+std::vector<float> masked_blur(const std::vector<float>& value, const std::vector<char>& valid,
+                               int w, int h, double sigma) {
+  if (sigma <= 0.0) return value;
+  const int r = std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));
+  std::vector<double> k(2 * r + 1);
+  for (int i = -r; i <= r; ++i) k[i + r] = std::exp(-0.5 * i * i / (sigma * sigma));
+  std::vector<double> v1(value.size(), 0.0), m1(value.size(), 0.0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double s = 0.0, m = 0.0;
+      for (int i = -r; i <= r; ++i) {
+        const int xx = x + i;
+        if (xx < 0 || xx >= w || !valid[y * w + xx]) continue;
+        s += k[i + r] * value[y * w + xx];
+        m += k[i + r];
+      }
+      v1[y * w + x] = s;
+      m1[y * w + x] = m;
+    }
+  std::vector<float> out(value.size(), 0.f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!valid[y * w + x]) continue;
+      double s = 0.0, m = 0.0;
+      for (int i = -r; i <= r; ++i) {
+        const int yy = y + i;
+        if (yy < 0 || yy >= h) continue;
+        s += k[i + r] * v1[yy * w + x];
+        m += k[i + r] * m1[yy * w + x];
+      }
+      out[y * w + x] = m > 0.0 ? static_cast<float>(s / m) : value[y * w + x];
+    }
+  return out;
+}
+
+// Face adjacency of M1 through shared edges (interior edges only).
+struct FaceGraph {
+  std::vector<std::array<int, 3>> across;  // per face and corner k: face across edge (k, k+1), -1
+  explicit FaceGraph(const TriMesh& m) : across(m.faces.size(), {-1, -1, -1}) {
+    std::unordered_map<std::uint64_t, int> half;
+    half.reserve(m.faces.size() * 3);
+    for (size_t f = 0; f < m.faces.size(); ++f)
+      for (int k = 0; k < 3; ++k)
+        half.emplace(directed_key(m.faces[f][k], m.faces[f][(k + 1) % 3]), static_cast<int>(f));
+    for (size_t f = 0; f < m.faces.size(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        auto it = half.find(directed_key(m.faces[f][(k + 1) % 3], m.faces[f][k]));
+        if (it != half.end()) across[f][k] = it->second;
+      }
+  }
+};
+
+// Closes the face set: holes (complement components away from the domain boundary) are filled
+// and pinched vertices (lens faces forming several fans) get their whole fan, unless that fan
+// reaches `near` vertices, in which case the vertex's lens faces are removed. Bounded rounds.
+void close_face_set(const TriMesh& m, const FaceGraph& g, const std::vector<char>& near,
+                    const std::vector<std::vector<int>>& vertex_faces, std::vector<char>& in) {
+  const int nf = m.num_faces();
+  for (int round = 0; round < 16; ++round) {
+    bool changed = false;
+    // Holes: complement components that touch no domain-boundary edge and no near vertex.
+    std::vector<int> comp(nf, -1);
+    for (int s = 0; s < nf; ++s) {
+      if (in[s] || comp[s] >= 0) continue;
+      std::vector<int> stack{s}, members;
+      comp[s] = s;
+      bool outside = false;
+      while (!stack.empty()) {
+        const int f = stack.back();
+        stack.pop_back();
+        members.push_back(f);
+        for (int k = 0; k < 3; ++k) {
+          const int o = g.across[f][k];
+          if (o < 0) outside = true;
+          else if (!in[o] && comp[o] < 0) {
+            comp[o] = s;
+            stack.push_back(o);
+          }
+          if (near[m.faces[f][k]]) outside = true;
+        }
+      }
+      if (!outside) {
+        for (int f : members) in[f] = 1;
+        changed = true;
+      }
+    }
+    // Pinches: a vertex with more than two lens-boundary edges around it.
+    for (int v = 0; v < m.num_vertices(); ++v) {
+      int lens_faces = 0, border_edges = 0;
+      for (int f : vertex_faces[v]) {
+        if (!in[f]) continue;
+        ++lens_faces;
+        for (int k = 0; k < 3; ++k) {
+          const int a = m.faces[f][k], b = m.faces[f][(k + 1) % 3];
+          if (a != v && b != v) continue;
+          const int o = g.across[f][k];
+          if (o < 0 || !in[o]) ++border_edges;
+        }
+      }
+      if (lens_faces == 0 || border_edges <= 2) continue;
+      bool reaches_near = false;
+      for (int f : vertex_faces[v])
+        for (int u : m.faces[f]) reaches_near |= near[u] != 0;
+      for (int f : vertex_faces[v]) in[f] = reaches_near ? 0 : 1;
+      changed = true;
+    }
+    if (!changed) return;
+  }
+}
+
+constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+int lens_id_of_label(int label, int first, int count) {
+  return label >= first && label < first + count ? label - first : -1;
+}
+
+bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  auto orient = [](const Vec2& p, const Vec2& q, const Vec2& r) {
+    return (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x();
+  };
+  const double d1 = orient(a, b, c), d2 = orient(a, b, d), d3 = orient(c, d, a), d4 = orient(c, d, b);
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
+}
+
+class LoopPolygon {
+ public:
+  explicit LoopPolygon(std::vector<Vec2> p) : poly_(std::move(p)) {
+    lo_ = hi_ = poly_.front();
+    for (const Vec2& q : poly_) {
+      lo_ = lo_.cwiseMin(q);
+      hi_ = hi_.cwiseMax(q);
+    }
+  }
+  bool inside(const Vec2& q) const {
+    if (q.x() < lo_.x() || q.y() < lo_.y() || q.x() > hi_.x() || q.y() > hi_.y()) return false;
+    bool in = false;
+    const size_t n = poly_.size();
+    for (size_t i = 0, j = n - 1; i < n; j = i++) {
+      const Vec2 &a = poly_[i], &b = poly_[j];
+      if ((a.y() > q.y()) != (b.y() > q.y())) {
+        const double x = a.x() + (q.y() - a.y()) / (b.y() - a.y()) * (b.x() - a.x());
+        if (x > q.x()) in = !in;
+      }
+    }
+    return in;
+  }
+  //! The nearest vertex whose segment from q crosses no loop edge (of the 64 nearest; else the
+  //! nearest).
+  int nearest_visible(const Vec2& q) const {
+    const size_t n = poly_.size();
+    std::vector<std::pair<double, int>> order(n);
+    for (size_t i = 0; i < n; ++i) order[i] = {(poly_[i] - q).squaredNorm(), static_cast<int>(i)};
+    const size_t m = std::min<size_t>(64, n);
+    std::partial_sort(order.begin(), order.begin() + static_cast<long>(m), order.end());
+    for (size_t c = 0; c < m; ++c) {
+      const Vec2& v = poly_[order[c].second];
+      bool blocked = false;
+      for (size_t i = 0; i < n && !blocked; ++i)
+        blocked = segments_cross(q, v, poly_[i], poly_[(i + 1) % n]);
+      if (!blocked) return order[c].second;
+    }
+    return order.front().second;
+  }
+
+ private:
+  std::vector<Vec2> poly_;
+  Vec2 lo_, hi_;
+};
+
+}  // namespace
+
+void ZoomLensOptions::validate() const {
+  if (!(compression == 0.0 || (compression >= 2.0 && compression <= 1e6)))
+    throw InvalidOptions("zoom lens: compression = " + fmt(compression) +
+                         " (--zoom-lens) must be 0 (off) or in [2, 1e6]");
+  if (!(blur_sigma_px >= 0.0 && blur_sigma_px <= 20.0))
+    throw InvalidOptions("zoom lens: blur_sigma_px = " + fmt(blur_sigma_px) + " must be in [0, 20]");
+  if (!(min_area_fraction >= 0.0 && min_area_fraction < 0.5))
+    throw InvalidOptions("zoom lens: min_area_fraction = " + fmt(min_area_fraction) +
+                         " must be in [0, 0.5)");
+  if (max_lenses < 1 || max_lenses > 64)
+    throw InvalidOptions("zoom lens: max_lenses = " + std::to_string(max_lenses) +
+                         " must be in [1, 64]");
+  if (image_size < 8 || image_size > 16384)
+    throw InvalidOptions("zoom lens: image_size = " + std::to_string(image_size) + " must be in [8, 16384]");
+  if (!(margin_px >= 1.0 && margin_px <= 100.0))
+    throw InvalidOptions("zoom lens: margin_px = " + fmt(margin_px) + " must be in [1, 100]");
+}
+
+std::string ZoomLensReport::brief() const {
+  std::ostringstream s;
+  s << lenses.size() << " lens" << (lenses.size() == 1 ? "" : "es") << " (max compression "
+    << max_compression << ", " << num_masked_pixels << " masked pixels, " << num_candidates
+    << " candidates)";
+  for (size_t i = 0; i < lenses.size(); ++i) {
+    const ZoomLensInfo& l = lenses[i];
+    s << "; lens " << i << ": " << l.num_faces << " faces, " << 100.0 * l.area_fraction
+      << " % of the area in " << 100.0 * l.uv_area_fraction << " % of the uv area, "
+      << l.num_regions << " regions, " << l.num_lens_curves << " curves";
+  }
+  s << ", " << seconds << " s";
+  return s.str();
+}
+
+ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param,
+                               const ShapeImage& image, const RegionMap& regions,
+                               const ZoomLensOptions& options,
+                               const ParameterizeOptions& param_options,
+                               const ShapeImageOptions& image_options,
+                               const QuantizeOptions& quantize_options,
+                               const EdgeCurvesOptions& curve_options, ZoomLensReport* report) {
+  options.validate();
+  Timer timer;
+  ZoomLensReport rep;
+  ZoomLensResult out;
+  const TriMesh& m = cut.mesh;
+  const std::vector<Vec2>& uv = param.uv;
+  const int nf = m.num_faces(), nv = m.num_vertices();
+  if (static_cast<int>(uv.size()) != nv || static_cast<int>(regions.face_region.size()) != nf ||
+      regions.width != image.width || regions.height != image.height)
+    throw InvalidInput("zoom lens: sizes of the cut mesh, uv, image and regions disagree");
+  auto finish = [&]() {
+    rep.seconds = timer.seconds();
+    if (report) *report = rep;
+    return std::move(out);
+  };
+  if (options.compression <= 0.0) return finish();
+
+  // Stretch map: per face, the normalised area ratio uv / 3D, relative to its weighted median.
+  std::vector<double> a3(nf), ratio(nf, 0.0);
+  double total3 = 0.0, total_uv = 0.0;
+  for (int f = 0; f < nf; ++f) {
+    a3[f] = face_area(m, f);
+    total3 += a3[f];
+    total_uv += std::abs(uv_area(uv[m.faces[f][0]], uv[m.faces[f][1]], uv[m.faces[f][2]]));
+  }
+  if (!(total3 > 0.0) || !(total_uv > 0.0)) return finish();
+  for (int f = 0; f < nf; ++f) {
+    const double au = std::abs(uv_area(uv[m.faces[f][0]], uv[m.faces[f][1]], uv[m.faces[f][2]]));
+    ratio[f] = a3[f] > 0.0 ? (au / total_uv) / (a3[f] / total3) : 1.0;
+  }
+  {
+    std::vector<int> order(nf);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return ratio[a] < ratio[b]; });
+    double acc = 0.0;
+    rep.median_ratio = ratio[order.back()];
+    for (int f : order) {
+      acc += a3[f];
+      if (acc >= 0.5 * total3) {
+        rep.median_ratio = ratio[f];
+        break;
+      }
+    }
+  }
+  if (!(rep.median_ratio > 0.0)) return finish();
+  std::vector<float> logc(image.num_pixels(), 0.f);
+  std::vector<char> valid(image.num_pixels(), 0);
+  for (int i = 0; i < image.num_pixels(); ++i) {
+    const int f = image.face[i];
+    if (f < 0) continue;
+    valid[i] = 1;
+    // Degenerate uv faces count as very compressed (they are, in the limit).
+    const double c = rep.median_ratio / std::max(ratio[f], 1e-12);
+    logc[i] = static_cast<float>(std::log2(c));
+  }
+  for (int f = 0; f < nf; ++f)
+    rep.max_compression = std::max(rep.max_compression, rep.median_ratio / std::max(ratio[f], 1e-12));
+  out.log_compression = masked_blur(logc, valid, image.width, image.height, options.blur_sigma_px);
+  const float threshold = static_cast<float>(std::log2(options.compression));
+  out.mask.assign(image.num_pixels(), 0);
+  for (int i = 0; i < image.num_pixels(); ++i)
+    if (valid[i] && out.log_compression[i] >= threshold) {
+      out.mask[i] = 1;
+      ++rep.num_masked_pixels;
+    }
+  if (rep.num_masked_pixels == 0) return finish();
+
+  // Mask -> M1 faces: the pixel under the face's uv centroid. Vertices within the margin of the
+  // domain boundary (pixel distance to the background, 8-neighbour BFS) may not be in a lens.
+  auto pixel_of = [&](const Vec2& q) {
+    const Vec2 p = image.uv_to_pixel(q);
+    const int x = std::clamp(static_cast<int>(std::floor(p.x())), 0, image.width - 1);
+    const int y = std::clamp(static_cast<int>(std::floor(p.y())), 0, image.height - 1);
+    return image.index(x, y);
+  };
+  std::vector<int> dist(image.num_pixels(), -1);
+  {
+    std::vector<int> queue;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) {
+        const int i = image.index(x, y);
+        if (!valid[i] || x == 0 || y == 0 || x + 1 == image.width || y + 1 == image.height) {
+          dist[i] = 0;
+          queue.push_back(i);
+        }
+      }
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const int i = queue[head], x = i % image.width, y = i / image.width;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= image.width || yy >= image.height) continue;
+          const int j = image.index(xx, yy);
+          if (dist[j] >= 0) continue;
+          dist[j] = dist[i] + 1;
+          queue.push_back(j);
+        }
+    }
+  }
+  std::vector<char> near(nv, 0);
+  for (int v = 0; v < nv; ++v) near[v] = dist[pixel_of(uv[v])] < options.margin_px + 1.0;
+  for (int b : cut.boundary) near[b] = 1;
+  std::vector<char> in(nf, 0);
+  for (int f = 0; f < nf; ++f) {
+    bool ok = out.mask[pixel_of((uv[m.faces[f][0]] + uv[m.faces[f][1]] + uv[m.faces[f][2]]) / 3.0)] != 0;
+    for (int v : m.faces[f]) ok &= !near[v];
+    in[f] = ok;
+  }
+  const FaceGraph graph(m);
+  std::vector<std::vector<int>> vertex_faces(nv);
+  for (int f = 0; f < nf; ++f)
+    for (int v : m.faces[f]) vertex_faces[v].push_back(f);
+  close_face_set(m, graph, near, vertex_faces, in);
+
+  // Components of the lens faces, largest 3D area first.
+  std::vector<int> comp(nf, -1);
+  std::vector<std::vector<int>> components;
+  for (int s = 0; s < nf; ++s) {
+    if (!in[s] || comp[s] >= 0) continue;
+    std::vector<int> stack{s}, members;
+    comp[s] = static_cast<int>(components.size());
+    while (!stack.empty()) {
+      const int f = stack.back();
+      stack.pop_back();
+      members.push_back(f);
+      for (int k = 0; k < 3; ++k) {
+        const int o = graph.across[f][k];
+        if (o >= 0 && in[o] && comp[o] < 0) {
+          comp[o] = comp[s];
+          stack.push_back(o);
+        }
+      }
+    }
+    std::sort(members.begin(), members.end());
+    components.push_back(std::move(members));
+  }
+  rep.num_candidates = static_cast<int>(components.size());
+  auto area_of = [&](const std::vector<int>& fs) {
+    double a = 0.0;
+    for (int f : fs) a += a3[f];
+    return a;
+  };
+  std::stable_sort(components.begin(), components.end(),
+                   [&](const auto& a, const auto& b) { return area_of(a) > area_of(b); });
+
+  out.regions = regions;
+  out.lens_of_face.assign(nf, -1);
+  std::unordered_map<std::uint64_t, int> face_of_half;
+  face_of_half.reserve(static_cast<size_t>(nf) * 3);
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) face_of_half.emplace(directed_key(m.faces[f][k], m.faces[f][(k + 1) % 3]), f);
+
+  struct Built {
+    std::vector<int> loop;            // M1 vertices, lens on the left
+    CutMesh cut;
+    std::vector<int> m1_vertex;       // lens vertex -> M1 vertex
+    Parameterization param;
+  };
+  std::vector<Built> built;
+  for (const auto& fs : components) {
+    if (static_cast<int>(out.lenses.size()) >= options.max_lenses) break;
+    const double af = area_of(fs) / total3;
+    if (af < options.min_area_fraction) break;
+    const int index = static_cast<int>(out.lenses.size());
+    ZoomLensResult::Lens lens;
+    Built b;
+    std::vector<int> local(nv, -1);
+    for (int f : fs) {
+      Face t;
+      for (int k = 0; k < 3; ++k) {
+        int& l = local[m.faces[f][k]];
+        if (l < 0) {
+          l = static_cast<int>(b.m1_vertex.size());
+          b.m1_vertex.push_back(m.faces[f][k]);
+          lens.mesh.positions.push_back(m.positions[m.faces[f][k]]);
+        }
+        t[k] = l;
+      }
+      lens.mesh.faces.push_back(t);
+      lens.m1_face.push_back(f);
+    }
+    const Topology topo = analyze_topology(lens.mesh);
+    if (topo.num_components != 1 || !topo.is_manifold() || topo.euler_characteristic != 1 ||
+        topo.num_boundary_loops != 1) {
+      rep.warnings.push_back("lens candidate of " + std::to_string(fs.size()) +
+                             " faces is not a disk (chi " + std::to_string(topo.euler_characteristic) +
+                             ", " + std::to_string(topo.num_boundary_loops) + " loops): skipped");
+      continue;
+    }
+    ZoomLensInfo info;
+    info.num_faces = static_cast<int>(fs.size());
+    info.area_fraction = af;
+    double au = 0.0;
+    for (int f : fs) au += std::abs(uv_area(uv[m.faces[f][0]], uv[m.faces[f][1]], uv[m.faces[f][2]]));
+    info.uv_area_fraction = au / total_uv;
+    info.compression = info.uv_area_fraction > 0.0 ? af / info.uv_area_fraction * rep.median_ratio : 0.0;
+    try {
+      b.cut = cut_to_disk(lens.mesh);
+      ParameterizeOptions po = param_options;
+      po.method = options.param_method;
+      ParameterizeReport prep;
+      b.param = parameterize(b.cut, po, &prep);
+      info.param_brief = prep.brief();
+      ShapeImageOptions io = image_options;
+      io.image_size = std::min(image_options.image_size, options.image_size);
+      lens.image = render_shape_image(b.cut, b.param, io);
+      // The smallest lens region keeps the 3D area of the smallest global region.
+      QuantizeOptions qo = quantize_options;
+      qo.min_region_area_fraction = std::min(0.45, quantize_options.min_region_area_fraction / af);
+      lens.regions = quantize(lens.image, b.cut, b.param.uv, qo);
+      lens.network = extract_edge_curves(lens.regions, lens.image, b.cut, b.param.uv, curve_options);
+    } catch (const Error& e) {
+      rep.warnings.push_back("lens of " + std::to_string(fs.size()) + " faces dropped: " + e.what());
+      continue;
+    }
+    info.num_regions = lens.regions.num_regions;
+    if (info.num_regions < 2) {
+      // One region: the lens has nothing the global image missed; its loop would only add
+      // constraints. The faces stay with the global regions.
+      rep.warnings.push_back("lens of " + std::to_string(fs.size()) + " faces has one region: not used");
+      continue;
+    }
+    for (int v : b.cut.boundary) b.loop.push_back(b.m1_vertex[v]);
+    info.num_loop_vertices = static_cast<int>(b.loop.size());
+    for (int f : fs) out.lens_of_face[f] = index;
+    rep.lenses.push_back(info);
+    out.lenses.push_back(std::move(lens));
+    built.push_back(std::move(b));
+  }
+  if (out.lenses.empty()) {
+    rep.warnings.push_back("no lens qualified (compression " + fmt(options.compression) +
+                           ", min area " + fmt(options.min_area_fraction) + ")");
+    return finish();
+  }
+
+  // Global curves with the lens pixels as regions of their own (ids R + k).
+  const int nl = static_cast<int>(out.lenses.size());
+  const int R = regions.num_regions;
+  RegionMap& g = out.regions;
+  // Conservative: every pixel that a lens face's uv bounding box touches (a sliver face holds no
+  // pixel centre but the loop runs along it), then grown by one pixel, so the global curves keep
+  // off the loop except where they end on it.
+  for (int f = 0; f < nf; ++f) {
+    if (out.lens_of_face[f] < 0) continue;
+    Vec2 lo = uv[m.faces[f][0]], hi = lo;
+    for (int v : m.faces[f]) {
+      lo = lo.cwiseMin(uv[v]);
+      hi = hi.cwiseMax(uv[v]);
+    }
+    const Vec2 p0 = image.uv_to_pixel(lo), p1 = image.uv_to_pixel(hi);
+    const int x0 = std::max(0, static_cast<int>(std::floor(p0.x()))), y0 = std::max(0, static_cast<int>(std::floor(p0.y())));
+    const int x1 = std::min(image.width - 1, static_cast<int>(std::floor(p1.x())));
+    const int y1 = std::min(image.height - 1, static_cast<int>(std::floor(p1.y())));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        if (valid[image.index(x, y)]) g.label[image.index(x, y)] = R + out.lens_of_face[f];
+  }
+  for (int grow = 0; grow < 1; ++grow) {
+    std::vector<int> next = g.label;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) {
+        const int i = image.index(x, y);
+        if (!valid[i] || lens_id_of_label(g.label[i], R, nl) >= 0) continue;
+        for (int d = 0; d < 8; ++d) {
+          const int xx = x + kDx[d], yy = y + kDy[d];
+          if (xx < 0 || yy < 0 || xx >= image.width || yy >= image.height) continue;
+          const int l = g.label[image.index(xx, yy)];
+          if (lens_id_of_label(l, R, nl) >= 0) {
+            next[i] = l;
+            break;
+          }
+        }
+      }
+    g.label = std::move(next);
+  }
+  g.num_regions = R + nl;
+  CurveNetwork net = extract_edge_curves(g, image, cut, uv, curve_options);
+
+  // Region ids of the lenses' own regions follow the lens ids.
+  std::vector<int> lens_region_base(nl);
+  int next_region = R + nl;
+  for (int k = 0; k < nl; ++k) {
+    lens_region_base[k] = next_region;
+    next_region += out.lenses[k].regions.num_regions;
+  }
+  for (int k = 0; k < nl; ++k)
+    for (size_t lf = 0; lf < out.lenses[k].m1_face.size(); ++lf)
+      g.face_region[out.lenses[k].m1_face[lf]] =
+          lens_region_base[k] + out.lenses[k].regions.face_region[lf];
+  g.num_regions = next_region;
+
+  auto lens_id = [&](int region) { return lens_id_of_label(region, R, nl); };
+  std::vector<LoopPolygon> polygons;
+  std::vector<std::unordered_map<int, int>> loop_index(nl);  // M1 vertex -> position on loop
+  for (int k = 0; k < nl; ++k) {
+    std::vector<Vec2> p;
+    for (size_t i = 0; i < built[k].loop.size(); ++i) {
+      p.push_back(uv[built[k].loop[i]]);
+      loop_index[k][built[k].loop[i]] = static_cast<int>(i);
+    }
+    polygons.emplace_back(std::move(p));
+  }
+
+  // Nodes on the lens loops, shared by the global and the lens curves: M1 vertex -> node.
+  CurveNetwork merged;
+  merged.nodes = net.nodes;
+  std::vector<std::map<int, int>> loop_nodes(nl);  // loop position -> node
+  auto loop_node = [&](int k, int pos) {
+    auto it = loop_nodes[k].find(pos);
+    if (it != loop_nodes[k].end()) return it->second;
+    CurveNode n;
+    n.kind = NodeKind::Junction;
+    n.cut_vertex = built[k].loop[pos];
+    n.uv = uv[n.cut_vertex];
+    merged.nodes.push_back(n);
+    const int id = static_cast<int>(merged.nodes.size()) - 1;
+    loop_nodes[k][pos] = id;
+    return id;
+  };
+
+  // Global nodes on a lens: the junctions that a lens-region curve ends at.
+  std::vector<int> node_lens(net.nodes.size(), -1);
+  for (const EdgeCurve& c : net.curves) {
+    const int k = std::max(lens_id(c.regions[0]), lens_id(c.regions[1]));
+    if (k < 0) continue;
+    if (c.from >= 0) node_lens[c.from] = k;
+    if (c.to >= 0) node_lens[c.to] = k;
+  }
+  for (const EdgeCurve& c : net.curves) {
+    if (lens_id(c.regions[0]) >= 0 || lens_id(c.regions[1]) >= 0) continue;  // the raster outline
+    EdgeCurve e = c;
+    bool drop = false;
+    int attached = 0;
+    for (int end = 0; end < 2 && !drop; ++end) {
+      const int node = end == 0 ? e.from : e.to;
+      if (node < 0 || node_lens[node] < 0) continue;
+      if (e.kind != CurveKind::RegionBoundary || net.nodes[node].kind != NodeKind::Junction) {
+        drop = true;  // cannot happen with the margin; do not guess
+        break;
+      }
+      const int k = node_lens[node];
+      if (end == 1) std::reverse(e.uv.begin(), e.uv.end());
+      // Trim the points the exact loop leaves inside the lens, then end on its nearest vertex.
+      size_t keep = 1;  // index of the first point kept (0 is the node)
+      while (keep < e.uv.size() - 1 && polygons[k].inside(e.uv[keep])) ++keep;
+      std::vector<Vec2> pts(e.uv.begin() + static_cast<long>(keep), e.uv.end());
+      const int pos = polygons[k].nearest_visible(e.uv[keep < e.uv.size() - 1 ? keep : 0]);
+      const int id = loop_node(k, pos);
+      pts.insert(pts.begin(), merged.nodes[id].uv);
+      e.uv = std::move(pts);
+      if (end == 1) std::reverse(e.uv.begin(), e.uv.end());
+      (end == 0 ? e.from : e.to) = id;
+      ++attached;
+      ++rep.lenses[k].num_global_curves_attached;
+    }
+    if (drop) {
+      rep.warnings.push_back("a global curve ending on a lens could not be attached: dropped");
+      continue;
+    }
+    // A curve may skim a lens between its ends (the raster outline and the loop differ by up to a
+    // pixel): its points inside a loop go, so its segments do not cross the loop.
+    if (e.kind == CurveKind::RegionBoundary && e.uv.size() > 2) {
+      std::vector<Vec2> kept{e.uv.front()};
+      for (size_t i = 1; i + 1 < e.uv.size(); ++i) {
+        bool inside = false;
+        for (const LoopPolygon& poly : polygons) inside |= poly.inside(e.uv[i]);
+        if (!inside) kept.push_back(e.uv[i]);
+      }
+      kept.push_back(e.uv.back());
+      e.uv = std::move(kept);
+    }
+    if (attached > 0 && (e.uv.size() < 3 || (e.from == e.to && e.uv.size() < 4))) continue;
+    merged.curves.push_back(std::move(e));
+  }
+
+  // The lenses' region curves, mapped into the global uv through their M1 faces.
+  for (int k = 0; k < nl; ++k) {
+    const ZoomLensResult::Lens& lens = out.lenses[k];
+    const Built& b = built[k];
+    const InverseMap lens_inverse(b.cut, b.param);
+    std::vector<int> junction(lens.network.nodes.size(), -1);
+    auto node_of = [&](int n) {
+      if (n < 0) return -1;
+      const CurveNode& ln = lens.network.nodes[n];
+      if (ln.cut_vertex >= 0) {
+        auto it = loop_index[k].find(b.m1_vertex.at(static_cast<size_t>(ln.cut_vertex)));
+        if (it == loop_index[k].end())
+          throw ProcessingError("zoom lens: a lens boundary node is not on the lens loop");
+        return loop_node(k, it->second);
+      }
+      if (junction[n] < 0) {
+        CurveNode j = ln;
+        const CutSurfacePoint s = lens_inverse.locate(ln.uv);
+        const Face& t = m.faces[lens.m1_face[s.face]];
+        j.uv = s.bary[0] * uv[t[0]] + s.bary[1] * uv[t[1]] + s.bary[2] * uv[t[2]];
+        merged.nodes.push_back(j);
+        junction[n] = static_cast<int>(merged.nodes.size()) - 1;
+      }
+      return junction[n];
+    };
+    for (const EdgeCurve& c : lens.network.curves) {
+      if (c.kind != CurveKind::RegionBoundary) continue;  // the lens outline: the loop below
+      EdgeCurve e;
+      e.kind = CurveKind::RegionBoundary;
+      e.from = node_of(c.from);
+      e.to = node_of(c.to);
+      for (int s = 0; s < 2; ++s)
+        e.regions[s] = c.regions[s] >= 0 ? lens_region_base[k] + c.regions[s] : -1;
+      for (const Vec2& p : c.uv) {
+        const CutSurfacePoint s = lens_inverse.locate(p);
+        const Face& t = m.faces[lens.m1_face[s.face]];
+        e.uv.push_back(s.bary[0] * uv[t[0]] + s.bary[1] * uv[t[1]] + s.bary[2] * uv[t[2]]);
+      }
+      if (e.from >= 0) e.uv.front() = merged.nodes[e.from].uv;
+      if (e.to >= 0) e.uv.back() = merged.nodes[e.to].uv;
+      if (e.from < 0) e.uv.back() = e.uv.front();  // closed
+      // Points mapped from faces along the loop can land a hair outside it (the straight uv
+      // segment between two mapped points is not the mapped segment): they go.
+      {
+        std::vector<Vec2> kept{e.uv.front()};
+        for (size_t i = 1; i + 1 < e.uv.size(); ++i)
+          if (polygons[k].inside(e.uv[i])) kept.push_back(e.uv[i]);
+        kept.push_back(e.uv.back());
+        e.uv = std::move(kept);
+      }
+      if (e.uv.size() < 2 || (e.from < 0 && e.uv.size() < 4)) continue;
+      merged.curves.push_back(std::move(e));
+      ++rep.lenses[k].num_lens_curves;
+    }
+  }
+
+  // The loops, split at their nodes; all points are M1 vertices. Left: the lens, right: the rest.
+  for (int k = 0; k < nl; ++k) {
+    const std::vector<int>& loop = built[k].loop;
+    const int n = static_cast<int>(loop.size());
+    auto sides = [&](int i) {
+      const int a = loop[i], b = loop[(i + 1) % n];
+      std::array<int, 2> r{-1, -1};
+      auto fl = face_of_half.find(directed_key(a, b));
+      auto fr = face_of_half.find(directed_key(b, a));
+      if (fl != face_of_half.end()) r[0] = g.face_region[fl->second];
+      if (fr != face_of_half.end()) r[1] = g.face_region[fr->second];
+      return r;
+    };
+    auto piece = [&](int start, int len, int from, int to) {
+      EdgeCurve e;
+      e.kind = CurveKind::RegionBoundary;
+      e.from = from;
+      e.to = to;
+      e.regions = sides(start);
+      for (int i = 0; i <= len; ++i) {
+        const int v = loop[(start + i) % n];
+        e.cut_vertices.push_back(v);
+        e.uv.push_back(uv[v]);
+      }
+      merged.curves.push_back(std::move(e));
+      ++rep.lenses[k].num_loop_curves;
+    };
+    if (loop_nodes[k].empty()) {
+      piece(0, n, -1, -1);
+      continue;
+    }
+    std::vector<std::pair<int, int>> at(loop_nodes[k].begin(), loop_nodes[k].end());
+    for (size_t i = 0; i < at.size(); ++i) {
+      const auto [p0, n0] = at[i];
+      const auto [p1, n1] = at[(i + 1) % at.size()];
+      const int len = at.size() == 1 ? n : (p1 - p0 + n) % n;
+      piece(p0, len, n0, n1);
+    }
+  }
+  out.network = std::move(merged);
+  out.applied = true;
+  return finish();
+}
+
+void write_stretch_png(const std::string& path, const ShapeImage& image, const ZoomLensResult& zoom) {
+  std::vector<float> vals;
+  for (int i = 0; i < image.num_pixels(); ++i)
+    if (image.face[i] >= 0 && i < static_cast<int>(zoom.log_compression.size()))
+      vals.push_back(zoom.log_compression[i]);
+  float lo = 0.f, hi = 1.f;
+  if (!vals.empty()) {
+    std::sort(vals.begin(), vals.end());
+    lo = vals[vals.size() / 100];
+    hi = vals[vals.size() - 1 - vals.size() / 100];
+    if (!(hi > lo)) hi = lo + 1.f;
+  }
+  std::vector<Rgb> rgb(image.num_pixels(), Rgb{0.05f, 0.05f, 0.2f});
+  for (int i = 0; i < image.num_pixels(); ++i) {
+    if (image.face[i] < 0 || i >= static_cast<int>(zoom.log_compression.size())) continue;
+    const float t = std::clamp((zoom.log_compression[i] - lo) / (hi - lo), 0.f, 1.f);
+    rgb[i] = {t, t, t};
+  }
+  write_png(path, image.width, image.height, rgb);
+}
+
+void write_zoom_mask_png(const std::string& path, const ShapeImage& image, const ZoomLensResult& zoom) {
+  std::vector<Rgb> rgb(image.num_pixels(), Rgb{0.f, 0.f, 0.f});
+  for (int i = 0; i < image.num_pixels(); ++i) {
+    const int f = image.face[i];
+    if (f < 0) continue;
+    if (!zoom.lens_of_face.empty() && zoom.lens_of_face[f] >= 0) rgb[i] = {0.9f, 0.1f, 0.1f};
+    else if (i < static_cast<int>(zoom.mask.size()) && zoom.mask[i]) rgb[i] = {1.f, 1.f, 1.f};
+    else rgb[i] = {0.25f, 0.25f, 0.25f};
+  }
+  write_png(path, image.width, image.height, rgb);
+}
+
+}  // namespace semireg::domain
