@@ -15,7 +15,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 for cfg in off on; do
-  opt=""; [ "$cfg" = on ] && opt="--zoom-lens $zoom"
+  opt="--zoom-lens 0"; [ "$cfg" = on ] && opt="--zoom-lens $zoom"
   # The lens submesh comes from a decompose dump with the lens on (same decomposition).
   "$tool" -q decompose "$mesh" -o "$tmp/base_$cfg.obj" --zoom-lens "$zoom" --dump-dir "$tmp/dump" >/dev/null
   t0=$(date +%s.%N)
