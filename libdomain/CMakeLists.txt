@@ -52,11 +52,21 @@ target_include_directories(semireg_domain PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(semireg_domain
   PUBLIC Eigen3::Eigen
-  PRIVATE TBB::tbb embree OpenMeshCore OpenMeshTools OpenImageIO::OpenImageIO
+  PRIVATE TBB::tbb embree OpenMeshCore OpenMeshTools ${CMAKE_DL_LIBS}
           CGAL::CGAL CGAL::Eigen3_support nlohmann_json::nlohmann_json
           SuiteSparse::CHOLMOD)  # parameterize.cpp: the fixed-border solves
 semireg_warnings(semireg_domain)
 target_link_options(semireg_domain PRIVATE -Wl,--no-undefined)
+
+# The PNG writer: the only OpenImageIO user, a module loaded by image_io.cpp on the first PNG
+# (OpenImageIO's ~270 dependencies cost ~0.5 s at every process start otherwise).
+add_library(semireg_png MODULE src/png_plugin.cpp)
+set_target_properties(semireg_png PROPERTIES OUTPUT_NAME semireg_png PREFIX "lib"
+                      LIBRARY_OUTPUT_DIRECTORY $<TARGET_FILE_DIR:semireg_domain>)
+target_link_libraries(semireg_png PRIVATE OpenImageIO::OpenImageIO)
+semireg_warnings(semireg_png)
+add_dependencies(semireg_domain semireg_png)
+install(TARGETS semireg_png LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 install(TARGETS semireg_domain EXPORT semiregTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

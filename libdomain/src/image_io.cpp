@@ -1,6 +1,8 @@
-// PNG output through OpenImageIO, and the RgbImage canvas used by the dump panels.
+// PNG output through OpenImageIO (in the module libsemireg_png.so, loaded on first use: see
+// png_plugin.cpp), and the RgbImage canvas used by the dump panels.
 #include "semireg/domain/image_io.hpp"
 
+#include <dlfcn.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,7 +12,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include <OpenImageIO/imageio.h>
+#include <mutex>
 
 #include "semireg/domain/error.hpp"
 
@@ -22,6 +24,32 @@ std::uint8_t to_byte(float v) {
   if (!(v > 0.f)) return 0;  // also NaN
   if (v >= 1.f) return 255;
   return static_cast<std::uint8_t>(std::lround(v * 255.f));
+}
+
+using PngWrite = int (*)(const char*, int, int, const unsigned char*, char*, size_t);
+
+// The module sits beside this library (build tree and install tree alike).
+PngWrite png_writer() {
+  static std::once_flag once;
+  static PngWrite fn = nullptr;
+  static std::string error;
+  std::call_once(once, [] {
+    Dl_info info{};
+    std::filesystem::path dir;
+    if (dladdr(reinterpret_cast<void*>(&png_writer), &info) && info.dli_fname)
+      dir = std::filesystem::path(info.dli_fname).parent_path();
+    const std::string module = (dir / "libsemireg_png.so").string();
+    void* handle = dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      const char* e = dlerror();
+      error = "cannot load the PNG writer " + module + ": " + (e ? e : "unknown error");
+      return;
+    }
+    fn = reinterpret_cast<PngWrite>(dlsym(handle, "semireg_png_write"));
+    if (!fn) error = "the PNG writer " + module + " has no semireg_png_write";
+  });
+  if (!fn) throw IoError("write_png: " + error);
+  return fn;
 }
 
 }  // namespace
@@ -50,16 +78,9 @@ void write_png(const std::string& path, int width, int height, const std::vector
     throw IoError("write_png: " + path + ": " + why);
   };
   {
-    auto out = OIIO::ImageOutput::create(tmp);
-    if (!out) fail("cannot create a PNG writer: " + OIIO::geterror());
-    const OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-    if (!out->open(tmp, spec)) fail(out->geterror());
-    if (!out->write_image(OIIO::TypeDesc::UINT8, bytes.data())) {
-      const std::string err = out->geterror();
-      out->close();
-      fail(err);
-    }
-    if (!out->close()) fail(out->geterror());
+    char error[1024] = {0};
+    const PngWrite write = png_writer();  // throws IoError (no file written) if it cannot load
+    if (write(tmp.c_str(), width, height, bytes.data(), error, sizeof error) != 0) fail(error);
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);

@@ -4,6 +4,7 @@
 #include "semireg/domain/quantize.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -13,8 +14,6 @@
 #include <sstream>
 #include <unordered_map>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -66,8 +65,11 @@ std::uint64_t edge_key(int a, int b) {
          static_cast<std::uint32_t>(b);
 }
 
-//! Blur the normals over valid pixels only: convolve (mask * n, mask) with OIIO's Gaussian and
+//! Blur the normals over valid pixels only: convolve (mask * n, mask) with a Gaussian and
 //! divide by the blurred mask, so the background does not bleed in; then renormalise.
+//! The kernel is OpenImageIO's "gaussian" of width 4 sigma (what this used to call; it is done
+//! here so that a run does not load OpenImageIO, see png_plugin.cpp): taps |i| < 2 sigma with
+//! weights exp(-i^2 / (2 sigma^2)), separable (a row pass, then a column pass), zero outside.
 std::vector<Vec3> smooth_normals(const ShapeImage& image, double sigma_px) {
   const int w = image.width, h = image.height;
   const int n = w * h;
@@ -82,40 +84,50 @@ std::vector<Vec3> smooth_normals(const ShapeImage& image, double sigma_px) {
       }
     return out;
   }
-  OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::FLOAT);
-  std::vector<float> src(static_cast<size_t>(n) * 4, 0.f);
+  int r = static_cast<int>(std::ceil(2.0 * sigma_px)) - 1;
+  if (r < 0) r = 0;
+  while (r + 1 < 2.0 * sigma_px) ++r;
+  std::vector<double> k(2 * r + 1);
+  double ksum = 0.0;
+  for (int i = -r; i <= r; ++i) ksum += k[i + r] = std::exp(-0.5 * i * i / (sigma_px * sigma_px));
+  for (double& x : k) x /= ksum;
+  // Channels 0..2: mask * normal, channel 3: mask.
+  std::vector<std::array<double, 4>> src(n, {0.0, 0.0, 0.0, 0.0}), tmp(n), dst(n);
   for (int i = 0; i < n; ++i) {
     if (image.face[i] < 0) continue;
-    for (int c = 0; c < 3; ++c) src[4 * i + c] = image.values[i][c];
-    src[4 * i + 3] = 1.f;
+    src[i] = {image.values[i][0], image.values[i][1], image.values[i][2], 1.0};
   }
-  OIIO::ImageBuf in(spec, src.data());
-  // OIIO's "gaussian" of width w has sigma = w / 4 (truncated at 2 sigma). The Gaussian is
-  // separable: a row pass and a column pass cost 2w taps per pixel instead of w^2.
-  const float width = static_cast<float>(4.0 * sigma_px);
-  OIIO::ImageBuf krow = OIIO::ImageBufAlgo::make_kernel("gaussian", width, 1.0f);
-  OIIO::ImageBuf kcol = OIIO::ImageBufAlgo::make_kernel("gaussian", 1.0f, width);
-  OIIO::ImageBuf pass1, blurred;
-  if (!OIIO::ImageBufAlgo::convolve(pass1, in, krow, true) ||
-      !OIIO::ImageBufAlgo::convolve(blurred, pass1, kcol, true))
-    throw ProcessingError("quantize: Gaussian blur failed: " + pass1.geterror() +
-                          blurred.geterror());
-  std::vector<float> dst(static_cast<size_t>(n) * 4, 0.f);
-  if (!blurred.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 4), OIIO::TypeDesc::FLOAT, dst.data()))
-    throw ProcessingError("quantize: reading the blurred image failed: " + blurred.geterror());
+  auto pass = [&](const std::vector<std::array<double, 4>>& in, std::vector<std::array<double, 4>>& o,
+                  bool rows) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& range) {
+      for (int y = range.begin(); y != range.end(); ++y)
+        for (int x = 0; x < w; ++x) {
+          std::array<double, 4> acc{0.0, 0.0, 0.0, 0.0};
+          for (int t = -r; t <= r; ++t) {
+            const int xx = rows ? x + t : x, yy = rows ? y : y + t;
+            if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+            const auto& v = in[static_cast<size_t>(yy) * w + xx];
+            for (int c = 0; c < 4; ++c) acc[c] += k[t + r] * v[c];
+          }
+          o[static_cast<size_t>(y) * w + x] = acc;
+        }
+    });
+  };
+  pass(src, tmp, true);
+  pass(tmp, dst, false);
   for (int i = 0; i < n; ++i) {
     if (image.face[i] < 0) continue;
-    double mask = dst[4 * i + 3];
-    Vec3 p(dst[4 * i], dst[4 * i + 1], dst[4 * i + 2]);
+    double mask = dst[i][3];
+    Vec3 p(dst[i][0], dst[i][1], dst[i][2]);
     if (mask > 0.0) p /= mask;
     double len = p.norm();
     if (len > 1e-12) {
       out[i] = p / len;
     } else {  // blur cancelled the normals out (opposite sheets): keep the raw value
       const auto& v = image.values[i];
-      Vec3 r(v[0], v[1], v[2]);
-      double rl = r.norm();
-      out[i] = rl > 0.0 ? Vec3(r / rl) : Vec3::UnitZ();
+      Vec3 rv(v[0], v[1], v[2]);
+      double rl = rv.norm();
+      out[i] = rl > 0.0 ? Vec3(rv / rl) : Vec3::UnitZ();
     }
   }
   return out;
