@@ -3,15 +3,22 @@
 
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
+#include "semireg/multires/convert.hpp"
 
 namespace semireg::multires {
+
+domain::DecomposeOptions hierarchy_decompose_defaults() {
+  domain::DecomposeOptions o;
+  o.triangulate.fidelity_factor = 1.0;
+  return o;
+}
 
 void validate_decompose_options(const domain::DecomposeOptions* options) {
   if (options) options->validate();
 }
 
 DecomposedBase decompose_base(const domain::TriMesh& input, const domain::DecomposeOptions* options) {
-  const domain::DecomposeOptions defaults;
+  const domain::DecomposeOptions defaults = hierarchy_decompose_defaults();
   domain::DecomposeReport rep;
   domain::BaseMesh bm;
   domain::InverseParameterization inverse;

@@ -125,18 +125,17 @@ double percent(const ConvertRun& r, double d) { return 100 * d / r.report.diagon
 TEST(BunnyQuality, Decomposition) {
   expect_samples_on_surface(run(Config::decompose));
   expect_colours_match(run(Config::decompose).result);
-  // GAP: issue 4 asks for mean remesh->input < 0.0015 % and Hausdorff < 0.5 % with this base.
-  // Measured (2026-12-15): input->remesh mean 0.0013-0.0034 % (the base has 370-524 faces, so
-  // more samples than the QEM 262 base), but remesh->input mean 0.007-0.009 % and Hausdorff
-  // 1.7-2.4 %: the base has long sliver triangles (edges up to ~40 % of the diagonal, min angle
-  // ~3.5 deg) whose limit surface lies far from the input at the bunny's underside and ear
-  // base; rays from it land on folded sample layouts there and the remesh gets stretched
-  // triangles (~200 edges > 0.02). The decomposition's triangle quality is the bound, not the
-  // fit. Asserted here: what is achieved, with a margin, so that a regression shows.
-  const LevelError& fin = run(Config::decompose).report.finest_control;
-  EXPECT_LT(percent(run(Config::decompose), fin.mean_from_input), 0.005);
-  EXPECT_LT(percent(run(Config::decompose), fin.mean_to_input), 0.02);
-  EXPECT_LT(percent(run(Config::decompose), fin.hausdorff), 4.0);
+  // Issue 4's bounds with this base. Measured (2026-12-15, zoom lens on, the hierarchy's
+  // fidelity pass at 1 epsilon, 514 base faces): finest control mesh mean remesh->input
+  // 0.00132 %, input->remesh 0.00131 %, Hausdorff 0.050 %; finest limit surface mean 0.0032 %,
+  // Hausdorff 0.092 %. At the decomposition's own 3 epsilon (384 faces) the base cut across
+  // the feet and the finest level folded there: mean 0.0068 %, Hausdorff 1.75 %.
+  const ConvertRun& r = run(Config::decompose);
+  const LevelError& fin = r.report.finest_control;
+  EXPECT_LT(percent(r, fin.mean_to_input), kMeanPercent);
+  EXPECT_LT(percent(r, fin.mean_from_input), kMeanPercent);
+  EXPECT_LT(percent(r, fin.hausdorff), kHausdorffPercent);
+  EXPECT_LT(percent(r, r.report.levels.back().limit.hausdorff), kHausdorffPercent);
 }
 
 // --- QEM base of 262 faces (the paper's bunny base size; issue 4's fallback configuration).

@@ -25,7 +25,7 @@ struct ConvertArgs {
   int levels = 5;
   std::string domain = "decompose";
   int base_faces = 0;
-  DecomposeCli decomposition;  // --domain decompose
+  DecomposeCli decomposition{multires::hierarchy_decompose_defaults()};  // --domain decompose
   std::string resample = "shoot";
   int reshoot_passes = multires::ConvertOptions{}.reshoot_passes;
   int reshoot_level = multires::ConvertOptions{}.reshoot_level;

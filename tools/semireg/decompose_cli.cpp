@@ -6,6 +6,22 @@
 
 namespace semireg::tool {
 
+DecomposeCli::DecomposeCli(const domain::DecomposeOptions& d)
+    : defaults(d),
+      dump_dir(d.dump_dir),
+      image_size(d.image.image_size),
+      shape(domain::to_string(d.image.shape)),
+      clusters(d.quantize.num_clusters),
+      epsilon(d.simplify.epsilon_percent),
+      steiner(d.triangulate.steiner_distance_factor),
+      steiner_flat(d.triangulate.steiner_flat_factor),
+      fidelity(d.triangulate.fidelity_factor),
+      min_component_faces(d.min_component_faces),
+      decompose_faces(d.decompose_faces),
+      augment_cut(d.augment_cut_iterations),
+      zoom_lens(d.zoom.compression),
+      zoom_param(domain::to_string(d.zoom.param_method)) {}
+
 void DecomposeCli::add_options(CLI::App& sub, const std::string& p) {
   sub.add_option("--dump-dir", dump_dir,
                  p + "write the Figure 5 panels (param, shape, quantized, regions, curves, "
@@ -68,7 +84,7 @@ void DecomposeCli::add_options(CLI::App& sub, const std::string& p) {
 }
 
 bool DecomposeCli::any_set() const {
-  const DecomposeCli d;
+  const DecomposeCli d(defaults);
   return dump_dir != d.dump_dir || param != d.param || image_size != d.image_size ||
          shape != d.shape || clusters != d.clusters || epsilon != d.epsilon ||
          steiner != d.steiner || steiner_flat != d.steiner_flat || fidelity != d.fidelity ||
@@ -77,7 +93,7 @@ bool DecomposeCli::any_set() const {
 }
 
 domain::DecomposeOptions DecomposeCli::options() const {
-  domain::DecomposeOptions o;
+  domain::DecomposeOptions o = defaults;
   if (!param.empty()) o.param.method = domain::parse_param_method(param);
   o.image.image_size = image_size;
   o.image.shape = domain::parse_shape_descriptor(shape);

@@ -11,20 +11,25 @@
 namespace semireg::tool {
 
 struct DecomposeCli {
+  //! `defaults`: what an option left unset means (decompose: domain::DecomposeOptions{}; convert:
+  //! multires::hierarchy_decompose_defaults()); fields no option reaches keep it too.
+  explicit DecomposeCli(const domain::DecomposeOptions& defaults = {});
+
+  domain::DecomposeOptions defaults;
   std::string dump_dir;
   std::string param;  // empty: the library default
-  int image_size = domain::ShapeImageOptions{}.image_size;
-  std::string shape = "normal";
-  int clusters = domain::QuantizeOptions{}.num_clusters;
-  double epsilon = domain::SimplifyCurvesOptions{}.epsilon_percent;
-  double steiner = domain::TriangulateOptions{}.steiner_distance_factor;
-  double steiner_flat = domain::TriangulateOptions{}.steiner_flat_factor;
-  double fidelity = domain::TriangulateOptions{}.fidelity_factor;
-  int min_component_faces = domain::DecomposeOptions{}.min_component_faces;
-  int decompose_faces = domain::DecomposeOptions{}.decompose_faces;
-  int augment_cut = domain::DecomposeOptions{}.augment_cut_iterations;
-  double zoom_lens = domain::ZoomLensOptions{}.compression;
-  std::string zoom_param = domain::to_string(domain::ZoomLensOptions{}.param_method);
+  int image_size;
+  std::string shape;
+  int clusters;
+  double epsilon;
+  double steiner;
+  double steiner_flat;
+  double fidelity;
+  int min_component_faces;
+  int decompose_faces;
+  int augment_cut;
+  double zoom_lens;
+  std::string zoom_param;
 
   //! Adds the options to `sub`; `help_prefix` starts every help text (e.g. "decompose: ").
   void add_options(CLI::App& sub, const std::string& help_prefix = "");

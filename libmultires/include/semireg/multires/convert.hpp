@@ -52,11 +52,19 @@ ResampleMode parse_resample_mode(const std::string& name);  //!< \throw InvalidO
 //! Which levels get an approximation error (Metro distance of their limit surface vs the input).
 enum class LevelErrors { none, finest, all };
 
+//! The decomposition options convert() uses when ConvertOptions::decompose is null (and the
+//! `semireg convert` defaults): domain::DecomposeOptions{} with the triangulation's fidelity pass
+//! at 1 epsilon instead of 3, so every input vertex lies within epsilon of its base face's plane.
+//! Normal shooting from a base farther off folds the finest level over bulges the base cuts
+//! across (bunny00's feet, L = 6: Hausdorff 1.75 % of the diagonal at 3 epsilon, 0.05 % at 1;
+//! docs/convert.md). The decomposition alone keeps 3 epsilon: the coarser base of the paper.
+domain::DecomposeOptions hierarchy_decompose_defaults();
+
 struct ConvertOptions {
   int num_levels = 5;  //!< L; level 0 is the base, level L-1 the finest; [1, 10]
   BaseDomain domain = BaseDomain::decompose;  //!< base-domain method
   //! Options of the decomposition (`decompose`: clusters, curve tolerance, parameterization,
-  //! dump folder of the Figure 5 panels, ...); null = domain::DecomposeOptions{} (include
+  //! dump folder of the Figure 5 panels, ...); null = hierarchy_decompose_defaults() (include
   //! semireg/domain/decompose.hpp to build one).
   std::shared_ptr<const domain::DecomposeOptions> decompose;
   //! Base size for `simplify` (ignored by `decompose`, whose size follows from the regions); 0 = automatic: round(3.5 * #F_input / 4^(L-1)) clamped to
