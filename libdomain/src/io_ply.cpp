@@ -252,6 +252,9 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
     } else {
       // Skip other elements (edges, materials...) value by value: binary needs their sizes.
       if (el.count > 0) report.warnings.push_back("PLY element '" + el.name + "' (" + std::to_string(el.count) + " items) ignored");
+      // An element without properties has no data to skip, whatever its (maybe absurd) count:
+      // looping over it would only spin (fuzz: "element vertexe 0367236804" took > 10 s).
+      if (el.props.empty()) continue;
       for (std::int64_t i = 0; i < el.count; ++i) {
         const std::string what = el.name + " " + std::to_string(i);
         for (const Property& p : el.props) {

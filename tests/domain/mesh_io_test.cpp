@@ -115,6 +115,22 @@ TEST(MeshIo, ReadsAsciiPlyWithColoursQuadsAndExtraElements) {
   EXPECT_NEAR(surface_area(m), 1.0, 1e-12);
 }
 
+TEST(MeshIo, PlyElementWithoutPropertiesAndAHugeCountIsSkippedAtOnce) {
+  // Found by fuzz_ply: "element vertexe 0367236804" (no properties) spun for > 10 s, one
+  // iteration per declared item. The file has no vertex element: an error, right away.
+  TempDir dir;
+  const std::string ply =
+      "ply\nformat binary_big_endian 1.0\nelement vertexe 0367236804 z\nelement face 3\n"
+      "property list uchar uint vertex_indiceN\nend_header\n" + std::string(16, '\0') + " fl";
+  EXPECT_THROW(read_mesh(dir.write("huge.ply", ply)), InvalidInput);
+  const std::string ascii =
+      "ply\nformat ascii 1.0\nelement marker 2000000000\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+      "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  ReadReport rep;
+  EXPECT_EQ(read_mesh(dir.write("marker.ply", ascii), &rep).num_faces(), 1);
+}
+
 TEST(MeshIo, ReadsBinaryPlyBothEndiannesses) {
   TempDir dir;
   for (bool big : {false, true}) {
