@@ -298,9 +298,6 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
   dump_file("regions.png", [&](const std::string& p) { write_regions_png(p, regions); });
   dump_file("partition.ply", [&](const std::string& p) { write_partition_ply(p, input, cut, regions); });
 
-  progress("decompose", "edge curves");
-  CurveNetwork network = extract_edge_curves(regions, image, cut, param.uv, options.curves, &rep.curves);
-  warn("edge_curves", rep.curves.warnings);
   InverseMap inverse(cut, param);
   if (inverse_out) {
     *inverse_out = [inverse, input_face = cut.input_face](const Vec2& uv) {
@@ -332,6 +329,15 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
       dump_file(stem + ".obj", [&](const std::string& p) { write_mesh(lens.mesh, p); });
     }
   }
+  // The plain curves: without a lens, or for the fallback below (built only when needed: at
+  // 1.2M faces an extraction takes ~0.9 s).
+  CurveNetwork network;
+  auto extract_plain = [&] {
+    progress("decompose", "edge curves");
+    network = extract_edge_curves(regions, image, cut, param.uv, options.curves, &rep.curves);
+  };
+  if (zoom.applied) rep.curves = zoom.curves_report;
+  else extract_plain();
   const RegionMap& used_regions = zoom.applied ? zoom.regions : regions;
   const CurveNetwork& used_network = zoom.applied ? zoom.network : network;
   dump_file("curves.png", [&](const std::string& p) { write_curves_png(p, used_regions, image, used_network); });
@@ -360,11 +366,13 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
       // The merged curves could not be simplified or triangulated (e.g. a lens curve crossing
       // the loop after mapping): the base is still built, without the lens, and says so.
       rep.warnings.push_back(std::string("zoom_lens: not applied, the merged curves failed: ") + e.what());
+      extract_plain();
       tri = simplify_and_triangulate(network, regions);
     }
   } else {
     tri = simplify_and_triangulate(network, regions);
   }
+  warn("edge_curves", rep.curves.warnings);
   warn("simplify_curves", rep.simplify.warnings);
   warn("triangulate", rep.triangulate.warnings);
   dump_file("triangulation.png", [&](const std::string& p) { write_triangulation_png(p, tri); });

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "mesh_graph.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/image_io.hpp"
 #include "semireg/domain/progress.hpp"
@@ -74,16 +75,14 @@ std::vector<float> masked_blur(const std::vector<float>& value, const std::vecto
 struct FaceGraph {
   std::vector<std::array<int, 3>> across;  // per face and corner k: face across edge (k, k+1), -1
   explicit FaceGraph(const TriMesh& m) : across(m.faces.size(), {-1, -1, -1}) {
-    std::unordered_map<std::uint64_t, int> half;
-    half.reserve(m.faces.size() * 3);
-    for (size_t f = 0; f < m.faces.size(); ++f)
-      for (int k = 0; k < 3; ++k)
-        half.emplace(directed_key(m.faces[f][k], m.faces[f][(k + 1) % 3]), static_cast<int>(f));
-    for (size_t f = 0; f < m.faces.size(); ++f)
-      for (int k = 0; k < 3; ++k) {
-        auto it = half.find(directed_key(m.faces[f][(k + 1) % 3], m.faces[f][k]));
-        if (it != half.end()) across[f][k] = it->second;
-      }
+    // The sort-based edge table (a hash map of 3.6M halfedges took 2 s at 1.2M faces).
+    const detail::EdgeTable t = detail::build_edge_table(m);
+    for (int e = 0; e < t.num_edges(); ++e) {
+      if (t.num_faces(e) != 2) continue;
+      const int h0 = t.halfedges[t.start[e]], h1 = t.halfedges[t.start[e] + 1];
+      across[h0 / 3][h0 % 3] = h1 / 3;
+      across[h1 / 3][h1 % 3] = h0 / 3;
+    }
   }
 };
 
@@ -218,6 +217,8 @@ void ZoomLensOptions::validate() const {
   if (max_lenses < 1 || max_lenses > 64)
     throw InvalidOptions("zoom lens: max_lenses = " + std::to_string(max_lenses) +
                          " must be in [1, 64]");
+  if (abf_max_faces < 0)
+    throw InvalidOptions("zoom lens: abf_max_faces = " + std::to_string(abf_max_faces) + " must be >= 0");
   if (image_size < 8 || image_size > 16384)
     throw InvalidOptions("zoom lens: image_size = " + std::to_string(image_size) + " must be in [8, 16384]");
   if (!(margin_px >= 1.0 && margin_px <= 100.0))
@@ -354,11 +355,16 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
     for (int v : m.faces[f]) ok &= !near[v];
     in[f] = ok;
   }
+  Timer t_graph;
   const FaceGraph graph(m);
   std::vector<std::vector<int>> vertex_faces(nv);
   for (int f = 0; f < nf; ++f)
     for (int v : m.faces[f]) vertex_faces[v].push_back(f);
+  const double graph_s = t_graph.seconds();
+  Timer t_close;
   close_face_set(m, graph, near, vertex_faces, in);
+  progress("zoom_lens", "mask: " + std::to_string(rep.num_masked_pixels) + " pixels; face graph " +
+                            fmt(graph_s) + " s, closing " + fmt(t_close.seconds()) + " s");
 
   // Components of the lens faces, largest 3D area first.
   std::vector<int> comp(nf, -1);
@@ -393,10 +399,6 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
 
   out.regions = regions;
   out.lens_of_face.assign(nf, -1);
-  std::unordered_map<std::uint64_t, int> face_of_half;
-  face_of_half.reserve(static_cast<size_t>(nf) * 3);
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) face_of_half.emplace(directed_key(m.faces[f][k], m.faces[f][(k + 1) % 3]), f);
 
   struct Built {
     std::vector<int> loop;            // M1 vertices, lens on the left
@@ -445,9 +447,13 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
     try {
       b.cut = cut_to_disk(lens.mesh);
       ParameterizeOptions po = param_options;
-      po.method = options.param_method;
+      po.method = options.param_method == ParamMethod::abf &&
+                          static_cast<int>(fs.size()) > options.abf_max_faces
+                      ? options.large_param_method
+                      : options.param_method;
       ParameterizeReport prep;
       b.param = parameterize(b.cut, po, &prep);
+      progress("zoom_lens", "lens of " + std::to_string(fs.size()) + " faces: " + prep.brief());
       info.param_brief = prep.brief();
       ShapeImageOptions io = image_options;
       io.image_size = std::min(image_options.image_size, options.image_size);
@@ -522,7 +528,7 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
     g.label = std::move(next);
   }
   g.num_regions = R + nl;
-  CurveNetwork net = extract_edge_curves(g, image, cut, uv, curve_options);
+  CurveNetwork net = extract_edge_curves(g, image, cut, uv, curve_options, &out.curves_report);
 
   // Region ids of the lenses' own regions follow the lens ids.
   std::vector<int> lens_region_base(nl);
@@ -681,13 +687,22 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
   for (int k = 0; k < nl; ++k) {
     const std::vector<int>& loop = built[k].loop;
     const int n = static_cast<int>(loop.size());
+    // The lens face on the left of each loop edge and the face across it.
+    std::unordered_map<std::uint64_t, std::array<int, 2>> loop_sides;
+    for (int f : out.lenses[k].m1_face)
+      for (int c = 0; c < 3; ++c) {
+        const int o = graph.across[f][c];
+        if (o >= 0 && out.lens_of_face[o] == k) continue;
+        loop_sides[directed_key(m.faces[f][c], m.faces[f][(c + 1) % 3])] = {f, o};
+      }
     auto sides = [&](int i) {
       const int a = loop[i], b = loop[(i + 1) % n];
       std::array<int, 2> r{-1, -1};
-      auto fl = face_of_half.find(directed_key(a, b));
-      auto fr = face_of_half.find(directed_key(b, a));
-      if (fl != face_of_half.end()) r[0] = g.face_region[fl->second];
-      if (fr != face_of_half.end()) r[1] = g.face_region[fr->second];
+      auto it = loop_sides.find(directed_key(a, b));
+      if (it != loop_sides.end()) {
+        r[0] = g.face_region[it->second[0]];
+        if (it->second[1] >= 0) r[1] = g.face_region[it->second[1]];
+      }
       return r;
     };
     auto piece = [&](int start, int len, int from, int to) {

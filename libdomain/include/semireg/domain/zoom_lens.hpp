@@ -41,6 +41,11 @@ struct ZoomLensOptions {
   //! Parameterization of each lens (natural-boundary LSCM by default: a lens is an elongated
   //! flap, which a circle-border map would compress at its tip again).
   ParamMethod param_method = ParamMethod::abf;
+  //! Lenses with more faces are flattened with `large_param_method` instead when param_method is
+  //! ABF++ (its time grows faster than linearly: 7 s for bunny-1.2M's 100k-face ear against
+  //! 0.1 s for bunny00's 6k). >= 0.
+  int abf_max_faces = 20000;
+  ParamMethod large_param_method = ParamMethod::discrete_conformal;
   void validate() const;              //!< throws InvalidOptions naming the field, value and rule
 };
 
@@ -76,6 +81,7 @@ struct ZoomLensResult {
   //! face_region / num_regions covering the lens regions too (what triangulate takes).
   RegionMap regions;
   CurveNetwork network;           //!< the merged network, in the global uv
+  EdgeCurvesReport curves_report; //!< of the global extraction with the lens pixels taken out
   std::vector<float> log_compression;  //!< #pixels smoothed log2 compression (0 on background)
   std::vector<char> mask;              //!< #pixels 1 = above the threshold
   std::vector<int> lens_of_face;       //!< #F(M1) lens index, -1 = none
