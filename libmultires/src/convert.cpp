@@ -495,8 +495,10 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
         rep.levels[static_cast<size_t>(j)].limit_unfitted = rep.levels[static_cast<size_t>(j)].limit;
       }
     }
-    domain::TriMesh remesh = refiner->mesh(L - 1, h.finest());
-    rep.finest_control = to_level_error(domain::compare_meshes(input, query, remesh, co));
+    if (options.measure_finest_control) {
+      const domain::TriMesh remesh = refiner->mesh(L - 1, h.finest());
+      rep.finest_control = to_level_error(domain::compare_meshes(input, query, remesh, co));
+    }
     // Independent check that the samples lie on the input (hits and guards; fallbacks may not).
     std::vector<domain::Vec3> pts;
     pts.reserve(static_cast<size_t>(h.finest().rows()));

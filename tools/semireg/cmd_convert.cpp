@@ -42,6 +42,7 @@ int run_convert(const ConvertArgs& a) {
   Timer timer;
   multires::ConvertOptions o;
   o.num_levels = a.levels;
+  o.measure_finest_control = !a.report.empty();  // only the report shows it
   o.base_faces = a.base_faces;
   o.domain = multires::parse_base_domain(a.domain);
   if (o.domain != multires::BaseDomain::simplify && a.base_faces != 0)

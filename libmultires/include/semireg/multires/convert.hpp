@@ -93,6 +93,10 @@ struct ConvertOptions {
   //! Area samples per surface and direction for the level errors (plus all vertices for the max);
   //! [1000, 1e8].
   long error_samples = 30000;
+  //! With level errors: also measure the finest control mesh itself (ConvertReport::finest_control,
+  //! the remesh as a triangle mesh; one more comparison of the finest size, ~0.35 s on bunny00 at
+  //! L = 6). `semireg convert` turns it off when no --report is written (it prints the limit's).
+  bool measure_finest_control = true;
   //! Also measure the unfitted hierarchy (level j = the samples at its vertices, no fit), to show
   //! the gain of the fit. Costs one more comparison per measured level.
   bool compare_unfitted = false;
