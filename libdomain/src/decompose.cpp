@@ -310,8 +310,16 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
   ZoomLensResult zoom;
   if (options.zoom.compression > 0.0) {
     progress("decompose", "zoom lens");
-    zoom = apply_zoom_lens(cut, param, image, regions, options.zoom, options.param, options.image,
-                           options.quantize, options.curves, &rep.zoom);
+    try {
+      zoom = apply_zoom_lens(cut, param, image, regions, options.zoom, options.param, options.image,
+                             options.quantize, options.curves, &rep.zoom);
+    } catch (const InvalidOptions&) {
+      throw;
+    } catch (const Error& e) {
+      // A lens stage after the lens's own decomposition failed (the merge): no lens, said so.
+      zoom = {};
+      rep.warnings.push_back(std::string("zoom_lens: not applied: ") + e.what());
+    }
     warn("zoom_lens", rep.zoom.warnings);
     progress("zoom_lens", rep.zoom.brief());
     if (!zoom.log_compression.empty()) {
@@ -338,12 +346,6 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
   };
   if (zoom.applied) rep.curves = zoom.curves_report;
   else extract_plain();
-  const RegionMap& used_regions = zoom.applied ? zoom.regions : regions;
-  const CurveNetwork& used_network = zoom.applied ? zoom.network : network;
-  dump_file("curves.png", [&](const std::string& p) { write_curves_png(p, used_regions, image, used_network); });
-  dump_file("wireframe.obj", [&](const std::string& p) {
-    write_wireframe_obj(p, used_network, cut, [&](const Vec2& uv) { return inverse.locate(uv).position; });
-  });
 
   const double diag = bbox_diagonal(input);
   auto simplify_and_triangulate = [&](const CurveNetwork& net, const RegionMap& reg) {
@@ -362,9 +364,12 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
     try {
       tri = simplify_and_triangulate(zoom.network, zoom.regions);
       rep.zoom_applied = true;
-    } catch (const ProcessingError& e) {
+    } catch (const InvalidOptions&) {
+      throw;
+    } catch (const Error& e) {
       // The merged curves could not be simplified or triangulated (e.g. a lens curve crossing
-      // the loop after mapping): the base is still built, without the lens, and says so.
+      // the loop after mapping; simplify_curves reports a malformed curve as InvalidInput): the
+      // base is still built, without the lens, and says so.
       rep.warnings.push_back(std::string("zoom_lens: not applied, the merged curves failed: ") + e.what());
       extract_plain();
       tri = simplify_and_triangulate(network, regions);
@@ -372,6 +377,13 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
   } else {
     tri = simplify_and_triangulate(network, regions);
   }
+  // The curves the base was built from (the merged ones only if the lens was applied).
+  const RegionMap& used_regions = rep.zoom_applied ? zoom.regions : regions;
+  const CurveNetwork& used_network = rep.zoom_applied ? zoom.network : network;
+  dump_file("curves.png", [&](const std::string& p) { write_curves_png(p, used_regions, image, used_network); });
+  dump_file("wireframe.obj", [&](const std::string& p) {
+    write_wireframe_obj(p, used_network, cut, [&](const Vec2& uv) { return inverse.locate(uv).position; });
+  });
   warn("edge_curves", rep.curves.warnings);
   warn("simplify_curves", rep.simplify.warnings);
   warn("triangulate", rep.triangulate.warnings);

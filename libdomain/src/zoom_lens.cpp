@@ -637,7 +637,10 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
       if (n < 0) return -1;
       const CurveNode& ln = lens.network.nodes[n];
       if (ln.cut_vertex >= 0) {
-        auto it = loop_index[k].find(b.m1_vertex.at(static_cast<size_t>(ln.cut_vertex)));
+        if (ln.cut_vertex >= static_cast<int>(b.m1_vertex.size()))
+          throw ProcessingError("zoom lens: a lens node names vertex " + std::to_string(ln.cut_vertex) +
+                                " of a " + std::to_string(b.m1_vertex.size()) + "-vertex lens");
+        auto it = loop_index[k].find(b.m1_vertex[static_cast<size_t>(ln.cut_vertex)]);
         if (it == loop_index[k].end())
           throw ProcessingError("zoom lens: a lens boundary node is not on the lens loop");
         return loop_node(k, it->second);
@@ -710,7 +713,21 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
       e.kind = CurveKind::RegionBoundary;
       e.from = from;
       e.to = to;
-      e.regions = sides(start);
+      // The regions on each side by a vote over the piece's edges (the edges next to a node can
+      // belong to the neighbouring region: the node is a snapped raster junction).
+      std::map<int, int> left_votes, right_votes;
+      for (int i = 0; i < len; ++i) {
+        const std::array<int, 2> r = sides((start + i) % n);
+        ++left_votes[r[0]];
+        ++right_votes[r[1]];
+      }
+      auto winner = [](const std::map<int, int>& votes) {
+        int best = -1, count = -1;
+        for (const auto& [region, c] : votes)
+          if (c > count) best = region, count = c;
+        return best;
+      };
+      e.regions = {winner(left_votes), winner(right_votes)};
       for (int i = 0; i <= len; ++i) {
         const int v = loop[(start + i) % n];
         e.cut_vertices.push_back(v);
