@@ -17,6 +17,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "masked_blur.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 
@@ -67,9 +68,8 @@ std::uint64_t edge_key(int a, int b) {
 
 //! Blur the normals over valid pixels only: convolve (mask * n, mask) with a Gaussian and
 //! divide by the blurred mask, so the background does not bleed in; then renormalise.
-//! The kernel is OpenImageIO's "gaussian" of width 4 sigma (what this used to call; it is done
-//! here so that a run does not load OpenImageIO, see png_plugin.cpp): taps |i| < 2 sigma with
-//! weights exp(-i^2 / (2 sigma^2)), separable (a row pass, then a column pass), zero outside.
+//! The kernel is OpenImageIO's "gaussian" (masked_blur.hpp; done here so that a run does not load
+//! OpenImageIO, see png_plugin.cpp).
 std::vector<Vec3> smooth_normals(const ShapeImage& image, double sigma_px) {
   const int w = image.width, h = image.height;
   const int n = w * h;
@@ -84,42 +84,16 @@ std::vector<Vec3> smooth_normals(const ShapeImage& image, double sigma_px) {
       }
     return out;
   }
-  int r = static_cast<int>(std::ceil(2.0 * sigma_px)) - 1;
-  if (r < 0) r = 0;
-  while (r + 1 < 2.0 * sigma_px) ++r;
-  std::vector<double> k(2 * r + 1);
-  double ksum = 0.0;
-  for (int i = -r; i <= r; ++i) ksum += k[i + r] = std::exp(-0.5 * i * i / (sigma_px * sigma_px));
-  for (double& x : k) x /= ksum;
-  // Channels 0..2: mask * normal, channel 3: mask.
-  std::vector<std::array<double, 4>> src(n, {0.0, 0.0, 0.0, 0.0}), tmp(n), dst(n);
+  std::vector<std::array<double, 3>> values(n);
+  std::vector<char> valid(n, 0);
   for (int i = 0; i < n; ++i) {
-    if (image.face[i] < 0) continue;
-    src[i] = {image.values[i][0], image.values[i][1], image.values[i][2], 1.0};
+    values[i] = {image.values[i][0], image.values[i][1], image.values[i][2]};
+    valid[i] = image.face[i] >= 0;
   }
-  auto pass = [&](const std::vector<std::array<double, 4>>& in, std::vector<std::array<double, 4>>& o,
-                  bool rows) {
-    tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& range) {
-      for (int y = range.begin(); y != range.end(); ++y)
-        for (int x = 0; x < w; ++x) {
-          std::array<double, 4> acc{0.0, 0.0, 0.0, 0.0};
-          for (int t = -r; t <= r; ++t) {
-            const int xx = rows ? x + t : x, yy = rows ? y : y + t;
-            if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
-            const auto& v = in[static_cast<size_t>(yy) * w + xx];
-            for (int c = 0; c < 4; ++c) acc[c] += k[t + r] * v[c];
-          }
-          o[static_cast<size_t>(y) * w + x] = acc;
-        }
-    });
-  };
-  pass(src, tmp, true);
-  pass(tmp, dst, false);
+  const std::vector<std::array<double, 3>> blurred = detail::blur_valid(values, valid, w, h, sigma_px, detail::oiio_gaussian_radius(sigma_px));
   for (int i = 0; i < n; ++i) {
     if (image.face[i] < 0) continue;
-    double mask = dst[i][3];
-    Vec3 p(dst[i][0], dst[i][1], dst[i][2]);
-    if (mask > 0.0) p /= mask;
+    const Vec3 p(blurred[i][0], blurred[i][1], blurred[i][2]);
     double len = p.norm();
     if (len > 1e-12) {
       out[i] = p / len;

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "masked_blur.hpp"
 #include "mesh_graph.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/image_io.hpp"
@@ -32,43 +33,6 @@ std::uint64_t directed_key(int a, int b) {
 
 double uv_area(const Vec2& a, const Vec2& b, const Vec2& c) {
   return 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
-}
-
-// Separable Gaussian over the valid pixels only (renormalised by the blurred validity), so the
-// background does not pull values down at the domain's border.
-std::vector<float> masked_blur(const std::vector<float>& value, const std::vector<char>& valid,
-                               int w, int h, double sigma) {
-  if (sigma <= 0.0) return value;
-  const int r = std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));
-  std::vector<double> k(2 * r + 1);
-  for (int i = -r; i <= r; ++i) k[i + r] = std::exp(-0.5 * i * i / (sigma * sigma));
-  std::vector<double> v1(value.size(), 0.0), m1(value.size(), 0.0);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      double s = 0.0, m = 0.0;
-      for (int i = -r; i <= r; ++i) {
-        const int xx = x + i;
-        if (xx < 0 || xx >= w || !valid[y * w + xx]) continue;
-        s += k[i + r] * value[y * w + xx];
-        m += k[i + r];
-      }
-      v1[y * w + x] = s;
-      m1[y * w + x] = m;
-    }
-  std::vector<float> out(value.size(), 0.f);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!valid[y * w + x]) continue;
-      double s = 0.0, m = 0.0;
-      for (int i = -r; i <= r; ++i) {
-        const int yy = y + i;
-        if (yy < 0 || yy >= h) continue;
-        s += k[i + r] * v1[yy * w + x];
-        m += k[i + r] * m1[yy * w + x];
-      }
-      out[y * w + x] = m > 0.0 ? static_cast<float>(s / m) : value[y * w + x];
-    }
-  return out;
 }
 
 // Face adjacency of M1 through shared edges (interior edges only).
@@ -265,17 +229,17 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
   if (options.compression <= 0.0) return finish();
 
   // Stretch map: per face, the normalised area ratio uv / 3D, relative to its weighted median.
-  std::vector<double> a3(nf), ratio(nf, 0.0);
+  std::vector<double> a3(nf), auv(nf), ratio(nf, 0.0);
   double total3 = 0.0, total_uv = 0.0;
   for (int f = 0; f < nf; ++f) {
     a3[f] = face_area(m, f);
+    auv[f] = std::abs(uv_area(uv[m.faces[f][0]], uv[m.faces[f][1]], uv[m.faces[f][2]]));
     total3 += a3[f];
-    total_uv += std::abs(uv_area(uv[m.faces[f][0]], uv[m.faces[f][1]], uv[m.faces[f][2]]));
+    total_uv += auv[f];
   }
   if (!(total3 > 0.0) || !(total_uv > 0.0)) return finish();
   for (int f = 0; f < nf; ++f) {
-    const double au = std::abs(uv_area(uv[m.faces[f][0]], uv[m.faces[f][1]], uv[m.faces[f][2]]));
-    ratio[f] = a3[f] > 0.0 ? (au / total_uv) / (a3[f] / total3) : 1.0;
+    ratio[f] = a3[f] > 0.0 ? (auv[f] / total_uv) / (a3[f] / total3) : 1.0;
   }
   {
     std::vector<int> order(nf);
@@ -304,7 +268,16 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
   }
   for (int f = 0; f < nf; ++f)
     rep.max_compression = std::max(rep.max_compression, rep.median_ratio / std::max(ratio[f], 1e-12));
-  out.log_compression = masked_blur(logc, valid, image.width, image.height, options.blur_sigma_px);
+  out.log_compression = logc;
+  if (options.blur_sigma_px > 0.0) {
+    std::vector<std::array<double, 1>> v(logc.size());
+    for (size_t i = 0; i < logc.size(); ++i) v[i] = {logc[i]};
+    const double sigma = options.blur_sigma_px;
+    const int radius = std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));  // 3 sigma: a wide mask
+    const auto blurred = detail::blur_valid(v, valid, image.width, image.height, sigma, radius);
+    for (size_t i = 0; i < logc.size(); ++i)
+      if (valid[i]) out.log_compression[i] = static_cast<float>(blurred[i][0]);
+  }
   const float threshold = static_cast<float>(std::log2(options.compression));
   out.mask.assign(image.num_pixels(), 0);
   for (int i = 0; i < image.num_pixels(); ++i)
@@ -441,7 +414,7 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
     info.num_faces = static_cast<int>(fs.size());
     info.area_fraction = af;
     double au = 0.0;
-    for (int f : fs) au += std::abs(uv_area(uv[m.faces[f][0]], uv[m.faces[f][1]], uv[m.faces[f][2]]));
+    for (int f : fs) au += auv[f];
     info.uv_area_fraction = au / total_uv;
     info.compression = info.uv_area_fraction > 0.0 ? af / info.uv_area_fraction * rep.median_ratio : 0.0;
     try {
