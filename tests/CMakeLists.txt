@@ -77,6 +77,8 @@ semireg_add_test(zoom_lens_test SOURCES domain/zoom_lens_test.cpp LABELS domain)
 # --- libmultires
 semireg_add_test(frames_test SOURCES multires/frames_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(loop_refiner_test SOURCES multires/loop_refiner_test.cpp LIBS semireg::multires OpenSubdiv::osdCPU LABELS multires)
+# hand-written Loop masks: an oracle independent of OpenSubdiv (issue 18)
+semireg_add_test(loop_masks_test SOURCES multires/loop_masks_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(analysis_test SOURCES multires/analysis_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(hierarchy_io_test SOURCES multires/hierarchy_io_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(analysis_bench_test SOURCES multires/analysis_bench_test.cpp LIBS semireg::multires LABELS "multires;slow;bench")
