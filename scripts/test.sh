@@ -10,7 +10,8 @@ labels=(-LE slow)
 
 bash "$here/scripts/setup.sh"
 tests_start=$(date +%s)
-ctest --test-dir "$here/build" "${labels[@]}" --output-on-failure -j"$(nproc)" --timeout 600
+# --no-tests=error: a label or build mistake that selects nothing fails instead of passing.
+ctest --test-dir "$here/build" "${labels[@]}" --no-tests=error --output-on-failure -j"$(nproc)" --timeout 600
 echo "test: ctest done in $(( $(date +%s) - tests_start )) s" >&2
 
 # Sanitizers: the input/validation tests under AddressSanitizer + UndefinedBehaviorSanitizer.

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@
 #include "semireg/domain/topology.hpp"
 #include "semireg/domain/triangulate.hpp"
 #include "semireg/domain/mesh_io.hpp"
+#if SEMIREG_DECOMPOSE_CATALOG
+#include "semireg/multires/convert.hpp"  // hierarchy_decompose_defaults()
+#endif
 #include "support/mesh_catalog.hpp"
 #include "support/paths.hpp"
 
@@ -150,25 +154,39 @@ TEST(Decompose, LargerEpsilonNeverGivesMoreFacesOnMushroom) {
 }
 
 #else
-// The whole catalog (slow): a correct base or a clean ProcessingError for every mesh in scope.
-TEST(DecomposeCatalog, EveryMeshInScopeGivesACorrectBaseOrAProcessingError) {
+// The whole catalog (default run since issue 18; ~20-35 s per configuration on a quiet machine,
+// one configuration per process so ctest -j2 runs them side by side): a correct base or a clean
+// ProcessingError for every mesh in scope, and the exact outcome docs/decomposition.md and
+// docs/any_topology.md state for the pinned Debian catalog.
+constexpr int kInScope = 54;  // meshes in scope in data/meshes (docs/decomposition.md, "The sweep")
+
+void sweep(const DecomposeOptions& options, const char* label, const std::set<std::string>& expect_rejected) {
   std::vector<const CatalogMesh*> meshes;
   for (const CatalogMesh& m : test::catalog().all())
     if (in_scope(m)) meshes.push_back(&m);
-  ASSERT_GE(meshes.size(), 7u);  // mushroom, bunny00, fandisk, cow, blobby, mannequin-devil, sphere966, ...
-  int ok = 0;
+  EXPECT_EQ(static_cast<int>(meshes.size()), kInScope) << "meshes in scope (pinned catalog)";
+  std::set<std::string> rejected, wrong;
   for (const CatalogMesh* m : meshes) {
-    Outcome o = run(m->mesh);
-    std::printf("decompose %-28s %6d faces  %-9s %3d base faces  %6.2f s  %s\n", m->name.c_str(),
-                m->mesh.num_faces(), o.ok ? "ok" : (o.rejected ? "rejected" : "WRONG"), o.faces,
-                o.seconds, o.what.c_str());
+    Outcome o = run(m->mesh, options);
+    std::printf("decompose[%s] %-28s %6d faces  %-9s %4d base faces  %6.2f s  %s\n", label, m->name.c_str(),
+                m->mesh.num_faces(), o.ok ? "ok" : (o.rejected ? "rejected" : "WRONG"), o.faces, o.seconds,
+                o.what.c_str());
     std::fflush(stdout);
     EXPECT_TRUE(o.ok || o.rejected) << m->name << ": wrong base mesh: " << o.what;
     EXPECT_LT(o.seconds, 60.0) << m->name;
-    ok += o.ok;
+    if (o.rejected) rejected.insert(m->name);
+    if (!o.ok && !o.rejected) wrong.insert(m->name);
   }
-  // Rejections are allowed but must stay the exception.
-  EXPECT_GE(ok, static_cast<int>(meshes.size()) * 3 / 4);
+  EXPECT_EQ(rejected, expect_rejected) << "the meshes that give a ProcessingError";
+  EXPECT_TRUE(wrong.empty());
+}
+
+// The decomposition's own defaults (semireg decompose): 54 correct, 0 rejected, 0 wrong.
+TEST(DecomposeCatalog, DecompositionDefaults) { sweep(DecomposeOptions{}, "decompose", {}); }
+
+// The configuration semireg convert uses (fidelity 1 epsilon, zoom lens on): 54 correct too.
+TEST(DecomposeCatalog, HierarchyDefaults) {
+  sweep(multires::hierarchy_decompose_defaults(), "hierarchy", {});
 }
 #endif
 

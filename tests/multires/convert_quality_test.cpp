@@ -1,7 +1,9 @@
-// Issue 4's quality check of the conversion (label slow): bunny00.off, L = 6, with the
-// decomposition base (the default), a QEM base of 262 faces (the paper's bunny base size) and a
-// QEM base of 524 faces; samples on the surface, mean distance and Hausdorff, colour transfer.
-// docs/convert.md has the measured table.
+// Issue 4's quality check of the conversion: bunny00.off, L = 6, with the decomposition base (the
+// default), a QEM base of 262 faces (the paper's bunny base size) and a QEM base of 524 faces;
+// samples on the surface, mean distance and Hausdorff, colour transfer. In the default run since
+// issue 18 (~5-25 s per configuration, one per process). docs/convert.md has the measured table;
+// the bounds below sit close to today's figures (about 1.1-1.4x) so that a regression fails
+// well before issue 4's own bounds (0.0015 %, 0.5 %) would.
 #include "semireg/multires/convert.hpp"
 
 #include <gtest/gtest.h>
@@ -22,7 +24,7 @@ using domain::Vec3;
 
 constexpr double kOnSurface = 1e-6;          // samples vs input, relative to the diagonal
 constexpr double kMeanPercent = 0.0015;      // issue 4 (the paper's bound), % of the diagonal
-constexpr double kHausdorffPercent = 0.5;    // issue 4
+constexpr long kErrorSamples = 200000;       // per direction, as docs/convert.md's table
 constexpr double kColorTolerance = 1e-4;     // float colours
 
 bool is_fallback(SampleKind k) {
@@ -54,7 +56,7 @@ const ConvertRun& run(Config c) {
   if (it != runs.end()) return *it->second;
   ConvertOptions o;
   o.num_levels = 6;
-  o.error_samples = 200000;
+  o.error_samples = kErrorSamples;
   o.level_errors = LevelErrors::finest;
   if (c != Config::decompose) {
     o.domain = BaseDomain::simplify;
@@ -120,22 +122,35 @@ void expect_colours_match(const ConvertResult& res) {
 
 double percent(const ConvertRun& r, double d) { return 100 * d / r.report.diagonal; }
 
+// The errors were computed (a LevelError left at its defaults would pass every bound).
+void expect_measured(const ConvertRun& r) {
+  ASSERT_TRUE(r.report.finest_control.measured);
+  ASSERT_FALSE(r.report.levels.empty());
+  ASSERT_TRUE(r.report.levels.back().limit.measured);
+  EXPECT_GT(r.report.finest_control.hausdorff, 0.0);
+  EXPECT_GT(r.report.levels.back().limit.mean_to_input, 0.0);
+}
+
 // --- The decomposition base (the default; the configuration issue 4 names once it has landed).
 // (CTest runs every TEST in its own process: one TEST per configuration, one conversion each.)
 TEST(BunnyQuality, Decomposition) {
   expect_samples_on_surface(run(Config::decompose));
   expect_colours_match(run(Config::decompose).result);
-  // Issue 4's bounds with this base. Measured (2026-12-15, zoom lens on, the hierarchy's
-  // fidelity pass at 1 epsilon, 514 base faces): finest control mesh mean remesh->input
-  // 0.00132 %, input->remesh 0.00131 %, Hausdorff 0.050 %; finest limit surface mean 0.0032 %,
-  // Hausdorff 0.092 %. At the decomposition's own 3 epsilon (384 faces) the base cut across
-  // the feet and the finest level folded there: mean 0.0068 %, Hausdorff 1.75 %.
+  // Issue 4's bounds with this base. Measured (0ade51e, zoom lens on, the hierarchy's fidelity
+  // pass at 1 epsilon, 200000 error samples): 498 base faces, 254978 samples; finest control
+  // mesh mean remesh->input 0.00133 %, input->remesh 0.00133 %, Hausdorff 0.071 %; finest limit
+  // surface mean 0.00325 %, Hausdorff 0.092 %. At the decomposition's own 3 epsilon (384 faces)
+  // the base cut across the feet and the finest level folded there: Hausdorff 1.75 %.
   const ConvertRun& r = run(Config::decompose);
+  expect_measured(r);
+  EXPECT_NEAR(r.report.base_faces, 498, 8);
   const LevelError& fin = r.report.finest_control;
+  const LevelError& lim = r.report.levels.back().limit;
   EXPECT_LT(percent(r, fin.mean_to_input), kMeanPercent);
   EXPECT_LT(percent(r, fin.mean_from_input), kMeanPercent);
-  EXPECT_LT(percent(r, fin.hausdorff), kHausdorffPercent);
-  EXPECT_LT(percent(r, r.report.levels.back().limit.hausdorff), kHausdorffPercent);
+  EXPECT_LT(percent(r, fin.hausdorff), 0.1);
+  EXPECT_LT(percent(r, lim.mean_to_input), 0.004);
+  EXPECT_LT(percent(r, lim.hausdorff), 0.12);
 }
 
 // --- QEM base of 262 faces (the paper's bunny base size; issue 4's fallback configuration).
@@ -144,26 +159,33 @@ TEST(BunnyQuality, Simplify262) {
   // the 134146 samples lie on the input (< 1e-6), and the mean falls as h^2 with the sample
   // spacing h (L = 7: 0.0006 %; 524 base faces at L = 6: 0.0010 %, see below). Local tangential
   // relaxation of the samples did not change it (the spread follows the base's face sizes).
+  // Measured (0ade51e): mean 0.00201 % / 0.00202 %, Hausdorff 0.087 %; limit 0.0050 %, 0.125 %.
   const ConvertRun& r = run(Config::simplify262);
+  expect_measured(r);
   EXPECT_LE(r.report.base_faces, 262);
   EXPECT_GE(r.report.base_faces, 260);
+  EXPECT_EQ(r.report.resample.num_samples, 134146);
   expect_samples_on_surface(r);
   expect_colours_match(r.result);
   const LevelError& fin = r.report.finest_control;
   EXPECT_LT(percent(r, fin.mean_to_input), 0.0025);
   EXPECT_LT(percent(r, fin.mean_from_input), 0.0025);
-  EXPECT_LT(percent(r, fin.hausdorff), kHausdorffPercent);
-  EXPECT_LT(percent(r, r.report.levels.back().limit.hausdorff), kHausdorffPercent);
+  EXPECT_LT(percent(r, fin.hausdorff), 0.12);
+  EXPECT_LT(percent(r, r.report.levels.back().limit.hausdorff), 0.16);
 }
 
 // --- QEM base of 524 faces: the decomposition's sample count with a QEM base; meets issue 4.
 TEST(BunnyQuality, Simplify524) {
+  // Measured (0ade51e): mean 0.00103 %, Hausdorff 0.047 %; limit 0.0025 %, 0.080 %.
   const ConvertRun& r = run(Config::simplify524);
+  expect_measured(r);
+  EXPECT_LE(r.report.base_faces, 524);
+  EXPECT_GE(r.report.base_faces, 522);
   expect_samples_on_surface(r);
   const LevelError& fin = r.report.finest_control;
   EXPECT_LT(percent(r, fin.mean_to_input), kMeanPercent);
-  EXPECT_LT(percent(r, fin.hausdorff), kHausdorffPercent);
-  EXPECT_LT(percent(r, r.report.levels.back().limit.hausdorff), kHausdorffPercent);
+  EXPECT_LT(percent(r, fin.hausdorff), 0.07);
+  EXPECT_LT(percent(r, r.report.levels.back().limit.hausdorff), 0.11);
 }
 
 
