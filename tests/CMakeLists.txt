@@ -101,3 +101,17 @@ semireg_add_test(epsilon_monotone_test SOURCES domain/epsilon_monotone_test.cpp 
 # any topology (issue 5): genus 1, 3 boundary loops, two components, a tiny component as is
 semireg_add_test(decompose_topology_test SOURCES domain/decompose_topology_test.cpp LABELS domain)
 semireg_add_test(decompose_tool_test SOURCES tools/decompose_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
+# The .smr layout and synthesis convention read by an independent Python reader written from
+# docs/format.md (struct only, no semireg code): a mesh with a boundary, and one with colours.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(smr_case IN ITEMS "mushroom|mushroom.off|--levels;3" "cactus_colours|cactus.off|--levels;3;--domain;simplify")
+  string(REPLACE "|" ";" smr_fields "${smr_case}")
+  list(GET smr_fields 0 smr_name)
+  list(GET smr_fields 1 smr_mesh)
+  list(SUBLIST smr_fields 2 -1 smr_args)
+  add_test(NAME SmrIndependentReader.${smr_name}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/tools/smr_reader.py $<TARGET_FILE:semireg>
+                   ${PROJECT_SOURCE_DIR}/data/meshes/${smr_mesh} ${CMAKE_CURRENT_BINARY_DIR}/smr_reader_${smr_name}
+                   ${smr_args})
+  set_tests_properties(SmrIndependentReader.${smr_name} PROPERTIES LABELS tools)
+endforeach()
