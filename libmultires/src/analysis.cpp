@@ -28,6 +28,9 @@ void AnalysisOptions::validate() const {
     throw InvalidOptions("AnalysisOptions.cg_min_unknowns = " + std::to_string(cg_min_unknowns) + ": must be >= 0");
   if (!(cg_tolerance > 0.0 && cg_tolerance <= 1e-6))
     throw InvalidOptions("AnalysisOptions.cg_tolerance = " + std::to_string(cg_tolerance) + ": must be in (0, 1e-6]");
+  if (cg_max_iterations < 0)
+    throw InvalidOptions("AnalysisOptions.cg_max_iterations = " + std::to_string(cg_max_iterations) +
+                         ": must be >= 0");
   if (num_threads < 1 || num_threads > 64)
     throw InvalidOptions("AnalysisOptions.num_threads = " + std::to_string(num_threads) + ": must be in [1, 64]");
 }
@@ -204,12 +207,15 @@ struct DirectFitter::Impl {
   std::vector<SpMat> st;  // st[j]: transposed step matrix of level j (empty until used)
   int cg_min_unknowns;
   double cg_tolerance;
+  int cg_max_iterations;
   int cg_fallbacks = 0;
+  std::string last_solver;
 
   Impl(const LoopRefiner& refiner, const AnalysisOptions& o)
       : r(refiner), tikhonov(o.tikhonov), top(refiner.num_levels() - 1), a(static_cast<size_t>(top + 1)),
         lowest_built(top), llt(static_cast<size_t>(top + 1)), st(static_cast<size_t>(top + 1)),
-        cg_min_unknowns(o.cg_min_unknowns), cg_tolerance(o.cg_tolerance) {}
+        cg_min_unknowns(o.cg_min_unknowns), cg_tolerance(o.cg_tolerance),
+        cg_max_iterations(o.cg_max_iterations) {}
 
   bool use_cg(int j) const { return cg_min_unknowns > 0 && r.num_vertices(j) > cg_min_unknowns && cg_fallbacks == 0; }
 
@@ -287,6 +293,7 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
   check_samples(m.r, finest);
   if (level < 0 || level > m.top)
     throw InvalidOptions("analysis: level " + std::to_string(level) + " outside [0, " + std::to_string(m.top) + "]");
+  m.last_solver = "cholmod";
   if (level == m.top) return finest;
   m.build_down_to(level);
   const Eigen::RowVector3d centroid = finest.colwise().mean();
@@ -299,7 +306,8 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
     const SpMat& a = m.a[static_cast<size_t>(level)];
     Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper> cg;
     cg.setTolerance(m.cg_tolerance);
-    cg.setMaxIterations(std::max<Eigen::Index>(200, a.rows() / 50));
+    cg.setMaxIterations(m.cg_max_iterations > 0 ? m.cg_max_iterations
+                                                 : std::max<Eigen::Index>(200, a.rows() / 50));
     cg.compute(a);
     const Eigen::Index nl = a.rows();
     const Eigen::MatrixX3d x0 = finest.topRows(nl).rowwise() - centroid;
@@ -309,12 +317,18 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
       x.col(c) = cg.solveWithGuess(b.col(c), x0.col(c));
       ok = cg.info() == Eigen::Success;
     }
-    if (ok && x.allFinite()) return x.rowwise() + centroid;
+    if (ok && x.allFinite()) {
+      m.last_solver = "cg";
+      return x.rowwise() + centroid;
+    }
     m.cg_fallbacks++;
+    m.last_solver = "cg -> cholmod";
   }
   m.factor(level);
   return m.solve(level, b).rowwise() + centroid;
 }
+
+const std::string& DirectFitter::last_solver() const { return impl_->last_solver; }
 
 Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::MatrixX3d& finest,
                            const AnalysisOptions& options) {
@@ -361,6 +375,7 @@ std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen
   std::vector<Eigen::MatrixX3d> control(static_cast<size_t>(num_levels));
   control[static_cast<size_t>(top)] = finest;
   rep.level_seconds.assign(static_cast<size_t>(num_levels), 0.0);
+  rep.level_solver.assign(static_cast<size_t>(std::max(0, num_levels - 1)), rep.solver);
   if (options.solver == FitSolver::ceres || options.robust) {
     Timer t;
     refiner.subdivision_matrix(0);  // Ceres works on the tall S_j: build (and cache) them all
@@ -386,11 +401,15 @@ std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen
       Timer ts;
       control[static_cast<size_t>(j)] = fitter->fit(j, finest);
       rep.level_seconds[static_cast<size_t>(j)] += ts.seconds();
+      rep.level_solver[static_cast<size_t>(j)] = fitter->last_solver();
+      if (fitter->last_solver() == "cg -> cholmod")
+        rep.warnings.push_back("analysis: conjugate gradients did not converge on level " + std::to_string(j) +
+                               "; CHOLMOD solved it (and the coarser levels)");
     }
     for (int j = top - 1; j >= 0; --j)
       progress("analysis", "level " + std::to_string(j) + ": " + std::to_string(refiner.num_vertices(j)) +
                                " control points in " + std::to_string(rep.level_seconds[static_cast<size_t>(j)]) +
-                               " s (" + rep.solver + ")");
+                               " s (" + rep.level_solver[static_cast<size_t>(j)] + ")");
   }
   for (int j = 0; j < num_levels; ++j) {
     rep.num_control.push_back(refiner.num_vertices(j));

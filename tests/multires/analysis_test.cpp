@@ -154,6 +154,68 @@ TEST(Analysis, ceres_and_cholmod_agree) {
   }
 }
 
+// The solver real runs use (issue 18 item 4): levels above cg_min_unknowns (5000 by default) are
+// solved by conjugate gradients. The same fit with CG forced on for every level (cg_min_unknowns
+// = 1) and off (0) must agree (docs/convert.md: ~3e-12 relative on bunny00), and a CG that cannot
+// converge must hand the level to CHOLMOD with a warning and the CHOLMOD answer.
+struct CgCase {
+  std::unique_ptr<LoopRefiner> r;
+  Eigen::MatrixX3d finest;
+};
+CgCase cg_case() {
+  const TriMesh m = torus(12, 8);  // 96 vertices; L = 5: 24576 vertices at the finest level
+  CgCase c{std::make_unique<LoopRefiner>(m, LoopOptions{5}), {}};
+  c.finest = noisy(c.r->refine_to(0, 4, positions(m)), 0.01, 41);
+  return c;
+}
+
+TEST(Analysis, cg_on_and_off_agree) {
+  const CgCase c = cg_case();
+  AnalysisOptions on, off;
+  on.cg_min_unknowns = 1;
+  off.cg_min_unknowns = 0;
+  AnalysisReport ron, roff;
+  const auto x_on = fit_levels(*c.r, c.finest, on, &ron);
+  const auto x_off = fit_levels(*c.r, c.finest, off, &roff);
+  EXPECT_EQ(ron.solver, "cholmod + cg");
+  EXPECT_EQ(roff.solver, "cholmod");
+  ASSERT_EQ(ron.level_solver.size(), 4u);
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_EQ(ron.level_solver[size_t(j)], "cg") << "level " << j;
+    EXPECT_EQ(roff.level_solver[size_t(j)], "cholmod") << "level " << j;
+    const double scale = x_off[size_t(j)].cwiseAbs().maxCoeff();
+    EXPECT_LE(max_dist(x_on[size_t(j)], x_off[size_t(j)]), 1e-10 * scale) << "level " << j;
+  }
+  EXPECT_TRUE(ron.warnings.empty());
+  // The default threshold: only the level with more than 5000 control points (level 3, 6144).
+  AnalysisReport rdef;
+  fit_levels(*c.r, c.finest, {}, &rdef);
+  ASSERT_GT(c.r->num_vertices(3), 5000);
+  ASSERT_LE(c.r->num_vertices(2), 5000);
+  EXPECT_EQ(rdef.level_solver, (std::vector<std::string>{"cholmod", "cholmod", "cholmod", "cg"}));
+}
+
+TEST(Analysis, cg_that_does_not_converge_falls_back_to_cholmod) {
+  const CgCase c = cg_case();
+  AnalysisOptions capped, off;
+  capped.cg_min_unknowns = 1;
+  capped.cg_max_iterations = 1;
+  off.cg_min_unknowns = 0;
+  AnalysisReport rc;
+  const auto x_capped = fit_levels(*c.r, c.finest, capped, &rc);
+  const auto x_off = fit_levels(*c.r, c.finest, off);
+  // The finest fitted level is tried first and falls back; the coarser ones go to CHOLMOD directly.
+  EXPECT_EQ(rc.level_solver, (std::vector<std::string>{"cholmod", "cholmod", "cholmod", "cg -> cholmod"}));
+  ASSERT_EQ(rc.warnings.size(), 1u);
+  EXPECT_NE(rc.warnings[0].find("did not converge on level 3"), std::string::npos) << rc.warnings[0];
+  for (int j = 0; j < 4; ++j)
+    EXPECT_LE(max_dist(x_capped[size_t(j)], x_off[size_t(j)]), 1e-12 * x_off[size_t(j)].cwiseAbs().maxCoeff())
+        << "level " << j;
+  AnalysisOptions bad;
+  bad.cg_max_iterations = -1;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+}
+
 TEST(Analysis, robust_fit_resists_outliers) {
   TriMesh m = torus(8, 6);
   LoopRefiner r(m, {4});

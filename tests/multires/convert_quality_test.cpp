@@ -11,6 +11,8 @@
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "semireg/domain/surface_query.hpp"
 #include "semireg/domain/validate.hpp"
@@ -144,6 +146,9 @@ TEST(BunnyQuality, Decomposition) {
   const ConvertRun& r = run(Config::decompose);
   expect_measured(r);
   EXPECT_NEAR(r.report.base_faces, 498, 8);
+  // The solver real runs use: levels 3 and 4 (15938, 63746 control points) by CG, converged.
+  EXPECT_EQ(r.report.analysis.level_solver,
+            (std::vector<std::string>{"cholmod", "cholmod", "cholmod", "cg", "cg"}));
   const LevelError& fin = r.report.finest_control;
   const LevelError& lim = r.report.levels.back().limit;
   EXPECT_LT(percent(r, fin.mean_to_input), kMeanPercent);

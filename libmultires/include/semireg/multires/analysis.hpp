@@ -40,6 +40,9 @@ struct AnalysisOptions {
   //! points differ by ~3e-12 relative.) fit_level() always uses CHOLMOD.
   int cg_min_unknowns = 5000;
   double cg_tolerance = 1e-13;  //!< (0, 1e-6]
+  //! CG iteration cap per coordinate; 0 = max(200, #V_j / 50). >= 0. A cap CG cannot meet sends
+  //! the level to CHOLMOD (the tests force the fallback with 1).
+  int cg_max_iterations = 0;
   //! Ceres threads. Range [1, 64].
   int num_threads = 2;
   //! Throws InvalidOptions naming the field, the value and the rule.
@@ -47,7 +50,10 @@ struct AnalysisOptions {
 };
 
 struct AnalysisReport {
-  std::string solver;                   //!< "cholmod" or "ceres" (+ " huber")
+  std::string solver;                   //!< "cholmod", "cholmod + cg" or "ceres" (+ " huber")
+  //! per level j < L-1: the solver that produced it: "cholmod", "cg", "cg -> cholmod" (CG did not
+  //! converge, CHOLMOD solved it; also a warning) or "ceres"
+  std::vector<std::string> level_solver;
   std::vector<int> num_control;         //!< #V_j per level
   std::vector<double> rms_residual;     //!< per level j: RMS of p^{L-1} - S_j p^j (world units)
   std::vector<double> level_seconds;    //!< per level j: matrix + factorisation + solve
@@ -74,6 +80,8 @@ class DirectFitter {
   //! Normal matrices and factorisations of levels [lowest, L-2] made ahead (factorisations in
   //! parallel); per-level seconds of that work are added to `level_seconds` if not null.
   void prepare(int lowest, std::vector<double>* level_seconds = nullptr);
+  //! The solver of the last fit(): "cholmod", "cg" or "cg -> cholmod".
+  const std::string& last_solver() const;
 
  private:
   struct Impl;
