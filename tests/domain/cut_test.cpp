@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <set>
+#include <vector>
 
 #include "param_fixtures.hpp"
 #include "semireg/domain/error.hpp"
@@ -158,8 +160,30 @@ TEST(Cut, augmentation_adds_a_slit_and_stays_a_disk) {
   const CutMesh more = augment_cut(sphere, cut, from, &length);
   expect_consistent(sphere, more);
   expect_seams_pair_up(more);
+  // The slit is a shortest edge path from `from` to the old cut: its length is the graph
+  // distance, computed here by a plain Bellman-Ford over the edges (independent of the cut's
+  // Dijkstra), and the disk boundary grows by both sides of it.
+  std::vector<double> dist(sphere.positions.size(), std::numeric_limits<double>::infinity());
+  for (int v : on_cut) dist[v] = 0.0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const Face& f : sphere.faces)
+      for (int k = 0; k < 3; ++k) {
+        const int a = f[k], b = f[(k + 1) % 3];
+        const double w = (sphere.positions[a] - sphere.positions[b]).norm();
+        if (dist[a] + w < dist[b] - 1e-15) dist[b] = dist[a] + w, changed = true;
+        if (dist[b] + w < dist[a] - 1e-15) dist[a] = dist[b] + w, changed = true;
+      }
+  }
   EXPECT_GT(length, 0.0);
-  EXPECT_GT(more.boundary.size(), cut.boundary.size());
+  EXPECT_NEAR(length, dist[from], 1e-12);
+  auto boundary_length = [](const CutMesh& c) {
+    double l = 0.0;
+    for (size_t i = 0; i < c.boundary.size(); ++i)
+      l += (c.mesh.positions[c.boundary[i]] - c.mesh.positions[c.boundary[(i + 1) % c.boundary.size()]]).norm();
+    return l;
+  };
+  EXPECT_NEAR(boundary_length(more), boundary_length(cut) + 2.0 * length, 1e-12);
   bool reached = false;
   for (int b : more.boundary) reached |= more.input_vertex[b] == from;
   EXPECT_TRUE(reached);

@@ -4,6 +4,8 @@
 // here from angles, independently of parameterize.cpp), border on the circle / square by arc length.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -182,16 +184,30 @@ TEST(ParamSolver, zero_area_face_gives_no_nan) {
   // Vertex (3, 3) onto the segment (2, 2)-(3, 2): face {(2,2), (3,2), (3,3)} has zero area.
   m.positions[id(3, 3)] = Vec3(2.5 / n, 2.0 / n, 0.0);
   const CutMesh cut = cut_to_disk(m);
+  int zero_area = 0;  // the case under test is really in the cut mesh
+  for (const Face& f : cut.mesh.faces)
+    zero_area += (cut.mesh.positions[f[1]] - cut.mesh.positions[f[0]])
+                     .cross(cut.mesh.positions[f[2]] - cut.mesh.positions[f[0]])
+                     .norm() < 1e-15;
+  ASSERT_EQ(zero_area, 1);
+  int solved = 0;
   for (ParamMethod method : kFixed) {
     SCOPED_TRACE(to_string(method));
     std::vector<Vec2> uv;
     try {
       uv = detail::flatten_fixed_border(cut, method);
-    } catch (const SolverFailure&) {
+    } catch (const SolverFailure& e) {
+      std::printf("%s: SolverFailure: %s\n", to_string(method).c_str(), e.what());
       continue;  // reported, not a NaN
     }
+    ++solved;
+    ASSERT_EQ(uv.size(), static_cast<size_t>(cut.mesh.num_vertices()));
     for (const Vec2& p : uv) ASSERT_TRUE(p.allFinite());
   }
+  std::printf("zero-area face: %d of 3 fixed-border methods solved\n", solved);
+  // A method may report a SolverFailure instead, but then this test checks no NaN for it; today
+  // all three solve (finite uv despite the zero cotangent weights), and that is what is asserted.
+  EXPECT_EQ(solved, 3);
 }
 
 TEST(ParamSolver, rejects_free_border_methods) {

@@ -317,9 +317,20 @@ TEST_F(SurfaceQueryTest, Throughput) {
               "(%.2f M per CPU-s), random in box %.2f M/s; rays %.2f M/s (%.2f M per CPU-s)\n",
               fine.num_faces(), build_s, near.size() / near_s / 1e6, near.size() / near_cpu / 1e6,
               far.size() / far_s / 1e6, o.size() / ray_s / 1e6, o.size() / ray_cpu / 1e6);
-  for (double d : d1) ASSERT_LT(d, 2e-3);
-  for (auto& h : hits) ASSERT_TRUE(h.has_value());
-  EXPECT_EQ(d2.size(), far.size());
+  // The timed answers themselves, against brute force on a spread subset (every 2000th query):
+  // the bounds the construction guarantees (distance < 2e-3, a hit from inside the tube) would
+  // pass with wrong closest points or wrong hits.
+  ASSERT_EQ(d1.size(), near.size());
+  ASSERT_EQ(d2.size(), far.size());
+  for (size_t i = 0; i < near.size(); i += 2000)
+    ASSERT_NEAR(d1[i], brute_closest(fine, near[i]), kDistanceTolerance) << "near query " << i;
+  for (size_t i = 0; i < far.size(); i += 200)
+    ASSERT_NEAR(d2[i], brute_closest(fine, far[i]), kDistanceTolerance) << "far query " << i;
+  for (size_t i = 0; i < o.size(); i += 2000) {
+    ASSERT_TRUE(hits[i].has_value()) << "ray " << i;
+    const double t = brute_ray(fine, o[i], dir[i], 0, 1e30);
+    ASSERT_NEAR(hits[i]->distance, t * dir[i].norm(), kRayTolerance) << "ray " << i;
+  }
 }
 
 }  // namespace
