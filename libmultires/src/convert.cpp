@@ -213,7 +213,9 @@ void ConvertOptions::validate() const {
     s << "convert: option " << field << " = " << value << " breaks the rule " << rule;
     throw InvalidOptions(s.str());
   };
-  if (num_levels < 1 || num_levels > 10) fail("num_levels", num_levels, "[1, 10]");
+  // The refiner's own range, checked here so a bad L fails before the base is computed.
+  static_assert(kMaxLoopLevels == 8, "the rule text below names the range");
+  if (num_levels < 1 || num_levels > kMaxLoopLevels) fail("num_levels", num_levels, "[1, 8]");
   if (base_faces < 0 || (base_faces > 0 && base_faces < 4))
     fail("base_faces", base_faces, "0 (automatic) or >= 4");
   if (base_interpolation_iterations < 0 || base_interpolation_iterations > 1000)

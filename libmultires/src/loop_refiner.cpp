@@ -24,7 +24,7 @@ namespace Sdc = OpenSubdiv::Sdc;
 
 namespace {
 
-constexpr int kMaxLevels = 8;  // 4^7 times the base faces: beyond that memory, not precision, ends
+constexpr int kMaxLevels = kMaxLoopLevels;
 
 // OpenSubdiv reports through a global C callback: collect the text per thread and turn it into
 // an exception after the call returns (throwing through OpenSubdiv's frames is not safe).

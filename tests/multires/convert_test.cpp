@@ -5,10 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "semireg/domain/error.hpp"
+#include "semireg/domain/simplify.hpp"
 #include "semireg/domain/surface_query.hpp"
 #include "semireg/domain/topology.hpp"
 #include "semireg/domain/validate.hpp"
@@ -48,6 +49,52 @@ TEST(Convert, BadOptions) {
   o.base_faces = 2;
   EXPECT_THROW(o.validate(), InvalidOptions);
   EXPECT_THROW(convert(TriMesh{}), InvalidInput);
+  // One range for L, the refiner's [1, 8], checked by validate() (before the base is built).
+  o = {};
+  o.num_levels = kMaxLoopLevels;
+  EXPECT_NO_THROW(o.validate());
+  o.num_levels = kMaxLoopLevels + 1;
+  EXPECT_THROW(o.validate(), InvalidOptions);
+  o.num_levels = 10;
+  EXPECT_THROW(o.validate(), InvalidOptions);
+}
+
+// Base interpolation (docs/convert.md step 2): the base's limit surface passes through the base
+// vertices. Base vertices keep their index at every level and the finest level's vertex v < V_0
+// is the limit point of base vertex v; with no reshoot pass its sample is where the ray from that
+// limit point meets the input, i.e. the base vertex itself (an input vertex: QEM keeps vertex
+// positions) when the limit passes through it. Without the iterations the limit shrinks away.
+TEST(Convert, BaseLimitSurfacePassesThroughTheBaseVertices) {
+  const TriMesh input = domain::load_mesh(test::mesh_path("mushroom.off"));
+  domain::SimplifyOptions so;
+  so.target_faces = 120;
+  const TriMesh base = domain::simplify_mesh(input, so);  // the base convert builds
+  auto worst_offset = [&](int iterations, ConvertReport* rep) {
+    ConvertOptions o;
+    o.num_levels = 3;
+    o.domain = BaseDomain::simplify;
+    o.base_faces = 120;
+    o.reshoot_passes = 0;
+    o.level_errors = LevelErrors::none;
+    o.base_interpolation_iterations = iterations;
+    const ConvertResult r = convert(input, o, rep);
+    EXPECT_EQ(rep->base_vertices, base.num_vertices());
+    double worst = 0.0;
+    for (int v = 0; v < base.num_vertices(); ++v)
+      worst = std::max(
+          worst, (r.hierarchy.finest().row(v).transpose() - base.positions[size_t(v)]).norm());
+    return worst / rep->diagonal;
+  };
+  ConvertReport with, without;
+  const double on = worst_offset(30, &with), off = worst_offset(0, &without);
+  std::printf("base vertex -> its finest sample: %.3g (30 iterations, residual %.3g), %.3g (off)\n",
+              on, with.base_interpolation_residual / with.diagonal, off);
+  // Measured (mushroom, 120-face QEM base, 30 iterations): residual |b - Lim(p)| 4.6e-6 of the
+  // diagonal (the 1e-9 early stop is not reached), each base vertex's sample 3.2e-5 from it;
+  // without the iterations 6.8 %. docs/convert.md states these.
+  EXPECT_LT(with.base_interpolation_residual / with.diagonal, 1e-5);
+  EXPECT_LT(on, 1e-4);
+  EXPECT_GT(off, 1e-2);
 }
 
 TEST(Convert, AutomaticBaseSize) {

@@ -10,6 +10,8 @@
 //   corner (a boundary vertex of one face) pinned: weight 1
 //   limit masks     interior: x = 1 / (n + 3 / (8 b)) per neighbour, 1 - n x for the vertex
 //                   (1/12 and 1/2 at n = 6); boundary 1/6, 2/3, 1/6; corner 1.
+#include "support/loop_masks.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,16 +28,15 @@ namespace semireg::multires {
 namespace {
 
 using domain::TriMesh;
-using Mask = std::map<int, double>;  // coarse vertex -> weight
-using Edge = std::pair<int, int>;
+using Mask = test::LoopMask;
+using test::Combinatorics;
+using test::Edge;
+using test::edge_mask;
+using test::limit_mask;
+using test::loop_beta;
+using test::vertex_mask;
 
 constexpr double kTol = 1e-14;
-
-// Loop's beta for an interior vertex of valence n.
-double loop_beta(int n) {
-  const double c = 3.0 / 8.0 + 0.25 * std::cos(2.0 * M_PI / n);
-  return (5.0 / 8.0 - c * c) / n;
-}
 
 TriMesh tetrahedron() {
   TriMesh m;
@@ -49,69 +50,6 @@ TriMesh octahedron() {
   m.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   m.faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
              {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  return m;
-}
-
-// The mesh's combinatorics, computed here from the face list alone.
-struct Combinatorics {
-  std::map<Edge, std::vector<int>> opposite;  // undirected edge -> vertices opposite it
-  std::vector<std::set<int>> neighbours;
-  std::vector<std::set<int>> boundary_neighbours;  // along boundary edges
-  std::vector<int> face_count;
-
-  explicit Combinatorics(const TriMesh& m)
-      : neighbours(m.positions.size()),
-        boundary_neighbours(m.positions.size()),
-        face_count(m.positions.size()) {
-    for (const auto& f : m.faces)
-      for (int k = 0; k < 3; ++k) {
-        const int a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
-        opposite[std::minmax(a, b)].push_back(c);
-        neighbours[a].insert(b);
-        neighbours[b].insert(a);
-        ++face_count[a];
-      }
-    for (const auto& [e, opp] : opposite)
-      if (opp.size() == 1) {
-        boundary_neighbours[e.first].insert(e.second);
-        boundary_neighbours[e.second].insert(e.first);
-      }
-  }
-  bool on_boundary(int v) const { return !boundary_neighbours[v].empty(); }
-  bool corner(int v) const { return on_boundary(v) && face_count[v] == 1; }
-};
-
-Mask edge_mask(const Combinatorics& c, const Edge& e) {
-  const std::vector<int>& opp = c.opposite.at(e);
-  if (opp.size() == 1) return {{e.first, 0.5}, {e.second, 0.5}};
-  return {{e.first, 3.0 / 8}, {e.second, 3.0 / 8}, {opp[0], 1.0 / 8}, {opp[1], 1.0 / 8}};
-}
-
-Mask vertex_mask(const Combinatorics& c, int v) {
-  if (c.corner(v)) return {{v, 1.0}};
-  if (c.on_boundary(v)) {
-    Mask m{{v, 3.0 / 4}};
-    for (int u : c.boundary_neighbours[v]) m[u] = 1.0 / 8;
-    return m;
-  }
-  const int n = static_cast<int>(c.neighbours[v].size());
-  const double b = loop_beta(n);
-  Mask m{{v, 1.0 - n * b}};
-  for (int u : c.neighbours[v]) m[u] = b;
-  return m;
-}
-
-Mask limit_mask(const Combinatorics& c, int v) {
-  if (c.corner(v)) return {{v, 1.0}};
-  if (c.on_boundary(v)) {
-    Mask m{{v, 2.0 / 3}};
-    for (int u : c.boundary_neighbours[v]) m[u] = 1.0 / 6;
-    return m;
-  }
-  const int n = static_cast<int>(c.neighbours[v].size());
-  const double x = 1.0 / (n + 3.0 / (8.0 * loop_beta(n)));
-  Mask m{{v, 1.0 - n * x}};
-  for (int u : c.neighbours[v]) m[u] = x;
   return m;
 }
 

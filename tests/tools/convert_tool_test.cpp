@@ -54,6 +54,37 @@ TEST(ConvertTool, SmallMeshEndToEnd) {
   fs::remove_all(d);
 }
 
+// One range for --levels, the refiner's [1, 8], checked before any work: a missing input with
+// --levels 9 is a usage error (2), not an unreadable file (3), and nothing is written.
+TEST(ConvertTool, LevelsOutsideOneToEightIsAUsageErrorBeforeAnyWork) {
+  fs::path d = temp_dir("levels");
+  fs::path out = d / "out.smr", missing = d / "missing.off";
+  for (const char* levels : {"0", "9", "10"}) {
+    EXPECT_EQ(
+        run("convert '" + missing.string() + "' -o '" + out.string() + "' --levels " + levels), 2)
+        << "--levels " << levels;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  EXPECT_EQ(run("convert '" + missing.string() + "' -o '" + out.string() + "' --levels 8"), 3);
+  fs::remove_all(d);
+}
+
+// --error-samples reaches the error measurement (docs/convert.md's table uses 200000).
+TEST(ConvertTool, ErrorSamplesIsPassedOnAndChecked) {
+  fs::path d = temp_dir("error_samples");
+  fs::path out = d / "m.smr", rep = d / "r.json";
+  const std::string base = "convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" +
+                           out.string() +
+                           "' --levels 2 --domain simplify --base-faces 100 --errors finest";
+  EXPECT_EQ(run(base + " --error-samples 999"), 2);
+  EXPECT_EQ(run(base + " --error-samples 100000001"), 2);
+  ASSERT_EQ(run(base + " --error-samples 5000 --report '" + rep.string() + "'"), 0);
+  std::ifstream in(rep);
+  nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["options"]["error_samples"], 5000);
+  fs::remove_all(d);
+}
+
 TEST(ConvertTool, BadInputExitsWith3AndWritesNothing) {
   fs::path d = temp_dir("bad");
   fs::path bad = d / "broken.off", out = d / "out.smr", rep = d / "report.json";

@@ -1,17 +1,18 @@
 // `semireg levels` as a user runs it: a small hierarchy written here, every level dumped.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
+#include "../multires/test_shapes.hpp"
 #include "semireg/domain/mesh_io.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
+#include "support/loop_masks.hpp"
 #include "support/paths.hpp"
 #include "support/temp_dir.hpp"
-#include "../multires/test_shapes.hpp"
 
 namespace semireg::test {
 namespace {
@@ -79,8 +80,20 @@ TEST(LevelsTool, writes_every_level_with_four_times_the_faces) {
     for (int v = 0; v < m.num_vertices(); ++v)
       ASSERT_LE((m.positions[size_t(v)] - h.control[size_t(j)].row(v).transpose()).norm(), 1e-12);
   }
+  // limit.obj: the Loop limit of the finest control mesh, each position checked against the hand
+  // limit mask (every vertex of the torus is interior: (1 - n x) v + x sum, x = 1/(n + 3/(8 b)))
+  // on the dumped level_2.obj, not only its face count.
   domain::TriMesh lim = domain::read_mesh(out + "/limit.obj");
+  const domain::TriMesh fin = domain::read_mesh(out + "/level_2.obj");
   EXPECT_EQ(lim.num_faces(), faces);
+  ASSERT_EQ(lim.num_vertices(), fin.num_vertices());
+  EXPECT_EQ(lim.faces, fin.faces);
+  const Combinatorics c(fin);
+  for (int v = 0; v < fin.num_vertices(); ++v) {
+    domain::Vec3 want = domain::Vec3::Zero();
+    for (const auto& [u, w] : limit_mask(c, v)) want += w * fin.positions[size_t(u)];
+    ASSERT_LE((lim.positions[size_t(v)] - want).norm(), 1e-12) << "limit vertex " << v;
+  }
   EXPECT_FALSE(std::filesystem::exists(out + "/level_3.obj"));
 }
 

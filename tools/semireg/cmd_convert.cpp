@@ -36,6 +36,7 @@ struct ConvertArgs {
   std::string solver = "direct";
   std::string errors;  // empty: "all" with --report, else "finest"
   bool unfitted = false;
+  long error_samples = multires::ConvertOptions{}.error_samples;
 };
 
 int run_convert(const ConvertArgs& a) {
@@ -66,6 +67,7 @@ int run_convert(const ConvertArgs& a) {
                    : errors == "finest" ? multires::LevelErrors::finest
                                         : multires::LevelErrors::all;
   o.compare_unfitted = a.unfitted;
+  o.error_samples = a.error_samples;
   o.validate();
 
   progress("convert", "reading " + a.input);
@@ -77,13 +79,18 @@ int run_convert(const ConvertArgs& a) {
   rep.input_name = a.input;
   multires::ConvertResult result = multires::convert(input, o, &rep);
 
-  nlohmann::json opts = {{"levels", a.levels},         {"domain", a.domain},
-                         {"base_faces", a.base_faces}, {"base_faces_used", rep.base_faces},
-                         {"robust", a.robust},         {"solver", a.solver},
-                         {"resample", a.resample},     {"reshoot_passes", a.reshoot_passes},
+  nlohmann::json opts = {{"levels", a.levels},
+                         {"domain", a.domain},
+                         {"base_faces", a.base_faces},
+                         {"base_faces_used", rep.base_faces},
+                         {"robust", a.robust},
+                         {"solver", a.solver},
+                         {"resample", a.resample},
+                         {"reshoot_passes", a.reshoot_passes},
                          {"reshoot_level", a.reshoot_level},
                          {"relax", a.relax},
-                         {"base_interpolation", a.base_interpolation}};
+                         {"base_interpolation", a.base_interpolation},
+                         {"error_samples", a.error_samples}};
   if (o.domain == multires::BaseDomain::decompose)
     opts["decompose"] = a.decomposition.to_json();
   result.hierarchy.provenance.input_file = a.input;
@@ -111,7 +118,7 @@ const Register reg(
       sub.add_option("input", a->input, "Input mesh (OBJ, OFF, PLY, STL)")->required();
       sub.add_option("-o,--output", a->output, "Output hierarchy file (.smr)")->required();
       sub.add_option("--levels", a->levels, "Number of levels L (L-1 subdivision steps)")
-          ->check(CLI::Range(1, 10))
+          ->check(CLI::Range(1, multires::kMaxLoopLevels))
           ->capture_default_str();
       sub.add_option("--domain", a->domain,
                      "Base domain: decompose (image-space decomposition, paper §3) or simplify (QEM "
@@ -160,6 +167,11 @@ const Register reg(
                      "(default: all with --report, else finest)")
           ->check(CLI::IsMember({"none", "finest", "all"}));
       sub.add_flag("--unfitted", a->unfitted, "Also measure the errors without the fit");
+      sub.add_option(
+             "--error-samples", a->error_samples,
+             "Area samples per surface and direction for the level errors (plus every vertex)")
+          ->check(CLI::Range(1000L, 100000000L))
+          ->capture_default_str();
       sub.add_option("--report", a->report, "Write a JSON report to this file");
       return [a] { return run_convert(*a); };
     });

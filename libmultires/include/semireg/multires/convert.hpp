@@ -61,7 +61,7 @@ enum class LevelErrors { none, finest, all };
 domain::DecomposeOptions hierarchy_decompose_defaults();
 
 struct ConvertOptions {
-  int num_levels = 5;  //!< L; level 0 is the base, level L-1 the finest; [1, 10]
+  int num_levels = 5;  //!< L; level 0 is the base, level L-1 the finest; [1, kMaxLoopLevels = 8]
   BaseDomain domain = BaseDomain::decompose;  //!< base-domain method
   //! Options of the decomposition (`decompose`: clusters, curve tolerance, parameterization,
   //! dump folder of the Figure 5 panels, ...); null = hierarchy_decompose_defaults() (include

@@ -19,8 +19,13 @@
 
 namespace semireg::multires {
 
+//! The most levels a refiner (and so a hierarchy, `semireg convert --levels`) has: 4^7 times the
+//! base faces at the finest level; beyond that memory, not precision, ends.
+constexpr int kMaxLoopLevels = 8;
+
 struct LoopOptions {
-  //! L, the number of levels: level 0 is the base mesh, level L-1 the finest. Range [1, 8].
+  //! L, the number of levels: level 0 is the base mesh, level L-1 the finest. Range [1,
+  //! kMaxLoopLevels].
   int num_levels = 5;
   //! Throws InvalidOptions naming the field, the value and the rule.
   void validate() const;
