@@ -5,6 +5,11 @@ markdown tables on stdout and writes everything to OUT/bench.json.
 
     bench/bench.py --tool build/tools/semireg --meshes data/meshes [--runs 3] [--out out/bench]
                    [--only paper,baseline,scaling] [--scaling-max 1200000]
+                   [--check [--from OUT/bench.json]] [--docs docs/benchmarks.md]
+
+--check compares the scaling numbers (measured now, or read back with --from) with the targets
+of docs/benchmarks.md ("Targets (issue 6)") and exits 1 when one is missed, 2 when a target's
+number is missing or the doc no longer states the target. Run by hand: times are machine-bound.
 """
 import argparse
 import json
@@ -255,6 +260,47 @@ def scaling(args, results):
               f"{1e6 * sec / faces:.1f} |")
 
 
+# The targets of docs/benchmarks.md, each with the doc's wording (checked to still be there, so
+# the doc and the check cannot drift apart) and how it is measured from the scaling results.
+TARGETS = [
+    ("bunny00 → 6-level hierarchy end to end ≤ 2 s", "bunny00 wall s (--errors none)",
+     lambda sc: get(sc, "bunny00", "seconds"), 2.0),
+    ("1.2M-face input ≤ 30 s", "bunny-1.2M wall s", lambda sc: get(sc, "bunny-1.2M", "seconds"), 30.0),
+    ("1.2M-face input ≤ 4 GB peak", "bunny-1.2M peak MiB", lambda sc: get(sc, "bunny-1.2M", "rss_mib"), 4096.0),
+    ("time per face at 1M ≤ 1.5 × at 100k", "µs per face, 1.2M / bunny00 (75k)",
+     lambda sc: per_face_ratio(sc, "bunny-1.2M", "bunny00"), 1.5),
+]
+
+
+def per_face_ratio(sc, big, small):
+    try:
+        return (sc[big]["seconds"] / sc[big]["faces"]) / (sc[small]["seconds"] / sc[small]["faces"])
+    except (KeyError, TypeError, ZeroDivisionError):
+        return None
+
+
+def check_targets(results, docs):
+    """Prints one line per target; returns the exit code (0 all met, 1 a miss, 2 unmeasured)."""
+    text = open(docs, encoding="utf-8").read() if os.path.exists(docs) else ""
+    code = 0
+    print("\n## Check against the targets of " + docs + "\n")
+    print("| target | measure | value | limit | |")
+    print("|---|---|---|---|---|")
+    for wording, measure, value_of, limit in TARGETS:
+        value = value_of(results.get("scaling", {}))
+        if wording not in text:
+            verdict, code = "NOT IN THE DOC", max(code, 2)
+        elif value is None:
+            verdict, code = "NOT MEASURED", max(code, 2)
+        elif value <= limit:
+            verdict = "met"
+        else:
+            verdict, code = "MISSED", max(code, 1)
+        shown = "—" if value is None else f"{value:.3g}"
+        print(f"| {wording} | {measure} | {shown} | {limit:g} | {verdict} |")
+    return code
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--tool", default="build/tools/semireg")
@@ -264,8 +310,15 @@ def main():
     ap.add_argument("--levels", type=int, default=6)
     ap.add_argument("--only", default="paper,baseline,scaling")
     ap.add_argument("--scaling-max", type=int, default=1300000, help="largest scaling input (faces)")
+    ap.add_argument("--check", action="store_true", help="compare with docs/benchmarks.md's targets, exit 1 on a miss")
+    ap.add_argument("--from", dest="from_json", help="with --check: read the results from this bench.json")
+    ap.add_argument("--docs", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs",
+                                                   "benchmarks.md"))
     args = ap.parse_args()
     args.only = args.only.split(",")
+    if args.check and args.from_json:
+        with open(args.from_json) as f:
+            sys.exit(check_targets(json.load(f), args.docs))
     results = {"machine": {"cpus": os.cpu_count(), "platform": platform.platform(),
                            "cpu": next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo")
                                         if l.startswith("model name")), "?")},
@@ -279,6 +332,8 @@ def main():
     with open(os.path.join(args.out, "bench.json"), "w") as f:
         json.dump(results, f, indent=2, default=str)
     print(f"\n(JSON: {os.path.join(args.out, 'bench.json')})")
+    if args.check:
+        sys.exit(check_targets(results, args.docs))
 
 
 if __name__ == "__main__":

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <set>
+#include <string>
 
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Simple_cartesian.h>
@@ -101,6 +103,18 @@ TEST(CatalogCounts, GroupsAreNonEmptyAndRejectionsExplained) {
     EXPECT_EQ(r.message.rfind(r.path + ": ", 0), 0u) << r.message;
   }
   std::printf("catalog: %zu files, %zu load, %zu rejected\n", cat.num_files(), cat.all().size(), cat.bad().size());
+  // docs/io.md, "The CGAL catalog": of the 154 files of the pinned data, 142 load and 12 are
+  // rejected, all with "no faces" (point clouds, and kitten.off).
+  EXPECT_EQ(cat.num_files(), 154u);
+  EXPECT_EQ(cat.all().size(), 142u);
+  std::set<std::string> rejected;
+  for (const test::RejectedMesh& r : cat.bad()) {
+    rejected.insert(r.name);
+    EXPECT_NE(r.message.find("no faces"), std::string::npos) << r.message;
+  }
+  EXPECT_EQ(rejected, (std::set<std::string>{"b9.ply", "b9_training.ply", "ball.ply", "building.ply",
+                                             "circles.ply", "colors.ply", "example.ply", "hippo1.ply",
+                                             "hippo2.ply", "oni.ply", "spheres.ply", "kitten.off"}));
 }
 
 }  // namespace
