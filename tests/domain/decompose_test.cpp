@@ -96,6 +96,8 @@ struct Outcome {
   std::string what;       // failed check or error message
   int faces = 0;
   double seconds = 0.0;
+  bool lens = false;           // the zoom lens was applied to the base
+  bool lens_fallback = false;  // a lens was found but the base was built without it
 };
 
 Outcome run(const TriMesh& input, const DecomposeOptions& o = {}) {
@@ -105,6 +107,8 @@ Outcome run(const TriMesh& input, const DecomposeOptions& o = {}) {
     DecomposeReport rep;
     BaseMesh base = decompose(input, o, &rep);
     out.faces = base.mesh.num_faces();
+    out.lens = rep.zoom_applied;
+    for (const std::string& w : rep.warnings) out.lens_fallback |= w.rfind("zoom_lens: not applied", 0) == 0;
     out.what = check_base(input, base);
     out.ok = out.what.empty();
   } catch (const ProcessingError& e) {
@@ -160,12 +164,14 @@ TEST(Decompose, LargerEpsilonNeverGivesMoreFacesOnMushroom) {
 // docs/any_topology.md state for the pinned Debian catalog.
 constexpr int kInScope = 54;  // meshes in scope in data/meshes (docs/decomposition.md, "The sweep")
 
-void sweep(const DecomposeOptions& options, const char* label, const std::set<std::string>& expect_rejected) {
+void sweep(const DecomposeOptions& options, const char* label, const std::set<std::string>& expect_rejected,
+           int expect_lenses) {
   std::vector<const CatalogMesh*> meshes;
   for (const CatalogMesh& m : test::catalog().all())
     if (in_scope(m)) meshes.push_back(&m);
   EXPECT_EQ(static_cast<int>(meshes.size()), kInScope) << "meshes in scope (pinned catalog)";
-  std::set<std::string> rejected, wrong;
+  std::set<std::string> rejected, wrong, lens_fallbacks;
+  int lenses = 0;
   for (const CatalogMesh* m : meshes) {
     Outcome o = run(m->mesh, options);
     std::printf("decompose[%s] %-28s %6d faces  %-9s %4d base faces  %6.2f s  %s\n", label, m->name.c_str(),
@@ -175,18 +181,24 @@ void sweep(const DecomposeOptions& options, const char* label, const std::set<st
     EXPECT_TRUE(o.ok || o.rejected) << m->name << ": wrong base mesh: " << o.what;
     EXPECT_LT(o.seconds, 60.0) << m->name;
     if (o.rejected) rejected.insert(m->name);
+    if (o.lens_fallback) lens_fallbacks.insert(m->name);
+    lenses += o.lens;
     if (!o.ok && !o.rejected) wrong.insert(m->name);
   }
   EXPECT_EQ(rejected, expect_rejected) << "the meshes that give a ProcessingError";
   EXPECT_TRUE(wrong.empty());
+  std::printf("decompose[%s]: %d bases with a zoom lens, %zu lens fallbacks\n", label, lenses, lens_fallbacks.size());
+  EXPECT_EQ(lenses, expect_lenses) << "bases built with a zoom lens";
+  EXPECT_TRUE(lens_fallbacks.empty()) << "a lens fell back on " << *lens_fallbacks.begin();
 }
 
-// The decomposition's own defaults (semireg decompose): 54 correct, 0 rejected, 0 wrong.
-TEST(DecomposeCatalog, DecompositionDefaults) { sweep(DecomposeOptions{}, "decompose", {}); }
+// The decomposition's own defaults (semireg decompose): 54 correct, 0 rejected, 0 wrong; the zoom
+// lens applied on 22, none falls back (docs/any_topology.md, "Catalog").
+TEST(DecomposeCatalog, DecompositionDefaults) { sweep(DecomposeOptions{}, "decompose", {}, 22); }
 
-// The configuration semireg convert uses (fidelity 1 epsilon, zoom lens on): 54 correct too.
+// The configuration semireg convert uses (fidelity 1 epsilon): 54 correct too, the lens on 22.
 TEST(DecomposeCatalog, HierarchyDefaults) {
-  sweep(multires::hierarchy_decompose_defaults(), "hierarchy", {});
+  sweep(multires::hierarchy_decompose_defaults(), "hierarchy", {}, 22);
 }
 #endif
 
