@@ -56,32 +56,30 @@ inline LoopMask edge_mask(const Combinatorics& c, const Edge& e) {
   return {{e.first, 3.0 / 8}, {e.second, 3.0 / 8}, {opp[0], 1.0 / 8}, {opp[1], 1.0 / 8}};
 }
 
-inline LoopMask vertex_mask(const Combinatorics& c, int v) {
+// A vertex mask of the usual form: pinned at a corner; on the boundary `boundary_self` for the
+// vertex and (1 - boundary_self) / 2 for each boundary neighbour; inside 1 - n w for the vertex
+// and w = interior_weight(n) for each neighbour.
+template <typename InteriorWeight>
+LoopMask point_mask(const Combinatorics& c, int v, double boundary_self,
+                    InteriorWeight interior_weight) {
   if (c.corner(v)) return {{v, 1.0}};
-  if (c.on_boundary(v)) {
-    LoopMask m{{v, 3.0 / 4}};
-    for (int u : c.boundary_neighbours[v]) m[u] = 1.0 / 8;
-    return m;
-  }
-  const int n = static_cast<int>(c.neighbours[v].size());
-  const double b = loop_beta(n);
-  LoopMask m{{v, 1.0 - n * b}};
-  for (int u : c.neighbours[v]) m[u] = b;
+  const bool boundary = c.on_boundary(v);
+  const std::set<int>& ring = boundary ? c.boundary_neighbours[v] : c.neighbours[v];
+  const int n = static_cast<int>(ring.size());
+  const double w = boundary ? (1.0 - boundary_self) / 2 : interior_weight(n);
+  LoopMask m{{v, boundary ? boundary_self : 1.0 - n * w}};
+  for (int u : ring) m[u] = w;
   return m;
 }
 
+// Refinement: boundary 1/8, 3/4, 1/8; interior Loop's beta.
+inline LoopMask vertex_mask(const Combinatorics& c, int v) {
+  return point_mask(c, v, 3.0 / 4, [](int n) { return loop_beta(n); });
+}
+
+// Limit position: boundary 1/6, 2/3, 1/6; interior x = 1 / (n + 3 / (8 beta)).
 inline LoopMask limit_mask(const Combinatorics& c, int v) {
-  if (c.corner(v)) return {{v, 1.0}};
-  if (c.on_boundary(v)) {
-    LoopMask m{{v, 2.0 / 3}};
-    for (int u : c.boundary_neighbours[v]) m[u] = 1.0 / 6;
-    return m;
-  }
-  const int n = static_cast<int>(c.neighbours[v].size());
-  const double x = 1.0 / (n + 3.0 / (8.0 * loop_beta(n)));
-  LoopMask m{{v, 1.0 - n * x}};
-  for (int u : c.neighbours[v]) m[u] = x;
-  return m;
+  return point_mask(c, v, 2.0 / 3, [](int n) { return 1.0 / (n + 3.0 / (8.0 * loop_beta(n))); });
 }
 
 }  // namespace semireg::test
