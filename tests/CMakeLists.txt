@@ -97,3 +97,4 @@ semireg_add_test(epsilon_monotone_test SOURCES domain/epsilon_monotone_test.cpp 
 # any topology (issue 5): genus 1, 3 boundary loops, two components, a tiny component as is
 semireg_add_test(decompose_topology_test SOURCES domain/decompose_topology_test.cpp LABELS domain)
 semireg_add_test(decompose_tool_test SOURCES tools/decompose_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
+semireg_add_test(output_safety_test SOURCES tools/output_safety_test.cpp LABELS tools)

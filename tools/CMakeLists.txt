@@ -3,6 +3,7 @@ add_executable(semireg
   semireg/main.cpp
   semireg/command.cpp
   semireg/decompose_cli.cpp
+  semireg/output_plan.cpp
   semireg/cmd_info.cpp
   semireg/cmd_levels.cpp
   semireg/cmd_compare.cpp

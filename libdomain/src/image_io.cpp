@@ -10,10 +10,10 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <mutex>
 #include <system_error>
 
-#include <mutex>
-
+#include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/error.hpp"
 
 namespace semireg::domain {
@@ -67,24 +67,14 @@ void write_png(const std::string& path, int width, int height, const std::vector
       const Rgb& c = rgb[static_cast<size_t>(height - 1 - y) * width + x];
       for (int k = 0; k < 3; ++k) bytes[(static_cast<size_t>(y) * width + x) * 3 + k] = to_byte(c[k]);
     }
-  // OIIO wants a file name (and picks the format from its extension): write a temporary .png
-  // beside the target, rename on success, remove on any failure.
-  static std::atomic<int> counter{0};
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid()) + "_" +
-                          std::to_string(counter++) + ".png";
-  auto fail = [&](const std::string& why) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw IoError("write_png: " + path + ": " + why);
-  };
-  {
+  // OIIO wants a file name: it gets the exclusively created temporary's /proc/self/fd name, and
+  // the rename (or the OutputBatch's commit) puts the file in place.
+  write_file_atomically_named(path, [&](const std::string& name) {
     char error[1024] = {0};
     const PngWrite write = png_writer();  // throws IoError (no file written) if it cannot load
-    if (write(tmp.c_str(), width, height, bytes.data(), error, sizeof error) != 0) fail(error);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) fail("rename failed: " + ec.message());
+    if (write(name.c_str(), width, height, bytes.data(), error, sizeof error) != 0)
+      throw IoError("write_png: " + path + ": " + error);
+  });
 }
 
 RgbImage::RgbImage(int w, int h, Rgb background)

@@ -19,7 +19,8 @@ extern "C" __attribute__((visibility("default"))) int semireg_png_write(const ch
     }
     return 1;
   };
-  auto out = OIIO::ImageOutput::create(path);
+  // By format name: the path may be a /proc/self/fd name without an extension.
+  auto out = OIIO::ImageOutput::create("png");
   if (!out) return fail("cannot create a PNG writer: " + OIIO::geterror());
   const OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
   if (!out->open(path, spec)) return fail(out->geterror());

@@ -77,18 +77,20 @@ TEST(DecomposeTool, BadInputExitsThreeWithoutOutput) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-TEST(DecomposeTool, ProcessingAndIoFailuresExitFourWithoutOutput) {
+TEST(DecomposeTool, UnwritableOutputsAreUsageErrorsBeforeTheRun) {
+  // Output paths are checked before the decomposition (issue 16 item 5): exit 2, nothing written.
   TempDir dir;
-  // The dump folder cannot be created (a file is in the way): IoError.
+  // The dump folder cannot be created (a file is in the way).
   const std::string in_the_way = dir.write("file", "x");
   const std::string out = dir.path("b.obj");
   ToolRun r = decompose(dir, mushroom() + " -o " + shell_quote(out) + " --dump-dir " + shell_quote(in_the_way));
-  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--dump-dir"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
-  // The output folder does not exist: IoError, nothing written.
+  // The output folder does not exist.
   r = decompose(dir, mushroom() + " -o " + shell_quote(dir.path("no/such/dir/b.obj")));
-  EXPECT_EQ(r.code, 4) << r.err;
-  EXPECT_EQ(r.err.rfind("semireg: error: ", 0), 0u) << r.err;
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("semireg: error: -o", 0), 0u) << r.err;
 }
 
 }  // namespace

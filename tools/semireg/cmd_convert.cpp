@@ -1,12 +1,12 @@
 // semireg convert INPUT -o OUT.smr: mesh -> Loop multiresolution hierarchy (.smr).
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 
-#include <nlohmann/json.hpp>
-
 #include "command.hpp"
 #include "decompose_cli.hpp"
+#include "output_plan.hpp"
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
@@ -36,7 +36,20 @@ struct ConvertArgs {
   std::string solver = "direct";
   std::string errors;  // empty: "all" with --report, else "finest"
   bool unfitted = false;
+  bool force_name = false;
 };
+
+//! Every path convert writes, checked before the conversion starts.
+void check_outputs(const ConvertArgs& a) {
+  OutputPlan plan;
+  plan.add_input("input", a.input);
+  plan.add_file("-o", a.output, {".smr"});
+  if (!a.report.empty()) plan.add_file("--report", a.report);
+  if (!a.decomposition.dump_dir.empty()) plan.add_directory("--dump-dir", a.decomposition.dump_dir);
+  plan.force_name = a.force_name;
+  plan.offer_force_name = true;
+  plan.check();
+}
 
 int run_convert(const ConvertArgs& a) {
   Timer timer;
@@ -67,6 +80,8 @@ int run_convert(const ConvertArgs& a) {
                                         : multires::LevelErrors::all;
   o.compare_unfitted = a.unfitted;
   o.validate();
+  check_outputs(a);
+  OutputBatch outputs;  // the .smr, the report and the dumps: all or none
 
   progress("convert", "reading " + a.input);
   domain::ValidationReport vrep;
@@ -86,10 +101,10 @@ int run_convert(const ConvertArgs& a) {
                          {"base_interpolation", a.base_interpolation}};
   if (o.domain == multires::BaseDomain::decompose)
     opts["decompose"] = a.decomposition.to_json();
-  result.hierarchy.provenance.input_file = a.input;
+  result.hierarchy.provenance.input_file = utf8_safe(a.input);
   result.hierarchy.provenance.input_hash = multires::hash_file(a.input);
   result.hierarchy.provenance.version = version();
-  result.hierarchy.provenance.options_json = opts.dump();
+  result.hierarchy.provenance.options_json = json_text(opts);
 
   progress("convert", "writing " + a.output);
   multires::write_hierarchy(result.hierarchy, a.output);
@@ -100,7 +115,7 @@ int run_convert(const ConvertArgs& a) {
     j["options"] = opts;
     j["output"] = a.output;
   }
-  finish_command("convert", a.report, std::move(j), rep.warnings, timer.seconds());
+  finish_command("convert", a.report, std::move(j), rep.warnings, timer.seconds(), outputs);
   return kOk;
 }
 
@@ -161,6 +176,8 @@ const Register reg(
           ->check(CLI::IsMember({"none", "finest", "all"}));
       sub.add_flag("--unfitted", a->unfitted, "Also measure the errors without the fit");
       sub.add_option("--report", a->report, "Write a JSON report to this file");
+      sub.add_flag("--force-name", a->force_name,
+                   "Write the .smr under an -o name without the .smr extension");
       return [a] { return run_convert(*a); };
     });
 

@@ -1,12 +1,12 @@
 // semireg decompose INPUT -o BASE.obj: image-space domain decomposition (paper §3) -> base mesh.
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 
-#include <nlohmann/json.hpp>
-
 #include "command.hpp"
 #include "decompose_cli.hpp"
+#include "output_plan.hpp"
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/mesh_io.hpp"
@@ -27,6 +27,13 @@ int run_decompose(const DecomposeArgs& a) {
   Timer timer;
   const domain::DecomposeOptions o = a.decomposition.options();
   o.validate();
+  OutputPlan plan;
+  plan.add_input("input", a.input);
+  plan.add_file("-o", a.output, {".obj", ".off", ".ply"});  // the formats write_mesh knows
+  if (!a.report.empty()) plan.add_file("--report", a.report);
+  if (!a.decomposition.dump_dir.empty()) plan.add_directory("--dump-dir", a.decomposition.dump_dir);
+  plan.check();
+  OutputBatch outputs;  // the base, the report and the dumps: all or none
 
   progress("decompose", "reading " + a.input);
   domain::ValidationReport vrep;
@@ -45,7 +52,7 @@ int run_decompose(const DecomposeArgs& a) {
     j["input"] = a.input;
     j["output"] = a.output;
   }
-  finish_command("decompose", a.report, std::move(j), rep.warnings, timer.seconds());
+  finish_command("decompose", a.report, std::move(j), rep.warnings, timer.seconds(), outputs);
   return kOk;
 }
 

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "command.hpp"
+#include "output_plan.hpp"
+#include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/mesh_io.hpp"
 #include "semireg/domain/progress.hpp"
@@ -35,22 +37,45 @@ Register levels_command(
       return [args]() -> int {
         Timer timer;
         multires::Hierarchy h = multires::read_hierarchy(args->input);  // InvalidInput -> exit 3
-        std::error_code ec;
-        std::filesystem::create_directories(args->out_dir, ec);
-        if (ec || !std::filesystem::is_directory(args->out_dir))
-          throw IoError(args->out_dir + ": cannot create output directory" + (ec ? ": " + ec.message() : ""));
+        namespace fs = std::filesystem;
         const std::string ext = "." + args->format;
-        for (int j = 0; j < h.num_levels; ++j) {
-          const std::string path = (std::filesystem::path(args->out_dir) / ("level_" + std::to_string(j) + ext)).string();
-          domain::TriMesh m = h.level_mesh(j);
-          domain::write_mesh(m, path);
-          progress("levels", path + ": " + std::to_string(m.num_vertices()) + " vertices, " +
-                                 std::to_string(m.num_faces()) + " faces");
+        const auto out_path = [&](const std::string& stem) {
+          return (fs::path(args->out_dir) / (stem + ext)).string();
+        };
+        OutputPlan plan;
+        plan.add_input("FILE", args->input);
+        plan.add_directory("-o", args->out_dir);
+        std::error_code ec;
+        const bool existed = fs::exists(args->out_dir, ec);
+        if (existed) {  // the files inside: absent or regular, none the input
+          for (int j = 0; j < h.num_levels; ++j)
+            plan.add_file("-o", out_path("level_" + std::to_string(j)));
+          if (args->limit) plan.add_file("-o", out_path("limit"));
         }
-        if (args->limit) {
-          const std::string path = (std::filesystem::path(args->out_dir) / ("limit" + ext)).string();
-          domain::write_mesh(h.limit_mesh(), path);
-          progress("levels", path + ": limit surface of level " + std::to_string(h.num_levels - 1));
+        plan.check();
+        fs::create_directories(args->out_dir, ec);
+        if (ec || !fs::is_directory(args->out_dir))
+          throw IoError(args->out_dir + ": cannot create output directory" +
+                        (ec ? ": " + ec.message() : ""));
+        try {
+          OutputBatch outputs;  // every level or none
+          for (int j = 0; j < h.num_levels; ++j) {
+            const std::string path = out_path("level_" + std::to_string(j));
+            domain::TriMesh m = h.level_mesh(j);
+            domain::write_mesh(m, path);
+            progress("levels", path + ": " + std::to_string(m.num_vertices()) + " vertices, " +
+                                   std::to_string(m.num_faces()) + " faces");
+          }
+          if (args->limit) {
+            const std::string path = out_path("limit");
+            domain::write_mesh(h.limit_mesh(), path);
+            progress("levels",
+                     path + ": limit surface of level " + std::to_string(h.num_levels - 1));
+          }
+          outputs.commit();
+        } catch (...) {
+          if (!existed) fs::remove(args->out_dir, ec);  // ours and empty again
+          throw;
         }
         progress("levels", std::to_string(h.num_levels) + " levels written in " + std::to_string(timer.seconds()) + " s");
         return kOk;

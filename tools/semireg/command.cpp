@@ -17,15 +17,25 @@ Register::Register(std::string name, std::string description, Setup setup) {
   registry().push_back({std::move(name), std::move(description), std::move(setup)});
 }
 
-void finish_command(const std::string& command, const std::string& report_path, nlohmann::json report,
-                    const std::vector<std::string>& warnings, double seconds) {
+std::string json_text(const nlohmann::json& j, int indent) {
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+std::string utf8_safe(const std::string& s) {
+  return nlohmann::json::parse(json_text(nlohmann::json(s))).get<std::string>();
+}
+
+void finish_command(const std::string& command, const std::string& report_path,
+                    nlohmann::json report, const std::vector<std::string>& warnings, double seconds,
+                    OutputBatch& outputs) {
   if (!report_path.empty()) {
     report["version"] = version();
     report["tool_seconds"] = seconds;  // reading, the stages and writing
-    const std::string text = report.dump(2) + "\n";
+    const std::string text = json_text(report, 2) + "\n";
     write_file_atomically(report_path, [&](std::ostream& out) { out << text; });
   }
-  for (const std::string& w : warnings) progress(command, "warning: " + w);
+  outputs.commit();
+  for (const std::string& w : warnings) warning(command, w);
   progress(command, "done in " + std::to_string(seconds) + " s");
 }
 

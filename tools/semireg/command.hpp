@@ -9,6 +9,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "semireg/domain/atomic_file.hpp"
+
 namespace semireg::tool {
 
 // Stable, documented exit codes (docs/cli.md).
@@ -35,10 +37,15 @@ struct Register {
   Register(std::string name, std::string description, Setup setup);
 };
 
-//! The end of a command that wrote its output: the `--report` JSON (if `report_path` is not empty;
-//! written atomically, with the tool's version and total time added), then the warnings and the
-//! total time as progress lines.
+//! JSON text that never throws on file names that are not UTF-8: invalid bytes become U+FFFD.
+std::string json_text(const nlohmann::json& j, int indent = -1);
+//! `s` with every invalid UTF-8 byte replaced by U+FFFD (for strings that reach JSON elsewhere).
+std::string utf8_safe(const std::string& s);
+
+//! The end of a command whose outputs wait in `outputs`: the `--report` JSON (if `report_path` is
+//! not empty; with the tool's version and total time added) joins them, all are committed, then
+//! the warnings and the total time are printed.
 void finish_command(const std::string& command, const std::string& report_path, nlohmann::json report,
-                    const std::vector<std::string>& warnings, double seconds);
+                    const std::vector<std::string>& warnings, double seconds, OutputBatch& outputs);
 
 }  // namespace semireg::tool

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/version.hpp"
@@ -16,9 +17,17 @@ int main(int argc, char** argv) {
   CLI::App app{"semireg: irregular triangle meshes to Loop multiresolution hierarchies "
                "(Boier-Martin, SGP 2003)"};
   app.require_subcommand(1);
+  app.fallthrough();  // -q / --no-warnings also after the subcommand
   app.set_version_flag("--version", semireg::version());
-  bool quiet = false;
-  app.add_flag("-q,--quiet", quiet, "No progress messages on stderr");
+  bool quiet = false, no_warnings = false;
+  app.add_flag("-q,--quiet", quiet, "No progress messages on stderr (warnings still show)");
+  app.add_flag("--no-warnings", no_warnings, "No warnings on stderr (reports still list them)");
+  // One line, in the documented form: "semireg: error: <command>: <what>; see --help".
+  app.failure_message([](const CLI::App* top, const CLI::Error& e) {
+    std::string where = "semireg";
+    for (const CLI::App* sub : top->get_subcommands()) where += " " + sub->get_name();
+    return "semireg: error: " + std::string(e.what()) + " (see " + where + " --help)\n";
+  });
 
   auto commands = registry();
   std::sort(commands.begin(), commands.end(),
@@ -36,6 +45,8 @@ int main(int argc, char** argv) {
     return rc == 0 ? kOk : kUsageError;
   }
   semireg::set_progress_enabled(!quiet);
+  semireg::set_warnings_enabled(!no_warnings);
+  semireg::install_temporary_cleanup();
 
   try {
     for (auto& [sub, run] : runners)

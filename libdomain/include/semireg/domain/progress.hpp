@@ -11,6 +11,11 @@ void progress(const std::string& stage, const std::string& message);
 void set_progress_enabled(bool enabled);
 bool progress_enabled();
 
+//! Print "[stage] warning: message" on stderr unless warnings are silenced (`--no-warnings`;
+//! `-q` silences progress only).
+void warning(const std::string& stage, const std::string& message);
+void set_warnings_enabled(bool enabled);
+
 //! Seconds since construction (steady clock).
 class Timer {
  public:
