@@ -120,7 +120,7 @@ std::string DecomposeReport::to_json() const {
   j["dumped_files"] = dumped_files;
   j["seconds"] = seconds;
   j["warnings"] = warnings;
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";  // names need not be UTF-8
 }
 
 namespace {

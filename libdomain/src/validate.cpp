@@ -536,7 +536,7 @@ std::string ValidationReport::to_json() const {
   j["warnings"] = warnings;
   j["errors"] = errors;
   j["seconds"] = seconds;
-  return j.dump(2);
+  return j.dump(2, ' ', false, json::error_handler_t::replace);  // file names need not be UTF-8
 }
 
 }  // namespace semireg::domain

@@ -255,12 +255,15 @@ domain::TriMesh level_limit_mesh(const LoopRefiner& refiner, int level,
 std::string ConvertReport::brief() const {
   char buf[512];
   double h = levels.empty() || !levels.back().limit.measured ? -1.0 : levels.back().limit.hausdorff;
+  char error[96] = "finest limit error not measured (--errors none)";
+  if (h >= 0 && diagonal > 0)
+    std::snprintf(error, sizeof error, "finest limit Hausdorff %.4g %% of the diagonal",
+                  100.0 * h / diagonal);
   std::snprintf(buf, sizeof buf,
                 "convert: %d faces -> base %d faces, %d levels, %d samples (%d guards, %d "
-                "fallbacks), finest limit Hausdorff %.4g %% of the diagonal, %.2f s",
+                "fallbacks), %s, %.2f s",
                 input_faces, base_faces, num_levels, resample.num_samples, resample.num_guards(),
-                resample.num_fallbacks(), h >= 0 && diagonal > 0 ? 100.0 * h / diagonal : -1.0,
-                seconds);
+                resample.num_fallbacks(), error, seconds);
   return buf;
 }
 
@@ -337,7 +340,8 @@ std::string ConvertReport::to_json() const {
                   {"analysis", analysis_seconds}, {"errors", error_seconds},
                   {"total", seconds}};
   j["warnings"] = warnings;
-  return j.dump(2);
+  return j.dump(2, ' ', false,
+                nlohmann::json::error_handler_t::replace);  // names need not be UTF-8
 }
 
 ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& options,

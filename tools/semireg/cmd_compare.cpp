@@ -50,7 +50,7 @@ int run_compare(const CompareArgs& a) {
                     {"seed", a.options.seed},
                     {"include_vertices", a.options.include_vertices}};
     j["load_seconds"] = load_seconds;
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", json_text(j, 2).c_str());  // file names need not be UTF-8
     return kOk;
   }
   std::printf("reference  %s (%d vertices, %d faces)\n", a.reference.c_str(),

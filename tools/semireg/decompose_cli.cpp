@@ -1,10 +1,30 @@
 #include "decompose_cli.hpp"
 
+#include <cmath>
+#include <string>
 #include <vector>
 
 #include "semireg/domain/parameterize.hpp"
 
 namespace semireg::tool {
+namespace {
+
+//! CLI11's PositiveNumber / NonNegativeNumber print the range with DBL_MAX's 309 digits; these
+//! say the rule in words.
+CLI::Validator number_above(double low, bool inclusive) {
+  const std::string rule =
+      std::string(inclusive ? ">= " : "> ") + (low == 0 ? "0" : std::to_string(low));
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v))
+          return "'" + text + "' is not a number";
+        return (inclusive ? v >= low : v > low) ? "" : "must be " + rule + ", got " + text;
+      },
+      "NUMBER " + rule);
+}
+
+}  // namespace
 
 DecomposeCli::DecomposeCli(const domain::DecomposeOptions& d)
     : defaults(d),
@@ -43,22 +63,22 @@ void DecomposeCli::add_options(CLI::App& sub, const std::string& p) {
       ->capture_default_str();
   sub.add_option("--epsilon", epsilon,
                  p + "curve simplification tolerance, percent of the bounding-box diagonal")
-      ->check(CLI::PositiveNumber)
+      ->check(number_above(0, false))
       ->capture_default_str();
   sub.add_option("--steiner", steiner,
                  p + "Steiner points while a region vertex is this many epsilons from the "
                      "region's boundary and earlier Steiner points")
-      ->check(CLI::PositiveNumber)
+      ->check(number_above(0, false))
       ->capture_default_str();
   sub.add_option("--steiner-flat", steiner_flat,
                  p + "skip Steiner candidates the base already follows within this many epsilons "
                      "(0: the paper's maximal-ball rule alone)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(number_above(0, true))
       ->capture_default_str();
   sub.add_option("--fidelity", fidelity,
                  p + "fidelity pass: insert the input vertex inside a base face while it is more "
                      "than this many epsilons from the face's plane (0 = off)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(number_above(0, true))
       ->capture_default_str();
   sub.add_option("--min-component-faces", min_component_faces,
                  p + "components with fewer faces are their own base mesh (not decomposed)")
@@ -76,7 +96,7 @@ void DecomposeCli::add_options(CLI::App& sub, const std::string& p) {
   sub.add_option("--zoom-lens", zoom_lens,
                  p + "zoom lens (paper §5): parts the flattening compresses more than this factor "
                      "(area, against the median) are decomposed on their own (0 = off; >= 2)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(number_above(0, true))
       ->capture_default_str();
   sub.add_option("--zoom-param", zoom_param, p + "parameterization of each zoom lens")
       ->check(CLI::IsMember(domain::param_method_names()))
