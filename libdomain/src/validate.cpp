@@ -308,6 +308,7 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
   // undone if it would create non-manifold edges the unwelded mesh does not have: then the
   // coincidence is a touching of distinct sheets, not a seam.
   int num_dup = 0;
+  int pinched_before_weld = -1;  // -1: no welding
   if (options.weld_coincident_vertices) {
     Work welded = w;
     int collapsed = 0;
@@ -326,6 +327,7 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
         num_dup = dup_plain;
       } else {
         rep.num_coincident_vertices = num_welded;
+        pinched_before_weld = analyze_topology(w.mesh).num_nonmanifold_vertices;  // for the split line
         std::string r = "welded " + std::to_string(num_welded) + " coincident vertices";
         if (collapsed > 0) r += " (dropped " + std::to_string(collapsed) + " faces that collapsed to an edge)";
         rep.repairs.push_back(r);
@@ -364,8 +366,13 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
     rep.num_nonmanifold_vertices = split_pinched(w, added);
     rep.num_vertices_added_by_split = added;
     if (rep.num_nonmanifold_vertices > 0)
-      rep.repairs.push_back("split " + std::to_string(rep.num_nonmanifold_vertices) +
-                            " pinched (non-manifold) vertices into " + std::to_string(added) + " new vertices");
+      rep.repairs.push_back(
+          "split " + std::to_string(rep.num_nonmanifold_vertices) + " pinched (non-manifold) vertices into " +
+          std::to_string(added) + " new vertices" +
+          (pinched_before_weld >= 0 && rep.num_nonmanifold_vertices > pinched_before_weld
+               ? " (" + std::to_string(rep.num_nonmanifold_vertices - pinched_before_weld) +
+                     " of them pinched by the welding above: sheets that only touch there stay apart)"
+               : ""));
   } else {
     const Topology t = analyze_topology(w.mesh);
     rep.num_nonmanifold_vertices = t.num_nonmanifold_vertices;

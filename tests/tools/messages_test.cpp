@@ -98,4 +98,19 @@ TEST(Messages, QuietHidesProgressOnlyAndNoWarningsTheWarnings) {
   EXPECT_NE(r.err.find("reading"), std::string::npos) << r.err;
 }
 
+TEST(Messages, InfoSaysWhichPinchesTheWeldingMade) {
+  // elephant-with-holes: welding 65 coincident vertices pinches 65 vertices, which are split
+  // again. It used to read as two unrelated repairs of 65 vertices each.
+  TempDir d;
+  const ToolRun r = run_tool(d, "info " + q(semireg::test::mesh_path("elephant-with-holes.off")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("welded 65 coincident vertices"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(65 of them pinched by the welding above"), std::string::npos) << r.out;
+  // cow.off: the same, one vertex; polygon_mesh.off splits pinches without welding: no remark.
+  const ToolRun p = run_tool(d, "info " + q(semireg::test::mesh_path("polygon_mesh.off")));
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_NE(p.out.find("split 2 pinched"), std::string::npos) << p.out;
+  EXPECT_EQ(p.out.find("pinched by the welding"), std::string::npos) << p.out;
+}
+
 }  // namespace
