@@ -99,3 +99,4 @@ semireg_add_test(decompose_topology_test SOURCES domain/decompose_topology_test.
 semireg_add_test(decompose_tool_test SOURCES tools/decompose_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(output_safety_test SOURCES tools/output_safety_test.cpp LABELS tools)
 semireg_add_test(messages_test SOURCES tools/messages_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
+semireg_add_test(warnings_test SOURCES tools/warnings_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)

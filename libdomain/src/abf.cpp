@@ -15,7 +15,6 @@
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -25,6 +24,7 @@
 
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 
@@ -321,8 +321,11 @@ Parameterization parameterize_abf(const CutMesh& cut, const AbfOptions& options,
   rep.solve_seconds = solve_timer.seconds();
   rep.converged = rep.final_residual < options.tolerance;
   if (!rep.converged)
-    rep.warnings.push_back("abf: not converged after " + std::to_string(rep.iterations) +
-                           " iterations (residual " + std::to_string(rep.final_residual) + ")");
+    rep.warnings.push_back(coded_warning(
+        "abf.not-converged",
+        "not converged after " + std::to_string(rep.iterations) + " iterations (residual " +
+            std::to_string(rep.final_residual) + "): the angles are only approximately optimal",
+        "Usually harmless if the map is bijective; else try --param lscm"));
 
   std::vector<Vec2> uv = angles_to_uv(cut, alpha, &rep.reconstruction_rms);
   // Orient and normalise as parameterize() does: mirror if reversed, min corner 0, longest side 1.
@@ -349,9 +352,12 @@ Parameterization parameterize_abf(const CutMesh& cut, const AbfOptions& options,
   rep.area_distortion = d.area_distortion;
   std::tie(rep.mean_angle_error_deg, rep.max_angle_error_deg) = angle_error_deg(m, uv);
   if (!d.bijective())
-    rep.warnings.push_back("abf: the map is not bijective: " + std::to_string(d.num_flipped) +
-                           " flipped, " + std::to_string(d.num_degenerate) + " degenerate faces" +
-                           (d.boundary_simple ? "" : ", self-intersecting boundary"));
+    rep.warnings.push_back(
+        coded_warning("abf.not-bijective",
+                      "the map is not bijective: " + std::to_string(d.num_flipped) + " flipped, " +
+                          std::to_string(d.num_degenerate) + " degenerate faces" +
+                          (d.boundary_simple ? "" : ", self-intersecting boundary"),
+                      "A fallback parameterization follows; --param lscm avoids the attempt"));
   Parameterization out;
   out.uv = std::move(uv);
   out.method = ParamMethod::abf;

@@ -2,21 +2,21 @@
 #include "semireg/domain/decompose.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "semireg/domain/components.hpp"
-#include "semireg/domain/simplify.hpp"
 #include "semireg/domain/decomposition_dumps.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/mesh_io.hpp"
 #include "semireg/domain/progress.hpp"
+#include "semireg/domain/simplify.hpp"
 #include "semireg/domain/topology.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 
@@ -268,7 +268,11 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
         next = augment_cut(input, cut, from);
         next_param = parameterize(next, options.param, &next_rep);
       } catch (const Error& e) {
-        rep.warnings.push_back(std::string("cut augmentation stopped: ") + e.what());
+        rep.warnings.push_back(coded_warning(
+            "decompose.augment-stopped",
+            std::string("cut augmentation stopped (") + e.what() +
+                "): the cut found so far is used, the flattening may stay more stretched",
+            "Try a smaller --augment-cut"));
         break;
       }
       if (!(next_rep.stretch_l2 < rep.param.stretch_l2)) break;
@@ -318,7 +322,10 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
     } catch (const Error& e) {
       // A lens stage after the lens's own decomposition failed (the merge): no lens, said so.
       zoom = {};
-      rep.warnings.push_back(std::string("zoom_lens: not applied: ") + e.what());
+      rep.warnings.push_back(coded_warning("zoom.not-applied",
+                                           std::string("zoom_lens: not applied (") + e.what() +
+                                               "): compressed parts get no regions of their own",
+                                           "Compare with --zoom-lens 0"));
     }
     warn("zoom_lens", rep.zoom.warnings);
     progress("zoom_lens", rep.zoom.brief());
@@ -370,7 +377,11 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
       // The merged curves could not be simplified or triangulated (e.g. a lens curve crossing
       // the loop after mapping; simplify_curves reports a malformed curve as InvalidInput): the
       // base is still built, without the lens, and says so.
-      rep.warnings.push_back(std::string("zoom_lens: not applied, the merged curves failed: ") + e.what());
+      rep.warnings.push_back(
+          coded_warning("zoom.not-applied",
+                        std::string("zoom_lens: not applied, the merged curves failed (") +
+                            e.what() + "): compressed parts get no regions of their own",
+                        "Compare with --zoom-lens 0"));
       extract_plain();
       tri = simplify_and_triangulate(network, regions);
     }
@@ -486,9 +497,12 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
     if (mesh.num_faces() < options.min_component_faces) {
       bases[c] = component_as_is(mesh, o, reps[c], inv);
       ++rep.num_components_as_is;
-      reps[c].warnings.push_back("component has " + std::to_string(mesh.num_faces()) + " < " +
-                                 std::to_string(options.min_component_faces) +
-                                 " faces: used as is (its own base mesh)");
+      reps[c].warnings.push_back(coded_warning(
+          "decompose.component-as-is",
+          "component has " + std::to_string(mesh.num_faces()) + " < " +
+              std::to_string(options.min_component_faces) +
+              " faces: used as is (its own base mesh, so its levels subdivide its input faces)",
+          "Lower --min-component-faces to decompose it"));
     } else {
       bases[c] = decompose_maybe_on_copy(mesh, o, reps[c], inv);
     }

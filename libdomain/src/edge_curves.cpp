@@ -20,6 +20,7 @@
 
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 namespace {
@@ -639,9 +640,12 @@ CurveNetwork extract_edge_curves(const RegionMap& regions, const ShapeImage& ima
       auto it = by_interval.find({c.seam, 1 - c.seam_side, lo, hi});
       if (it != by_interval.end()) c.twin = it->second;
       else
-        rep.warnings.push_back("edge_curves: seam " + std::to_string(c.seam) + " side " +
-                               std::to_string(c.seam_side) + " piece [" + std::to_string(lo) +
-                               ", " + std::to_string(hi) + "] has no twin");
+        rep.warnings.push_back(coded_warning(
+            "curves.seam-no-twin",
+            "edge_curves: seam " + std::to_string(c.seam) + " side " + std::to_string(c.seam_side) +
+                " piece [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                "] has no twin: the base may not close along the cut there",
+            "Try another --image-size"));
     }
   }
 
@@ -660,8 +664,11 @@ CurveNetwork extract_edge_curves(const RegionMap& regions, const ShapeImage& ima
     }
   }
   if (rep.num_dropped_points > 0)
-    rep.warnings.push_back("edge_curves: " + std::to_string(rep.num_dropped_points) +
-                           " curve points outside the uv domain dropped");
+    rep.warnings.push_back(coded_warning(
+        "curves.points-dropped",
+        "edge_curves: " + std::to_string(rep.num_dropped_points) +
+            " curve points outside the uv domain dropped: region borders there are straightened",
+        "Usually harmless; a larger --image-size keeps more of them"));
   rep.seconds = timer.seconds();
   if (report) *report = rep;
   progress("edge_curves", rep.brief());

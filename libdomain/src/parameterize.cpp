@@ -4,16 +4,6 @@
 // shape-image stages: everything CGAL (and CHOLMOD) stays in this file behind parameterize.hpp.
 #include "semireg/domain/parameterize.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <limits>
-#include <numeric>
-#include <sstream>
-
-#include <Eigen/CholmodSupport>
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
-
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_parameterization/ARAP_parameterizer_3.h>
@@ -27,9 +17,19 @@
 #include <CGAL/Surface_mesh_parameterization/Two_vertices_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/parameterize.h>
 
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
 #include "semireg/domain/abf.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 
@@ -649,8 +649,9 @@ Parameterization parameterize(const CutMesh& cut, const ParameterizeOptions& opt
           << (dist.boundary_simple ? "" : ", self-intersecting boundary");
     if (!options.allow_fallback || options.method == options.fallback_method)
       throw SolverFailure("parameterize: " + why.str());
-    rep.warnings.push_back(why.str() + "; fell back to " + to_string(options.fallback_method));
-    progress("parameterize", rep.warnings.back());
+    rep.warnings.push_back(coded_warning(
+        "param.fallback", why.str() + "; fell back to " + to_string(options.fallback_method),
+        "Usually fine; --param " + to_string(options.fallback_method) + " skips the first try"));
     failure.clear();
     uv = attempt(options.fallback_method, &dist, &failure);
     used = options.fallback_method;

@@ -3,6 +3,9 @@
 // seams, small components (by 3D area) merged into their most similar neighbour.
 #include "semireg/domain/quantize.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,12 +17,10 @@
 #include <sstream>
 #include <unordered_map>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "masked_blur.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 namespace {
@@ -410,9 +411,11 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
   if (!rep.converged) {
     // the last iteration moved pixels: one more assignment pass was not run, but `assign` is
     // the Voronoi partition of the centres before the last update — consistent with them.
-    rep.warnings.push_back("quantize: K-means stopped at the cap of " +
-                           std::to_string(options.max_iterations) +
-                           " iterations before converging");
+    rep.warnings.push_back(coded_warning(
+        "quantize.kmeans-cap",
+        "quantize: K-means stopped at the cap of " + std::to_string(options.max_iterations) +
+            " iterations before converging: the regions may be less compact than they could be",
+        "Usually harmless; if regions.png (--dump-dir) looks ragged, try fewer --clusters"));
   }
   progress("quantize", "K-means: " + std::to_string(rep.iterations) + " iterations, " +
                            fmt(timer.seconds()) + " s");
@@ -583,8 +586,12 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
     if (g_area[best] < min_area) queue.push({g_area[best], best});
   }
   if (num_isolated_small > 0)
-    rep.warnings.push_back("quantize: " + std::to_string(num_isolated_small) +
-                           " region(s) below the minimum area have no neighbour and were kept");
+    rep.warnings.push_back(
+        coded_warning("quantize.small-isolated-regions",
+                      "quantize: " + std::to_string(num_isolated_small) +
+                          " region(s) below the minimum area have no neighbour and were kept as "
+                          "tiny base patches",
+                      "Check regions.png (--dump-dir); fewer --clusters give larger regions"));
   auto final_group = [&](int g) {
     while (merged_into[g] >= 0) g = merged_into[g];
     return g;
@@ -617,8 +624,13 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
   out.face_region = face_majority(image, out.label, mesh, face_neighbours);
   for (int f = 0; f < nf; ++f)
     if (out.face_region[f] < 0) {  // a face component with no pixel at all
-      rep.warnings.push_back("quantize: face " + std::to_string(f) +
-                             " (and its connected part of M1) received no pixel; set to region 0");
+      rep.warnings.push_back(
+          coded_warning("quantize.no-pixel",
+                        "quantize: face " + std::to_string(f) +
+                            " (and its connected part of M1) received no pixel and was put in "
+                            "region 0: that part "
+                            "is too small in the shape image to get regions of its own",
+                        "Try a larger --image-size"));
       for (int g = f; g < nf; ++g)
         if (out.face_region[g] < 0) out.face_region[g] = 0;
       break;

@@ -2,17 +2,18 @@
 // and the param.png / shape.png dump panels.
 #include "semireg/domain/shape_image.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/image_io.hpp"
 #include "semireg/domain/progress.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 
@@ -486,7 +487,9 @@ ShapeImage render_shape_image(const CutMesh& cut, const Parameterization& param,
     }
   rep.num_faces_hit = static_cast<int>(std::count(hit.begin(), hit.end(), 1));
   if (rep.num_foreground == 0)
-    rep.warnings.push_back("shape image: no pixel centre lies in p(M1)");
+    rep.warnings.push_back(coded_warning(
+        "shape.no-pixel", "shape image: no pixel centre lies in p(M1), so the image holds no shape",
+        "Try a larger --image-size"));
   rep.seconds = timer.seconds();
   progress("shape image", rep.brief());
   if (report) *report = rep;

@@ -15,6 +15,7 @@
 
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 namespace {
@@ -314,9 +315,12 @@ TriMesh simplify_mesh(const TriMesh& mesh, const SimplifyOptions& options, Simpl
     }
     om.garbage_collection();
     if (om.n_faces() > target) {
-      rep.warnings.push_back("simplify: stopped at " + std::to_string(om.n_faces()) +
-                             " faces above the target " + std::to_string(target) +
-                             " (no collapse keeps the topology and the constraints)");
+      rep.warnings.push_back(coded_warning(
+          "simplify.above-target",
+          "simplify: stopped at " + std::to_string(om.n_faces()) + " faces above the target " +
+              std::to_string(target) +
+              " (no collapse keeps the topology and the constraints): the base is finer than asked",
+          "Usually harmless; fewer --levels keep the finest level's size down"));
     }
     if (rep.num_relaxations > 0) {
       char buf[200];
@@ -324,7 +328,9 @@ TriMesh simplify_mesh(const TriMesh& mesh, const SimplifyOptions& options, Simpl
                     "simplify: constraints relaxed %d times to reach the target (min angle "
                     "%.2f deg, max normal turn %.0f deg)",
                     rep.num_relaxations, angle_now, max_dev);
-      rep.warnings.push_back(buf);
+      rep.warnings.push_back(
+          coded_warning("simplify.relaxed", buf,
+                        "Thin base faces may follow; compare with a larger --base-faces"));
     }
   }
   rep.final_min_angle_deg = angle_now;

@@ -19,6 +19,7 @@
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/image_io.hpp"
 #include "semireg/domain/progress.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 
@@ -767,8 +768,11 @@ PlanarTriangulation triangulate(const SimplifiedNetwork& network, const CutMesh&
     rep.num_quality_steiner += added;
     if (added == 0) {
       if (bad > 0)
-        rep.warnings.push_back(std::to_string(bad) +
-                               " faces would be degenerate or non-manifold after seam stitching");
+        rep.warnings.push_back(coded_warning(
+            "triangulate.seam-stitch",
+            std::to_string(bad) + " base faces would be degenerate or non-manifold after seam "
+                                  "stitching, so the base may be unusable along the cut",
+            "Try a smaller --epsilon (convert: or --domain simplify)"));
       break;
     }
   }
@@ -776,10 +780,19 @@ PlanarTriangulation triangulate(const SimplifiedNetwork& network, const CutMesh&
   PlanarTriangulation t = b.result(rep);
   if (t.triangles.empty()) throw ProcessingError("triangulate: no triangle inside the domain");
   if (rep.num_bad_angle_faces > 0)
-    rep.warnings.push_back(std::to_string(rep.num_bad_angle_faces) + " faces keep a 3D angle below " +
-                           std::to_string(options.min_angle_deg) + " degrees");
+    rep.warnings.push_back(coded_warning(
+        "triangulate.small-angles",
+        std::to_string(rep.num_bad_angle_faces) + " base faces keep a 3D angle below " +
+            std::to_string(options.min_angle_deg) +
+            " degrees; such slivers make the first levels uneven and the fit less stable",
+        "Try a smaller --epsilon or --steiner-flat 0 (convert: or --domain simplify)"));
   if (rep.num_folded_faces > 0)
-    rep.warnings.push_back(std::to_string(rep.num_folded_faces) + " faces fold against their region normal");
+    rep.warnings.push_back(coded_warning(
+        "triangulate.folded-faces",
+        std::to_string(rep.num_folded_faces) +
+            " base faces fold against their region normal: the base is creased there and samples "
+            "near them may land on the wrong sheet",
+        "If the hierarchy's error is high, try a smaller --epsilon or --fidelity 1"));
   rep.seconds = timer.seconds();
   if (report) *report = std::move(rep);
   return t;

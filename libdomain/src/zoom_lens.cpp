@@ -16,6 +16,7 @@
 #include "semireg/domain/image_io.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/topology.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 namespace {
@@ -405,9 +406,13 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
     const Topology topo = analyze_topology(lens.mesh);
     if (topo.num_components != 1 || !topo.is_manifold() || topo.euler_characteristic != 1 ||
         topo.num_boundary_loops != 1) {
-      rep.warnings.push_back("lens candidate of " + std::to_string(fs.size()) +
-                             " faces is not a disk (chi " + std::to_string(topo.euler_characteristic) +
-                             ", " + std::to_string(topo.num_boundary_loops) + " loops): skipped");
+      rep.warnings.push_back(coded_warning(
+          "zoom.lens-not-disk",
+          "lens candidate of " + std::to_string(fs.size()) + " faces is not a disk (chi " +
+              std::to_string(topo.euler_characteristic) + ", " +
+              std::to_string(topo.num_boundary_loops) +
+              " loops): skipped, that compressed part gets no regions of its own",
+          "See stretch.png (--dump-dir); --augment-cut 4 may spread the compression"));
       continue;
     }
     ZoomLensInfo info;
@@ -437,14 +442,20 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
       lens.regions = quantize(lens.image, b.cut, b.param.uv, qo);
       lens.network = extract_edge_curves(lens.regions, lens.image, b.cut, b.param.uv, curve_options);
     } catch (const Error& e) {
-      rep.warnings.push_back("lens of " + std::to_string(fs.size()) + " faces dropped: " + e.what());
+      rep.warnings.push_back(coded_warning("zoom.lens-dropped",
+                                           "lens of " + std::to_string(fs.size()) +
+                                               " faces dropped (" + e.what() +
+                                               "): that compressed part gets no regions of its own",
+                                           "Compare with --zoom-lens 0"));
       continue;
     }
     info.num_regions = lens.regions.num_regions;
     if (info.num_regions < 2) {
       // One region: the lens has nothing the global image missed; its loop would only add
       // constraints. The faces stay with the global regions.
-      rep.warnings.push_back("lens of " + std::to_string(fs.size()) + " faces has one region: not used");
+      // Not a risk: the global regions already describe that part.
+      progress("zoom_lens",
+               "lens of " + std::to_string(fs.size()) + " faces has one region: not used");
       continue;
     }
     for (int v : b.cut.boundary) b.loop.push_back(b.m1_vertex[v]);
@@ -455,8 +466,9 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
     built.push_back(std::move(b));
   }
   if (out.lenses.empty()) {
-    rep.warnings.push_back("no lens qualified (compression " + fmt(options.compression) +
-                           ", min area " + fmt(options.min_area_fraction) + ")");
+    // Not a risk either: nothing is compressed enough to need a lens (the usual outcome).
+    progress("zoom_lens", "no lens qualified (compression " + fmt(options.compression) +
+                              ", min area " + fmt(options.min_area_fraction) + ")");
     return finish();
   }
 
@@ -581,7 +593,11 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
       ++rep.lenses[k].num_global_curves_attached;
     }
     if (drop) {
-      rep.warnings.push_back("a global curve ending on a lens could not be attached: dropped");
+      rep.warnings.push_back(coded_warning(
+          "zoom.curve-dropped",
+          "a global curve ending on a lens could not be attached and was dropped: two regions "
+          "may merge there",
+          "Compare with --zoom-lens 0"));
       continue;
     }
     // A curve may skim a lens between its ends (the raster outline and the loop differ by up to a

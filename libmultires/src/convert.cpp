@@ -1,20 +1,21 @@
 // The conversion pipeline: base domain, refinement, resampling, analysis, level errors.
 #include "semireg/multires/convert.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
+#include "convert_base.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/surface_query.hpp"
-#include "convert_base.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::multires {
 namespace {
@@ -174,8 +175,12 @@ ResampleResult param_resample(const domain::TriMesh& input, const LoopRefiner& r
   }
   if (nv > 0) rep.mean_shift /= nv;
   if (inverted > 0)
-    rep.warnings.push_back("param resampling: " + std::to_string(inverted) +
-                           " base faces have a degenerate or inverted parametric triangle");
+    rep.warnings.push_back(coded_warning(
+        "resample.param-inverted",
+        "param resampling: " + std::to_string(inverted) +
+            " base faces have a degenerate or inverted parametric triangle, so their samples "
+            "may be misplaced",
+        "Try --resample shoot"));
   rep.seconds = timer.seconds();
   if (report) *report = rep;
   return res;
@@ -289,6 +294,8 @@ std::string ConvertReport::to_json() const {
   if (domain == "decompose")
     j["base"]["decompose"] = decomposition_json.empty() ? nlohmann::json(nullptr)
                                                          : nlohmann::json::parse(decomposition_json);
+  if (j["base"].contains("decompose") && j["base"]["decompose"].is_object())
+    j["base"]["decompose"].erase("warnings");  // in `warnings` (or `notes`) once, prefixed
   j["num_levels"] = num_levels;
   j["relax"] = {{"iterations", relax.iterations}, {"moved_last", relax.num_moved},
                 {"rejected_last", relax.num_rejected}, {"fixed", relax.num_fixed},
@@ -340,6 +347,7 @@ std::string ConvertReport::to_json() const {
                   {"analysis", analysis_seconds}, {"errors", error_seconds},
                   {"total", seconds}};
   j["warnings"] = warnings;
+  j["notes"] = notes;
   return j.dump(2, ' ', false,
                 nlohmann::json::error_handler_t::replace);  // names need not be UTF-8
 }
@@ -521,10 +529,24 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
       std::snprintf(buf, sizeof buf,
                     "the finest limit surface is %.2f %% of the diagonal from the input at worst "
                     "(Hausdorff; input -> remesh mean %.3f %%): the %s base leaves part of the "
-                    "input out of reach%s",
-                    percent, 100.0 * fin.mean_from_input / rep.diagonal, rep.domain.c_str(),
-                    rep.domain == "simplify" ? "" : "; compare with --domain simplify");
-      rep.warnings.push_back(buf);
+                    "input out of reach",
+                    percent, 100.0 * fin.mean_from_input / rep.diagonal, rep.domain.c_str());
+      rep.warnings.push_back(coded_warning(
+          "convert.far-from-input", buf,
+          rep.domain == "simplify" ? "Try more --levels or a larger --base-faces"
+                                   : "Compare with --domain simplify, or try a smaller --epsilon"));
+    }
+    if (fin.measured && percent <= options.warn_hausdorff_percent) {
+      // These explain a far result; this one is close, so they did not hurt it (issue 16).
+      auto explains = [](const std::string& w) {
+        const std::string c = warning_code(w);
+        return c == "resample.wrong-sheet-guards" || c == "triangulate.folded-faces" ||
+               c == "quantize.kmeans-cap";
+      };
+      auto keep = std::stable_partition(rep.warnings.begin(), rep.warnings.end(),
+                                        [&](const std::string& w) { return !explains(w); });
+      rep.notes.assign(keep, rep.warnings.end());
+      rep.warnings.erase(keep, rep.warnings.end());
     }
   }
   rep.error_seconds = t.seconds();

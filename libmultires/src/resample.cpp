@@ -1,6 +1,9 @@
 // Normal shooting with wrong-sheet guards and the paper's plane fallback (paper §4).
 #include "semireg/multires/resample.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,12 +11,10 @@
 #include <optional>
 #include <sstream>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/surface_query.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::multires {
 namespace {
@@ -201,10 +202,12 @@ ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery&
   if (n > 0 && rep.num_guards() > n / 20) {
     char buf[200];
     std::snprintf(buf, sizeof buf,
-                  "resample: %d of %d samples (%.1f %%) needed a wrong-sheet guard; the base "
-                  "domain is far from the surface in places",
+                  "resample: %d of %d samples (%.1f %%) needed a wrong-sheet guard: the base "
+                  "domain is far from the surface in places, so details there are long",
                   rep.num_guards(), rep.num_samples, 100.0 * rep.num_guards() / rep.num_samples);
-    rep.warnings.push_back(buf);
+    rep.warnings.push_back(coded_warning(
+        "resample.wrong-sheet-guards", buf,
+        "If the hierarchy's error is high, try a smaller --epsilon or --domain simplify"));
   }
   rep.seconds = timer.seconds();
   if (report) *report = rep;

@@ -1,10 +1,12 @@
 #include "command.hpp"
 
+#include <algorithm>
 #include <utility>
 
 #include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/version.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::tool {
 
@@ -25,17 +27,40 @@ std::string utf8_safe(const std::string& s) {
   return nlohmann::json::parse(json_text(nlohmann::json(s))).get<std::string>();
 }
 
+namespace {
+
+//! Each distinct warning once, in the order given.
+std::vector<std::string> distinct(const std::vector<std::string>& ws) {
+  std::vector<std::string> out;
+  for (const std::string& w : ws)
+    if (std::find(out.begin(), out.end(), w) == out.end()) out.push_back(w);
+  return out;
+}
+
+//! A report's warning list as objects: {"code": stable code or "", "message": the text}.
+nlohmann::json coded_list(const std::vector<std::string>& ws) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const std::string& w : distinct(ws))
+    a.push_back({{"code", warning_code(w)}, {"message", warning_message(w)}});
+  return a;
+}
+
+}  // namespace
+
 void finish_command(const std::string& command, const std::string& report_path,
                     nlohmann::json report, const std::vector<std::string>& warnings, double seconds,
                     OutputBatch& outputs) {
   if (!report_path.empty()) {
     report["version"] = version();
     report["tool_seconds"] = seconds;  // reading, the stages and writing
+    report["warnings"] = coded_list(warnings);
+    if (report.contains("notes") && report["notes"].is_array())
+      report["notes"] = coded_list(report["notes"].get<std::vector<std::string>>());
     const std::string text = json_text(report, 2) + "\n";
     write_file_atomically(report_path, [&](std::ostream& out) { out << text; });
   }
   outputs.commit();
-  for (const std::string& w : warnings) warning(command, w);
+  for (const std::string& w : distinct(warnings)) warning(command, w);
   progress(command, "done in " + std::to_string(seconds) + " s");
 }
 

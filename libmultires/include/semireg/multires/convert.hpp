@@ -148,7 +148,10 @@ struct ConvertReport {
   // Per-stage wall times, seconds.
   double base_seconds = 0, refine_seconds = 0, query_seconds = 0, resample_seconds = 0,
          analysis_seconds = 0, error_seconds = 0, seconds = 0;
-  std::vector<std::string> warnings;  //!< all stages' warnings
+  std::vector<std::string> warnings;  //!< all stages' warnings that put the result at risk
+  //! Warnings of the kind that explain a bad result (wrong-sheet guards, folded base faces, the
+  //! K-means cap), moved here when the finest level was measured within warn_hausdorff_percent.
+  std::vector<std::string> notes;
   std::string brief() const;
   std::string to_json() const;  //!< machine-readable report (docs/convert.md lists the keys)
 };
