@@ -13,6 +13,7 @@
 #include <mutex>
 #include <random>
 #include <streambuf>
+#include <utility>
 #include <vector>
 
 #include "semireg/domain/error.hpp"
@@ -55,6 +56,9 @@ extern "C" void remove_temporaries_and_die(int sig) {
 
 std::string errno_text() { return std::strerror(errno); }
 
+std::mutex g_inputs_mutex;
+std::vector<std::pair<dev_t, ino_t>> g_inputs;  // protect_input()
+
 //! Refuses an existing target that is not a regular file (the rename would replace it).
 void check_replaceable(const std::string& path) {
   struct stat st;
@@ -66,6 +70,10 @@ void check_replaceable(const std::string& path) {
                    : S_ISFIFO(st.st_mode) ? "a FIFO"
                                           : "a device or socket") +
                   "); refusing to replace it");
+  std::lock_guard<std::mutex> lock(g_inputs_mutex);
+  for (const auto& [dev, ino] : g_inputs)
+    if (st.st_dev == dev && st.st_ino == ino)
+      throw IoError(path + ": is an input of this command; refusing to replace it");
 }
 
 //! An output file being written: the exclusively created temporary beside its target.
@@ -237,6 +245,13 @@ void OutputBatch::commit() {
     if (g_batch) pending.swap(*g_batch);
   }
   for (Temporary& t : pending) t.move_into_place();  // a throw leaves the rest to ~Temporary
+}
+
+void protect_input(const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) return;  // the reader will say what is wrong with it
+  std::lock_guard<std::mutex> lock(g_inputs_mutex);
+  g_inputs.emplace_back(st.st_dev, st.st_ino);
 }
 
 void install_temporary_cleanup() {

@@ -10,17 +10,13 @@
 #include "support/paths.hpp"
 #include "support/tool_run.hpp"
 
+namespace semireg::test {
 namespace {
 
 namespace fs = std::filesystem;
-using semireg::test::run_tool;
-using semireg::test::shell_quote;
-using semireg::test::slurp;
-using semireg::test::TempDir;
-using semireg::test::ToolRun;
 
 std::string q(const std::string& s) { return shell_quote(s); }
-std::string mushroom() { return q(semireg::test::mesh_path("mushroom.off")); }
+std::string mushroom() { return q(mesh_path("mushroom.off")); }
 const char* kFast = " --levels 2 --domain simplify --base-faces 200";
 
 void expect_one_usage_line(const ToolRun& r) {
@@ -33,7 +29,7 @@ void expect_one_usage_line(const ToolRun& r) {
 TEST(Messages, NonUtf8FileNamesAreEscapedNotFatal) {
   TempDir d;
   const std::string in = d.path("m\xff\xfe.off");  // Latin-1 bytes, invalid UTF-8
-  fs::copy_file(semireg::test::mesh_path("mushroom.off"), in);
+  fs::copy_file(mesh_path("mushroom.off"), in);
   const std::string out = d.path("o\xe9.smr"), rep = d.path("r\xe9.json");
   ToolRun r = run_tool(d, "convert " + q(in) + " -o " + q(out) + " --report " + q(rep) + kFast);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -102,15 +98,16 @@ TEST(Messages, InfoSaysWhichPinchesTheWeldingMade) {
   // elephant-with-holes: welding 65 coincident vertices pinches 65 vertices, which are split
   // again. It used to read as two unrelated repairs of 65 vertices each.
   TempDir d;
-  const ToolRun r = run_tool(d, "info " + q(semireg::test::mesh_path("elephant-with-holes.off")));
+  const ToolRun r = run_tool(d, "info " + q(mesh_path("elephant-with-holes.off")));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("welded 65 coincident vertices"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("(65 of them pinched by the welding above"), std::string::npos) << r.out;
   // cow.off: the same, one vertex; polygon_mesh.off splits pinches without welding: no remark.
-  const ToolRun p = run_tool(d, "info " + q(semireg::test::mesh_path("polygon_mesh.off")));
+  const ToolRun p = run_tool(d, "info " + q(mesh_path("polygon_mesh.off")));
   ASSERT_EQ(p.code, 0) << p.err;
   EXPECT_NE(p.out.find("split 2 pinched"), std::string::npos) << p.out;
   EXPECT_EQ(p.out.find("pinched by the welding"), std::string::npos) << p.out;
 }
 
 }  // namespace
+}  // namespace semireg::test

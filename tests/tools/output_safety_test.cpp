@@ -19,21 +19,17 @@
 #include "support/paths.hpp"
 #include "support/tool_run.hpp"
 
+namespace semireg::test {
 namespace {
 
 namespace fs = std::filesystem;
-using semireg::test::run_tool;
-using semireg::test::shell_quote;
-using semireg::test::slurp;
-using semireg::test::TempDir;
-using semireg::test::ToolRun;
 
 std::string q(const std::string& s) { return shell_quote(s); }
 
 //! A copy of a catalog mesh in `dir` (the tests overwrite-protect it, not the catalog).
 std::string copy_mesh(const TempDir& dir, const std::string& name) {
   const std::string path = dir.path(name);
-  fs::copy_file(semireg::test::mesh_path(name), path);
+  fs::copy_file(mesh_path(name), path);
   return path;
 }
 
@@ -69,11 +65,29 @@ TEST(OutputSafety, OutputEqualToInputIsRefusedAndTheInputKept) {
   EXPECT_FALSE(fs::exists(d.path("x.smr")));
 }
 
+TEST(OutputSafety, DumpPanelsNeverReplaceTheInput) {
+  // The input is named like a panel (base.obj) inside the --dump-dir: the dump must not replace
+  // it, and the failed command leaves no other output either.
+  TempDir d;
+  fs::create_directories(d.path("dump"));
+  const std::string in = d.path("dump/base.obj");
+  fs::copy_file(mesh_path("mushroom.off"), d.path("m.off"));
+  ASSERT_EQ(run_tool(d, "decompose " + q(d.path("m.off")) + " -o " + q(in)).code, 0);
+  const std::string before = slurp(in);
+  const ToolRun r = run_tool(
+      d, "decompose " + q(in) + " -o " + q(d.path("b.obj")) + " --dump-dir " + q(d.path("dump")));
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("is an input of this command"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(in), before);
+  EXPECT_FALSE(fs::exists(d.path("b.obj")));
+  EXPECT_EQ(count_temporaries(d.path("dump")), 0);
+}
+
 TEST(OutputSafety, ReportEqualToOutputIsRefused) {
   TempDir d;
   const std::string out = d.path("m.smr");
-  ToolRun r = run_tool(d, "convert " + q(semireg::test::mesh_path("mushroom.off")) + " -o " +
-                              q(out) + " --report " + q(out) + " " + kFast);
+  ToolRun r = run_tool(d, "convert " + q(mesh_path("mushroom.off")) + " -o " + q(out) +
+                              " --report " + q(out) + " " + kFast);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("same file as the output -o"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
@@ -81,7 +95,7 @@ TEST(OutputSafety, ReportEqualToOutputIsRefused) {
 
 TEST(OutputSafety, WrongExtensionNeedsForceName) {
   TempDir d;
-  const std::string mesh = q(semireg::test::mesh_path("mushroom.off"));
+  const std::string mesh = q(mesh_path("mushroom.off"));
   ToolRun r = run_tool(d, "convert " + mesh + " -o " + q(d.path("x.obj")) + " " + kFast);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--force-name"), std::string::npos) << r.err;
@@ -96,7 +110,7 @@ TEST(OutputSafety, WrongExtensionNeedsForceName) {
 
 TEST(OutputSafety, SpecialFilesAndSymlinksAreNotReplaced) {
   TempDir d;
-  const std::string mesh = q(semireg::test::mesh_path("mushroom.off"));
+  const std::string mesh = q(mesh_path("mushroom.off"));
   ASSERT_EQ(::mkfifo(d.path("fifo.smr").c_str(), 0600), 0);
   ToolRun r = run_tool(d, "convert " + mesh + " -o " + q(d.path("fifo.smr")) + " " + kFast);
   EXPECT_EQ(r.code, 2) << r.err;
@@ -127,8 +141,8 @@ TEST(OutputSafety, PlantedTemporaryNamesAreNotFollowed) {
   const std::string victim = d.write("victim.txt", "keep me");
   for (int i = 0; i < 200; ++i)
     fs::create_symlink(victim, d.path(".x.tmp" + std::to_string(i) + ".smr"));
-  ToolRun r = run_tool(d, "convert " + q(semireg::test::mesh_path("mushroom.off")) + " -o " +
-                              q(d.path("x.smr")) + " " + kFast);
+  ToolRun r = run_tool(
+      d, "convert " + q(mesh_path("mushroom.off")) + " -o " + q(d.path("x.smr")) + " " + kFast);
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(slurp(victim), "keep me");
   EXPECT_EQ(count_temporaries(d.dir()), 0);
@@ -142,7 +156,7 @@ TEST(OutputSafety, PlantedTemporaryNamesAreNotFollowed) {
 
 TEST(OutputSafety, BadOutputPathsFailBeforeTheComputation) {
   TempDir d;
-  const std::string mesh = q(semireg::test::mesh_path("bunny00.off"));
+  const std::string mesh = q(mesh_path("bunny00.off"));
   for (const std::string& out :
        {std::string("''"), std::string("/nonexistent/x.smr"), q(d.dir() + "/"), q(d.dir())}) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -166,12 +180,23 @@ TEST(OutputSafety, UnwritableReportLeavesNoHierarchy) {
   // /proc takes no new files. A user is refused before the conversion (exit 2); root passes the
   // access() check, so the report's temporary fails after it (exit 4): either way no .smr stays.
   TempDir d;
-  ToolRun r = run_tool(d, "convert " + q(semireg::test::mesh_path("mushroom.off")) + " -o " +
-                              q(d.path("m.smr")) + " --report /proc/semireg-report.json " + kFast);
+  ToolRun r = run_tool(d, "convert " + q(mesh_path("mushroom.off")) + " -o " + q(d.path("m.smr")) +
+                              " --report /proc/semireg-report.json " + kFast);
   EXPECT_EQ(r.code, ::access("/proc", W_OK) == 0 ? 4 : 2) << r.err;
   EXPECT_NE(r.err.find("semireg-report.json"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d.path("m.smr")));
   EXPECT_EQ(count_temporaries(d.dir()), 0);
+}
+
+//! In a forked child: becomes `semireg args`.
+[[noreturn]] void exec_tool(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  const std::string tool = tool_path();
+  argv.push_back(const_cast<char*>(tool.c_str()));
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  ::execv(tool.c_str(), argv.data());
+  ::_exit(127);
 }
 
 //! Runs `semireg args` in a child with its stdout/stderr in `dir`, a file size limit of
@@ -186,13 +211,7 @@ int run_with_file_limit(const TempDir& dir, const std::vector<std::string>& args
     ::signal(SIGXFSZ, SIG_IGN);
     const struct rlimit lim { max_bytes, max_bytes };
     ::setrlimit(RLIMIT_FSIZE, &lim);
-    std::vector<char*> argv;
-    const std::string tool = semireg::test::tool_path();
-    argv.push_back(const_cast<char*>(tool.c_str()));
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(tool.c_str(), argv.data());
-    ::_exit(127);
+    exec_tool(args);
   }
   int status = 0;
   ::waitpid(pid, &status, 0);
@@ -204,8 +223,8 @@ TEST(OutputSafety, FailedWriteLeavesNoOutputAtAll) {
   // (and no temporary) may stay, and a directory levels made goes again.
   TempDir d;
   const std::string smr = d.path("m.smr");
-  ToolRun r = run_tool(d, "convert " + q(semireg::test::mesh_path("mushroom.off")) + " -o " +
-                              q(smr) + " --levels 4 --domain simplify --base-faces 200");
+  ToolRun r = run_tool(d, "convert " + q(mesh_path("mushroom.off")) + " -o " + q(smr) +
+                              " --levels 4 --domain simplify --base-faces 200");
   ASSERT_EQ(r.code, 0) << r.err;
   // level_0 (~200 faces) is a few KB, level_3 (~12800 faces) several hundred KB.
   r = run_tool(d, "levels " + q(smr) + " -o " + q(d.path("all")));
@@ -221,11 +240,11 @@ TEST(OutputSafety, FailedWriteLeavesNoOutputAtAll) {
   EXPECT_FALSE(fs::exists(d.path("new/levels"))) << "the directory levels made stays";
 
   // convert: the .smr (about 100 KB at 3 levels) fails, so the report (a few KB) must not stay.
-  EXPECT_EQ(run_with_file_limit(d,
-                                {"convert", semireg::test::mesh_path("mushroom.off"), "-o",
-                                 d.path("c.smr"), "--report", d.path("c.json"), "--levels", "4",
-                                 "--domain", "simplify", "--base-faces", "200"},
-                                50000),
+  EXPECT_EQ(run_with_file_limit(
+                d,
+                {"convert", mesh_path("mushroom.off"), "-o", d.path("c.smr"), "--report",
+                 d.path("c.json"), "--levels", "4", "--domain", "simplify", "--base-faces", "200"},
+                50000),
             4);
   EXPECT_FALSE(fs::exists(d.path("c.smr")));
   EXPECT_FALSE(fs::exists(d.path("c.json")));
@@ -239,13 +258,7 @@ pid_t spawn_tool(const std::vector<std::string>& args) {
     const int fd = ::open("/dev/null", O_WRONLY);
     ::dup2(fd, 1);
     ::dup2(fd, 2);
-    std::vector<char*> argv;
-    const std::string tool = semireg::test::tool_path();
-    argv.push_back(const_cast<char*>(tool.c_str()));
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(tool.c_str(), argv.data());
-    ::_exit(127);
+    exec_tool(args);
   }
   return pid;
 }
@@ -255,8 +268,8 @@ void expect_signal_removes_temporaries(int sig) {
   // end. The signal in that window must remove them and end the process by that signal.
   TempDir d;
   const std::string dump = d.path("dump");
-  const pid_t pid = spawn_tool({"decompose", semireg::test::mesh_path("bunny00.off"), "-o",
-                                d.path("b.obj"), "--dump-dir", dump});
+  const pid_t pid = spawn_tool(
+      {"decompose", mesh_path("bunny00.off"), "-o", d.path("b.obj"), "--dump-dir", dump});
   ASSERT_GT(pid, 0);
   bool seen = false;
   int status = 0;
@@ -278,3 +291,4 @@ TEST(OutputSafety, SigintRemovesTemporaries) { expect_signal_removes_temporaries
 TEST(OutputSafety, SigtermRemovesTemporaries) { expect_signal_removes_temporaries(SIGTERM); }
 
 }  // namespace
+}  // namespace semireg::test

@@ -10,13 +10,8 @@
 #include "support/paths.hpp"
 #include "support/tool_run.hpp"
 
+namespace semireg::test {
 namespace {
-
-using semireg::test::run_tool;
-using semireg::test::shell_quote;
-using semireg::test::slurp;
-using semireg::test::TempDir;
-using semireg::test::ToolRun;
 
 std::string q(const std::string& s) { return shell_quote(s); }
 
@@ -53,7 +48,7 @@ TEST(Warnings, DefaultDemoMeshDoesNotWarn) {
   // scripts/demo.sh's conversion. It used to print two warnings (2 folded base faces, 11.8 %
   // wrong-sheet guards) for a hierarchy 0.18 % of the diagonal from the input.
   TempDir d;
-  const ToolRun r = run_tool(d, "convert " + q(semireg::test::mesh_path("mushroom.off")) + " -o " +
+  const ToolRun r = run_tool(d, "convert " + q(mesh_path("mushroom.off")) + " -o " +
                                     q(d.path("m.smr")) + " --report " + q(d.path("r.json")));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find("warning:"), std::string::npos) << r.err;
@@ -67,7 +62,7 @@ TEST(Warnings, DefaultDemoMeshDoesNotWarn) {
 TEST(Warnings, AtRiskResultsWarnWithCodeAndAdviceOnce) {
   // One level on a 20-face simplified base: the finest level is ~20 % of the diagonal away.
   TempDir d;
-  const ToolRun r = run_tool(d, "convert " + q(semireg::test::mesh_path("mushroom.off")) + " -o " +
+  const ToolRun r = run_tool(d, "convert " + q(mesh_path("mushroom.off")) + " -o " +
                                     q(d.path("m.smr")) + " --report " + q(d.path("r.json")) +
                                     " --levels 1 --domain simplify --base-faces 20");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -83,10 +78,11 @@ TEST(Warnings, AtRiskResultsWarnWithCodeAndAdviceOnce) {
 TEST(Warnings, UnmeasuredResultsKeepTheirWarnings) {
   // --errors none: nobody knows whether the guards hurt, so they are not silenced.
   TempDir d;
-  const ToolRun r = run_tool(d, "convert " + q(semireg::test::mesh_path("mushroom.off")) + " -o " +
+  const ToolRun r = run_tool(d, "convert " + q(mesh_path("mushroom.off")) + " -o " +
                                     q(d.path("m.smr")) + " --errors none");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("[resample.wrong-sheet-guards]"), std::string::npos) << r.err;
 }
 
 }  // namespace
+}  // namespace semireg::test

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <utility>
 
+#include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/error.hpp"
 
 namespace semireg::tool {
@@ -108,6 +109,7 @@ void OutputPlan::check() const {
   }
   std::vector<std::pair<Identity, const Path*>> seen;
   for (const Path& in : inputs) {
+    protect_input(in.path);  // also against outputs the plan does not name (--dump-dir panels)
     struct stat st;
     if (::stat(in.path.c_str(), &st) == 0) seen.push_back({{st.st_dev, st.st_ino, ""}, &in});
   }

@@ -38,6 +38,11 @@ class OutputBatch {
   void commit();
 };
 
+//! Outputs never replace this file (by device and inode, so any name of it): a command's input.
+//! A write whose target is it throws IoError and leaves it untouched. The tool checks the outputs
+//! it names before running; this also covers the ones the library names (--dump-dir panels).
+void protect_input(const std::string& path);
+
 //! SIGINT, SIGTERM and SIGHUP unlink the temporaries still open, then end the process as the
 //! signal would (async-signal-safe: a fixed table of C strings, unlink, re-raise).
 void install_temporary_cleanup();
