@@ -55,6 +55,9 @@ TEST(Messages, UsageErrorsAreOneLineWithThePrefix) {
   expect_one_usage_line(run_tool(d, "convert"));
   expect_one_usage_line(run_tool(d, "convert " + mushroom() + " -o x.smr --frobnicate"));
   expect_one_usage_line(run_tool(d, ""));
+  const ToolRun u = run_tool(d, "-q convrt x.off");
+  expect_one_usage_line(u);
+  EXPECT_NE(u.err.find("unknown command 'convrt'"), std::string::npos) << u.err;
   const ToolRun r =
       run_tool(d, "decompose " + mushroom() + " -o " + q(d.path("b.obj")) + " --epsilon 0");
   expect_one_usage_line(r);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <new>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -38,6 +39,21 @@ int main(int argc, char** argv) {
     runners.emplace_back(sub, c.setup(*sub));
   }
 
+  // CLI11 calls an unknown command "a subcommand is required": name it instead.
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-') continue;
+    if (std::none_of(commands.begin(), commands.end(),
+                     [&](const Command& c) { return c.name == word; })) {
+      std::string names;
+      for (const Command& c : commands) names += (names.empty() ? "" : ", ") + c.name;
+      std::fprintf(stderr,
+                   "semireg: error: unknown command '%s' (commands: %s; see semireg --help)\n",
+                   word.c_str(), names.c_str());
+      return kUsageError;
+    }
+    break;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
