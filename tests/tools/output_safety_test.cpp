@@ -246,6 +246,14 @@ TEST(OutputSafety, FailedWriteLeavesNoOutputAtAll) {
                  d.path("c.json"), "--levels", "4", "--domain", "simplify", "--base-faces", "200"},
                 50000),
             4);
+  // decompose: a panel fails (param.png is ~110 KB); the dump directory it made goes again.
+  EXPECT_EQ(run_with_file_limit(d,
+                                {"decompose", mesh_path("mushroom.off"), "-o", d.path("b.obj"),
+                                 "--dump-dir", d.path("newdump")},
+                                50000),
+            4);
+  EXPECT_FALSE(fs::exists(d.path("newdump")));
+  EXPECT_FALSE(fs::exists(d.path("b.obj")));
   EXPECT_FALSE(fs::exists(d.path("c.smr")));
   EXPECT_FALSE(fs::exists(d.path("c.json")));
   EXPECT_EQ(count_temporaries(d.dir()), 0);

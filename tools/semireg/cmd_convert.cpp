@@ -81,6 +81,7 @@ int run_convert(const ConvertArgs& a) {
   o.compare_unfitted = a.unfitted;
   o.validate();
   check_outputs(a);
+  const NewDirectoryCleanup made_dump_dir(a.decomposition.dump_dir);  // outlives the batch
   OutputBatch outputs;  // the .smr, the report and the dumps: all or none
 
   progress("convert", "reading " + a.input);

@@ -33,6 +33,7 @@ int run_decompose(const DecomposeArgs& a) {
   if (!a.report.empty()) plan.add_file("--report", a.report);
   if (!a.decomposition.dump_dir.empty()) plan.add_directory("--dump-dir", a.decomposition.dump_dir);
   plan.check();
+  const NewDirectoryCleanup made_dump_dir(a.decomposition.dump_dir);  // outlives the batch
   OutputBatch outputs;  // the base, the report and the dumps: all or none
 
   progress("decompose", "reading " + a.input);

@@ -46,37 +46,31 @@ Register levels_command(
         plan.add_input("FILE", args->input);
         plan.add_directory("-o", args->out_dir);
         std::error_code ec;
-        const bool existed = fs::exists(args->out_dir, ec);
-        if (existed) {  // the files inside: absent or regular, none the input
+        if (fs::exists(args->out_dir, ec)) {  // the files inside: absent or regular, none the input
           for (int j = 0; j < h.num_levels; ++j)
             plan.add_file("-o", out_path("level_" + std::to_string(j)));
           if (args->limit) plan.add_file("-o", out_path("limit"));
         }
         plan.check();
+        const NewDirectoryCleanup made(args->out_dir);  // declared first: removed after the batch
         fs::create_directories(args->out_dir, ec);
         if (ec || !fs::is_directory(args->out_dir))
           throw IoError(args->out_dir + ": cannot create output directory" +
                         (ec ? ": " + ec.message() : ""));
-        try {
-          OutputBatch outputs;  // every level or none
-          for (int j = 0; j < h.num_levels; ++j) {
-            const std::string path = out_path("level_" + std::to_string(j));
-            domain::TriMesh m = h.level_mesh(j);
-            domain::write_mesh(m, path);
-            progress("levels", path + ": " + std::to_string(m.num_vertices()) + " vertices, " +
-                                   std::to_string(m.num_faces()) + " faces");
-          }
-          if (args->limit) {
-            const std::string path = out_path("limit");
-            domain::write_mesh(h.limit_mesh(), path);
-            progress("levels",
-                     path + ": limit surface of level " + std::to_string(h.num_levels - 1));
-          }
-          outputs.commit();
-        } catch (...) {
-          if (!existed) fs::remove(args->out_dir, ec);  // ours and empty again
-          throw;
+        OutputBatch outputs;  // every level or none
+        for (int j = 0; j < h.num_levels; ++j) {
+          const std::string path = out_path("level_" + std::to_string(j));
+          domain::TriMesh m = h.level_mesh(j);
+          domain::write_mesh(m, path);
+          progress("levels", path + ": " + std::to_string(m.num_vertices()) + " vertices, " +
+                                 std::to_string(m.num_faces()) + " faces");
         }
+        if (args->limit) {
+          const std::string path = out_path("limit");
+          domain::write_mesh(h.limit_mesh(), path);
+          progress("levels", path + ": limit surface of level " + std::to_string(h.num_levels - 1));
+        }
+        outputs.commit();
         progress("levels", std::to_string(h.num_levels) + " levels written in " + std::to_string(timer.seconds()) + " s");
         return kOk;
       };

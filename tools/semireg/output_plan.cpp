@@ -132,4 +132,14 @@ void OutputPlan::check() const {
   }
 }
 
+NewDirectoryCleanup::NewDirectoryCleanup(std::string dir) : dir_(std::move(dir)) {
+  std::error_code ec;
+  existed_ = dir_.empty() || fs::exists(dir_, ec);
+}
+
+NewDirectoryCleanup::~NewDirectoryCleanup() {
+  std::error_code ec;
+  if (!existed_ && fs::is_empty(dir_, ec)) fs::remove(dir_, ec);  // a success wrote into it
+}
+
 }  // namespace semireg::tool

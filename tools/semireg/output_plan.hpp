@@ -31,4 +31,19 @@ struct OutputPlan {
   void check() const;
 };
 
+//! A directory a command may create (levels -o DIR, --dump-dir DIR): if it did not exist at
+//! construction, the destructor removes it again when it is empty (a failed command's outputs
+//! are gone, so is the directory made for them). Empty path: nothing.
+class NewDirectoryCleanup {
+ public:
+  explicit NewDirectoryCleanup(std::string dir);
+  ~NewDirectoryCleanup();
+  NewDirectoryCleanup(const NewDirectoryCleanup&) = delete;
+  NewDirectoryCleanup& operator=(const NewDirectoryCleanup&) = delete;
+
+ private:
+  std::string dir_;
+  bool existed_ = true;
+};
+
 }  // namespace semireg::tool
