@@ -253,9 +253,13 @@ Parameterization parameterize_abf(const CutMesh& cut, const AbfOptions& options,
     p.beta[c] = b;
   }
   if (num_clamped > 0)
-    rep.warnings.push_back(std::to_string(num_clamped) + " optimal angles clamped to [" +
-                           std::to_string(options.min_angle_deg) + ", 180 - " +
-                           std::to_string(options.min_angle_deg) + "] degrees");
+    rep.warnings.push_back(
+        coded_warning("abf.angles-clamped",
+                      std::to_string(num_clamped) + " optimal angles clamped to [" +
+                          std::to_string(options.min_angle_deg) + ", 180 - " +
+                          std::to_string(options.min_angle_deg) +
+                          "] degrees: the flattening keeps those triangles less faithful",
+                      "Usually harmless (the input has very thin triangles there)"));
   p.weight = p.beta.cwiseInverse().cwiseAbs2();  // w = 1 / beta^2
 
   // J1 (F x 3F): each triangle's three angles.
