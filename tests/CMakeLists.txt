@@ -115,3 +115,6 @@ foreach(smr_case IN ITEMS "mushroom|mushroom.off|--levels;3" "cactus_colours|cac
                    ${smr_args})
   set_tests_properties(SmrIndependentReader.${smr_name} PROPERTIES LABELS tools)
 endforeach()
+semireg_add_test(output_safety_test SOURCES tools/output_safety_test.cpp LABELS tools)
+semireg_add_test(messages_test SOURCES tools/messages_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
+semireg_add_test(warnings_test SOURCES tools/warnings_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
