@@ -10,6 +10,7 @@ set_target_properties(semireg_domain PROPERTIES EXPORT_NAME domain OUTPUT_NAME s
 set(SEMIREG_DOMAIN_IO_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/atomic_file.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/input_file.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/progress.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_io.cpp

@@ -15,6 +15,7 @@
 #include "io_detail.hpp"
 #include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/error.hpp"
+#include "semireg/domain/input_file.hpp"
 
 namespace semireg::domain {
 namespace detail {
@@ -144,21 +145,8 @@ std::string lower_extension(const std::string& path) {
 }
 
 std::string read_whole_file(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) fail(path, "cannot open: no such file");
-  if (fs::is_directory(st)) fail(path, "is a directory, not a mesh file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, std::string("cannot open: ") + std::strerror(errno));
-  std::string text;
-  in.seekg(0, std::ios::end);
-  std::streamoff size = in.tellg();
-  if (size < 0) fail(path, "cannot determine the file size (not a regular file?)");
-  text.resize(static_cast<std::size_t>(size));
-  in.seekg(0, std::ios::beg);
-  if (size > 0) in.read(text.data(), size);
-  if (!in) fail(path, "read error");
+  InputFile in(path, "mesh file");  // refuses directories, FIFOs, devices without blocking
+  std::string text = in.read_rest();
   if (text.empty()) fail(path, "empty file");
   return text;
 }

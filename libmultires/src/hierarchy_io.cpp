@@ -1,5 +1,7 @@
 #include "semireg/multires/hierarchy_io.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -9,6 +11,7 @@
 
 #include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/error.hpp"
+#include "semireg/domain/input_file.hpp"
 #include "semireg/domain/version.hpp"
 
 namespace semireg::multires {
@@ -62,7 +65,7 @@ class Writer {
 
 class Reader {
  public:
-  Reader(const std::string& path, const std::vector<unsigned char>& data, size_t end)
+  Reader(const std::string& path, const unsigned char* data, size_t end)
       : path_(path), data_(data), end_(end) {}
   [[noreturn]] void fail(const std::string& msg) const {
     throw InvalidInput(path_ + ": " + msg + " (at byte " + std::to_string(pos_) + ")");
@@ -75,7 +78,7 @@ class Reader {
   T pod(const std::string& what) {
     need(sizeof(T), what);
     unsigned char b[sizeof(T)];
-    std::memcpy(b, data_.data() + pos_, sizeof(T));
+    std::memcpy(b, data_ + pos_, sizeof(T));
     if (!little_endian_host()) std::reverse(b, b + sizeof(T));
     pos_ += sizeof(T);
     T v;
@@ -96,7 +99,7 @@ class Reader {
   }
   std::string text(uint64_t n, const std::string& what) {
     need(n, what);
-    std::string s(reinterpret_cast<const char*>(data_.data() + pos_), n);
+    std::string s(reinterpret_cast<const char*>(data_ + pos_), n);
     pos_ += n;
     return s;
   }
@@ -104,7 +107,7 @@ class Reader {
 
  private:
   const std::string& path_;
-  const std::vector<unsigned char>& data_;
+  const unsigned char* data_;
   size_t end_;
   size_t pos_ = 0;
 };
@@ -198,64 +201,151 @@ void write_hierarchy(const Hierarchy& h, const std::string& path, const SmrWrite
   });
 }
 
-Hierarchy read_hierarchy(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput(path + ": cannot open hierarchy file");
-  std::vector<unsigned char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InvalidInput(path + ": read error");
-  if (data.size() < sizeof kMagic || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0)
-    throw InvalidInput(path + ": not a semireg hierarchy (.smr) file (bad magic)");
-  if (data.size() < sizeof kMagic + 4 + 8)
-    throw InvalidInput(path + ": truncated (" + std::to_string(data.size()) + " bytes)");
-  {
-    Reader head(path, data, data.size());
-    head.text(sizeof kMagic, "magic");
-    const uint32_t version = head.u32("version");
-    if (version != kVersion)
-      throw InvalidInput(path + ": format version " + std::to_string(version) + " is not supported (this is " +
-                         std::to_string(kVersion) + ")");
-  }
-  const size_t body = data.size() - 8;
-  Reader tail(path, data, data.size());
-  uint64_t stored;
-  std::memcpy(&stored, data.data() + body, 8);
-  if (!little_endian_host()) {
-    auto* b = reinterpret_cast<unsigned char*>(&stored);
-    std::reverse(b, b + 8);
-  }
-  const uint64_t actual = fnv1a64(data.data(), body);
-  if (stored != actual)
-    throw InvalidInput(path + ": checksum mismatch (stored " + hex64(stored) + ", computed " + hex64(actual) +
-                       "): the file is corrupted or truncated (" + std::to_string(data.size()) + " bytes)");
+namespace {
 
-  Reader rd(path, data, body);
+constexpr size_t kFixedHeader = sizeof kMagic + 10 * 4;  // magic, version .. F_0
+
+// Per-level counts of uniform Loop refinement from the base: every edge gains a vertex, every
+// face splits into four and every edge into two, plus three inner edges per face. Exact for
+// any triangle mesh (OpenSubdiv numbers a non-manifold edge once, too).
+struct ExpectedCounts {
+  std::vector<uint64_t> vertices, faces;
+};
+ExpectedCounts loop_counts(uint64_t v0, uint64_t e0, uint64_t f0, uint32_t levels) {
+  ExpectedCounts c;
+  uint64_t v = v0, e = e0, f = f0;
+  for (uint32_t j = 0; j < levels; ++j) {
+    c.vertices.push_back(v);
+    c.faces.push_back(f);
+    v += e;
+    e = 2 * e + 3 * f;
+    f *= 4;
+  }
+  return c;
+}
+
+// The header up to the per-level counts, with every count checked against F_j = F_0 4^j and
+// against the bytes the file holds, before any of them sizes an allocation.
+struct SmrHeader {
+  uint32_t flags = 0, levels = 0;
+  std::vector<uint32_t> nv, nf;
+};
+SmrHeader read_header(Reader& rd, size_t body) {
+  SmrHeader h;
   rd.text(sizeof kMagic, "magic");
   rd.u32("version");
-  const uint32_t flags = rd.u32("flags");
-  if (flags & ~(kFlagColors | kFlagControl)) rd.fail("unknown flags " + std::to_string(flags));
+  h.flags = rd.u32("flags");
+  if (h.flags & ~(kFlagColors | kFlagControl)) rd.fail("unknown flags " + std::to_string(h.flags));
   if (rd.u32("scheme") != kSchemeLoop) rd.fail("unsupported subdivision scheme (only 1 = Loop)");
   if (rd.u32("boundary") != kBoundaryEdgeAndCorner) rd.fail("unsupported boundary rule (only 2 = edge and corner)");
   if (rd.u32("corners") != kCornersOneFacePinned) rd.fail("unsupported corner rule (only 1)");
   if (rd.u32("frames") != kFrameLimitNormalFirstEdge) rd.fail("unsupported frame convention (only 1)");
-  const uint32_t L = rd.u32("level count");
-  if (L < 1 || L > kMaxLevelsInFile) rd.fail("level count " + std::to_string(L) + " outside [1, 8]");
+  h.levels = rd.u32("level count");
+  if (h.levels < 1 || h.levels > kMaxLevelsInFile)
+    rd.fail("level count " + std::to_string(h.levels) + " outside [1, 8]");
   const uint32_t nv0 = rd.u32("base vertex count"), nf0 = rd.u32("base face count");
-  std::vector<uint32_t> nv(L), nf(L);
-  for (auto& n : nv) n = rd.u32("per-level vertex counts");
-  for (auto& n : nf) n = rd.u32("per-level face counts");
-  if (nv[0] != nv0 || nf[0] != nf0) rd.fail("per-level counts disagree with the base mesh counts");
-  rd.need(uint64_t(nf0) * 12 + uint64_t(nv0) * 24, "base mesh");
+  h.nv.resize(h.levels);
+  h.nf.resize(h.levels);
+  for (auto& n : h.nv) n = rd.u32("per-level vertex counts");
+  for (auto& n : h.nf) n = rd.u32("per-level face counts");
+  if (h.nv[0] != nv0 || h.nf[0] != nf0)
+    rd.fail("per-level counts disagree with the base mesh counts");
+  for (uint32_t j = 1; j < h.levels; ++j)
+    if (uint64_t(h.nf[j]) != uint64_t(nf0) << (2 * j))
+      rd.fail("level " + std::to_string(j) + " has " + std::to_string(h.nf[j]) +
+              " faces, not F_0 * 4^" + std::to_string(j) + " = " +
+              std::to_string(uint64_t(nf0) << (2 * j)));
+  // Bytes the counts need, all in 64 bits (at most 8 levels of 2^32 vertices: no overflow).
+  uint64_t need = uint64_t(nf0) * 12 + uint64_t(nv0) * 24 + 4;
+  for (uint32_t j = 1; j < h.levels; ++j) need += uint64_t(h.nv[j]) * 24;
+  if (h.flags & kFlagControl)
+    for (uint32_t j = 0; j < h.levels; ++j) need += uint64_t(h.nv[j]) * 24;
+  if (h.flags & kFlagColors) need += uint64_t(h.nv[h.levels - 1]) * 12;
+  if (need > body - rd.pos())
+    rd.fail("the counts in the header (" + std::to_string(h.levels) + " levels, " +
+            std::to_string(h.nv[h.levels - 1]) + " finest vertices) need " + std::to_string(need) +
+            " more bytes, the file holds " + std::to_string(body - rd.pos()));
+  return h;
+}
+
+domain::TriMesh read_base(Reader& rd, const SmrHeader& head) {
+  const uint32_t nv0 = head.nv[0], nf0 = head.nf[0];
   domain::TriMesh base;
   base.faces.resize(nf0);
   for (uint32_t f = 0; f < nf0; ++f)
     for (int k = 0; k < 3; ++k) {
       const uint32_t v = rd.u32("base faces");
-      if (v >= nv0) rd.fail("base face " + std::to_string(f) + " has vertex index " + std::to_string(v) + " >= " + std::to_string(nv0));
+      if (v >= nv0)
+        rd.fail("base face " + std::to_string(f) + " has vertex index " + std::to_string(v) +
+                " >= " + std::to_string(nv0));
       base.faces[f][k] = static_cast<int>(v);
     }
   Eigen::MatrixX3d p0 = rd.matrix(nv0, "base positions");
   base.positions.resize(nv0);
   for (uint32_t i = 0; i < nv0; ++i) base.positions[i] = p0.row(i).transpose();
+  const ExpectedCounts expected =
+      loop_counts(nv0, static_cast<uint64_t>(domain::count_edges(base)), nf0, head.levels);
+  for (uint32_t j = 1; j < head.levels; ++j)
+    if (head.nv[j] != expected.vertices[j])
+      rd.fail("level " + std::to_string(j) + " has " + std::to_string(head.nv[j]) +
+              " vertices, the Loop refinement of the base has " +
+              std::to_string(expected.vertices[j]));
+  return base;
+}
+
+void check_magic_and_version(const std::string& path, const unsigned char* data, size_t size) {
+  if (size < sizeof kMagic || std::memcmp(data, kMagic, sizeof kMagic) != 0)
+    throw InvalidInput(path + ": not a semireg hierarchy (.smr) file (bad magic)");
+  if (size < sizeof kMagic + 4 + 8)
+    throw InvalidInput(path + ": truncated (" + std::to_string(size) + " bytes)");
+  uint32_t version;
+  std::memcpy(&version, data + sizeof kMagic, 4);
+  if (!little_endian_host()) {
+    auto* b = reinterpret_cast<unsigned char*>(&version);
+    std::reverse(b, b + 4);
+  }
+  if (version != kVersion)
+    throw InvalidInput(path + ": format version " + std::to_string(version) +
+                       " is not supported (this is " + std::to_string(kVersion) +
+                       "; a newer semireg wrote it)");
+}
+
+}  // namespace
+
+Hierarchy read_hierarchy(const std::string& path) {
+  InputFile in(path, "hierarchy (.smr) file");
+  // Magic and version before the rest is read: a large file of another kind costs 20 bytes.
+  std::vector<unsigned char> data(
+      static_cast<size_t>(std::min<uint64_t>(in.size(), sizeof kMagic + 4 + 8)));
+  in.read(data.data(), data.size());
+  check_magic_and_version(path, data.data(), data.size());
+  const size_t head = data.size();
+  data.resize(static_cast<size_t>(in.size()));
+  in.read(data.data() + head, data.size() - head);
+  return parse_hierarchy(path, data.data(), data.size());
+}
+
+Hierarchy parse_hierarchy(const std::string& path, const unsigned char* data, size_t size) {
+  check_magic_and_version(path, data, size);
+  const size_t body = size - 8;
+  uint64_t stored;
+  std::memcpy(&stored, data + body, 8);
+  if (!little_endian_host()) {
+    auto* b = reinterpret_cast<unsigned char*>(&stored);
+    std::reverse(b, b + 8);
+  }
+  const uint64_t actual = fnv1a64(data, body);
+  if (stored != actual)
+    throw InvalidInput(path + ": checksum mismatch (stored " + hex64(stored) + ", computed " +
+                       hex64(actual) + "): the file is corrupted or truncated (" +
+                       std::to_string(size) + " bytes)");
+  if (body < kFixedHeader)
+    throw InvalidInput(path + ": truncated (" + std::to_string(size) + " bytes)");
+
+  Reader rd(path, data, body);
+  const SmrHeader head = read_header(rd, body);
+  const uint32_t L = head.levels;
+  domain::TriMesh base = read_base(rd, head);
 
   Hierarchy h;
   LoopOptions lo;
@@ -266,21 +356,24 @@ Hierarchy read_hierarchy(const std::string& path) {
     throw InvalidInput(path + ": " + e.what());
   }
   for (uint32_t j = 0; j < L; ++j)
-    if (nv[j] != static_cast<uint32_t>(h.refiner->num_vertices(int(j))) ||
-        nf[j] != static_cast<uint32_t>(h.refiner->num_faces(int(j))))
-      rd.fail("level " + std::to_string(j) + " counts (" + std::to_string(nv[j]) + " vertices, " +
-              std::to_string(nf[j]) + " faces) disagree with the Loop refinement of the base");
+    if (head.nv[j] != static_cast<uint32_t>(h.refiner->num_vertices(int(j))) ||
+        head.nf[j] != static_cast<uint32_t>(h.refiner->num_faces(int(j))))
+      rd.fail("level " + std::to_string(j) + " counts (" + std::to_string(head.nv[j]) +
+              " vertices, " + std::to_string(head.nf[j]) +
+              " faces) disagree with the Loop refinement of the base");
   h.num_levels = static_cast<int>(L);
   h.base = base;
   h.details.resize(L);
   h.details[0].resize(0, 3);
-  for (uint32_t j = 1; j < L; ++j) h.details[j] = rd.matrix(nv[j], "details of level " + std::to_string(j));
-  if (flags & kFlagControl) {
+  for (uint32_t j = 1; j < L; ++j)
+    h.details[j] = rd.matrix(head.nv[j], "details of level " + std::to_string(j));
+  if (head.flags & kFlagControl) {
     h.control.resize(L);
-    for (uint32_t j = 0; j < L; ++j) h.control[j] = rd.matrix(nv[j], "control points of level " + std::to_string(j));
+    for (uint32_t j = 0; j < L; ++j)
+      h.control[j] = rd.matrix(head.nv[j], "control points of level " + std::to_string(j));
   }
-  if (flags & kFlagColors) {
-    const uint32_t n = nv[L - 1];
+  if (head.flags & kFlagColors) {
+    const uint32_t n = head.nv[L - 1];
     rd.need(uint64_t(n) * 12, "colours");
     h.colors.resize(n);
     for (uint32_t i = 0; i < n; ++i)

@@ -2,6 +2,7 @@
 #include "semireg/multires/hierarchy_io.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <random>
 
 #include "semireg/domain/error.hpp"
+#include "semireg/domain/mesh.hpp"
 #include "support/temp_dir.hpp"
 #include "test_shapes.hpp"
 
@@ -120,6 +122,78 @@ TEST(HierarchyIo, truncated_and_flipped_files_are_rejected) {
   not_smr[0] = 'X';
   expect_invalid(dir.write("m.smr", not_smr), "bad magic");
   expect_invalid(dir.path("missing.smr"), "cannot open");
+}
+
+// A header-consistent .smr of `base` with `levels` levels and no details (the allocation bomb of
+// issue 16: the counts follow the Loop refinement, the checksum is valid, the body is missing).
+// `face_count_1`/`vertex_count_1` override level 1's counts when not 0.
+std::string forged_smr(const TriMesh& base, uint32_t levels, uint32_t face_count_1 = 0,
+                       uint32_t vertex_count_1 = 0) {
+  std::string b = "SEMIREGH";
+  auto u32 = [&](uint64_t v) {
+    for (int k = 0; k < 4; ++k) b += char((v >> (8 * k)) & 0xff);
+  };
+  for (uint64_t v : {1, 0, 1, 2, 1, 1})
+    u32(v);  // version, flags, scheme, boundary, corners, frames
+  u32(levels);
+  u32(uint64_t(base.num_vertices()));
+  u32(uint64_t(base.num_faces()));
+  std::vector<uint64_t> nv, nf;
+  uint64_t v = uint64_t(base.num_vertices()), e = uint64_t(domain::count_edges(base)),
+           f = uint64_t(base.num_faces());
+  for (uint32_t j = 0; j < levels; ++j, v += e, e = 2 * e + 3 * f, f *= 4) {
+    nv.push_back(v);
+    nf.push_back(f);
+  }
+  if (vertex_count_1) nv[1] = vertex_count_1;
+  if (face_count_1) nf[1] = face_count_1;
+  for (uint64_t n : nv) u32(n);
+  for (uint64_t n : nf) u32(n);
+  for (const auto& t : base.faces)
+    for (int k = 0; k < 3; ++k) u32(uint64_t(t[k]));
+  for (const auto& p : base.positions)
+    for (int c = 0; c < 3; ++c) b.append(reinterpret_cast<const char*>(&p[c]), 8);
+  u32(2);
+  b += "{}";
+  const uint64_t sum = fnv1a64(b.data(), b.size());
+  for (int k = 0; k < 8; ++k) b += char((sum >> (8 * k)) & 0xff);
+  return b;
+}
+
+TEST(HierarchyIo, counts_are_checked_against_the_file_size_before_the_refiner_is_built) {
+  test::TempDir dir;
+  const TriMesh base = torus(12, 10);  // 240 faces; 8 levels would be 3.9M finest faces
+  // Without the check the reader refined the base to 8 levels (GBs for a real base) and only
+  // then found the details missing.
+  expect_invalid(dir.write("bomb.smr", forged_smr(base, 8)),
+                 "the counts in the header (8 levels, 1966080 finest vertices) need");
+  // A face count that breaks F_j = F_0 4^j, and a vertex count the base's refinement does not have.
+  expect_invalid(dir.write("f.smr", forged_smr(base, 3, 241 * 4)),
+                 "level 1 has 964 faces, not F_0 * 4^1 = 960");
+  const std::string bad_v = forged_smr(base, 2, 0, 121);
+  expect_invalid(dir.write("v.smr", bad_v), "need");  // still short of details
+  // The same wrong vertex count in a file that holds enough bytes: refused from the base's edges.
+  std::string padded = bad_v.substr(0, bad_v.size() - 8 - 6);
+  padded += std::string(121 * 24, '\0');
+  padded += std::string("\x02\0\0\0{}", 6);
+  const uint64_t sum = fnv1a64(padded.data(), padded.size());
+  for (int k = 0; k < 8; ++k) padded += char((sum >> (8 * k)) & 0xff);
+  expect_invalid(dir.write("v2.smr", padded),
+                 "level 1 has 121 vertices, the Loop refinement of the base has 480");
+}
+
+TEST(HierarchyIo, special_files_are_refused_without_reading_them) {
+  test::TempDir dir;
+  std::filesystem::create_directory(dir.path("folder.smr"));
+  expect_invalid(dir.path("folder.smr"), "is a directory, not a hierarchy (.smr) file");
+  // A FIFO without a writer: opening it used to block forever.
+  ASSERT_EQ(mkfifo(dir.path("pipe.smr").c_str(), 0600), 0);
+  expect_invalid(dir.path("pipe.smr"), "is a FIFO (named pipe), not a hierarchy (.smr) file");
+  // /dev/zero used to be read to the end (GBs) before the magic was checked.
+  expect_invalid("/dev/zero", "is a character device");
+  // A large file of another kind is refused from its first bytes.
+  std::string other(1 << 20, 'x');
+  expect_invalid(dir.write("big.smr", other), "bad magic");
 }
 
 TEST(HierarchyIo, hash_file_is_fnv1a64) {

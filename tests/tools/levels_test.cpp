@@ -1,17 +1,18 @@
 // `semireg levels` as a user runs it: a small hierarchy written here, every level dumped.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
+#include "../multires/test_shapes.hpp"
 #include "semireg/domain/mesh_io.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 #include "support/paths.hpp"
 #include "support/temp_dir.hpp"
-#include "../multires/test_shapes.hpp"
 
 namespace semireg::test {
 namespace {
@@ -112,6 +113,25 @@ TEST(LevelsTool, damaged_file_exits_three_and_names_it) {
   EXPECT_EQ(run(dir, "levels " + shell_quote(dir.write("short.smr", bytes.substr(0, 30))) + " -o " +
                          shell_quote(dir.path("y"))).code, 3);
   EXPECT_EQ(run(dir, "levels " + shell_quote(smr) + " -o " + shell_quote(dir.path("z")) + " --format stl").code, 2);
+}
+
+// Issue 16 item 7: a directory gave exit 1, a FIFO without a writer blocked `levels` and `info`
+// forever, /dev/zero was read to the end. All three are refused at once with exit 3.
+TEST(LevelsTool, special_files_exit_three_at_once) {
+  TempDir dir;
+  std::filesystem::create_directory(dir.path("folder.smr"));
+  ASSERT_EQ(mkfifo(dir.path("pipe.smr").c_str(), 0600), 0);
+  ASSERT_EQ(mkfifo(dir.path("pipe.off").c_str(), 0600), 0);
+  for (const std::string& input :
+       {dir.path("folder.smr"), dir.path("pipe.smr"), std::string("/dev/zero")}) {
+    ToolRun r = run(dir, "levels " + shell_quote(input) + " -o " + shell_quote(dir.path("x")));
+    EXPECT_EQ(r.code, 3) << input << ": " << r.err;
+    EXPECT_NE(r.err.find("not a hierarchy (.smr) file"), std::string::npos) << r.err;
+  }
+  ToolRun info = run(dir, "info " + shell_quote(dir.path("pipe.off")));
+  EXPECT_EQ(info.code, 3) << info.err;
+  EXPECT_NE(info.err.find("is a FIFO (named pipe), not a mesh file"), std::string::npos)
+      << info.err;
 }
 
 }  // namespace

@@ -21,10 +21,16 @@ struct SmrWriteOptions {
 void write_hierarchy(const Hierarchy& hierarchy, const std::string& path,
                      const SmrWriteOptions& options = {});
 
-//! Reads and verifies (magic, version, options, counts against the refinement of the base,
-//! finiteness, checksum), then synthesises the control points from the details.
-//! \throws InvalidInput "<path>: <what is wrong>" for a missing, truncated or corrupted file.
+//! Reads and verifies (regular file, magic and version before the rest is read, checksum, every
+//! count against F_j = F_0 4^j, the base's Loop refinement and the file size before it sizes an
+//! allocation, options, finiteness), then synthesises the control points if not stored.
+//! \throws InvalidInput "<path>: <what is wrong>" for a missing, special (directory, FIFO,
+//! device), truncated or corrupted file.
 Hierarchy read_hierarchy(const std::string& path);
+
+//! The same checks on the bytes of a whole .smr file already in memory (`name` is used in the
+//! messages); what read_hierarchy does after reading the file, and the fuzzer's entry point.
+Hierarchy parse_hierarchy(const std::string& name, const unsigned char* data, size_t size);
 
 //! FNV-1a 64 of a byte range, and of a whole file as "fnv1a64:<16 lower-case hex digits>"
 //! (provenance hash of the input). \throws InvalidInput if the file cannot be read.
