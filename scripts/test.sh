@@ -23,15 +23,16 @@ cmake --build "$asan" --target io_sanitize_test -j"$(nproc)" >&2
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   "$asan/tests/io_sanitize_test" --gtest_brief=1
 
-# Fuzzing: one libFuzzer target per reader, ~15 s each on the seed corpus in fuzz/corpus/.
+# Fuzzing: one libFuzzer target per reader (the four mesh formats and .smr), ~15 s each on the
+# seed corpus in fuzz/corpus/.
 # Needs clang and libclang-rt-14-dev (setup.sh installs both); skipped with a note otherwise.
 if command -v clang++ >/dev/null 2>&1 && ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
   fuzz="$here/build-fuzz"
   echo "test: fuzzing the readers (build in $fuzz)" >&2
   CC=clang CXX=clang++ cmake -S "$here" -B "$fuzz" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DSEMIREG_FUZZ=ON -DSEMIREG_BUILD_TESTS=OFF >&2
-  cmake --build "$fuzz" --target fuzz_off fuzz_obj fuzz_ply fuzz_stl -j"$(nproc)" >&2
-  for fmt in off obj ply stl; do
+  cmake --build "$fuzz" --target fuzz_off fuzz_obj fuzz_ply fuzz_stl fuzz_smr -j"$(nproc)" >&2
+  for fmt in off obj ply stl smr; do
     work="$fuzz/corpus/$fmt"
     mkdir -p "$work"
     # New inputs go to $work; the checked-in seeds stay read-only. A crash stops the script.

@@ -235,7 +235,10 @@ SmrHeader read_header(Reader& rd, size_t body) {
   rd.text(sizeof kMagic, "magic");
   rd.u32("version");
   h.flags = rd.u32("flags");
-  if (h.flags & ~(kFlagColors | kFlagControl)) rd.fail("unknown flags " + std::to_string(h.flags));
+  // Never ignored: a flag may add a block, and skipping it would misread what follows.
+  if (const uint32_t unknown = h.flags & ~(kFlagColors | kFlagControl))
+    rd.fail("unknown flag bits " + hex64(unknown).substr(8) +
+            " (this reader knows bits 0 and 1); a newer writer may have added a block");
   if (rd.u32("scheme") != kSchemeLoop) rd.fail("unsupported subdivision scheme (only 1 = Loop)");
   if (rd.u32("boundary") != kBoundaryEdgeAndCorner) rd.fail("unsupported boundary rule (only 2 = edge and corner)");
   if (rd.u32("corners") != kCornersOneFacePinned) rd.fail("unsupported corner rule (only 1)");
@@ -307,7 +310,7 @@ void check_magic_and_version(const std::string& path, const unsigned char* data,
   if (version != kVersion)
     throw InvalidInput(path + ": format version " + std::to_string(version) +
                        " is not supported (this is " + std::to_string(kVersion) +
-                       "; a newer semireg wrote it)");
+                       (version > kVersion ? "; a newer semireg wrote it)" : ")"));
 }
 
 }  // namespace

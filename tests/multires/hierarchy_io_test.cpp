@@ -182,6 +182,25 @@ TEST(HierarchyIo, counts_are_checked_against_the_file_size_before_the_refiner_is
                  "level 1 has 121 vertices, the Loop refinement of the base has 480");
 }
 
+// docs/format.md: another version and unknown flag bits are refused, with a valid checksum too.
+TEST(HierarchyIo, newer_version_and_unknown_flag_bits_are_refused) {
+  test::TempDir dir;
+  const std::string p = dir.path("h.smr");
+  write_hierarchy(sample_hierarchy(false), p);
+  auto resum = [](std::string b) {
+    const uint64_t sum = fnv1a64(b.data(), b.size() - 8);
+    for (int k = 0; k < 8; ++k) b[b.size() - 8 + size_t(k)] = char((sum >> (8 * k)) & 0xff);
+    return b;
+  };
+  std::string newer = slurp(p);
+  newer[8] = 2;
+  expect_invalid(dir.write("n.smr", resum(newer)),
+                 "format version 2 is not supported (this is 1; a newer semireg wrote it)");
+  std::string flagged = slurp(p);
+  flagged[12] |= 4;
+  expect_invalid(dir.write("f.smr", resum(flagged)), "unknown flag bits 00000004");
+}
+
 TEST(HierarchyIo, special_files_are_refused_without_reading_them) {
   test::TempDir dir;
   std::filesystem::create_directory(dir.path("folder.smr"));
