@@ -11,6 +11,7 @@ set(SEMIREG_DOMAIN_IO_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/atomic_file.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/input_file.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/memory_budget.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/progress.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_io.cpp

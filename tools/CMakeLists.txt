@@ -2,6 +2,7 @@
 add_executable(semireg
   semireg/main.cpp
   semireg/command.cpp
+  semireg/memory_option.cpp
   semireg/decompose_cli.cpp
   semireg/cmd_info.cpp
   semireg/cmd_levels.cpp

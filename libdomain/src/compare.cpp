@@ -42,6 +42,60 @@ struct Sum {
   double value() const { return s + c; }
 };
 
+std::uint64_t sample_key(std::uint64_t seed, std::uint64_t surface_tag) {
+  return mix64(seed ^ mix64(surface_tag + 0x5EED));
+}
+
+// Face f gets samples [first[f], first[f+1]) of num_samples: proportional to its area within
+// one. Empty if the mesh has no faces, no samples are asked for or the area is not positive.
+std::vector<long> plan_samples(const TriMesh& mesh, long num_samples) {
+  const int nf = mesh.num_faces();
+  if (nf == 0 || num_samples <= 0) return {};
+  // Prefix sums of the face areas, in face order (sequential: deterministic).
+  std::vector<double> prefix(nf + 1, 0.0);
+  for (int f = 0; f < nf; ++f) prefix[f + 1] = prefix[f] + face_area(mesh, f);
+  const double total = prefix[nf];
+  if (!(total > 0.0) || !std::isfinite(total)) return {};
+  std::vector<long> first(nf + 1);
+  for (int f = 0; f < nf; ++f)
+    first[f] = std::clamp(
+        static_cast<long>(std::floor(static_cast<double>(num_samples) * (prefix[f] / total))), 0L,
+        num_samples);
+  first[nf] = num_samples;
+  for (int f = nf - 1; f >= 0; --f) first[f] = std::min(first[f], first[f + 1]);  // monotone
+  return first;
+}
+
+// Samples [s0, s1) of the plan into *out (resized to s1 - s0). Sample k of face f depends only on
+// (key, f, k - first[f]), so any split into ranges gives the same points.
+void draw_samples(const TriMesh& mesh, const std::vector<long>& first, std::uint64_t key, long s0,
+                  long s1, std::vector<Vec3>* out) {
+  out->resize(static_cast<size_t>(s1 - s0));
+  // Faces whose sample ranges meet [s0, s1).
+  const int f_begin =
+      static_cast<int>(std::upper_bound(first.begin(), first.end(), s0) - first.begin()) - 1;
+  const int f_end =
+      static_cast<int>(std::lower_bound(first.begin(), first.end(), s1) - first.begin());
+  tbb::parallel_for(
+      tbb::blocked_range<int>(f_begin, f_end, 512), [&](const tbb::blocked_range<int>& r) {
+        for (int f = r.begin(); f != r.end(); ++f) {
+          const Face& t = mesh.faces[f];
+          const Vec3& a = mesh.positions[t[0]];
+          const Vec3& b = mesh.positions[t[1]];
+          const Vec3& c = mesh.positions[t[2]];
+          const std::uint64_t fkey = mix64(key ^ static_cast<std::uint64_t>(f));
+          for (long k = std::max(first[f], s0); k < std::min(first[f + 1], s1); ++k) {
+            const std::uint64_t h = mix64(fkey + static_cast<std::uint64_t>(k - first[f]));
+            // Uniform in the triangle: (1 - sqrt(r1), sqrt(r1)(1 - r2), sqrt(r1) r2).
+            const double s = std::sqrt(unit_double(h));
+            const double r2 = unit_double(mix64(h));
+            (*out)[static_cast<size_t>(k - s0)] =
+                (1.0 - s) * a + (s * (1.0 - r2)) * b + (s * r2) * c;
+          }
+        }
+      });
+}
+
 long total_samples(const TriMesh& mesh, const CompareOptions& o) {
   long n = static_cast<long>(o.samples_per_face) * mesh.num_faces();
   n = std::max(n, o.min_samples);
@@ -52,19 +106,27 @@ long total_samples(const TriMesh& mesh, const CompareOptions& o) {
   return n;
 }
 
+// Samples are drawn and measured kChunk at a time, in sample order: the memory does not grow
+// with --samples (24 + 8 bytes per sample of a chunk), and the sums see the same sequence.
+constexpr long kChunk = 1L << 20;
+
 OneSidedDistance one_sided(const TriMesh& from, const SurfaceQuery& to, const CompareOptions& o,
                            std::uint64_t tag) {
   OneSidedDistance r;
   const long n = total_samples(from, o);
-  std::vector<double> d = to.distances(sample_surface(from, n, o.seed, tag));
+  const std::vector<long> first = plan_samples(from, n);
   Sum sum, sum2;
   double max = 0.0;
-  for (double x : d) {
-    if (!std::isfinite(x))
-      throw ProcessingError("compare: a sample found no closest point on the other surface");
-    sum.add(x);
-    sum2.add(x * x);
-    max = std::max(max, x);
+  std::vector<Vec3> chunk;
+  for (long s0 = 0; s0 < n && !first.empty(); s0 += kChunk) {
+    draw_samples(from, first, sample_key(o.seed, tag), s0, std::min(n, s0 + kChunk), &chunk);
+    for (double x : to.distances(chunk)) {
+      if (!std::isfinite(x))
+        throw ProcessingError("compare: a sample found no closest point on the other surface");
+      sum.add(x);
+      sum2.add(x * x);
+      max = std::max(max, x);
+    }
   }
   r.num_samples = n;
   r.mean = sum.value() / n;
@@ -116,40 +178,10 @@ void CompareOptions::validate() const {
 
 std::vector<Vec3> sample_surface(const TriMesh& mesh, long num_samples, std::uint64_t seed,
                                  std::uint64_t surface_tag) {
-  const int nf = mesh.num_faces();
   std::vector<Vec3> out;
-  if (nf == 0 || num_samples <= 0) return out;
-  // Prefix sums of the face areas, in face order (sequential: deterministic).
-  std::vector<double> prefix(nf + 1, 0.0);
-  for (int f = 0; f < nf; ++f) prefix[f + 1] = prefix[f] + face_area(mesh, f);
-  const double total = prefix[nf];
-  if (!(total > 0.0) || !std::isfinite(total)) return out;
-  // Face f gets samples [first[f], first[f+1]): proportional to its area within one.
-  std::vector<long> first(nf + 1);
-  for (int f = 0; f < nf; ++f)
-    first[f] = std::clamp(static_cast<long>(std::floor(static_cast<double>(num_samples) *
-                                                        (prefix[f] / total))),
-                          0L, num_samples);
-  first[nf] = num_samples;
-  for (int f = nf - 1; f >= 0; --f) first[f] = std::min(first[f], first[f + 1]);  // monotone
-  out.resize(static_cast<size_t>(num_samples));
-  const std::uint64_t key = mix64(seed ^ mix64(surface_tag + 0x5EED));
-  tbb::parallel_for(tbb::blocked_range<int>(0, nf, 512), [&](const tbb::blocked_range<int>& r) {
-    for (int f = r.begin(); f != r.end(); ++f) {
-      const Face& t = mesh.faces[f];
-      const Vec3& a = mesh.positions[t[0]];
-      const Vec3& b = mesh.positions[t[1]];
-      const Vec3& c = mesh.positions[t[2]];
-      const std::uint64_t fkey = mix64(key ^ static_cast<std::uint64_t>(f));
-      for (long k = first[f]; k < first[f + 1]; ++k) {
-        const std::uint64_t h = mix64(fkey + static_cast<std::uint64_t>(k - first[f]));
-        // Uniform in the triangle: (1 - sqrt(r1), sqrt(r1)(1 - r2), sqrt(r1) r2).
-        const double s = std::sqrt(unit_double(h));
-        const double r2 = unit_double(mix64(h));
-        out[static_cast<size_t>(k)] = (1.0 - s) * a + (s * (1.0 - r2)) * b + (s * r2) * c;
-      }
-    }
-  });
+  const std::vector<long> first = plan_samples(mesh, num_samples);
+  if (!first.empty())
+    draw_samples(mesh, first, sample_key(seed, surface_tag), 0, num_samples, &out);
   return out;
 }
 

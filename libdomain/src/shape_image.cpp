@@ -2,16 +2,18 @@
 // and the param.png / shape.png dump panels.
 #include "semireg/domain/shape_image.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <limits>
-#include <sstream>
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/image_io.hpp"
+#include "semireg/domain/memory_budget.hpp"
 #include "semireg/domain/progress.hpp"
 
 namespace semireg::domain {
@@ -28,6 +30,8 @@ double point_box_distance2(const Vec2& p, const Vec2& lo, const Vec2& hi) {
   const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
   return dx * dx + dy * dy;
 }
+
+constexpr std::uint64_t kDecompositionBytesPerPixel = 210;
 
 // A uniform grid of cells over a box, each holding a list of item ids (CSR layout).
 struct Grid {
@@ -430,6 +434,13 @@ ShapeImage render_shape_image(const CutMesh& cut, const Parameterization& param,
   img.width = std::max(1, static_cast<int>(std::ceil(hi.x() / img.uv_per_pixel - 1e-9)));
   img.height = std::max(1, static_cast<int>(std::ceil(hi.y() / img.uv_per_pixel - 1e-9)));
   const size_t np = static_cast<size_t>(img.width) * img.height;
+  // The image itself is 24 B a pixel; the decomposition stages after it (quantization, blur,
+  // regions, curves) bring the peak to about 200 B a pixel: measured on bunny00, 512 -> 1024 ->
+  // 2048 pixels a side, 79 -> 239 -> 874 MB peak RSS (+203, +202 B per added pixel).
+  check_memory(static_cast<std::uint64_t>(np) * kDecompositionBytesPerPixel, "the shape image",
+               std::to_string(img.width) + " x " + std::to_string(img.height) +
+                   " pixels, about 210 bytes each through the decomposition",
+               "lower --image-size");
   img.values.assign(np, {0.f, 0.f, 0.f});
   img.face.assign(np, -1);
   img.bary.assign(np, {0.f, 0.f});

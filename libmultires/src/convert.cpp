@@ -378,6 +378,9 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
       so.target_faces = options.base_faces > 0 ? options.base_faces
                                                 : automatic_base_faces(input.num_faces(), L);
       rep.base_faces_requested = so.target_faces;
+      // Simplification never adds faces: refuse a target whose hierarchy cannot fit, early.
+      check_hierarchy_memory(std::min(so.target_faces, input.num_faces()), L, HierarchyUse::convert,
+                             "convert", "lower --base-faces or --levels");
       progress("convert", "base domain: simplifying " + std::to_string(input.num_faces()) +
                               " faces to " + std::to_string(so.target_faces));
       base = domain::simplify_mesh(input, so, &rep.simplify);
@@ -395,6 +398,8 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
   progress("convert", "Loop refinement to level " + std::to_string(L - 1));
   LoopOptions lo;
   lo.num_levels = L;
+  check_hierarchy_memory(static_cast<std::uint64_t>(base.num_faces()), L, HierarchyUse::convert,
+                         "convert", "lower --levels");
   auto refiner = std::make_shared<const LoopRefiner>(base, lo);
   Eigen::MatrixX3d base_pos = to_matrix(base.positions);
   if (options.base_interpolation_iterations > 0) {

@@ -1,8 +1,12 @@
 #include "semireg/multires/hierarchy.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "semireg/domain/error.hpp"
+#include "semireg/domain/memory_budget.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/version.hpp"
 #include "semireg/multires/synthesis.hpp"
@@ -83,6 +87,25 @@ void Hierarchy::edit(int level, const Eigen::MatrixX3d& new_control) {
   for (int j = level + 1; j < num_levels; ++j)
     control[static_cast<size_t>(j)] =
         decode_level(*refiner, j, control[static_cast<size_t>(j - 1)], details[static_cast<size_t>(j)]);
+}
+
+std::uint64_t estimate_hierarchy_bytes(std::uint64_t base_faces, int num_levels, HierarchyUse use) {
+  // Peak RSS per finest face, bunny00 (498 base faces) at L = 5 -> 6: `levels` 218 - 64 MB,
+  // `convert --errors none` 328 - 113 MB over 382k more finest faces; rounded up.
+  const double per_face = use == HierarchyUse::read ? 450.0 : 600.0;
+  const double finest =
+      static_cast<double>(base_faces) * std::pow(4.0, std::max(0, num_levels - 1));
+  return static_cast<std::uint64_t>(std::min(finest * per_face, 1.8e19));
+}
+
+void check_hierarchy_memory(std::uint64_t base_faces, int num_levels, HierarchyUse use,
+                            const std::string& what, const std::string& advice) {
+  const double finest =
+      static_cast<double>(base_faces) * std::pow(4.0, std::max(0, num_levels - 1));
+  char how[160];
+  std::snprintf(how, sizeof how, "%d levels over %llu base faces: %.3g finest faces", num_levels,
+                static_cast<unsigned long long>(base_faces), finest);
+  check_memory(estimate_hierarchy_bytes(base_faces, num_levels, use), what, how, advice);
 }
 
 Hierarchy build_hierarchy_from_samples(std::shared_ptr<const LoopRefiner> refiner, const domain::TriMesh& base,

@@ -350,6 +350,8 @@ Hierarchy parse_hierarchy(const std::string& path, const unsigned char* data, si
   const uint32_t L = head.levels;
   domain::TriMesh base = read_base(rd, head);
 
+  check_hierarchy_memory(head.nf[0], static_cast<int>(L), HierarchyUse::read, path,
+                         "read it on a machine with more memory");
   Hierarchy h;
   LoopOptions lo;
   lo.num_levels = static_cast<int>(L);

@@ -218,6 +218,34 @@ TEST_F(CompareTest, DeterministicForASeedWhateverTheThreadCount) {
   EXPECT_EQ(r4.hausdorff, r1.hausdorff);
 }
 
+// Issue 16 item 9: samples are drawn and measured in chunks of 2^20 (memory independent of
+// --samples); the statistics equal those of all samples at once, across chunk boundaries and
+// inside a face whose samples span several chunks.
+TEST_F(CompareTest, ChunkedSamplesGiveTheStatisticsOfAllSamples) {
+  TriMesh a;
+  a.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {3, 0, 0}, {3, 3.5, 0}};
+  a.faces = {{0, 1, 2}, {1, 3, 4}};  // the second face gets 7/8 of 2.5M samples: 3 chunks
+  TriMesh b = a;
+  for (Vec3& p : b.positions) p.z() = 0.1 * p.x() * p.x() + 0.05;
+  CompareOptions opt;
+  opt.min_samples = 2500000;
+  opt.include_vertices = false;
+  const CompareResult r = compare_meshes(a, b, opt);
+  SurfaceQuery qb(b);
+  const std::vector<double> d = qb.distances(sample_surface(a, opt.min_samples, opt.seed, 0));
+  long double sum = 0, sum2 = 0;
+  double max = 0;
+  for (double x : d) {
+    sum += x;
+    sum2 += static_cast<long double>(x) * x;
+    max = std::max(max, x);
+  }
+  EXPECT_EQ(r.reference_to_test.num_samples, opt.min_samples);
+  EXPECT_EQ(r.reference_to_test.max, max);
+  EXPECT_NEAR(r.reference_to_test.mean, static_cast<double>(sum / d.size()), 1e-13);
+  EXPECT_NEAR(r.reference_to_test.rms, std::sqrt(static_cast<double>(sum2 / d.size())), 1e-13);
+}
+
 TEST_F(CompareTest, SamplesAreAreaUniformAndOnTheSurface) {
   TriMesh m;
   m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {3, 0, 0}, {3, 3.5, 0}};

@@ -2,11 +2,11 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "command.hpp"
+#include "memory_option.hpp"
 #include "semireg/domain/compare.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/validate.hpp"
@@ -99,6 +99,7 @@ const Register reg(
       sub.add_flag("--no-vertices", [a](std::int64_t) { a->options.include_vertices = false; },
                    "Do not add the vertices as extra samples for the max");
       sub.add_flag("--json", a->json, "Print the result as JSON");
+      add_max_memory_option(sub);
       return [a] { return run_compare(*a); };
     });
 

@@ -1,12 +1,12 @@
 // semireg convert INPUT -o OUT.smr: mesh -> Loop multiresolution hierarchy (.smr).
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 
-#include <nlohmann/json.hpp>
-
 #include "command.hpp"
 #include "decompose_cli.hpp"
+#include "memory_option.hpp"
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
@@ -161,6 +161,7 @@ const Register reg(
           ->check(CLI::IsMember({"none", "finest", "all"}));
       sub.add_flag("--unfitted", a->unfitted, "Also measure the errors without the fit");
       sub.add_option("--report", a->report, "Write a JSON report to this file");
+      add_max_memory_option(sub);
       return [a] { return run_convert(*a); };
     });
 

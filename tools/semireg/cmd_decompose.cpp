@@ -1,12 +1,12 @@
 // semireg decompose INPUT -o BASE.obj: image-space domain decomposition (paper §3) -> base mesh.
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 
-#include <nlohmann/json.hpp>
-
 #include "command.hpp"
 #include "decompose_cli.hpp"
+#include "memory_option.hpp"
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/mesh_io.hpp"
@@ -58,6 +58,7 @@ const Register reg(
       sub.add_option("-o,--output", a->output, "Output base mesh (OBJ, OFF, PLY)")->required();
       a->decomposition.add_options(sub);
       sub.add_option("--report", a->report, "Write a JSON report to this file");
+      add_max_memory_option(sub);
       return [a] { return run_decompose(*a); };
     });
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "memory_option.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/mesh_io.hpp"
 #include "semireg/domain/progress.hpp"
@@ -32,6 +33,7 @@ Register levels_command(
           ->check(CLI::IsMember({"obj", "ply"}))
           ->capture_default_str();
       sub.add_flag("--limit", args->limit, "Also write limit.<format>: the limit surface on the finest connectivity");
+      add_max_memory_option(sub);
       return [args]() -> int {
         Timer timer;
         multires::Hierarchy h = multires::read_hierarchy(args->input);  // InvalidInput -> exit 3

@@ -4,11 +4,11 @@
 //! points), local details of levels 1..L-1, optional finest-level colours, provenance. The
 //! control points of every level are kept alongside (they follow from base + details by
 //! synthesis, and are what level dumps and editing use). Stored as a .smr file (hierarchy_io).
+#include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "semireg/domain/mesh.hpp"
 #include "semireg/multires/analysis.hpp"
@@ -49,6 +49,18 @@ struct Hierarchy {
   //! Structural checks (counts, finiteness); throws InvalidInput naming `what` and the problem.
   void check(const std::string& what) const;
 };
+
+//! What a hierarchy's memory is needed for: reading it (refinement, details, control points,
+//! level meshes: `semireg levels`) or building it (also samples, fit, errors: `convert`).
+enum class HierarchyUse { read, convert };
+//! Peak bytes for a hierarchy of `num_levels` levels over `base_faces` base faces, from the
+//! F_{L-1} = F_0 4^(L-1) finest faces times the per-finest-face peak RSS measured on bunny00
+//! (docs/cli.md, "Memory"): about 400 B to read, 560 B to convert.
+std::uint64_t estimate_hierarchy_bytes(std::uint64_t base_faces, int num_levels, HierarchyUse use);
+//! check_memory (semireg/domain/memory_budget.hpp) with that estimate, before the refiner is
+//! built. \throws MemoryLimitExceeded naming `what` and `advice` (the option to change).
+void check_hierarchy_memory(std::uint64_t base_faces, int num_levels, HierarchyUse use,
+                            const std::string& what, const std::string& advice);
 
 //! Builds the hierarchy of `finest_samples` (#V_{L-1} x 3, e.g. the resampled input) over the
 //! refinement of `base`: analysis (eq. 1) for all levels, details, control points.
