@@ -15,6 +15,7 @@
 #include "semireg/domain/image_io.hpp"
 #include "semireg/domain/memory_budget.hpp"
 #include "semireg/domain/progress.hpp"
+#include "uv_cells.hpp"
 
 namespace semireg::domain {
 
@@ -52,21 +53,45 @@ struct Grid {
   }
   int cx(double x) const { return std::clamp(static_cast<int>(std::floor((x - lo.x()) / cell)), 0, nx - 1); }
   int cy(double y) const { return std::clamp(static_cast<int>(std::floor((y - lo.y()) / cell)), 0, ny - 1); }
-  // Fill from per-item boxes (in item order, so every cell list is sorted: deterministic).
-  void fill(const std::vector<std::pair<Vec2, Vec2>>& boxes) {
-    std::vector<int> count(static_cast<size_t>(nx) * ny + 1, 0);
-    for (const auto& b : boxes)
-      for (int j = cy(b.first.y()); j <= cy(b.second.y()); ++j)
-        for (int i = cx(b.first.x()); i <= cx(b.second.x()); ++i) ++count[j * nx + i + 1];
+  // Fill from per-item cell spans: cover(id, emit) calls emit(j, i0, i1) for the cells
+  // (i0..i1, j) item id overlaps. In item order, so every cell list is sorted: deterministic.
+  // `what` names the grid in the memory check before the item lists are allocated.
+  template <class Cover>
+  void fill(int num_items, const Cover& cover, const char* what) {
+    std::vector<std::int64_t> count(static_cast<size_t>(nx) * ny + 1, 0);
+    for (int id = 0; id < num_items; ++id)
+      cover(id, [&](int j, int i0, int i1) {
+        for (int i = i0; i <= i1; ++i) ++count[static_cast<size_t>(j) * nx + i + 1];
+      });
     for (size_t k = 1; k < count.size(); ++k) count[k] += count[k - 1];
-    start = count;
-    items.resize(start.back());
+    const std::int64_t total = count.back();
+    check_memory(static_cast<std::uint64_t>(total) * 4, what,
+                 std::to_string(total) + " cell entries of " + std::to_string(num_items) + " items",
+                 "simplify the input or split its largest polygons");
+    if (total > std::numeric_limits<int>::max())
+      throw ProcessingError(std::string(what) + ": " + std::to_string(total) +
+                            " cell entries, more than the grid can index");
+    start.assign(count.begin(), count.end());
+    items.resize(static_cast<size_t>(total));
     std::vector<int> pos(start.begin(), start.end() - 1);
-    for (int id = 0; id < static_cast<int>(boxes.size()); ++id) {
-      const auto& b = boxes[id];
+    for (int id = 0; id < num_items; ++id)
+      cover(id, [&](int j, int i0, int i1) {
+        for (int i = i0; i <= i1; ++i) items[pos[static_cast<size_t>(j) * nx + i]++] = id;
+      });
+  }
+  // Every cell of the item's box.
+  auto box_cover(const std::vector<std::pair<Vec2, Vec2>>& boxes) const {
+    return [this, &boxes](int id, const auto& emit) {
+      const auto& b = boxes[static_cast<size_t>(id)];
       for (int j = cy(b.first.y()); j <= cy(b.second.y()); ++j)
-        for (int i = cx(b.first.x()); i <= cx(b.second.x()); ++i) items[pos[j * nx + i]++] = id;
-    }
+        emit(j, cx(b.first.x()), cx(b.second.x()));
+    };
+  }
+  template <class Emit>
+  void cover_triangle(const Vec2& a, const Vec2& b, const Vec2& c, const Emit& emit) const {
+    detail::for_triangle_cells(
+        a, b, c, lo, Vec2(cell, cell), ny, [this](double x) { return cx(x); },
+        [this](double y) { return cy(y); }, emit);
   }
   Vec2 cell_lo(int i, int j) const { return lo + Vec2(i, j) * cell; }
 };
@@ -127,14 +152,15 @@ InverseMap::InverseMap(const CutMesh& cut, const Parameterization& param) {
     impl->uv_hi = impl->uv_hi.cwiseMax(p);
   }
   // Triangle grid: about one cell per face.
-  std::vector<std::pair<Vec2, Vec2>> boxes(m.faces.size());
-  for (size_t f = 0; f < m.faces.size(); ++f) {
-    const Face& t = m.faces[f];
-    const Vec2 &a = param.uv[t[0]], &b = param.uv[t[1]], &c = param.uv[t[2]];
-    boxes[f] = {a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c)};
-  }
   impl->tri_grid.setup(impl->uv_lo, impl->uv_hi, static_cast<double>(m.faces.size()));
-  impl->tri_grid.fill(boxes);
+  const Grid& tg = impl->tri_grid;
+  impl->tri_grid.fill(
+      m.num_faces(),
+      [&](int f, const auto& emit) {
+        const Face& t = m.faces[static_cast<size_t>(f)];
+        tg.cover_triangle(param.uv[t[0]], param.uv[t[1]], param.uv[t[2]], emit);
+      },
+      "the shape image's triangle grid");
   // Boundary edges: their faces, and a grid over them for pi.
   const int nb = static_cast<int>(cut.boundary.size());
   std::vector<int> next_of(m.num_vertices(), -1);
@@ -153,7 +179,7 @@ InverseMap::InverseMap(const CutMesh& cut, const Parameterization& param) {
     if (impl->boundary_face[i] < 0)
       throw InvalidInput("shape image: boundary edge " + std::to_string(i) +
                          " is not an edge of a face of M1");
-  boxes.resize(nb);
+  std::vector<std::pair<Vec2, Vec2>> boxes(static_cast<size_t>(nb));
   for (int i = 0; i < nb; ++i) {
     const Vec2& a = param.uv[cut.boundary[i]];
     const Vec2& b = param.uv[cut.boundary[(i + 1) % nb]];
@@ -163,7 +189,7 @@ InverseMap::InverseMap(const CutMesh& cut, const Parameterization& param) {
   // crosses about 4 sqrt(nb) * pi cells), while a query far outside still visits few rings.
   const double n_side = std::clamp(4.0 * std::sqrt(static_cast<double>(nb)), 4.0, 1024.0);
   impl->edge_grid.setup(impl->uv_lo, impl->uv_hi, n_side * n_side);
-  impl->edge_grid.fill(boxes);
+  impl->edge_grid.fill(nb, impl->edge_grid.box_cover(boxes), "the shape image's boundary grid");
   impl_ = std::move(impl);
 }
 

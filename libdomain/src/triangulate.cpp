@@ -19,6 +19,7 @@
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/image_io.hpp"
 #include "semireg/domain/progress.hpp"
+#include "uv_cells.hpp"
 
 namespace semireg::domain {
 
@@ -91,6 +92,15 @@ class UvGrid {
     for (int y = cy(a.y()); y <= cy(b.y()); ++y)
       for (int x = cx(a.x()); x <= cx(b.x()); ++x) cells_[static_cast<size_t>(y) * n_ + x].push_back(item);
   }
+  // A triangle in the cells it meets (not its whole box: a fan of long thin faces).
+  void add_triangle(int item, const Vec2& a, const Vec2& b, const Vec2& c) {
+    detail::for_triangle_cells(
+        a, b, c, lo_, Vec2(1.0 / inv_.x(), 1.0 / inv_.y()), n_, [this](double x) { return cx(x); },
+        [this](double y) { return cy(y); },
+        [&](int y, int x0, int x1) {
+          for (int x = x0; x <= x1; ++x) cells_[static_cast<size_t>(y) * n_ + x].push_back(item);
+        });
+  }
   const std::vector<int>& at(const Vec2& p) const {
     return cells_[static_cast<size_t>(cy(p.y())) * n_ + cx(p.x())];
   }
@@ -139,9 +149,7 @@ class Builder {
     vertex_grid_ = std::make_unique<UvGrid>(lo, hi, n);
     for (int f = 0; f < m.num_faces(); ++f) {
       const Face& t = m.faces[f];
-      Vec2 a = uv[t[0]].cwiseMin(uv[t[1]]).cwiseMin(uv[t[2]]);
-      Vec2 b = uv[t[0]].cwiseMax(uv[t[1]]).cwiseMax(uv[t[2]]);
-      face_grid_->add(f, a, b);
+      face_grid_->add_triangle(f, uv[t[0]], uv[t[1]], uv[t[2]]);
     }
     for (int v = 0; v < m.num_vertices(); ++v) vertex_grid_->add(v, uv[v], uv[v]);
     // Region mean normals (area weighted) and the region of interior M1 vertices.

@@ -4,6 +4,8 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -89,6 +91,31 @@ TEST(MemoryLimit, compare_memory_does_not_grow_with_the_samples) {
   ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &usage), 0);
   // The largest child so far (ctest runs each test in its own process; run directly, the tool
   // runs above stay far below): 12M samples held at once peaked at 389 MB, in chunks 48 MB.
+  EXPECT_LT(usage.ru_maxrss, 200 * 1024) << "peak RSS " << usage.ru_maxrss << " KiB";
+}
+
+// One 20,000-gon: fan-triangulated into long thin faces meeting at one vertex. The point-location
+// grids of the shape image and the triangulation held every face in every cell of its bounding
+// box: 12 s and 457 MB (a 100,000-gon: minutes and GBs); cells the face meets: 0.7 s, 71 MB.
+TEST(MemoryLimit, a_polygon_with_many_sides_is_decomposed_in_little_memory) {
+  TempDir dir;
+  const int n = 20000;
+  std::string off = "OFF\n" + std::to_string(n) + " 1 0\n";
+  for (int i = 0; i < n; ++i) {
+    char line[80];
+    const double a = 2 * M_PI * i / n;
+    std::snprintf(line, sizeof line, "%.17g %.17g 0\n", std::cos(a), std::sin(a));
+    off += line;
+  }
+  off += std::to_string(n);
+  for (int i = 0; i < n; ++i) off += " " + std::to_string(i);
+  off += "\n";
+  const std::string gon = dir.write("gon.off", off);
+  const ToolRun r =
+      run_tool(dir, "-q decompose " + shell_quote(gon) + " -o " + shell_quote(dir.path("b.obj")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  rusage usage{};
+  ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &usage), 0);
   EXPECT_LT(usage.ru_maxrss, 200 * 1024) << "peak RSS " << usage.ru_maxrss << " KiB";
 }
 
