@@ -38,6 +38,7 @@ endfunction()
 # foundation: mesh io, validation, topology (catalog_counts_test is the one CGAL test TU)
 semireg_add_test(mesh_io_test SOURCES domain/mesh_io_test.cpp LABELS domain)
 semireg_add_test(validate_test SOURCES domain/validate_test.cpp LIBS nlohmann_json::nlohmann_json LABELS domain)
+semireg_add_test(memory_budget_test SOURCES domain/memory_budget_test.cpp LABELS domain)
 semireg_add_test(topology_test SOURCES domain/topology_test.cpp LABELS domain)
 semireg_add_test(catalog_counts_test SOURCES domain/catalog_counts_test.cpp LIBS CGAL::CGAL LABELS domain)
 if(SEMIREG_SANITIZE)
@@ -89,6 +90,7 @@ semireg_add_test(convert_quality_test SOURCES multires/convert_quality_test.cpp 
 # --- tools
 semireg_add_test(levels_test SOURCES tools/levels_test.cpp LIBS semireg::multires LABELS tools)
 semireg_add_test(compare_tool_test SOURCES tools/compare_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
+semireg_add_test(memory_limit_test SOURCES tools/memory_limit_test.cpp LABELS tools)
 semireg_add_test(info_test SOURCES tools/info_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(convert_tool_test SOURCES tools/convert_tool_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS tools)
 # decomposition end to end (issue 3): mushroom, and every catalog mesh in scope with the

@@ -7,6 +7,7 @@
 #include "command.hpp"
 #include "decompose_cli.hpp"
 #include "output_plan.hpp"
+#include "memory_option.hpp"
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
@@ -191,6 +192,7 @@ const Register reg(
       sub.add_option("--report", a->report, "Write a JSON report to this file");
       sub.add_flag("--force-name", a->force_name,
                    "Write the .smr under an -o name without the .smr extension");
+      add_max_memory_option(sub);
       return [a] { return run_convert(*a); };
     });
 
