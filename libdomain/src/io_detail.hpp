@@ -57,28 +57,36 @@ inline void split(std::string_view line, std::vector<std::string_view>& out) {
   }
 }
 
-//! Reads lines from a buffer, counting them (1-based) for messages.
+//! Reads lines from a buffer, counting them (1-based) for messages. A line ends at "\n",
+//! "\r\n" or a lone "\r" (classic Mac files: read as one huge line otherwise).
 class LineReader {
  public:
   explicit LineReader(std::string_view text) : text_(text) {}
   bool next(std::string_view& line) {
     if (pos_ >= text_.size()) return false;
-    std::size_t end = text_.find('\n', pos_);
+    std::size_t end = text_.find_first_of("\r\n", pos_);
     if (end == std::string_view::npos) end = text_.size();
     line = text_.substr(pos_, end - pos_);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    pos_ = end + 1;
+    terminator_ = end >= text_.size() ? 0 : (text_.compare(end, 2, "\r\n") == 0 ? 2 : 1);
+    pos_ = end + (terminator_ ? terminator_ : 1);
     ++line_no_;
     return true;
   }
   int line_no() const { return line_no_; }
   std::size_t pos() const { return pos_; }
+  //! Length of the last line's terminator: 0 (end of text), 1 ("\n" or "\r") or 2 ("\r\n").
+  int terminator() const { return terminator_; }
 
  private:
   std::string_view text_;
   std::size_t pos_ = 0;
   int line_no_ = 0;
+  int terminator_ = 0;
 };
+
+//! True if `text` starts with the UTF-8 byte order mark (EF BB BF), which editors on Windows
+//! put in front of plain ASCII files.
+inline bool has_utf8_bom(std::string_view text) { return text.substr(0, 3) == "\xEF\xBB\xBF"; }
 
 //! Parses a whole token as a double (accepts a leading '+', "nan", "inf"). False if not a number.
 inline bool parse_double(std::string_view tok, double& out) {

@@ -114,6 +114,9 @@ class Body {
 PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport& report) {
   if (text.substr(0, 3) != "ply" || text.size() < 4 || (text[3] != '\n' && text[3] != '\r'))
     fail(file, "not a PLY file: it does not start with the line 'ply'");
+  // Header lines end as the first one does. A CR-only header's "end_header\r" may be followed
+  // by binary data starting with byte 0x0A, which is then data, not part of a "\r\n".
+  const bool cr_only = text[3] == '\r' && text.compare(3, 2, "\r\n") != 0;
   LineReader lines(text);
   std::string_view line;
   std::vector<std::string_view> tok;
@@ -166,7 +169,8 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
   if (!have_format) fail(file, "the PLY header has no 'format' line");
   report.format = ascii ? "ply-ascii" : "ply-binary";
 
-  Body body(file, text.substr(lines.pos() > text.size() ? text.size() : lines.pos()), ascii, big);
+  const std::size_t body_start = lines.pos() - (cr_only && lines.terminator() == 2 ? 1 : 0);
+  Body body(file, text.substr(std::min(body_start, text.size())), ascii, big);
   PolygonSoup soup;
   bool seen_vertex = false;
   std::int64_t num_vertices = 0, num_polygons = 0;

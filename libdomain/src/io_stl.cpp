@@ -78,7 +78,7 @@ PolygonSoup parse_stl(const std::string& file, std::string_view text, ReadReport
   std::uint32_t n = 0;
   if (text.size() >= 84) std::memcpy(&n, text.data() + 80, 4);  // little-endian on every host we build for
   const bool binary = text.size() >= 84 && text.size() == 84 + 50 * static_cast<std::uint64_t>(n);
-  std::size_t start = 0;
+  std::size_t start = !binary && has_utf8_bom(text) ? 3 : 0;
   while (start < text.size() && is_space(text[start])) ++start;
   // Binary headers often start with "solid" too: a NUL byte early on says binary.
   const bool has_nul = std::memchr(text.data(), 0, std::min<std::size_t>(text.size(), 4096)) != nullptr;
@@ -104,7 +104,7 @@ PolygonSoup parse_stl(const std::string& file, std::string_view text, ReadReport
       return text.substr(b, pos - b);
     };
     // "solid [name]": the name runs to the end of the line.
-    pos = text.find('\n', start);
+    pos = text.find_first_of("\r\n", start);
     if (pos == std::string_view::npos) pos = text.size();
     bool ended = false;
     std::int64_t facet = 0;

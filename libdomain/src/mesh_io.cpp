@@ -181,11 +181,18 @@ namespace detail {
 TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::string_view text, ReadReport* report) {
   if (text.empty()) fail(path, "empty file");
   if (ext == ".off" || ext == ".obj") {
+    if (text.substr(0, 2) == "\xFF\xFE" || text.substr(0, 2) == "\xFE\xFF")
+      fail(path, "UTF-16 text (byte order mark " +
+                     std::string(text[0] == '\xFF' ? "FF FE" : "FE FF") +
+                     "): save the file as ASCII or UTF-8");
     const void* nul = std::memchr(text.data(), 0, text.size());
     if (nul)
       fail(path, "not a text " + ext.substr(1) + " file: binary data (NUL byte at offset " +
                      std::to_string(static_cast<const char*>(nul) - text.data()) + ")");
   }
+  // A UTF-8 byte order mark before a text header is not content. STL checks for it itself: a
+  // binary STL's 80-byte header may start with any bytes.
+  if (ext != ".stl" && has_utf8_bom(text)) text.remove_prefix(3);
   ReadReport rep;
   PolygonSoup soup;
   const char* what_face = "face";

@@ -239,6 +239,82 @@ TEST(MeshIo, ObjIndicesSlashesNegativeAndIgnoredStatements) {
   EXPECT_FALSE(rep.warnings.empty());  // the ignored statements are listed
 }
 
+// Issue 16 item 10: a UTF-8 byte order mark dropped an OBJ's first `v` line (every index then
+// shifted by one: a wrong mesh, exit 0) and CR-only line ends made one huge line. Every text
+// reader must read these variants as the plain LF file.
+std::string with_line_ends(const std::string& text, const std::string& eol) {
+  std::string out;
+  for (char c : text) out += c == '\n' ? eol : std::string(1, c);
+  return out;
+}
+
+TEST(MeshIo, Utf8BomAndCrOnlyOrCrLfLineEndsInEveryTextReader) {
+  TempDir dir;
+  const std::string bom = "\xEF\xBB\xBF";
+  const std::string obj =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 4\n"
+      "property float x\nproperty float y\nproperty float z\n"
+      "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  struct Case {
+    std::string ext, text;
+  };
+  for (const Case& c : {Case{".off", kTetraOff}, Case{".obj", obj}, Case{".ply", ply},
+                        Case{".stl", tetra_stl_ascii()}}) {
+    const TriMesh plain = read_mesh(dir.write("plain" + c.ext, c.text));
+    ASSERT_EQ(plain.num_vertices(), 4) << c.ext;
+    for (const std::string& eol : {std::string("\n"), std::string("\r"), std::string("\r\n")})
+      for (bool with_bom : {false, true}) {
+        const std::string ends = eol == "\r" ? "_cr" : eol == "\n" ? "_lf" : "_crlf";
+        const std::string name = (with_bom ? "bom" : "nobom") + ends + c.ext;
+        SCOPED_TRACE(name);
+        ReadReport rep;
+        const TriMesh m =
+            read_mesh(dir.write(name, (with_bom ? bom : "") + with_line_ends(c.text, eol)), &rep);
+        expect_same(plain, m);
+        EXPECT_TRUE(rep.warnings.empty()) << rep.warnings.front();
+      }
+  }
+}
+
+TEST(MeshIo, BinaryPlyAfterBomAndCrOnlyHeaderKeepsADataByte0x0A) {
+  // "end_header\r" then binary data whose first byte is 0x0A: that byte is data, not the second
+  // half of a "\r\n" (the header's lines end in a lone CR, as its first line shows).
+  TempDir dir;
+  for (const std::string& eol : {std::string("\r"), std::string("\r\n"), std::string("\n")}) {
+    SCOPED_TRACE(eol == "\r" ? "CR" : eol == "\n" ? "LF" : "CRLF");
+    std::string s = "\xEF\xBB\xBF" + with_line_ends(
+                                         "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
+                                         "property float x\nproperty float y\nproperty float z\n"
+                                         "element face 1\nproperty list uchar int vertex_indices\n"
+                                         "end_header\n",
+                                         eol);
+    std::uint32_t bits = 0x3F80000Au;  // 1.0000012f, first byte 0x0A in little-endian order
+    float x0;
+    std::memcpy(&x0, &bits, 4);
+    for (float c : {x0, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f}) put<float>(s, c);
+    s += static_cast<char>(3);
+    for (std::int32_t i : {0, 1, 2}) put<std::int32_t>(s, i);
+    ReadReport rep;
+    const TriMesh m = read_mesh(dir.write("b.ply", s), &rep);
+    ASSERT_EQ(m.num_faces(), 1);
+    EXPECT_EQ(m.positions[0].x(), static_cast<double>(x0));
+    EXPECT_EQ(m.positions[2], Vec3(0, 0, 1));
+    EXPECT_TRUE(rep.warnings.empty());
+  }
+}
+
+TEST(MeshIo, BinaryStlWhoseHeaderStartsLikeABomIsStillBinary) {
+  TempDir dir;
+  std::string s = tetra_stl_binary(false);
+  s.replace(0, 3, "\xEF\xBB\xBF");
+  ReadReport rep;
+  EXPECT_EQ(read_mesh(dir.write("bom.stl", s), &rep).num_faces(), 4);
+  EXPECT_EQ(rep.format, "stl-binary");
+}
+
 // ---------------------------------------------------------------- bad input
 
 // Every bad input gives InvalidInput whose message starts with the file and contains `needle`.
@@ -351,6 +427,11 @@ TEST(MeshIoBadInput, NoFacesAndUnsupportedExtension) {
   expect_invalid(dir.write("binary.off", "OFF BINARY\n"), "binary OFF");
   expect_invalid(dir.write("notply.ply", kTetraOff), "not a PLY file");
   expect_invalid(dir.write("notoff.off", "hello world\n"), "not an OFF file");
+  expect_invalid(dir.write("utf16.obj", std::string("\xFF\xFE"
+                                                    "v\0 \0"
+                                                    "1\0",
+                                                    8)),
+                 "UTF-16");
 }
 
 }  // namespace
