@@ -121,7 +121,8 @@ inline std::string quote(std::string_view tok) {
 
 //! read_mesh on a file already in memory; `ext` is the lower-case extension (".off" ...).
 //! Used by read_mesh and by the fuzz targets.
-TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::string_view text, ReadReport* report);
+TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::string_view text,
+                       ReadReport* report, const ReadOptions& options = {});
 
 // ---- the parsers (io_*.cpp). `text` is the whole file.
 PolygonSoup parse_off(const std::string& file, std::string_view text, ReadReport& report);

@@ -139,6 +139,16 @@ PolygonSoup parse_off(const std::string& file, std::string_view text, ReadReport
   }
   if (num_face_colors > 0)
     report.warnings.push_back(std::to_string(num_face_colors) + " face colours ignored");
+  // More faces than announced used to be read silently short (a closed sphere became open).
+  if (next_tokens(lines, tok)) {
+    const int first_line = lines.line_no();
+    std::int64_t more = 1;
+    while (next_tokens(lines, tok)) ++more;
+    report.trailing_content = std::to_string(more) + " more line" + (more > 1 ? "s" : "") +
+                              " after the " + std::to_string(nf) +
+                              " faces the OFF header announces (first: line " +
+                              std::to_string(first_line) + ")";
+  }
   report.num_input_vertices = static_cast<int>(nv);
   report.num_input_polygons = static_cast<int>(nf);
   return soup;

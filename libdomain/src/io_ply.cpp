@@ -274,7 +274,9 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
     }
   }
   if (!seen_vertex) fail(file, "the PLY file has no vertex element");
-  if (!body.at_end()) report.warnings.push_back("data after the last PLY element ignored");
+  if (!body.at_end())
+    report.trailing_content =
+        std::to_string(body.remaining()) + " bytes after the last element the PLY header announces";
   report.num_input_vertices = static_cast<int>(num_vertices);
   report.num_input_polygons = static_cast<int>(num_polygons);
   return soup;

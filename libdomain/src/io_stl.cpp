@@ -143,6 +143,14 @@ PolygonSoup parse_stl(const std::string& file, std::string_view text, ReadReport
       ++facet;
     }
     if (!ended) fail(file, "truncated: ascii STL without 'endsolid' after facet " + std::to_string(facet));
+    // "endsolid [name]"; anything after that line (a second solid?) is not read.
+    pos = std::min(text.find_first_of("\r\n", pos), text.size());
+    const std::string_view after = next();
+    if (!after.empty())
+      report.trailing_content =
+          std::to_string(text.size() - static_cast<std::size_t>(after.data() - text.data())) +
+          " bytes after 'endsolid' (first: " + quote(after) +
+          "); semireg reads the first solid only";
     if (facet == 0) fail(file, "ascii STL without facets");
   } else if (text.size() < 84) {
     fail(file, "not an STL file: " + std::to_string(text.size()) +

@@ -167,18 +167,23 @@ std::string read_whole_file(const std::string& path) {
 }  // namespace detail
 
 TriMesh read_mesh(const std::string& path, ReadReport* report) {
+  return read_mesh(path, ReadOptions{}, report);
+}
+
+TriMesh read_mesh(const std::string& path, const ReadOptions& options, ReadReport* report) {
   using namespace detail;
   const std::string ext = lower_extension(path);
   if (ext != ".off" && ext != ".obj" && ext != ".ply" && ext != ".stl")
     fail(path, "unsupported extension " + (ext.empty() ? std::string("(none)") : quote(ext)) +
                    " (supported: .obj .off .ply .stl)");
   const std::string text = read_whole_file(path);
-  return read_mesh_text(path, ext, text, report);
+  return read_mesh_text(path, ext, text, report, options);
 }
 
 namespace detail {
 
-TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::string_view text, ReadReport* report) {
+TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::string_view text,
+                       ReadReport* report, const ReadOptions& options) {
   if (text.empty()) fail(path, "empty file");
   if (ext == ".off" || ext == ".obj") {
     if (text.substr(0, 2) == "\xFF\xFE" || text.substr(0, 2) == "\xFE\xFF")
@@ -202,6 +207,10 @@ TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::str
   else {
     soup = parse_stl(path, text, rep);
     what_face = "facet";
+  }
+  if (!rep.trailing_content.empty()) {
+    if (options.strict) fail(path, rep.trailing_content + " (strict reading)");
+    rep.warnings.push_back(rep.trailing_content + "; ignored (the header's counts may be wrong)");
   }
   check_soup(path, soup, what_face);
 

@@ -405,11 +405,16 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
 }
 
 TriMesh load_mesh(const std::string& path, ValidationReport* report) {
+  return load_mesh(path, {}, report);
+}
+
+TriMesh load_mesh(const std::string& path, const ReadOptions& read_options,
+                  ValidationReport* report) {
   ValidationReport rep;
   rep.name = path;
   TriMesh mesh;
   try {
-    mesh = read_mesh(path, &rep.read);
+    mesh = read_mesh(path, read_options, &rep.read);
   } catch (const InvalidInput& e) {
     std::string message = e.what();  // "<path>: <problem>"; errors hold the problem only
     if (message.rfind(path + ": ", 0) == 0) message.erase(0, path.size() + 2);

@@ -315,6 +315,74 @@ TEST(MeshIo, BinaryStlWhoseHeaderStartsLikeABomIsStillBinary) {
   EXPECT_EQ(rep.format, "stl-binary");
 }
 
+// Issue 16 item 11: an OFF with more faces than its header announces was read silently short (a
+// closed sphere became open). Content after what the header announced is a warning in the
+// validation report, or with ReadOptions::strict an InvalidInput naming the first extra line.
+TEST(MeshIo, ContentAfterTheAnnouncedFacesWarnsOrFailsWhenStrict) {
+  TempDir dir;
+  const TriMesh sphere = test::icosphere(1);
+  std::string off = "OFF\n" + std::to_string(sphere.num_vertices()) + " " +
+                    std::to_string(sphere.num_faces() - 1) + " 0\n";
+  for (const Vec3& p : sphere.positions)
+    off += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
+  for (const Face& f : sphere.faces)
+    off += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) +
+           "\n";
+  const std::string path = dir.write("short_header.off", off);
+  const int first_extra_line = 3 + sphere.num_vertices() + sphere.num_faces() - 1;
+  const std::string expected = "1 more line after the " + std::to_string(sphere.num_faces() - 1) +
+                               " faces the OFF header announces (first: line " +
+                               std::to_string(first_extra_line) + ")";
+
+  ValidationReport rep;
+  const TriMesh m = load_mesh(path, &rep);
+  EXPECT_EQ(m.num_faces(), sphere.num_faces() - 1);
+  EXPECT_EQ(rep.topology.num_boundary_loops, 1);
+  EXPECT_EQ(rep.read.trailing_content, expected);
+  ASSERT_FALSE(rep.warnings.empty());
+  EXPECT_NE(rep.warnings.front().find(expected), std::string::npos) << rep.warnings.front();
+
+  ReadOptions strict;
+  strict.strict = true;
+  try {
+    load_mesh(path, strict);
+    ADD_FAILURE() << "no exception";
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": " + expected + " (strict reading)");
+  }
+  // Blank lines and comments after the faces are not content.
+  ReadReport plain;
+  read_mesh(dir.write("tail.off", std::string(kTetraOff) + "\n\n# the end\n"), strict, &plain);
+  EXPECT_TRUE(plain.trailing_content.empty());
+  EXPECT_TRUE(plain.warnings.empty());
+}
+
+TEST(MeshIo, PlyDataAfterTheLastElementAndStlAfterEndsolidWarnOrFailWhenStrict) {
+  TempDir dir;
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n";
+  const std::string stl = tetra_stl_ascii() + tetra_stl_ascii();  // a second solid
+  ReadOptions strict;
+  strict.strict = true;
+  struct Case {
+    std::string name, text, needle;
+  };
+  for (const Case& c :
+       {Case{"extra.ply", ply, "8 bytes after the last element the PLY header announces"},
+        Case{"two.stl", stl, "bytes after 'endsolid' (first: 'solid')"}}) {
+    SCOPED_TRACE(c.name);
+    const std::string path = dir.write(c.name, c.text);
+    ReadReport rep;
+    read_mesh(path, &rep);
+    EXPECT_NE(rep.trailing_content.find(c.needle), std::string::npos) << rep.trailing_content;
+    ASSERT_EQ(rep.warnings.size(), 1u);
+    EXPECT_NE(rep.warnings[0].find(c.needle), std::string::npos) << rep.warnings[0];
+    EXPECT_THROW(read_mesh(path, strict), InvalidInput);
+  }
+}
+
 // ---------------------------------------------------------------- bad input
 
 // Every bad input gives InvalidInput whose message starts with the file and contains `needle`.

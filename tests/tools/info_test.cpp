@@ -49,6 +49,23 @@ TEST(InfoTool, BadInputsExitThreeWithOneLine) {
   expect_invalid_input(dir, dir.write("short.stl", std::string(84, '\0') + "xx"));
 }
 
+// Issue 16 item 11: more faces than the OFF header announces is a warning, with --strict exit 3.
+TEST(InfoTool, StrictRejectsContentAfterTheAnnouncedFaces) {
+  TempDir dir;
+  const std::string file = dir.write(
+      "short.off", "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  const ToolRun loose = run(dir, "info " + shell_quote(file));
+  EXPECT_EQ(loose.code, 0) << loose.err;
+  EXPECT_NE(
+      loose.out.find("1 more line after the 3 faces the OFF header announces (first: line 10)"),
+      std::string::npos)
+      << loose.out;
+  const ToolRun strict = run(dir, "info --strict " + shell_quote(file));
+  EXPECT_EQ(strict.code, 3) << strict.err;
+  EXPECT_EQ(strict.err.rfind("semireg: error: " + file + ": 1 more line after the 3 faces", 0), 0u)
+      << strict.err;
+}
+
 TEST(InfoTool, UsageErrorsExitTwo) {
   TempDir dir;
   EXPECT_EQ(run(dir, "info").code, 2);

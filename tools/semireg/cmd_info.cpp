@@ -12,6 +12,7 @@ namespace {
 struct InfoArgs {
   std::string input;
   bool json = false;
+  domain::ReadOptions read;
 };
 
 Register info_command(
@@ -20,9 +21,12 @@ Register info_command(
       auto args = std::make_shared<InfoArgs>();
       sub.add_option("FILE", args->input, "Mesh file (.obj .off .ply .stl)")->required();
       sub.add_flag("--json", args->json, "Machine-readable report on stdout (docs/cli.md lists the keys)");
+      sub.add_flag("--strict", args->read.strict,
+                   "Reject content after what the file's header announces (default: a warning)");
       return [args]() -> int {
         domain::ValidationReport report;
-        domain::load_mesh(args->input, &report);  // throws InvalidInput -> exit 3, one line on stderr
+        domain::load_mesh(args->input, args->read,
+                          &report);  // throws InvalidInput -> exit 3, one line on stderr
         const std::string out = args->json ? report.to_json() + "\n" : report.to_text();
         std::fwrite(out.data(), 1, out.size(), stdout);
         std::fflush(stdout);

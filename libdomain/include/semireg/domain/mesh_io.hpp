@@ -18,7 +18,18 @@ struct ReadReport {
   int num_polygons_triangulated = 0;  //!< input faces with more than 3 sides, split into triangles
   int num_welded_vertices = 0;      //!< vertices merged into an exactly coincident one (STL only)
   bool had_colors = false;          //!< per-vertex colours were read
+  //! What follows the content the header announced (OFF lines after the announced faces, PLY
+  //! data after the last element, ascii STL lines after `endsolid`), e.g. "5 more lines after
+  //! the 4 faces the OFF header announces (first: line 11)"; empty when nothing does. Ignored
+  //! with a warning, or an error with ReadOptions::strict.
+  std::string trailing_content;
   std::vector<std::string> warnings;  //!< ignored content (face colours, normals, extra elements)
+};
+
+struct ReadOptions {
+  //! Content after what the header announced (ReadReport::trailing_content) is an error instead
+  //! of a warning: the header's counts may be wrong, and the mesh read would be short.
+  bool strict = false;
 };
 
 //! Reads OBJ, OFF (COFF colours), PLY (ascii/binary, vertex colours), STL (ascii/binary).
@@ -30,7 +41,11 @@ struct ReadReport {
 //! \throw InvalidInput "<file>: <problem> (first: ...)" for anything wrong: missing file,
 //!        directory, empty or truncated file, syntax error, counts that do not match the content,
 //!        non-finite coordinates, out-of-range or negative indices, a face repeating a vertex,
-//!        an unsupported extension.
+//!        an unsupported extension; with `options.strict`, content after what the header
+//!        announced.
+TriMesh read_mesh(const std::string& path, const ReadOptions& options,
+                  ReadReport* report = nullptr);
+//! read_mesh with the default ReadOptions (trailing content is a warning).
 TriMesh read_mesh(const std::string& path, ReadReport* report = nullptr);
 
 //! Writes OBJ/OFF/PLY chosen by the extension, with colours when the mesh has them: OFF as COFF

@@ -76,6 +76,9 @@ TriMesh validate_and_repair(TriMesh mesh, const std::string& name, const Validat
 
 //! read_mesh + validate_and_repair: what every command uses to load its input.
 //! \throw InvalidInput as read_mesh and validate_and_repair.
+TriMesh load_mesh(const std::string& path, const ReadOptions& read_options,
+                  ValidationReport* report = nullptr);
+//! load_mesh with the default ReadOptions.
 TriMesh load_mesh(const std::string& path, ValidationReport* report = nullptr);
 
 }  // namespace semireg::domain
