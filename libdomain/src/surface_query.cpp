@@ -176,13 +176,43 @@ struct SurfaceQuery::Impl {
   TriMesh mesh;
   std::shared_ptr<RTCDeviceTy> device;
   std::unique_ptr<RTCSceneTy, SceneDeleter> scene;
-  double coord_scale = 0.0;  // max |coordinate| of the mesh
+  // Embree's float frame: local = (p - center) * inv_scale puts the mesh in [-1, 1]^3, so float
+  // traversal keeps its ~1e-7 relative precision wherever the mesh is (mushroom moved by 1e7 got
+  // 0 ray hits in world coordinates: the float ulp there, 1, is the size of the mesh). Distances,
+  // t and barycentrics are recomputed in double on the world triangles; scaling the ray direction
+  // by inv_scale as well keeps t the same in both frames.
+  Vec3 center = Vec3::Zero();
+  double inv_scale = 1.0;
+  double coord_scale = 0.0;  // max |local coordinate| of the mesh (1, or 0 for a single point)
+  double frame_pad = 0.0;    // double rounding of the world -> local map, in local units
+
+  Vec3 to_local(const Vec3& p) const { return (p - center) * inv_scale; }
+
+  // The float frame: bounding-box centre, half the largest extent as the unit.
+  void set_frame() {
+    Vec3 lo = mesh.positions[mesh.faces[0][0]], hi = lo;
+    for (const Vec3& p : mesh.positions) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    center = 0.5 * lo + 0.5 * hi;  // no overflow near DBL_MAX
+    const double half_extent = (0.5 * hi - 0.5 * lo).maxCoeff();
+    // Squared world distances must stay finite: a 1e150 wide mesh is far beyond any real one.
+    if (!(half_extent < 1e150))
+      throw InvalidInput(
+          "surface query: the mesh is wider than 1e150 (squared distances would overflow)");
+    inv_scale = half_extent > 0.0 && std::isfinite(1.0 / half_extent) ? 1.0 / half_extent : 1.0;
+    for (const Vec3& p : mesh.positions)
+      coord_scale = std::max(coord_scale, to_local(p).cwiseAbs().maxCoeff());
+    // p - center rounds by an ulp of |center|: up to 1e-7 local units at 1e9 diagonals out.
+    frame_pad = 4.0 * DBL_EPSILON * center.cwiseAbs().maxCoeff() * inv_scale;
+  }
 
   // State of one closest-point query, handed to the Embree callback through userPtr.
   struct PointContext {
     const Impl* impl;
     Vec3 p;
-    double pad;         // added to every culling radius (float rounding of BVH and query)
+    double pad;         // added to every (local) culling radius: float rounding of BVH and query
     double limit2;      // accept only squared distances <= limit2
     double best2 = kInf;
     int best_face = -1;
@@ -203,7 +233,7 @@ struct SurfaceQuery::Impl {
     ctx->best2 = d2;
     ctx->best_face = f;
     ctx->best_bary = bary;
-    const float r = float_radius_above(std::sqrt(d2) + ctx->pad);
+    const float r = float_radius_above(std::sqrt(d2) * ctx->impl->inv_scale + ctx->pad);
     if (r < args->query->radius) {
       args->query->radius = r;
       return true;
@@ -220,10 +250,11 @@ struct SurfaceQuery::Impl {
     SurfacePoint out;
     if (!p.allFinite() || !(bound >= 0.0)) return out;
     PointContext ctx{this, p, 0.0, 0.0};
-    const double scale = std::max(coord_scale, p.cwiseAbs().maxCoeff());
+    const Vec3 local = to_local(p);
+    const double scale = std::max(coord_scale, local.cwiseAbs().maxCoeff());
     // Embree's boxes bound the float-rounded triangles and it measures in float: a few ulps of
     // the coordinate scale cover both, so the culling never drops the double-closest face.
-    ctx.pad = 64.0 * FLT_EPSILON * scale + DBL_MIN;
+    ctx.pad = 64.0 * FLT_EPSILON * scale + frame_pad + DBL_MIN;
     ctx.limit2 = bound == kInf ? kInf : bound * bound;
     double radius = bound;
     if (hint >= 0) {
@@ -239,11 +270,11 @@ struct SurfaceQuery::Impl {
       }
     }
     RTCPointQuery query;
-    query.x = static_cast<float>(p.x());
-    query.y = static_cast<float>(p.y());
-    query.z = static_cast<float>(p.z());
+    query.x = static_cast<float>(local.x());
+    query.y = static_cast<float>(local.y());
+    query.z = static_cast<float>(local.z());
     query.time = 0.0f;
-    query.radius = float_radius_above(radius + ctx.pad);
+    query.radius = float_radius_above(radius * inv_scale + ctx.pad);
     RTCPointQueryContext qctx;
     rtcInitPointQueryContext(&qctx);
     rtcPointQuery(scene.get(), &query, &qctx, &Impl::point_query_callback, &ctx);
@@ -280,25 +311,27 @@ struct SurfaceQuery::Impl {
       return std::nullopt;
     const double dir_len = direction.norm();
     if (!(dir_len > 0.0)) return std::nullopt;
+    const Vec3 local_origin = to_local(origin), local_dir = direction * inv_scale;
     // Embree wants tnear >= 0: shift the origin to the start of the segment when needed.
     double shift = 0.0;
     if (t_min < 0.0) {
       if (!std::isfinite(t_min)) {
         // A line unbounded behind the origin: start far enough back to see the whole mesh.
-        const double reach = (coord_scale * 2.0 + origin.cwiseAbs().maxCoeff()) * 4.0 / dir_len;
+        const double reach =
+            (coord_scale * 2.0 + local_origin.cwiseAbs().maxCoeff()) * 4.0 / local_dir.norm();
         shift = -reach;
       } else {
         shift = t_min;
       }
     }
-    const Vec3 o = origin + shift * direction;
+    const Vec3 o = local_origin + shift * local_dir;
     RTCRayHit rh;
     rh.ray.org_x = static_cast<float>(o.x());
     rh.ray.org_y = static_cast<float>(o.y());
     rh.ray.org_z = static_cast<float>(o.z());
-    rh.ray.dir_x = static_cast<float>(direction.x());
-    rh.ray.dir_y = static_cast<float>(direction.y());
-    rh.ray.dir_z = static_cast<float>(direction.z());
+    rh.ray.dir_x = static_cast<float>(local_dir.x());
+    rh.ray.dir_y = static_cast<float>(local_dir.y());
+    rh.ray.dir_z = static_cast<float>(local_dir.z());
     rh.ray.tnear = static_cast<float>(std::max(0.0, t_min - shift));
     const double far = t_max - shift;
     rh.ray.tfar = far < static_cast<double>(FLT_MAX) ? float_radius_above(far)
@@ -375,9 +408,7 @@ SurfaceQuery::SurfaceQuery(const TriMesh& mesh) : impl_(std::make_unique<Impl>()
   Impl& im = *impl_;
   im.mesh.positions = mesh.positions;
   im.mesh.faces = mesh.faces;  // colours are not needed for queries
-  for (const Vec3& p : mesh.positions) im.coord_scale = std::max(im.coord_scale, p.cwiseAbs().maxCoeff());
-  if (im.coord_scale > static_cast<double>(FLT_MAX) / 16)
-    throw InvalidInput("surface query: coordinates exceed the single-precision range");
+  im.set_frame();
 
   im.device = shared_device();
   RTCDevice dev = im.device.get();
@@ -402,7 +433,8 @@ SurfaceQuery::SurfaceQuery(const TriMesh& mesh) : impl_(std::make_unique<Impl>()
   check_embree(dev, "index buffer allocation");
   if (!vb || !ib) throw ProcessingError("surface query: Embree buffer allocation failed");
   for (int v = 0; v < nv; ++v)
-    for (int k = 0; k < 3; ++k) vb[3 * v + k] = static_cast<float>(mesh.positions[v][k]);
+    for (int k = 0; k < 3; ++k)
+      vb[3 * v + k] = static_cast<float>(im.to_local(mesh.positions[v])[k]);
   for (size_t f = 0; f < mesh.faces.size(); ++f)
     for (int k = 0; k < 3; ++k) ib[3 * f + k] = static_cast<unsigned>(mesh.faces[f][k]);
   rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);

@@ -2,16 +2,18 @@
 // directions, points exactly on their triangles, batch == single, thread-count independence.
 #include "semireg/domain/surface_query.hpp"
 
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <random>
 
-#include <gtest/gtest.h>
-#include <tbb/global_control.h>
-
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
+#include "semireg/domain/validate.hpp"
+#include "support/paths.hpp"
 
 namespace semireg::domain {
 namespace {
@@ -279,6 +281,77 @@ TEST_F(SurfaceQueryTest, MovedQueryStillWorks) {
   // The 48 x 24 torus's tube is a 24-gon: its inscribed radius is 0.35 cos(pi / 24).
   EXPECT_NEAR(b.closest_point(Vec3(1, 0, 0)).distance, 0.35 * std::cos(kPi / 24), 1e-3);
   EXPECT_EQ(b.mesh().num_faces(), torus_.num_faces());
+}
+
+// Issue 16 item 12: the mushroom moved by 1e7 got 0 of 1241 ray hits (float traversal in world
+// coordinates, where the float ulp is the size of the mesh). Rays and closest points must give
+// the same answers, to 1e-6 of the diagonal, up to offsets of 1e9 diagonals.
+TEST(SurfaceQueryFrame, FarFromTheOriginAnswersAsAtTheOrigin) {
+  const TriMesh mesh = load_mesh(test::mesh_path("mushroom.off"));
+  const double diag = bbox_diagonal(mesh);
+  const double tol = 1e-6 * diag;
+  // Rays shot back at every face's centroid from 2 % of the diagonal along its normal, and
+  // points scattered within 5 % of the diagonal around the centroids.
+  std::vector<Vec3> origins, directions, points;
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const Face& t = mesh.faces[f];
+    const Vec3 c = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
+    const Vec3 n = face_normal(mesh, f);
+    origins.push_back(c + 0.02 * diag * n);
+    directions.push_back(-n);
+    points.push_back(c + 0.05 * diag * Vec3(unit(rng), unit(rng), unit(rng)));
+  }
+  const SurfaceQuery at_origin(mesh);
+  const auto hits0 = at_origin.intersect_all(origins, directions);
+  const auto near0 = at_origin.closest_points(points);
+  int num_hits0 = 0;
+  for (const auto& h : hits0) num_hits0 += h.has_value();
+  EXPECT_EQ(num_hits0, mesh.num_faces());
+
+  for (const Vec3& offset : {Vec3(1e7, 1e7, 1e7), Vec3(1e9 * diag, -1e9 * diag, 0.5e9 * diag)}) {
+    SCOPED_TRACE("offset " + std::to_string(offset.x()));
+    TriMesh moved = mesh;
+    for (Vec3& p : moved.positions) p += offset;
+    std::vector<Vec3> o = origins, q = points;
+    for (Vec3& p : o) p += offset;
+    for (Vec3& p : q) p += offset;
+    const SurfaceQuery far(moved);
+    const auto hits = far.intersect_all(o, directions);
+    int num_hits = 0, num_off = 0;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+      if (!hits[i]) continue;
+      ++num_hits;
+      if (!hits0[i]) continue;
+      const double d = (hits[i]->position - offset - hits0[i]->position).norm();
+      worst = std::max(worst, std::max(d, std::abs(hits[i]->distance - hits0[i]->distance)));
+      num_off += d > tol;
+    }
+    EXPECT_EQ(num_hits, num_hits0);
+    EXPECT_EQ(num_off, 0) << "worst " << worst / diag << " of the diagonal";
+    const auto near = far.closest_points(q);
+    // Where two faces are within rounding of the same distance (the moved input itself is rounded
+    // by 1e-7), either may win: the far answer must then be an equally close point of the surface.
+    double worst_distance = 0.0, worst_alternative = 0.0;
+    int num_same = 0;
+    for (std::size_t i = 0; i < near.size(); ++i) {
+      ASSERT_GE(near[i].face, 0);
+      worst_distance = std::max(worst_distance, std::abs(near[i].distance - near0[i].distance));
+      const Vec3 back = near[i].position - offset;
+      if ((back - near0[i].position).norm() <= tol) {
+        ++num_same;
+        continue;
+      }
+      worst_alternative =
+          std::max({worst_alternative, std::abs((points[i] - back).norm() - near0[i].distance),
+                    at_origin.closest_point(back).distance});
+    }
+    EXPECT_LE(worst_distance, tol) << worst_distance / diag << " of the diagonal";
+    EXPECT_LE(worst_alternative, tol) << worst_alternative / diag << " of the diagonal";
+    EXPECT_GE(num_same, 0.99 * mesh.num_faces());
+  }
 }
 
 TEST_F(SurfaceQueryTest, Throughput) {

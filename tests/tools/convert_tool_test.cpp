@@ -54,6 +54,37 @@ TEST(ConvertTool, SmallMeshEndToEnd) {
   fs::remove_all(d);
 }
 
+// Issue 16 item 12: the mushroom moved by 1e7 got 0 of its 1241 ray hits (every sample fell back
+// to a closest point; 16x slower). Moved, it must resample as it does at the origin.
+TEST(ConvertTool, MushroomFarFromTheOriginGetsItsRayHits) {
+  fs::path d = temp_dir("far");
+  semireg::domain::TriMesh moved =
+      semireg::domain::read_mesh(semireg::test::mesh_path("mushroom.off"));
+  for (semireg::domain::Vec3& p : moved.positions) p += semireg::domain::Vec3(1e7, 1e7, 1e7);
+  semireg::domain::write_mesh(moved, (d / "moved.off").string());
+  nlohmann::json resample[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string input =
+        k == 0 ? semireg::test::mesh_path("mushroom.off") : (d / "moved.off").string();
+    const fs::path rep = d / ("report" + std::to_string(k) + ".json");
+    ASSERT_EQ(run("convert '" + input + "' -o '" + (d / "m.smr").string() +
+                  "' --levels 3 --report '" + rep.string() + "'"),
+              0);
+    std::ifstream in(rep);
+    resample[k] = nlohmann::json::parse(in)["resample"];
+  }
+  const int samples = resample[0]["samples"].get<int>();
+  EXPECT_EQ(resample[1]["samples"].get<int>(), samples);
+  EXPECT_GT(resample[0]["hits"].get<int>(), samples * 9 / 10);
+  const int slack = samples / 100;  // the moved input is rounded to doubles near 1e7
+  EXPECT_NEAR(resample[1]["hits"].get<int>(), resample[0]["hits"].get<int>(), slack);
+  EXPECT_NEAR(resample[1]["fallbacks"]["total"].get<int>(),
+              resample[0]["fallbacks"]["total"].get<int>(), slack);
+  EXPECT_NEAR(resample[1]["guards"]["total"].get<int>(), resample[0]["guards"]["total"].get<int>(),
+              slack);
+  fs::remove_all(d);
+}
+
 TEST(ConvertTool, BadInputExitsWith3AndWritesNothing) {
   fs::path d = temp_dir("bad");
   fs::path bad = d / "broken.off", out = d / "out.smr", rep = d / "report.json";
