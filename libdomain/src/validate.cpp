@@ -2,11 +2,11 @@
 #include "semireg/domain/validate.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <deque>
-#include <unordered_map>
-
 #include <nlohmann/json.hpp>
+#include <unordered_map>
 
 #include "io_detail.hpp"
 #include "mesh_graph.hpp"
@@ -32,6 +32,12 @@ struct Work {
   std::vector<int> vertex_origin;
   std::vector<int> face_origin;
 };
+
+std::string short_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
 
 std::string vertex_name(const Work& w, int v) {
   return "vertex " + std::to_string(w.vertex_origin[v]) + " at " + format_point(w.mesh.positions[v]);
@@ -105,8 +111,9 @@ NonManifoldEdges find_nonmanifold_edges(const TriMesh& m) {
 
 // Welds vertices with bit-identical positions (-0 == +0) into the first of them. Faces that
 // then repeat a vertex (they had a zero-length edge) are dropped. Returns the number of welded
-// vertices; `collapsed` gets the number of dropped faces.
-int weld_coincident(Work& w, int& collapsed) {
+// vertices; `collapsed` gets the number of dropped faces, `first_collapsed` the input index of
+// the first of them.
+int weld_coincident(Work& w, int& collapsed, int& first_collapsed) {
   struct KeyHash {
     std::size_t operator()(const std::array<std::uint64_t, 3>& k) const {
       std::uint64_t h = k[0] * 0x9E3779B97F4A7C15ull;
@@ -137,7 +144,7 @@ int weld_coincident(Work& w, int& collapsed) {
     Face t = w.mesh.faces[f];
     for (int& v : t) v = rep[v];
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
-      ++collapsed;
+      if (collapsed++ == 0) first_collapsed = w.face_origin[f];
       continue;
     }
     w.mesh.faces[out] = t;
@@ -310,8 +317,8 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
   int num_dup = 0;
   if (options.weld_coincident_vertices) {
     Work welded = w;
-    int collapsed = 0;
-    const int num_welded = weld_coincident(welded, collapsed);
+    int collapsed = 0, first_collapsed = -1;
+    const int num_welded = weld_coincident(welded, collapsed, first_collapsed);
     if (num_welded > 0) {
       const int dup_welded = options.remove_duplicate_faces ? remove_duplicate_faces(welded) : 0;
       Work plain = w;
@@ -328,6 +335,12 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
         rep.num_coincident_vertices = num_welded;
         std::string r = "welded " + std::to_string(num_welded) + " coincident vertices";
         if (collapsed > 0) r += " (dropped " + std::to_string(collapsed) + " faces that collapsed to an edge)";
+        // Nothing left to repair: the file has no surface (all its faces were edges or points).
+        if (welded.mesh.faces.empty())
+          fail("all " + std::to_string(rep.num_input_faces) +
+               " faces collapse to an edge or a point when the coincident vertices are welded "
+               "(first: face " +
+               std::to_string(first_collapsed) + "): no surface");
         rep.repairs.push_back(r);
         w = std::move(welded);
         num_dup = dup_welded;
@@ -394,6 +407,12 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
     int first_zero = -1;
     for (int f = 0; f < w.mesh.num_faces(); ++f)
       if (face_area(w.mesh, f) <= threshold && rep.num_zero_area_faces++ == 0) first_zero = f;
+    // Kept when some faces have area (docs/io.md), but a mesh of zero-area faces only has no
+    // surface: every later stage would fail on it with a message from the wrong stage.
+    if (rep.num_zero_area_faces == w.mesh.num_faces())
+      fail("all " + std::to_string(rep.num_zero_area_faces) + " faces have zero area (area <= " +
+           short_number(options.zero_area_tolerance) + " x bounding-box diagonal^2; first: face " +
+           std::to_string(w.face_origin[first_zero]) + "): no surface");
     if (rep.num_zero_area_faces > 0)
       rep.warnings.push_back(std::to_string(rep.num_zero_area_faces) + " zero-area faces kept (first: face " +
                              std::to_string(w.face_origin[first_zero]) + ")");

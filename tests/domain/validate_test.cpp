@@ -228,6 +228,27 @@ TEST(Validate, Rejections) {
   }
   expect_rejected(mob, "non-orientable");
 
+  // Issue 16 item 13: a mesh whose faces all collapse was "valid" with 0 faces; one of
+  // zero-area faces only failed later with messages from the wrong stage and no file name.
+  TriMesh collapsing;
+  collapsing.positions = {{0, 0, 0}, {1, 0, 0}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  collapsing.faces = {{0, 1, 2}, {1, 3, 4}};  // each face names two copies of one point
+  expect_rejected(collapsing,
+                  "all 2 faces collapse to an edge or a point when the coincident vertices are "
+                  "welded (first: face 0): no surface");
+  TriMesh collinear;
+  collinear.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}};
+  collinear.faces = {{0, 1, 2}, {1, 3, 2}};
+  expect_rejected(
+      collinear,
+      "all 2 faces have zero area (area <= 1e-14 x bounding-box diagonal^2; first: face 0)");
+  TriMesh flat_sphere = m;  // a closed surface squashed onto a plane... still has area
+  for (Vec3& p : flat_sphere.positions) p.z() = 0;
+  EXPECT_NO_THROW(validate_and_repair(flat_sphere, "flat"));
+  TriMesh needles = m;  // ...squashed onto a line it has none
+  for (Vec3& p : needles.positions) p = Vec3(p.x(), 1e-16 * p.y(), 1e-16 * p.z());
+  expect_rejected(needles, "faces have zero area");
+
   ValidateOptions bad;
   bad.zero_area_tolerance = -1;
   EXPECT_THROW(validate_and_repair(m, "x", bad), InvalidOptions);

@@ -47,6 +47,14 @@ TEST(InfoTool, BadInputsExitThreeWithOneLine) {
   expect_invalid_input(dir, dir.write("fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n"));
   expect_invalid_input(dir, dir.write("mesh.xyz", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
   expect_invalid_input(dir, dir.write("short.stl", std::string(84, '\0') + "xx"));
+  // Issue 16 item 13: faces that all collapse when welded (was "valid": true with 0 faces), and
+  // zero-area faces only (failed later, in compare or the fit, without the file name).
+  expect_invalid_input(
+      dir,
+      dir.write("collapsed.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 0 0\n1 0 0\n3 0 1 2\n3 1 3 0\n"));
+  expect_invalid_input(
+      dir,
+      dir.write("collinear.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n2 0 0\n3 0 0\n3 0 1 2\n3 1 3 2\n"));
 }
 
 // Issue 16 item 11: more faces than the OFF header announces is a warning, with --strict exit 3.

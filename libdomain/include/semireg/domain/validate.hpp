@@ -68,7 +68,8 @@ struct ValidationReport {
 //! \post the result is a non-empty, edge- and vertex-manifold, consistently oriented triangle
 //!       mesh with finite coordinates and no isolated vertex. Colours follow their vertices.
 //! \throw InvalidInput "<name>: <problem> (first: ...)" for what later stages cannot handle:
-//!        no faces, non-finite coordinates, out-of-range indices, a face repeating a vertex,
+//!        no faces, no surface (all faces collapse when welded, or all have zero area),
+//!        non-finite coordinates, out-of-range indices, a face repeating a vertex,
 //!        non-manifold edges, non-orientable components, colours not matching the vertices.
 //!        `report` (if given) is filled as far as validation got, with the message in `errors`.
 TriMesh validate_and_repair(TriMesh mesh, const std::string& name, const ValidateOptions& options = {},
