@@ -210,7 +210,9 @@ TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::str
   }
   if (!rep.trailing_content.empty()) {
     if (options.strict) fail(path, rep.trailing_content + " (strict reading)");
-    rep.warnings.push_back(rep.trailing_content + "; ignored (the header's counts may be wrong)");
+    // An ascii STL has no counts: there, the rest is a second solid.
+    rep.warnings.push_back(rep.trailing_content + "; ignored" +
+                           (ext == ".stl" ? "" : " (the header's counts may be wrong)"));
   }
   check_soup(path, soup, what_face);
 
