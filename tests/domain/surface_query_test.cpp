@@ -354,6 +354,41 @@ TEST(SurfaceQueryFrame, FarFromTheOriginAnswersAsAtTheOrigin) {
   }
 }
 
+// The float frame also rescales: a torus of size 1e-40 (below float's normal range) or 1e36 (its
+// squares overflow float) answers as the unit torus, scaled.
+TEST(SurfaceQueryFrame, TinyAndHugeMeshesAnswerAsTheUnitOne) {
+  const TriMesh unit = make_torus(48, 24, 1.0, 0.35);
+  const SurfaceQuery q1(unit);
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  std::vector<Vec3> points(200), dirs(200);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    points[i] = Vec3(u(rng), u(rng), u(rng) / 3);
+    dirs[i] = Vec3(u(rng), u(rng), u(rng));
+  }
+  for (double scale : {1e-40, 1e36}) {
+    SCOPED_TRACE("scale " + std::to_string(scale));
+    TriMesh m = unit;
+    for (Vec3& p : m.positions) p *= scale;
+    const SurfaceQuery qs(m);
+    int num_hits = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      EXPECT_NEAR(qs.closest_point(points[i] * scale).distance / scale,
+                  q1.closest_point(points[i]).distance, 1e-12);
+      const auto h1 = q1.intersect(points[i], dirs[i]);
+      const auto hs = qs.intersect(points[i] * scale, dirs[i] * scale);
+      ASSERT_EQ(h1.has_value(), hs.has_value()) << "ray " << i;
+      if (!h1) continue;
+      ++num_hits;
+      EXPECT_NEAR((hs->position / scale - h1->position).norm(), 0.0, 1e-9) << "ray " << i;
+    }
+    EXPECT_GT(num_hits, 50);
+  }
+  TriMesh wide = unit;
+  for (Vec3& p : wide.positions) p *= 1e200;
+  EXPECT_THROW(SurfaceQuery{wide}, InvalidInput);  // squared distances would overflow
+}
+
 TEST_F(SurfaceQueryTest, Throughput) {
   TriMesh fine = make_torus(512, 128, 1.0, 0.35);  // 131k faces
   Timer build;
