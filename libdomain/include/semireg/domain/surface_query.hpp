@@ -4,6 +4,8 @@
 //! Built once, read-only afterwards, safe for concurrent queries from many threads.
 //! Embree traverses in single precision; every returned point is recomputed in double precision
 //! from the hit face and its barycentric coordinates, so it lies on the input triangle exactly.
+//! Embree sees the mesh recentred and scaled to [-1, 1]^3, so answers do not depend on where the
+//! mesh lies or how large it is (to 1e-6 of the diagonal up to offsets of 1e9 diagonals).
 #include <limits>
 #include <memory>
 #include <optional>
@@ -25,8 +27,8 @@ class SurfaceQuery {
  public:
   //! Copies what it needs from `mesh`; the mesh need not outlive the query object.
   //! \throw InvalidInput if the mesh has no faces, a face index is out of range or a vertex
-  //! coordinate is not finite. \throw ProcessingError if Embree reports an error (its device
-  //! error callback is translated into the exception).
+  //! coordinate is not finite, or the mesh is wider than 1e150. \throw ProcessingError if
+  //! Embree reports an error (its device error callback is translated into the exception).
   explicit SurfaceQuery(const TriMesh& mesh);
   ~SurfaceQuery();
   SurfaceQuery(SurfaceQuery&&) noexcept;
