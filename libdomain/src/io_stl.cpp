@@ -78,7 +78,7 @@ PolygonSoup parse_stl(const std::string& file, std::string_view text, ReadReport
   std::uint32_t n = 0;
   if (text.size() >= 84) std::memcpy(&n, text.data() + 80, 4);  // little-endian on every host we build for
   const bool binary = text.size() >= 84 && text.size() == 84 + 50 * static_cast<std::uint64_t>(n);
-  std::size_t start = 0;
+  std::size_t start = !binary && has_utf8_bom(text) ? 3 : 0;
   while (start < text.size() && is_space(text[start])) ++start;
   // Binary headers often start with "solid" too: a NUL byte early on says binary.
   const bool has_nul = std::memchr(text.data(), 0, std::min<std::size_t>(text.size(), 4096)) != nullptr;
@@ -104,7 +104,7 @@ PolygonSoup parse_stl(const std::string& file, std::string_view text, ReadReport
       return text.substr(b, pos - b);
     };
     // "solid [name]": the name runs to the end of the line.
-    pos = text.find('\n', start);
+    pos = text.find_first_of("\r\n", start);
     if (pos == std::string_view::npos) pos = text.size();
     bool ended = false;
     std::int64_t facet = 0;
@@ -143,6 +143,14 @@ PolygonSoup parse_stl(const std::string& file, std::string_view text, ReadReport
       ++facet;
     }
     if (!ended) fail(file, "truncated: ascii STL without 'endsolid' after facet " + std::to_string(facet));
+    // "endsolid [name]"; anything after that line (a second solid?) is not read.
+    pos = std::min(text.find_first_of("\r\n", pos), text.size());
+    const std::string_view after = next();
+    if (!after.empty())
+      report.trailing_content =
+          std::to_string(text.size() - static_cast<std::size_t>(after.data() - text.data())) +
+          " bytes after 'endsolid' (first: " + quote(after) +
+          "); semireg reads the first solid only";
     if (facet == 0) fail(file, "ascii STL without facets");
   } else if (text.size() < 84) {
     fail(file, "not an STL file: " + std::to_string(text.size()) +

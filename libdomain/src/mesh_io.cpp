@@ -155,25 +155,37 @@ std::string read_whole_file(const std::string& path) {
 }  // namespace detail
 
 TriMesh read_mesh(const std::string& path, ReadReport* report) {
+  return read_mesh(path, ReadOptions{}, report);
+}
+
+TriMesh read_mesh(const std::string& path, const ReadOptions& options, ReadReport* report) {
   using namespace detail;
   const std::string ext = lower_extension(path);
   if (ext != ".off" && ext != ".obj" && ext != ".ply" && ext != ".stl")
     fail(path, "unsupported extension " + (ext.empty() ? std::string("(none)") : quote(ext)) +
                    " (supported: .obj .off .ply .stl)");
   const std::string text = read_whole_file(path);
-  return read_mesh_text(path, ext, text, report);
+  return read_mesh_text(path, ext, text, report, options);
 }
 
 namespace detail {
 
-TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::string_view text, ReadReport* report) {
+TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::string_view text,
+                       ReadReport* report, const ReadOptions& options) {
   if (text.empty()) fail(path, "empty file");
   if (ext == ".off" || ext == ".obj") {
+    if (text.substr(0, 2) == "\xFF\xFE" || text.substr(0, 2) == "\xFE\xFF")
+      fail(path, "UTF-16 text (byte order mark " +
+                     std::string(text[0] == '\xFF' ? "FF FE" : "FE FF") +
+                     "): save the file as ASCII or UTF-8");
     const void* nul = std::memchr(text.data(), 0, text.size());
     if (nul)
       fail(path, "not a text " + ext.substr(1) + " file: binary data (NUL byte at offset " +
                      std::to_string(static_cast<const char*>(nul) - text.data()) + ")");
   }
+  // A UTF-8 byte order mark before a text header is not content. STL checks for it itself: a
+  // binary STL's 80-byte header may start with any bytes.
+  if (ext != ".stl" && has_utf8_bom(text)) text.remove_prefix(3);
   ReadReport rep;
   PolygonSoup soup;
   const char* what_face = "face";
@@ -183,6 +195,12 @@ TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::str
   else {
     soup = parse_stl(path, text, rep);
     what_face = "facet";
+  }
+  if (!rep.trailing_content.empty()) {
+    if (options.strict) fail(path, rep.trailing_content + " (strict reading)");
+    // An ascii STL has no counts: there, the rest is a second solid.
+    rep.warnings.push_back(rep.trailing_content + "; ignored" +
+                           (ext == ".stl" ? "" : " (the header's counts may be wrong)"));
   }
   check_soup(path, soup, what_face);
 
