@@ -2,20 +2,22 @@
 #include "semireg/domain/decompose.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "semireg/domain/components.hpp"
-#include "semireg/domain/simplify.hpp"
 #include "semireg/domain/decomposition_dumps.hpp"
 #include "semireg/domain/error.hpp"
+#include "semireg/domain/flat_domain.hpp"
 #include "semireg/domain/mesh_io.hpp"
 #include "semireg/domain/progress.hpp"
+#include "semireg/domain/simplify.hpp"
 #include "semireg/domain/topology.hpp"
 
 namespace semireg::domain {
@@ -174,6 +176,20 @@ std::vector<CurveToSimplify> curves_to_simplify(const CurveNetwork& net, const C
   return out;
 }
 
+// p^-1 of a flat domain onto the (component's) input faces.
+InverseParameterization input_inverse(const FlatDomain& domain) {
+  return [inverse = domain.inverse, input_face = domain.cut.input_face](const Vec2& uv) {
+    const auto s = inverse.locate(uv);
+    return InputPoint{input_face.at(static_cast<size_t>(s.face)), s.bary, s.position,
+                      s.on_boundary_map};
+  };
+}
+
+void add_warnings(DecomposeReport& rep, const std::string& stage,
+                  const std::vector<std::string>& ws) {
+  for (const auto& w : ws) rep.warnings.push_back(stage + ": " + w);
+}
+
 // A component too small to decompose is its own base mesh: it is still cut and flattened (so
 // every face has a parametric triangle and p^-1 exists), but not quantized or simplified.
 BaseMesh component_as_is(const TriMesh& input, const DecomposeOptions& options, DecomposeReport& rep,
@@ -189,13 +205,9 @@ BaseMesh component_as_is(const TriMesh& input, const DecomposeOptions& options, 
   base.face_uv.resize(input.num_faces());
   for (int f = 0; f < cut.mesh.num_faces(); ++f)
     for (int k = 0; k < 3; ++k) base.face_uv[cut.input_face[f]][k] = param.uv[cut.mesh.faces[f][k]];
-  if (inverse_out) {
-    InverseMap inverse(cut, param);
-    *inverse_out = [inverse, input_face = cut.input_face](const Vec2& uv) {
-      const auto s = inverse.locate(uv);
-      return InputPoint{input_face.at(static_cast<size_t>(s.face)), s.bary, s.position, s.on_boundary_map};
-    };
-  }
+  if (inverse_out)
+    *inverse_out =
+        input_inverse(FlatDomain(std::move(cut), std::move(param), bbox_diagonal(input)));
   const Topology t = analyze_topology(base.mesh);
   rep.base.num_vertices = t.num_vertices;
   rep.base.num_faces = t.num_faces;
@@ -209,191 +221,177 @@ BaseMesh component_as_is(const TriMesh& input, const DecomposeOptions& options, 
   return base;
 }
 
+// Every observer of one component's run: the dump writer (options.dump_dir) and the caller's.
+class ComponentObservers : public DecomposeObserver {
+ public:
+  ComponentObservers(const DecomposeOptions& options, const TriMesh& input) {
+    if (!options.dump_dir.empty()) {
+      dumps_ = std::make_unique<DumpWriter>(options.dump_dir, input);
+      all_.push_back(dumps_.get());
+    }
+    if (options.observer) all_.push_back(options.observer);
+  }
+  void flattened(const FlatDomain& d) override {
+    for (auto* o : all_) o->flattened(d);
+  }
+  void shape_image(const ShapeImage& i) override {
+    for (auto* o : all_) o->shape_image(i);
+  }
+  void regions(const FlatDomain& d, const RegionMap& r) override {
+    for (auto* o : all_) o->regions(d, r);
+  }
+  void zoom_lens(const ShapeImage& i, const ZoomLensResult& z) override {
+    for (auto* o : all_) o->zoom_lens(i, z);
+  }
+  void curves(const FlatDomain& d, const ShapeImage& i, const RegionMap& r,
+              const CurveNetwork& n) override {
+    for (auto* o : all_) o->curves(d, i, r, n);
+  }
+  void triangulation(const PlanarTriangulation& t) override {
+    for (auto* o : all_) o->triangulation(t);
+  }
+  void base_mesh(const BaseMesh& b) override {
+    for (auto* o : all_) o->base_mesh(b);
+  }
+  //! The dump writer's files and time into the report.
+  void report(DecomposeReport& rep) const {
+    if (!dumps_) return;
+    rep.dumped_files = dumps_->files();
+    rep.dump_seconds = dumps_->seconds();
+  }
+
+ private:
+  std::unique_ptr<DumpWriter> dumps_;
+  std::vector<DecomposeObserver*> all_;
+};
+
+// The worst-stretched face with a vertex off the cut: that input vertex (-1 if none).
+int worst_stretched_vertex(const CutMesh& cut, const Parameterization& param) {
+  const std::vector<double> s = face_stretch(cut.mesh, param.uv);
+  std::vector<char> on_boundary(cut.mesh.num_vertices(), 0);
+  for (int b : cut.boundary) on_boundary[b] = 1;
+  int from = -1;
+  double worst = -1.0;
+  for (int f = 0; f < cut.mesh.num_faces(); ++f) {
+    if (!(s[f] > worst)) continue;
+    for (int v : cut.mesh.faces[f])
+      if (!on_boundary[v]) {
+        from = cut.input_vertex[v];
+        worst = s[f];
+        break;
+      }
+  }
+  return from;
+}
+
+// Cut augmentation: a slit from the worst-stretched vertex to the cut, while L2 improves.
+void augment_cut_while_better(const TriMesh& input, const DecomposeOptions& options,
+                              DecomposeReport& rep, CutMesh& cut, Parameterization& param) {
+  Timer t_aug;
+  for (int it = 0; it < options.augment_cut_iterations; ++it) {
+    const int from = worst_stretched_vertex(cut, param);
+    if (from < 0) break;
+    CutMesh next;
+    Parameterization next_param;
+    ParameterizeReport next_rep;
+    try {
+      next = augment_cut(input, cut, from);
+      next_param = parameterize(next, options.param, &next_rep);
+    } catch (const Error& e) {
+      rep.warnings.push_back(std::string("cut augmentation stopped: ") + e.what());
+      break;
+    }
+    if (!(next_rep.stretch_l2 < rep.param.stretch_l2)) break;
+    cut = std::move(next);
+    param = std::move(next_param);
+    rep.param = next_rep;
+    ++rep.num_cut_augmentations;
+    progress("decompose", "cut augmentation " + std::to_string(rep.num_cut_augmentations) +
+                              ": L2 stretch " + std::to_string(rep.param.stretch_l2));
+  }
+  rep.cut.num_seams = static_cast<int>(cut.seams.size());
+  rep.cut.num_cut_vertices = cut.mesh.num_vertices();
+  rep.cut.num_boundary_vertices = static_cast<int>(cut.boundary.size());
+  rep.augmentation_seconds = t_aug.seconds();
+}
+
+// Stages 1-2 (+ the cut augmentation): the flat domain.
+FlatDomain flatten_component(const TriMesh& input, const DecomposeOptions& options,
+                             DecomposeReport& rep) {
+  progress("decompose", "cut");
+  CutMesh cut = cut_to_disk(input, options.cut, &rep.cut);
+  add_warnings(rep, "cut", rep.cut.warnings);
+
+  progress("decompose", "parameterize");
+  Parameterization param = parameterize(cut, options.param, &rep.param);
+  add_warnings(rep, "parameterize", rep.param.warnings);
+  rep.stretch_before_augmentation = rep.param.stretch_l2;
+  if (options.augment_cut_iterations > 0) augment_cut_while_better(input, options, rep, cut, param);
+  return FlatDomain(std::move(cut), std::move(param), bbox_diagonal(input));
+}
+
+// Stages 6-7 on one curve network.
+PlanarTriangulation simplify_and_triangulate(const FlatDomain& domain, const CurveNetwork& net,
+                                             const RegionMap& reg, const DecomposeOptions& options,
+                                             DecomposeReport& rep) {
+  progress("decompose", "simplify curves");
+  SimplifiedNetwork simplified =
+      simplify_curves(curves_to_simplify(net, domain.cut, domain.inverse), domain.cut,
+                      domain.diagonal, options.simplify, &rep.simplify);
+  progress("simplify_curves", rep.simplify.brief());
+  progress("decompose", "triangulate");
+  PlanarTriangulation t = triangulate(simplified, domain.cut, domain.param.uv, reg.face_region,
+                                      reg.num_regions, options.triangulate, &rep.triangulate);
+  progress("triangulate", rep.triangulate.brief());
+  return t;
+}
+
+// Stages 6-7 on the merged curves when the lens applied, else (or when those fail) the plain ones.
+PlanarTriangulation triangulate_curves(const FlatDomain& domain, const DecomposeOptions& options,
+                                       DecomposeReport& rep, FlatDecomposition& flat) {
+  if (!flat.zoom.applied)
+    return simplify_and_triangulate(domain, flat.network, flat.regions, options, rep);
+  try {
+    PlanarTriangulation t =
+        simplify_and_triangulate(domain, flat.zoom.network, flat.zoom.regions, options, rep);
+    rep.zoom_applied = true;
+    return t;
+  } catch (const InvalidOptions&) {
+    throw;
+  } catch (const Error& e) {
+    // The merged curves could not be simplified or triangulated (e.g. a lens curve crossing
+    // the loop after mapping; simplify_curves reports a malformed curve as InvalidInput): the
+    // base is still built, without the lens, and says so.
+    rep.warnings.push_back(std::string("zoom_lens: not applied, the merged curves failed: ") +
+                           e.what());
+  }
+  drop_zoom_lens(domain, options, rep, flat);
+  return simplify_and_triangulate(domain, flat.network, flat.regions, options, rep);
+}
+
 // The §3 pipeline on one connected component.
 BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& options,
                              DecomposeReport& rep, InverseParameterization* inverse_out) {
   Timer total;
+  ComponentObservers observers(options, input);
+  const FlatDomain domain = flatten_component(input, options, rep);
+  observers.flattened(domain);
+  if (inverse_out) *inverse_out = input_inverse(domain);
 
-  namespace fs = std::filesystem;
-  const bool dump = !options.dump_dir.empty();
-  if (dump) {
-    std::error_code ec;
-    fs::create_directories(options.dump_dir, ec);
-    if (ec) throw IoError("decompose: cannot create dump folder " + options.dump_dir + ": " + ec.message());
-  }
-  auto dump_file = [&](const std::string& name, const auto& write) {
-    if (!dump) return;
-    Timer t;
-    std::string path = (fs::path(options.dump_dir) / name).string();
-    write(path);
-    rep.dumped_files.push_back(path);
-    rep.dump_seconds += t.seconds();
-  };
-  auto warn = [&](const std::string& stage, const std::vector<std::string>& ws) {
-    for (const auto& w : ws) rep.warnings.push_back(stage + ": " + w);
-  };
-
-  progress("decompose", "cut");
-  CutMesh cut = cut_to_disk(input, options.cut, &rep.cut);
-  warn("cut", rep.cut.warnings);
-
-  progress("decompose", "parameterize");
-  Parameterization param = parameterize(cut, options.param, &rep.param);
-  warn("parameterize", rep.param.warnings);
-  rep.stretch_before_augmentation = rep.param.stretch_l2;
-  if (options.augment_cut_iterations > 0) {
-    // Cut augmentation: a slit from the worst-stretched vertex to the cut, while L2 improves.
-    Timer t_aug;
-    for (int it = 0; it < options.augment_cut_iterations; ++it) {
-      // The worst-stretched face with a vertex off the cut; the path starts at that vertex.
-      const std::vector<double> s = face_stretch(cut.mesh, param.uv);
-      std::vector<char> on_boundary(cut.mesh.num_vertices(), 0);
-      for (int b : cut.boundary) on_boundary[b] = 1;
-      int from = -1;
-      double worst = -1.0;
-      for (int f = 0; f < cut.mesh.num_faces(); ++f) {
-        if (!(s[f] > worst)) continue;
-        for (int v : cut.mesh.faces[f])
-          if (!on_boundary[v]) {
-            from = cut.input_vertex[v];
-            worst = s[f];
-            break;
-          }
-      }
-      if (from < 0) break;
-      CutMesh next;
-      Parameterization next_param;
-      ParameterizeReport next_rep;
-      try {
-        next = augment_cut(input, cut, from);
-        next_param = parameterize(next, options.param, &next_rep);
-      } catch (const Error& e) {
-        rep.warnings.push_back(std::string("cut augmentation stopped: ") + e.what());
-        break;
-      }
-      if (!(next_rep.stretch_l2 < rep.param.stretch_l2)) break;
-      cut = std::move(next);
-      param = std::move(next_param);
-      rep.param = next_rep;
-      ++rep.num_cut_augmentations;
-      progress("decompose", "cut augmentation " + std::to_string(rep.num_cut_augmentations) +
-                                ": L2 stretch " + std::to_string(rep.param.stretch_l2));
-    }
-    rep.cut.num_seams = static_cast<int>(cut.seams.size());
-    rep.cut.num_cut_vertices = cut.mesh.num_vertices();
-    rep.cut.num_boundary_vertices = static_cast<int>(cut.boundary.size());
-    rep.augmentation_seconds = t_aug.seconds();
-  }
-  dump_file("param.png", [&](const std::string& p) { write_param_panel(p, cut, param); });
-
-  progress("decompose", "shape image");
-  ShapeImage image = render_shape_image(cut, param, options.image, &rep.image);
-  warn("shape_image", rep.image.warnings);
-  dump_file("shape.png", [&](const std::string& p) { write_shape_panel(p, image); });
-
-  progress("decompose", "quantize");
-  RegionMap regions = quantize(image, cut, param.uv, options.quantize, &rep.quantize);
-  warn("quantize", rep.quantize.warnings);
-  dump_file("quantized.png", [&](const std::string& p) { write_quantized_png(p, regions); });
-  dump_file("regions.png", [&](const std::string& p) { write_regions_png(p, regions); });
-  dump_file("partition.ply", [&](const std::string& p) { write_partition_ply(p, input, cut, regions); });
-
-  InverseMap inverse(cut, param);
-  if (inverse_out) {
-    *inverse_out = [inverse, input_face = cut.input_face](const Vec2& uv) {
-      const auto s = inverse.locate(uv);
-      return InputPoint{input_face.at(static_cast<size_t>(s.face)), s.bary, s.position, s.on_boundary_map};
-    };
-  }
-
-  // §5 zoom lens: the severely compressed parts decomposed on their own, curves merged.
-  ZoomLensResult zoom;
-  if (options.zoom.compression > 0.0) {
-    progress("decompose", "zoom lens");
-    try {
-      zoom = apply_zoom_lens(cut, param, image, regions, options.zoom, options.param, options.image,
-                             options.quantize, options.curves, &rep.zoom);
-    } catch (const InvalidOptions&) {
-      throw;
-    } catch (const Error& e) {
-      // A lens stage after the lens's own decomposition failed (the merge): no lens, said so.
-      zoom = {};
-      rep.warnings.push_back(std::string("zoom_lens: not applied: ") + e.what());
-    }
-    warn("zoom_lens", rep.zoom.warnings);
-    progress("zoom_lens", rep.zoom.brief());
-    if (!zoom.log_compression.empty()) {
-      dump_file("stretch.png", [&](const std::string& p) { write_stretch_png(p, image, zoom); });
-      dump_file("zoom_mask.png", [&](const std::string& p) { write_zoom_mask_png(p, image, zoom); });
-    }
-    for (size_t k = 0; k < zoom.lenses.size(); ++k) {
-      const auto& lens = zoom.lenses[k];
-      const std::string stem = "lens_" + std::to_string(k);
-      dump_file(stem + "_shape.png", [&](const std::string& p) { write_shape_panel(p, lens.image); });
-      dump_file(stem + "_regions.png", [&](const std::string& p) { write_regions_png(p, lens.regions); });
-      dump_file(stem + "_curves.png", [&](const std::string& p) {
-        write_curves_png(p, lens.regions, lens.image, lens.network);
-      });
-      dump_file(stem + ".obj", [&](const std::string& p) { write_mesh(lens.mesh, p); });
-    }
-  }
-  // The plain curves: without a lens, or for the fallback below (built only when needed: at
-  // 1.2M faces an extraction takes ~0.9 s).
-  CurveNetwork network;
-  auto extract_plain = [&] {
-    progress("decompose", "edge curves");
-    network = extract_edge_curves(regions, image, cut, param.uv, options.curves, &rep.curves);
-  };
-  if (zoom.applied) rep.curves = zoom.curves_report;
-  else extract_plain();
-
-  const double diag = bbox_diagonal(input);
-  auto simplify_and_triangulate = [&](const CurveNetwork& net, const RegionMap& reg) {
-    progress("decompose", "simplify curves");
-    SimplifiedNetwork simplified = simplify_curves(curves_to_simplify(net, cut, inverse), cut, diag,
-                                                   options.simplify, &rep.simplify);
-    progress("simplify_curves", rep.simplify.brief());
-    progress("decompose", "triangulate");
-    PlanarTriangulation t = triangulate(simplified, cut, param.uv, reg.face_region,
-                                        reg.num_regions, options.triangulate, &rep.triangulate);
-    progress("triangulate", rep.triangulate.brief());
-    return t;
-  };
-  PlanarTriangulation tri;
-  if (zoom.applied) {
-    try {
-      tri = simplify_and_triangulate(zoom.network, zoom.regions);
-      rep.zoom_applied = true;
-    } catch (const InvalidOptions&) {
-      throw;
-    } catch (const Error& e) {
-      // The merged curves could not be simplified or triangulated (e.g. a lens curve crossing
-      // the loop after mapping; simplify_curves reports a malformed curve as InvalidInput): the
-      // base is still built, without the lens, and says so.
-      rep.warnings.push_back(std::string("zoom_lens: not applied, the merged curves failed: ") + e.what());
-      extract_plain();
-      tri = simplify_and_triangulate(network, regions);
-    }
-  } else {
-    tri = simplify_and_triangulate(network, regions);
-  }
-  // The curves the base was built from (the merged ones only if the lens was applied).
-  const RegionMap& used_regions = rep.zoom_applied ? zoom.regions : regions;
-  const CurveNetwork& used_network = rep.zoom_applied ? zoom.network : network;
-  dump_file("curves.png", [&](const std::string& p) { write_curves_png(p, used_regions, image, used_network); });
-  dump_file("wireframe.obj", [&](const std::string& p) {
-    write_wireframe_obj(p, used_network, cut, [&](const Vec2& uv) { return inverse.locate(uv).position; });
-  });
-  warn("edge_curves", rep.curves.warnings);
-  warn("simplify_curves", rep.simplify.warnings);
-  warn("triangulate", rep.triangulate.warnings);
-  dump_file("triangulation.png", [&](const std::string& p) { write_triangulation_png(p, tri); });
+  FlatDecomposition flat = decompose_flat(domain, options, rep, &observers);
+  const PlanarTriangulation tri = triangulate_curves(domain, options, rep, flat);
+  observers.curves(domain, flat.image, flat.curve_regions(), flat.curves());
+  add_warnings(rep, "edge_curves", rep.curves.warnings);
+  add_warnings(rep, "simplify_curves", rep.simplify.warnings);
+  add_warnings(rep, "triangulate", rep.triangulate.warnings);
+  observers.triangulation(tri);
 
   progress("decompose", "base mesh");
-  BaseMesh base = build_base_mesh(tri, cut, input, options.base, &rep.base);
-  warn("base_mesh", rep.base.warnings);
-  dump_file("base.obj", [&](const std::string& p) { write_mesh(base.mesh, p); });
+  BaseMesh base = build_base_mesh(tri, domain.cut, input, options.base, &rep.base);
+  add_warnings(rep, "base_mesh", rep.base.warnings);
+  observers.base_mesh(base);
 
+  observers.report(rep);
   rep.seconds = total.seconds();
   return base;
 }

@@ -2,16 +2,15 @@
 // and the param.png / shape.png dump panels.
 #include "semireg/domain/shape_image.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "semireg/domain/error.hpp"
-#include "semireg/domain/image_io.hpp"
 #include "semireg/domain/progress.hpp"
 
 namespace semireg::domain {
@@ -491,50 +490,6 @@ ShapeImage render_shape_image(const CutMesh& cut, const Parameterization& param,
   progress("shape image", rep.brief());
   if (report) *report = rep;
   return img;
-}
-
-// --- dump panels
-
-void write_param_panel(const std::string& path, const CutMesh& cut, const Parameterization& param,
-                       int image_size) {
-  if (image_size < 8 || image_size > 16384)
-    throw InvalidOptions("param panel: image_size = " + std::to_string(image_size) +
-                         ": must be in [8, 16384]");
-  if (param.uv.size() != cut.mesh.positions.size())
-    throw InvalidInput("param panel: uv size does not match the cut mesh");
-  Vec2 hi = Vec2::Zero();
-  for (const Vec2& p : param.uv) hi = hi.cwiseMax(p);
-  const double longest = std::max({hi.x(), hi.y(), 1e-12});
-  const double s = (image_size - 1) / longest;
-  RgbImage img(static_cast<int>(std::ceil(hi.x() * s)) + 1, static_cast<int>(std::ceil(hi.y() * s)) + 1);
-  auto px = [&](int v) { return Vec2(param.uv[v] * s + Vec2(0.5, 0.5)); };
-  const Rgb wire{0.45f, 0.5f, 0.6f}, real{1.f, 1.f, 1.f};
-  const Rgb seam_side[2] = {{1.f, 0.55f, 0.f}, {1.f, 0.2f, 0.65f}};
-  for (const Face& t : cut.mesh.faces)
-    for (int k = 0; k < 3; ++k) img.draw_line(px(t[k]), px(t[(k + 1) % 3]), wire);
-  for (int i = 0; i < cut.num_boundary_edges(); ++i) {
-    const auto e = cut.boundary_edge(i);
-    Rgb c = real;
-    if (cut.boundary_seam[i] >= 0) {
-      const int side = cut.boundary_seam_side.empty() ? 0 : std::max(0, cut.boundary_seam_side[i]);
-      c = seam_side[side];
-    }
-    for (const Vec2& d : {Vec2(0, 0), Vec2(1, 0), Vec2(0, 1)})  // 2 px wide: visible over the wireframe
-      img.draw_line(px(e[0]) + d, px(e[1]) + d, c);
-  }
-  img.write(path);
-}
-
-void write_shape_panel(const std::string& path, const ShapeImage& image) {
-  RgbImage img(image.width, image.height);
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      const int idx = image.index(x, y);
-      if (image.face[idx] < 0) continue;
-      const auto& v = image.values[idx];
-      img.set_pixel(x, y, {0.5f * (v[0] + 1.f), 0.5f * (v[1] + 1.f), 0.5f * (v[2] + 1.f)});
-    }
-  img.write(path);
 }
 
 }  // namespace semireg::domain

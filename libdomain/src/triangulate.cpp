@@ -17,7 +17,6 @@
 #include <unordered_map>
 
 #include "semireg/domain/error.hpp"
-#include "semireg/domain/image_io.hpp"
 #include "semireg/domain/progress.hpp"
 
 namespace semireg::domain {
@@ -783,59 +782,6 @@ PlanarTriangulation triangulate(const SimplifiedNetwork& network, const CutMesh&
   rep.seconds = timer.seconds();
   if (report) *report = std::move(rep);
   return t;
-}
-
-namespace {
-// A distinct colour per region (golden-ratio hue walk), grey for -1.
-Color tint(int region) {
-  if (region < 0) return {0.5f, 0.5f, 0.5f};
-  double h = std::fmod(0.13 + region * 0.618033988749895, 1.0) * 6.0;
-  int i = static_cast<int>(h);
-  float f = static_cast<float>(h - i), v = 0.95f, s = 0.65f;
-  float p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-  switch (i % 6) {
-    case 0: return {v, t, p};
-    case 1: return {q, v, p};
-    case 2: return {p, v, t};
-    case 3: return {p, q, v};
-    case 4: return {t, p, v};
-    default: return {v, p, q};
-  }
-}
-}  // namespace
-
-void write_triangulation_png(const std::string& path, const PlanarTriangulation& tri, int image_size) {
-  if (tri.vertices.empty()) throw InvalidInput("triangulation.png: empty triangulation");
-  Vec2 lo = tri.vertices[0].uv, hi = lo;
-  for (const auto& v : tri.vertices) lo = lo.cwiseMin(v.uv), hi = hi.cwiseMax(v.uv);
-  Vec2 ext = (hi - lo).cwiseMax(Vec2(1e-12, 1e-12));
-  const int margin = 8;
-  double scale = (image_size - 2 * margin) / std::max(ext.x(), ext.y());
-  int w = static_cast<int>(std::ceil(ext.x() * scale)) + 2 * margin;
-  int h = static_cast<int>(std::ceil(ext.y() * scale)) + 2 * margin;
-  RgbImage img(w, h, {0.f, 0.f, 0.f});
-  auto px = [&](const Vec2& p) -> Vec2 { return Vec2(margin, margin) + (p - lo) * scale; };
-  for (size_t f = 0; f < tri.triangles.size(); ++f) {
-    Color c = tint(tri.triangle_region.empty() ? -1 : tri.triangle_region[f]);
-    Rgb dim{c[0] * 0.45f, c[1] * 0.45f, c[2] * 0.45f};
-    const Face& t = tri.triangles[f];
-    img.fill_triangle(px(tri.vertices[t[0]].uv), px(tri.vertices[t[1]].uv), px(tri.vertices[t[2]].uv), dim);
-  }
-  std::set<std::pair<int, int>> constrained;
-  for (auto [a, b] : tri.constraints) constrained.insert({std::min(a, b), std::max(a, b)});
-  std::set<std::pair<int, int>> drawn;
-  for (const Face& t : tri.triangles)
-    for (int i = 0; i < 3; ++i) {
-      int a = t[i], b = t[(i + 1) % 3];
-      std::pair<int, int> e{std::min(a, b), std::max(a, b)};
-      if (!drawn.insert(e).second || constrained.count(e)) continue;
-      img.draw_line(px(tri.vertices[a].uv), px(tri.vertices[b].uv), {0.75f, 0.75f, 0.75f}, 4.0);
-    }
-  for (auto [a, b] : tri.constraints)
-    img.draw_line(px(tri.vertices[a].uv), px(tri.vertices[b].uv), {1.f, 1.f, 1.f});
-  for (size_t v = 0; v < tri.vertices.size(); ++v)
-    if (!tri.steiner.empty() && tri.steiner[v]) img.draw_dot(px(tri.vertices[v].uv), 2, {1.f, 0.2f, 0.2f});
-  img.write(path);
 }
 
 }  // namespace semireg::domain

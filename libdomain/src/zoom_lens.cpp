@@ -6,14 +6,16 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <sstream>
 #include <unordered_map>
 
 #include "masked_blur.hpp"
 #include "mesh_graph.hpp"
+#include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
-#include "semireg/domain/image_io.hpp"
+#include "semireg/domain/flat_domain.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/topology.hpp"
 
@@ -204,356 +206,459 @@ std::string ZoomLensReport::brief() const {
   return s.str();
 }
 
-ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param,
-                               const ShapeImage& image, const RegionMap& regions,
-                               const ZoomLensOptions& options,
-                               const ParameterizeOptions& param_options,
-                               const ShapeImageOptions& image_options,
-                               const QuantizeOptions& quantize_options,
-                               const EdgeCurvesOptions& curve_options, ZoomLensReport* report) {
-  options.validate();
-  Timer timer;
-  ZoomLensReport rep;
-  ZoomLensResult out;
-  const TriMesh& m = cut.mesh;
-  const std::vector<Vec2>& uv = param.uv;
-  const int nf = m.num_faces(), nv = m.num_vertices();
-  if (static_cast<int>(uv.size()) != nv || static_cast<int>(regions.face_region.size()) != nf ||
-      regions.width != image.width || regions.height != image.height)
-    throw InvalidInput("zoom lens: sizes of the cut mesh, uv, image and regions disagree");
-  auto finish = [&]() {
-    rep.seconds = timer.seconds();
-    if (report) *report = rep;
-    return std::move(out);
-  };
-  if (options.compression <= 0.0) return finish();
+namespace {
 
-  // Stretch map: per face, the normalised area ratio uv / 3D, relative to its weighted median.
-  std::vector<double> a3(nf), auv(nf), ratio(nf, 0.0);
-  double total3 = 0.0, total_uv = 0.0;
-  for (int f = 0; f < nf; ++f) {
-    a3[f] = face_area(m, f);
-    auv[f] = std::abs(uv_area(uv[m.faces[f][0]], uv[m.faces[f][1]], uv[m.faces[f][2]]));
-    total3 += a3[f];
-    total_uv += auv[f];
+// The stage's steps, one method each: stretch map -> mask -> lens faces -> candidates -> each
+// lens decomposed (decompose_flat) -> global curves without the lens pixels -> merge along the
+// exact loops. Every step leaves its result in the members the next one reads.
+class LensBuilder {
+ public:
+  LensBuilder(const FlatDomain& domain, const ShapeImage& image, const RegionMap& regions,
+              const DecomposeOptions& options)
+      : domain_(domain),
+        m_(domain.cut.mesh),
+        uv_(domain.param.uv),
+        image_(image),
+        regions_(regions),
+        parent_(options),
+        options_(options.zoom),
+        nf_(m_.num_faces()),
+        nv_(m_.num_vertices()) {}
+
+  ZoomLensResult run(ZoomLensReport& rep);
+
+ private:
+  // One accepted lens's flat domain and its exact boundary loop.
+  struct Built {
+    std::vector<int> loop;       // M1 vertices, lens on the left
+    std::vector<int> m1_vertex;  // lens vertex -> M1 vertex
+    FlatDomain domain;
+  };
+
+  bool stretch_map();
+  void smooth_and_mask();
+  void select_faces();
+  void find_candidates();
+  void decompose_lenses();
+  bool decompose_lens(const std::vector<int>& fs, double area_fraction);
+  void global_curves();
+  void mark_lens_pixels();
+  void assign_lens_regions();
+  void loop_polygons();
+  int loop_node(int k, int pos);
+  void attach_global_curves();
+  void add_lens_curves(int k);
+  void add_loop_pieces(int k);
+  int lens_id(int region) const { return lens_id_of_label(region, R_, nl_); }
+  double area_of(const std::vector<int>& fs) const {
+    double a = 0.0;
+    for (int f : fs) a += a3_[f];
+    return a;
   }
-  if (!(total3 > 0.0) || !(total_uv > 0.0)) return finish();
-  for (int f = 0; f < nf; ++f) {
-    ratio[f] = a3[f] > 0.0 ? (auv[f] / total_uv) / (a3[f] / total3) : 1.0;
+  int pixel_of(const Vec2& q) const {
+    const Vec2 p = image_.uv_to_pixel(q);
+    const int x = std::clamp(static_cast<int>(std::floor(p.x())), 0, image_.width - 1);
+    const int y = std::clamp(static_cast<int>(std::floor(p.y())), 0, image_.height - 1);
+    return image_.index(x, y);
   }
-  {
-    std::vector<int> order(nf);
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return ratio[a] < ratio[b]; });
-    double acc = 0.0;
-    rep.median_ratio = ratio[order.back()];
-    for (int f : order) {
-      acc += a3[f];
-      if (acc >= 0.5 * total3) {
-        rep.median_ratio = ratio[f];
-        break;
-      }
+
+  const FlatDomain& domain_;
+  const TriMesh& m_;
+  const std::vector<Vec2>& uv_;
+  const ShapeImage& image_;
+  const RegionMap& regions_;
+  const DecomposeOptions& parent_;
+  const ZoomLensOptions& options_;
+  const int nf_, nv_;
+  ZoomLensReport* rep_ = nullptr;
+  ZoomLensResult out_;
+  // stretch map
+  std::vector<double> a3_, auv_, ratio_;
+  double total3_ = 0.0, total_uv_ = 0.0;
+  std::vector<char> valid_;
+  // lens faces and their candidates
+  std::vector<char> in_;
+  std::unique_ptr<FaceGraph> graph_;
+  std::vector<std::vector<int>> components_;
+  std::vector<Built> built_;
+  // merge
+  int R_ = 0, nl_ = 0;
+  CurveNetwork net_;  // global curves with the lens pixels as regions of their own
+  std::vector<int> lens_region_base_;
+  std::vector<LoopPolygon> polygons_;
+  std::vector<std::unordered_map<int, int>> loop_index_;  // M1 vertex -> position on loop
+  CurveNetwork merged_;
+  std::vector<std::map<int, int>> loop_nodes_;  // loop position -> node
+};
+
+ZoomLensResult LensBuilder::run(ZoomLensReport& rep) {
+  rep_ = &rep;
+  if (options_.compression <= 0.0) return std::move(out_);
+  if (!stretch_map()) return std::move(out_);
+  smooth_and_mask();
+  if (rep.num_masked_pixels == 0) return std::move(out_);
+  select_faces();
+  find_candidates();
+  decompose_lenses();
+  if (out_.lenses.empty()) {
+    rep.warnings.push_back("no lens qualified (compression " + fmt(options_.compression) +
+                           ", min area " + fmt(options_.min_area_fraction) + ")");
+    return std::move(out_);
+  }
+  global_curves();
+  assign_lens_regions();
+  loop_polygons();
+  merged_.nodes = net_.nodes;
+  attach_global_curves();
+  for (int k = 0; k < nl_; ++k) add_lens_curves(k);
+  for (int k = 0; k < nl_; ++k) add_loop_pieces(k);
+  out_.network = std::move(merged_);
+  out_.applied = true;
+  return std::move(out_);
+}
+
+// Per face, the normalised area ratio uv / 3D and its 3D-area-weighted median; false when the
+// map has no area.
+bool LensBuilder::stretch_map() {
+  a3_.assign(nf_, 0.0);
+  auv_.assign(nf_, 0.0);
+  ratio_.assign(nf_, 0.0);
+  for (int f = 0; f < nf_; ++f) {
+    a3_[f] = face_area(m_, f);
+    auv_[f] = std::abs(uv_area(uv_[m_.faces[f][0]], uv_[m_.faces[f][1]], uv_[m_.faces[f][2]]));
+    total3_ += a3_[f];
+    total_uv_ += auv_[f];
+  }
+  if (!(total3_ > 0.0) || !(total_uv_ > 0.0)) return false;
+  for (int f = 0; f < nf_; ++f)
+    ratio_[f] = a3_[f] > 0.0 ? (auv_[f] / total_uv_) / (a3_[f] / total3_) : 1.0;
+  std::vector<int> order(nf_);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return ratio_[a] < ratio_[b]; });
+  double acc = 0.0;
+  rep_->median_ratio = ratio_[order.back()];
+  for (int f : order) {
+    acc += a3_[f];
+    if (acc >= 0.5 * total3_) {
+      rep_->median_ratio = ratio_[f];
+      break;
     }
   }
-  if (!(rep.median_ratio > 0.0)) return finish();
-  std::vector<float> logc(image.num_pixels(), 0.f);
-  std::vector<char> valid(image.num_pixels(), 0);
-  for (int i = 0; i < image.num_pixels(); ++i) {
-    const int f = image.face[i];
+  return rep_->median_ratio > 0.0;
+}
+
+// The log compression per pixel, smoothed over the valid pixels, thresholded into the mask.
+void LensBuilder::smooth_and_mask() {
+  std::vector<float> logc(image_.num_pixels(), 0.f);
+  valid_.assign(image_.num_pixels(), 0);
+  for (int i = 0; i < image_.num_pixels(); ++i) {
+    const int f = image_.face[i];
     if (f < 0) continue;
-    valid[i] = 1;
+    valid_[i] = 1;
     // Degenerate uv faces count as very compressed (they are, in the limit).
-    const double c = rep.median_ratio / std::max(ratio[f], 1e-12);
+    const double c = rep_->median_ratio / std::max(ratio_[f], 1e-12);
     logc[i] = static_cast<float>(std::log2(c));
   }
-  for (int f = 0; f < nf; ++f)
-    rep.max_compression = std::max(rep.max_compression, rep.median_ratio / std::max(ratio[f], 1e-12));
-  out.log_compression = logc;
-  if (options.blur_sigma_px > 0.0) {
+  for (int f = 0; f < nf_; ++f)
+    rep_->max_compression =
+        std::max(rep_->max_compression, rep_->median_ratio / std::max(ratio_[f], 1e-12));
+  out_.log_compression = logc;
+  if (options_.blur_sigma_px > 0.0) {
     std::vector<std::array<double, 1>> v(logc.size());
     for (size_t i = 0; i < logc.size(); ++i) v[i] = {logc[i]};
-    const double sigma = options.blur_sigma_px;
+    const double sigma = options_.blur_sigma_px;
     const int radius = std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));  // 3 sigma: a wide mask
-    const auto blurred = detail::blur_valid(v, valid, image.width, image.height, sigma, radius);
+    const auto blurred = detail::blur_valid(v, valid_, image_.width, image_.height, sigma, radius);
     for (size_t i = 0; i < logc.size(); ++i)
-      if (valid[i]) out.log_compression[i] = static_cast<float>(blurred[i][0]);
+      if (valid_[i]) out_.log_compression[i] = static_cast<float>(blurred[i][0]);
   }
-  const float threshold = static_cast<float>(std::log2(options.compression));
-  out.mask.assign(image.num_pixels(), 0);
-  for (int i = 0; i < image.num_pixels(); ++i)
-    if (valid[i] && out.log_compression[i] >= threshold) {
-      out.mask[i] = 1;
-      ++rep.num_masked_pixels;
+  const float threshold = static_cast<float>(std::log2(options_.compression));
+  out_.mask.assign(image_.num_pixels(), 0);
+  for (int i = 0; i < image_.num_pixels(); ++i)
+    if (valid_[i] && out_.log_compression[i] >= threshold) {
+      out_.mask[i] = 1;
+      ++rep_->num_masked_pixels;
     }
-  if (rep.num_masked_pixels == 0) return finish();
+}
 
-  // Mask -> M1 faces: the pixel under the face's uv centroid. Vertices within the margin of the
-  // domain boundary (pixel distance to the background, 8-neighbour BFS) may not be in a lens.
-  auto pixel_of = [&](const Vec2& q) {
-    const Vec2 p = image.uv_to_pixel(q);
-    const int x = std::clamp(static_cast<int>(std::floor(p.x())), 0, image.width - 1);
-    const int y = std::clamp(static_cast<int>(std::floor(p.y())), 0, image.height - 1);
-    return image.index(x, y);
-  };
-  std::vector<int> dist(image.num_pixels(), -1);
-  {
-    std::vector<int> queue;
-    for (int y = 0; y < image.height; ++y)
-      for (int x = 0; x < image.width; ++x) {
-        const int i = image.index(x, y);
-        if (!valid[i] || x == 0 || y == 0 || x + 1 == image.width || y + 1 == image.height) {
-          dist[i] = 0;
-          queue.push_back(i);
-        }
+// Mask -> M1 faces: the pixel under the face's uv centroid. Vertices within the margin of the
+// domain boundary (pixel distance to the background, 8-neighbour BFS) may not be in a lens.
+void LensBuilder::select_faces() {
+  std::vector<int> dist(image_.num_pixels(), -1);
+  std::vector<int> queue;
+  for (int y = 0; y < image_.height; ++y)
+    for (int x = 0; x < image_.width; ++x) {
+      const int i = image_.index(x, y);
+      if (!valid_[i] || x == 0 || y == 0 || x + 1 == image_.width || y + 1 == image_.height) {
+        dist[i] = 0;
+        queue.push_back(i);
       }
-    for (size_t head = 0; head < queue.size(); ++head) {
-      const int i = queue[head], x = i % image.width, y = i / image.width;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int xx = x + dx, yy = y + dy;
-          if (xx < 0 || yy < 0 || xx >= image.width || yy >= image.height) continue;
-          const int j = image.index(xx, yy);
-          if (dist[j] >= 0) continue;
-          dist[j] = dist[i] + 1;
-          queue.push_back(j);
-        }
     }
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const int i = queue[head], x = i % image_.width, y = i / image_.width;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int xx = x + dx, yy = y + dy;
+        if (xx < 0 || yy < 0 || xx >= image_.width || yy >= image_.height) continue;
+        const int j = image_.index(xx, yy);
+        if (dist[j] >= 0) continue;
+        dist[j] = dist[i] + 1;
+        queue.push_back(j);
+      }
   }
-  std::vector<char> near(nv, 0);
-  for (int v = 0; v < nv; ++v) near[v] = dist[pixel_of(uv[v])] < options.margin_px + 1.0;
-  for (int b : cut.boundary) near[b] = 1;
-  std::vector<char> in(nf, 0);
-  for (int f = 0; f < nf; ++f) {
-    bool ok = out.mask[pixel_of((uv[m.faces[f][0]] + uv[m.faces[f][1]] + uv[m.faces[f][2]]) / 3.0)] != 0;
-    for (int v : m.faces[f]) ok &= !near[v];
-    in[f] = ok;
+  std::vector<char> near(nv_, 0);
+  for (int v = 0; v < nv_; ++v) near[v] = dist[pixel_of(uv_[v])] < options_.margin_px + 1.0;
+  for (int b : domain_.cut.boundary) near[b] = 1;
+  in_.assign(nf_, 0);
+  for (int f = 0; f < nf_; ++f) {
+    bool ok = out_.mask[pixel_of((uv_[m_.faces[f][0]] + uv_[m_.faces[f][1]] + uv_[m_.faces[f][2]]) /
+                                 3.0)] != 0;
+    for (int v : m_.faces[f]) ok &= !near[v];
+    in_[f] = ok;
   }
   Timer t_graph;
-  const FaceGraph graph(m);
-  std::vector<std::vector<int>> vertex_faces(nv);
-  for (int f = 0; f < nf; ++f)
-    for (int v : m.faces[f]) vertex_faces[v].push_back(f);
+  graph_ = std::make_unique<FaceGraph>(m_);
+  std::vector<std::vector<int>> vertex_faces(nv_);
+  for (int f = 0; f < nf_; ++f)
+    for (int v : m_.faces[f]) vertex_faces[v].push_back(f);
   const double graph_s = t_graph.seconds();
   Timer t_close;
-  close_face_set(m, graph, near, vertex_faces, in);
-  progress("zoom_lens", "mask: " + std::to_string(rep.num_masked_pixels) + " pixels; face graph " +
-                            fmt(graph_s) + " s, closing " + fmt(t_close.seconds()) + " s");
+  close_face_set(m_, *graph_, near, vertex_faces, in_);
+  progress("zoom_lens", "mask: " + std::to_string(rep_->num_masked_pixels) +
+                            " pixels; face graph " + fmt(graph_s) + " s, closing " +
+                            fmt(t_close.seconds()) + " s");
+}
 
-  // Components of the lens faces, largest 3D area first.
-  std::vector<int> comp(nf, -1);
-  std::vector<std::vector<int>> components;
-  for (int s = 0; s < nf; ++s) {
-    if (!in[s] || comp[s] >= 0) continue;
+// Components of the lens faces, largest 3D area first.
+void LensBuilder::find_candidates() {
+  std::vector<int> comp(nf_, -1);
+  for (int s = 0; s < nf_; ++s) {
+    if (!in_[s] || comp[s] >= 0) continue;
     std::vector<int> stack{s}, members;
-    comp[s] = static_cast<int>(components.size());
+    comp[s] = static_cast<int>(components_.size());
     while (!stack.empty()) {
       const int f = stack.back();
       stack.pop_back();
       members.push_back(f);
       for (int k = 0; k < 3; ++k) {
-        const int o = graph.across[f][k];
-        if (o >= 0 && in[o] && comp[o] < 0) {
+        const int o = graph_->across[f][k];
+        if (o >= 0 && in_[o] && comp[o] < 0) {
           comp[o] = comp[s];
           stack.push_back(o);
         }
       }
     }
     std::sort(members.begin(), members.end());
-    components.push_back(std::move(members));
+    components_.push_back(std::move(members));
   }
-  rep.num_candidates = static_cast<int>(components.size());
-  auto area_of = [&](const std::vector<int>& fs) {
-    double a = 0.0;
-    for (int f : fs) a += a3[f];
-    return a;
-  };
-  std::stable_sort(components.begin(), components.end(),
+  rep_->num_candidates = static_cast<int>(components_.size());
+  std::stable_sort(components_.begin(), components_.end(),
                    [&](const auto& a, const auto& b) { return area_of(a) > area_of(b); });
+}
 
-  out.regions = regions;
-  out.lens_of_face.assign(nf, -1);
+void LensBuilder::decompose_lenses() {
+  out_.regions = regions_;
+  out_.lens_of_face.assign(nf_, -1);
+  for (const auto& fs : components_) {
+    if (static_cast<int>(out_.lenses.size()) >= options_.max_lenses) break;
+    const double af = area_of(fs) / total3_;
+    if (af < options_.min_area_fraction) break;
+    decompose_lens(fs, af);
+  }
+}
 
-  struct Built {
-    std::vector<int> loop;            // M1 vertices, lens on the left
-    CutMesh cut;
-    std::vector<int> m1_vertex;       // lens vertex -> M1 vertex
-    Parameterization param;
-  };
-  std::vector<Built> built;
-  for (const auto& fs : components) {
-    if (static_cast<int>(out.lenses.size()) >= options.max_lenses) break;
-    const double af = area_of(fs) / total3;
-    if (af < options.min_area_fraction) break;
-    const int index = static_cast<int>(out.lenses.size());
-    ZoomLensResult::Lens lens;
-    Built b;
-    std::vector<int> local(nv, -1);
-    for (int f : fs) {
-      Face t;
-      for (int k = 0; k < 3; ++k) {
-        int& l = local[m.faces[f][k]];
-        if (l < 0) {
-          l = static_cast<int>(b.m1_vertex.size());
-          b.m1_vertex.push_back(m.faces[f][k]);
-          lens.mesh.positions.push_back(m.positions[m.faces[f][k]]);
-        }
-        t[k] = l;
+// One candidate: its submesh, which must be a disk, flattened and run through decompose_flat
+// with the parent's options (its own parameterization method, image size and smallest region,
+// no lens of its own). False (and a warning) when it is not used.
+bool LensBuilder::decompose_lens(const std::vector<int>& fs, double af) {
+  const int index = static_cast<int>(out_.lenses.size());
+  ZoomLensResult::Lens lens;
+  std::vector<int> m1_vertex;
+  std::vector<int> local(nv_, -1);
+  for (int f : fs) {
+    Face t;
+    for (int k = 0; k < 3; ++k) {
+      int& l = local[m_.faces[f][k]];
+      if (l < 0) {
+        l = static_cast<int>(m1_vertex.size());
+        m1_vertex.push_back(m_.faces[f][k]);
+        lens.mesh.positions.push_back(m_.positions[m_.faces[f][k]]);
       }
-      lens.mesh.faces.push_back(t);
-      lens.m1_face.push_back(f);
+      t[k] = l;
     }
-    const Topology topo = analyze_topology(lens.mesh);
-    if (topo.num_components != 1 || !topo.is_manifold() || topo.euler_characteristic != 1 ||
-        topo.num_boundary_loops != 1) {
-      rep.warnings.push_back("lens candidate of " + std::to_string(fs.size()) +
-                             " faces is not a disk (chi " + std::to_string(topo.euler_characteristic) +
-                             ", " + std::to_string(topo.num_boundary_loops) + " loops): skipped");
-      continue;
-    }
-    ZoomLensInfo info;
-    info.num_faces = static_cast<int>(fs.size());
-    info.area_fraction = af;
-    double au = 0.0;
-    for (int f : fs) au += auv[f];
-    info.uv_area_fraction = au / total_uv;
-    info.compression = info.uv_area_fraction > 0.0 ? af / info.uv_area_fraction * rep.median_ratio : 0.0;
-    try {
-      b.cut = cut_to_disk(lens.mesh);
-      ParameterizeOptions po = param_options;
-      po.method = options.param_method == ParamMethod::abf &&
-                          static_cast<int>(fs.size()) > options.abf_max_faces
-                      ? options.large_param_method
-                      : options.param_method;
-      ParameterizeReport prep;
-      b.param = parameterize(b.cut, po, &prep);
-      progress("zoom_lens", "lens of " + std::to_string(fs.size()) + " faces: " + prep.brief());
-      info.param_brief = prep.brief();
-      ShapeImageOptions io = image_options;
-      io.image_size = std::min(image_options.image_size, options.image_size);
-      lens.image = render_shape_image(b.cut, b.param, io);
-      // The smallest lens region keeps the 3D area of the smallest global region.
-      QuantizeOptions qo = quantize_options;
-      qo.min_region_area_fraction = std::min(0.45, quantize_options.min_region_area_fraction / af);
-      lens.regions = quantize(lens.image, b.cut, b.param.uv, qo);
-      lens.network = extract_edge_curves(lens.regions, lens.image, b.cut, b.param.uv, curve_options);
-    } catch (const Error& e) {
-      rep.warnings.push_back("lens of " + std::to_string(fs.size()) + " faces dropped: " + e.what());
-      continue;
-    }
-    info.num_regions = lens.regions.num_regions;
-    if (info.num_regions < 2) {
-      // One region: the lens has nothing the global image missed; its loop would only add
-      // constraints. The faces stay with the global regions.
-      rep.warnings.push_back("lens of " + std::to_string(fs.size()) + " faces has one region: not used");
-      continue;
-    }
-    for (int v : b.cut.boundary) b.loop.push_back(b.m1_vertex[v]);
-    info.num_loop_vertices = static_cast<int>(b.loop.size());
-    for (int f : fs) out.lens_of_face[f] = index;
-    rep.lenses.push_back(info);
-    out.lenses.push_back(std::move(lens));
-    built.push_back(std::move(b));
+    lens.mesh.faces.push_back(t);
+    lens.m1_face.push_back(f);
   }
-  if (out.lenses.empty()) {
-    rep.warnings.push_back("no lens qualified (compression " + fmt(options.compression) +
-                           ", min area " + fmt(options.min_area_fraction) + ")");
-    return finish();
+  const Topology topo = analyze_topology(lens.mesh);
+  if (topo.num_components != 1 || !topo.is_manifold() || topo.euler_characteristic != 1 ||
+      topo.num_boundary_loops != 1) {
+    rep_->warnings.push_back("lens candidate of " + std::to_string(fs.size()) +
+                             " faces is not a disk (chi " +
+                             std::to_string(topo.euler_characteristic) + ", " +
+                             std::to_string(topo.num_boundary_loops) + " loops): skipped");
+    return false;
   }
+  ZoomLensInfo info;
+  info.num_faces = static_cast<int>(fs.size());
+  info.area_fraction = af;
+  double au = 0.0;
+  for (int f : fs) au += auv_[f];
+  info.uv_area_fraction = au / total_uv_;
+  info.compression =
+      info.uv_area_fraction > 0.0 ? af / info.uv_area_fraction * rep_->median_ratio : 0.0;
+  DecomposeOptions lo = parent_;
+  lo.zoom.compression = 0.0;  // no lens inside a lens
+  lo.dump_dir.clear();
+  lo.observer = nullptr;
+  lo.param.method = options_.param_method == ParamMethod::abf &&
+                            static_cast<int>(fs.size()) > options_.abf_max_faces
+                        ? options_.large_param_method
+                        : options_.param_method;
+  lo.image.image_size = std::min(parent_.image.image_size, options_.image_size);
+  // The smallest lens region keeps the 3D area of the smallest global region.
+  lo.quantize.min_region_area_fraction =
+      std::min(0.45, parent_.quantize.min_region_area_fraction / af);
+  std::unique_ptr<FlatDomain> flat_domain;
+  try {
+    CutMesh cut = cut_to_disk(lens.mesh, lo.cut);
+    ParameterizeReport prep;
+    Parameterization param = parameterize(cut, lo.param, &prep);
+    progress("zoom_lens", "lens of " + std::to_string(fs.size()) + " faces: " + prep.brief());
+    info.param_brief = prep.brief();
+    flat_domain =
+        std::make_unique<FlatDomain>(std::move(cut), std::move(param), bbox_diagonal(lens.mesh));
+    DecomposeReport lens_rep;
+    FlatDecomposition flat = decompose_flat(*flat_domain, lo, lens_rep, nullptr, "zoom_lens");
+    lens.image = std::move(flat.image);
+    lens.regions = std::move(flat.regions);
+    lens.network = std::move(flat.network);
+  } catch (const Error& e) {
+    rep_->warnings.push_back("lens of " + std::to_string(fs.size()) +
+                             " faces dropped: " + e.what());
+    return false;
+  }
+  info.num_regions = lens.regions.num_regions;
+  if (info.num_regions < 2) {
+    // One region: the lens has nothing the global image missed; its loop would only add
+    // constraints. The faces stay with the global regions.
+    rep_->warnings.push_back("lens of " + std::to_string(fs.size()) +
+                             " faces has one region: not used");
+    return false;
+  }
+  Built b{{}, std::move(m1_vertex), std::move(*flat_domain)};
+  for (int v : b.domain.cut.boundary) b.loop.push_back(b.m1_vertex[v]);
+  info.num_loop_vertices = static_cast<int>(b.loop.size());
+  for (int f : fs) out_.lens_of_face[f] = index;
+  rep_->lenses.push_back(info);
+  out_.lenses.push_back(std::move(lens));
+  built_.push_back(std::move(b));
+  return true;
+}
 
-  // Global curves with the lens pixels as regions of their own (ids R + k).
-  const int nl = static_cast<int>(out.lenses.size());
-  const int R = regions.num_regions;
-  RegionMap& g = out.regions;
-  // Conservative: every pixel that a lens face's uv bounding box touches (a sliver face holds no
-  // pixel centre but the loop runs along it), then grown by one pixel, so the global curves keep
-  // off the loop except where they end on it.
-  for (int f = 0; f < nf; ++f) {
-    if (out.lens_of_face[f] < 0) continue;
-    Vec2 lo = uv[m.faces[f][0]], hi = lo;
-    for (int v : m.faces[f]) {
-      lo = lo.cwiseMin(uv[v]);
-      hi = hi.cwiseMax(uv[v]);
+// Global curves with the lens pixels as regions of their own (ids R + k).
+void LensBuilder::global_curves() {
+  nl_ = static_cast<int>(out_.lenses.size());
+  R_ = regions_.num_regions;
+  mark_lens_pixels();
+  out_.regions.num_regions = R_ + nl_;
+  net_ = extract_edge_curves(out_.regions, image_, domain_.cut, uv_, parent_.curves,
+                             &out_.curves_report);
+}
+
+// Conservative: every pixel that a lens face's uv bounding box touches (a sliver face holds no
+// pixel centre but the loop runs along it), then grown by one pixel, so the global curves keep
+// off the loop except where they end on it.
+void LensBuilder::mark_lens_pixels() {
+  RegionMap& g = out_.regions;
+  for (int f = 0; f < nf_; ++f) {
+    if (out_.lens_of_face[f] < 0) continue;
+    Vec2 lo = uv_[m_.faces[f][0]], hi = lo;
+    for (int v : m_.faces[f]) {
+      lo = lo.cwiseMin(uv_[v]);
+      hi = hi.cwiseMax(uv_[v]);
     }
-    const Vec2 p0 = image.uv_to_pixel(lo), p1 = image.uv_to_pixel(hi);
-    const int x0 = std::max(0, static_cast<int>(std::floor(p0.x()))), y0 = std::max(0, static_cast<int>(std::floor(p0.y())));
-    const int x1 = std::min(image.width - 1, static_cast<int>(std::floor(p1.x())));
-    const int y1 = std::min(image.height - 1, static_cast<int>(std::floor(p1.y())));
+    const Vec2 p0 = image_.uv_to_pixel(lo), p1 = image_.uv_to_pixel(hi);
+    const int x0 = std::max(0, static_cast<int>(std::floor(p0.x())));
+    const int y0 = std::max(0, static_cast<int>(std::floor(p0.y())));
+    const int x1 = std::min(image_.width - 1, static_cast<int>(std::floor(p1.x())));
+    const int y1 = std::min(image_.height - 1, static_cast<int>(std::floor(p1.y())));
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x)
-        if (valid[image.index(x, y)]) g.label[image.index(x, y)] = R + out.lens_of_face[f];
+        if (valid_[image_.index(x, y)]) g.label[image_.index(x, y)] = R_ + out_.lens_of_face[f];
   }
-  for (int grow = 0; grow < 1; ++grow) {
-    std::vector<int> next = g.label;
-    for (int y = 0; y < image.height; ++y)
-      for (int x = 0; x < image.width; ++x) {
-        const int i = image.index(x, y);
-        if (!valid[i] || lens_id_of_label(g.label[i], R, nl) >= 0) continue;
-        for (int d = 0; d < 8; ++d) {
-          const int xx = x + kDx[d], yy = y + kDy[d];
-          if (xx < 0 || yy < 0 || xx >= image.width || yy >= image.height) continue;
-          const int l = g.label[image.index(xx, yy)];
-          if (lens_id_of_label(l, R, nl) >= 0) {
-            next[i] = l;
-            break;
-          }
+  std::vector<int> next = g.label;
+  for (int y = 0; y < image_.height; ++y)
+    for (int x = 0; x < image_.width; ++x) {
+      const int i = image_.index(x, y);
+      if (!valid_[i] || lens_id(g.label[i]) >= 0) continue;
+      for (int d = 0; d < 8; ++d) {
+        const int xx = x + kDx[d], yy = y + kDy[d];
+        if (xx < 0 || yy < 0 || xx >= image_.width || yy >= image_.height) continue;
+        const int l = g.label[image_.index(xx, yy)];
+        if (lens_id(l) >= 0) {
+          next[i] = l;
+          break;
         }
       }
-    g.label = std::move(next);
-  }
-  g.num_regions = R + nl;
-  CurveNetwork net = extract_edge_curves(g, image, cut, uv, curve_options, &out.curves_report);
-
-  // Region ids of the lenses' own regions follow the lens ids.
-  std::vector<int> lens_region_base(nl);
-  int next_region = R + nl;
-  for (int k = 0; k < nl; ++k) {
-    lens_region_base[k] = next_region;
-    next_region += out.lenses[k].regions.num_regions;
-  }
-  for (int k = 0; k < nl; ++k)
-    for (size_t lf = 0; lf < out.lenses[k].m1_face.size(); ++lf)
-      g.face_region[out.lenses[k].m1_face[lf]] =
-          lens_region_base[k] + out.lenses[k].regions.face_region[lf];
-  g.num_regions = next_region;
-
-  auto lens_id = [&](int region) { return lens_id_of_label(region, R, nl); };
-  std::vector<LoopPolygon> polygons;
-  std::vector<std::unordered_map<int, int>> loop_index(nl);  // M1 vertex -> position on loop
-  for (int k = 0; k < nl; ++k) {
-    std::vector<Vec2> p;
-    for (size_t i = 0; i < built[k].loop.size(); ++i) {
-      p.push_back(uv[built[k].loop[i]]);
-      loop_index[k][built[k].loop[i]] = static_cast<int>(i);
     }
-    polygons.emplace_back(std::move(p));
+  g.label = std::move(next);
+}
+
+// Region ids of the lenses' own regions follow the lens ids.
+void LensBuilder::assign_lens_regions() {
+  RegionMap& g = out_.regions;
+  lens_region_base_.assign(nl_, 0);
+  int next_region = R_ + nl_;
+  for (int k = 0; k < nl_; ++k) {
+    lens_region_base_[k] = next_region;
+    next_region += out_.lenses[k].regions.num_regions;
   }
+  for (int k = 0; k < nl_; ++k)
+    for (size_t lf = 0; lf < out_.lenses[k].m1_face.size(); ++lf)
+      g.face_region[out_.lenses[k].m1_face[lf]] =
+          lens_region_base_[k] + out_.lenses[k].regions.face_region[lf];
+  g.num_regions = next_region;
+}
 
-  // Nodes on the lens loops, shared by the global and the lens curves: M1 vertex -> node.
-  CurveNetwork merged;
-  merged.nodes = net.nodes;
-  std::vector<std::map<int, int>> loop_nodes(nl);  // loop position -> node
-  auto loop_node = [&](int k, int pos) {
-    auto it = loop_nodes[k].find(pos);
-    if (it != loop_nodes[k].end()) return it->second;
-    CurveNode n;
-    n.kind = NodeKind::Junction;
-    n.cut_vertex = built[k].loop[pos];
-    n.uv = uv[n.cut_vertex];
-    merged.nodes.push_back(n);
-    const int id = static_cast<int>(merged.nodes.size()) - 1;
-    loop_nodes[k][pos] = id;
-    return id;
-  };
+void LensBuilder::loop_polygons() {
+  loop_index_.assign(nl_, {});
+  loop_nodes_.assign(nl_, {});
+  for (int k = 0; k < nl_; ++k) {
+    std::vector<Vec2> p;
+    for (size_t i = 0; i < built_[k].loop.size(); ++i) {
+      p.push_back(uv_[built_[k].loop[i]]);
+      loop_index_[k][built_[k].loop[i]] = static_cast<int>(i);
+    }
+    polygons_.emplace_back(std::move(p));
+  }
+}
 
+// Nodes on the lens loops, shared by the global and the lens curves.
+int LensBuilder::loop_node(int k, int pos) {
+  auto it = loop_nodes_[k].find(pos);
+  if (it != loop_nodes_[k].end()) return it->second;
+  CurveNode n;
+  n.kind = NodeKind::Junction;
+  n.cut_vertex = built_[k].loop[pos];
+  n.uv = uv_[n.cut_vertex];
+  merged_.nodes.push_back(n);
+  const int id = static_cast<int>(merged_.nodes.size()) - 1;
+  loop_nodes_[k][pos] = id;
+  return id;
+}
+
+// The global curves, the lenses' raster outlines left out; curves that ended on a lens are
+// trimmed to its loop and end on the nearest visible loop vertex.
+void LensBuilder::attach_global_curves() {
   // Global nodes on a lens: the junctions that a lens-region curve ends at.
-  std::vector<int> node_lens(net.nodes.size(), -1);
-  for (const EdgeCurve& c : net.curves) {
+  std::vector<int> node_lens(net_.nodes.size(), -1);
+  for (const EdgeCurve& c : net_.curves) {
     const int k = std::max(lens_id(c.regions[0]), lens_id(c.regions[1]));
     if (k < 0) continue;
     if (c.from >= 0) node_lens[c.from] = k;
     if (c.to >= 0) node_lens[c.to] = k;
   }
-  for (const EdgeCurve& c : net.curves) {
+  for (const EdgeCurve& c : net_.curves) {
     if (lens_id(c.regions[0]) >= 0 || lens_id(c.regions[1]) >= 0) continue;  // the raster outline
     EdgeCurve e = c;
     bool drop = false;
@@ -561,7 +666,7 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
     for (int end = 0; end < 2 && !drop; ++end) {
       const int node = end == 0 ? e.from : e.to;
       if (node < 0 || node_lens[node] < 0) continue;
-      if (e.kind != CurveKind::RegionBoundary || net.nodes[node].kind != NodeKind::Junction) {
+      if (e.kind != CurveKind::RegionBoundary || net_.nodes[node].kind != NodeKind::Junction) {
         drop = true;  // cannot happen with the margin; do not guess
         break;
       }
@@ -569,19 +674,19 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
       if (end == 1) std::reverse(e.uv.begin(), e.uv.end());
       // Trim the points the exact loop leaves inside the lens, then end on its nearest vertex.
       size_t keep = 1;  // index of the first point kept (0 is the node)
-      while (keep < e.uv.size() - 1 && polygons[k].inside(e.uv[keep])) ++keep;
+      while (keep < e.uv.size() - 1 && polygons_[k].inside(e.uv[keep])) ++keep;
       std::vector<Vec2> pts(e.uv.begin() + static_cast<long>(keep), e.uv.end());
-      const int pos = polygons[k].nearest_visible(e.uv[keep < e.uv.size() - 1 ? keep : 0]);
+      const int pos = polygons_[k].nearest_visible(e.uv[keep < e.uv.size() - 1 ? keep : 0]);
       const int id = loop_node(k, pos);
-      pts.insert(pts.begin(), merged.nodes[id].uv);
+      pts.insert(pts.begin(), merged_.nodes[id].uv);
       e.uv = std::move(pts);
       if (end == 1) std::reverse(e.uv.begin(), e.uv.end());
       (end == 0 ? e.from : e.to) = id;
       ++attached;
-      ++rep.lenses[k].num_global_curves_attached;
+      ++rep_->lenses[k].num_global_curves_attached;
     }
     if (drop) {
-      rep.warnings.push_back("a global curve ending on a lens could not be attached: dropped");
+      rep_->warnings.push_back("a global curve ending on a lens could not be attached: dropped");
       continue;
     }
     // A curve may skim a lens between its ends (the raster outline and the loop differ by up to a
@@ -590,173 +695,155 @@ ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param
       std::vector<Vec2> kept{e.uv.front()};
       for (size_t i = 1; i + 1 < e.uv.size(); ++i) {
         bool inside = false;
-        for (const LoopPolygon& poly : polygons) inside |= poly.inside(e.uv[i]);
+        for (const LoopPolygon& poly : polygons_) inside |= poly.inside(e.uv[i]);
         if (!inside) kept.push_back(e.uv[i]);
       }
       kept.push_back(e.uv.back());
       e.uv = std::move(kept);
     }
     if (attached > 0 && (e.uv.size() < 3 || (e.from == e.to && e.uv.size() < 4))) continue;
-    merged.curves.push_back(std::move(e));
+    merged_.curves.push_back(std::move(e));
   }
-
-  // The lenses' region curves, mapped into the global uv through their M1 faces.
-  for (int k = 0; k < nl; ++k) {
-    const ZoomLensResult::Lens& lens = out.lenses[k];
-    const Built& b = built[k];
-    const InverseMap lens_inverse(b.cut, b.param);
-    std::vector<int> junction(lens.network.nodes.size(), -1);
-    auto node_of = [&](int n) {
-      if (n < 0) return -1;
-      const CurveNode& ln = lens.network.nodes[n];
-      if (ln.cut_vertex >= 0) {
-        if (ln.cut_vertex >= static_cast<int>(b.m1_vertex.size()))
-          throw ProcessingError("zoom lens: a lens node names vertex " + std::to_string(ln.cut_vertex) +
-                                " of a " + std::to_string(b.m1_vertex.size()) + "-vertex lens");
-        auto it = loop_index[k].find(b.m1_vertex[static_cast<size_t>(ln.cut_vertex)]);
-        if (it == loop_index[k].end())
-          throw ProcessingError("zoom lens: a lens boundary node is not on the lens loop");
-        return loop_node(k, it->second);
-      }
-      if (junction[n] < 0) {
-        CurveNode j = ln;
-        const CutSurfacePoint s = lens_inverse.locate(ln.uv);
-        const Face& t = m.faces[lens.m1_face[s.face]];
-        j.uv = s.bary[0] * uv[t[0]] + s.bary[1] * uv[t[1]] + s.bary[2] * uv[t[2]];
-        merged.nodes.push_back(j);
-        junction[n] = static_cast<int>(merged.nodes.size()) - 1;
-      }
-      return junction[n];
-    };
-    for (const EdgeCurve& c : lens.network.curves) {
-      if (c.kind != CurveKind::RegionBoundary) continue;  // the lens outline: the loop below
-      EdgeCurve e;
-      e.kind = CurveKind::RegionBoundary;
-      e.from = node_of(c.from);
-      e.to = node_of(c.to);
-      for (int s = 0; s < 2; ++s)
-        e.regions[s] = c.regions[s] >= 0 ? lens_region_base[k] + c.regions[s] : -1;
-      for (const Vec2& p : c.uv) {
-        const CutSurfacePoint s = lens_inverse.locate(p);
-        const Face& t = m.faces[lens.m1_face[s.face]];
-        e.uv.push_back(s.bary[0] * uv[t[0]] + s.bary[1] * uv[t[1]] + s.bary[2] * uv[t[2]]);
-      }
-      if (e.from >= 0) e.uv.front() = merged.nodes[e.from].uv;
-      if (e.to >= 0) e.uv.back() = merged.nodes[e.to].uv;
-      if (e.from < 0) e.uv.back() = e.uv.front();  // closed
-      // Points mapped from faces along the loop can land a hair outside it (the straight uv
-      // segment between two mapped points is not the mapped segment): they go.
-      {
-        std::vector<Vec2> kept{e.uv.front()};
-        for (size_t i = 1; i + 1 < e.uv.size(); ++i)
-          if (polygons[k].inside(e.uv[i])) kept.push_back(e.uv[i]);
-        kept.push_back(e.uv.back());
-        e.uv = std::move(kept);
-      }
-      if (e.uv.size() < 2 || (e.from < 0 && e.uv.size() < 4)) continue;
-      merged.curves.push_back(std::move(e));
-      ++rep.lenses[k].num_lens_curves;
-    }
-  }
-
-  // The loops, split at their nodes; all points are M1 vertices. Left: the lens, right: the rest.
-  for (int k = 0; k < nl; ++k) {
-    const std::vector<int>& loop = built[k].loop;
-    const int n = static_cast<int>(loop.size());
-    // The lens face on the left of each loop edge and the face across it.
-    std::unordered_map<std::uint64_t, std::array<int, 2>> loop_sides;
-    for (int f : out.lenses[k].m1_face)
-      for (int c = 0; c < 3; ++c) {
-        const int o = graph.across[f][c];
-        if (o >= 0 && out.lens_of_face[o] == k) continue;
-        loop_sides[directed_key(m.faces[f][c], m.faces[f][(c + 1) % 3])] = {f, o};
-      }
-    auto sides = [&](int i) {
-      const int a = loop[i], b = loop[(i + 1) % n];
-      std::array<int, 2> r{-1, -1};
-      auto it = loop_sides.find(directed_key(a, b));
-      if (it != loop_sides.end()) {
-        r[0] = g.face_region[it->second[0]];
-        if (it->second[1] >= 0) r[1] = g.face_region[it->second[1]];
-      }
-      return r;
-    };
-    auto piece = [&](int start, int len, int from, int to) {
-      EdgeCurve e;
-      e.kind = CurveKind::RegionBoundary;
-      e.from = from;
-      e.to = to;
-      // The regions on each side by a vote over the piece's edges (the edges next to a node can
-      // belong to the neighbouring region: the node is a snapped raster junction).
-      std::map<int, int> left_votes, right_votes;
-      for (int i = 0; i < len; ++i) {
-        const std::array<int, 2> r = sides((start + i) % n);
-        ++left_votes[r[0]];
-        ++right_votes[r[1]];
-      }
-      auto winner = [](const std::map<int, int>& votes) {
-        int best = -1, count = -1;
-        for (const auto& [region, c] : votes)
-          if (c > count) best = region, count = c;
-        return best;
-      };
-      e.regions = {winner(left_votes), winner(right_votes)};
-      for (int i = 0; i <= len; ++i) {
-        const int v = loop[(start + i) % n];
-        e.cut_vertices.push_back(v);
-        e.uv.push_back(uv[v]);
-      }
-      merged.curves.push_back(std::move(e));
-      ++rep.lenses[k].num_loop_curves;
-    };
-    if (loop_nodes[k].empty()) {
-      piece(0, n, -1, -1);
-      continue;
-    }
-    std::vector<std::pair<int, int>> at(loop_nodes[k].begin(), loop_nodes[k].end());
-    for (size_t i = 0; i < at.size(); ++i) {
-      const auto [p0, n0] = at[i];
-      const auto [p1, n1] = at[(i + 1) % at.size()];
-      const int len = at.size() == 1 ? n : (p1 - p0 + n) % n;
-      piece(p0, len, n0, n1);
-    }
-  }
-  out.network = std::move(merged);
-  out.applied = true;
-  return finish();
 }
 
-void write_stretch_png(const std::string& path, const ShapeImage& image, const ZoomLensResult& zoom) {
-  std::vector<float> vals;
-  for (int i = 0; i < image.num_pixels(); ++i)
-    if (image.face[i] >= 0 && i < static_cast<int>(zoom.log_compression.size()))
-      vals.push_back(zoom.log_compression[i]);
-  float lo = 0.f, hi = 1.f;
-  if (!vals.empty()) {
-    std::sort(vals.begin(), vals.end());
-    lo = vals[vals.size() / 100];
-    hi = vals[vals.size() - 1 - vals.size() / 100];
-    if (!(hi > lo)) hi = lo + 1.f;
+// Lens k's region curves, mapped into the global uv through their M1 faces.
+void LensBuilder::add_lens_curves(int k) {
+  const ZoomLensResult::Lens& lens = out_.lenses[k];
+  const Built& b = built_[k];
+  const InverseMap& lens_inverse = b.domain.inverse;
+  auto to_global = [&](const Vec2& p) {
+    const CutSurfacePoint s = lens_inverse.locate(p);
+    const Face& t = m_.faces[lens.m1_face[s.face]];
+    return Vec2(s.bary[0] * uv_[t[0]] + s.bary[1] * uv_[t[1]] + s.bary[2] * uv_[t[2]]);
+  };
+  std::vector<int> junction(lens.network.nodes.size(), -1);
+  auto node_of = [&](int n) {
+    if (n < 0) return -1;
+    const CurveNode& ln = lens.network.nodes[n];
+    if (ln.cut_vertex >= 0) {
+      if (ln.cut_vertex >= static_cast<int>(b.m1_vertex.size()))
+        throw ProcessingError("zoom lens: a lens node names vertex " +
+                              std::to_string(ln.cut_vertex) + " of a " +
+                              std::to_string(b.m1_vertex.size()) + "-vertex lens");
+      auto it = loop_index_[k].find(b.m1_vertex[static_cast<size_t>(ln.cut_vertex)]);
+      if (it == loop_index_[k].end())
+        throw ProcessingError("zoom lens: a lens boundary node is not on the lens loop");
+      return loop_node(k, it->second);
+    }
+    if (junction[n] < 0) {
+      CurveNode j = ln;
+      j.uv = to_global(ln.uv);
+      merged_.nodes.push_back(j);
+      junction[n] = static_cast<int>(merged_.nodes.size()) - 1;
+    }
+    return junction[n];
+  };
+  for (const EdgeCurve& c : lens.network.curves) {
+    if (c.kind != CurveKind::RegionBoundary) continue;  // the lens outline: the loop below
+    EdgeCurve e;
+    e.kind = CurveKind::RegionBoundary;
+    e.from = node_of(c.from);
+    e.to = node_of(c.to);
+    for (int s = 0; s < 2; ++s)
+      e.regions[s] = c.regions[s] >= 0 ? lens_region_base_[k] + c.regions[s] : -1;
+    for (const Vec2& p : c.uv) e.uv.push_back(to_global(p));
+    if (e.from >= 0) e.uv.front() = merged_.nodes[e.from].uv;
+    if (e.to >= 0) e.uv.back() = merged_.nodes[e.to].uv;
+    if (e.from < 0) e.uv.back() = e.uv.front();  // closed
+    // Points mapped from faces along the loop can land a hair outside it (the straight uv
+    // segment between two mapped points is not the mapped segment): they go.
+    std::vector<Vec2> kept{e.uv.front()};
+    for (size_t i = 1; i + 1 < e.uv.size(); ++i)
+      if (polygons_[k].inside(e.uv[i])) kept.push_back(e.uv[i]);
+    kept.push_back(e.uv.back());
+    e.uv = std::move(kept);
+    if (e.uv.size() < 2 || (e.from < 0 && e.uv.size() < 4)) continue;
+    merged_.curves.push_back(std::move(e));
+    ++rep_->lenses[k].num_lens_curves;
   }
-  std::vector<Rgb> rgb(image.num_pixels(), Rgb{0.05f, 0.05f, 0.2f});
-  for (int i = 0; i < image.num_pixels(); ++i) {
-    if (image.face[i] < 0 || i >= static_cast<int>(zoom.log_compression.size())) continue;
-    const float t = std::clamp((zoom.log_compression[i] - lo) / (hi - lo), 0.f, 1.f);
-    rgb[i] = {t, t, t};
-  }
-  write_png(path, image.width, image.height, rgb);
 }
 
-void write_zoom_mask_png(const std::string& path, const ShapeImage& image, const ZoomLensResult& zoom) {
-  std::vector<Rgb> rgb(image.num_pixels(), Rgb{0.f, 0.f, 0.f});
-  for (int i = 0; i < image.num_pixels(); ++i) {
-    const int f = image.face[i];
-    if (f < 0) continue;
-    if (!zoom.lens_of_face.empty() && zoom.lens_of_face[f] >= 0) rgb[i] = {0.9f, 0.1f, 0.1f};
-    else if (i < static_cast<int>(zoom.mask.size()) && zoom.mask[i]) rgb[i] = {1.f, 1.f, 1.f};
-    else rgb[i] = {0.25f, 0.25f, 0.25f};
+// Lens k's loop, split at its nodes; all points are M1 vertices. Left: the lens, right: the rest.
+void LensBuilder::add_loop_pieces(int k) {
+  const RegionMap& g = out_.regions;
+  const std::vector<int>& loop = built_[k].loop;
+  const int n = static_cast<int>(loop.size());
+  // The lens face on the left of each loop edge and the face across it.
+  std::unordered_map<std::uint64_t, std::array<int, 2>> loop_sides;
+  for (int f : out_.lenses[k].m1_face)
+    for (int c = 0; c < 3; ++c) {
+      const int o = graph_->across[f][c];
+      if (o >= 0 && out_.lens_of_face[o] == k) continue;
+      loop_sides[directed_key(m_.faces[f][c], m_.faces[f][(c + 1) % 3])] = {f, o};
+    }
+  auto sides = [&](int i) {
+    const int a = loop[i], b = loop[(i + 1) % n];
+    std::array<int, 2> r{-1, -1};
+    auto it = loop_sides.find(directed_key(a, b));
+    if (it != loop_sides.end()) {
+      r[0] = g.face_region[it->second[0]];
+      if (it->second[1] >= 0) r[1] = g.face_region[it->second[1]];
+    }
+    return r;
+  };
+  auto winner = [](const std::map<int, int>& votes) {
+    int best = -1, count = -1;
+    for (const auto& [region, c] : votes)
+      if (c > count) best = region, count = c;
+    return best;
+  };
+  auto piece = [&](int start, int len, int from, int to) {
+    EdgeCurve e;
+    e.kind = CurveKind::RegionBoundary;
+    e.from = from;
+    e.to = to;
+    // The regions on each side by a vote over the piece's edges (the edges next to a node can
+    // belong to the neighbouring region: the node is a snapped raster junction).
+    std::map<int, int> left_votes, right_votes;
+    for (int i = 0; i < len; ++i) {
+      const std::array<int, 2> r = sides((start + i) % n);
+      ++left_votes[r[0]];
+      ++right_votes[r[1]];
+    }
+    e.regions = {winner(left_votes), winner(right_votes)};
+    for (int i = 0; i <= len; ++i) {
+      const int v = loop[(start + i) % n];
+      e.cut_vertices.push_back(v);
+      e.uv.push_back(uv_[v]);
+    }
+    merged_.curves.push_back(std::move(e));
+    ++rep_->lenses[k].num_loop_curves;
+  };
+  if (loop_nodes_[k].empty()) {
+    piece(0, n, -1, -1);
+    return;
   }
-  write_png(path, image.width, image.height, rgb);
+  std::vector<std::pair<int, int>> at(loop_nodes_[k].begin(), loop_nodes_[k].end());
+  for (size_t i = 0; i < at.size(); ++i) {
+    const auto [p0, n0] = at[i];
+    const auto [p1, n1] = at[(i + 1) % at.size()];
+    const int len = at.size() == 1 ? n : (p1 - p0 + n) % n;
+    piece(p0, len, n0, n1);
+  }
+}
+
+}  // namespace
+
+ZoomLensResult apply_zoom_lens(const FlatDomain& domain, const ShapeImage& image,
+                               const RegionMap& regions, const DecomposeOptions& options,
+                               ZoomLensReport* report) {
+  options.zoom.validate();
+  Timer timer;
+  const int nf = domain.cut.mesh.num_faces(), nv = domain.cut.mesh.num_vertices();
+  if (static_cast<int>(domain.param.uv.size()) != nv ||
+      static_cast<int>(regions.face_region.size()) != nf || regions.width != image.width ||
+      regions.height != image.height)
+    throw InvalidInput("zoom lens: sizes of the cut mesh, uv, image and regions disagree");
+  ZoomLensReport rep;
+  ZoomLensResult out = LensBuilder(domain, image, regions, options).run(rep);
+  rep.seconds = timer.seconds();
+  if (report) *report = rep;
+  return out;
 }
 
 }  // namespace semireg::domain

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "param_fixtures.hpp"
+#include "semireg/domain/decomposition_dumps.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/image_io.hpp"
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <set>
 
+#include "semireg/domain/decomposition_dumps.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/simplify_curves.hpp"
 

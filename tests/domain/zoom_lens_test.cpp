@@ -10,8 +10,9 @@
 
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
-#include "semireg/domain/topology.hpp"
+#include "semireg/domain/flat_domain.hpp"
 #include "semireg/domain/surface_query.hpp"
+#include "semireg/domain/topology.hpp"
 #include "support/shapes.hpp"
 
 namespace semireg::domain {
@@ -67,9 +68,10 @@ Staged stage(const TriMesh& m) {
 }
 
 ZoomLensResult zoom(const Staged& s, double compression, ZoomLensReport* rep) {
-  ZoomLensOptions o;
-  o.compression = compression;
-  return apply_zoom_lens(s.cut, s.param, s.image, s.regions, o, {}, {}, {}, {}, rep);
+  DecomposeOptions o;
+  o.zoom.compression = compression;
+  const FlatDomain domain(s.cut, s.param, bbox_diagonal(s.cut.mesh));
+  return apply_zoom_lens(domain, s.image, s.regions, o, rep);
 }
 
 TEST(ZoomLens, FindsTheSqueezedFingerAndOnlyIt) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <new>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -36,6 +37,10 @@ int main(int argc, char** argv) {
     return rc == 0 ? kOk : kUsageError;
   }
   semireg::set_progress_enabled(!quiet);
+  // The library reports, the tool prints.
+  semireg::set_progress_sink([](const std::string& stage, const std::string& message) {
+    std::fprintf(stderr, "[%s] %s\n", stage.c_str(), message.c_str());
+  });
 
   try {
     for (auto& [sub, run] : runners)

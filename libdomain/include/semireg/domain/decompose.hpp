@@ -11,6 +11,7 @@
 
 #include "semireg/domain/base_mesh.hpp"
 #include "semireg/domain/cut.hpp"
+#include "semireg/domain/decompose_observer.hpp"
 #include "semireg/domain/edge_curves.hpp"
 #include "semireg/domain/mesh.hpp"
 #include "semireg/domain/parameterize.hpp"
@@ -37,6 +38,9 @@ struct DecomposeOptions {
   //! with the zoom lens also stretch.png, zoom_mask.png and per lens k lens_k_shape.png,
   //! lens_k_regions.png, lens_k_curves.png and lens_k.obj (the lens submesh in 3D).
   std::string dump_dir;
+  //! If not null: told what every stage made (decompose_observer.hpp), as the dump writer is.
+  //! Not owned; must outlive the call.
+  DecomposeObserver* observer = nullptr;
   //! Several components (issue 5): each is decomposed on its own and the bases merged. A
   //! component with fewer faces than this is its own base mesh (cut and flattened for its
   //! parametric triangles, not simplified): the §3 pipeline needs a few hundred faces to form

@@ -1,13 +1,21 @@
 #pragma once
 //! \file progress.hpp
-//! Progress lines on stderr for long stages, and a wall-clock timer for the stage reports.
+//! Progress lines for long stages, and a wall-clock timer for the stage reports. The library
+//! never prints: the lines go to the sink the tool sets (semireg prints them on stderr).
 #include <chrono>
+#include <functional>
 #include <string>
 
 namespace semireg {
 
-//! Print "[stage] message" on stderr unless progress is silenced (set_progress_enabled(false)).
+//! Hand (stage, message) to the progress sink unless progress is silenced
+//! (set_progress_enabled(false)) or no sink is set. Safe from several threads (calls to the sink
+//! are serialised).
 void progress(const std::string& stage, const std::string& message);
+
+//! Receives every progress line. Empty (the default): lines are dropped.
+using ProgressSink = std::function<void(const std::string& stage, const std::string& message)>;
+void set_progress_sink(ProgressSink sink);
 void set_progress_enabled(bool enabled);
 bool progress_enabled();
 

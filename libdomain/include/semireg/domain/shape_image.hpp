@@ -122,14 +122,4 @@ ShapeImage render_shape_image(const CutMesh& cut, const Parameterization& param,
                               const ShapeImageOptions& options = {},
                               ShapeImageReport* report = nullptr);
 
-//! Dump panel `param.png` (Figure 5c): the flat mesh as a wireframe (grey), seam sides (one
-//! colour per side), real boundary (white), on black; `image_size` pixels on the longest side.
-//! \throw IoError (no partial file).
-void write_param_panel(const std::string& path, const CutMesh& cut, const Parameterization& param,
-                       int image_size = 1024);
-
-//! Dump panel `shape.png` (Figure 5d): values v shown as (v + 1) / 2, background black.
-//! \throw IoError (no partial file).
-void write_shape_panel(const std::string& path, const ShapeImage& image);
-
 }  // namespace semireg::domain

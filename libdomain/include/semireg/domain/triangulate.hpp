@@ -85,10 +85,4 @@ PlanarTriangulation triangulate(const SimplifiedNetwork& network, const CutMesh&
 //! Smallest interior angle (degrees) of the 3D triangle abc; 0 for a degenerate one.
 double min_triangle_angle_deg(const Vec3& a, const Vec3& b, const Vec3& c);
 
-//! triangulation.png (paper Figure 5 i, j): the uv triangulation, constraints solid, the edges
-//! the triangulation added dashed, Steiner points marked, faces tinted by region.
-//! \throw IoError (no partial file).
-void write_triangulation_png(const std::string& path, const PlanarTriangulation& tri,
-                             int image_size = 1024);
-
 }  // namespace semireg::domain

@@ -95,26 +95,19 @@ struct ZoomLensResult {
   std::vector<Lens> lenses;
 };
 
-//! Stage 4b (paper §5): find the severely compressed parts of `param`, decompose each on its own
-//! up to edge curves (its parameterization with options.param_method, falling back like
-//! `param_options`; shape image with `image_options`; quantization with `quantize_options`, the
-//! smallest region keeping the same 3D area as globally; `curve_options`), and merge them with the
-//! global edge curves of `regions` (extracted here, the lens pixels taken out).
+struct DecomposeOptions;
+struct FlatDomain;
+
+//! Stage 4b (paper §5): find the severely compressed parts of `domain` (options.zoom), run each
+//! through the same image-space stages as the main path (decompose_flat with the parent
+//! `options`, except: its own parameterization, options.zoom.param_method falling back like
+//! options.param; a shape image of at most options.zoom.image_size pixels; the smallest region
+//! keeping the same 3D area as globally; no lens of its own), and merge them with the global
+//! edge curves of `regions` (extracted here, the lens pixels taken out).
 //! Returns applied = false (and the reason in the warnings) when no lens qualifies.
 //! \throw InvalidOptions; a lens whose own stages fail is dropped with a warning, not thrown.
-ZoomLensResult apply_zoom_lens(const CutMesh& cut, const Parameterization& param,
-                               const ShapeImage& image, const RegionMap& regions,
-                               const ZoomLensOptions& options,
-                               const ParameterizeOptions& param_options,
-                               const ShapeImageOptions& image_options,
-                               const QuantizeOptions& quantize_options,
-                               const EdgeCurvesOptions& curve_options,
+ZoomLensResult apply_zoom_lens(const FlatDomain& domain, const ShapeImage& image,
+                               const RegionMap& regions, const DecomposeOptions& options,
                                ZoomLensReport* report = nullptr);
-
-//! stretch.png (paper Figure 8a): the smoothed log compression, contrast-stretched between its
-//! 1st and 99th percentile (black = least, white = most compressed), background dark blue.
-void write_stretch_png(const std::string& path, const ShapeImage& image, const ZoomLensResult& zoom);
-//! zoom_mask.png (Figure 8b): the thresholded mask white, the accepted lenses' pixels red.
-void write_zoom_mask_png(const std::string& path, const ShapeImage& image, const ZoomLensResult& zoom);
 
 }  // namespace semireg::domain
