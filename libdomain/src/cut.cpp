@@ -303,17 +303,18 @@ std::string CutReport::brief() const {
 
 namespace {
 
-// cut_along_edges with the input's connectivity already built (cut_to_disk has it).
-CutMesh cut_along_edges(const TriMesh& component, const Connectivity& conn,
-                        const std::vector<std::array<int, 2>>& cut_edges) {
-  const TriMesh& m = component;
-  // The cut graph: undirected interior edges (real boundary edges are already "cut"), as
-  // per-vertex neighbour lists (empty for almost every vertex).
+using CutAdjacency = std::vector<std::vector<int>>;  // per vertex: its cut-graph neighbours
+
+bool is_cut(const CutAdjacency& cut_adj, int a, int b) {
+  return std::find(cut_adj[a].begin(), cut_adj[a].end(), b) != cut_adj[a].end();
+}
+
+// The cut graph: undirected interior edges (real boundary edges are already "cut"), as
+// per-vertex neighbour lists (empty for almost every vertex).
+CutAdjacency cut_adjacency(const TriMesh& m, const Connectivity& conn,
+                           const std::vector<std::array<int, 2>>& cut_edges) {
   const int nv = m.num_vertices();
-  std::vector<std::vector<int>> cut_adj(nv);
-  auto is_cut = [&](int a, int b) {
-    return std::find(cut_adj[a].begin(), cut_adj[a].end(), b) != cut_adj[a].end();
-  };
+  CutAdjacency cut_adj(nv);
   for (const auto& e : cut_edges) {
     const int a = e[0], b = e[1];
     const bool valid = a >= 0 && b >= 0 && a < nv && b < nv;
@@ -323,34 +324,42 @@ CutMesh cut_along_edges(const TriMesh& component, const Connectivity& conn,
       throw InvalidInput("cut: cut edge (" + std::to_string(a) + ", " + std::to_string(b) +
                          ") is not an edge of the mesh");
     if (!(ab && ba)) continue;  // a real boundary edge
-    if (!is_cut(a, b)) {
+    if (!is_cut(cut_adj, a, b)) {
       cut_adj[a].push_back(b);
       cut_adj[b].push_back(a);
     }
   }
-  // Split every vertex into fan wedges: corners are joined across interior, uncut edges.
-  const int nc = 3 * m.num_faces();
-  UnionFind uf(nc);
+  return cut_adj;
+}
+
+// Split every vertex into fan wedges: corners are joined across interior, uncut edges.
+UnionFind fan_wedges(const TriMesh& m, const Connectivity& conn, const CutAdjacency& cut_adj) {
+  UnionFind uf(3 * m.num_faces());
   for (int f = 0; f < m.num_faces(); ++f) {
     const Face& t = m.faces[f];
     for (int k = 0; k < 3; ++k) {
       const int a = t[k], b = t[(k + 1) % 3];
       if (a > b) continue;  // each interior edge once
       const int o = conn.opposite(a, b);
-      if (o < 0 || (!cut_adj[a].empty() && is_cut(a, b))) continue;
+      if (o < 0 || (!cut_adj[a].empty() && is_cut(cut_adj, a, b))) continue;
       const int g = o / 3, j = o % 3;  // faces[g][j] = b, faces[g][j+1] = a
       uf.unite(3 * f + k, 3 * g + (j + 1) % 3);
       uf.unite(3 * f + (k + 1) % 3, 3 * g + j);
     }
   }
-  // Cut-vertex ids: the first copy of the r-th referenced input vertex is r, extra copies follow.
+  return uf;
+}
+
+// M1: one vertex per wedge. Cut-vertex ids: the first copy of the r-th referenced input vertex
+// is r, extra copies follow.
+void build_cut_mesh(const TriMesh& m, const Connectivity& conn, UnionFind& uf, CutMesh& out) {
+  const int nc = 3 * m.num_faces();
   std::vector<int> rank(m.num_vertices(), -1);
   int num_ref = 0;
   for (int v = 0; v < m.num_vertices(); ++v)
     if (conn.referenced[v]) rank[v] = num_ref++;
   std::vector<int> wedge_id(nc, -1);
   std::vector<char> first_taken(m.num_vertices(), 0);
-  CutMesh out;
   out.num_input_vertices = m.num_vertices();
   out.input_vertex.assign(num_ref, -1);
   int next_id = num_ref;
@@ -380,7 +389,11 @@ CutMesh cut_along_edges(const TriMesh& component, const Connectivity& conn,
     for (int k = 0; k < 3; ++k) m1.faces[f][k] = wedge_id[uf.find(3 * f + k)];
     out.input_face[f] = f;
   }
-  // Disk check on M1.
+}
+
+// M1 must be a disk: its boundary loop, with per boundary edge no seam yet.
+void disk_boundary(CutMesh& out) {
+  const TriMesh& m1 = out.mesh;
   Connectivity c1;
   try {
     c1 = build_connectivity(m1, "cut");
@@ -398,22 +411,17 @@ CutMesh cut_along_edges(const TriMesh& component, const Connectivity& conn,
   out.boundary_seam.assign(nb, -1);
   out.boundary_seam_side.assign(nb, -1);
   out.boundary_seam_index.assign(nb, -1);
-  // Position of boundary edge (u, w) in the loop: the loop is not pinched, so u has one
-  // outgoing boundary edge.
-  std::vector<int> boundary_from(m1.num_vertices(), -1);
-  for (int i = 0; i < nb; ++i) boundary_from[out.boundary[i]] = i;
-  auto boundary_pos = [&](int u, int w) {
-    const int i = boundary_from[u];
-    return i >= 0 && out.boundary[(i + 1) % nb] == w ? i : -1;
-  };
+}
 
-  // Seams: chains of the cut graph between nodes (degree != 2, or on the input boundary).
+// Seams: chains of the cut graph between nodes (degree != 2, or on the input boundary).
+// \pre every neighbour list of cut_adj is sorted.
+std::vector<std::vector<int>> seam_chains(const TriMesh& m, const Connectivity& conn,
+                                          const CutAdjacency& cut_adj) {
   std::vector<char> on_input_boundary(m.num_vertices(), 0);
   for (int corner = 0; corner < conn.num_corners(); ++corner) {
     const auto [a, b] = corner_edge(m, corner);
     if (conn.opposite(a, b) < 0) on_input_boundary[a] = on_input_boundary[b] = 1;
   }
-  for (auto& nbrs : cut_adj) std::sort(nbrs.begin(), nbrs.end());
   auto is_node = [&](int v) { return cut_adj[v].size() != 2 || on_input_boundary[v]; };
   std::unordered_set<Key> visited;
   std::vector<std::vector<int>> chains;
@@ -438,42 +446,70 @@ CutMesh cut_along_edges(const TriMesh& component, const Connectivity& conn,
   for (int v = 0; v < m.num_vertices(); ++v)  // closed cycles without a node
     for (int w : cut_adj[v])
       if (!visited.count(undirected_key(v, w))) walk(v, w);
+  return chains;
+}
 
-  for (const auto& chain : chains) {
-    const int s = static_cast<int>(out.seams.size());
-    Seam seam;
-    seam.input_vertices = chain;
-    const int k = static_cast<int>(chain.size());
-    seam.sides[0].assign(k, -1);
-    seam.sides[1].assign(k, -1);
-    for (int i = 0; i + 1 < k; ++i) {
-      const int a = chain[i], b = chain[i + 1];
-      const int fwd = conn.corner(a, b), bwd = conn.corner(b, a);  // cut edges are interior
-      const int u0 = m1.faces[fwd / 3][fwd % 3], u1 = m1.faces[fwd / 3][(fwd % 3 + 1) % 3];
-      const int w1 = m1.faces[bwd / 3][bwd % 3], w0 = m1.faces[bwd / 3][(bwd % 3 + 1) % 3];
-      const int sides_new[2][2] = {{u0, u1}, {w0, w1}};
-      for (int sd = 0; sd < 2; ++sd) {
-        if (seam.sides[sd][i] >= 0 && seam.sides[sd][i] != sides_new[sd][0])
-          throw ProcessingError("cut: seam " + std::to_string(s) + " side " + std::to_string(sd) +
-                                " is not a chain at input vertex " + std::to_string(a));
-        seam.sides[sd][i] = sides_new[sd][0];
-        seam.sides[sd][i + 1] = sides_new[sd][1];
-      }
-      // side 0 runs along the loop in seam order, side 1 against it
-      const int p0 = boundary_pos(u0, u1);
-      const int p1 = boundary_pos(w1, w0);
-      if (p0 < 0 || p1 < 0)
-        throw ProcessingError("cut: seam edge (" + std::to_string(a) + ", " + std::to_string(b) +
-                              ") is not on the disk boundary");
-      out.boundary_seam[p0] = s;
-      out.boundary_seam_side[p0] = 0;
-      out.boundary_seam_index[p0] = i;
-      out.boundary_seam[p1] = s;
-      out.boundary_seam_side[p1] = 1;
-      out.boundary_seam_index[p1] = i;
+// One seam: its two sides in M1 and the boundary edges they cover.
+void add_seam(const TriMesh& m, const Connectivity& conn, const std::vector<int>& chain,
+              const std::vector<int>& boundary_from, CutMesh& out) {
+  const TriMesh& m1 = out.mesh;
+  const int nb = static_cast<int>(out.boundary.size());
+  auto boundary_pos = [&](int u, int w) {
+    const int i = boundary_from[u];
+    return i >= 0 && out.boundary[(i + 1) % nb] == w ? i : -1;
+  };
+  const int s = static_cast<int>(out.seams.size());
+  Seam seam;
+  seam.input_vertices = chain;
+  const int k = static_cast<int>(chain.size());
+  seam.sides[0].assign(k, -1);
+  seam.sides[1].assign(k, -1);
+  for (int i = 0; i + 1 < k; ++i) {
+    const int a = chain[i], b = chain[i + 1];
+    const int fwd = conn.corner(a, b), bwd = conn.corner(b, a);  // cut edges are interior
+    const int u0 = m1.faces[fwd / 3][fwd % 3], u1 = m1.faces[fwd / 3][(fwd % 3 + 1) % 3];
+    const int w1 = m1.faces[bwd / 3][bwd % 3], w0 = m1.faces[bwd / 3][(bwd % 3 + 1) % 3];
+    const int sides_new[2][2] = {{u0, u1}, {w0, w1}};
+    for (int sd = 0; sd < 2; ++sd) {
+      if (seam.sides[sd][i] >= 0 && seam.sides[sd][i] != sides_new[sd][0])
+        throw ProcessingError("cut: seam " + std::to_string(s) + " side " + std::to_string(sd) +
+                              " is not a chain at input vertex " + std::to_string(a));
+      seam.sides[sd][i] = sides_new[sd][0];
+      seam.sides[sd][i + 1] = sides_new[sd][1];
     }
-    out.seams.push_back(std::move(seam));
+    // side 0 runs along the loop in seam order, side 1 against it
+    const int p0 = boundary_pos(u0, u1);
+    const int p1 = boundary_pos(w1, w0);
+    if (p0 < 0 || p1 < 0)
+      throw ProcessingError("cut: seam edge (" + std::to_string(a) + ", " + std::to_string(b) +
+                            ") is not on the disk boundary");
+    out.boundary_seam[p0] = s;
+    out.boundary_seam_side[p0] = 0;
+    out.boundary_seam_index[p0] = i;
+    out.boundary_seam[p1] = s;
+    out.boundary_seam_side[p1] = 1;
+    out.boundary_seam_index[p1] = i;
   }
+  out.seams.push_back(std::move(seam));
+}
+
+// cut_along_edges with the input's connectivity already built (cut_to_disk has it).
+CutMesh cut_along_edges(const TriMesh& component, const Connectivity& conn,
+                        const std::vector<std::array<int, 2>>& cut_edges) {
+  const TriMesh& m = component;
+  CutAdjacency cut_adj = cut_adjacency(m, conn, cut_edges);
+  UnionFind uf = fan_wedges(m, conn, cut_adj);
+  CutMesh out;
+  build_cut_mesh(m, conn, uf, out);
+  disk_boundary(out);
+  // Position of boundary edge (u, w) in the loop: the loop is not pinched, so u has one
+  // outgoing boundary edge.
+  std::vector<int> boundary_from(out.mesh.num_vertices(), -1);
+  for (int i = 0; i < static_cast<int>(out.boundary.size()); ++i)
+    boundary_from[out.boundary[i]] = i;
+  for (auto& nbrs : cut_adj) std::sort(nbrs.begin(), nbrs.end());
+  for (const auto& chain : seam_chains(m, conn, cut_adj))
+    add_seam(m, conn, chain, boundary_from, out);
   return out;
 }
 

@@ -214,6 +214,203 @@ std::string CutGraphReport::brief() const {
   return s.str();
 }
 
+namespace {
+
+// Tree-cotree on S' (every boundary loop collapsed to one node): a shortest-path tree from the
+// root, a dual spanning tree over the other interior edges, the 2g leftover edges closed into
+// loops through the tree, the non-root boundary loops joined to it, dangling trees pruned.
+class TreeCotree {
+ public:
+  TreeCotree(const TriMesh& m, const Graph& g, const CutGraphOptions& options, CutGraphReport& rep,
+             std::vector<char>& selected)
+      : m_(m),
+        g_(g),
+        options_(options),
+        rep_(rep),
+        selected_(selected),
+        nv_(m.num_vertices()),
+        nf_(m.num_faces()),
+        ne_(static_cast<int>(g.edges.size())),
+        nb_(static_cast<int>(g.loops.size())),
+        nn_(nv_ + nb_) {}
+
+  void run() {
+    collapsed_graph();
+    choose_root();
+    tree_ = dijkstra(adj_, g_.edges, root_);
+    const std::vector<int> leftover = cotree_leftover();
+    if (static_cast<int>(leftover.size()) != 2 * rep_.genus)
+      throw ProcessingError("cut_graph: tree-cotree left " + std::to_string(leftover.size()) +
+                            " edges, expected 2g = " + std::to_string(2 * rep_.genus) +
+                            " (the surface is not what its Euler characteristic says)");
+    for (int e : leftover) {
+      selected_[e] = 1;
+      climb(node(g_.edges[e].a));
+      climb(node(g_.edges[e].b));
+    }
+    rep_.num_loops = static_cast<int>(leftover.size());
+    for (int i = 0; i < nb_; ++i)
+      if (nv_ + i != root_) {
+        climb(nv_ + i);
+        ++rep_.num_boundary_paths;
+      }
+    prune();
+  }
+
+ private:
+  int node(int v) const { return g_.loop_of[v] >= 0 ? nv_ + g_.loop_of[v] : v; }
+
+  // Nodes of S': vertices, with every boundary loop collapsed to node nv + loop.
+  void collapsed_graph() {
+    adj_.assign(nn_, {});
+    for (int e = 0; e < ne_; ++e) {
+      const Edge& ed = g_.edges[e];
+      if (ed.f1 < 0) continue;  // boundary edge: inside its collapsed node
+      const int u = node(ed.a), w = node(ed.b);
+      if (u == w) continue;     // a chord of one loop: a self-loop of S', never a tree edge
+      adj_[u].emplace_back(w, e);
+      adj_[w].emplace_back(u, e);
+    }
+  }
+
+  // The longest boundary loop, or without one the vertex nearest the centroid.
+  void choose_root() {
+    if (nb_ > 0) {
+      double best = -1.0;
+      for (int i = 0; i < nb_; ++i) {
+        double len = 0.0;
+        const auto& loop = g_.loops[i];
+        for (size_t k = 0; k < loop.size(); ++k)
+          len += (m_.positions[loop[k]] - m_.positions[loop[(k + 1) % loop.size()]]).norm();
+        if (len > best) {
+          best = len;
+          root_ = nv_ + i;
+        }
+      }
+      return;
+    }
+    Vec3 centroid = Vec3::Zero();
+    for (int v = 0; v < nv_; ++v)
+      if (g_.referenced[v]) centroid += m_.positions[v];
+    centroid /= g_.num_referenced;
+    double best = std::numeric_limits<double>::infinity();
+    for (int v = 0; v < nv_; ++v)
+      if (g_.referenced[v] && (m_.positions[v] - centroid).squaredNorm() < best) {
+        best = (m_.positions[v] - centroid).squaredNorm();
+        root_ = v;
+      }
+  }
+
+  // Dual spanning tree over the non-tree interior edges; the rest closes the 2g loops.
+  std::vector<int> cotree_leftover() const {
+    std::vector<char> in_tree(ne_, 0);
+    for (int u = 0; u < nn_; ++u)
+      if (tree_.parent_edge[u] >= 0) in_tree[tree_.parent_edge[u]] = 1;
+    std::vector<int> order;
+    for (int e = 0; e < ne_; ++e)
+      if (g_.edges[e].f1 >= 0 && !in_tree[e]) order.push_back(e);
+    if (!options_.shortest_loops) return breadth_first_leftover(order);
+    auto loop_length = [&](int e) {
+      return tree_.dist[node(g_.edges[e].a)] + tree_.dist[node(g_.edges[e].b)] + g_.edges[e].length;
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int x, int y) { return loop_length(x) > loop_length(y); });
+    std::vector<int> parent(nf_);
+    std::iota(parent.begin(), parent.end(), 0);
+    std::vector<int> leftover;
+    for (int e : order) {  // Kruskal: maximum spanning tree by loop length
+      const int x = find_root(parent, g_.edges[e].f0), y = find_root(parent, g_.edges[e].f1);
+      if (x == y)
+        leftover.push_back(e);
+      else
+        parent[std::max(x, y)] = std::min(x, y);
+    }
+    return leftover;
+  }
+
+  // Breadth-first dual tree from face 0 (GGH-style growth), over the same edges.
+  std::vector<int> breadth_first_leftover(const std::vector<int>& order) const {
+    std::vector<std::vector<std::pair<int, int>>> dual(nf_);
+    for (int e : order) {
+      dual[g_.edges[e].f0].emplace_back(g_.edges[e].f1, e);
+      dual[g_.edges[e].f1].emplace_back(g_.edges[e].f0, e);
+    }
+    std::vector<char> reached(nf_, 0), crossed(ne_, 0);
+    std::queue<int> queue;
+    queue.push(0);
+    reached[0] = 1;
+    while (!queue.empty()) {
+      const int f = queue.front();
+      queue.pop();
+      for (const auto& [h, e] : dual[f])
+        if (!reached[h]) {
+          reached[h] = 1;
+          crossed[e] = 1;
+          queue.push(h);
+        }
+    }
+    std::vector<int> leftover;
+    for (int e : order)
+      if (!crossed[e]) leftover.push_back(e);
+    return leftover;
+  }
+
+  // Mark the tree path from node u to the root.
+  void climb(int u) {
+    while (tree_.parent_edge[u] >= 0 && !selected_[tree_.parent_edge[u]]) {
+      const int e = tree_.parent_edge[u];
+      selected_[e] = 1;
+      const int a = node(g_.edges[e].a), b = node(g_.edges[e].b);
+      u = a == u ? b : a;
+    }
+  }
+
+  // Prune dangling trees: degree-1 nodes that are not boundary nodes.
+  void prune() {
+    std::vector<int> degree(nn_, 0);
+    std::vector<std::vector<int>> incident(nn_);
+    for (int e = 0; e < ne_; ++e)
+      if (selected_[e]) {
+        const int a = node(g_.edges[e].a), b = node(g_.edges[e].b);
+        ++degree[a];
+        ++degree[b];
+        incident[a].push_back(e);
+        incident[b].push_back(e);
+      }
+    std::vector<int> stack;
+    for (int u = 0; u < nv_; ++u)
+      if (degree[u] == 1) stack.push_back(u);
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      if (u >= nv_ || degree[u] != 1) continue;
+      for (int e : incident[u]) {
+        if (!selected_[e]) continue;
+        selected_[e] = 0;
+        ++rep_.num_pruned_edges;
+        const int a = node(g_.edges[e].a), b = node(g_.edges[e].b);
+        const int w = a == u ? b : a;
+        --degree[u];
+        --degree[w];
+        if (w < nv_ && degree[w] == 1) stack.push_back(w);
+        break;
+      }
+    }
+  }
+
+  const TriMesh& m_;
+  const Graph& g_;
+  const CutGraphOptions& options_;
+  CutGraphReport& rep_;
+  std::vector<char>& selected_;
+  const int nv_, nf_, ne_, nb_, nn_;
+  std::vector<std::vector<std::pair<int, int>>> adj_;
+  int root_ = -1;
+  ShortestPaths tree_;
+};
+
+}  // namespace
+
 std::vector<std::array<int, 2>> compute_cut_graph(const TriMesh& component,
                                                   const CutGraphOptions& options,
                                                   CutGraphReport* report) {
@@ -221,7 +418,7 @@ std::vector<std::array<int, 2>> compute_cut_graph(const TriMesh& component,
   const Timer timer;
   const TriMesh& m = component;
   const Graph g = build_graph(m);
-  const int nv = m.num_vertices(), nf = m.num_faces();
+  const int nf = m.num_faces();
   const int ne = static_cast<int>(g.edges.size());
   const int nb = static_cast<int>(g.loops.size());
   CutGraphReport rep;
@@ -238,145 +435,7 @@ std::vector<std::array<int, 2>> compute_cut_graph(const TriMesh& component,
   if (rep.genus == 0 && nb == 0) {
     for (int e : diameter_path(m, g, options.num_diameter_sweeps)) selected[e] = 1;
   } else if (rep.genus > 0 || nb > 1) {
-    // Nodes of S': vertices, with every boundary loop collapsed to node nv + loop.
-    const int nn = nv + nb;
-    auto node = [&](int v) { return g.loop_of[v] >= 0 ? nv + g.loop_of[v] : v; };
-    std::vector<std::vector<std::pair<int, int>>> adj(nn);
-    for (int e = 0; e < ne; ++e) {
-      const Edge& ed = g.edges[e];
-      if (ed.f1 < 0) continue;  // boundary edge: inside its collapsed node
-      const int u = node(ed.a), w = node(ed.b);
-      if (u == w) continue;     // a chord of one loop: a self-loop of S', never a tree edge
-      adj[u].emplace_back(w, e);
-      adj[w].emplace_back(u, e);
-    }
-    int root = -1;
-    if (nb > 0) {
-      double best = -1.0;
-      for (int i = 0; i < nb; ++i) {
-        double len = 0.0;
-        const auto& loop = g.loops[i];
-        for (size_t k = 0; k < loop.size(); ++k)
-          len += (m.positions[loop[k]] - m.positions[loop[(k + 1) % loop.size()]]).norm();
-        if (len > best) {
-          best = len;
-          root = nv + i;
-        }
-      }
-    } else {
-      Vec3 centroid = Vec3::Zero();
-      for (int v = 0; v < nv; ++v)
-        if (g.referenced[v]) centroid += m.positions[v];
-      centroid /= g.num_referenced;
-      double best = std::numeric_limits<double>::infinity();
-      for (int v = 0; v < nv; ++v)
-        if (g.referenced[v] && (m.positions[v] - centroid).squaredNorm() < best) {
-          best = (m.positions[v] - centroid).squaredNorm();
-          root = v;
-        }
-    }
-    const ShortestPaths tree = dijkstra(adj, g.edges, root);
-    std::vector<char> in_tree(ne, 0);
-    for (int u = 0; u < nn; ++u)
-      if (tree.parent_edge[u] >= 0) in_tree[tree.parent_edge[u]] = 1;
-    // Dual spanning tree over the non-tree interior edges; the rest closes the 2g loops.
-    std::vector<int> order;
-    for (int e = 0; e < ne; ++e)
-      if (g.edges[e].f1 >= 0 && !in_tree[e]) order.push_back(e);
-    auto loop_length = [&](int e) {
-      return tree.dist[node(g.edges[e].a)] + tree.dist[node(g.edges[e].b)] + g.edges[e].length;
-    };
-    if (options.shortest_loops)
-      std::stable_sort(order.begin(), order.end(),
-                       [&](int x, int y) { return loop_length(x) > loop_length(y); });
-    std::vector<int> parent(nf);
-    std::iota(parent.begin(), parent.end(), 0);
-    std::vector<int> leftover;
-    if (options.shortest_loops) {
-      for (int e : order) {  // Kruskal: maximum spanning tree by loop length
-        const int x = find_root(parent, g.edges[e].f0), y = find_root(parent, g.edges[e].f1);
-        if (x == y)
-          leftover.push_back(e);
-        else
-          parent[std::max(x, y)] = std::min(x, y);
-      }
-    } else {
-      // Breadth-first dual tree from face 0 (GGH-style growth), over the same edges.
-      std::vector<std::vector<std::pair<int, int>>> dual(nf);
-      for (int e : order) {
-        dual[g.edges[e].f0].emplace_back(g.edges[e].f1, e);
-        dual[g.edges[e].f1].emplace_back(g.edges[e].f0, e);
-      }
-      std::vector<char> reached(nf, 0), crossed(ne, 0);
-      std::queue<int> queue;
-      queue.push(0);
-      reached[0] = 1;
-      while (!queue.empty()) {
-        const int f = queue.front();
-        queue.pop();
-        for (const auto& [h, e] : dual[f])
-          if (!reached[h]) {
-            reached[h] = 1;
-            crossed[e] = 1;
-            queue.push(h);
-          }
-      }
-      for (int e : order)
-        if (!crossed[e]) leftover.push_back(e);
-    }
-    if (static_cast<int>(leftover.size()) != 2 * rep.genus)
-      throw ProcessingError("cut_graph: tree-cotree left " + std::to_string(leftover.size()) +
-                            " edges, expected 2g = " + std::to_string(2 * rep.genus) +
-                            " (the surface is not what its Euler characteristic says)");
-    auto climb = [&](int u) {  // mark the tree path from node u to the root
-      while (tree.parent_edge[u] >= 0 && !selected[tree.parent_edge[u]]) {
-        const int e = tree.parent_edge[u];
-        selected[e] = 1;
-        const int a = node(g.edges[e].a), b = node(g.edges[e].b);
-        u = a == u ? b : a;
-      }
-    };
-    for (int e : leftover) {
-      selected[e] = 1;
-      climb(node(g.edges[e].a));
-      climb(node(g.edges[e].b));
-    }
-    rep.num_loops = static_cast<int>(leftover.size());
-    for (int i = 0; i < nb; ++i)
-      if (nv + i != root) {
-        climb(nv + i);
-        ++rep.num_boundary_paths;
-      }
-    // Prune dangling trees: degree-1 nodes that are not boundary nodes.
-    std::vector<int> degree(nn, 0);
-    std::vector<std::vector<int>> incident(nn);
-    for (int e = 0; e < ne; ++e)
-      if (selected[e]) {
-        const int a = node(g.edges[e].a), b = node(g.edges[e].b);
-        ++degree[a];
-        ++degree[b];
-        incident[a].push_back(e);
-        incident[b].push_back(e);
-      }
-    std::vector<int> stack;
-    for (int u = 0; u < nv; ++u)
-      if (degree[u] == 1) stack.push_back(u);
-    while (!stack.empty()) {
-      const int u = stack.back();
-      stack.pop_back();
-      if (u >= nv || degree[u] != 1) continue;
-      for (int e : incident[u]) {
-        if (!selected[e]) continue;
-        selected[e] = 0;
-        ++rep.num_pruned_edges;
-        const int a = node(g.edges[e].a), b = node(g.edges[e].b);
-        const int w = a == u ? b : a;
-        --degree[u];
-        --degree[w];
-        if (w < nv && degree[w] == 1) stack.push_back(w);
-        break;
-      }
-    }
+    TreeCotree(m, g, options, rep, selected).run();
   }
   std::vector<std::array<int, 2>> out;
   for (int e = 0; e < ne; ++e)

@@ -216,10 +216,19 @@ std::string QuantizeReport::brief() const {
   return s.str();
 }
 
-RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vector<Vec2>& uv,
-                   const QuantizeOptions& options, QuantizeReport* report) {
-  Timer timer;
-  options.validate();
+namespace {
+
+// --- the steps of quantize(), each on typed data
+
+// The valid pixels (scan order) and each one's 3D area: area3D(f) / areaUV(f) * pixel area.
+struct PixelSet {
+  std::vector<int> valid;
+  std::vector<double> area;  // #pixels, 0 on background
+  double total_area = 0.0;
+};
+
+PixelSet check_and_weigh_pixels(const ShapeImage& image, const CutMesh& cut,
+                                const std::vector<Vec2>& uv) {
   const int w = image.width, h = image.height;
   const size_t n = static_cast<size_t>(w) * static_cast<size_t>(std::max(h, 0));
   if (w <= 0 || h <= 0) throw InvalidInput("quantize: empty shape image");
@@ -232,18 +241,14 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
     throw InvalidInput("quantize: " + std::to_string(uv.size()) + " uv for " +
                        std::to_string(mesh.positions.size()) + " cut-mesh vertices");
   const int nf = mesh.num_faces();
-  std::vector<int> valid;  // valid pixel indices in scan order
+  PixelSet px;
   for (size_t i = 0; i < n; ++i) {
     int f = image.face[i];
     if (f >= nf) throw InvalidInput("quantize: pixel " + std::to_string(i) + " has face " +
                                     std::to_string(f) + " of " + std::to_string(nf));
-    if (f >= 0) valid.push_back(static_cast<int>(i));
+    if (f >= 0) px.valid.push_back(static_cast<int>(i));
   }
-  if (valid.empty()) throw InvalidInput("quantize: the shape image has no valid pixel");
-  QuantizeReport rep;
-  rep.num_valid_pixels = static_cast<int>(valid.size());
-
-  // --- 3D area of every pixel: area3D(f) / areaUV(f) * pixel area
+  if (px.valid.empty()) throw InvalidInput("quantize: the shape image has no valid pixel");
   std::vector<double> jac(nf, 0.0);
   for (int f = 0; f < nf; ++f) {
     const Face& t = mesh.faces[f];
@@ -252,181 +257,212 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
     if (a_uv > kTinyUvArea) jac[f] = face_area(mesh, f) / a_uv;
   }
   const double pixel_area = image.uv_per_pixel * image.uv_per_pixel;
-  std::vector<double> area(n, 0.0);
-  double total_area = 0.0;
-  for (int i : valid) {
-    area[i] = jac[image.face[i]] * pixel_area;
-    total_area += area[i];
+  px.area.assign(n, 0.0);
+  for (int i : px.valid) {
+    px.area[i] = jac[image.face[i]] * pixel_area;
+    px.total_area += px.area[i];
   }
-  rep.total_area_3d = total_area;
+  return px;
+}
 
-  // --- smoothing
-  progress("quantize", "smoothing " + std::to_string(w) + "x" + std::to_string(h));
-  std::vector<Vec3> smooth = smooth_normals(image, options.blur_sigma_px);
-  progress("quantize", "smoothed in " + fmt(timer.seconds()) + " s");
-  std::vector<Vec3> points(valid.size());
-  for (size_t k = 0; k < valid.size(); ++k) points[k] = smooth[valid[k]];
+// K-means (paper: assign, update, until no pixel changes) as Lloyd iterations, with the pixels
+// that provably keep their centre skipped (exactly the same assignments as the brute-force
+// Voronoi partition of every iteration). A full search gives the distances d1 <= d2 <= d3 to the
+// nearest centre a, the second nearest s and the third nearest. Since then the distance to a has
+// grown by at most up[a], the one to s shrunk by at most up[s], every other one by at most
+// ex[a, s] (up[c]: summed moves of centre c; ex[a, s]: summed largest move among the centres
+// other than a and s, per iteration). So while d2 - d1 > up[a] + up[s] and
+// d3 - d1 > up[a] + ex[a, s] (both since the search) a is still strictly nearest and the pixel
+// is not searched: the gates g2, g3 hold these margins plus the counters at the search, compared
+// with the running counters e2, e3 of its (a, s). Unlike Hamerly's bounds, a pixel whose gate
+// opens is searched in full, which re-tightens all its margins (loosened bounds otherwise keep
+// late iterations visiting most pixels).
+class GatedKMeans {
+  // Declared first: the public results below are sized from them.
+  const std::vector<Vec3>& points_;
+  const int kc_, np_;
 
-  // --- K-means (paper: assign, update, until no pixel changes)
-  const int kc = options.num_clusters;
-  std::vector<Vec3> centers =
-      kc == 14 ? cube_directions() : kmeanspp_seeds(points, kc, options.seed);
-  std::vector<int> assign(points.size(), -1);
-  const int np = static_cast<int>(points.size());
-  // Lloyd iterations, with the pixels that provably keep their centre skipped (exactly the
-  // same assignments as the brute-force Voronoi partition of every iteration). A full search
-  // gives the distances d1 <= d2 <= d3 to the nearest centre a, the second nearest s and the
-  // third nearest. Since then the distance to a has grown by at most up[a], the one to s shrunk
-  // by at most up[s], every other one by at most ex[a, s] (up[c]: summed moves of centre c;
-  // ex[a, s]: summed largest move among the centres other than a and s, per iteration). So
-  // while d2 - d1 > up[a] + up[s] and d3 - d1 > up[a] + ex[a, s] (both since the search) a is
-  // still strictly nearest and the pixel is not searched: the gates g2, g3 hold these margins
-  // plus the counters at the search, compared with the running counters e2, e3 of its (a, s).
-  // Unlike Hamerly's bounds, a pixel whose gate opens is searched in full, which re-tightens
-  // all its margins (loosened bounds otherwise keep late iterations visiting most pixels).
-  const double inf = std::numeric_limits<double>::infinity();
-  const int kk = kc * kc;
-  std::vector<double> g2(np, -inf), g3(np, -inf);
-  std::vector<int> pair(np, 0);  // a * kc + s of the last search
-  std::vector<double> moved(kc, 0.0), up(kc, 0.0), ex(kk, 0.0);
-  std::vector<double> e2(kk, 0.0), e3(kk, 0.0);  // up[a] + up[s], up[a] + ex[a, s]
+ public:
+  GatedKMeans(const std::vector<Vec3>& points, std::vector<Vec3> initial)
+      : points_(points),
+        kc_(static_cast<int>(initial.size())),
+        np_(static_cast<int>(points.size())),
+        centers(std::move(initial)),
+        assign(points.size(), -1),
+        count(kc_, 0) {
+    const int kk = kc_ * kc_;
+    g2_.assign(np_, -kInf);
+    g3_.assign(np_, -kInf);
+    pair_.assign(np_, 0);
+    moved_.assign(kc_, 0.0);
+    up_.assign(kc_, 0.0);
+    ex_.assign(kk, 0.0);
+    e2_.assign(kk, 0.0);
+    e3_.assign(kk, 0.0);
+    nblocks_ = (np_ + kBlock - 1) / kBlock;
+    ngates_ = (np_ + kGate - 1) / kGate;
+    wake_.assign(np_, -kInf);
+    gate_wake_.assign(ngates_, -kInf);
+    changes_.resize(nblocks_);
+    sum_.assign(kc_, Vec3::Zero());
+  }
+
+  //! Up to max_iterations; the number run and whether the last one changed nothing.
+  void run(int max_iterations, int* iterations, bool* converged) {
+    for (*iterations = 0; *iterations < max_iterations;) {
+      ++*iterations;
+      assign_pixels();
+      size_t changed = 0;
+      for (const auto& ch : changes_) changed += ch.size();
+      if (changed == 0) {
+        *converged = true;
+        return;
+      }
+      update_centers();
+    }
+  }
+
+  std::vector<Vec3> centers;
+  std::vector<int> assign;  // per point
+  std::vector<int> count;   // per centre
+
+ private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
   // Slack against rounding in the margins (distances are O(1): points are unit normals).
-  constexpr double kGateSlack = 1e-10;
-  constexpr long kParallelPixels = 32768;  // fewer pixels to check: scan in this thread
-  const int block = 4096;
-  const int nblocks = (np + block - 1) / block;
-  const int gate = 16;  // pixels per gate block (divides block)
-  const int ngates = (np + gate - 1) / gate;
-  // Coarse gates: every margin above shrinks by at most the sum of the two largest moves per
-  // iteration; drift sums that, wake[i] is a pixel's remaining margin plus drift at its last
-  // check, gate_wake the minimum over a gate block: a gate block above drift is not read.
-  std::vector<double> wake(np, -inf), gate_wake(ngates, -inf);
-  double drift = 0.0;
+  static constexpr double kGateSlack = 1e-10;
+  static constexpr long kParallelPixels = 32768;  // fewer pixels to check: scan in this thread
+  static constexpr int kBlock = 4096;
+  static constexpr int kGate = 16;  // pixels per gate block (divides kBlock)
   struct Change {
     int pixel, from, to;
   };
-  std::vector<std::vector<Change>> changes(nblocks);
-  std::vector<Vec3> sum(kc, Vec3::Zero());
-  std::vector<int> count(kc, 0);
-  for (rep.iterations = 0; rep.iterations < options.max_iterations;) {
-    ++rep.iterations;
-    auto scan = [&](int b) {
-      changes[b].clear();
-      const int gend = std::min(ngates, (b + 1) * (block / gate));
-      for (int gb = b * (block / gate); gb < gend; ++gb) {
-        if (gate_wake[gb] > drift) continue;  // no pixel of the gate block can need a search
-        double next_wake = inf;
-        const int end = std::min(np, (gb + 1) * gate);
-        for (int i = gb * gate; i < end; ++i) {
-          if (wake[i] > drift) {
-            next_wake = std::min(next_wake, wake[i]);
-            continue;
-          }
-          const int p = pair[i];
-          if (g2[i] > e2[p] && g3[i] > e3[p]) {  // still strictly nearest
-            wake[i] = std::min(g2[i] - e2[p], g3[i] - e3[p]) + drift;
-            next_wake = std::min(next_wake, wake[i]);
-            continue;
-          }
-          int best = 0, second = 0;
-          double d1 = (points[i] - centers[0]).squaredNorm(), d2 = inf, d3 = inf;
-          for (int c = 1; c < kc; ++c) {
-            double d = (points[i] - centers[c]).squaredNorm();
-            if (d < d1) {
-              d3 = d2;
-              d2 = d1;
-              second = best;
-              d1 = d;
-              best = c;
-            } else if (d < d2) {
-              d3 = d2;
-              d2 = d;
-              second = c;
-            } else if (d < d3) {
-              d3 = d;
-            }
-          }
-          if (assign[i] != best) {
-            changes[b].push_back({i, assign[i], best});
-            assign[i] = best;
-          }
-          const int q = best * kc + second;
-          pair[i] = q;
-          const double r1 = std::sqrt(d1);
-          g2[i] = std::sqrt(d2) - r1 + e2[q] - kGateSlack;
-          g3[i] = std::sqrt(d3) - r1 + e3[q] - kGateSlack;
-          wake[i] = std::min(g2[i] - e2[q], g3[i] - e3[q]) + drift;
-          next_wake = std::min(next_wake, wake[i]);
-        }
-        gate_wake[gb] = next_wake;
-      }
-    };
+
+  void assign_pixels() {
     // Late iterations read a few gate blocks: waking the worker threads would cost more (and
     // on a loaded machine much more) than the scan. Same result either way.
-    const long awake = std::count_if(gate_wake.begin(), gate_wake.end(),
-                                     [&](double wk) { return !(wk > drift); });
-    if (awake * gate < kParallelPixels)
-      for (int b = 0; b < nblocks; ++b) scan(b);
+    const long awake = std::count_if(gate_wake_.begin(), gate_wake_.end(),
+                                     [&](double wk) { return !(wk > drift_); });
+    if (awake * kGate < kParallelPixels)
+      for (int b = 0; b < nblocks_; ++b) scan(b);
     else
-      tbb::parallel_for(0, nblocks, scan);
-    size_t changed = 0;
-    for (const auto& ch : changes) changed += ch.size();
-    if (changed == 0) {
-      rep.converged = true;
-      break;
+      tbb::parallel_for(0, nblocks_, [&](int b) { scan(b); });
+  }
+
+  // Coarse gates: every margin shrinks by at most the sum of the two largest moves per
+  // iteration; drift sums that, wake[i] is a pixel's remaining margin plus drift at its last
+  // check, gate_wake the minimum over a gate block: a gate block above drift is not read.
+  void scan(int b) {
+    changes_[b].clear();
+    const int gend = std::min(ngates_, (b + 1) * (kBlock / kGate));
+    for (int gb = b * (kBlock / kGate); gb < gend; ++gb) {
+      if (gate_wake_[gb] > drift_) continue;  // no pixel of the gate block can need a search
+      double next_wake = kInf;
+      const int end = std::min(np_, (gb + 1) * kGate);
+      for (int i = gb * kGate; i < end; ++i) {
+        if (wake_[i] > drift_) {
+          next_wake = std::min(next_wake, wake_[i]);
+          continue;
+        }
+        const int p = pair_[i];
+        if (g2_[i] > e2_[p] && g3_[i] > e3_[p]) {  // still strictly nearest
+          wake_[i] = std::min(g2_[i] - e2_[p], g3_[i] - e3_[p]) + drift_;
+          next_wake = std::min(next_wake, wake_[i]);
+          continue;
+        }
+        search(b, i);
+        next_wake = std::min(next_wake, wake_[i]);
+      }
+      gate_wake_[gb] = next_wake;
     }
+  }
+
+  // The full search of pixel i: nearest, second and third nearest centre; its gates re-tightened.
+  void search(int b, int i) {
+    int best = 0, second = 0;
+    double d1 = (points_[i] - centers[0]).squaredNorm(), d2 = kInf, d3 = kInf;
+    for (int c = 1; c < kc_; ++c) {
+      double d = (points_[i] - centers[c]).squaredNorm();
+      if (d < d1) {
+        d3 = d2;
+        d2 = d1;
+        second = best;
+        d1 = d;
+        best = c;
+      } else if (d < d2) {
+        d3 = d2;
+        d2 = d;
+        second = c;
+      } else if (d < d3) {
+        d3 = d;
+      }
+    }
+    if (assign[i] != best) {
+      changes_[b].push_back({i, assign[i], best});
+      assign[i] = best;
+    }
+    const int q = best * kc_ + second;
+    pair_[i] = q;
+    const double r1 = std::sqrt(d1);
+    g2_[i] = std::sqrt(d2) - r1 + e2_[q] - kGateSlack;
+    g3_[i] = std::sqrt(d3) - r1 + e3_[q] - kGateSlack;
+    wake_[i] = std::min(g2_[i] - e2_[q], g3_[i] - e3_[q]) + drift_;
+  }
+
+  void update_centers() {
     // cluster sums updated by the moved pixels only, in pixel order (deterministic)
-    for (const auto& ch : changes)
+    for (const auto& ch : changes_)
       for (const Change& c : ch) {
         if (c.from >= 0) {
-          sum[c.from] -= points[c.pixel];
+          sum_[c.from] -= points_[c.pixel];
           --count[c.from];
         }
-        sum[c.to] += points[c.pixel];
+        sum_[c.to] += points_[c.pixel];
         ++count[c.to];
       }
     int top[3] = {-1, -1, -1};  // the three largest moves, largest first
-    for (int c = 0; c < kc; ++c) {
-      Vec3 next = count[c] > 0 ? Vec3(sum[c] / count[c]) : centers[c];  // empty: keep
-      moved[c] = (next - centers[c]).norm();
+    for (int c = 0; c < kc_; ++c) {
+      Vec3 next = count[c] > 0 ? Vec3(sum_[c] / count[c]) : centers[c];  // empty: keep
+      moved_[c] = (next - centers[c]).norm();
       centers[c] = next;
-      up[c] += moved[c];
+      up_[c] += moved_[c];
       for (int t = 0, c2 = c; t < 3 && c2 >= 0; ++t)
-        if (top[t] < 0 || moved[c2] > moved[top[t]]) std::swap(c2, top[t]);
+        if (top[t] < 0 || moved_[c2] > moved_[top[t]]) std::swap(c2, top[t]);
     }
-    for (int a = 0; a < kc; ++a)
-      for (int s = 0; s < kc; ++s) {
-        const int q = a * kc + s;
+    for (int a = 0; a < kc_; ++a)
+      for (int s = 0; s < kc_; ++s) {
+        const int q = a * kc_ + s;
         for (int t : top)
           if (t >= 0 && t != a && t != s) {
-            ex[q] += moved[t];
+            ex_[q] += moved_[t];
             break;
           }
-        e2[q] = up[a] + up[s];
-        e3[q] = up[a] + ex[q];
+        e2_[q] = up_[a] + up_[s];
+        e3_[q] = up_[a] + ex_[q];
       }
-    drift += (top[0] >= 0 ? moved[top[0]] : 0.0) + (top[1] >= 0 ? moved[top[1]] : 0.0);
+    drift_ += (top[0] >= 0 ? moved_[top[0]] : 0.0) + (top[1] >= 0 ? moved_[top[1]] : 0.0);
   }
-  if (!rep.converged) {
-    // the last iteration moved pixels: one more assignment pass was not run, but `assign` is
-    // the Voronoi partition of the centres before the last update — consistent with them.
-    rep.warnings.push_back("quantize: K-means stopped at the cap of " +
-                           std::to_string(options.max_iterations) +
-                           " iterations before converging");
-  }
-  progress("quantize", "K-means: " + std::to_string(rep.iterations) + " iterations, " +
-                           fmt(timer.seconds()) + " s");
-  rep.num_clusters_used =
-      static_cast<int>(std::count_if(count.begin(), count.end(), [](int c) { return c > 0; }));
 
-  RegionMap out;
-  out.width = w;
-  out.height = h;
-  out.cluster.assign(n, -1);
-  for (int k = 0; k < np; ++k) out.cluster[valid[k]] = assign[k];
-  out.cluster_centers = centers;
+  std::vector<double> g2_, g3_;
+  std::vector<int> pair_;  // a * kc + s of the last search
+  std::vector<double> moved_, up_, ex_;
+  std::vector<double> e2_, e3_;  // up[a] + up[s], up[a] + ex[a, s]
+  int nblocks_ = 0, ngates_ = 0;
+  std::vector<double> wake_, gate_wake_;
+  double drift_ = 0.0;
+  std::vector<std::vector<Change>> changes_;
+  std::vector<Vec3> sum_;
+};
 
-  // --- M1 face adjacency and the face on each boundary edge (for seams)
+// M1 face adjacency, and the pairs of faces facing each other across a seam (same input edge,
+// two sides).
+struct FaceAdjacency {
+  std::vector<std::vector<int>> neighbours;
+  std::vector<std::array<int, 2>> seam_pairs;
+};
+
+FaceAdjacency face_adjacency(const CutMesh& cut) {
+  const TriMesh& mesh = cut.mesh;
+  const int nf = mesh.num_faces();
   std::unordered_map<std::uint64_t, std::array<int, 2>> edge_faces;
   edge_faces.reserve(static_cast<size_t>(nf) * 2);
   for (int f = 0; f < nf; ++f)
@@ -438,15 +474,14 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
       else if (it->second[1] < 0)
         it->second[1] = f;
     }
-  std::vector<std::vector<int>> face_neighbours(nf);
+  FaceAdjacency adj;
+  adj.neighbours.resize(nf);
   for (int f = 0; f < nf; ++f)
     for (int e = 0; e < 3; ++e) {
       const auto& fs = edge_faces[edge_key(mesh.faces[f][e], mesh.faces[f][(e + 1) % 3])];
       int g = fs[0] == f ? fs[1] : fs[0];
-      if (g >= 0) face_neighbours[f].push_back(g);
+      if (g >= 0) adj.neighbours[f].push_back(g);
     }
-  // Pairs of faces facing each other across a seam (same input edge, two sides).
-  std::vector<std::array<int, 2>> seam_face_pairs;
   for (const Seam& s : cut.seams) {
     const auto& a = s.sides[0];
     const auto& b = s.sides[1];
@@ -454,124 +489,152 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
       auto ia = edge_faces.find(edge_key(a[j], a[j + 1]));
       auto ib = edge_faces.find(edge_key(b[j], b[j + 1]));
       if (ia == edge_faces.end() || ib == edge_faces.end()) continue;
-      seam_face_pairs.push_back({ia->second[0], ib->second[0]});
+      adj.seam_pairs.push_back({ia->second[0], ib->second[0]});
     }
   }
+  return adj;
+}
 
-  // --- connected components of equal cluster (4-connected), joined across seams
+// Connected components of equal cluster (4-connected pixels), joined across seams into groups.
+struct PixelGroups {
+  std::vector<int> comp;          // #pixels component, -1 on background
+  std::vector<int> comp_cluster;  // per component
+  std::vector<int> group;         // per component: its seam-joined group
+  int num_groups = 0;
+  std::vector<std::array<int, 2>>
+      seam_comp_pairs;  // components of different clusters across a seam
+};
+
+PixelGroups pixel_groups(const ShapeImage& image, const std::vector<int>& cluster,
+                         const std::vector<int>& valid, const TriMesh& mesh,
+                         const FaceAdjacency& fa) {
+  const int w = image.width, h = image.height;
+  const size_t n = cluster.size();
   UnionFind uf(static_cast<int>(n));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       int i = image.index(x, y);
-      int c = out.cluster[i];
+      int c = cluster[i];
       if (c < 0) continue;
-      if (x + 1 < w && out.cluster[i + 1] == c) uf.unite(i, i + 1);
-      if (y + 1 < h && out.cluster[i + w] == c) uf.unite(i, i + w);
+      if (x + 1 < w && cluster[i + 1] == c) uf.unite(i, i + 1);
+      if (y + 1 < h && cluster[i + w] == c) uf.unite(i, i + w);
     }
-  std::vector<int> comp(n, -1);
+  PixelGroups pg;
+  pg.comp.assign(n, -1);
   int num_comp = 0;
-  {
-    std::vector<int> root_id(n, -1);
-    for (int i : valid) {
-      int r = uf.find(i);
-      if (root_id[r] < 0) root_id[r] = num_comp++;
-      comp[i] = root_id[r];
-    }
+  std::vector<int> root_id(n, -1);
+  for (int i : valid) {
+    int r = uf.find(i);
+    if (root_id[r] < 0) root_id[r] = num_comp++;
+    pg.comp[i] = root_id[r];
   }
-  std::vector<int> comp_cluster(num_comp, -1);
-  for (int i : valid) comp_cluster[comp[i]] = out.cluster[i];
+  pg.comp_cluster.assign(num_comp, -1);
+  for (int i : valid) pg.comp_cluster[pg.comp[i]] = cluster[i];
   UnionFind cuf(num_comp);
-  std::vector<std::array<int, 2>> seam_comp_pairs;
-  if (!seam_face_pairs.empty()) {
-    std::vector<int> face_comp = face_majority(image, comp, mesh, face_neighbours);
-    for (const auto& p : seam_face_pairs) {
+  if (!fa.seam_pairs.empty()) {
+    std::vector<int> face_comp = face_majority(image, pg.comp, mesh, fa.neighbours);
+    for (const auto& p : fa.seam_pairs) {
       int a = face_comp[p[0]], b = face_comp[p[1]];
       if (a < 0 || b < 0 || a == b) continue;
-      if (comp_cluster[a] == comp_cluster[b])
+      if (pg.comp_cluster[a] == pg.comp_cluster[b])
         cuf.unite(a, b);
       else
-        seam_comp_pairs.push_back({a, b});
+        pg.seam_comp_pairs.push_back({a, b});
     }
   }
   // Renumber the seam-joined components.
-  std::vector<int> group(num_comp, -1);
-  int num_groups = 0;
+  pg.group.assign(num_comp, -1);
   for (int c = 0; c < num_comp; ++c) {
     int r = cuf.find(c);
-    if (group[r] < 0) group[r] = num_groups++;
-    group[c] = group[r];
+    if (pg.group[r] < 0) pg.group[r] = pg.num_groups++;
+    pg.group[c] = pg.group[r];
   }
-  rep.num_components_before_merge = num_groups;
+  return pg;
+}
 
-  // --- per group: area, area-weighted normal sum (input normals), largest part's cluster
-  std::vector<double> g_area(num_groups, 0.0);
-  std::vector<Vec3> g_nsum(num_groups, Vec3::Zero());
+// Per group: 3D area, area-weighted normal sum (input normals), the largest part's cluster, and
+// the adjacency between groups (4-neighbour pixels, and across seams).
+struct GroupGraph {
+  std::vector<double> area;
+  std::vector<Vec3> nsum;
+  std::vector<int> cluster;
+  std::vector<std::map<int, int>> adj;  // neighbour group -> shared pixel edges
+};
+
+GroupGraph group_graph(const ShapeImage& image, const PixelSet& px, const PixelGroups& pg) {
+  const int w = image.width, h = image.height, ng = pg.num_groups;
+  const int num_comp = static_cast<int>(pg.comp_cluster.size());
+  GroupGraph gg;
+  gg.area.assign(ng, 0.0);
+  gg.nsum.assign(ng, Vec3::Zero());
   std::vector<double> comp_area(num_comp, 0.0);
-  for (int i : valid) {
-    int g = group[comp[i]];
-    g_area[g] += area[i];
-    comp_area[comp[i]] += area[i];
+  for (int i : px.valid) {
+    int g = pg.group[pg.comp[i]];
+    gg.area[g] += px.area[i];
+    comp_area[pg.comp[i]] += px.area[i];
     const auto& v = image.values[i];
-    g_nsum[g] += area[i] * Vec3(v[0], v[1], v[2]);
+    gg.nsum[g] += px.area[i] * Vec3(v[0], v[1], v[2]);
   }
-  std::vector<int> g_cluster(num_groups, -1);
-  {
-    std::vector<double> best(num_groups, -1.0);
-    for (int c = 0; c < num_comp; ++c) {
-      int g = group[c];
-      if (comp_area[c] > best[g]) {
-        best[g] = comp_area[c];
-        g_cluster[g] = comp_cluster[c];
-      }
+  gg.cluster.assign(ng, -1);
+  std::vector<double> best(ng, -1.0);
+  for (int c = 0; c < num_comp; ++c) {
+    int g = pg.group[c];
+    if (comp_area[c] > best[g]) {
+      best[g] = comp_area[c];
+      gg.cluster[g] = pg.comp_cluster[c];
     }
   }
-  // adjacency between groups (4-neighbour pixels, and across seams)
-  std::vector<std::map<int, int>> adj(num_groups);
+  gg.adj.resize(ng);
   auto link = [&](int a, int b) {
     if (a == b) return;
-    ++adj[a][b];
-    ++adj[b][a];
+    ++gg.adj[a][b];
+    ++gg.adj[b][a];
   };
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       int i = image.index(x, y);
-      if (comp[i] < 0) continue;
-      if (x + 1 < w && comp[i + 1] >= 0) link(group[comp[i]], group[comp[i + 1]]);
-      if (y + 1 < h && comp[i + w] >= 0) link(group[comp[i]], group[comp[i + w]]);
+      if (pg.comp[i] < 0) continue;
+      if (x + 1 < w && pg.comp[i + 1] >= 0) link(pg.group[pg.comp[i]], pg.group[pg.comp[i + 1]]);
+      if (y + 1 < h && pg.comp[i + w] >= 0) link(pg.group[pg.comp[i]], pg.group[pg.comp[i + w]]);
     }
-  for (const auto& p : seam_comp_pairs) link(group[p[0]], group[p[1]]);
+  for (const auto& p : pg.seam_comp_pairs) link(pg.group[p[0]], pg.group[p[1]]);
+  return gg;
+}
 
-  // --- merge small groups, smallest first, into the neighbour with the closest mean normal
-  const double min_area = options.min_region_area_fraction * total_area;
-  std::vector<int> merged_into(num_groups, -1);
+// Small groups, smallest first, merged into the neighbour with the closest mean normal:
+// per group the group it went into (-1: kept). Counts the small groups without a neighbour.
+std::vector<int> merge_small_groups(GroupGraph& gg, double min_area, int* num_isolated_small) {
+  const int ng = static_cast<int>(gg.area.size());
+  std::vector<int> merged_into(ng, -1);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  for (int g = 0; g < num_groups; ++g)
-    if (g_area[g] < min_area) queue.push({g_area[g], g});
-  int num_isolated_small = 0;
+  for (int g = 0; g < ng; ++g)
+    if (gg.area[g] < min_area) queue.push({gg.area[g], g});
+  *num_isolated_small = 0;
+  auto& adj = gg.adj;
   while (!queue.empty()) {
     auto [a_area, g] = queue.top();
     queue.pop();
-    if (merged_into[g] >= 0 || a_area != g_area[g] || g_area[g] >= min_area) continue;
+    if (merged_into[g] >= 0 || a_area != gg.area[g] || gg.area[g] >= min_area) continue;
     if (adj[g].empty()) {
-      ++num_isolated_small;
+      ++*num_isolated_small;
       continue;
     }
-    Vec3 ng = g_nsum[g].norm() > 0 ? Vec3(g_nsum[g].normalized()) : Vec3::Zero();
+    Vec3 n_g = gg.nsum[g].norm() > 0 ? Vec3(gg.nsum[g].normalized()) : Vec3::Zero();
     int best = -1;
     double best_dot = -std::numeric_limits<double>::infinity();
     for (const auto& [o, cnt] : adj[g]) {
       (void)cnt;
-      Vec3 no = g_nsum[o].norm() > 0 ? Vec3(g_nsum[o].normalized()) : Vec3::Zero();
-      double d = ng.dot(no);
+      Vec3 no = gg.nsum[o].norm() > 0 ? Vec3(gg.nsum[o].normalized()) : Vec3::Zero();
+      double d = n_g.dot(no);
       if (d > best_dot) {  // map order: ties keep the smaller id
         best_dot = d;
         best = o;
       }
     }
     merged_into[g] = best;
-    g_area[best] += g_area[g];
-    g_nsum[best] += g_nsum[g];
+    gg.area[best] += gg.area[g];
+    gg.nsum[best] += gg.nsum[g];
     for (const auto& [o, cnt] : adj[g]) {
       adj[o].erase(g);
       if (o != best) {
@@ -580,23 +643,26 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
       }
     }
     adj[g].clear();
-    if (g_area[best] < min_area) queue.push({g_area[best], best});
+    if (gg.area[best] < min_area) queue.push({gg.area[best], best});
   }
-  if (num_isolated_small > 0)
-    rep.warnings.push_back("quantize: " + std::to_string(num_isolated_small) +
-                           " region(s) below the minimum area have no neighbour and were kept");
+  return merged_into;
+}
+
+// Final labels in scan order of the first pixel, the regions' normals, areas and clusters, and
+// the face regions.
+void label_regions(const ShapeImage& image, const TriMesh& mesh, const PixelSet& px,
+                   const PixelGroups& pg, const GroupGraph& gg, const std::vector<int>& merged_into,
+                   const FaceAdjacency& fa, RegionMap& out, QuantizeReport& rep) {
   auto final_group = [&](int g) {
     while (merged_into[g] >= 0) g = merged_into[g];
     return g;
   };
-
-  // --- final labels in scan order of the first pixel
-  std::vector<int> region_of_group(num_groups, -1);
-  out.label.assign(n, -1);
+  std::vector<int> region_of_group(pg.num_groups, -1);
+  out.label.assign(pg.comp.size(), -1);
   int num_regions = 0;
   std::vector<int> region_root;
-  for (int i : valid) {
-    int g = final_group(group[comp[i]]);
+  for (int i : px.valid) {
+    int g = final_group(pg.group[pg.comp[i]]);
     if (region_of_group[g] < 0) {
       region_of_group[g] = num_regions++;
       region_root.push_back(g);
@@ -609,12 +675,13 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
   out.region_cluster.resize(num_regions);
   for (int r = 0; r < num_regions; ++r) {
     int g = region_root[r];
-    double len = g_nsum[g].norm();
-    out.mean_normal[r] = len > 0 ? Vec3(g_nsum[g] / len) : Vec3::Zero();
-    out.area_3d[r] = g_area[g];
-    out.region_cluster[r] = g_cluster[g];
+    double len = gg.nsum[g].norm();
+    out.mean_normal[r] = len > 0 ? Vec3(gg.nsum[g] / len) : Vec3::Zero();
+    out.area_3d[r] = gg.area[g];
+    out.region_cluster[r] = gg.cluster[g];
   }
-  out.face_region = face_majority(image, out.label, mesh, face_neighbours);
+  const int nf = mesh.num_faces();
+  out.face_region = face_majority(image, out.label, mesh, fa.neighbours);
   for (int f = 0; f < nf; ++f)
     if (out.face_region[f] < 0) {  // a face component with no pixel at all
       rep.warnings.push_back("quantize: face " + std::to_string(f) +
@@ -624,6 +691,60 @@ RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vecto
       break;
     }
   rep.num_regions = num_regions;
+}
+
+}  // namespace
+
+RegionMap quantize(const ShapeImage& image, const CutMesh& cut, const std::vector<Vec2>& uv,
+                   const QuantizeOptions& options, QuantizeReport* report) {
+  Timer timer;
+  options.validate();
+  const PixelSet px = check_and_weigh_pixels(image, cut, uv);
+  QuantizeReport rep;
+  rep.num_valid_pixels = static_cast<int>(px.valid.size());
+  rep.total_area_3d = px.total_area;
+
+  progress("quantize",
+           "smoothing " + std::to_string(image.width) + "x" + std::to_string(image.height));
+  const std::vector<Vec3> smooth = smooth_normals(image, options.blur_sigma_px);
+  progress("quantize", "smoothed in " + fmt(timer.seconds()) + " s");
+  std::vector<Vec3> points(px.valid.size());
+  for (size_t k = 0; k < px.valid.size(); ++k) points[k] = smooth[px.valid[k]];
+
+  const int kc = options.num_clusters;
+  GatedKMeans kmeans(points,
+                     kc == 14 ? cube_directions() : kmeanspp_seeds(points, kc, options.seed));
+  kmeans.run(options.max_iterations, &rep.iterations, &rep.converged);
+  if (!rep.converged) {
+    // the last iteration moved pixels: one more assignment pass was not run, but `assign` is
+    // the Voronoi partition of the centres before the last update — consistent with them.
+    rep.warnings.push_back("quantize: K-means stopped at the cap of " +
+                           std::to_string(options.max_iterations) +
+                           " iterations before converging");
+  }
+  progress("quantize", "K-means: " + std::to_string(rep.iterations) + " iterations, " +
+                           fmt(timer.seconds()) + " s");
+  rep.num_clusters_used = static_cast<int>(
+      std::count_if(kmeans.count.begin(), kmeans.count.end(), [](int c) { return c > 0; }));
+
+  RegionMap out;
+  out.width = image.width;
+  out.height = image.height;
+  out.cluster.assign(px.area.size(), -1);
+  for (size_t k = 0; k < px.valid.size(); ++k) out.cluster[px.valid[k]] = kmeans.assign[k];
+  out.cluster_centers = kmeans.centers;
+
+  const FaceAdjacency fa = face_adjacency(cut);
+  const PixelGroups pg = pixel_groups(image, out.cluster, px.valid, cut.mesh, fa);
+  rep.num_components_before_merge = pg.num_groups;
+  GroupGraph gg = group_graph(image, px, pg);
+  int num_isolated_small = 0;
+  const std::vector<int> merged_into =
+      merge_small_groups(gg, options.min_region_area_fraction * px.total_area, &num_isolated_small);
+  if (num_isolated_small > 0)
+    rep.warnings.push_back("quantize: " + std::to_string(num_isolated_small) +
+                           " region(s) below the minimum area have no neighbour and were kept");
+  label_regions(image, cut.mesh, px, pg, gg, merged_into, fa, out, rep);
   rep.seconds = timer.seconds();
   if (report) *report = rep;
   progress("quantize", rep.brief());

@@ -488,19 +488,14 @@ struct CurveMap {  // where an input curve lives in the units
 
 }  // namespace
 
-SimplifiedNetwork simplify_curves(const std::vector<CurveToSimplify>& curves, const CutMesh& cut,
-                                  double diagonal, const SimplifyCurvesOptions& options,
-                                  SimplifyCurvesReport* report) {
-  Timer timer;
-  options.validate();
-  if (!(diagonal > 0.0) || !std::isfinite(diagonal))
-    throw InvalidInput("simplify_curves: the bounding-box diagonal must be positive");
-  const double eps = options.epsilon_percent * diagonal / 100.0;
-  const int nv_cut = cut.mesh.num_vertices();
+namespace {
 
-  // Validate the curves.
+// The curves' preconditions (InvalidInput naming the curve and point); their uv bounds and
+// number of points.
+int check_curves(const std::vector<CurveToSimplify>& curves, const CutMesh& cut, Vec2& lo,
+                 Vec2& hi) {
+  const int nv_cut = cut.mesh.num_vertices();
   int points_before = 0;
-  Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
   for (size_t c = 0; c < curves.size(); ++c) {
     const CurveToSimplify& cv = curves[c];
     std::string name = "simplify_curves: curve " + std::to_string(c);
@@ -527,80 +522,83 @@ SimplifiedNetwork simplify_curves(const std::vector<CurveToSimplify>& curves, co
     }
     points_before += static_cast<int>(cv.uv.size());
   }
+  return points_before;
+}
 
-  // Vertex keys: cut vertex v -> 2v, node n -> 2n+1, else -1 (a fresh vertex).
-  auto key_of = [&](const CurveToSimplify& cv, size_t i) {
-    if (!cv.cut_vertex.empty() && cv.cut_vertex[i] >= 0) return 2 * cv.cut_vertex[i];
-    if (i == 0 && cv.from_node >= 0) return 2 * cv.from_node + 1;
-    if (i + 1 == cv.uv.size() && cv.to_node >= 0) return 2 * cv.to_node + 1;
-    return -1;
-  };
+// Vertex keys: cut vertex v -> 2v, node n -> 2n+1, else -1 (a fresh vertex).
+int key_of(const CurveToSimplify& cv, size_t i) {
+  if (!cv.cut_vertex.empty() && cv.cut_vertex[i] >= 0) return 2 * cv.cut_vertex[i];
+  if (i == 0 && cv.from_node >= 0) return 2 * cv.from_node + 1;
+  if (i + 1 == cv.uv.size() && cv.to_node >= 0) return 2 * cv.to_node + 1;
+  return -1;
+}
 
-  std::vector<Unit> units;
-  std::vector<CurveMap> maps(curves.size());
-
-  // Seams first: one unit per seam with both sides.
-  for (size_t s = 0; s < cut.seams.size(); ++s) {
-    const Seam& seam = cut.seams[s];
-    int n = static_cast<int>(seam.input_vertices.size());
-    bool used = false;
-    for (const auto& cv : curves) used |= (cv.kind == SimplifyCurveKind::Seam && cv.seam == int(s));
-    if (!used || n < 2) continue;
-    Unit un;
-    int uidx = static_cast<int>(units.size());
-    un.pos.resize(n);
-    un.fixed.assign(n, 0);
-    un.fixed[0] = un.fixed[n - 1] = 1;
-    un.sides.resize(2);
-    std::array<std::unordered_map<int, int>, 2> where;
-    for (int side = 0; side < 2; ++side) {
-      if (static_cast<int>(seam.sides[side].size()) != n)
-        throw InvalidInput("simplify_curves: seam " + std::to_string(s) + " side " +
-                           std::to_string(side) + " has the wrong length");
-      un.sides[side].uv.assign(n, Vec2::Zero());
-      un.sides[side].key.assign(n, -2);
-      un.sides[side].id.assign(n, -1);
-      for (int i = 0; i < n; ++i) where[side][seam.sides[side][i]] = i;
-    }
-    for (int i = 0; i < n; ++i) un.pos[i] = cut.mesh.positions.at(seam.sides[0][i]);
-    un.input_id = seam.input_vertices;
-    for (size_t c = 0; c < curves.size(); ++c) {
-      const CurveToSimplify& cv = curves[c];
-      if (cv.kind != SimplifyCurveKind::Seam || cv.seam != static_cast<int>(s)) continue;
-      // Which side: the one containing all its cut vertices.
-      int side = -1;
-      for (int t = 0; t < 2 && side < 0; ++t) {
-        bool all = true;
-        for (int v : cv.cut_vertex) all &= where[t].count(v) > 0;
-        if (all) side = t;
-      }
-      if (side < 0)
-        throw InvalidInput("simplify_curves: seam curve " + std::to_string(c) +
-                           " is not a chain of either side of seam " + std::to_string(s));
-      CurveMap& m = maps[c];
-      m.unit = uidx;
-      m.side = side;
-      for (size_t i = 0; i < cv.uv.size(); ++i) {
-        int k = where[side].at(cv.cut_vertex[i]);
-        m.index.push_back(k);
-        un.sides[side].uv[k] = cv.uv[i];
-        un.sides[side].key[k] = 2 * cv.cut_vertex[i];
-      }
-      for (size_t i = 1; i < m.index.size(); ++i)
-        if (std::abs(m.index[i] - m.index[i - 1]) != 1)
-          throw InvalidInput("simplify_curves: seam curve " + std::to_string(c) +
-                             " skips vertices of its seam side");
-      un.fixed[m.index.front()] = un.fixed[m.index.back()] = 1;
-    }
-    for (int side = 0; side < 2; ++side)
-      for (int i = 0; i < n; ++i)
-        if (un.sides[side].key[i] == -2)
-          throw InvalidInput("simplify_curves: side " + std::to_string(side) + " of seam " +
-                             std::to_string(s) + " is not covered by seam curves");
-    units.push_back(std::move(un));
+// Seam s as one unit with both sides (if a curve uses it), its curves mapped onto the sides.
+void add_seam_unit(size_t s, const std::vector<CurveToSimplify>& curves, const CutMesh& cut,
+                   std::vector<Unit>& units, std::vector<CurveMap>& maps) {
+  const Seam& seam = cut.seams[s];
+  int n = static_cast<int>(seam.input_vertices.size());
+  bool used = false;
+  for (const auto& cv : curves) used |= (cv.kind == SimplifyCurveKind::Seam && cv.seam == int(s));
+  if (!used || n < 2) return;
+  Unit un;
+  int uidx = static_cast<int>(units.size());
+  un.pos.resize(n);
+  un.fixed.assign(n, 0);
+  un.fixed[0] = un.fixed[n - 1] = 1;
+  un.sides.resize(2);
+  std::array<std::unordered_map<int, int>, 2> where;
+  for (int side = 0; side < 2; ++side) {
+    if (static_cast<int>(seam.sides[side].size()) != n)
+      throw InvalidInput("simplify_curves: seam " + std::to_string(s) + " side " +
+                         std::to_string(side) + " has the wrong length");
+    un.sides[side].uv.assign(n, Vec2::Zero());
+    un.sides[side].key.assign(n, -2);
+    un.sides[side].id.assign(n, -1);
+    for (int i = 0; i < n; ++i) where[side][seam.sides[side][i]] = i;
   }
+  for (int i = 0; i < n; ++i) un.pos[i] = cut.mesh.positions.at(seam.sides[0][i]);
+  un.input_id = seam.input_vertices;
+  for (size_t c = 0; c < curves.size(); ++c) {
+    const CurveToSimplify& cv = curves[c];
+    if (cv.kind != SimplifyCurveKind::Seam || cv.seam != static_cast<int>(s)) continue;
+    // Which side: the one containing all its cut vertices.
+    int side = -1;
+    for (int t = 0; t < 2 && side < 0; ++t) {
+      bool all = true;
+      for (int v : cv.cut_vertex) all &= where[t].count(v) > 0;
+      if (all) side = t;
+    }
+    if (side < 0)
+      throw InvalidInput("simplify_curves: seam curve " + std::to_string(c) +
+                         " is not a chain of either side of seam " + std::to_string(s));
+    CurveMap& m = maps[c];
+    m.unit = uidx;
+    m.side = side;
+    for (size_t i = 0; i < cv.uv.size(); ++i) {
+      int k = where[side].at(cv.cut_vertex[i]);
+      m.index.push_back(k);
+      un.sides[side].uv[k] = cv.uv[i];
+      un.sides[side].key[k] = 2 * cv.cut_vertex[i];
+    }
+    for (size_t i = 1; i < m.index.size(); ++i)
+      if (std::abs(m.index[i] - m.index[i - 1]) != 1)
+        throw InvalidInput("simplify_curves: seam curve " + std::to_string(c) +
+                           " skips vertices of its seam side");
+    un.fixed[m.index.front()] = un.fixed[m.index.back()] = 1;
+  }
+  for (int side = 0; side < 2; ++side)
+    for (int i = 0; i < n; ++i)
+      if (un.sides[side].key[i] == -2)
+        throw InvalidInput("simplify_curves: side " + std::to_string(side) + " of seam " +
+                           std::to_string(s) + " is not covered by seam curves");
+  units.push_back(std::move(un));
+}
 
-  // Then domain-boundary curves, then region curves (longest first: they shape the regions).
+// Then domain-boundary curves, then region curves (longest first: they shape the regions).
+void add_curve_units(const std::vector<CurveToSimplify>& curves, const CutMesh& cut,
+                     std::vector<Unit>& units, std::vector<CurveMap>& maps) {
+  const int nv_cut = cut.mesh.num_vertices();
   std::vector<int> order;
   for (size_t c = 0; c < curves.size(); ++c)
     if (curves[c].kind == SimplifyCurveKind::DomainBoundary) order.push_back(static_cast<int>(c));
@@ -634,18 +632,11 @@ SimplifiedNetwork simplify_curves(const std::vector<CurveToSimplify>& curves, co
     for (int i = 0; i < n; ++i) m.index.push_back(i);
     units.push_back(std::move(un));
   }
+}
 
-  SimplifiedNetwork net;
-  net.epsilon = eps;
-  int grid_n = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(points_before))), 8, 256);
-  Grid grid(lo, hi, grid_n);
-  Builder builder(units, net, grid, options.max_refinements);
-  for (size_t u = 0; u < units.size(); ++u) {
-    builder.initial(static_cast<int>(u), eps);
-    builder.resolve(static_cast<int>(u));
-  }
-
-  // Output curves.
+// The kept unit points of every curve, and the nodes at their ends.
+void output_curves(const std::vector<CurveToSimplify>& curves, std::vector<Unit>& units,
+                   const std::vector<CurveMap>& maps, Builder& builder, SimplifiedNetwork& net) {
   net.curves.resize(curves.size());
   for (size_t c = 0; c < curves.size(); ++c) {
     const CurveMap& m = maps[c];
@@ -666,22 +657,58 @@ SimplifiedNetwork simplify_curves(const std::vector<CurveToSimplify>& curves, co
     if (curves[c].from_node >= 0) net.vertices[vs.front()].node = curves[c].from_node;
     if (curves[c].to_node >= 0) net.vertices[vs.back()].node = curves[c].to_node;
   }
+}
 
+SimplifyCurvesReport make_report(const std::vector<CurveToSimplify>& curves, int points_before,
+                                 const std::vector<Unit>& units, const SimplifiedNetwork& net,
+                                 const Builder& builder) {
+  SimplifyCurvesReport r;
+  r.num_curves = static_cast<int>(curves.size());
+  r.points_before = points_before;
+  r.points_after = static_cast<int>(net.vertices.size());
+  r.num_conflict_refinements = builder.num_refinements();
+  for (const Seg& s : builder.segs()) {
+    if (!s.alive) continue;
+    const Unit& un = units[s.unit];
+    r.num_segments += static_cast<int>(un.sides.size());
+    for (int i = s.a + 1; i < s.b; ++i)
+      r.max_error =
+          std::max(r.max_error, point_segment_distance(un.pos[i], un.pos[s.a], un.pos[s.b]));
+  }
+  return r;
+}
+
+}  // namespace
+
+SimplifiedNetwork simplify_curves(const std::vector<CurveToSimplify>& curves, const CutMesh& cut,
+                                  double diagonal, const SimplifyCurvesOptions& options,
+                                  SimplifyCurvesReport* report) {
+  Timer timer;
+  options.validate();
+  if (!(diagonal > 0.0) || !std::isfinite(diagonal))
+    throw InvalidInput("simplify_curves: the bounding-box diagonal must be positive");
+  const double eps = options.epsilon_percent * diagonal / 100.0;
+  Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
+  const int points_before = check_curves(curves, cut, lo, hi);
+
+  std::vector<Unit> units;
+  std::vector<CurveMap> maps(curves.size());
+  for (size_t s = 0; s < cut.seams.size(); ++s) add_seam_unit(s, curves, cut, units, maps);
+  add_curve_units(curves, cut, units, maps);
+
+  SimplifiedNetwork net;
+  net.epsilon = eps;
+  int grid_n = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(points_before))), 8, 256);
+  Grid grid(lo, hi, grid_n);
+  Builder builder(units, net, grid, options.max_refinements);
+  for (size_t u = 0; u < units.size(); ++u) {
+    builder.initial(static_cast<int>(u), eps);
+    builder.resolve(static_cast<int>(u));
+  }
+  output_curves(curves, units, maps, builder, net);
   if (report) {
-    SimplifyCurvesReport r;
-    r.num_curves = static_cast<int>(curves.size());
-    r.points_before = points_before;
-    r.points_after = static_cast<int>(net.vertices.size());
-    r.num_conflict_refinements = builder.num_refinements();
-    for (const Seg& s : builder.segs()) {
-      if (!s.alive) continue;
-      const Unit& un = units[s.unit];
-      r.num_segments += static_cast<int>(un.sides.size());
-      for (int i = s.a + 1; i < s.b; ++i)
-        r.max_error = std::max(r.max_error, point_segment_distance(un.pos[i], un.pos[s.a], un.pos[s.b]));
-    }
-    r.seconds = timer.seconds();
-    *report = std::move(r);
+    *report = make_report(curves, points_before, units, net, builder);
+    report->seconds = timer.seconds();
   }
   return net;
 }
