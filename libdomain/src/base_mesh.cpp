@@ -8,12 +8,14 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "helpers.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/topology.hpp"
 #include "semireg/domain/triangulate.hpp"
 
 namespace semireg::domain {
+using detail::cross2;
 
 void BaseMeshOptions::validate() const {
   if (!(degenerate_area_tolerance >= 0.0) || !std::isfinite(degenerate_area_tolerance)) {
@@ -53,8 +55,6 @@ double signed_volume(const TriMesh& m) {
 double face_min_angle(const TriMesh& m, const Face& f) {
   return min_triangle_angle_deg(m.positions[f[0]], m.positions[f[1]], m.positions[f[2]]);
 }
-
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // Local repair of faces with a small 3D angle (paper §3.6 leaves the base quality to the
 // triangulation; the constraints can still force needles and caps): collapse the shortest edge

@@ -8,11 +8,12 @@
 #include <limits>
 #include <numeric>
 #include <queue>
-#include <tuple>
 #include <sstream>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
+#include "mesh_graph.hpp"
 #include "semireg/domain/cut_graph.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
@@ -22,24 +23,8 @@ namespace semireg::domain {
 namespace {
 
 using Key = std::uint64_t;
-Key key(int a, int b) {
-  return (static_cast<Key>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
-Key undirected_key(int a, int b) { return a < b ? key(a, b) : key(b, a); }
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // smallest index is the root
-  }
-};
+using detail::UnionFind;  // smallest index is the root
+Key undirected_key(int a, int b) { return detail::undirected_edge_key(a, b); }
 
 // Halfedge view of an indexed mesh: directed edge (a, b) -> corner 3f + k with faces[f][k] = a
 // and faces[f][k+1] = b, stored per source vertex (CSR; a vertex has few outgoing edges, so a
@@ -450,7 +435,7 @@ std::vector<std::vector<int>> seam_chains(const TriMesh& m, const Connectivity& 
 }
 
 // One seam: its two sides in M1 and the boundary edges they cover.
-void add_seam(const TriMesh& m, const Connectivity& conn, const std::vector<int>& chain,
+void add_seam(const Connectivity& conn, const std::vector<int>& chain,
               const std::vector<int>& boundary_from, CutMesh& out) {
   const TriMesh& m1 = out.mesh;
   const int nb = static_cast<int>(out.boundary.size());
@@ -508,8 +493,7 @@ CutMesh cut_along_edges(const TriMesh& component, const Connectivity& conn,
   for (int i = 0; i < static_cast<int>(out.boundary.size()); ++i)
     boundary_from[out.boundary[i]] = i;
   for (auto& nbrs : cut_adj) std::sort(nbrs.begin(), nbrs.end());
-  for (const auto& chain : seam_chains(m, conn, cut_adj))
-    add_seam(m, conn, chain, boundary_from, out);
+  for (const auto& chain : seam_chains(m, conn, cut_adj)) add_seam(conn, chain, boundary_from, out);
   return out;
 }
 

@@ -17,19 +17,15 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "helpers.hpp"
+#include "mesh_graph.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 
 namespace semireg::domain {
+using detail::cross2;
+using detail::fmt;
 namespace {
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 //! Point-in-polygon (crossing number) with the polygon's edges bucketed by rows.
 class PolygonTest {
@@ -68,12 +64,6 @@ class PolygonTest {
   std::vector<std::vector<int>> rows_;
 };
 
-std::uint64_t edge_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
-
 //! A traced marching-squares chain: graph vertices from one end to the other.
 struct Chain {
   std::vector<int> verts;  // point ids (< num_points) or num_points + junction index
@@ -107,17 +97,17 @@ namespace {
 // matching -> node merging -> cleanup -> boundary loop pieces -> seam twins -> report.
 class CurveExtractor {
  public:
-  CurveExtractor(const RegionMap& regions, const ShapeImage& image, const CutMesh& cut,
-                 const std::vector<Vec2>& uv, const EdgeCurvesOptions& options)
-      : regions(regions),
-        image(image),
-        cut(cut),
-        uv(uv),
-        options(options),
-        W(image.width),
-        H(image.height),
-        upp(image.uv_per_pixel),
-        nb(static_cast<int>(cut.boundary.size())) {}
+  CurveExtractor(const RegionMap& region_map, const ShapeImage& shape_image, const CutMesh& m1,
+                 const std::vector<Vec2>& m1_uv, const EdgeCurvesOptions& opts)
+      : regions(region_map),
+        image(shape_image),
+        cut(m1),
+        uv(m1_uv),
+        options(opts),
+        W(shape_image.width),
+        H(shape_image.height),
+        upp(shape_image.uv_per_pixel),
+        nb(static_cast<int>(m1.boundary.size())) {}
 
   CurveNetwork run(EdgeCurvesReport& report) {
     march_squares();
@@ -334,7 +324,8 @@ void CurveExtractor::domain_loop() {
   std::unordered_map<std::uint64_t, int> face_of_edge;
   for (int f = 0; f < cut.mesh.num_faces(); ++f)
     for (int e = 0; e < 3; ++e)
-      face_of_edge[edge_key(cut.mesh.faces[f][e], cut.mesh.faces[f][(e + 1) % 3])] = f;
+      face_of_edge[detail::undirected_edge_key(cut.mesh.faces[f][e],
+                                               cut.mesh.faces[f][(e + 1) % 3])] = f;
   std::unordered_map<std::uint64_t, SeamRef> seam_edge;
   vertex_seams.assign(cut.mesh.positions.size(), {});
   for (int s = 0; s < static_cast<int>(cut.seams.size()); ++s)
@@ -347,13 +338,13 @@ void CurveExtractor::domain_loop() {
                              std::to_string(chain[i]));
         vertex_seams[chain[i]].push_back({s, k, i});
         if (i + 1 < static_cast<int>(chain.size()))
-          seam_edge[edge_key(chain[i], chain[i + 1])] = {s, k, i};
+          seam_edge[detail::undirected_edge_key(chain[i], chain[i + 1])] = {s, k, i};
       }
     }
   edge_label.assign(nb, {-1, -1});
   edge_face.assign(nb, -1);
   for (int i = 0; i < nb; ++i) {
-    auto key = edge_key(cut.boundary[i], cut.boundary[(i + 1) % nb]);
+    auto key = detail::undirected_edge_key(cut.boundary[i], cut.boundary[(i + 1) % nb]);
     auto it = seam_edge.find(key);
     if (it != seam_edge.end()) edge_label[i] = {it->second.seam, it->second.side};
     auto fi = face_of_edge.find(key);

@@ -1,7 +1,8 @@
 #pragma once
-// Internal: the edge table and corner fans of an indexed triangle mesh, shared by topology.cpp
-// and validate.cpp. Halfedge h = 3 f + k runs from faces[f][k] to faces[f][(k + 1) % 3]; the
-// corner 3 f + k is vertex faces[f][k] in face f.
+// Internal: the adjacency toolbox of an indexed triangle mesh (edge keys, union-find, edge table,
+// corner fans), shared by topology.cpp, validate.cpp and the decomposition stages. Halfedge
+// h = 3 f + k runs from faces[f][k] to faces[f][(k + 1) % 3]; the corner 3 f + k is vertex
+// faces[f][k] in face f.
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
@@ -10,6 +11,16 @@
 #include "semireg/domain/mesh.hpp"
 
 namespace semireg::domain::detail {
+
+//! Packed (a, b) of a directed edge a -> b, for hash maps.
+inline std::uint64_t directed_edge_key(int a, int b) {
+  return static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32 |
+         static_cast<std::uint32_t>(b);
+}
+//! The same key for a -> b and b -> a.
+inline std::uint64_t undirected_edge_key(int a, int b) {
+  return a < b ? directed_edge_key(a, b) : directed_edge_key(b, a);
+}
 
 class UnionFind {
  public:

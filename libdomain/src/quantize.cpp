@@ -17,20 +17,18 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "helpers.hpp"
 #include "masked_blur.hpp"
+#include "mesh_graph.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 
 namespace semireg::domain {
+using detail::fmt;
+using detail::UnionFind;  // smaller index is the root: deterministic
 namespace {
 
 constexpr double kTinyUvArea = 1e-300;  // uv faces with less area carry no pixel weight
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 //! SplitMix64: portable, so the k-means++ seeding is the same on every standard library.
 struct SplitMix64 {
@@ -43,28 +41,6 @@ struct SplitMix64 {
   }
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
 };
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (a > b) std::swap(a, b);
-    parent[b] = a;  // smaller index is the root: deterministic
-  }
-};
-
-std::uint64_t edge_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
 
 //! Blur the normals over valid pixels only: convolve (mask * n, mask) with a Gaussian and
 //! divide by the blurred mask, so the background does not bleed in; then renormalise.
@@ -467,7 +443,7 @@ FaceAdjacency face_adjacency(const CutMesh& cut) {
   edge_faces.reserve(static_cast<size_t>(nf) * 2);
   for (int f = 0; f < nf; ++f)
     for (int e = 0; e < 3; ++e) {
-      auto key = edge_key(mesh.faces[f][e], mesh.faces[f][(e + 1) % 3]);
+      auto key = detail::undirected_edge_key(mesh.faces[f][e], mesh.faces[f][(e + 1) % 3]);
       auto it = edge_faces.find(key);
       if (it == edge_faces.end())
         edge_faces.emplace(key, std::array<int, 2>{f, -1});
@@ -478,7 +454,7 @@ FaceAdjacency face_adjacency(const CutMesh& cut) {
   adj.neighbours.resize(nf);
   for (int f = 0; f < nf; ++f)
     for (int e = 0; e < 3; ++e) {
-      const auto& fs = edge_faces[edge_key(mesh.faces[f][e], mesh.faces[f][(e + 1) % 3])];
+      const auto& fs = edge_faces[detail::undirected_edge_key(mesh.faces[f][e], mesh.faces[f][(e + 1) % 3])];
       int g = fs[0] == f ? fs[1] : fs[0];
       if (g >= 0) adj.neighbours[f].push_back(g);
     }
@@ -486,8 +462,8 @@ FaceAdjacency face_adjacency(const CutMesh& cut) {
     const auto& a = s.sides[0];
     const auto& b = s.sides[1];
     for (size_t j = 0; j + 1 < std::min(a.size(), b.size()); ++j) {
-      auto ia = edge_faces.find(edge_key(a[j], a[j + 1]));
-      auto ib = edge_faces.find(edge_key(b[j], b[j + 1]));
+      auto ia = edge_faces.find(detail::undirected_edge_key(a[j], a[j + 1]));
+      auto ib = edge_faces.find(detail::undirected_edge_key(b[j], b[j + 1]));
       if (ia == edge_faces.end() || ib == edge_faces.end()) continue;
       adj.seam_pairs.push_back({ia->second[0], ib->second[0]});
     }

@@ -7,10 +7,12 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "helpers.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 
 namespace semireg::domain {
+using detail::cross2;
 
 void SimplifyCurvesOptions::validate() const {
   if (!(epsilon_percent > 0.0) || !std::isfinite(epsilon_percent)) {
@@ -39,8 +41,6 @@ double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
   double t = l2 > 0.0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
   return (p - (a + t * d)).norm();
 }
-
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // Orientation of r relative to the line p->q, with values below a relative tolerance snapped
 // to zero (collinear).

@@ -16,10 +16,12 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "helpers.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 
 namespace semireg::domain {
+using detail::cross2;
 
 void TriangulateOptions::validate() const {
   auto fail = [](const std::string& field, double v, const std::string& rule) {
@@ -107,8 +109,6 @@ class UvGrid {
   int n_;
   std::vector<std::vector<int>> cells_;
 };
-
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 bool barycentric(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c, Vec3* w) {
   double d = cross2(b - a, c - a);

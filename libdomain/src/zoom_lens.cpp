@@ -11,6 +11,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "helpers.hpp"
 #include "masked_blur.hpp"
 #include "mesh_graph.hpp"
 #include "semireg/domain/decompose.hpp"
@@ -20,18 +21,8 @@
 #include "semireg/domain/topology.hpp"
 
 namespace semireg::domain {
+using detail::fmt;
 namespace {
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-std::uint64_t directed_key(int a, int b) {
-  return static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32 |
-         static_cast<std::uint32_t>(b);
-}
 
 double uv_area(const Vec2& a, const Vec2& b, const Vec2& c) {
   return 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
@@ -774,12 +765,12 @@ void LensBuilder::add_loop_pieces(int k) {
     for (int c = 0; c < 3; ++c) {
       const int o = graph_->across[f][c];
       if (o >= 0 && out_.lens_of_face[o] == k) continue;
-      loop_sides[directed_key(m_.faces[f][c], m_.faces[f][(c + 1) % 3])] = {f, o};
+      loop_sides[detail::directed_edge_key(m_.faces[f][c], m_.faces[f][(c + 1) % 3])] = {f, o};
     }
   auto sides = [&](int i) {
     const int a = loop[i], b = loop[(i + 1) % n];
     std::array<int, 2> r{-1, -1};
-    auto it = loop_sides.find(directed_key(a, b));
+    auto it = loop_sides.find(detail::directed_edge_key(a, b));
     if (it != loop_sides.end()) {
       r[0] = g.face_region[it->second[0]];
       if (it->second[1] >= 0) r[1] = g.face_region[it->second[1]];
