@@ -1,6 +1,7 @@
 #include "command.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <utility>
 
 #include "semireg/domain/atomic_file.hpp"
@@ -9,6 +10,12 @@
 #include "semireg/domain/warning.hpp"
 
 namespace semireg::tool {
+
+namespace {
+bool g_warnings_enabled = true;  // --no-warnings; -q silences progress only
+}  // namespace
+
+void set_warnings_enabled(bool enabled) { g_warnings_enabled = enabled; }
 
 std::vector<Command>& registry() {
   static std::vector<Command> commands;  // function-local: safe during static initialisation
@@ -60,7 +67,9 @@ void finish_command(const std::string& command, const std::string& report_path,
     write_file_atomically(report_path, [&](std::ostream& out) { out << text; });
   }
   outputs.commit();
-  for (const std::string& w : distinct(warnings)) warning(command, w);
+  if (g_warnings_enabled)
+    for (const std::string& w : distinct(warnings))
+      std::fprintf(stderr, "[%s] warning: %s\n", command.c_str(), w.c_str());
   progress(command, "done in " + std::to_string(seconds) + " s");
 }
 

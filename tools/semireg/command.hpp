@@ -42,6 +42,9 @@ std::string json_text(const nlohmann::json& j, int indent = -1);
 //! `s` with every invalid UTF-8 byte replaced by U+FFFD (for strings that reach JSON elsewhere).
 std::string utf8_safe(const std::string& s);
 
+//! `--no-warnings`: finish_command prints no warnings (they stay in the report).
+void set_warnings_enabled(bool enabled);
+
 //! The end of a command whose outputs wait in `outputs`: the `--report` JSON (if `report_path` is
 //! not empty; with the tool's version and total time added) joins them, all are committed, then
 //! the warnings and the total time are printed.

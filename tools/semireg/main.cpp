@@ -61,8 +61,12 @@ int main(int argc, char** argv) {
     return rc == 0 ? kOk : kUsageError;
   }
   semireg::set_progress_enabled(!quiet);
-  semireg::set_warnings_enabled(!no_warnings);
+  set_warnings_enabled(!no_warnings);
   semireg::install_temporary_cleanup();
+  // The library reports, the tool prints.
+  semireg::set_progress_sink([](const std::string& stage, const std::string& message) {
+    std::fprintf(stderr, "[%s] %s\n", stage.c_str(), message.c_str());
+  });
 
   try {
     for (auto& [sub, run] : runners)
