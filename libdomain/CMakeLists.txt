@@ -26,6 +26,7 @@ target_sources(semireg_domain PRIVATE
   # surface queries and the Metro distance
   src/surface_query.cpp
   src/compare.cpp
+  src/mesh_quality.cpp  # fold statistics (issue 11)
   # decomposition (paper §3)
   src/quantize.cpp
   src/edge_curves.cpp

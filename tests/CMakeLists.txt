@@ -67,6 +67,7 @@ semireg_add_test(triangulate_test SOURCES domain/triangulate_test.cpp LABELS dom
 semireg_add_test(base_mesh_test SOURCES domain/base_mesh_test.cpp LABELS domain)
 semireg_add_test(surface_query_test SOURCES domain/surface_query_test.cpp LIBS TBB::tbb LABELS domain)
 semireg_add_test(compare_test SOURCES domain/compare_test.cpp LIBS TBB::tbb nlohmann_json::nlohmann_json LABELS domain)
+semireg_add_test(mesh_quality_test SOURCES domain/mesh_quality_test.cpp LABELS domain)
 # any topology (issue 5): cut graphs, components, ABF++
 semireg_add_test(cut_graph_test SOURCES domain/cut_graph_test.cpp LABELS domain)
 semireg_add_test(abf_test SOURCES domain/abf_test.cpp LABELS domain)

@@ -181,6 +181,23 @@ ResampleResult param_resample(const domain::TriMesh& input, const LoopRefiner& r
   return res;
 }
 
+// Level j's control mesh against its own limit normals (summed at the face corners: the normal
+// of the limit surface over the face), and the finest limit surface itself.
+void measure_level_quality(const LoopRefiner& refiner, const Hierarchy& h, int j,
+                           const domain::MeshQualityOptions& options, LevelStats* s) {
+  const Eigen::MatrixX3d& control = h.control[static_cast<size_t>(j)];
+  Eigen::MatrixX3d lim, nrm;
+  refiner.limit_at(j, control, &lim, &nrm);
+  const auto& faces = refiner.faces(j);
+  std::vector<domain::Vec3> ref(faces.size());
+  for (size_t f = 0; f < faces.size(); ++f)
+    ref[f] = (nrm.row(faces[f][0]) + nrm.row(faces[f][1]) + nrm.row(faces[f][2])).transpose();
+  s->control_quality = domain::measure_mesh_quality(refiner.mesh(j, control), options, &ref);
+  if (j == refiner.finest_level())
+    s->limit_quality = domain::measure_mesh_quality(refiner.mesh(j, lim), options);
+  s->quality_measured = true;
+}
+
 }  // namespace
 
 std::string to_string(ResampleMode m) { return m == ResampleMode::param ? "param" : "shoot"; }
@@ -231,6 +248,7 @@ void ConvertOptions::validate() const {
   s.validate();
   resample.validate();
   analysis.validate();
+  quality.validate();
   if (domain == BaseDomain::decompose) validate_decompose_options(decompose.get());
   if (resample_mode == ResampleMode::param && domain != BaseDomain::decompose)
     throw InvalidOptions("convert: resampling mode param needs the decomposition's parametric "
@@ -326,6 +344,11 @@ std::string ConvertReport::to_json() const {
     l["vertices"] = s.num_vertices;
     l["faces"] = s.num_faces;
     l["fit_rms_residual"] = s.fit_rms_residual;
+    if (s.quality_measured) {
+      l["control_quality"] = nlohmann::json::parse(s.control_quality.to_json());
+      if (s.level == num_levels - 1)
+        l["limit_quality"] = nlohmann::json::parse(s.limit_quality.to_json());
+    }
     l["limit_error"] = error_json(s.limit, diagonal);
     if (s.limit_unfitted.measured) l["limit_error_unfitted"] = error_json(s.limit_unfitted, diagonal);
     lv.push_back(l);
@@ -473,6 +496,11 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
     if (j < static_cast<int>(rep.analysis.rms_residual.size()))
       s.fit_rms_residual = rep.analysis.rms_residual[static_cast<size_t>(j)];
     rep.levels.push_back(s);
+  }
+  if (options.measure_quality) {
+    progress("convert", "fold statistics of every level");
+    for (int j = 0; j < L; ++j)
+      measure_level_quality(*refiner, h, j, options.quality, &rep.levels[static_cast<size_t>(j)]);
   }
   if (options.level_errors != LevelErrors::none) {
     domain::CompareOptions co;

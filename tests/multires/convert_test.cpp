@@ -90,6 +90,21 @@ TEST(Convert, MushroomQuick) {
   EXPECT_EQ(j["base"]["faces"], rep.base_faces);
   EXPECT_TRUE(j["levels"][3]["limit_error"]["remesh_to_input"].contains("mean"));
   EXPECT_TRUE(j["seconds"].contains("analysis"));
+  // Fold statistics of every level's control mesh, as domain::measure_mesh_quality measures it.
+  for (int l = 0; l < 4; ++l) {
+    const LevelStats& s = rep.levels[static_cast<size_t>(l)];
+    ASSERT_TRUE(s.quality_measured) << l;
+    const domain::MeshQuality q = domain::measure_mesh_quality(h.level_mesh(l));
+    EXPECT_EQ(s.control_quality.num_faces, rep.levels[l].num_faces) << l;
+    EXPECT_EQ(s.control_quality.folds_120, q.folds_120) << l;
+    EXPECT_EQ(s.control_quality.interior_edges, q.interior_edges) << l;
+    EXPECT_EQ(s.control_quality.coincident_vertices, q.coincident_vertices) << l;
+    EXPECT_GE(s.control_quality.faces_opposing_reference, 0) << l;
+    EXPECT_EQ(j["levels"][l]["control_quality"]["folds"]["over_120"].get<int>(), q.folds_120);
+  }
+  EXPECT_EQ(rep.levels[3].limit_quality.num_faces, rep.levels[3].num_faces);
+  EXPECT_TRUE(j["levels"][3].contains("limit_quality"));
+  EXPECT_FALSE(j["levels"][0].contains("limit_quality"));
   // Within the 1 % Hausdorff above: no far-from-input warning at the default threshold.
   auto far_warning = [](const ConvertReport& report) {
     for (const std::string& w : report.warnings)

@@ -86,3 +86,26 @@ TEST(InfoTool, JsonParsesAndCountsAreRight) {
 
 }  // namespace
 }  // namespace semireg::test
+
+namespace semireg::test {
+namespace {
+
+// The fold statistics of domain::measure_mesh_quality, as the convert report measures levels.
+TEST(InfoTool, ReportsFoldStatistics) {
+  TempDir dir;
+  const ToolRun r = run_tool(dir, "info --json " + shell_quote(mesh_path("fandisk.off")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json q = nlohmann::json::parse(r.out).at("quality");
+  EXPECT_EQ(q.at("interior_edges").get<int>(), 19419);
+  EXPECT_EQ(q.at("folds").at("over_90").get<int>(), 209);  // fandisk's sharp CAD edges
+  EXPECT_EQ(q.at("folds").at("over_120").get<int>(), 0);
+  EXPECT_EQ(q.at("zero_area_faces").get<int>(), 0);
+  EXPECT_EQ(q.at("coincident_vertices").get<int>(), 0);
+  EXPECT_EQ(q.at("self_intersecting_pairs").get<long>(), 0);
+  const ToolRun text = run_tool(dir, "info " + shell_quote(mesh_path("fandisk.off")));
+  EXPECT_NE(text.out.find("quality: 19419 interior edges: 209 fold > 90 deg"), std::string::npos)
+      << text.out;
+}
+
+}  // namespace
+}  // namespace semireg::test

@@ -43,6 +43,7 @@ int run_convert(const ConvertArgs& a) {
   multires::ConvertOptions o;
   o.num_levels = a.levels;
   o.measure_finest_control = !a.report.empty();  // only the report shows it
+  o.measure_quality = !a.report.empty();         // the same for the fold statistics
   o.base_faces = a.base_faces;
   o.domain = multires::parse_base_domain(a.domain);
   if (o.domain != multires::BaseDomain::simplify && a.base_faces != 0)

@@ -1,9 +1,11 @@
 // semireg info FILE [--json]: read and validate a mesh, print what was found and repaired.
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "command.hpp"
+#include "semireg/domain/mesh_quality.hpp"
 #include "semireg/domain/validate.hpp"
 
 namespace semireg::tool {
@@ -22,8 +24,19 @@ Register info_command(
       sub.add_flag("--json", args->json, "Machine-readable report on stdout (docs/cli.md lists the keys)");
       return [args]() -> int {
         domain::ValidationReport report;
-        domain::load_mesh(args->input, &report);  // throws InvalidInput -> exit 3, one line on stderr
-        const std::string out = args->json ? report.to_json() + "\n" : report.to_text();
+        // throws InvalidInput -> exit 3, one line on stderr
+        const domain::TriMesh mesh = domain::load_mesh(args->input, &report);
+        // Folds and defects measured as the convert report measures every level.
+        const domain::MeshQuality quality = domain::measure_mesh_quality(mesh);
+        std::string out;
+        if (args->json) {
+          nlohmann::json j = nlohmann::json::parse(report.to_json());
+          j["quality"] = nlohmann::json::parse(quality.to_json());
+          out = j.dump(2) + "\n";
+        } else {
+          out = report.to_text() + "quality: " + quality.brief() + "\n";
+          for (const std::string& w : quality.warnings) out += "quality: " + w + "\n";
+        }
         std::fwrite(out.data(), 1, out.size(), stdout);
         std::fflush(stdout);
         return kOk;

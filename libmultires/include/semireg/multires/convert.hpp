@@ -4,13 +4,13 @@
 //! refinement -> resampling of the input at the finest level's limit points -> analysis
 //! (eq. 1) -> hierarchy, with per-level approximation errors. docs/convert.md describes the
 //! defaults and the measured quality.
+#include <memory>
 #include <string>
 #include <vector>
 
-#include <memory>
-
 #include "semireg/domain/compare.hpp"
 #include "semireg/domain/mesh.hpp"
+#include "semireg/domain/mesh_quality.hpp"
 #include "semireg/domain/simplify.hpp"
 #include "semireg/multires/analysis.hpp"
 #include "semireg/multires/hierarchy.hpp"
@@ -97,6 +97,11 @@ struct ConvertOptions {
   //! the remesh as a triangle mesh; one more comparison of the finest size, ~0.35 s on bunny00 at
   //! L = 6). `semireg convert` turns it off when no --report is written (it prints the limit's).
   bool measure_finest_control = true;
+  //! Fold statistics (domain::measure_mesh_quality) of every level's control mesh, against the
+  //! limit normals of that level, and of the finest limit surface: ConvertReport::levels.
+  //! `semireg convert` measures them only when a --report is written.
+  bool measure_quality = true;
+  domain::MeshQualityOptions quality;  //!< self-intersections searched up to 1M faces
   //! Also measure the unfitted hierarchy (level j = the samples at its vertices, no fit), to show
   //! the gain of the fit. Costs one more comparison per measured level.
   bool compare_unfitted = false;
@@ -121,6 +126,10 @@ struct LevelStats {
   LevelError limit;           //!< limit surface of the fitted level j vs the input
   LevelError limit_unfitted;  //!< the same without the fit (compare_unfitted)
   double fit_rms_residual = 0;  //!< RMS of p^{L-1} - S_j p^j (analysis), absolute
+  //! measure_quality: the control mesh of level j (reference: the level's limit normals at the
+  //! face corners, summed) and, on the finest level only, its limit surface.
+  bool quality_measured = false;
+  domain::MeshQuality control_quality, limit_quality;
 };
 
 struct ConvertReport {
