@@ -116,3 +116,47 @@ TEST(LevelsTool, damaged_file_exits_three_and_names_it) {
 
 }  // namespace
 }  // namespace semireg::test
+
+namespace semireg::test {
+namespace {
+
+// Issue 11 item 4: one level with --level J, and the limit surface of every written level.
+TEST(LevelsTool, one_level_and_its_limit_surface) {
+  TempDir dir;
+  multires::Hierarchy h;
+  const std::string smr = write_sample(dir, &h);
+  const std::string out = dir.path("one");
+  ToolRun r =
+      run(dir, "levels " + shell_quote(smr) + " -o " + shell_quote(out) + " --level 1 --limit");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out + "/level_1.obj"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/level_0.obj"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/level_2.obj"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/limit.obj"));  // the finest level's only
+  const domain::TriMesh lim = domain::read_mesh(out + "/limit_1.obj");
+  Eigen::MatrixX3d expect;
+  h.refiner->limit_at(1, h.control[1], &expect, nullptr);
+  ASSERT_EQ(lim.num_vertices(), int(expect.rows()));
+  ASSERT_EQ(lim.num_faces(), h.refiner->num_faces(1));
+  double moved = 0;
+  for (int v = 0; v < lim.num_vertices(); ++v) {
+    ASSERT_LE((lim.positions[size_t(v)] - expect.row(v).transpose()).norm(), 1e-12);
+    moved = std::max(moved, (lim.positions[size_t(v)] - h.control[1].row(v).transpose()).norm());
+  }
+  EXPECT_GT(moved, 1e-6);  // a limit surface, not the control mesh again
+  // Every level with --limit: limit_0 .. limit_2 and limit.obj.
+  ASSERT_EQ(
+      run(dir, "levels " + shell_quote(smr) + " -o " + shell_quote(dir.path("all")) + " --limit")
+          .code,
+      0);
+  for (int j = 0; j < 3; ++j)
+    EXPECT_TRUE(std::filesystem::exists(dir.path("all/limit_" + std::to_string(j) + ".obj")));
+  EXPECT_TRUE(std::filesystem::exists(dir.path("all/limit.obj")));
+  // A level the file does not have is a usage error naming the range.
+  r = run(dir, "levels " + shell_quote(smr) + " -o " + shell_quote(dir.path("bad")) + " --level 3");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("levels 0 to 2"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace semireg::test

@@ -1,6 +1,7 @@
-// semireg levels FILE.smr -o DIR [--format obj|ply] [--limit]: dump a hierarchy for renderers:
-// the control mesh of every level (level_0.obj ...), with --limit also the limit surface on the
-// finest connectivity (limit.obj). PLY keeps the finest level's colours.
+// semireg levels FILE.smr -o DIR [--format obj|ply] [--limit] [--level J]: dump a hierarchy for
+// renderers: the control mesh of every level (level_0.obj ...; only level J with --level), with
+// --limit also each written level's limit surface on its own connectivity (limit_0.obj ...) and
+// the finest level's limit surface (limit.obj). PLY keeps the finest level's colours.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -20,6 +21,7 @@ struct LevelsArgs {
   std::string out_dir;
   std::string format = "obj";
   bool limit = false;
+  int level = -1;  // -1: every level
 };
 
 Register levels_command(
@@ -31,28 +33,48 @@ Register levels_command(
       sub.add_option("--format", args->format, "Mesh format of the outputs")
           ->check(CLI::IsMember({"obj", "ply"}))
           ->capture_default_str();
-      sub.add_flag("--limit", args->limit, "Also write limit.<format>: the limit surface on the finest connectivity");
+      sub.add_flag(
+          "--limit", args->limit,
+          "Also write limit_J.<format> for every written level J (the limit surface of "
+          "its control mesh, on its connectivity) and limit.<format> (the finest level's)");
+      sub.add_option("--level", args->level, "Write only level J (0 = base)")
+          ->check(CLI::NonNegativeNumber);
       return [args]() -> int {
         Timer timer;
         multires::Hierarchy h = multires::read_hierarchy(args->input);  // InvalidInput -> exit 3
+        if (args->level >= h.num_levels)
+          throw InvalidOptions("levels: --level " + std::to_string(args->level) + ": " +
+                               args->input + " has levels 0 to " +
+                               std::to_string(h.num_levels - 1));
         std::error_code ec;
         std::filesystem::create_directories(args->out_dir, ec);
         if (ec || !std::filesystem::is_directory(args->out_dir))
           throw IoError(args->out_dir + ": cannot create output directory" + (ec ? ": " + ec.message() : ""));
         const std::string ext = "." + args->format;
         for (int j = 0; j < h.num_levels; ++j) {
+          if (args->level >= 0 && j != args->level) continue;
+          if (args->limit) {
+            Eigen::MatrixX3d lim;
+            h.refiner->limit_at(j, h.control[static_cast<size_t>(j)], &lim, nullptr);
+            const std::string lpath =
+                (std::filesystem::path(args->out_dir) / ("limit_" + std::to_string(j) + ext))
+                    .string();
+            domain::write_mesh(h.refiner->mesh(j, lim), lpath);
+            progress("levels", lpath + ": limit surface of level " + std::to_string(j));
+          }
           const std::string path = (std::filesystem::path(args->out_dir) / ("level_" + std::to_string(j) + ext)).string();
           domain::TriMesh m = h.level_mesh(j);
           domain::write_mesh(m, path);
           progress("levels", path + ": " + std::to_string(m.num_vertices()) + " vertices, " +
                                  std::to_string(m.num_faces()) + " faces");
         }
-        if (args->limit) {
+        if (args->limit && (args->level < 0 || args->level == h.num_levels - 1)) {
           const std::string path = (std::filesystem::path(args->out_dir) / ("limit" + ext)).string();
           domain::write_mesh(h.limit_mesh(), path);
           progress("levels", path + ": limit surface of level " + std::to_string(h.num_levels - 1));
         }
-        progress("levels", std::to_string(h.num_levels) + " levels written in " + std::to_string(timer.seconds()) + " s");
+        progress("levels", std::to_string(args->level < 0 ? h.num_levels : 1) +
+                               " levels written in " + std::to_string(timer.seconds()) + " s");
         return kOk;
       };
     });
