@@ -14,6 +14,7 @@ target_sources(semireg_multires PRIVATE
   src/hierarchy_io.cpp
   # resampling, simplified base, conversion
   src/resample.cpp
+  src/repair.cpp  # fold-free finest level (issue 11)
   src/convert.cpp
   src/convert_base.cpp  # the decomposition base (its own TU: see convert.hpp)
 )

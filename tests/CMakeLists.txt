@@ -82,6 +82,7 @@ semireg_add_test(analysis_test SOURCES multires/analysis_test.cpp LIBS semireg::
 semireg_add_test(hierarchy_io_test SOURCES multires/hierarchy_io_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(analysis_bench_test SOURCES multires/analysis_bench_test.cpp LIBS semireg::multires LABELS "multires;slow;bench")
 semireg_add_test(resample_test SOURCES multires/resample_test.cpp LIBS semireg::multires TBB::tbb LABELS multires)
+semireg_add_test(repair_test SOURCES multires/repair_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(convert_test SOURCES multires/convert_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS multires)
 semireg_add_test(convert_quality_test SOURCES multires/convert_quality_test.cpp LIBS semireg::multires LABELS multires slow)
 # --- tools

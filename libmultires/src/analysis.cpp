@@ -1,14 +1,15 @@
 #include "semireg/multires/analysis.hpp"
 
-#include <cmath>
-#include <memory>
-#include <sstream>
+#include <ceres/ceres.h>
+#include <tbb/task_group.h>
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
-#include <ceres/ceres.h>
-#include <tbb/task_group.h>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
 
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
@@ -24,6 +25,9 @@ void AnalysisOptions::validate() const {
     throw InvalidOptions("AnalysisOptions.huber_delta = " + std::to_string(huber_delta) + ": must be in (0, 1]");
   if (!(tikhonov >= 0.0 && tikhonov <= 1e-3))
     throw InvalidOptions("AnalysisOptions.tikhonov = " + std::to_string(tikhonov) + ": must be in [0, 1e-3]");
+  if (!(fairness >= 0.0 && fairness <= 10.0))
+    throw InvalidOptions("AnalysisOptions.fairness = " + std::to_string(fairness) +
+                         ": must be in [0, 10]");
   if (cg_min_unknowns < 0)
     throw InvalidOptions("AnalysisOptions.cg_min_unknowns = " + std::to_string(cg_min_unknowns) + ": must be >= 0");
   if (!(cg_tolerance > 0.0 && cg_tolerance <= 1e-6))
@@ -56,9 +60,53 @@ double diagonal_of(const Eigen::MatrixX3d& x) {
   return (x.colwise().maxCoeff() - x.colwise().minCoeff()).norm();
 }
 
+// Fairness (AnalysisOptions::fairness): the membrane energy lambda_j |U p|^2 of the level's control
+// mesh, U the umbrella operator (p_i minus the mean of its neighbours), lambda_j scaled to the data
+// term so that one weight means the same at every level. U annihilates constants: the fit stays
+// translation invariant.
+SpMat umbrella(const std::vector<domain::Face>& faces, int nv) {
+  std::vector<std::vector<int>> nb(static_cast<size_t>(nv));
+  for (const auto& f : faces)
+    for (int k = 0; k < 3; ++k) {
+      const int a = f[static_cast<size_t>(k)], b = f[static_cast<size_t>((k + 1) % 3)];
+      nb[static_cast<size_t>(a)].push_back(b);
+      nb[static_cast<size_t>(b)].push_back(a);
+    }
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < nv; ++i) {
+    auto& n = nb[static_cast<size_t>(i)];
+    std::sort(n.begin(), n.end());
+    n.erase(std::unique(n.begin(), n.end()), n.end());
+    if (n.empty()) continue;
+    t.emplace_back(i, i, 1.0);
+    for (int j : n) t.emplace_back(i, j, -1.0 / static_cast<double>(n.size()));
+  }
+  SpMat u(nv, nv);
+  u.setFromTriplets(t.begin(), t.end());
+  return u;
+}
+
+// sqrt(lambda_j) U for a level whose normal matrix has mean diagonal `mean_diag_a`, lambda_j =
+// fairness * mean_diag_a / mean diag(U^T U); empty when fairness is 0.
+RowSpMat fairness_rows(const LoopRefiner& r, int level, double mean_diag_a, double fairness) {
+  if (!(fairness > 0)) return RowSpMat();
+  const SpMat u = umbrella(r.faces(level), r.num_vertices(level));
+  const double utu_diag = u.squaredNorm() / std::max<Eigen::Index>(1, u.cols());
+  // Coarse cages need it most; finer levels are better conditioned and pay more in error for it
+  // (measured: the same weight at level 2 raised its limit RMS by 12-17 %): a quarter per level.
+  const double w = fairness * std::pow(0.25, level);
+  return RowSpMat(std::sqrt(w * mean_diag_a / std::max(1e-300, utu_diag)) * u);
+}
+
+// lambda_j U^T U for the normal matrix `a` of level j (empty when fairness is 0).
+SpMat fairness_matrix(const LoopRefiner& r, int level, const SpMat& a, double fairness) {
+  if (!(fairness > 0)) return SpMat();
+  const SpMat rows = fairness_rows(r, level, a.diagonal().mean(), fairness);
+  return SpMat(rows.transpose()) * rows;
+}
+
 // Direct: one CHOLMOD factorisation of A + lambda I, three right-hand sides.
-Eigen::MatrixX3d solve_normal(SpMat a, const Eigen::MatrixX3d& rhs, double tikhonov, int level) {
-  const double lambda = tikhonov * a.diagonal().mean();
+Eigen::MatrixX3d solve_normal(SpMat a, const Eigen::MatrixX3d& rhs, double lambda, int level) {
   if (lambda > 0) {
     SpMat reg(a.rows(), a.cols());
     reg.setIdentity();
@@ -139,8 +187,10 @@ class RegCost final : public ceres::SizedCostFunction<1, 1> {
   double c_;
 };
 
-Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred, const Eigen::MatrixX3d* start,
-                             const AnalysisOptions& options, double delta, int level) {
+// `fair_rows`: sqrt(lambda_j) U (fairness_matrix), one zero-target residual per row; may be empty.
+Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred,
+                             const Eigen::MatrixX3d* start, const AnalysisOptions& options,
+                             double delta, int level, const RowSpMat& fair_rows) {
   RowSpMat rows = s;
   double mean_diag = 0;
   for (int k = 0; k < rows.outerSize(); ++k)
@@ -170,6 +220,16 @@ Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred, co
     if (sqrt_lambda > 0)
       for (Eigen::Index k = 0; k < s.cols(); ++k)
         problem.AddResidualBlock(new RegCost(sqrt_lambda), nullptr, &xc[static_cast<size_t>(k)]);
+    for (int w = 0; w < fair_rows.outerSize(); ++w) {
+      std::vector<double> wt;
+      blocks.clear();
+      for (RowSpMat::InnerIterator it(fair_rows, w); it; ++it) {
+        wt.push_back(it.value());
+        blocks.push_back(&xc[static_cast<size_t>(it.col())]);
+      }
+      if (!blocks.empty())
+        problem.AddResidualBlock(new RowCost(0.0, std::move(wt)), nullptr, blocks);
+    }
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
@@ -197,6 +257,7 @@ Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred, co
 struct DirectFitter::Impl {
   const LoopRefiner& r;
   double tikhonov;
+  double fairness;
   int top;
   std::vector<SpMat> a;  // a[j]: normal matrix of level j, built for j >= lowest_built
   int lowest_built;      // top: none built yet (A_top = I)
@@ -207,9 +268,16 @@ struct DirectFitter::Impl {
   int cg_fallbacks = 0;
 
   Impl(const LoopRefiner& refiner, const AnalysisOptions& o)
-      : r(refiner), tikhonov(o.tikhonov), top(refiner.num_levels() - 1), a(static_cast<size_t>(top + 1)),
-        lowest_built(top), llt(static_cast<size_t>(top + 1)), st(static_cast<size_t>(top + 1)),
-        cg_min_unknowns(o.cg_min_unknowns), cg_tolerance(o.cg_tolerance) {}
+      : r(refiner),
+        tikhonov(o.tikhonov),
+        fairness(o.fairness),
+        top(refiner.num_levels() - 1),
+        a(static_cast<size_t>(top + 1)),
+        lowest_built(top),
+        llt(static_cast<size_t>(top + 1)),
+        st(static_cast<size_t>(top + 1)),
+        cg_min_unknowns(o.cg_min_unknowns),
+        cg_tolerance(o.cg_tolerance) {}
 
   bool use_cg(int j) const { return cg_min_unknowns > 0 && r.num_vertices(j) > cg_min_unknowns && cg_fallbacks == 0; }
 
@@ -230,11 +298,17 @@ struct DirectFitter::Impl {
       lowest_built = j;
     }
   }
+  // A_j plus the fairness term.
+  SpMat regularised(int j) const {
+    const SpMat& aj = a[static_cast<size_t>(j)];
+    if (!(fairness > 0)) return aj;
+    return aj + fairness_matrix(r, j, aj, fairness);
+  }
   // The same factorisation as solve_normal.
   void factor(int j) {
     if (llt[static_cast<size_t>(j)]) return;
-    SpMat m = a[static_cast<size_t>(j)];
-    const double lambda = tikhonov * m.diagonal().mean();
+    SpMat m = regularised(j);
+    const double lambda = tikhonov * a[static_cast<size_t>(j)].diagonal().mean();
     if (lambda > 0) {
       SpMat reg(m.rows(), m.cols());
       reg.setIdentity();
@@ -296,7 +370,7 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
     // Conjugate gradients on the normal equations (symmetric positive definite, well
     // conditioned for the fine levels), warm-started from the samples at the level's own
     // vertices (parents keep their indices). Falls back to CHOLMOD if it does not converge.
-    const SpMat& a = m.a[static_cast<size_t>(level)];
+    const SpMat a = m.regularised(level);
     Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper> cg;
     cg.setTolerance(m.cg_tolerance);
     cg.setMaxIterations(std::max<Eigen::Index>(200, a.rows() / 50));
@@ -331,13 +405,22 @@ Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::M
   if (options.solver == FitSolver::direct || options.robust) {
     NormalEquations ne(refiner, centred);
     while (ne.level() > level) ne.step_down();
-    x = solve_normal(ne.a(), ne.b(), options.tikhonov, level);
+    SpMat a = ne.a();
+    if (options.fairness > 0) a += fairness_matrix(refiner, level, ne.a(), options.fairness);
+    x = solve_normal(a, ne.b(), options.tikhonov * ne.a().diagonal().mean(), level);
   }
   if (options.robust) {
-    x = solve_ceres(refiner.subdivision_matrix(level), centred, &x, options,
-                    options.huber_delta * diagonal_of(finest), level);
+    const SpMat& sj = refiner.subdivision_matrix(level);
+    x = solve_ceres(
+        sj, centred, &x, options, options.huber_delta * diagonal_of(finest), level,
+        fairness_rows(refiner, level, sj.squaredNorm() / std::max<Eigen::Index>(1, sj.cols()),
+                      options.fairness));
   } else if (options.solver == FitSolver::ceres) {
-    x = solve_ceres(refiner.subdivision_matrix(level), centred, nullptr, options, 1.0, level);
+    const SpMat& sj = refiner.subdivision_matrix(level);
+    x = solve_ceres(
+        sj, centred, nullptr, options, 1.0, level,
+        fairness_rows(refiner, level, sj.squaredNorm() / std::max<Eigen::Index>(1, sj.cols()),
+                      options.fairness));
   }
   return x.rowwise() + centroid;
 }

@@ -240,6 +240,7 @@ void ConvertOptions::validate() const {
     fail("param_reshoot_passes", param_reshoot_passes, "[0, 5]");
   if (reshoot_level < 0) fail("reshoot_level", reshoot_level, ">= 0");
   relax.validate();
+  repair.validate();
   if (!(warn_hausdorff_percent > 0)) fail("warn_hausdorff_percent", warn_hausdorff_percent, "> 0");
   if (error_samples < 1000 || error_samples > 100000000)
     fail("error_samples", static_cast<double>(error_samples), "[1000, 1e8]");
@@ -253,6 +254,12 @@ void ConvertOptions::validate() const {
   if (resample_mode == ResampleMode::param && domain != BaseDomain::decompose)
     throw InvalidOptions("convert: resampling mode param needs the decomposition's parametric "
                          "triangles (domain decompose)");
+}
+
+AnalysisOptions hierarchy_analysis_defaults() {
+  AnalysisOptions o;
+  o.fairness = 0.05;
+  return o;
 }
 
 int automatic_base_faces(int input_faces, int num_levels) {
@@ -310,6 +317,17 @@ std::string ConvertReport::to_json() const {
                 {"mean_move", relax.mean_move}, {"max_move", relax.max_move},
                 {"area_ratio_before", relax.area_ratio_before},
                 {"area_ratio_after", relax.area_ratio_after}, {"seconds", relax.seconds}};
+  j["repair"] = {{"iterations", repair.iterations},
+                 {"samples_moved", repair.num_repaired},
+                 {"bad_faces_before", repair.bad_faces_before},
+                 {"bad_faces_after", repair.bad_faces_after},
+                 {"folded_before", repair.folded_before},
+                 {"folded_after", repair.folded_after},
+                 {"collapsed_before", repair.collapsed_before},
+                 {"collapsed_after", repair.collapsed_after},
+                 {"coincident_before", repair.coincident_before},
+                 {"coincident_after", repair.coincident_after},
+                 {"seconds", repair.seconds}};
   j["resample_first_pass"] = {{"hits", resample_first.num_hits},
                               {"guards", resample_first.num_guards()},
                               {"fallbacks", resample_first.num_fallbacks()},
@@ -471,6 +489,13 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
     progress("convert", "relaxing the samples on the input (" +
                             std::to_string(options.relax.iterations) + " iterations)");
     relax_samples(input, query, refiner->faces(L - 1), options.relax, &result.samples, &rep.relax);
+  }
+  if (options.repair.iterations > 0) {
+    repair_folds(input, query, refiner->faces(L - 1), options.repair, &result.samples, &rep.repair);
+    progress("convert", rep.repair.brief());
+    if (rep.repair.bad_faces_after > 0)
+      rep.warnings.push_back(rep.repair.brief() +
+                             ": some finest faces are still folded or collapsed");
   }
   for (const auto& w : rep.resample.warnings) rep.warnings.push_back(w);
   rep.resample_seconds = t.seconds();

@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <random>
 
 #include "semireg/domain/error.hpp"
 #include "semireg/multires/hierarchy.hpp"
@@ -182,6 +182,65 @@ TEST(Analysis, rejects_bad_samples_and_options) {
   EXPECT_THROW(bad.validate(), InvalidOptions);
   bad = {};
   bad.huber_delta = 0;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+}
+
+}  // namespace
+}  // namespace semireg::multires
+
+namespace semireg::multires {
+namespace {
+
+// Umbrella energy sum_i |p_i - mean of its neighbours|^2 of a control mesh.
+double membrane_energy(const std::vector<domain::Face>& faces, const Eigen::MatrixX3d& p) {
+  std::vector<std::vector<int>> nb(static_cast<size_t>(p.rows()));
+  for (const auto& f : faces)
+    for (int k = 0; k < 3; ++k) {
+      nb[size_t(f[k])].push_back(f[(k + 1) % 3]);
+      nb[size_t(f[(k + 1) % 3])].push_back(f[k]);
+    }
+  double e = 0;
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    auto& n = nb[size_t(i)];
+    std::sort(n.begin(), n.end());
+    n.erase(std::unique(n.begin(), n.end()), n.end());
+    Eigen::RowVector3d m = Eigen::RowVector3d::Zero();
+    for (int j : n) m += p.row(j);
+    e += (p.row(i) - m / double(n.size())).squaredNorm();
+  }
+  return e;
+}
+
+// Issue 11: the fairness term makes coarse cages fairer on noisy samples, keeps the fit's
+// translation invariance, the solvers agree, and synthesis still reproduces the samples exactly.
+TEST(Analysis, fairness_smooths_coarse_cages_and_synthesis_stays_exact) {
+  const TriMesh mesh = torus(8, 6);
+  auto r = std::make_shared<const LoopRefiner>(mesh, LoopOptions{4});
+  const Eigen::MatrixX3d finest = noisy(r->refine_to(0, 3, positions(mesh)), 0.05, 11);
+  AnalysisOptions plain, fair;
+  fair.fairness = 0.5;
+  for (int j = 0; j < 3; ++j) {
+    const Eigen::MatrixX3d a = fit_level(*r, j, finest, plain), b = fit_level(*r, j, finest, fair);
+    EXPECT_LT(membrane_energy(r->faces(j), b), membrane_energy(r->faces(j), a)) << j;
+    // The plain fit has the smaller data residual: it is the least-squares solution.
+    EXPECT_LT((finest - r->refine_to(j, 3, a)).squaredNorm(),
+              (finest - r->refine_to(j, 3, b)).squaredNorm());
+    DirectFitter fitter(*r, fair);
+    EXPECT_LE(max_dist(fitter.fit(j, finest), b), 1e-12 * diag(finest)) << j;
+    AnalysisOptions ceres = fair;
+    ceres.solver = FitSolver::ceres;
+    EXPECT_LE(max_dist(fit_level(*r, j, finest, ceres), b), kSolverAgreeTol * diag(finest)) << j;
+    const Eigen::RowVector3d shift(3.0, -2.0, 1.0);
+    const Eigen::MatrixX3d moved = fit_level(*r, j, finest.rowwise() + shift, fair);
+    EXPECT_LE(max_dist(moved.rowwise() - shift, b), 1e-9 * diag(finest)) << j;
+  }
+  Hierarchy h = build_hierarchy_from_samples(r, mesh, finest, fair);
+  const std::vector<Eigen::MatrixX3d> syn = synthesize(*r, h.control[0], h.details);
+  EXPECT_LE(max_dist(syn.back(), finest), kRoundTripTol * diag(finest));
+  AnalysisOptions bad;
+  bad.fairness = -0.1;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+  bad.fairness = 11;
   EXPECT_THROW(bad.validate(), InvalidOptions);
 }
 

@@ -63,10 +63,14 @@ TEST(Convert, MushroomQuick) {
   o.domain = BaseDomain::simplify;
   o.base_faces = 120;
   o.error_samples = 20000;
+  o.repair.iterations = 4;  // the samples stay on the surface (checked below)
   ConvertReport rep;
   ConvertResult r = convert(input, o, &rep);
   const Hierarchy& h = r.hierarchy;
   ASSERT_EQ(h.num_levels, 4);
+  EXPECT_LE(rep.repair.bad_faces_after, rep.repair.bad_faces_before);
+  EXPECT_EQ(rep.repair.coincident_after, 0);
+  EXPECT_GE(rep.repair.iterations, rep.repair.bad_faces_before > 0 ? 1 : 0);
   EXPECT_LE(rep.base_faces, 120);
   EXPECT_EQ(rep.levels.size(), 4u);
   const domain::Topology ti = domain::analyze_topology(input);
@@ -90,6 +94,7 @@ TEST(Convert, MushroomQuick) {
   EXPECT_EQ(j["base"]["faces"], rep.base_faces);
   EXPECT_TRUE(j["levels"][3]["limit_error"]["remesh_to_input"].contains("mean"));
   EXPECT_TRUE(j["seconds"].contains("analysis"));
+  EXPECT_EQ(j["repair"]["samples_moved"].get<int>(), rep.repair.num_repaired);
   // Fold statistics of every level's control mesh, as domain::measure_mesh_quality measures it.
   for (int l = 0; l < 4; ++l) {
     const LevelStats& s = rep.levels[static_cast<size_t>(l)];

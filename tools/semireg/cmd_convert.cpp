@@ -33,6 +33,8 @@ struct ConvertArgs {
   int param_reshoot_passes = multires::ConvertOptions{}.param_reshoot_passes;
   int base_interpolation = multires::ConvertOptions{}.base_interpolation_iterations;
   bool robust = false;
+  double fairness = multires::ConvertOptions{}.analysis.fairness;
+  int fold_repair = multires::ConvertOptions{}.repair.iterations;
   std::string solver = "direct";
   std::string errors;  // empty: "all" with --report, else "finest"
   bool unfitted = false;
@@ -61,6 +63,8 @@ int run_convert(const ConvertArgs& a) {
   o.relax.iterations = a.relax;
   o.base_interpolation_iterations = a.base_interpolation;
   o.analysis.robust = a.robust;
+  o.analysis.fairness = a.fairness;
+  o.repair.iterations = a.fold_repair;
   o.analysis.solver = a.solver == "ceres" ? multires::FitSolver::ceres : multires::FitSolver::direct;
   const std::string errors = a.errors.empty() ? (a.report.empty() ? "finest" : "all") : a.errors;
   o.level_errors = errors == "none"     ? multires::LevelErrors::none
@@ -78,13 +82,19 @@ int run_convert(const ConvertArgs& a) {
   rep.input_name = a.input;
   multires::ConvertResult result = multires::convert(input, o, &rep);
 
-  nlohmann::json opts = {{"levels", a.levels},         {"domain", a.domain},
-                         {"base_faces", a.base_faces}, {"base_faces_used", rep.base_faces},
-                         {"robust", a.robust},         {"solver", a.solver},
-                         {"resample", a.resample},     {"reshoot_passes", a.reshoot_passes},
+  nlohmann::json opts = {{"levels", a.levels},
+                         {"domain", a.domain},
+                         {"base_faces", a.base_faces},
+                         {"base_faces_used", rep.base_faces},
+                         {"robust", a.robust},
+                         {"solver", a.solver},
+                         {"resample", a.resample},
+                         {"reshoot_passes", a.reshoot_passes},
                          {"reshoot_level", a.reshoot_level},
                          {"relax", a.relax},
-                         {"base_interpolation", a.base_interpolation}};
+                         {"base_interpolation", a.base_interpolation},
+                         {"fairness", a.fairness},
+                         {"fold_repair", a.fold_repair}};
   if (o.domain == multires::BaseDomain::decompose)
     opts["decompose"] = a.decomposition.to_json();
   result.hierarchy.provenance.input_file = a.input;
@@ -151,6 +161,17 @@ const Register reg(
                      "Iterations moving the base control points so that the base's limit surface "
                      "passes through the base vertices (0: off)")
           ->check(CLI::Range(0, 1000))
+          ->capture_default_str();
+      sub.add_option("--fairness", a->fairness,
+                     "Weight of the fair-cage term of the fit, which pulls each level's control "
+                     "points towards the surface samples at its vertices (0: the paper's plain "
+                     "least-squares fit; docs/convert.md)")
+          ->check(CLI::Range(0.0, 10.0))
+          ->capture_default_str();
+      sub.add_option("--fold-repair", a->fold_repair,
+                     "Sweeps untangling folded, collapsed or coincident finest faces on the input "
+                     "before the fit (0: off)")
+          ->check(CLI::Range(0, 100))
           ->capture_default_str();
       sub.add_flag("--robust", a->robust, "Robust (Huber) least-squares fit (Ceres), for noisy scans");
       sub.add_option("--solver", a->solver, "Fit solver: direct (CHOLMOD) or ceres")

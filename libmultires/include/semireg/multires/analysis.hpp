@@ -32,6 +32,17 @@ struct AnalysisOptions {
   double huber_delta = 1e-3;
   //! Tikhonov weight relative to the mean diagonal of S^T S. Range [0, 1e-3].
   double tikhonov = 1e-12;
+  //! Fair cages (issue 11): the fit of level j minimises
+  //!   |S_j p - p^{L-1}|^2 + lambda_j |U_j p|^2,
+  //!   lambda_j = fairness * 4^-j * mean diag(S_j^T S_j) / mean diag(U_j^T U_j),
+  //! U_j the umbrella operator of level j's control mesh (p_i minus the mean of its neighbours):
+  //! a membrane energy that damps the high-frequency control patterns eq. 1 barely sees (they
+  //! vanish under subdivision) and that swing coarse control points off the surface. 0 = the
+  //! paper's plain fit (the default here; convert uses hierarchy_analysis_defaults(), 0.05). The
+  //! 4^-j: coarse cages need it most, finer levels pay more error for it.
+  //! Synthesis stays exact (the details store whatever the fit leaves). Range [0, 10];
+  //! docs/convert.md has the measurement.
+  double fairness = 0.0;
   //! Direct solver, fit_levels / DirectFitter: levels with more control points than this are
   //! solved by conjugate gradients on the same normal equations (warm start: the samples at the
   //! level's vertices; relative residual cg_tolerance), the others by CHOLMOD; a CG that does
@@ -64,7 +75,7 @@ struct AnalysisReport {
 //! Not for concurrent use; the refiner must outlive it.
 class DirectFitter {
  public:
-  //! \throws InvalidOptions for bad options (only tikhonov matters here).
+  //! \throws InvalidOptions for bad options (only tikhonov and fairness matter here).
   DirectFitter(const LoopRefiner& refiner, const AnalysisOptions& options = {});
   ~DirectFitter();
   DirectFitter(const DirectFitter&) = delete;

@@ -14,6 +14,7 @@
 #include "semireg/domain/simplify.hpp"
 #include "semireg/multires/analysis.hpp"
 #include "semireg/multires/hierarchy.hpp"
+#include "semireg/multires/repair.hpp"
 #include "semireg/multires/resample.hpp"
 
 // The decomposition's headers (every §3 stage) are not included here: users of convert.hpp need
@@ -60,6 +61,11 @@ enum class LevelErrors { none, finest, all };
 //! docs/convert.md). The decomposition alone keeps 3 epsilon: the coarser base of the paper.
 domain::DecomposeOptions hierarchy_decompose_defaults();
 
+//! The analysis options convert() starts from: AnalysisOptions{} with fairness 0.05 (fair cages;
+//! chosen on the eight-mesh set of docs/convert.md, L = 5, both domains, against 0.1 and the
+//! plain fit: fewer level-0 folds, limit RMS within ~10 % of the plain fit's).
+AnalysisOptions hierarchy_analysis_defaults();
+
 struct ConvertOptions {
   int num_levels = 5;  //!< L; level 0 is the base, level L-1 the finest; [1, 10]
   BaseDomain domain = BaseDomain::decompose;  //!< base-domain method
@@ -88,7 +94,12 @@ struct ConvertOptions {
   int reshoot_level = 2;  //!< level fitted for a reshoot pass; [0, L-2] (clamped to L-2)
   //! Tangential relaxation of the final samples on the input (resample.hpp, relax_samples).
   RelaxOptions relax;
-  AnalysisOptions analysis;
+  //! Fold repair of the final samples, before the fit (repair.hpp): folded, collapsed and
+  //! coincident finest faces untangled on the input. Off by default (iterations 0): on the
+  //! eight-mesh set it removes most finest folds but raises some levels' limit RMS by more than
+  //! 10 % (cow, femur: docs/convert.md); `semireg convert --fold-repair N` turns it on.
+  RepairOptions repair{0};
+  AnalysisOptions analysis = hierarchy_analysis_defaults();
   LevelErrors level_errors = LevelErrors::all;
   //! Area samples per surface and direction for the level errors (plus all vertices for the max);
   //! [1000, 1e8].
@@ -150,6 +161,7 @@ struct ConvertReport {
   ResampleReport resample;          //!< the last resampling pass
   ResampleReport resample_first;    //!< the first pass (from the base's limit surface)
   RelaxReport relax;                //!< the relaxation of the final samples
+  RepairReport repair;              //!< the fold repair of the final samples
   AnalysisReport analysis;
   std::vector<LevelStats> levels;
   LevelError finest_control;  //!< the finest control mesh (the remesh itself) vs the input

@@ -1,0 +1,44 @@
+#pragma once
+//! \file repair.hpp
+//! A fold-free finest level (issue 11): the samples must lie on the input in the same order as
+//! their faces on the domain. A finest face is bad when it folds (its normal has a non-positive
+//! dot product with the input's normals at its three samples, summed), collapses (area at most
+//! `min_area_relative` x diagonal^2) or has a sample at exactly the position of another sample.
+//! Repair, in rounds: round r takes the samples of the bad faces and r + 1 rings around them, and
+//! moves each, in 10 Jacobi sweeps, to the closest input point of the centroid of its one-ring
+//! (within the one-ring's radius: not another sheet), the samples outside the patch fixed -- a
+//! Tutte-like untangling on the surface that never leaves it. A round that does not reduce the
+//! bad faces is undone. Boundary samples and off-surface plane points never move.
+#include <string>
+#include <vector>
+
+#include "semireg/domain/mesh.hpp"
+#include "semireg/multires/resample.hpp"
+
+namespace semireg::multires {
+
+struct RepairOptions {
+  int iterations = 4;  //!< rounds (each grows the patch by a ring); 0 disables; [0, 100]
+  double min_area_relative = 1e-12;  //!< collapsed: area <= this x diagonal^2; [0, 1e-3]
+  void validate() const;             //!< throws InvalidOptions naming the field, value and rule
+};
+
+struct RepairReport {
+  int bad_faces_before = 0, bad_faces_after = 0;  //!< folded, collapsed or with a coincident sample
+  int folded_before = 0, folded_after = 0;        //!< normal against the input's
+  int collapsed_before = 0, collapsed_after = 0;  //!< near-zero area
+  int coincident_before = 0, coincident_after = 0;  //!< samples sharing a position (#V - #distinct)
+  int num_repaired = 0;                             //!< samples moved
+  int iterations = 0;  //!< rounds run (stops early when nothing is bad)
+  double seconds = 0.0;
+  std::string brief() const;
+};
+
+//! Repairs `samples` (the finest control points on `faces`, each on input face samples->faces[i])
+//! on `input` through `query` (built from `input`; colours re-interpolated at moved samples).
+//! \throw InvalidOptions for bad options, InvalidInput for a face index out of range.
+void repair_folds(const domain::TriMesh& input, const domain::SurfaceQuery& query,
+                  const std::vector<domain::Face>& faces, const RepairOptions& options,
+                  ResampleResult* samples, RepairReport* report = nullptr);
+
+}  // namespace semireg::multires

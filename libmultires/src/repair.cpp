@@ -1,0 +1,258 @@
+// Fold-free finest level: detect folded, collapsed and coincident finest faces and untangle
+// their samples on the input surface (repair.hpp).
+#include "semireg/multires/repair.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <numeric>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/progress.hpp"
+#include "semireg/domain/surface_query.hpp"
+
+namespace semireg::multires {
+namespace {
+
+using domain::Face;
+using domain::Vec3;
+
+constexpr int kSweeps = 10;  // Jacobi sweeps per round
+
+struct Counts {
+  int bad = 0, folded = 0, collapsed = 0, coincident = 0;
+};
+
+// The state of the finest level: samples, their input normals, which faces are bad and why.
+class FoldState {
+ public:
+  FoldState(const domain::TriMesh& input, const std::vector<Face>& faces, ResampleResult* samples,
+            double min_double_area)
+      : input_(input), faces_(faces), s_(*samples), min_double_area_(min_double_area) {
+    const size_t n = static_cast<size_t>(s_.positions.rows());
+    start_.assign(n + 1, 0);
+    for (const Face& t : faces_)
+      for (int v : t) ++start_[static_cast<size_t>(v) + 1];
+    std::partial_sum(start_.begin(), start_.end(), start_.begin());
+    incident_.resize(3 * faces_.size());
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (size_t f = 0; f < faces_.size(); ++f)
+      for (int v : faces_[f])
+        incident_[static_cast<size_t>(fill[static_cast<size_t>(v)]++)] = static_cast<int>(f);
+    // Fixed: ends of edges with one face (the boundary) and plane points (off the surface).
+    fixed_.assign(n, 0);
+    std::map<std::pair<int, int>, int> edge_faces;
+    for (const Face& t : faces_)
+      for (int k = 0; k < 3; ++k)
+        ++edge_faces[std::minmax(t[static_cast<size_t>(k)], t[static_cast<size_t>((k + 1) % 3)])];
+    for (const auto& [e, count] : edge_faces)
+      if (count == 1)
+        fixed_[static_cast<size_t>(e.first)] = fixed_[static_cast<size_t>(e.second)] = 1;
+    for (size_t v = 0; v < n; ++v)
+      if (s_.kinds[v] == SampleKind::kPlaneFallback) fixed_[v] = 1;
+  }
+
+  Vec3 position(int v) const { return s_.positions.row(v).transpose(); }
+  Vec3 face_normal(int f) const {
+    const Face& t = input_.faces[static_cast<size_t>(f)];
+    const Vec3& a = input_.positions[static_cast<size_t>(t[0])];
+    return (input_.positions[static_cast<size_t>(t[1])] - a)
+        .cross(input_.positions[static_cast<size_t>(t[2])] - a)
+        .normalized();
+  }
+  Vec3 input_normal(int v) const { return face_normal(s_.faces[static_cast<size_t>(v)]); }
+  // Bad: folded against the input's normals at its samples, or collapsed. `moved` replaces the
+  // position of vertex `v` (a trial move).
+  int badness(int f, int v = -1, const Vec3* moved = nullptr) const {
+    const Face& t = faces_[static_cast<size_t>(f)];
+    Vec3 q[3];
+    for (int k = 0; k < 3; ++k)
+      q[k] = t[static_cast<size_t>(k)] == v ? *moved : position(t[static_cast<size_t>(k)]);
+    const Vec3 an = (q[1] - q[0]).cross(q[2] - q[0]);
+    if (an.norm() <= min_double_area_) return 2;
+    const Vec3 ref = input_normal(t[0]) + input_normal(t[1]) + input_normal(t[2]);
+    return an.dot(ref) <= 0 ? 1 : 0;
+  }
+  // Samples at exactly the position of another sample (all but the first of each group).
+  std::vector<int> coincident() const {
+    std::vector<int> order(static_cast<size_t>(s_.positions.rows()));
+    std::iota(order.begin(), order.end(), 0);
+    auto key = [this](int a) {
+      return std::array<double, 3>{s_.positions(a, 0), s_.positions(a, 1), s_.positions(a, 2)};
+    };
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return key(a) != key(b) ? key(a) < key(b) : a < b; });
+    std::vector<int> out;
+    for (size_t i = 1; i < order.size(); ++i)
+      if (key(order[i]) == key(order[i - 1])) out.push_back(order[i]);
+    return out;
+  }
+  Counts count(std::vector<char>* bad_vertex) const {
+    Counts c;
+    bad_vertex->assign(static_cast<size_t>(s_.positions.rows()), 0);
+    const std::vector<int> co = coincident();
+    c.coincident = static_cast<int>(co.size());
+    std::vector<char> is_co(bad_vertex->size(), 0);
+    for (int v : co) is_co[static_cast<size_t>(v)] = (*bad_vertex)[static_cast<size_t>(v)] = 1;
+    for (size_t f = 0; f < faces_.size(); ++f) {
+      const int b = badness(static_cast<int>(f));
+      bool has_coincident = false;
+      for (int v : faces_[f]) has_coincident = has_coincident || is_co[static_cast<size_t>(v)];
+      if (b == 1) ++c.folded;
+      if (b == 2) ++c.collapsed;
+      if (b || has_coincident) {
+        ++c.bad;
+        for (int v : faces_[f]) (*bad_vertex)[static_cast<size_t>(v)] = 1;
+      }
+    }
+    return c;
+  }
+  // The untangling move of `v`: the closest input point of the centroid of its one-ring in the
+  // positions `x` (Jacobi), within the one-ring's radius (not another sheet). False: stays.
+  bool untangle(const domain::SurfaceQuery& query, const Eigen::MatrixX3d& x, int v,
+                domain::SurfacePoint* out) const {
+    const size_t s = static_cast<size_t>(v);
+    if (fixed_[s]) return false;
+    Vec3 centroid = Vec3::Zero();
+    int n = 0;
+    for (int k = start_[s]; k < start_[s + 1]; ++k)
+      for (int u : faces_[static_cast<size_t>(incident_[static_cast<size_t>(k)])])
+        if (u != v) centroid += x.row(u).transpose(), ++n;
+    if (n == 0) return false;
+    centroid /= n;
+    double radius = 0;
+    for (int k = start_[s]; k < start_[s + 1]; ++k)
+      for (int u : faces_[static_cast<size_t>(incident_[static_cast<size_t>(k)])])
+        radius = std::max(radius, (x.row(u).transpose() - centroid).norm());
+    *out = query.closest_point(centroid, 0.5 * radius);
+    // Thin parts: a projection onto the opposite sheet faces the other way.
+    return out->face >= 0 && face_normal(out->face).dot(face_normal(s_.faces[s])) > 0;
+  }
+  void place(int v, const domain::SurfacePoint& sp, bool colors) {
+    const size_t s = static_cast<size_t>(v);
+    s_.positions.row(v) = sp.position.transpose();
+    s_.faces[s] = sp.face;
+    s_.surface_distance[s] = 0.0;
+    if (colors) {
+      const Face& t = input_.faces[static_cast<size_t>(sp.face)];
+      domain::Color c{0.f, 0.f, 0.f};
+      for (int k = 0; k < 3; ++k)
+        for (int ch = 0; ch < 3; ++ch)
+          c[static_cast<size_t>(ch)] +=
+              static_cast<float>(sp.barycentric[k]) *
+              input_
+                  .colors[static_cast<size_t>(t[static_cast<size_t>(k)])][static_cast<size_t>(ch)];
+      for (float& x : c) x = std::clamp(x, 0.f, 1.f);
+      s_.colors[s] = c;
+    }
+  }
+  // The one-ring of every marked vertex, marked too.
+  void grow(std::vector<char>* mark) const {
+    std::vector<char> out = *mark;
+    for (size_t v = 0; v < mark->size(); ++v)
+      if ((*mark)[v])
+        for (int k = start_[v]; k < start_[v + 1]; ++k)
+          for (int u : faces_[static_cast<size_t>(incident_[static_cast<size_t>(k)])])
+            out[static_cast<size_t>(u)] = 1;
+    mark->swap(out);
+  }
+
+ private:
+  const domain::TriMesh& input_;
+  const std::vector<Face>& faces_;
+  ResampleResult& s_;
+  double min_double_area_;
+  std::vector<int> start_, incident_;
+  std::vector<char> fixed_;
+};
+
+}  // namespace
+
+void RepairOptions::validate() const {
+  if (iterations < 0 || iterations > 100)
+    throw InvalidOptions("repair: option iterations = " + std::to_string(iterations) +
+                         " breaks the rule [0, 100]");
+  if (!(min_area_relative >= 0.0 && min_area_relative <= 1e-3))
+    throw InvalidOptions("repair: option min_area_relative = " + std::to_string(min_area_relative) +
+                         " breaks the rule [0, 1e-3]");
+}
+
+std::string RepairReport::brief() const {
+  char buf[320];
+  std::snprintf(
+      buf, sizeof buf,
+      "fold repair: %d bad finest faces (%d folded, %d collapsed; %d coincident samples) -> "
+      "%d (%d, %d; %d), %d samples moved on the input in %d rounds, %.2f s",
+      bad_faces_before, folded_before, collapsed_before, coincident_before, bad_faces_after,
+      folded_after, collapsed_after, coincident_after, num_repaired, iterations, seconds);
+  return buf;
+}
+
+void repair_folds(const domain::TriMesh& input, const domain::SurfaceQuery& query,
+                  const std::vector<Face>& faces, const RepairOptions& options,
+                  ResampleResult* samples, RepairReport* report) {
+  Timer timer;
+  options.validate();
+  const Eigen::Index n = samples->positions.rows();
+  for (const Face& t : faces)
+    for (int v : t)
+      if (v < 0 || v >= n)
+        throw InvalidInput("repair: a finest face has vertex " + std::to_string(v) + " of " +
+                           std::to_string(n) + " samples");
+  for (int f : samples->faces)
+    if (f < 0 || f >= input.num_faces())
+      throw InvalidInput("repair: a sample lies on no input face");
+  const double diag = domain::bbox_diagonal(input);
+  FoldState st(input, faces, samples, 2.0 * options.min_area_relative * diag * diag);
+  const bool colors = !samples->colors.empty() && input.has_colors();
+  RepairReport rep;
+  std::vector<char> bad;
+  Counts c = st.count(&bad);
+  rep.bad_faces_before = c.bad, rep.folded_before = c.folded, rep.collapsed_before = c.collapsed;
+  rep.coincident_before = c.coincident;
+  // Round r smooths the bad samples and r + 1 rings around them (the rest fixed) with Jacobi
+  // sweeps on the surface, like a Tutte embedding of the patch; a round that does not reduce
+  // the bad faces is undone.
+  const ResampleResult start = *samples;
+  std::vector<char> moved(static_cast<size_t>(n), 0);
+  for (int round = 0; round < options.iterations && c.bad > 0; ++round) {
+    std::vector<char> region = bad;
+    for (int g = 0; g <= round; ++g) st.grow(&region);
+    std::vector<int> verts;
+    for (Eigen::Index v = 0; v < n; ++v)
+      if (region[static_cast<size_t>(v)]) verts.push_back(static_cast<int>(v));
+    const ResampleResult saved = *samples;
+    for (int sweep = 0; sweep < kSweeps; ++sweep) {
+      const Eigen::MatrixX3d x = samples->positions;
+      std::vector<domain::SurfacePoint> sp(verts.size());
+      std::vector<char> ok(verts.size(), 0);
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, verts.size(), 256), [&](const auto& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i)
+          ok[i] = st.untangle(query, x, verts[i], &sp[i]);
+      });
+      for (size_t i = 0; i < verts.size(); ++i)
+        if (ok[i]) st.place(verts[i], sp[i], colors);
+    }
+    rep.iterations = round + 1;
+    std::vector<char> bad_now;
+    const Counts now = st.count(&bad_now);
+    if (now.bad < c.bad) {
+      c = now;
+      bad.swap(bad_now);
+    } else {
+      *samples = saved;
+    }
+  }
+  for (Eigen::Index v = 0; v < n; ++v)
+    moved[static_cast<size_t>(v)] = samples->positions.row(v) != start.positions.row(v);
+  rep.bad_faces_after = c.bad, rep.folded_after = c.folded, rep.collapsed_after = c.collapsed;
+  rep.coincident_after = c.coincident;
+  rep.num_repaired = static_cast<int>(std::count(moved.begin(), moved.end(), 1));
+  rep.seconds = timer.seconds();
+  if (report) *report = rep;
+}
+
+}  // namespace semireg::multires

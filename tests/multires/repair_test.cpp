@@ -1,0 +1,85 @@
+// Fold repair of the finest samples (issue 11 item 2): folded, collapsed and coincident faces are
+// untangled on the input surface, counted, and samples never leave the surface.
+#include "semireg/multires/repair.hpp"
+
+#include <gtest/gtest.h>
+
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/mesh_quality.hpp"
+#include "semireg/domain/surface_query.hpp"
+#include "test_shapes.hpp"
+
+namespace semireg::multires {
+namespace {
+
+using namespace test_shapes;
+
+// The grid's own vertices as samples of the grid (a plane patch), each on its closest face.
+ResampleResult samples_of(const TriMesh& input, const domain::SurfaceQuery& q,
+                          const Eigen::MatrixX3d& p) {
+  ResampleResult r;
+  r.reset(static_cast<int>(p.rows()), SampleKind::kHit, false);
+  r.positions = p;
+  for (Eigen::Index i = 0; i < p.rows(); ++i)
+    r.faces[size_t(i)] = q.closest_point(p.row(i).transpose()).face;
+  (void)input;
+  return r;
+}
+
+TEST(Repair, UntanglesFoldedAndCoincidentSamplesOnTheSurface) {
+  const int n = 12;
+  const TriMesh input = grid(n, true);  // a bumpy patch: "on the surface" is not just z = 0
+  const domain::SurfaceQuery q(input);
+  Eigen::MatrixX3d p = positions(input);
+  // Fold: swap two interior samples of one row (their faces turn over); collapse: put a third
+  // sample exactly on its neighbour.
+  const int a = 5 * n + 5, b = 5 * n + 6, c = 8 * n + 3;
+  p.row(a).swap(p.row(b));
+  p.row(c) = p.row(c + 1);
+  ResampleResult s = samples_of(input, q, p);
+  domain::TriMesh before = input;
+  for (int i = 0; i < p.rows(); ++i) before.positions[size_t(i)] = p.row(i).transpose();
+  ASSERT_GT(domain::measure_mesh_quality(before).folds_150, 0);
+  RepairReport rep;
+  repair_folds(input, q, input.faces, RepairOptions{}, &s, &rep);
+  EXPECT_GT(rep.folded_before, 0);
+  EXPECT_EQ(rep.coincident_before, 1);
+  EXPECT_GT(rep.collapsed_before, 0);
+  EXPECT_EQ(rep.bad_faces_after, 0) << rep.brief();
+  EXPECT_EQ(rep.coincident_after, 0);
+  EXPECT_GT(rep.num_repaired, 2);
+  // Every sample on the input, the boundary untouched, no fold left.
+  for (Eigen::Index i = 0; i < s.positions.rows(); ++i) {
+    EXPECT_LE(q.closest_point(s.positions.row(i).transpose()).distance, 1e-12) << i;
+    const int x = int(i) % n, y = int(i) / n;
+    if (x == 0 || y == 0 || x == n - 1 || y == n - 1) EXPECT_EQ(s.positions.row(i), p.row(i)) << i;
+  }
+  domain::TriMesh after = input;
+  for (int i = 0; i < p.rows(); ++i) after.positions[size_t(i)] = s.positions.row(i).transpose();
+  const domain::MeshQuality qa = domain::measure_mesh_quality(after);
+  EXPECT_EQ(qa.folds_90, 0);
+  EXPECT_EQ(qa.zero_area_faces, 0);
+  EXPECT_EQ(qa.coincident_vertices, 0);
+  EXPECT_EQ(qa.self_intersecting_pairs, 0);
+}
+
+TEST(Repair, CleanSamplesStayAndBadArgumentsThrow) {
+  const TriMesh input = grid(6, true);
+  const domain::SurfaceQuery q(input);
+  ResampleResult s = samples_of(input, q, positions(input));
+  const Eigen::MatrixX3d p = s.positions;
+  RepairReport rep;
+  repair_folds(input, q, input.faces, RepairOptions{}, &s, &rep);
+  EXPECT_EQ(rep.bad_faces_before, 0);
+  EXPECT_EQ(rep.num_repaired, 0);
+  EXPECT_EQ(s.positions, p);
+  RepairOptions bad;
+  bad.iterations = -1;
+  EXPECT_THROW(repair_folds(input, q, input.faces, bad, &s), InvalidOptions);
+  std::vector<domain::Face> out_of_range = input.faces;
+  out_of_range[0][0] = 1000;
+  EXPECT_THROW(repair_folds(input, q, out_of_range, RepairOptions{}, &s), InvalidInput);
+}
+
+}  // namespace
+}  // namespace semireg::multires
