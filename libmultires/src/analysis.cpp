@@ -206,30 +206,26 @@ Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred,
     ceres::Problem problem(po);
     ceres::LossFunction* loss = options.robust ? new ceres::HuberLoss(delta) : nullptr;
     for (Eigen::Index k = 0; k < s.cols(); ++k) problem.AddParameterBlock(&xc[static_cast<size_t>(k)], 1);
-    std::vector<double*> blocks;
-    for (int w = 0; w < rows.outerSize(); ++w) {
-      std::vector<double> wt;
-      blocks.clear();
-      for (RowSpMat::InnerIterator it(rows, w); it; ++it) {
-        wt.push_back(it.value());
-        blocks.push_back(&xc[static_cast<size_t>(it.col())]);
+    // One residual per row of `m`: target(w) - sum_k m_wk x_k (target null: 0).
+    auto add_rows = [&](const RowSpMat& m, const Eigen::MatrixX3d* target, ceres::LossFunction* l) {
+      std::vector<double*> blocks;
+      for (int w = 0; w < m.outerSize(); ++w) {
+        std::vector<double> wt;
+        blocks.clear();
+        for (RowSpMat::InnerIterator it(m, w); it; ++it) {
+          wt.push_back(it.value());
+          blocks.push_back(&xc[static_cast<size_t>(it.col())]);
+        }
+        if (blocks.empty()) continue;
+        problem.AddResidualBlock(new RowCost(target ? (*target)(w, c) : 0.0, std::move(wt)), l,
+                                 blocks);
       }
-      if (blocks.empty()) continue;
-      problem.AddResidualBlock(new RowCost(centred(w, c), std::move(wt)), loss, blocks);
-    }
+    };
+    add_rows(rows, &centred, loss);
     if (sqrt_lambda > 0)
       for (Eigen::Index k = 0; k < s.cols(); ++k)
         problem.AddResidualBlock(new RegCost(sqrt_lambda), nullptr, &xc[static_cast<size_t>(k)]);
-    for (int w = 0; w < fair_rows.outerSize(); ++w) {
-      std::vector<double> wt;
-      blocks.clear();
-      for (RowSpMat::InnerIterator it(fair_rows, w); it; ++it) {
-        wt.push_back(it.value());
-        blocks.push_back(&xc[static_cast<size_t>(it.col())]);
-      }
-      if (!blocks.empty())
-        problem.AddResidualBlock(new RowCost(0.0, std::move(wt)), nullptr, blocks);
-    }
+    add_rows(fair_rows, nullptr, nullptr);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
