@@ -68,6 +68,7 @@ semireg_add_test(triangulate_test SOURCES domain/triangulate_test.cpp LABELS dom
 semireg_add_test(base_mesh_test SOURCES domain/base_mesh_test.cpp LABELS domain)
 semireg_add_test(surface_query_test SOURCES domain/surface_query_test.cpp LIBS TBB::tbb LABELS domain)
 semireg_add_test(compare_test SOURCES domain/compare_test.cpp LIBS TBB::tbb nlohmann_json::nlohmann_json LABELS domain)
+semireg_add_test(mesh_quality_test SOURCES domain/mesh_quality_test.cpp LABELS domain)
 # any topology (issue 5): cut graphs, components, ABF++
 semireg_add_test(cut_graph_test SOURCES domain/cut_graph_test.cpp LABELS domain)
 semireg_add_test(abf_test SOURCES domain/abf_test.cpp LABELS domain)
@@ -85,6 +86,7 @@ semireg_add_test(analysis_test SOURCES multires/analysis_test.cpp LIBS semireg::
 semireg_add_test(hierarchy_io_test SOURCES multires/hierarchy_io_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(analysis_bench_test SOURCES multires/analysis_bench_test.cpp LIBS semireg::multires LABELS "multires;slow;bench")
 semireg_add_test(resample_test SOURCES multires/resample_test.cpp LIBS semireg::multires TBB::tbb LABELS multires)
+semireg_add_test(repair_test SOURCES multires/repair_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(convert_test SOURCES multires/convert_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS multires)
 # bunny00 at L = 6, three bases (issue 4's bounds; in the default run since issue 18)
 semireg_add_test(convert_quality_test SOURCES multires/convert_quality_test.cpp LIBS semireg::multires LABELS multires)

@@ -186,6 +186,23 @@ ResampleResult param_resample(const domain::TriMesh& input, const LoopRefiner& r
   return res;
 }
 
+// Level j's control mesh against its own limit normals (summed at the face corners: the normal
+// of the limit surface over the face), and the finest limit surface itself.
+void measure_level_quality(const LoopRefiner& refiner, const Hierarchy& h, int j,
+                           const domain::MeshQualityOptions& options, LevelStats* s) {
+  const Eigen::MatrixX3d& control = h.control[static_cast<size_t>(j)];
+  Eigen::MatrixX3d lim, nrm;
+  refiner.limit_at(j, control, &lim, &nrm);
+  const auto& faces = refiner.faces(j);
+  std::vector<domain::Vec3> ref(faces.size());
+  for (size_t f = 0; f < faces.size(); ++f)
+    ref[f] = (nrm.row(faces[f][0]) + nrm.row(faces[f][1]) + nrm.row(faces[f][2])).transpose();
+  s->control_quality = domain::measure_mesh_quality(refiner.mesh(j, control), options, &ref);
+  if (j == refiner.finest_level())
+    s->limit_quality = domain::measure_mesh_quality(refiner.mesh(j, lim), options);
+  s->quality_measured = true;
+}
+
 }  // namespace
 
 std::string to_string(ResampleMode m) { return m == ResampleMode::param ? "param" : "shoot"; }
@@ -230,6 +247,7 @@ void ConvertOptions::validate() const {
     fail("param_reshoot_passes", param_reshoot_passes, "[0, 5]");
   if (reshoot_level < 0) fail("reshoot_level", reshoot_level, ">= 0");
   relax.validate();
+  repair.validate();
   if (!(warn_hausdorff_percent > 0)) fail("warn_hausdorff_percent", warn_hausdorff_percent, "> 0");
   if (error_samples < 1000 || error_samples > 100000000)
     fail("error_samples", static_cast<double>(error_samples), "[1000, 1e8]");
@@ -238,10 +256,17 @@ void ConvertOptions::validate() const {
   s.validate();
   resample.validate();
   analysis.validate();
+  quality.validate();
   if (domain == BaseDomain::decompose) validate_decompose_options(decompose.get());
   if (resample_mode == ResampleMode::param && domain != BaseDomain::decompose)
     throw InvalidOptions("convert: resampling mode param needs the decomposition's parametric "
                          "triangles (domain decompose)");
+}
+
+AnalysisOptions hierarchy_analysis_defaults() {
+  AnalysisOptions o;
+  o.fairness = 0.05;
+  return o;
 }
 
 int automatic_base_faces(int input_faces, int num_levels) {
@@ -304,6 +329,17 @@ std::string ConvertReport::to_json() const {
                 {"mean_move", relax.mean_move}, {"max_move", relax.max_move},
                 {"area_ratio_before", relax.area_ratio_before},
                 {"area_ratio_after", relax.area_ratio_after}, {"seconds", relax.seconds}};
+  j["repair"] = {{"iterations", repair.iterations},
+                 {"samples_moved", repair.num_repaired},
+                 {"bad_faces_before", repair.bad_faces_before},
+                 {"bad_faces_after", repair.bad_faces_after},
+                 {"folded_before", repair.folded_before},
+                 {"folded_after", repair.folded_after},
+                 {"collapsed_before", repair.collapsed_before},
+                 {"collapsed_after", repair.collapsed_after},
+                 {"coincident_before", repair.coincident_before},
+                 {"coincident_after", repair.coincident_after},
+                 {"seconds", repair.seconds}};
   j["resample_first_pass"] = {{"hits", resample_first.num_hits},
                               {"guards", resample_first.num_guards()},
                               {"fallbacks", resample_first.num_fallbacks()},
@@ -338,6 +374,11 @@ std::string ConvertReport::to_json() const {
     l["vertices"] = s.num_vertices;
     l["faces"] = s.num_faces;
     l["fit_rms_residual"] = s.fit_rms_residual;
+    if (s.quality_measured) {
+      l["control_quality"] = nlohmann::json::parse(s.control_quality.to_json());
+      if (s.level == num_levels - 1)
+        l["limit_quality"] = nlohmann::json::parse(s.limit_quality.to_json());
+    }
     l["limit_error"] = error_json(s.limit, diagonal);
     if (s.limit_unfitted.measured) l["limit_error_unfitted"] = error_json(s.limit_unfitted, diagonal);
     lv.push_back(l);
@@ -468,6 +509,13 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
                             std::to_string(options.relax.iterations) + " iterations)");
     relax_samples(input, query, refiner->faces(L - 1), options.relax, &result.samples, &rep.relax);
   }
+  if (options.repair.iterations > 0) {
+    repair_folds(input, query, refiner->faces(L - 1), options.repair, &result.samples, &rep.repair);
+    progress("convert", rep.repair.brief());
+    if (rep.repair.bad_faces_after > 0)
+      rep.warnings.push_back(rep.repair.brief() +
+                             ": some finest faces are still folded or collapsed");
+  }
   for (const auto& w : rep.resample.warnings) rep.warnings.push_back(w);
   rep.resample_seconds = t.seconds();
 
@@ -492,6 +540,11 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
     if (j < static_cast<int>(rep.analysis.rms_residual.size()))
       s.fit_rms_residual = rep.analysis.rms_residual[static_cast<size_t>(j)];
     rep.levels.push_back(s);
+  }
+  if (options.measure_quality) {
+    progress("convert", "fold statistics of every level");
+    for (int j = 0; j < L; ++j)
+      measure_level_quality(*refiner, h, j, options.quality, &rep.levels[static_cast<size_t>(j)]);
   }
   if (options.level_errors != LevelErrors::none) {
     domain::CompareOptions co;

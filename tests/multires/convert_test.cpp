@@ -110,10 +110,14 @@ TEST(Convert, MushroomQuick) {
   o.domain = BaseDomain::simplify;
   o.base_faces = 120;
   o.error_samples = 20000;
+  o.repair.iterations = 4;  // the samples stay on the surface (checked below)
   ConvertReport rep;
   ConvertResult r = convert(input, o, &rep);
   const Hierarchy& h = r.hierarchy;
   ASSERT_EQ(h.num_levels, 4);
+  EXPECT_LE(rep.repair.bad_faces_after, rep.repair.bad_faces_before);
+  EXPECT_EQ(rep.repair.coincident_after, 0);
+  EXPECT_GE(rep.repair.iterations, rep.repair.bad_faces_before > 0 ? 1 : 0);
   EXPECT_LE(rep.base_faces, 120);
   EXPECT_EQ(rep.levels.size(), 4u);
   const domain::Topology ti = domain::analyze_topology(input);
@@ -137,6 +141,22 @@ TEST(Convert, MushroomQuick) {
   EXPECT_EQ(j["base"]["faces"], rep.base_faces);
   EXPECT_TRUE(j["levels"][3]["limit_error"]["remesh_to_input"].contains("mean"));
   EXPECT_TRUE(j["seconds"].contains("analysis"));
+  EXPECT_EQ(j["repair"]["samples_moved"].get<int>(), rep.repair.num_repaired);
+  // Fold statistics of every level's control mesh, as domain::measure_mesh_quality measures it.
+  for (int l = 0; l < 4; ++l) {
+    const LevelStats& s = rep.levels[static_cast<size_t>(l)];
+    ASSERT_TRUE(s.quality_measured) << l;
+    const domain::MeshQuality q = domain::measure_mesh_quality(h.level_mesh(l));
+    EXPECT_EQ(s.control_quality.num_faces, rep.levels[l].num_faces) << l;
+    EXPECT_EQ(s.control_quality.folds_120, q.folds_120) << l;
+    EXPECT_EQ(s.control_quality.interior_edges, q.interior_edges) << l;
+    EXPECT_EQ(s.control_quality.coincident_vertices, q.coincident_vertices) << l;
+    EXPECT_GE(s.control_quality.faces_opposing_reference, 0) << l;
+    EXPECT_EQ(j["levels"][l]["control_quality"]["folds"]["over_120"].get<int>(), q.folds_120);
+  }
+  EXPECT_EQ(rep.levels[3].limit_quality.num_faces, rep.levels[3].num_faces);
+  EXPECT_TRUE(j["levels"][3].contains("limit_quality"));
+  EXPECT_FALSE(j["levels"][0].contains("limit_quality"));
   // Within the 1 % Hausdorff above: no far-from-input warning at the default threshold.
   auto far_warning = [](const ConvertReport& report) {
     for (const std::string& w : report.warnings)
