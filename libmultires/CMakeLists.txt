@@ -12,6 +12,7 @@ target_sources(semireg_multires PRIVATE
   src/analysis.cpp
   src/hierarchy.cpp
   src/hierarchy_io.cpp
+  src/edit.cpp
   # resampling, simplified base, conversion
   src/resample.cpp
   src/convert.cpp

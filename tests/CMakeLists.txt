@@ -85,6 +85,7 @@ semireg_add_test(convert_test SOURCES multires/convert_test.cpp LIBS semireg::mu
 semireg_add_test(convert_quality_test SOURCES multires/convert_quality_test.cpp LIBS semireg::multires LABELS multires slow)
 # --- tools
 semireg_add_test(levels_test SOURCES tools/levels_test.cpp LIBS semireg::multires LABELS tools)
+semireg_add_test(edit_test SOURCES tools/edit_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(compare_tool_test SOURCES tools/compare_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(info_test SOURCES tools/info_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(convert_tool_test SOURCES tools/convert_tool_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS tools)

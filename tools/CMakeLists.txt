@@ -5,6 +5,7 @@ add_executable(semireg
   semireg/decompose_cli.cpp
   semireg/cmd_info.cpp
   semireg/cmd_levels.cpp
+  semireg/cmd_edit.cpp
   semireg/cmd_compare.cpp
   semireg/cmd_convert.cpp
   semireg/cmd_decompose.cpp
