@@ -79,6 +79,7 @@ semireg_add_test(frames_test SOURCES multires/frames_test.cpp LIBS semireg::mult
 semireg_add_test(loop_refiner_test SOURCES multires/loop_refiner_test.cpp LIBS semireg::multires OpenSubdiv::osdCPU LABELS multires)
 semireg_add_test(analysis_test SOURCES multires/analysis_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(hierarchy_io_test SOURCES multires/hierarchy_io_test.cpp LIBS semireg::multires LABELS multires)
+semireg_add_test(hierarchy_edit_test SOURCES multires/hierarchy_edit_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(analysis_bench_test SOURCES multires/analysis_bench_test.cpp LIBS semireg::multires LABELS "multires;slow;bench")
 semireg_add_test(resample_test SOURCES multires/resample_test.cpp LIBS semireg::multires TBB::tbb LABELS multires)
 semireg_add_test(convert_test SOURCES multires/convert_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS multires)
