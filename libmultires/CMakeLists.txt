@@ -13,6 +13,7 @@ target_sources(semireg_multires PRIVATE
   src/hierarchy.cpp
   src/hierarchy_io.cpp
   src/edit.cpp
+  src/usd_writer.cpp  # .usda export, no USD dependency
   # resampling, simplified base, conversion
   src/resample.cpp
   src/repair.cpp  # fold-free finest level (issue 11)

@@ -85,6 +85,7 @@ semireg_add_test(loop_masks_test SOURCES multires/loop_masks_test.cpp LIBS semir
 semireg_add_test(analysis_test SOURCES multires/analysis_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(hierarchy_io_test SOURCES multires/hierarchy_io_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(hierarchy_edit_test SOURCES multires/hierarchy_edit_test.cpp LIBS semireg::multires LABELS multires)
+semireg_add_test(usd_writer_test SOURCES multires/usd_writer_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(analysis_bench_test SOURCES multires/analysis_bench_test.cpp LIBS semireg::multires LABELS "multires;slow;bench")
 semireg_add_test(resample_test SOURCES multires/resample_test.cpp LIBS semireg::multires TBB::tbb LABELS multires)
 semireg_add_test(repair_test SOURCES multires/repair_test.cpp LIBS semireg::multires LABELS multires)
@@ -94,6 +95,7 @@ semireg_add_test(convert_quality_test SOURCES multires/convert_quality_test.cpp 
 # --- tools
 semireg_add_test(levels_test SOURCES tools/levels_test.cpp LIBS semireg::multires LABELS tools)
 semireg_add_test(edit_test SOURCES tools/edit_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS tools)
+semireg_add_test(export_test SOURCES tools/export_test.cpp LIBS semireg::multires LABELS tools)
 semireg_add_test(compare_tool_test SOURCES tools/compare_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(memory_limit_test SOURCES tools/memory_limit_test.cpp LABELS tools)
 semireg_add_test(info_test SOURCES tools/info_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)

@@ -8,6 +8,7 @@ add_executable(semireg
   semireg/cmd_info.cpp
   semireg/cmd_levels.cpp
   semireg/cmd_edit.cpp
+  semireg/cmd_export.cpp
   semireg/cmd_compare.cpp
   semireg/cmd_convert.cpp
   semireg/cmd_decompose.cpp
