@@ -24,7 +24,8 @@ sudo_cmd=""
 packages=(build-essential cmake ninja-build pkg-config ccache clang libclang-rt-14-dev
   libosd-dev libopenmesh-dev libcgal-dev libopenimageio-dev openimageio-tools
   libembree-dev libceres-dev libeigen3-dev libtbb-dev libsuitesparse-dev
-  libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev python3 time)
+  libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev python3 time
+  chromium nodejs npm)  # chromium, node, npm: the TinyUSDZ browser check of `semireg export`
 
 missing=()
 for p in "${packages[@]}"; do
@@ -59,6 +60,14 @@ if [ ! -f "$meshes/.complete" ]; then
     done
   touch "$meshes/.complete"
   echo "setup: $(ls "$meshes" | wc -l) meshes in data/meshes/" >&2
+fi
+
+# The TinyUSDZ check of `semireg export` (tests/browser, CTest label browser): the npm packages
+# tinyusdz (WebAssembly) and playwright-core (drives /usr/bin/chromium) in the build folder.
+if [ ! -f "$build_dir/browser/node_modules/tinyusdz/tinyusdz.wasm" ] && command -v npm >/dev/null; then
+  echo "setup: npm install tinyusdz playwright-core into $build_dir/browser" >&2
+  mkdir -p "$build_dir/browser"
+  (cd "$build_dir/browser" && npm install --no-audit --no-fund tinyusdz playwright-core >&2)
 fi
 
 if [ "$do_build" -eq 1 ]; then

@@ -96,6 +96,17 @@ semireg_add_test(convert_quality_test SOURCES multires/convert_quality_test.cpp 
 semireg_add_test(levels_test SOURCES tools/levels_test.cpp LIBS semireg::multires LABELS tools)
 semireg_add_test(edit_test SOURCES tools/edit_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(export_test SOURCES tools/export_test.cpp LIBS semireg::multires LABELS tools)
+# The export read by TinyUSDZ (WebAssembly) in headless Chromium (docs/export.md): registered when
+# /usr/bin/chromium, node and build/browser/node_modules (scripts/setup.sh) are there.
+find_program(SEMIREG_NODE node)
+set(semireg_browser_modules "${CMAKE_BINARY_DIR}/browser/node_modules")
+if(SEMIREG_NODE AND EXISTS /usr/bin/chromium AND EXISTS "${semireg_browser_modules}/tinyusdz/tinyusdz.wasm"
+   AND EXISTS "${semireg_browser_modules}/playwright-core/index.mjs")
+  add_test(NAME export_tinyusdz
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/export_check.sh $<TARGET_FILE:semireg>
+                   ${semireg_browser_modules} ${PROJECT_SOURCE_DIR}/data/meshes/mushroom.off)
+  set_tests_properties(export_tinyusdz PROPERTIES LABELS browser TIMEOUT 120)
+endif()
 semireg_add_test(compare_tool_test SOURCES tools/compare_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(memory_limit_test SOURCES tools/memory_limit_test.cpp LABELS tools)
 semireg_add_test(info_test SOURCES tools/info_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
