@@ -63,11 +63,12 @@ if [ ! -f "$meshes/.complete" ]; then
 fi
 
 # The TinyUSDZ check of `semireg export` (tests/browser, CTest label browser): the npm packages
-# tinyusdz (WebAssembly) and playwright-core (drives /usr/bin/chromium) in the build folder.
+# tinyusdz (WebAssembly) and playwright-core (drives /usr/bin/chromium) in the build folder,
+# pinned to the versions the check was written against.
 if [ ! -f "$build_dir/browser/node_modules/tinyusdz/tinyusdz.wasm" ] && command -v npm >/dev/null; then
   echo "setup: npm install tinyusdz playwright-core into $build_dir/browser" >&2
   mkdir -p "$build_dir/browser"
-  (cd "$build_dir/browser" && npm install --no-audit --no-fund tinyusdz playwright-core >&2)
+  (cd "$build_dir/browser" && npm install --no-audit --no-fund tinyusdz@0.9.0-rc10 playwright-core@1.66.0 >&2)
 fi
 
 if [ "$do_build" -eq 1 ]; then
