@@ -241,6 +241,7 @@ class LensBuilder {
   void attach_global_curves();
   void add_lens_curves(int k);
   void add_loop_pieces(int k);
+  void break_a_loop_piece();
   int lens_id(int region) const { return lens_id_of_label(region, R_, nl_); }
   double area_of(const std::vector<int>& fs) const {
     double a = 0.0;
@@ -298,6 +299,8 @@ ZoomLensResult LensBuilder::run(ZoomLensReport& rep) {
                               ", min area " + fmt(options_.min_area_fraction) + ")");
     return std::move(out_);
   }
+  if (options_.fault == ZoomLensOptions::Fault::merge)
+    throw ProcessingError("zoom lens: merge failed (test fault)");
   global_curves();
   assign_lens_regions();
   loop_polygons();
@@ -305,6 +308,7 @@ ZoomLensResult LensBuilder::run(ZoomLensReport& rep) {
   attach_global_curves();
   for (int k = 0; k < nl_; ++k) add_lens_curves(k);
   for (int k = 0; k < nl_; ++k) add_loop_pieces(k);
+  if (options_.fault == ZoomLensOptions::Fault::malformed_curve) break_a_loop_piece();
   out_.network = std::move(merged_);
   out_.applied = true;
   return std::move(out_);
@@ -829,6 +833,17 @@ void LensBuilder::add_loop_pieces(int k) {
     const int len = at.size() == 1 ? n : (p1 - p0 + n) % n;
     piece(p0, len, n0, n1);
   }
+}
+
+// ZoomLensOptions::Fault::malformed_curve: the last loop piece keeps its first point only, a
+// curve simplify_curves rejects (fewer than 2 points).
+void LensBuilder::break_a_loop_piece() {
+  for (auto it = merged_.curves.rbegin(); it != merged_.curves.rend(); ++it)
+    if (it->kind == CurveKind::RegionBoundary && !it->cut_vertices.empty()) {
+      it->uv.resize(1);
+      it->cut_vertices.resize(1);
+      return;
+    }
 }
 
 }  // namespace

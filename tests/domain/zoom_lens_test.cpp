@@ -13,6 +13,7 @@
 #include "semireg/domain/flat_domain.hpp"
 #include "semireg/domain/surface_query.hpp"
 #include "semireg/domain/topology.hpp"
+#include "semireg/domain/warning.hpp"
 #include "support/shapes.hpp"
 
 namespace semireg::domain {
@@ -171,6 +172,56 @@ TEST(ZoomLens, DecompositionWithTheLensPutsMoreBaseVerticesOnTheFinger) {
     return sum / static_cast<double>(d.size());
   };
   EXPECT_LT(finger_mean_distance(b_on), finger_mean_distance(b_off));
+}
+
+// docs/any_topology.md §6, the two fallbacks: no real input provokes them today (none on the
+// catalog), so ZoomLensOptions::fault does. Either way the base is the one without the lens, to
+// the bit, and the report says so.
+void expect_same_base(const BaseMesh& a, const BaseMesh& b) {
+  EXPECT_EQ(a.mesh.positions, b.mesh.positions);
+  EXPECT_EQ(a.mesh.faces, b.mesh.faces);
+  EXPECT_EQ(a.face_region, b.face_region);
+  EXPECT_EQ(a.face_uv, b.face_uv);
+  EXPECT_EQ(a.input_vertex, b.input_vertex);
+}
+
+int count_code(const DecomposeReport& rep, const std::string& code) {
+  int n = 0;
+  for (const std::string& w : rep.warnings) n += warning_code(w) == code;
+  return n;
+}
+
+void expect_fallback(ZoomLensOptions::Fault fault, const std::string& cause) {
+  const TriMesh m = finger_disk();
+  DecomposeOptions off;
+  off.zoom.compression = 0.0;
+  DecomposeReport rep_off, rep_on;
+  const BaseMesh b_off = decompose(m, off, &rep_off);
+  (void)decompose(m, {}, &rep_on);
+  ASSERT_TRUE(rep_on.zoom_applied) << "the finger must get a lens for the fault to matter";
+  EXPECT_EQ(count_code(rep_on, "zoom.not-applied"), 0);
+
+  DecomposeOptions faulty;
+  faulty.zoom.fault = fault;
+  DecomposeReport rep;
+  BaseMesh b;
+  ASSERT_NO_THROW(b = decompose(m, faulty, &rep));
+  EXPECT_FALSE(rep.zoom_applied);
+  ASSERT_EQ(count_code(rep, "zoom.not-applied"), 1);
+  for (const std::string& w : rep.warnings) {
+    if (warning_code(w) == "zoom.not-applied") EXPECT_NE(w.find(cause), std::string::npos) << w;
+  }
+  expect_same_base(b, b_off);
+  EXPECT_EQ(b.mesh.num_faces(), rep_off.base.num_faces);
+}
+
+TEST(ZoomLens, FailedMergeFallsBackToTheBaseWithoutTheLens) {
+  expect_fallback(ZoomLensOptions::Fault::merge, "merge failed");
+}
+
+TEST(ZoomLens, MalformedMergedCurveFallsBackToTheBaseWithoutTheLens) {
+  // simplify_curves' own check reports the curve; the merged curves fail, not the lens stage.
+  expect_fallback(ZoomLensOptions::Fault::malformed_curve, "fewer than 2 points");
 }
 
 TEST(ZoomLens, NoCompressionNoLens) {

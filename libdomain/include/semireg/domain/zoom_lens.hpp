@@ -46,6 +46,12 @@ struct ZoomLensOptions {
   //! 0.1 s for bunny00's 6k). >= 0.
   int abf_max_faces = 20000;
   ParamMethod large_param_method = ParamMethod::discrete_conformal;
+  //! Test seam, not on the command line: no real input provokes the two fallbacks today
+  //! (docs/any_topology.md §6), so a test can make the merge fail (`merge`: a ProcessingError
+  //! after the lenses were decomposed) or hand simplify_curves a malformed merged curve
+  //! (`malformed_curve`: one lens loop piece cut to a single point, which it reports).
+  enum class Fault { none, merge, malformed_curve };
+  Fault fault = Fault::none;
   void validate() const;              //!< throws InvalidOptions naming the field, value and rule
 };
 
