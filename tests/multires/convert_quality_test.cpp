@@ -16,6 +16,7 @@
 
 #include "semireg/domain/surface_query.hpp"
 #include "semireg/domain/validate.hpp"
+#include "semireg/domain/warning.hpp"
 #include "support/paths.hpp"
 
 namespace semireg::multires {
@@ -193,6 +194,52 @@ TEST(BunnyQuality, Simplify524) {
   EXPECT_LT(percent(r, r.report.levels.back().limit.hausdorff), 0.11);
 }
 
+// docs/convert.md, Errors: femur (genus 2) at the convert defaults (L = 5, decomposition base)
+// is far from the input, and a QEM base of the same size less so; both say it with
+// convert.far-from-input. Measured (8f4fbd0): decomposition base 424 faces, finest limit
+// Hausdorff 3.60 %; QEM base of 424 faces 2.15 % (3 s and 5 s).
+struct FemurRun {
+  ConvertReport report;
+  double hausdorff_percent = 0;
+  int far_warnings = 0;
+};
+
+FemurRun convert_femur(const ConvertOptions& o) {
+  const TriMesh m = domain::load_mesh(test::mesh_path("femur.off"));
+  FemurRun r;
+  (void)convert(m, o, &r.report);
+  const LevelError& lim = r.report.levels.back().limit;
+  EXPECT_TRUE(lim.measured);
+  r.hausdorff_percent = 100.0 * lim.hausdorff / r.report.diagonal;
+  for (const std::string& w : r.report.warnings)
+    r.far_warnings += warning_code(w) == "convert.far-from-input";
+  std::cout << "femur " << r.report.domain << " base " << r.report.base_faces
+            << " faces: finest limit Hausdorff " << r.hausdorff_percent << " %\n";
+  return r;
+}
+
+TEST(FemurFarFromInput, BothBasesWarnAndTheQemBaseIsCloser) {
+  ConvertOptions deco;  // the convert defaults
+  const FemurRun d = convert_femur(deco);
+  EXPECT_EQ(d.report.domain, "decompose");
+  EXPECT_GT(d.report.base_faces, 380);
+  EXPECT_LT(d.report.base_faces, 470);
+  EXPECT_GT(d.hausdorff_percent, deco.warn_hausdorff_percent);
+  EXPECT_GT(d.hausdorff_percent, 3.0);
+  EXPECT_LT(d.hausdorff_percent, 4.5);
+  EXPECT_EQ(d.far_warnings, 1);
+
+  ConvertOptions qem;
+  qem.domain = BaseDomain::simplify;
+  qem.base_faces = d.report.base_faces;
+  const FemurRun q = convert_femur(qem);
+  EXPECT_LE(q.report.base_faces, qem.base_faces);
+  EXPECT_GE(q.report.base_faces, qem.base_faces - 2);
+  EXPECT_GT(q.hausdorff_percent, qem.warn_hausdorff_percent);
+  EXPECT_LT(q.hausdorff_percent, 2.7);
+  EXPECT_LT(q.hausdorff_percent, d.hausdorff_percent);
+  EXPECT_EQ(q.far_warnings, 1);
+}
 
 }  // namespace
 }  // namespace semireg::multires
