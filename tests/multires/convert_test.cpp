@@ -1,5 +1,5 @@
 // The conversion pipeline: level counts, samples on the surface, approximation error, report.
-// The bunny quality check of issue 4 is convert_quality_test.cpp (label slow).
+// The bunny quality check of issue 4 is convert_quality_test.cpp (default suite since issue 18).
 #include "semireg/multires/convert.hpp"
 
 #include <gtest/gtest.h>

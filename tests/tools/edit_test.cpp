@@ -125,6 +125,26 @@ TEST(EditTool, motion_options_move_every_level_by_the_similarity) {
   EXPECT_EQ(p["edits"][3]["edit"]["by"], "1,1,0,-30");
 }
 
+TEST(EditTool, editing_an_edited_file_continues_the_edits_list) {
+  // docs/editing.md / format.md: one entry per operation, appended by every further edit.
+  Edit e;
+  ASSERT_EQ(e.edit("--translate 1,0,0").code, 0);
+  const std::string again = e.dir.path("again.smr");
+  const ToolRun r = run_tool(e.dir, "edit " + shell_quote(e.out) + " -o " + shell_quote(again) +
+                                        " --scale 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json first =
+      nlohmann::json::parse(multires::read_hierarchy(e.out).provenance.options_json);
+  const nlohmann::json p =
+      nlohmann::json::parse(multires::read_hierarchy(again).provenance.options_json);
+  ASSERT_EQ(p["edits"].size(), 2u) << p.dump(2);
+  EXPECT_EQ(p["edits"][0], first["edits"][0]);
+  EXPECT_EQ(p["edits"][0]["edit"]["op"], "translate");
+  EXPECT_EQ(p["edits"][1]["edit"]["op"], "scale");
+  EXPECT_NE(p["edits"][0].dump().find("in.smr"), std::string::npos) << p["edits"][0].dump();
+  EXPECT_NE(p["edits"][1].dump().find("out.smr"), std::string::npos) << p["edits"][1].dump();
+}
+
 TEST(EditTool, detail_gain_all_0_gives_level_0_subdivided) {
   Edit e;
   const ToolRun r = e.edit("--detail-gain all=0");
