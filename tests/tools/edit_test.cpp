@@ -130,8 +130,8 @@ TEST(EditTool, editing_an_edited_file_continues_the_edits_list) {
   Edit e;
   ASSERT_EQ(e.edit("--translate 1,0,0").code, 0);
   const std::string again = e.dir.path("again.smr");
-  const ToolRun r = run_tool(e.dir, "edit " + shell_quote(e.out) + " -o " + shell_quote(again) +
-                                        " --scale 2");
+  const ToolRun r =
+      run_tool(e.dir, "edit " + shell_quote(e.out) + " -o " + shell_quote(again) + " --scale 2");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json first =
       nlohmann::json::parse(multires::read_hierarchy(e.out).provenance.options_json);
