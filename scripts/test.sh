@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The test command (README, and what CI runs): set up (packages, meshes, Release build),
 # then run the default test suite (everything not labelled `slow`; it includes the catalog
-# sweep `TopologySweep`, label `sweep`, about 5 minutes on one core).
+# sweep `TopologySweep`, label `sweep`, 2.5-5 minutes on one core).
 #   scripts/test.sh            default suite
 #   scripts/test.sh --slow     the slow end-to-end tests too
 set -euo pipefail
