@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,7 +22,30 @@ struct PolygonSoup {
   std::vector<Color> colors;       // empty or one per position
   std::vector<int> indices;        // all polygons' corners, concatenated
   std::vector<std::int64_t> offsets{0};  // polygon p is indices[offsets[p] .. offsets[p+1])
+  //! Added to a stored index to give the value written in the file (OBJ counts from 1).
+  int index_base = 0;
+  //! Indices beyond int are stored clamped (out of range either way); the first one above
+  //! and the first one below keep their written value so messages quote the file.
+  std::int64_t first_high_corner = -1, first_high_value = 0;
+  std::int64_t first_low_corner = -1, first_low_value = 0;
   std::int64_t num_polygons() const { return static_cast<std::int64_t>(offsets.size()) - 1; }
+
+  //! Appends one corner; `stored` is the 0-based index, `written` the value in the file.
+  void push_index(std::int64_t stored, std::int64_t written) {
+    constexpr std::int64_t kMax = std::numeric_limits<int>::max(),
+                           kMin = std::numeric_limits<int>::min();
+    const std::int64_t corner = static_cast<std::int64_t>(indices.size());
+    if (stored > kMax && first_high_corner < 0)
+      first_high_corner = corner, first_high_value = written;
+    if (stored < kMin && first_low_corner < 0) first_low_corner = corner, first_low_value = written;
+    indices.push_back(static_cast<int>(std::clamp(stored, kMin, kMax)));
+  }
+  //! The value corner `c` had in the file, for messages.
+  std::int64_t written_index(std::int64_t c) const {
+    if (c == first_high_corner) return first_high_value;
+    if (c == first_low_corner) return first_low_value;
+    return static_cast<std::int64_t>(indices[c]) + index_base;
+  }
 };
 
 [[noreturn]] inline void fail(const std::string& file, const std::string& message) {

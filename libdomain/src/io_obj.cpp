@@ -13,6 +13,7 @@ PolygonSoup parse_obj(const std::string& file, std::string_view text, ReadReport
   std::vector<std::string_view> tok;
   std::string_view line;
   PolygonSoup soup;
+  soup.index_base = 1;  // messages quote OBJ indices as written (from 1)
   std::vector<Color> colors;
   std::int64_t num_with_color = 0;
   std::map<std::string, int> ignored;
@@ -64,11 +65,12 @@ PolygonSoup parse_obj(const std::string& file, std::string_view text, ReadReport
         if (!parse_int(t, i))
           fail(file, "face " + std::to_string(f) + where() + ": index " + quote(tok[k]) + " is not an integer");
         if (i == 0) fail(file, "face " + std::to_string(f) + where() + ": vertex index 0 (OBJ indices start at 1)");
-        i = i > 0 ? i - 1 : nv + i;  // negative: relative to the vertices so far
-        if (i < 0)
+        const std::int64_t stored =
+            i > 0 ? i - 1 : nv + i;  // negative: relative to the vertices so far
+        if (stored < 0)
           fail(file, "face " + std::to_string(f) + where() + ": relative index " + quote(tok[k]) +
                          " points before the first vertex");
-        soup.indices.push_back(static_cast<int>(std::min<std::int64_t>(i, 2'000'000'000)));
+        soup.push_index(stored, i);
       }
       soup.offsets.push_back(static_cast<std::int64_t>(soup.indices.size()));
     } else {

@@ -130,9 +130,7 @@ PolygonSoup parse_off(const std::string& file, std::string_view text, ReadReport
       if (!parse_int(tok[k], i))
         fail(file, "face " + std::to_string(f) + " (line " + std::to_string(lines.line_no()) + "): index " +
                        quote(tok[k]) + " is not an integer");
-      if (i > 2'000'000'000) i = 2'000'000'000;  // out of range anyway; check_soup names it
-      if (i < -2'000'000'000) i = -2'000'000'000;
-      soup.indices.push_back(static_cast<int>(i));
+      soup.push_index(i, i);  // check_soup names out-of-range ones
     }
     soup.offsets.push_back(static_cast<std::int64_t>(soup.indices.size()));
     if (static_cast<std::int64_t>(tok.size()) - 1 > n) ++num_face_colors;

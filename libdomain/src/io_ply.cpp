@@ -247,8 +247,11 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
             fail(file, what + " has " + std::to_string(static_cast<std::int64_t>(n)) + " vertices (at least 3 needed)");
           for (std::int64_t q = 0; q < static_cast<std::int64_t>(n); ++q) {
             double i = body.read(p.type, what);
-            if (static_cast<int>(k) == il)
-              soup.indices.push_back(static_cast<int>(std::clamp(i, -2e9, 2e9)));
+            if (static_cast<int>(k) == il) {
+              // Any PLY integer type (up to uint32) is exact in an int64.
+              const auto written = static_cast<std::int64_t>(i);
+              soup.push_index(written, written);
+            }
           }
         }
         soup.offsets.push_back(static_cast<std::int64_t>(soup.indices.size()));

@@ -49,13 +49,13 @@ void check_soup(const std::string& file, const PolygonSoup& soup, const char* wh
       if (i < 0) {
         if (num_negative++ == 0)
           first_negative = std::string(what_face) + " " + std::to_string(p) + " corner " +
-                           std::to_string(c - b) + " = " + std::to_string(i);
+                           std::to_string(c - b) + " = " + std::to_string(soup.written_index(c));
         bad = true;
       } else if (i >= nv) {
         if (num_range++ == 0)
           first_range = std::string(what_face) + " " + std::to_string(p) + " corner " +
-                        std::to_string(c - b) + " = " + std::to_string(i) + ", the file has " +
-                        std::to_string(nv) + " vertices";
+                        std::to_string(c - b) + " = " + std::to_string(soup.written_index(c)) +
+                        ", the file has " + std::to_string(nv) + " vertices";
         bad = true;
       }
     }

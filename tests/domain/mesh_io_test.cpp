@@ -480,6 +480,41 @@ TEST(MeshIoBadInput, BadIndices) {
   expect_invalid(dir.write("word.off", "OFF\n3 1 0\n0 0 0\n1 0 x\n0 1 0\n3 0 1 2\n"), "not a number");
 }
 
+// Issue 16 item 15: indices beyond int were clamped before the range check and reported as
+// 2000000000; every reader must quote the value as written.
+TEST(MeshIoBadInput, HugeIndicesQuotedAsWritten) {
+  TempDir dir;
+  const std::string tri = "0 0 0\n1 0 0\n0 1 0\n";
+  expect_invalid(dir.write("huge.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2147483648\n"),
+                 "out of range (first: face 0 corner 2 = 2147483648, the file has 3 vertices)");
+  // OBJ counts from 1: the message quotes the file, not the 0-based value.
+  expect_invalid(dir.write("four.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
+                 "corner 2 = 4, the file");
+  expect_invalid(dir.write("huge.off", "OFF\n3 1 0\n" + tri + "3 0 1 2147483648\n"),
+                 "out of range (first: face 0 corner 2 = 2147483648, the file has 3 vertices)");
+  expect_invalid(dir.write("low.off", "OFF\n3 1 0\n" + tri + "3 0 -2147483649 2\n"),
+                 "negative vertex indices (first: face 0 corner 1 = -2147483649)");
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\n";
+  expect_invalid(
+      dir.write("huge.ply", header + "property list uchar uint vertex_indices\nend_header\n" + tri +
+                                "3 0 1 4294967295\n"),
+      "out of range (first: face 0 corner 2 = 4294967295, the file has 3 vertices)");
+  // Binary: the same uint32 index as raw bytes.
+  std::string bin =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list uchar uint vertex_indices\nend_header\n";
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  bin.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  bin.push_back(3);
+  const std::uint32_t idx[3] = {0, 1, 3000000000u};
+  bin.append(reinterpret_cast<const char*>(idx), sizeof idx);
+  expect_invalid(dir.write("huge_bin.ply", bin),
+                 "face 0 corner 2 = 3000000000, the file has 3 vertices");
+}
+
 TEST(MeshIoBadInput, NonManifoldEdge) {
   TempDir dir;
   // Three triangles on the edge 0-1.
