@@ -5,7 +5,9 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "support/paths.hpp"
 #include "support/tool_run.hpp"
@@ -68,6 +70,125 @@ TEST(Messages, UsageErrorsAreOneLineWithThePrefix) {
       run_tool(d, "decompose " + mushroom() + " -o " + q(d.path("b.obj")) + " --fidelity -1");
   expect_one_usage_line(f);
   EXPECT_LT(f.err.size(), 120u) << f.err;
+}
+
+// The option part of a `--help` line ("  --levels INT:INT in [1 - 8]=5   Number of ...").
+struct HelpOption {
+  std::string name;  // "--levels"
+  std::string type;  // "INT:INT in [1 - 8]=5"; empty for a flag
+  bool required = false;
+};
+
+// Options and positionals (in order) of `semireg COMMAND --help`.
+void parse_help(const std::string& help, std::vector<HelpOption>& options, int& num_positionals) {
+  std::istringstream in(help);
+  std::string line, section;
+  num_positionals = 0;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != ' ') {
+      section = line;
+      continue;
+    }
+    if (line.rfind("  ", 0) != 0 || line.size() < 3 || line[2] == ' ') continue;
+    // Columns are separated by two or more spaces.
+    const std::string head = line.substr(2, line.find("  ", 2) - 2);
+    if (section.rfind("Positionals", 0) == 0) {
+      ++num_positionals;
+      continue;
+    }
+    if (section.rfind("Options", 0) != 0 || head.rfind("-", 0) != 0) continue;
+    HelpOption o;
+    const std::size_t space = head.find(' ');
+    std::string names = head.substr(0, space);
+    o.name = names.substr(names.rfind(',') == std::string::npos ? 0 : names.rfind(',') + 1);
+    if (space != std::string::npos) o.type = head.substr(space + 1);
+    o.required = o.type.find("REQUIRED") != std::string::npos;
+    options.push_back(o);
+  }
+}
+
+// Issue 16 item 15: a value a CLI11 validator or conversion refuses is one line with the
+// prefix, naming the option, on every command (levels --level printed DBL_MAX's 309 digits,
+// compare --no-vertices=abc ended in std::terminate).
+TEST(Messages, RefusedOptionValuesAreOneLineOnEveryCommand) {
+  TempDir d;
+  const ToolRun top = run_tool(d, "--help");
+  ASSERT_EQ(top.code, 0);
+  std::vector<std::string> commands;
+  const std::size_t at = top.out.find("Subcommands:");
+  ASSERT_NE(at, std::string::npos) << top.out;
+  std::istringstream in(top.out.substr(at));
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("  ", 0) == 0) commands.push_back(line.substr(2, line.find(' ', 2) - 2));
+  ASSERT_GE(commands.size(), 6u);
+  int num_checked = 0;
+  for (const std::string& c : commands) {
+    std::vector<HelpOption> options;
+    int num_positionals = 0;
+    parse_help(run_tool(d, c + " --help").out, options, num_positionals);
+    // Arguments that get parsing past the required ones; parsing fails before any is opened.
+    std::string base = c;
+    for (int i = 0; i < num_positionals; ++i) base += " " + q(d.path("in" + std::to_string(i)));
+    for (const HelpOption& o : options)
+      if (o.required) base += " " + o.name + " " + q(d.path("out"));
+    for (const HelpOption& o : options) {
+      if (o.type.empty() || o.required || o.name == "--help") continue;
+      // A validator's description joins the type word: "INT:INT in [1 - 8]", "TEXT:{obj,ply}".
+      const bool checked = o.type.substr(0, o.type.find(' ')).find(':') != std::string::npos;
+      const bool typed = o.type.rfind("TEXT", 0) != 0;  // INT, FLOAT, UINT, SIZE
+      if (!checked && !typed) continue;
+      std::vector<std::string> bad = {"abc", "12Q"};
+      if (checked) bad.insert(bad.end(), {"-1e300", "1e400"});
+      for (const std::string& v : bad) {
+        SCOPED_TRACE(c + " " + o.name + "=" + v);
+        const ToolRun r = run_tool(d, base + " " + o.name + "=" + q(v) + " -q");
+        expect_one_usage_line(r);
+        EXPECT_NE(r.err.find(o.name), std::string::npos) << r.err;
+        EXPECT_LT(r.err.size(), 200u) << r.err;
+        ++num_checked;
+      }
+    }
+    // Flags take no value worth converting: a bad one is refused the same way, never a crash.
+    for (const HelpOption& o : options) {
+      if (!o.type.empty() || o.name == "--help") continue;
+      SCOPED_TRACE(c + " " + o.name + "=abc");
+      const ToolRun r = run_tool(d, base + " " + o.name + "=abc -q");
+      expect_one_usage_line(r);
+      ++num_checked;
+    }
+  }
+  EXPECT_GT(num_checked, 100);
+}
+
+// Issue 16 item 11: --strict reaches every command that reads a mesh, not only info.
+TEST(Messages, StrictReachesEveryCommandThatReadsAMesh) {
+  TempDir d;
+  // A closed tetrahedron and one face line more than the header announces.
+  const std::string in =
+      d.write("extra.off",
+              "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n"
+              "3 1 2 3\n3 1 2 3\n");
+  const std::string smr = d.path("t.smr"), base = d.path("b.obj");
+  for (const std::string& cmd :
+       {"convert " + q(in) + " -o " + q(smr), "decompose " + q(in) + " -o " + q(base),
+        "compare " + q(in) + " " + q(in), "info " + q(in)}) {
+    SCOPED_TRACE(cmd);
+    const ToolRun loose = run_tool(d, cmd + " -q");
+    EXPECT_EQ(loose.code, 0) << loose.err;
+    const ToolRun strict = run_tool(d, cmd + " --strict -q");
+    EXPECT_EQ(strict.code, 3) << strict.err;
+    EXPECT_EQ(strict.err,
+              "semireg: error: " + in +
+                  ": 1 more line after the 4 faces the OFF header announces (first: line "
+                  "11) (strict reading)\n");
+    EXPECT_TRUE(strict.out.empty()) << strict.out;
+    fs::remove(smr);
+    fs::remove(base);
+  }
+  // Refused before anything was written.
+  EXPECT_EQ(run_tool(d, "convert " + q(in) + " -o " + q(smr) + " --strict").code, 3);
+  EXPECT_FALSE(fs::exists(smr));
 }
 
 TEST(Messages, ErrorsNoneSaysNotMeasured) {

@@ -19,6 +19,8 @@ struct CompareArgs {
   std::string test;
   domain::CompareOptions options;
   bool json = false;
+  bool no_vertices = false;
+  domain::ReadOptions read;  // both meshes
 };
 
 void print_row(const char* name, const domain::CompareResult& r, double mean, double rms,
@@ -32,9 +34,9 @@ int run_compare(const CompareArgs& a) {
   Timer timer;
   progress("compare", "reading " + a.reference);
   domain::ValidationReport ref_report, test_report;
-  const domain::TriMesh reference = domain::load_mesh(a.reference, &ref_report);
+  const domain::TriMesh reference = domain::load_mesh(a.reference, a.read, &ref_report);
   progress("compare", "reading " + a.test);
-  const domain::TriMesh test = domain::load_mesh(a.test, &test_report);
+  const domain::TriMesh test = domain::load_mesh(a.test, a.read, &test_report);
   const double load_seconds = timer.seconds();
 
   const domain::CompareResult r = domain::compare_meshes(reference, test, a.options);
@@ -48,7 +50,8 @@ int run_compare(const CompareArgs& a) {
     j["options"] = {{"samples_per_face", a.options.samples_per_face},
                     {"min_samples", a.options.min_samples},
                     {"seed", a.options.seed},
-                    {"include_vertices", a.options.include_vertices}};
+                    {"include_vertices", a.options.include_vertices},
+                    {"strict", a.read.strict}};
     j["load_seconds"] = load_seconds;
     std::printf("%s\n", json_text(j, 2).c_str());  // file names need not be UTF-8
     return kOk;
@@ -96,11 +99,16 @@ const Register reg(
           ->capture_default_str();
       sub.add_option("--seed", a->options.seed, "Random seed of the sampling")
           ->capture_default_str();
-      sub.add_flag("--no-vertices", [a](std::int64_t) { a->options.include_vertices = false; },
+      // A bool, not an int64 callback: "--no-vertices=abc" ended in std::terminate (stoll).
+      sub.add_flag("--no-vertices", a->no_vertices,
                    "Do not add the vertices as extra samples for the max");
       sub.add_flag("--json", a->json, "Print the result as JSON");
+      add_strict_flag(sub, a->read);
       add_max_memory_option(sub);
-      return [a] { return run_compare(*a); };
+      return [a] {
+        a->options.include_vertices = !a->no_vertices;
+        return run_compare(*a);
+      };
     });
 
 }  // namespace

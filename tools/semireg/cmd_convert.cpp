@@ -41,6 +41,7 @@ struct ConvertArgs {
   bool unfitted = false;
   long error_samples = multires::ConvertOptions{}.error_samples;
   bool force_name = false;
+  domain::ReadOptions read;
 };
 
 //! Every path convert writes, checked before the conversion starts.
@@ -94,7 +95,7 @@ int run_convert(const ConvertArgs& a) {
 
   progress("convert", "reading " + a.input);
   domain::ValidationReport vrep;
-  domain::TriMesh input = domain::load_mesh(a.input, &vrep);
+  domain::TriMesh input = domain::load_mesh(a.input, a.read, &vrep);
   progress("convert", vrep.brief());
 
   multires::ConvertReport rep;
@@ -106,6 +107,7 @@ int run_convert(const ConvertArgs& a) {
                          {"base_faces", a.base_faces},
                          {"base_faces_used", rep.base_faces},
                          {"robust", a.robust},
+                         {"strict", a.read.strict},
                          {"solver", a.solver},
                          {"resample", a.resample},
                          {"reshoot_passes", a.reshoot_passes},
@@ -210,6 +212,7 @@ const Register reg(
       sub.add_option("--report", a->report, "Write a JSON report to this file");
       sub.add_flag("--force-name", a->force_name,
                    "Write the .smr under an -o name without the .smr extension");
+      add_strict_flag(sub, a->read);
       add_max_memory_option(sub);
       return [a] { return run_convert(*a); };
     });

@@ -22,6 +22,7 @@ struct DecomposeArgs {
   std::string output;
   std::string report;
   DecomposeCli decomposition;
+  domain::ReadOptions read;
 };
 
 int run_decompose(const DecomposeArgs& a) {
@@ -39,7 +40,7 @@ int run_decompose(const DecomposeArgs& a) {
 
   progress("decompose", "reading " + a.input);
   domain::ValidationReport vrep;
-  domain::TriMesh input = domain::load_mesh(a.input, &vrep);
+  domain::TriMesh input = domain::load_mesh(a.input, a.read, &vrep);
   progress("decompose", vrep.brief());
 
   domain::DecomposeReport rep;
@@ -51,6 +52,7 @@ int run_decompose(const DecomposeArgs& a) {
     j = nlohmann::json::parse(rep.to_json());
     j["validation"] = nlohmann::json::parse(vrep.to_json());
     j["options"] = a.decomposition.to_json();
+    j["options"]["strict"] = a.read.strict;
     j["input"] = a.input;
     j["output"] = a.output;
   }
@@ -66,6 +68,7 @@ const Register reg(
           ->required();
       sub.add_option("-o,--output", a->output, "Output base mesh (OBJ, OFF, PLY)")->required();
       a->decomposition.add_options(sub);
+      add_strict_flag(sub, a->read);
       sub.add_option("--report", a->report, "Write a JSON report to this file");
       add_max_memory_option(sub);
       return [a] { return run_decompose(*a); };

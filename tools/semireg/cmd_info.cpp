@@ -23,8 +23,7 @@ Register info_command(
       auto args = std::make_shared<InfoArgs>();
       sub.add_option("FILE", args->input, "Mesh file (.obj .off .ply .stl)")->required();
       sub.add_flag("--json", args->json, "Machine-readable report on stdout (docs/cli.md lists the keys)");
-      sub.add_flag("--strict", args->read.strict,
-                   "Reject content after what the file's header announces (default: a warning)");
+      add_strict_flag(sub, args->read);
       return [args]() -> int {
         domain::ValidationReport report;
         // throws InvalidInput -> exit 3, one line on stderr

@@ -8,13 +8,14 @@
 #include <string>
 
 #include "command.hpp"
+#include "memory_option.hpp"
 #include "output_plan.hpp"
 #include "semireg/domain/atomic_file.hpp"
-#include "memory_option.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/mesh_io.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
+#include "semireg/multires/loop_refiner.hpp"
 
 namespace semireg::tool {
 namespace {
@@ -41,7 +42,8 @@ Register levels_command(
           "Also write limit_J.<format> for every written level J (the limit surface of "
           "its control mesh, on its connectivity) and limit.<format> (the finest level's)");
       sub.add_option("--level", args->level, "Write only level J (0 = base)")
-          ->check(CLI::NonNegativeNumber);
+          // NonNegativeNumber printed DBL_MAX's 309 digits; a .smr holds at most 8 levels.
+          ->check(CLI::Range(0, multires::kMaxLoopLevels - 1));
       add_max_memory_option(sub);
       return [args]() -> int {
         Timer timer;

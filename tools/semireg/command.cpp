@@ -17,6 +17,11 @@ bool g_warnings_enabled = true;  // --no-warnings; -q silences progress only
 
 void set_warnings_enabled(bool enabled) { g_warnings_enabled = enabled; }
 
+void add_strict_flag(CLI::App& sub, domain::ReadOptions& read) {
+  sub.add_flag("--strict", read.strict,
+               "Reject content after what a mesh file's header announces (default: a warning)");
+}
+
 std::vector<Command>& registry() {
   static std::vector<Command> commands;  // function-local: safe during static initialisation
   return commands;

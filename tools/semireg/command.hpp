@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "semireg/domain/atomic_file.hpp"
+#include "semireg/domain/mesh_io.hpp"
 
 namespace semireg::tool {
 
@@ -41,6 +42,9 @@ struct Register {
 std::string json_text(const nlohmann::json& j, int indent = -1);
 //! `s` with every invalid UTF-8 byte replaced by U+FFFD (for strings that reach JSON elsewhere).
 std::string utf8_safe(const std::string& s);
+
+//! `--strict` on every command that reads a mesh: the same flag, help and meaning everywhere.
+void add_strict_flag(CLI::App& sub, domain::ReadOptions& read);
 
 //! `--no-warnings`: finish_command prints no warnings (they stay in the report).
 void set_warnings_enabled(bool enabled);

@@ -59,6 +59,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     int rc = app.exit(e);  // prints help / version / the usage error
     return rc == 0 ? kOk : kUsageError;
+  } catch (const std::exception& e) {  // a conversion CLI11 does not wrap: still a usage error
+    std::fprintf(stderr, "semireg: error: %s (see semireg --help)\n", e.what());
+    return kUsageError;
   }
   semireg::set_progress_enabled(!quiet);
   set_warnings_enabled(!no_warnings);
