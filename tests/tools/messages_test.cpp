@@ -191,6 +191,22 @@ TEST(Messages, StrictReachesEveryCommandThatReadsAMesh) {
   EXPECT_FALSE(fs::exists(smr));
 }
 
+// Item 15: --levels 9 and 10 were allowed by --help and then refused by an internal field name
+// (LoopOptions.num_levels); --help and the refusal now name the same range, in the option's terms.
+TEST(Messages, LevelsBeyondEightRefusedAsTheHelpSays) {
+  TempDir d;
+  const ToolRun help = run_tool(d, "convert --help");
+  EXPECT_NE(help.out.find("--levels INT:INT in [1 - 8]"), std::string::npos) << help.out;
+  for (const char* levels : {"9", "10"}) {
+    const ToolRun r =
+        run_tool(d, "convert " + mushroom() + " -o " + q(d.path("m.smr")) + " --levels " + levels);
+    expect_one_usage_line(r);
+    EXPECT_NE(r.err.find("--levels"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("1 to 8"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("num_levels"), std::string::npos) << r.err;
+  }
+}
+
 TEST(Messages, ErrorsNoneSaysNotMeasured) {
   TempDir d;
   const ToolRun r =

@@ -11,11 +11,14 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "semireg/domain/atomic_file.hpp"
+#include "semireg/domain/image_io.hpp"
 #include "support/paths.hpp"
 #include "support/tool_run.hpp"
 
@@ -152,6 +155,40 @@ TEST(OutputSafety, PlantedTemporaryNamesAreNotFollowed) {
   const mode_t mask = ::umask(0);
   ::umask(mask);
   EXPECT_EQ(st.st_mode & 0777, 0666 & ~mask);
+}
+
+// Item 3, "same for the PNG dumps": OpenImageIO needs a file name, so it must get the
+// exclusively created temporary through its descriptor (/proc/self/fd/N), never a name in the
+// directory that someone could have planted a symlink under.
+TEST(OutputSafety, NamedWritersAndPngDumpsGetTheExclusiveTemporary) {
+  TempDir d;
+  const std::string target = d.path("panel.png");
+  std::string seen, temporary;
+  write_file_atomically_named(target, [&](const std::string& name) {
+    seen = name;
+    char buf[4096];
+    const ssize_t n = ::readlink(name.c_str(), buf, sizeof buf - 1);
+    ASSERT_GT(n, 0) << name;
+    temporary.assign(buf, static_cast<std::size_t>(n));
+    struct stat st;
+    ASSERT_EQ(::lstat(temporary.c_str(), &st), 0) << temporary;
+    EXPECT_TRUE(S_ISREG(st.st_mode)) << temporary;
+    EXPECT_EQ(st.st_size, 0) << "a fresh file, not an existing one: " << temporary;
+    FILE* f = std::fopen(name.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    std::fputs("data", f);
+    std::fclose(f);
+  });
+  EXPECT_EQ(seen.rfind("/proc/self/fd/", 0), 0u) << seen;
+  EXPECT_EQ(fs::path(temporary).parent_path(), fs::path(d.dir())) << temporary;
+  EXPECT_NE(fs::path(temporary).filename().string().find(kTemporaryInfix), std::string::npos)
+      << temporary;
+  EXPECT_EQ(slurp(target), "data");
+  EXPECT_EQ(count_temporaries(d.dir()), 0);
+  // write_png, the dumps' writer, goes the same way and leaves a real PNG and nothing else.
+  domain::write_png(d.path("p.png"), 2, 2, std::vector<domain::Rgb>(4, domain::Rgb{1, 0, 0}));
+  EXPECT_EQ(slurp(d.path("p.png")).substr(1, 3), "PNG");
+  EXPECT_EQ(count_temporaries(d.dir()), 0);
 }
 
 TEST(OutputSafety, BadOutputPathsFailBeforeTheComputation) {
