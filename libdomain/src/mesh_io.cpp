@@ -16,6 +16,7 @@
 #include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/input_file.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 namespace detail {
@@ -199,8 +200,11 @@ TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::str
   if (!rep.trailing_content.empty()) {
     if (options.strict) fail(path, rep.trailing_content + " (strict reading)");
     // An ascii STL has no counts: there, the rest is a second solid.
-    rep.warnings.push_back(rep.trailing_content + "; ignored" +
-                           (ext == ".stl" ? "" : " (the header's counts may be wrong)"));
+    rep.warnings.push_back(coded_warning(
+        "read.trailing-content",
+        rep.trailing_content + "; ignored, so the mesh may be short" +
+            (ext == ".stl" ? " (a second solid)" : " (the header's counts may be wrong)"),
+        "Check the file's header counts; --strict refuses such a file"));
   }
   check_soup(path, soup, what_face);
 

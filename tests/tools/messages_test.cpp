@@ -176,6 +176,15 @@ TEST(Messages, StrictReachesEveryCommandThatReadsAMesh) {
     SCOPED_TRACE(cmd);
     const ToolRun loose = run_tool(d, cmd + " -q");
     EXPECT_EQ(loose.code, 0) << loose.err;
+    // Without --strict every command warns, naming the file (info in its table on stdout).
+    const std::string& said = cmd.rfind("info", 0) == 0 ? loose.out : loose.err;
+    EXPECT_NE(said.find("1 more line after the 4 faces the OFF header announces"),
+              std::string::npos)
+        << said;
+    EXPECT_NE(said.find("[read.trailing-content]"), std::string::npos) << said;
+    if (cmd.rfind("info", 0) != 0) {
+      EXPECT_NE(said.find("warning: " + in + ": 1 more line"), std::string::npos) << said;
+    }
     const ToolRun strict = run_tool(d, cmd + " --strict -q");
     EXPECT_EQ(strict.code, 3) << strict.err;
     EXPECT_EQ(strict.err,

@@ -4,6 +4,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "memory_option.hpp"
@@ -40,6 +41,9 @@ int run_compare(const CompareArgs& a) {
   const double load_seconds = timer.seconds();
 
   const domain::CompareResult r = domain::compare_meshes(reference, test, a.options);
+  std::vector<std::string> warnings = with_reading_warnings(a.reference, ref_report.read, {});
+  if (a.test != a.reference) warnings = with_reading_warnings(a.test, test_report.read, warnings);
+  print_warnings("compare", warnings);
 
   if (a.json) {
     nlohmann::json j = nlohmann::json::parse(r.to_json());

@@ -133,7 +133,8 @@ int run_convert(const ConvertArgs& a) {
     j["options"] = opts;
     j["output"] = a.output;
   }
-  finish_command("convert", a.report, std::move(j), rep.warnings, timer.seconds(), outputs);
+  finish_command("convert", a.report, std::move(j),
+                 with_reading_warnings(a.input, vrep.read, rep.warnings), timer.seconds(), outputs);
   return kOk;
 }
 

@@ -56,7 +56,8 @@ int run_decompose(const DecomposeArgs& a) {
     j["input"] = a.input;
     j["output"] = a.output;
   }
-  finish_command("decompose", a.report, std::move(j), rep.warnings, timer.seconds(), outputs);
+  finish_command("decompose", a.report, std::move(j),
+                 with_reading_warnings(a.input, vrep.read, rep.warnings), timer.seconds(), outputs);
   return kOk;
 }
 

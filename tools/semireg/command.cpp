@@ -22,6 +22,16 @@ void add_strict_flag(CLI::App& sub, domain::ReadOptions& read) {
                "Reject content after what a mesh file's header announces (default: a warning)");
 }
 
+std::vector<std::string> with_reading_warnings(const std::string& path,
+                                               const domain::ReadReport& input,
+                                               const std::vector<std::string>& stage_warnings) {
+  std::vector<std::string> out;
+  for (const std::string& w : input.warnings)
+    if (warning_code(w) == "read.trailing-content") out.push_back(path + ": " + w);
+  out.insert(out.end(), stage_warnings.begin(), stage_warnings.end());
+  return out;
+}
+
 std::vector<Command>& registry() {
   static std::vector<Command> commands;  // function-local: safe during static initialisation
   return commands;
@@ -59,6 +69,12 @@ nlohmann::json coded_list(const std::vector<std::string>& ws) {
 
 }  // namespace
 
+void print_warnings(const std::string& command, const std::vector<std::string>& warnings) {
+  if (g_warnings_enabled)
+    for (const std::string& w : distinct(warnings))
+      std::fprintf(stderr, "[%s] warning: %s\n", command.c_str(), w.c_str());
+}
+
 void finish_command(const std::string& command, const std::string& report_path,
                     nlohmann::json report, const std::vector<std::string>& warnings, double seconds,
                     OutputBatch& outputs) {
@@ -72,9 +88,7 @@ void finish_command(const std::string& command, const std::string& report_path,
     write_file_atomically(report_path, [&](std::ostream& out) { out << text; });
   }
   outputs.commit();
-  if (g_warnings_enabled)
-    for (const std::string& w : distinct(warnings))
-      std::fprintf(stderr, "[%s] warning: %s\n", command.c_str(), w.c_str());
+  print_warnings(command, warnings);
   progress(command, "done in " + std::to_string(seconds) + " s");
 }
 

@@ -46,6 +46,17 @@ std::string utf8_safe(const std::string& s);
 //! `--strict` on every command that reads a mesh: the same flag, help and meaning everywhere.
 void add_strict_flag(CLI::App& sub, domain::ReadOptions& read);
 
+//! The reading warnings of the mesh file `path` that put a command's result at risk (content
+//! after what the header announced: the mesh may be short), prefixed by the file, followed by
+//! `stage_warnings`. The other validation warnings stay in the report's `validation` (info
+//! prints them all).
+std::vector<std::string> with_reading_warnings(const std::string& path,
+                                               const domain::ReadReport& input,
+                                               const std::vector<std::string>& stage_warnings);
+
+//! Prints each distinct warning once as "[command] warning: ..." unless --no-warnings.
+void print_warnings(const std::string& command, const std::vector<std::string>& warnings);
+
 //! `--no-warnings`: finish_command prints no warnings (they stay in the report).
 void set_warnings_enabled(bool enabled);
 
