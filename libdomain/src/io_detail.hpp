@@ -136,6 +136,17 @@ inline bool parse_int(std::string_view tok, std::int64_t& out) {
   return ec == std::errc() && p == tok.data() + tok.size();
 }
 
+//! Why parse_int refused `tok`, for messages: " is not an integer", or, for digits beyond 64 bits,
+//! " is out of range" (calling 99999999999999999999 "not an integer" misleads).
+inline std::string why_not_int(std::string_view tok) {
+  if (!tok.empty() && tok.front() == '+') tok.remove_prefix(1);
+  std::int64_t v;
+  auto [p, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
+  return ec == std::errc::result_out_of_range && p == tok.data() + tok.size()
+             ? " is out of range"
+             : " is not an integer";
+}
+
 inline std::string quote(std::string_view tok) {
   std::string s(tok.substr(0, 40));
   for (char& c : s)

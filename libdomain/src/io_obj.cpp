@@ -63,7 +63,8 @@ PolygonSoup parse_obj(const std::string& file, std::string_view text, ReadReport
         std::string_view t = tok[k].substr(0, tok[k].find('/'));
         std::int64_t i;
         if (!parse_int(t, i))
-          fail(file, "face " + std::to_string(f) + where() + ": index " + quote(tok[k]) + " is not an integer");
+          fail(file,
+               "face " + std::to_string(f) + where() + ": index " + quote(tok[k]) + why_not_int(t));
         if (i == 0) fail(file, "face " + std::to_string(f) + where() + ": vertex index 0 (OBJ indices start at 1)");
         const std::int64_t stored =
             i > 0 ? i - 1 : nv + i;  // negative: relative to the vertices so far

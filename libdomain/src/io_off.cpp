@@ -128,8 +128,8 @@ PolygonSoup parse_off(const std::string& file, std::string_view text, ReadReport
     for (std::int64_t k = 1; k <= n; ++k) {
       std::int64_t i;
       if (!parse_int(tok[k], i))
-        fail(file, "face " + std::to_string(f) + " (line " + std::to_string(lines.line_no()) + "): index " +
-                       quote(tok[k]) + " is not an integer");
+        fail(file, "face " + std::to_string(f) + " (line " + std::to_string(lines.line_no()) +
+                       "): index " + quote(tok[k]) + why_not_int(tok[k]));
       soup.push_index(i, i);  // check_soup names out-of-range ones
     }
     soup.offsets.push_back(static_cast<std::int64_t>(soup.indices.size()));

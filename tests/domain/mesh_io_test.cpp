@@ -501,6 +501,14 @@ TEST(MeshIoBadInput, HugeIndicesQuotedAsWritten) {
       dir.write("huge.ply", header + "property list uchar uint vertex_indices\nend_header\n" + tri +
                                 "3 0 1 4294967295\n"),
       "out of range (first: face 0 corner 2 = 4294967295, the file has 3 vertices)");
+  // Beyond 64 bits: quoted, and called out of range rather than "not an integer".
+  expect_invalid(dir.write("huger.off", "OFF\n3 1 0\n" + tri + "3 0 1 99999999999999999999\n"),
+                 "index '99999999999999999999' is out of range");
+  expect_invalid(
+      dir.write("huger.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999/1\n"),
+      "index '99999999999999999999/1' is out of range");
+  expect_invalid(dir.write("word.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"),
+                 "index 'x' is not an integer");
   // Binary: the same uint32 index as raw bytes.
   std::string bin =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
