@@ -1,6 +1,7 @@
 #include "command.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <utility>
 
@@ -16,6 +17,19 @@ bool g_warnings_enabled = true;  // --no-warnings; -q silences progress only
 }  // namespace
 
 void set_warnings_enabled(bool enabled) { g_warnings_enabled = enabled; }
+
+CLI::Validator number_above(double low, bool inclusive) {
+  const std::string rule =
+      std::string(inclusive ? ">= " : "> ") + (low == 0 ? "0" : std::to_string(low));
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v))
+          return "'" + text + "' is not a number";
+        return (inclusive ? v >= low : v > low) ? "" : "must be " + rule + ", got " + text;
+      },
+      "NUMBER " + rule);
+}
 
 void add_strict_flag(CLI::App& sub, domain::ReadOptions& read) {
   sub.add_flag("--strict", read.strict,

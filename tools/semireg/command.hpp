@@ -2,12 +2,11 @@
 // Subcommand registry of the `semireg` tool. Each cmd_*.cpp registers one subcommand with a
 // static `Register` object, adds its options to the CLI11 sub-app and returns the function
 // that runs it. Commands throw semireg::Error subclasses; main() maps them to exit codes.
+#include <CLI/CLI.hpp>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/mesh_io.hpp"
@@ -42,6 +41,10 @@ struct Register {
 std::string json_text(const nlohmann::json& j, int indent = -1);
 //! `s` with every invalid UTF-8 byte replaced by U+FFFD (for strings that reach JSON elsewhere).
 std::string utf8_safe(const std::string& s);
+
+//! A number above `low` (or at least, with `inclusive`), said in words: CLI11's PositiveNumber and
+//! NonNegativeNumber print the range with DBL_MAX's 309 digits. Use these instead.
+CLI::Validator number_above(double low, bool inclusive);
 
 //! `--strict` on every command that reads a mesh: the same flag, help and meaning everywhere.
 void add_strict_flag(CLI::App& sub, domain::ReadOptions& read);

@@ -4,27 +4,10 @@
 #include <string>
 #include <vector>
 
+#include "command.hpp"
 #include "semireg/domain/parameterize.hpp"
 
 namespace semireg::tool {
-namespace {
-
-//! CLI11's PositiveNumber / NonNegativeNumber print the range with DBL_MAX's 309 digits; these
-//! say the rule in words.
-CLI::Validator number_above(double low, bool inclusive) {
-  const std::string rule =
-      std::string(inclusive ? ">= " : "> ") + (low == 0 ? "0" : std::to_string(low));
-  return CLI::Validator(
-      [=](std::string& text) -> std::string {
-        double v = 0;
-        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v))
-          return "'" + text + "' is not a number";
-        return (inclusive ? v >= low : v > low) ? "" : "must be " + rule + ", got " + text;
-      },
-      "NUMBER " + rule);
-}
-
-}  // namespace
 
 DecomposeCli::DecomposeCli(const domain::DecomposeOptions& d)
     : defaults(d),
