@@ -2,11 +2,12 @@
 // Subcommand registry of the `semireg` tool. Each cmd_*.cpp registers one subcommand with a
 // static `Register` object, adds its options to the CLI11 sub-app and returns the function
 // that runs it. Commands throw semireg::Error subclasses; main() maps them to exit codes.
-#include <CLI/CLI.hpp>
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/mesh_io.hpp"
