@@ -91,13 +91,17 @@ void parse_help(const std::string& help, std::vector<HelpOption>& options, int& 
     }
     if (line.rfind("  ", 0) != 0 || line.size() < 3 || line[2] == ' ') continue;
     // Columns are separated by two or more spaces.
-    const std::string head = line.substr(2, line.find("  ", 2) - 2);
+    const std::string column = line.substr(2, line.find("  ", 2) - 2);
     if (section.rfind("Positionals", 0) == 0) {
       ++num_positionals;
       continue;
     }
-    if (section.rfind("Options", 0) != 0 || head.rfind("-", 0) != 0) continue;
+    if (section.rfind("Options", 0) != 0 || column.rfind("-", 0) != 0) continue;
     HelpOption o;
+    // CLI11 appends option relations to the name column ("--all-levels Excludes: --level").
+    std::string head = column;
+    for (const char* relation : {" Excludes:", " Needs:"})
+      if (head.find(relation) != std::string::npos) head = head.substr(0, head.find(relation));
     const std::size_t space = head.find(' ');
     std::string names = head.substr(0, space);
     o.name = names.substr(names.rfind(',') == std::string::npos ? 0 : names.rfind(',') + 1);

@@ -2,6 +2,7 @@
 // Thin driver: parse arguments, run one subcommand, map errors to exit codes.
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <new>
 #include <string>
 #include <utility>
@@ -27,7 +28,13 @@ int main(int argc, char** argv) {
   app.failure_message([](const CLI::App* top, const CLI::Error& e) {
     std::string where = "semireg";
     for (const CLI::App* sub : top->get_subcommands()) where += " " + sub->get_name();
-    return "semireg: error: " + std::string(e.what()) + " (see " + where + " --help)\n";
+    // CLI's PositiveNumber / NonNegativeNumber print DBL_MAX's 309 digits (std::to_string):
+    // options should use number_above (command.hpp); this keeps any that do not to one short line.
+    std::string what = e.what();
+    const std::string dbl_max = std::to_string(std::numeric_limits<double>::max());
+    for (std::size_t at; (at = what.find(dbl_max)) != std::string::npos;)
+      what.replace(at, dbl_max.size(), "any");
+    return "semireg: error: " + what + " (see " + where + " --help)\n";
   });
 
   auto commands = registry();
