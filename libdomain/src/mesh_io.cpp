@@ -16,6 +16,7 @@
 #include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/input_file.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 namespace detail {
@@ -49,13 +50,13 @@ void check_soup(const std::string& file, const PolygonSoup& soup, const char* wh
       if (i < 0) {
         if (num_negative++ == 0)
           first_negative = std::string(what_face) + " " + std::to_string(p) + " corner " +
-                           std::to_string(c - b) + " = " + std::to_string(i);
+                           std::to_string(c - b) + " = " + std::to_string(soup.written_index(c));
         bad = true;
       } else if (i >= nv) {
         if (num_range++ == 0)
           first_range = std::string(what_face) + " " + std::to_string(p) + " corner " +
-                        std::to_string(c - b) + " = " + std::to_string(i) + ", the file has " +
-                        std::to_string(nv) + " vertices";
+                        std::to_string(c - b) + " = " + std::to_string(soup.written_index(c)) +
+                        ", the file has " + std::to_string(nv) + " vertices";
         bad = true;
       }
     }
@@ -199,8 +200,11 @@ TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::str
   if (!rep.trailing_content.empty()) {
     if (options.strict) fail(path, rep.trailing_content + " (strict reading)");
     // An ascii STL has no counts: there, the rest is a second solid.
-    rep.warnings.push_back(rep.trailing_content + "; ignored" +
-                           (ext == ".stl" ? "" : " (the header's counts may be wrong)"));
+    rep.warnings.push_back(coded_warning(
+        "read.trailing-content",
+        rep.trailing_content + "; ignored, so the mesh may be short" +
+            (ext == ".stl" ? " (a second solid)" : " (the header's counts may be wrong)"),
+        "Check the file's header counts; --strict refuses such a file"));
   }
   check_soup(path, soup, what_face);
 

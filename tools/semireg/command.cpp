@@ -1,6 +1,7 @@
 #include "command.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <utility>
 
@@ -16,6 +17,34 @@ bool g_warnings_enabled = true;  // --no-warnings; -q silences progress only
 }  // namespace
 
 void set_warnings_enabled(bool enabled) { g_warnings_enabled = enabled; }
+
+CLI::Validator number_above(double low, bool inclusive) {
+  const std::string rule =
+      std::string(inclusive ? ">= " : "> ") + (low == 0 ? "0" : std::to_string(low));
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v))
+          return "'" + text + "' is not a number";
+        return (inclusive ? v >= low : v > low) ? "" : "must be " + rule + ", got " + text;
+      },
+      "NUMBER " + rule);
+}
+
+void add_strict_flag(CLI::App& sub, domain::ReadOptions& read) {
+  sub.add_flag("--strict", read.strict,
+               "Reject content after what a mesh file's header announces (default: a warning)");
+}
+
+std::vector<std::string> with_reading_warnings(const std::string& path,
+                                               const domain::ReadReport& input,
+                                               const std::vector<std::string>& stage_warnings) {
+  std::vector<std::string> out;
+  for (const std::string& w : input.warnings)
+    if (warning_code(w) == "read.trailing-content") out.push_back(path + ": " + w);
+  out.insert(out.end(), stage_warnings.begin(), stage_warnings.end());
+  return out;
+}
 
 std::vector<Command>& registry() {
   static std::vector<Command> commands;  // function-local: safe during static initialisation
@@ -54,6 +83,12 @@ nlohmann::json coded_list(const std::vector<std::string>& ws) {
 
 }  // namespace
 
+void print_warnings(const std::string& command, const std::vector<std::string>& warnings) {
+  if (g_warnings_enabled)
+    for (const std::string& w : distinct(warnings))
+      std::fprintf(stderr, "[%s] warning: %s\n", command.c_str(), w.c_str());
+}
+
 void finish_command(const std::string& command, const std::string& report_path,
                     nlohmann::json report, const std::vector<std::string>& warnings, double seconds,
                     OutputBatch& outputs) {
@@ -67,9 +102,7 @@ void finish_command(const std::string& command, const std::string& report_path,
     write_file_atomically(report_path, [&](std::ostream& out) { out << text; });
   }
   outputs.commit();
-  if (g_warnings_enabled)
-    for (const std::string& w : distinct(warnings))
-      std::fprintf(stderr, "[%s] warning: %s\n", command.c_str(), w.c_str());
+  print_warnings(command, warnings);
   progress(command, "done in " + std::to_string(seconds) + " s");
 }
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "semireg/domain/atomic_file.hpp"
+#include "semireg/domain/mesh_io.hpp"
 
 namespace semireg::tool {
 
@@ -41,6 +42,24 @@ struct Register {
 std::string json_text(const nlohmann::json& j, int indent = -1);
 //! `s` with every invalid UTF-8 byte replaced by U+FFFD (for strings that reach JSON elsewhere).
 std::string utf8_safe(const std::string& s);
+
+//! A number above `low` (or at least, with `inclusive`), said in words: CLI11's PositiveNumber and
+//! NonNegativeNumber print the range with DBL_MAX's 309 digits. Use these instead.
+CLI::Validator number_above(double low, bool inclusive);
+
+//! `--strict` on every command that reads a mesh: the same flag, help and meaning everywhere.
+void add_strict_flag(CLI::App& sub, domain::ReadOptions& read);
+
+//! The reading warnings of the mesh file `path` that put a command's result at risk (content
+//! after what the header announced: the mesh may be short), prefixed by the file, followed by
+//! `stage_warnings`. The other validation warnings stay in the report's `validation` (info
+//! prints them all).
+std::vector<std::string> with_reading_warnings(const std::string& path,
+                                               const domain::ReadReport& input,
+                                               const std::vector<std::string>& stage_warnings);
+
+//! Prints each distinct warning once as "[command] warning: ..." unless --no-warnings.
+void print_warnings(const std::string& command, const std::vector<std::string>& warnings);
 
 //! `--no-warnings`: finish_command prints no warnings (they stay in the report).
 void set_warnings_enabled(bool enabled);

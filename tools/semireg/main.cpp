@@ -2,6 +2,7 @@
 // Thin driver: parse arguments, run one subcommand, map errors to exit codes.
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <new>
 #include <string>
 #include <utility>
@@ -27,7 +28,13 @@ int main(int argc, char** argv) {
   app.failure_message([](const CLI::App* top, const CLI::Error& e) {
     std::string where = "semireg";
     for (const CLI::App* sub : top->get_subcommands()) where += " " + sub->get_name();
-    return "semireg: error: " + std::string(e.what()) + " (see " + where + " --help)\n";
+    // CLI's PositiveNumber / NonNegativeNumber print DBL_MAX's 309 digits (std::to_string):
+    // options should use number_above (command.hpp); this keeps any that do not to one short line.
+    std::string what = e.what();
+    const std::string dbl_max = std::to_string(std::numeric_limits<double>::max());
+    for (std::size_t at; (at = what.find(dbl_max)) != std::string::npos;)
+      what.replace(at, dbl_max.size(), "any");
+    return "semireg: error: " + what + " (see " + where + " --help)\n";
   });
 
   auto commands = registry();
@@ -59,6 +66,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     int rc = app.exit(e);  // prints help / version / the usage error
     return rc == 0 ? kOk : kUsageError;
+  } catch (const std::exception& e) {  // a conversion CLI11 does not wrap: still a usage error
+    std::fprintf(stderr, "semireg: error: %s (see semireg --help)\n", e.what());
+    return kUsageError;
   }
   semireg::set_progress_enabled(!quiet);
   set_warnings_enabled(!no_warnings);
