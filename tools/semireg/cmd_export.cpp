@@ -101,7 +101,7 @@ const Register reg(
                      "usda, obj or ply (default: from the -o extension, else usda)")
           ->check(CLI::IsMember({"usda", "obj", "ply"}));
       auto* level = sub.add_option("--level", a->level, "Write level J (0 = base; default finest)")
-                        ->check(CLI::NonNegativeNumber);
+                        ->check(CLI::Range(0, multires::kMaxLoopLevels - 1));
       sub.add_flag("--all-levels", a->all_levels,
                    "USD: every level as a variant of the variant set `level` (default: finest)")
           ->excludes(level);
@@ -109,7 +109,7 @@ const Register reg(
           ->check(CLI::IsMember({"Y", "Z"}))
           ->capture_default_str();
       sub.add_option("--meters-per-unit", a->meters_per_unit, "USD stage metersPerUnit")
-          ->check(CLI::PositiveNumber)
+          ->check(number_above(0.0, false))
           ->capture_default_str();
       sub.add_flag("--force-name", a->force_name,
                    "USD: write under an -o name without the .usda extension");
