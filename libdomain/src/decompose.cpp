@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "semireg/domain/components.hpp"
 #include "semireg/domain/decomposition_dumps.hpp"
@@ -17,8 +17,8 @@
 #include "semireg/domain/mesh_io.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/simplify.hpp"
-#include "semireg/domain/warning.hpp"
 #include "semireg/domain/topology.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 
@@ -368,8 +368,8 @@ PlanarTriangulation triangulate_curves(const FlatDomain& domain, const Decompose
     // base is still built, without the lens, and says so.
     rep.warnings.push_back(
         coded_warning("zoom.not-applied",
-                      std::string("zoom_lens: not applied, the merged curves failed (") +
-                          e.what() + "): compressed parts get no regions of their own",
+                      std::string("zoom_lens: not applied, the merged curves failed (") + e.what() +
+                          "): compressed parts get no regions of their own",
                       "Compare with --zoom-lens 0"));
   }
   drop_zoom_lens(domain, options, rep, flat);

@@ -30,9 +30,9 @@ void run_zoom_lens(const FlatDomain& domain, const DecomposeOptions& options,
     // A lens stage after the lens's own decomposition failed (the merge): no lens, said so.
     flat.zoom = {};
     report.warnings.push_back(coded_warning("zoom.not-applied",
-                                              std::string("zoom_lens: not applied (") + e.what() +
-                                                  "): compressed parts get no regions of their own",
-                                              "Compare with --zoom-lens 0"));
+                                            std::string("zoom_lens: not applied (") + e.what() +
+                                                "): compressed parts get no regions of their own",
+                                            "Compare with --zoom-lens 0"));
   }
   add_warnings(report, "zoom_lens", report.zoom.warnings);
   progress("zoom_lens", report.zoom.brief());

@@ -455,7 +455,8 @@ FaceAdjacency face_adjacency(const CutMesh& cut) {
   adj.neighbours.resize(nf);
   for (int f = 0; f < nf; ++f)
     for (int e = 0; e < 3; ++e) {
-      const auto& fs = edge_faces[detail::undirected_edge_key(mesh.faces[f][e], mesh.faces[f][(e + 1) % 3])];
+      const auto& fs =
+          edge_faces[detail::undirected_edge_key(mesh.faces[f][e], mesh.faces[f][(e + 1) % 3])];
       int g = fs[0] == f ? fs[1] : fs[0];
       if (g >= 0) adj.neighbours[f].push_back(g);
     }

@@ -334,7 +334,8 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
         num_dup = dup_plain;
       } else {
         rep.num_coincident_vertices = num_welded;
-        pinched_before_weld = analyze_topology(w.mesh).num_nonmanifold_vertices;  // for the split line
+        pinched_before_weld =
+            analyze_topology(w.mesh).num_nonmanifold_vertices;  // for the split line
         std::string r = "welded " + std::to_string(num_welded) + " coincident vertices";
         if (collapsed > 0) r += " (dropped " + std::to_string(collapsed) + " faces that collapsed to an edge)";
         // Nothing left to repair: the file has no surface (all its faces were edges or points).
@@ -380,11 +381,12 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
     rep.num_vertices_added_by_split = added;
     if (rep.num_nonmanifold_vertices > 0)
       rep.repairs.push_back(
-          "split " + std::to_string(rep.num_nonmanifold_vertices) + " pinched (non-manifold) vertices into " +
-          std::to_string(added) + " new vertices" +
+          "split " + std::to_string(rep.num_nonmanifold_vertices) +
+          " pinched (non-manifold) vertices into " + std::to_string(added) + " new vertices" +
           (pinched_before_weld >= 0 && rep.num_nonmanifold_vertices > pinched_before_weld
                ? " (" + std::to_string(rep.num_nonmanifold_vertices - pinched_before_weld) +
-                     " of them pinched by the welding above: sheets that only touch there stay apart)"
+                     " of them pinched by the welding above: sheets that only touch there stay "
+                     "apart)"
                : ""));
   } else {
     const Topology t = analyze_topology(w.mesh);

@@ -18,8 +18,8 @@
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/flat_domain.hpp"
 #include "semireg/domain/progress.hpp"
-#include "semireg/domain/warning.hpp"
 #include "semireg/domain/topology.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 using detail::fmt;
@@ -489,13 +489,13 @@ bool LensBuilder::decompose_lens(const std::vector<int>& fs, double af) {
   const Topology topo = analyze_topology(lens.mesh);
   if (topo.num_components != 1 || !topo.is_manifold() || topo.euler_characteristic != 1 ||
       topo.num_boundary_loops != 1) {
-    rep_->warnings.push_back(coded_warning(
-        "zoom.lens-not-disk",
-        "lens candidate of " + std::to_string(fs.size()) + " faces is not a disk (chi " +
-            std::to_string(topo.euler_characteristic) + ", " +
-            std::to_string(topo.num_boundary_loops) +
-            " loops): skipped, that compressed part gets no regions of its own",
-        "See stretch.png (--dump-dir); --augment-cut 4 may spread the compression"));
+    rep_->warnings.push_back(
+        coded_warning("zoom.lens-not-disk",
+                      "lens candidate of " + std::to_string(fs.size()) +
+                          " faces is not a disk (chi " + std::to_string(topo.euler_characteristic) +
+                          ", " + std::to_string(topo.num_boundary_loops) +
+                          " loops): skipped, that compressed part gets no regions of its own",
+                      "See stretch.png (--dump-dir); --augment-cut 4 may spread the compression"));
     return false;
   }
   ZoomLensInfo info;
@@ -534,10 +534,10 @@ bool LensBuilder::decompose_lens(const std::vector<int>& fs, double af) {
     lens.network = std::move(flat.network);
   } catch (const Error& e) {
     rep_->warnings.push_back(coded_warning("zoom.lens-dropped",
-                                          "lens of " + std::to_string(fs.size()) +
-                                              " faces dropped (" + e.what() +
-                                              "): that compressed part gets no regions of its own",
-                                          "Compare with --zoom-lens 0"));
+                                           "lens of " + std::to_string(fs.size()) +
+                                               " faces dropped (" + e.what() +
+                                               "): that compressed part gets no regions of its own",
+                                           "Compare with --zoom-lens 0"));
     return false;
   }
   info.num_regions = lens.regions.num_regions;

@@ -33,8 +33,8 @@ void AnalysisOptions::validate() const {
   if (!(cg_tolerance > 0.0 && cg_tolerance <= 1e-6))
     throw InvalidOptions("AnalysisOptions.cg_tolerance = " + std::to_string(cg_tolerance) + ": must be in (0, 1e-6]");
   if (cg_max_iterations < 0)
-    throw InvalidOptions("AnalysisOptions.cg_max_iterations = " + std::to_string(cg_max_iterations) +
-                         ": must be >= 0");
+    throw InvalidOptions("AnalysisOptions.cg_max_iterations = " +
+                         std::to_string(cg_max_iterations) + ": must be >= 0");
   if (num_threads < 1 || num_threads > 64)
     throw InvalidOptions("AnalysisOptions.num_threads = " + std::to_string(num_threads) + ": must be in [1, 64]");
 }
@@ -377,7 +377,7 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
     Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper> cg;
     cg.setTolerance(m.cg_tolerance);
     cg.setMaxIterations(m.cg_max_iterations > 0 ? m.cg_max_iterations
-                                                 : std::max<Eigen::Index>(200, a.rows() / 50));
+                                                : std::max<Eigen::Index>(200, a.rows() / 50));
     cg.compute(a);
     const Eigen::Index nl = a.rows();
     const Eigen::MatrixX3d x0 = finest.topRows(nl).rowwise() - centroid;
@@ -482,13 +482,14 @@ std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen
       rep.level_seconds[static_cast<size_t>(j)] += ts.seconds();
       rep.level_solver[static_cast<size_t>(j)] = fitter->last_solver();
       if (fitter->last_solver() == "cg -> cholmod")
-        rep.warnings.push_back("analysis: conjugate gradients did not converge on level " + std::to_string(j) +
-                               "; CHOLMOD solved it (and the coarser levels)");
+        rep.warnings.push_back("analysis: conjugate gradients did not converge on level " +
+                               std::to_string(j) + "; CHOLMOD solved it (and the coarser levels)");
     }
     for (int j = top - 1; j >= 0; --j)
-      progress("analysis", "level " + std::to_string(j) + ": " + std::to_string(refiner.num_vertices(j)) +
-                               " control points in " + std::to_string(rep.level_seconds[static_cast<size_t>(j)]) +
-                               " s (" + rep.level_solver[static_cast<size_t>(j)] + ")");
+      progress("analysis", "level " + std::to_string(j) + ": " +
+                               std::to_string(refiner.num_vertices(j)) + " control points in " +
+                               std::to_string(rep.level_seconds[static_cast<size_t>(j)]) + " s (" +
+                               rep.level_solver[static_cast<size_t>(j)] + ")");
   }
   for (int j = 0; j < num_levels; ++j) {
     rep.num_control.push_back(refiner.num_vertices(j));

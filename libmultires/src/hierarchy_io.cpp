@@ -5,9 +5,8 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/error.hpp"

@@ -1,16 +1,15 @@
 // Cross-check: for every catalog mesh that loads, the counts `semireg info` reports (the
 // validation report's topology) against counts computed independently with CGAL's own
 // functions on a CGAL Surface_mesh built from the repaired mesh. The only CGAL TU of the io tests.
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/helpers.h>
 #include <gtest/gtest.h>
 
 #include <map>
 #include <set>
 #include <string>
-
-#include <CGAL/Polygon_mesh_processing/connected_components.h>
-#include <CGAL/Simple_cartesian.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/boost/graph/helpers.h>
 
 #include "support/mesh_catalog.hpp"
 
@@ -112,9 +111,10 @@ TEST(CatalogCounts, GroupsAreNonEmptyAndRejectionsExplained) {
     rejected.insert(r.name);
     EXPECT_NE(r.message.find("no faces"), std::string::npos) << r.message;
   }
-  EXPECT_EQ(rejected, (std::set<std::string>{"b9.ply", "b9_training.ply", "ball.ply", "building.ply",
-                                             "circles.ply", "colors.ply", "example.ply", "hippo1.ply",
-                                             "hippo2.ply", "oni.ply", "spheres.ply", "kitten.off"}));
+  EXPECT_EQ(rejected,
+            (std::set<std::string>{"b9.ply", "b9_training.ply", "ball.ply", "building.ply",
+                                   "circles.ply", "colors.ply", "example.ply", "hippo1.ply",
+                                   "hippo2.ply", "oni.ply", "spheres.ply", "kitten.off"}));
 }
 
 }  // namespace

@@ -180,7 +180,9 @@ TEST(Cut, augmentation_adds_a_slit_and_stays_a_disk) {
   auto boundary_length = [](const CutMesh& c) {
     double l = 0.0;
     for (size_t i = 0; i < c.boundary.size(); ++i)
-      l += (c.mesh.positions[c.boundary[i]] - c.mesh.positions[c.boundary[(i + 1) % c.boundary.size()]]).norm();
+      l += (c.mesh.positions[c.boundary[i]] -
+            c.mesh.positions[c.boundary[(i + 1) % c.boundary.size()]])
+               .norm();
     return l;
   };
   EXPECT_NEAR(boundary_length(more), boundary_length(cut) + 2.0 * length, 1e-12);

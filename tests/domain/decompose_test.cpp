@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "semireg/domain/error.hpp"
+#include "semireg/domain/mesh_io.hpp"
 #include "semireg/domain/surface_query.hpp"
 #include "semireg/domain/topology.hpp"
 #include "semireg/domain/triangulate.hpp"
-#include "semireg/domain/mesh_io.hpp"
 #if SEMIREG_DECOMPOSE_CATALOG
 #include "semireg/multires/convert.hpp"  // hierarchy_decompose_defaults()
 #endif
@@ -108,7 +108,8 @@ Outcome run(const TriMesh& input, const DecomposeOptions& o = {}) {
     BaseMesh base = decompose(input, o, &rep);
     out.faces = base.mesh.num_faces();
     out.lens = rep.zoom_applied;
-    for (const std::string& w : rep.warnings) out.lens_fallback |= w.rfind("zoom_lens: not applied", 0) == 0;
+    for (const std::string& w : rep.warnings)
+      out.lens_fallback |= w.rfind("zoom_lens: not applied", 0) == 0;
     out.what = check_base(input, base);
     out.ok = out.what.empty();
   } catch (const ProcessingError& e) {
@@ -164,8 +165,8 @@ TEST(Decompose, LargerEpsilonNeverGivesMoreFacesOnMushroom) {
 // docs/any_topology.md state for the pinned Debian catalog.
 constexpr int kInScope = 54;  // meshes in scope in data/meshes (docs/decomposition.md, "The sweep")
 
-void sweep(const DecomposeOptions& options, const char* label, const std::set<std::string>& expect_rejected,
-           int expect_lenses) {
+void sweep(const DecomposeOptions& options, const char* label,
+           const std::set<std::string>& expect_rejected, int expect_lenses) {
   std::vector<const CatalogMesh*> meshes;
   for (const CatalogMesh& m : test::catalog().all())
     if (in_scope(m)) meshes.push_back(&m);
@@ -174,8 +175,9 @@ void sweep(const DecomposeOptions& options, const char* label, const std::set<st
   int lenses = 0;
   for (const CatalogMesh* m : meshes) {
     Outcome o = run(m->mesh, options);
-    std::printf("decompose[%s] %-28s %6d faces  %-9s %4d base faces  %6.2f s  %s\n", label, m->name.c_str(),
-                m->mesh.num_faces(), o.ok ? "ok" : (o.rejected ? "rejected" : "WRONG"), o.faces, o.seconds,
+    std::printf("decompose[%s] %-28s %6d faces  %-9s %4d base faces  %6.2f s  %s\n", label,
+                m->name.c_str(), m->mesh.num_faces(),
+                o.ok ? "ok" : (o.rejected ? "rejected" : "WRONG"), o.faces, o.seconds,
                 o.what.c_str());
     std::fflush(stdout);
     EXPECT_TRUE(o.ok || o.rejected) << m->name << ": wrong base mesh: " << o.what;
@@ -187,7 +189,8 @@ void sweep(const DecomposeOptions& options, const char* label, const std::set<st
   }
   EXPECT_EQ(rejected, expect_rejected) << "the meshes that give a ProcessingError";
   EXPECT_TRUE(wrong.empty());
-  std::printf("decompose[%s]: %d bases with a zoom lens, %zu lens fallbacks\n", label, lenses, lens_fallbacks.size());
+  std::printf("decompose[%s]: %d bases with a zoom lens, %zu lens fallbacks\n", label, lenses,
+              lens_fallbacks.size());
   EXPECT_EQ(lenses, expect_lenses) << "bases built with a zoom lens";
   EXPECT_TRUE(lens_fallbacks.empty()) << "a lens fell back on " << *lens_fallbacks.begin();
 }

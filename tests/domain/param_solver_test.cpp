@@ -4,10 +4,9 @@
 // here from angles, independently of parameterize.cpp), border on the circle / square by arc length.
 #include <gtest/gtest.h>
 
-#include <cstdio>
-
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <utility>
 

@@ -205,11 +205,14 @@ TEST(Analysis, cg_that_does_not_converge_falls_back_to_cholmod) {
   const auto x_capped = fit_levels(*c.r, c.finest, capped, &rc);
   const auto x_off = fit_levels(*c.r, c.finest, off);
   // The finest fitted level is tried first and falls back; the coarser ones go to CHOLMOD directly.
-  EXPECT_EQ(rc.level_solver, (std::vector<std::string>{"cholmod", "cholmod", "cholmod", "cg -> cholmod"}));
+  EXPECT_EQ(rc.level_solver,
+            (std::vector<std::string>{"cholmod", "cholmod", "cholmod", "cg -> cholmod"}));
   ASSERT_EQ(rc.warnings.size(), 1u);
-  EXPECT_NE(rc.warnings[0].find("did not converge on level 3"), std::string::npos) << rc.warnings[0];
+  EXPECT_NE(rc.warnings[0].find("did not converge on level 3"), std::string::npos)
+      << rc.warnings[0];
   for (int j = 0; j < 4; ++j)
-    EXPECT_LE(max_dist(x_capped[size_t(j)], x_off[size_t(j)]), 1e-12 * x_off[size_t(j)].cwiseAbs().maxCoeff())
+    EXPECT_LE(max_dist(x_capped[size_t(j)], x_off[size_t(j)]),
+              1e-12 * x_off[size_t(j)].cwiseAbs().maxCoeff())
         << "level " << j;
   AnalysisOptions bad;
   bad.cg_max_iterations = -1;

@@ -4,8 +4,6 @@
 // issue 18 (~5-25 s per configuration, one per process). docs/convert.md has the measured table;
 // the bounds below sit close to today's figures (about 1.1-1.4x) so that a regression fails
 // well before issue 4's own bounds (0.0015 %, 0.5 %) would.
-#include "semireg/multires/convert.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,6 +15,7 @@
 #include "semireg/domain/surface_query.hpp"
 #include "semireg/domain/validate.hpp"
 #include "semireg/domain/warning.hpp"
+#include "semireg/multires/convert.hpp"
 #include "support/paths.hpp"
 
 namespace semireg::multires {

@@ -254,8 +254,8 @@ TEST(EditTool, an_output_equal_to_an_input_is_refused_and_the_input_kept) {
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
   const std::string before = bytes(e.smr);
-  ToolRun r = run_tool(e.dir, "edit " + shell_quote(e.smr) + " -o " + shell_quote(e.smr) +
-                                  " --detail-gain all=0");
+  ToolRun r = run_tool(
+      e.dir, "edit " + shell_quote(e.smr) + " -o " + shell_quote(e.smr) + " --detail-gain all=0");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(bytes(e.smr), before);
   const std::string obj = e.level_obj(0);

@@ -6,8 +6,8 @@
 
 #include "command.hpp"
 #include "decompose_cli.hpp"
-#include "output_plan.hpp"
 #include "memory_option.hpp"
+#include "output_plan.hpp"
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"

@@ -2,12 +2,11 @@
 // Subcommand registry of the `semireg` tool. Each cmd_*.cpp registers one subcommand with a
 // static `Register` object, adds its options to the CLI11 sub-app and returns the function
 // that runs it. Commands throw semireg::Error subclasses; main() maps them to exit codes.
+#include <CLI/CLI.hpp>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "semireg/domain/atomic_file.hpp"
 #include "semireg/domain/mesh_io.hpp"
@@ -67,7 +66,8 @@ void set_warnings_enabled(bool enabled);
 //! The end of a command whose outputs wait in `outputs`: the `--report` JSON (if `report_path` is
 //! not empty; with the tool's version and total time added) joins them, all are committed, then
 //! the warnings and the total time are printed.
-void finish_command(const std::string& command, const std::string& report_path, nlohmann::json report,
-                    const std::vector<std::string>& warnings, double seconds, OutputBatch& outputs);
+void finish_command(const std::string& command, const std::string& report_path,
+                    nlohmann::json report, const std::vector<std::string>& warnings, double seconds,
+                    OutputBatch& outputs);
 
 }  // namespace semireg::tool

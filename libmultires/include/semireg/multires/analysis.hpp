@@ -61,7 +61,7 @@ struct AnalysisOptions {
 };
 
 struct AnalysisReport {
-  std::string solver;                   //!< "cholmod", "cholmod + cg" or "ceres" (+ " huber")
+  std::string solver;  //!< "cholmod", "cholmod + cg" or "ceres" (+ " huber")
   //! per level j < L-1: the solver that produced it: "cholmod", "cg", "cg -> cholmod" (CG did not
   //! converge, CHOLMOD solved it; also a warning) or "ceres"
   std::vector<std::string> level_solver;
