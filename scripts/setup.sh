@@ -21,7 +21,7 @@ done
 sudo_cmd=""
 [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
 
-packages=(build-essential cmake ninja-build pkg-config ccache clang libclang-rt-14-dev
+packages=(build-essential cmake ninja-build pkg-config ccache clang clang-format clang-tidy libclang-rt-14-dev
   libosd-dev libopenmesh-dev libcgal-dev libopenimageio-dev openimageio-tools
   libembree-dev libceres-dev libeigen3-dev libtbb-dev libsuitesparse-dev
   libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev python3 time

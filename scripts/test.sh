@@ -10,6 +10,8 @@ labels=(-LE slow)
 [ "${1:-}" = "--slow" ] && labels=()
 
 bash "$here/scripts/setup.sh"
+# Habits: the tree is clang-formatted (seconds).
+bash "$here/scripts/check_format.sh"
 tests_start=$(date +%s)
 # --no-tests=error: a label or build mistake that selects nothing fails instead of passing.
 ctest --test-dir "$here/build" "${labels[@]}" --no-tests=error --output-on-failure -j"$(nproc)" --timeout 600

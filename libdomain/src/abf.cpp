@@ -66,7 +66,8 @@ VecX constraints(const Problem& p, const VecX& alpha) {
       const int corner = 3 * f + k;
       const int v = p.interior[p.vertex[corner]];
       if (v >= 0) c[p.nf + v] += alpha[corner];
-      // Angle at corner is the "next" angle of the vertex before it and the "prev" of the one after.
+      // Angle at corner is the "next" angle of the vertex before it and the "prev" of the one
+      // after.
       const int before = p.interior[p.vertex[3 * f + (k + 2) % 3]];
       const int after = p.interior[p.vertex[3 * f + (k + 1) % 3]];
       const double ls = std::log(std::sin(alpha[corner]));
@@ -201,8 +202,9 @@ std::pair<double, double> angle_error_deg(const TriMesh& mesh, const std::vector
   for (const Face& t : mesh.faces)
     for (int k = 0; k < 3; ++k) {
       const int a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
-      const double e = std::abs(corner_angle_2d(uv[a], uv[b], uv[c]) -
-                                corner_angle(mesh.positions[a], mesh.positions[b], mesh.positions[c]));
+      const double e =
+          std::abs(corner_angle_2d(uv[a], uv[b], uv[c]) -
+                   corner_angle(mesh.positions[a], mesh.positions[b], mesh.positions[c]));
       sum += e;
       worst = std::max(worst, e);
     }
@@ -237,8 +239,8 @@ Parameterization parameterize_abf(const CutMesh& cut, const AbfOptions& options,
       const Face& t = m.faces[f];
       const int c = 3 * f + k;
       p.vertex[c] = t[k];
-      theta[c] = corner_angle(m.positions[t[k]], m.positions[t[(k + 1) % 3]],
-                              m.positions[t[(k + 2) % 3]]);
+      theta[c] =
+          corner_angle(m.positions[t[k]], m.positions[t[(k + 1) % 3]], m.positions[t[(k + 2) % 3]]);
       vertex_sum[t[k]] += theta[c];
     }
   const double lo = options.min_angle_deg * M_PI / 180.0, hi = M_PI - lo;
@@ -279,23 +281,24 @@ Parameterization parameterize_abf(const CutMesh& cut, const AbfOptions& options,
   Eigen::SimplicialLDLT<SpMat> ldlt;
   bool analysed = false;
   progress("abf", std::to_string(nf) + " faces, " + std::to_string(p.ni) +
-                      " interior vertices, initial residual " + std::to_string(rep.initial_residual));
+                      " interior vertices, initial residual " +
+                      std::to_string(rep.initial_residual));
   const double angle_eps = 1e-7;
   while (rep.final_residual >= options.tolerance && rep.iterations < options.max_iterations) {
     const SpMat j2 = vertex_jacobian(p, alpha);
     // Gradient of the Lagrangian and the Newton right-hand sides.
-    const VecX grad = 2.0 * p.weight.cwiseProduct(alpha - p.beta) +
-                      j1.transpose() * lambda_tri + j2.transpose() * lambda_v;
+    const VecX grad = 2.0 * p.weight.cwiseProduct(alpha - p.beta) + j1.transpose() * lambda_tri +
+                      j2.transpose() * lambda_v;
     const VecX b1 = -grad;
     const VecX lam_inv = (2.0 * p.weight).cwiseInverse();  // L^-1
-    VecX a11 = j1 * lam_inv;                                // diagonal of J1 L^-1 J1^T
+    VecX a11 = j1 * lam_inv;                               // diagonal of J1 L^-1 J1^T
     const SpMat j2l = j2 * lam_inv.asDiagonal();
-    const SpMat a12 = (j1 * j2l.transpose()).eval();        // F x 2nI
+    const SpMat a12 = (j1 * j2l.transpose()).eval();  // F x 2nI
     const SpMat a22 = (j2l * j2.transpose()).eval();
     const VecX a11_inv = a11.cwiseInverse();
     const SpMat s = (a22 - SpMat(a12.transpose() * a11_inv.asDiagonal() * a12)).eval();
     const VecX lb1 = lam_inv.cwiseProduct(b1);
-    const VecX c1 = j1 * lb1 + c.head(nf);          // J1 L^-1 b1 - b2_tri, b2 = -C
+    const VecX c1 = j1 * lb1 + c.head(nf);  // J1 L^-1 b1 - b2_tri, b2 = -C
     const VecX c2 = j2 * lb1 + c.tail(2 * p.ni);
     const VecX rhs = c2 - a12.transpose() * a11_inv.cwiseProduct(c1);
     if (!analysed) {
@@ -313,7 +316,8 @@ Parameterization parameterize_abf(const CutMesh& cut, const AbfOptions& options,
       throw SolverFailure("abf: non-finite Newton step at iteration " +
                           std::to_string(rep.iterations + 1));
     alpha += da;
-    for (int k = 0; k < alpha.size(); ++k) alpha[k] = std::clamp(alpha[k], angle_eps, M_PI - angle_eps);
+    for (int k = 0; k < alpha.size(); ++k)
+      alpha[k] = std::clamp(alpha[k], angle_eps, M_PI - angle_eps);
     lambda_tri += dl1;
     lambda_v += dl2;
     c = constraints(p, alpha);

@@ -32,8 +32,8 @@ void BaseMeshOptions::validate() const {
 
 std::string BaseMeshReport::brief() const {
   std::ostringstream s;
-  s << num_vertices << " vertices, " << num_faces << " faces, chi " << euler_characteristic
-    << ", " << num_boundary_loops << " boundary loops, " << num_stitched << " stitched, "
+  s << num_vertices << " vertices, " << num_faces << " faces, chi " << euler_characteristic << ", "
+    << num_boundary_loops << " boundary loops, " << num_stitched << " stitched, "
     << num_degenerate_removed << " degenerate removed, " << num_angle_repairs
     << " angle repairs, min angle " << min_angle_deg << " deg";
   return s.str();
@@ -50,7 +50,6 @@ double signed_volume(const TriMesh& m) {
     v += (m.positions[f[0]] - c).dot((m.positions[f[1]] - c).cross(m.positions[f[2]] - c));
   return v / 6.0;
 }
-
 
 double face_min_angle(const TriMesh& m, const Face& f) {
   return min_triangle_angle_deg(m.positions[f[0]], m.positions[f[1]], m.positions[f[2]]);
@@ -105,8 +104,10 @@ class AngleRepair {
       }
       if (done) {
         const Topology now = analyze_topology(b_.mesh);
-        if (!now.is_manifold() || !now.oriented || now.euler_characteristic != ref.euler_characteristic ||
-            now.num_boundary_loops != ref.num_boundary_loops || now.num_components != ref.num_components) {
+        if (!now.is_manifold() || !now.oriented ||
+            now.euler_characteristic != ref.euler_characteristic ||
+            now.num_boundary_loops != ref.num_boundary_loops ||
+            now.num_components != ref.num_components) {
           b_ = before;
           bnd_ = bnd_before;
           ++num_undone_;
@@ -165,7 +166,8 @@ class AngleRepair {
         const int u = t[i];
         const double r = collapse(u, w, best, false);
         // Prefer removing a lifted region-curve point (no input vertex) on ties.
-        if (r > best || (bu >= 0 && r == best && b_.input_vertex[u] < 0 && b_.input_vertex[bu] >= 0))
+        if (r > best ||
+            (bu >= 0 && r == best && b_.input_vertex[u] < 0 && b_.input_vertex[bu] >= 0))
           best = r, bu = u, bw = w;
       }
     return bu >= 0 && collapse(bu, bw, old_min, true) > old_min;
@@ -210,7 +212,9 @@ class AngleRepair {
       const Vec3 n_old = normal(nf);
       nf[cu] = w;
       const Vec3 n_new = normal(nf);
-      if (!(n_new.norm() > 0.0) || n_new.dot(n_old) <= min_normal_cos_ * n_new.norm() * n_old.norm()) return -1.0;
+      if (!(n_new.norm() > 0.0) ||
+          n_new.dot(n_old) <= min_normal_cos_ * n_new.norm() * n_old.norm())
+        return -1.0;
       if (!(cross2(uv[1] - uv[0], uv[2] - uv[0]) > 0.0)) return -1.0;
       new_min = std::min(new_min, face_min_angle(b_.mesh, nf));
       changed.emplace_back(g, nf);
@@ -280,10 +284,13 @@ class AngleRepair {
       const auto& fu = b_.face_uv[g];
       if (s == 0) uv_u = fu[c];
       if ((fu[c] - uv_u).norm() > 1e-12) return -1.0;
-      for (auto [x, q] : {std::pair<int, Vec2>{a, fu[(c + 1) % 3]}, std::pair<int, Vec2>{bb, fu[(c + 2) % 3]}}) {
+      for (auto [x, q] :
+           {std::pair<int, Vec2>{a, fu[(c + 1) % 3]}, std::pair<int, Vec2>{bb, fu[(c + 2) % 3]}}) {
         auto it = uv_of.find(x);
-        if (it == uv_of.end()) uv_of.emplace(x, q);
-        else if ((it->second - q).norm() > 1e-12) return -1.0;
+        if (it == uv_of.end())
+          uv_of.emplace(x, q);
+        else if ((it->second - q).norm() > 1e-12)
+          return -1.0;
       }
       if (!next.emplace(a, std::make_pair(bb, g)).second) return -1.0;
       n_avg += normal(fg);
@@ -321,8 +328,10 @@ class AngleRepair {
           if (!(cross2(b - a, c - a) > 0.0)) continue;
           const Vec3& pa = P(poly[i]);
           const Vec3 nn = (P(poly[k]) - pa).cross(P(poly[j]) - pa);
-          if (!(nn.norm() > 0.0) || nn.dot(n_avg) <= min_normal_cos_ * nn.norm() * n_avg.norm()) continue;
-          const double r = std::min({best[i][k], best[k][j], min_triangle_angle_deg(pa, P(poly[k]), P(poly[j]))});
+          if (!(nn.norm() > 0.0) || nn.dot(n_avg) <= min_normal_cos_ * nn.norm() * n_avg.norm())
+            continue;
+          const double r = std::min(
+              {best[i][k], best[k][j], min_triangle_angle_deg(pa, P(poly[k]), P(poly[j]))});
           if (r > best[i][j]) best[i][j] = r, split[i][j] = k;
         }
       }
@@ -457,7 +466,8 @@ class AngleRepair {
     if ((ug[ca] - ua).norm() > 1e-12 || (ug[cb] - ub).norm() > 1e-12) return -1.0;
     const Face n1{a, d, c}, n2{bb, c, d};
     const std::array<Vec2, 3> v1{ua, ud, uc}, v2{ub, uc, ud};
-    if (!(cross2(v1[1] - v1[0], v1[2] - v1[0]) > 0.0) || !(cross2(v2[1] - v2[0], v2[2] - v2[0]) > 0.0))
+    if (!(cross2(v1[1] - v1[0], v1[2] - v1[0]) > 0.0) ||
+        !(cross2(v2[1] - v2[0], v2[2] - v2[0]) > 0.0))
       return -1.0;
     const double old_min = std::min(face_min_angle(b_.mesh, t), face_min_angle(b_.mesh, o));
     const double new_min = std::min(face_min_angle(b_.mesh, n1), face_min_angle(b_.mesh, n2));
@@ -472,7 +482,6 @@ class AngleRepair {
     b_.face_uv[g] = v2;
     return new_min;
   }
-
 
   // A cap whose long edge is a real boundary edge: split that edge at the input boundary vertex
   // between its ends that gives the best angles (its uv goes on the uv chord at the same
@@ -493,12 +502,15 @@ class AngleRepair {
       const int len = dir > 0 ? fwd : nb - fwd;
       if (len < 2) continue;
       std::vector<int> chain;  // M1 vertices from a to b
-      for (int s = 0; s <= len; ++s) chain.push_back(cut_.boundary[((fa->second + dir * s) % nb + nb) % nb]);
+      for (int s = 0; s <= len; ++s)
+        chain.push_back(cut_.boundary[((fa->second + dir * s) % nb + nb) % nb]);
       std::vector<double> arc(chain.size(), 0.0);
       for (size_t s = 1; s < chain.size(); ++s)
-        arc[s] = arc[s - 1] + (cut_.mesh.positions[chain[s]] - cut_.mesh.positions[chain[s - 1]]).norm();
+        arc[s] =
+            arc[s - 1] + (cut_.mesh.positions[chain[s]] - cut_.mesh.positions[chain[s - 1]]).norm();
       if (!(arc.back() > 0.0)) continue;
-      const Vec2 ua = b_.face_uv[f][k], ub = b_.face_uv[f][(k + 1) % 3], uc = b_.face_uv[f][(k + 2) % 3];
+      const Vec2 ua = b_.face_uv[f][k], ub = b_.face_uv[f][(k + 1) % 3],
+                 uc = b_.face_uv[f][(k + 2) % 3];
       const Vec3 n_old = normal(t);
       double best = old_min;
       int best_s = -1;
@@ -508,10 +520,12 @@ class AngleRepair {
         const Vec3& m = cut_.mesh.positions[chain[s]];
         const Vec2 um = ua + (arc[s] / arc.back()) * (ub - ua);
         const Vec3 n1 = (m - P(a)).cross(P(c) - P(a)), n2 = (P(bb) - m).cross(P(c) - m);
-        if (n1.dot(n_old) <= min_normal_cos_ * n1.norm() * n_old.norm() || n2.dot(n_old) <= min_normal_cos_ * n2.norm() * n_old.norm())
+        if (n1.dot(n_old) <= min_normal_cos_ * n1.norm() * n_old.norm() ||
+            n2.dot(n_old) <= min_normal_cos_ * n2.norm() * n_old.norm())
           continue;
         if (!(cross2(um - ua, uc - ua) > 0.0) || !(cross2(ub - um, uc - um) > 0.0)) continue;
-        const double r = std::min(min_triangle_angle_deg(P(a), m, P(c)), min_triangle_angle_deg(m, P(bb), P(c)));
+        const double r =
+            std::min(min_triangle_angle_deg(P(a), m, P(c)), min_triangle_angle_deg(m, P(bb), P(c)));
         if (r > best) best = r, best_s = static_cast<int>(s);
       }
       if (best_s < 0) continue;
@@ -544,7 +558,8 @@ class AngleRepair {
   BaseMesh& b_;
   std::vector<char>& bnd_;
   const CutMesh& cut_;
-  std::unordered_map<int, int> loop_index_;  // input vertex -> index in cut.boundary (real boundary)
+  std::unordered_map<int, int>
+      loop_index_;  // input vertex -> index in cut.boundary (real boundary)
   std::vector<std::vector<int>> vf_;
 };
 
@@ -570,7 +585,8 @@ BaseMesh build_base_mesh(const PlanarTriangulation& tri, const CutMesh& cut, con
     int iv = -1;
     if (v.cut_vertex >= 0) {
       if (v.cut_vertex >= static_cast<int>(cut.input_vertex.size()))
-        throw InvalidInput("base_mesh: cut vertex " + std::to_string(v.cut_vertex) + " out of range");
+        throw InvalidInput("base_mesh: cut vertex " + std::to_string(v.cut_vertex) +
+                           " out of range");
       iv = cut.input_vertex[v.cut_vertex];
       auto it = by_input.find(iv);
       if (it != by_input.end()) {
@@ -625,7 +641,8 @@ BaseMesh build_base_mesh(const PlanarTriangulation& tri, const CutMesh& cut, con
           if (n == 1) on_boundary[e.first] = on_boundary[e.second] = 1;
       }
       AngleRepair repair(out, on_boundary, cut);
-      rep.num_angle_repairs = repair.run(options.min_angle_deg, 4 * static_cast<int>(out.mesh.faces.size()) + 16);
+      rep.num_angle_repairs =
+          repair.run(options.min_angle_deg, 4 * static_cast<int>(out.mesh.faces.size()) + 16);
     }
   }
 
@@ -663,7 +680,8 @@ BaseMesh build_base_mesh(const PlanarTriangulation& tri, const CutMesh& cut, con
     why << "Euler characteristic " << bt.euler_characteristic << " instead of the input's "
         << in.euler_characteristic;
   else if (bt.num_boundary_loops != in.num_boundary_loops)
-    why << bt.num_boundary_loops << " boundary loops instead of the input's " << in.num_boundary_loops;
+    why << bt.num_boundary_loops << " boundary loops instead of the input's "
+        << in.num_boundary_loops;
   else if (in.num_boundary_loops == 0 && signed_volume(input) * signed_volume(out.mesh) <= 0.0)
     why << "orientation flipped (signed volume changed sign)";
   if (why.str().empty() && options.min_angle_deg > 0.0) {
@@ -675,12 +693,13 @@ BaseMesh build_base_mesh(const PlanarTriangulation& tri, const CutMesh& cut, con
       worst = std::min(worst, a);
     }
     if (bad > 0)
-      why << bad << " faces keep a 3D angle below " << options.min_angle_deg << " degrees (smallest "
-          << worst << ") after " << rep.num_angle_repairs << " collapses/flips";
+      why << bad << " faces keep a 3D angle below " << options.min_angle_deg
+          << " degrees (smallest " << worst << ") after " << rep.num_angle_repairs
+          << " collapses/flips";
   }
   if (!why.str().empty())
-    throw ProcessingError("base_mesh: the lifted triangulation is not a valid base mesh: " + why.str() +
-                          " (" + std::to_string(out.mesh.num_faces()) + " faces)");
+    throw ProcessingError("base_mesh: the lifted triangulation is not a valid base mesh: " +
+                          why.str() + " (" + std::to_string(out.mesh.num_faces()) + " faces)");
 
   rep.num_vertices = out.mesh.num_vertices();
   rep.num_faces = out.mesh.num_faces();
@@ -688,9 +707,10 @@ BaseMesh build_base_mesh(const PlanarTriangulation& tri, const CutMesh& cut, con
   rep.num_boundary_loops = bt.num_boundary_loops;
   rep.min_angle_deg = 180.0;
   for (const Face& f : out.mesh.faces)
-    rep.min_angle_deg = std::min(rep.min_angle_deg,
-                                 min_triangle_angle_deg(out.mesh.positions[f[0]], out.mesh.positions[f[1]],
-                                                        out.mesh.positions[f[2]]));
+    rep.min_angle_deg =
+        std::min(rep.min_angle_deg,
+                 min_triangle_angle_deg(out.mesh.positions[f[0]], out.mesh.positions[f[1]],
+                                        out.mesh.positions[f[2]]));
   rep.seconds = timer.seconds();
   if (report) *report = std::move(rep);
   return out;

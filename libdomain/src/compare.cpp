@@ -2,14 +2,14 @@
 // the other one (SurfaceQuery), one-sided and symmetric statistics. See compare.hpp.
 #include "semireg/domain/compare.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-
 #include <nlohmann/json.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
@@ -207,8 +207,8 @@ CompareResult compare_meshes(const TriMesh& reference, const SurfaceQuery& refer
   r.mean = 0.5 * (r.reference_to_test.mean + r.test_to_reference.mean);
   r.rms = std::sqrt(0.5 * (r.reference_to_test.rms * r.reference_to_test.rms +
                            r.test_to_reference.rms * r.test_to_reference.rms));
-  r.psnr = r.rms > 0.0 ? 20.0 * std::log10(r.diagonal / r.rms)
-                       : std::numeric_limits<double>::infinity();
+  r.psnr =
+      r.rms > 0.0 ? 20.0 * std::log10(r.diagonal / r.rms) : std::numeric_limits<double>::infinity();
   r.seconds = timer.seconds();
   return r;
 }

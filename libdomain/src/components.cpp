@@ -24,8 +24,8 @@ void check_indices(const TriMesh& mesh, const char* stage, int which) {
         throw InvalidInput(std::string(stage) + ": " +
                            (which >= 0 ? "mesh " + std::to_string(which) + " " : std::string()) +
                            "face " + std::to_string(f) + " has vertex index " +
-                           std::to_string(mesh.faces[f][k]) + " outside [0, " +
-                           std::to_string(nv) + ")");
+                           std::to_string(mesh.faces[f][k]) + " outside [0, " + std::to_string(nv) +
+                           ")");
 }
 
 }  // namespace
@@ -90,7 +90,8 @@ TriMesh merge_components(const std::vector<TriMesh>& meshes) {
     const int offset = out.num_vertices();
     out.positions.insert(out.positions.end(), m.positions.begin(), m.positions.end());
     if (keep_colors) out.colors.insert(out.colors.end(), m.colors.begin(), m.colors.end());
-    for (const Face& t : m.faces) out.faces.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    for (const Face& t : m.faces)
+      out.faces.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
   }
   return out;
 }

@@ -31,8 +31,8 @@ Key undirected_key(int a, int b) { return detail::undirected_edge_key(a, b); }
 // lookup is a short scan, much cheaper than the hash map this replaced on 1M-face meshes).
 // Built once, validates indices and orientation.
 struct Connectivity {
-  std::vector<int> first;    // #V + 1: range of a vertex's outgoing edges in `target`/`corner_at`
-  std::vector<int> target;   // per outgoing edge: its head vertex
+  std::vector<int> first;      // #V + 1: range of a vertex's outgoing edges in `target`/`corner_at`
+  std::vector<int> target;     // per outgoing edge: its head vertex
   std::vector<int> corner_at;  // per outgoing edge: its corner
   // Within a vertex the edges are sorted by (target, corner): a short linear scan for the usual
   // degree, a binary search around a high-degree vertex (a fan apex).
@@ -113,7 +113,8 @@ Connectivity build_connectivity(const TriMesh& m, const char* stage) {
   int reuse = -1, reused = -1;
   for (int v = 0; v < nv; ++v)
     for (int i = c.first[v] + 1; i < c.first[v + 1]; ++i)
-      if (c.target[i] == c.target[i - 1] && (i == c.first[v] + 1 || c.target[i - 2] != c.target[i]) &&
+      if (c.target[i] == c.target[i - 1] &&
+          (i == c.first[v] + 1 || c.target[i - 2] != c.target[i]) &&
           (reuse < 0 || c.corner_at[i] < reuse)) {
         reuse = c.corner_at[i];
         reused = c.corner_at[i - 1];
@@ -383,14 +384,16 @@ void disk_boundary(CutMesh& out) {
   try {
     c1 = build_connectivity(m1, "cut");
   } catch (const InvalidInput& e) {
-    throw ProcessingError(std::string("cut: the cut graph does not give a valid mesh: ") + e.what());
+    throw ProcessingError(std::string("cut: the cut graph does not give a valid mesh: ") +
+                          e.what());
   }
   const BoundaryLoops loops = boundary_loops(m1, c1);
   const int chi = c1.num_referenced - c1.num_edges + m1.num_faces();
   if (loops.pinched || loops.num_loops != 1 || chi != 1)
     throw ProcessingError("cut: the cut mesh is not a topological disk (" +
-                          std::to_string(loops.num_loops) + " boundary loops, Euler characteristic " +
-                          std::to_string(chi) + (loops.pinched ? ", pinched boundary" : "") + ")");
+                          std::to_string(loops.num_loops) +
+                          " boundary loops, Euler characteristic " + std::to_string(chi) +
+                          (loops.pinched ? ", pinched boundary" : "") + ")");
   out.boundary = loops.first_loop;
   const int nb = static_cast<int>(out.boundary.size());
   out.boundary_seam.assign(nb, -1);
@@ -499,7 +502,8 @@ CutMesh cut_along_edges(const TriMesh& component, const Connectivity& conn,
 
 }  // namespace
 
-CutMesh cut_along_edges(const TriMesh& component, const std::vector<std::array<int, 2>>& cut_edges) {
+CutMesh cut_along_edges(const TriMesh& component,
+                        const std::vector<std::array<int, 2>>& cut_edges) {
   return cut_along_edges(component, build_connectivity(component, "cut"), cut_edges);
 }
 
@@ -514,8 +518,7 @@ CutMesh cut_to_disk(const TriMesh& component, const CutOptions& options, CutRepo
     throw InvalidInput("cut: expected one connected component, got " +
                        std::to_string(num_components) + " (decompose components separately)");
   const BoundaryLoops loops = boundary_loops(m, conn);
-  if (loops.pinched)
-    throw InvalidInput("cut: the mesh has a non-manifold boundary vertex");
+  if (loops.pinched) throw InvalidInput("cut: the mesh has a non-manifold boundary vertex");
   CutReport rep;
   rep.num_input_vertices = conn.num_referenced;
   rep.num_input_faces = m.num_faces();
@@ -601,11 +604,13 @@ CutMesh augment_cut(const TriMesh& component, const CutMesh& cut, int from, doub
     on_boundary[v] = 1;
   }
   if (on_boundary[from])
-    throw InvalidInput("cut: augmentation vertex " + std::to_string(from) + " is on the cut already");
+    throw InvalidInput("cut: augmentation vertex " + std::to_string(from) +
+                       " is on the cut already");
   const Graph adj = edge_graph(m);
   const Paths paths = dijkstra(m, adj, sources);
   if (!std::isfinite(paths.dist[from]))
-    throw InvalidInput("cut: augmentation vertex " + std::to_string(from) + " is not connected to the cut");
+    throw InvalidInput("cut: augmentation vertex " + std::to_string(from) +
+                       " is not connected to the cut");
   double length = 0.0;
   for (int v = from; paths.parent[v] >= 0; v = paths.parent[v]) {
     edges.push_back({v, paths.parent[v]});
@@ -621,7 +626,8 @@ std::string check_cut_mesh(const CutMesh& cut) {
   if (nf == 0) return "no faces";
   if (static_cast<int>(cut.input_vertex.size()) != nv) return "input_vertex size != #V(M1)";
   if (static_cast<int>(cut.input_face.size()) != nf) return "input_face size != #F(M1)";
-  if (static_cast<int>(cut.boundary_seam.size()) != nb) return "boundary_seam size != boundary size";
+  if (static_cast<int>(cut.boundary_seam.size()) != nb)
+    return "boundary_seam size != boundary size";
   const bool has_side = !cut.boundary_seam_side.empty();
   if (has_side && (static_cast<int>(cut.boundary_seam_side.size()) != nb ||
                    static_cast<int>(cut.boundary_seam_index.size()) != nb))

@@ -30,16 +30,16 @@ int find_root(std::vector<int>& parent, int x) {
 }
 
 struct Edge {
-  int a = -1, b = -1;      // a < b
-  int f0 = -1, f1 = -1;    // the faces on either side (f1 = -1 on the boundary)
+  int a = -1, b = -1;    // a < b
+  int f0 = -1, f1 = -1;  // the faces on either side (f1 = -1 on the boundary)
   double length = 0.0;
 };
 
 // Undirected edges, boundary loops and the checks the construction relies on.
 struct Graph {
   std::vector<Edge> edges;
-  std::vector<int> loop_of;                 // per vertex: boundary loop index or -1
-  std::vector<std::vector<int>> loops;      // boundary loops as vertex lists
+  std::vector<int> loop_of;             // per vertex: boundary loop index or -1
+  std::vector<std::vector<int>> loops;  // boundary loops as vertex lists
   std::vector<char> referenced;
   int num_referenced = 0;
 };
@@ -267,7 +267,7 @@ class TreeCotree {
       const Edge& ed = g_.edges[e];
       if (ed.f1 < 0) continue;  // boundary edge: inside its collapsed node
       const int u = node(ed.a), w = node(ed.b);
-      if (u == w) continue;     // a chord of one loop: a self-loop of S', never a tree edge
+      if (u == w) continue;  // a chord of one loop: a self-loop of S', never a tree edge
       adj_[u].emplace_back(w, e);
       adj_[w].emplace_back(u, e);
     }

@@ -23,7 +23,8 @@
 namespace semireg::domain {
 
 namespace detail {
-// decompose_project.cpp (its own TU: surface_query.hpp's SurfacePoint clashes with shape_image.hpp's)
+// decompose_project.cpp (its own TU: surface_query.hpp's SurfacePoint clashes with
+// shape_image.hpp's)
 std::function<void(const Vec3&, int*, Vec3*, Vec3*)> make_closest_point(const TriMesh& mesh);
 }  // namespace detail
 
@@ -37,12 +38,13 @@ void DecomposeOptions::validate() const {
   simplify.validate();
   triangulate.validate();
   base.validate();
-  if (decompose_faces < 0 || decompose_faces > 10000000 || (decompose_faces > 0 && decompose_faces < 100))
+  if (decompose_faces < 0 || decompose_faces > 10000000 ||
+      (decompose_faces > 0 && decompose_faces < 100))
     throw InvalidOptions("decompose: decompose_faces = " + std::to_string(decompose_faces) +
                          ": must be 0 (off) or in [100, 10000000]");
   if (augment_cut_iterations < 0 || augment_cut_iterations > 32)
-    throw InvalidOptions("decompose: augment_cut_iterations = " + std::to_string(augment_cut_iterations) +
-                         ": must be in [0, 32]");
+    throw InvalidOptions("decompose: augment_cut_iterations = " +
+                         std::to_string(augment_cut_iterations) + ": must be in [0, 32]");
   if (min_component_faces < 0 || min_component_faces > 1000000)
     throw InvalidOptions("decompose: min_component_faces = " + std::to_string(min_component_faces) +
                          ": must be in [0, 1000000]");
@@ -53,39 +55,48 @@ std::string DecomposeReport::brief() const {
   if (num_components > 1)
     s << num_components << " components (" << num_components_as_is << " used as is), ";
   s << base.num_faces << " base faces, " << base.num_vertices << " vertices, "
-    << quantize.num_regions << " regions, " << simplify.points_after << " curve points; "
-    << seconds << " s (cut " << cut.seconds << ", param " << param.seconds << ", image "
-    << image.seconds << ", quantize " << quantize.seconds << ", curves " << curves.seconds
-    << ", simplify " << simplify.seconds << ", triangulate " << triangulate.seconds << ", base "
-    << base.seconds << ", dumps " << dump_seconds << ")";
+    << quantize.num_regions << " regions, " << simplify.points_after << " curve points; " << seconds
+    << " s (cut " << cut.seconds << ", param " << param.seconds << ", image " << image.seconds
+    << ", quantize " << quantize.seconds << ", curves " << curves.seconds << ", simplify "
+    << simplify.seconds << ", triangulate " << triangulate.seconds << ", base " << base.seconds
+    << ", dumps " << dump_seconds << ")";
   return s.str();
 }
 
 std::string DecomposeReport::to_json() const {
   using nlohmann::json;
   json j;
-  j["stages"]["cut"] = {{"seconds", cut.seconds}, {"brief", cut.brief()},
-                        {"num_seams", cut.num_seams}, {"cut_length", cut.cut_length}};
-  j["stages"]["parameterize"] = {{"seconds", param.seconds}, {"brief", param.brief()},
+  j["stages"]["cut"] = {{"seconds", cut.seconds},
+                        {"brief", cut.brief()},
+                        {"num_seams", cut.num_seams},
+                        {"cut_length", cut.cut_length}};
+  j["stages"]["parameterize"] = {{"seconds", param.seconds},
+                                 {"brief", param.brief()},
                                  {"method", to_string(param.method_used)},
                                  {"fell_back", param.fell_back},
                                  {"stretch_l2", param.stretch_l2},
                                  {"stretch_linf", param.stretch_linf},
                                  {"area_distortion", param.area_distortion}};
-  j["stages"]["shape_image"] = {{"seconds", image.seconds}, {"brief", image.brief()},
-                                {"width", image.width}, {"height", image.height}};
-  j["stages"]["quantize"] = {{"seconds", quantize.seconds}, {"brief", quantize.brief()},
+  j["stages"]["shape_image"] = {{"seconds", image.seconds},
+                                {"brief", image.brief()},
+                                {"width", image.width},
+                                {"height", image.height}};
+  j["stages"]["quantize"] = {{"seconds", quantize.seconds},
+                             {"brief", quantize.brief()},
                              {"iterations", quantize.iterations},
                              {"num_regions", quantize.num_regions}};
-  j["stages"]["edge_curves"] = {{"seconds", curves.seconds}, {"brief", curves.brief()},
+  j["stages"]["edge_curves"] = {{"seconds", curves.seconds},
+                                {"brief", curves.brief()},
                                 {"num_nodes", curves.num_nodes},
                                 {"num_region_curves", curves.num_region_curves}};
-  j["stages"]["simplify_curves"] = {{"seconds", simplify.seconds}, {"brief", simplify.brief()},
+  j["stages"]["simplify_curves"] = {{"seconds", simplify.seconds},
+                                    {"brief", simplify.brief()},
                                     {"points_before", simplify.points_before},
                                     {"points_after", simplify.points_after},
                                     {"num_conflict_refinements", simplify.num_conflict_refinements},
                                     {"max_error", simplify.max_error}};
-  j["stages"]["triangulate"] = {{"seconds", triangulate.seconds}, {"brief", triangulate.brief()},
+  j["stages"]["triangulate"] = {{"seconds", triangulate.seconds},
+                                {"brief", triangulate.brief()},
                                 {"num_triangles", triangulate.num_triangles},
                                 {"num_steiner", triangulate.num_steiner},
                                 {"num_quality_steiner", triangulate.num_quality_steiner},
@@ -94,19 +105,26 @@ std::string DecomposeReport::to_json() const {
   {
     json lenses = json::array();
     for (const ZoomLensInfo& l : zoom.lenses)
-      lenses.push_back({{"num_faces", l.num_faces}, {"area_fraction", l.area_fraction},
-                        {"uv_area_fraction", l.uv_area_fraction}, {"compression", l.compression},
-                        {"num_loop_vertices", l.num_loop_vertices}, {"num_regions", l.num_regions},
+      lenses.push_back({{"num_faces", l.num_faces},
+                        {"area_fraction", l.area_fraction},
+                        {"uv_area_fraction", l.uv_area_fraction},
+                        {"compression", l.compression},
+                        {"num_loop_vertices", l.num_loop_vertices},
+                        {"num_regions", l.num_regions},
                         {"num_lens_curves", l.num_lens_curves},
                         {"num_global_curves_attached", l.num_global_curves_attached},
-                        {"num_loop_curves", l.num_loop_curves}, {"param", l.param_brief}});
-    j["stages"]["zoom_lens"] = {{"seconds", zoom.seconds}, {"brief", zoom.brief()},
-                                {"applied", zoom_applied}, {"median_ratio", zoom.median_ratio},
+                        {"num_loop_curves", l.num_loop_curves},
+                        {"param", l.param_brief}});
+    j["stages"]["zoom_lens"] = {{"seconds", zoom.seconds},
+                                {"brief", zoom.brief()},
+                                {"applied", zoom_applied},
+                                {"median_ratio", zoom.median_ratio},
                                 {"max_compression", zoom.max_compression},
                                 {"num_masked_pixels", zoom.num_masked_pixels},
                                 {"lenses", lenses}};
   }
-  j["base"] = {{"num_vertices", base.num_vertices}, {"num_faces", base.num_faces},
+  j["base"] = {{"num_vertices", base.num_vertices},
+               {"num_faces", base.num_faces},
                {"euler_characteristic", base.euler_characteristic},
                {"num_boundary_loops", base.num_boundary_loops},
                {"min_angle_deg", base.min_angle_deg}};
@@ -146,7 +164,8 @@ std::vector<CurveToSimplify> curves_to_simplify(const CurveNetwork& net, const C
       // A zoom-lens loop piece: every point is an M1 vertex (exact 3D, shared by key).
       s.kind = SimplifyCurveKind::Region;
       if (e.cut_vertices.size() != e.uv.size())
-        throw ProcessingError("decompose: lens curve " + std::to_string(c) + " has a broken vertex chain");
+        throw ProcessingError("decompose: lens curve " + std::to_string(c) +
+                              " has a broken vertex chain");
       s.cut_vertex = e.cut_vertices;
       for (int v : e.cut_vertices) s.position.push_back(cut.mesh.positions.at(v));
     } else if (e.kind == CurveKind::RegionBoundary) {
@@ -164,7 +183,8 @@ std::vector<CurveToSimplify> curves_to_simplify(const CurveNetwork& net, const C
       pin(e.from, 0);
       pin(e.to, e.uv.size() - 1);
     } else {
-      s.kind = e.kind == CurveKind::Seam ? SimplifyCurveKind::Seam : SimplifyCurveKind::DomainBoundary;
+      s.kind =
+          e.kind == CurveKind::Seam ? SimplifyCurveKind::Seam : SimplifyCurveKind::DomainBoundary;
       if (e.cut_vertices.size() != e.uv.size())
         throw ProcessingError("decompose: boundary curve " + std::to_string(c) +
                               " has no M1 vertex chain");
@@ -192,8 +212,8 @@ void add_warnings(DecomposeReport& rep, const std::string& stage,
 
 // A component too small to decompose is its own base mesh: it is still cut and flattened (so
 // every face has a parametric triangle and p^-1 exists), but not quantized or simplified.
-BaseMesh component_as_is(const TriMesh& input, const DecomposeOptions& options, DecomposeReport& rep,
-                         InverseParameterization* inverse_out) {
+BaseMesh component_as_is(const TriMesh& input, const DecomposeOptions& options,
+                         DecomposeReport& rep, InverseParameterization* inverse_out) {
   Timer total;
   CutMesh cut = cut_to_disk(input, options.cut, &rep.cut);
   Parameterization param = parameterize(cut, options.param, &rep.param);
@@ -215,8 +235,10 @@ BaseMesh component_as_is(const TriMesh& input, const DecomposeOptions& options, 
   rep.base.num_boundary_loops = t.num_boundary_loops;
   rep.base.min_angle_deg = 180.0;
   for (const Face& f : base.mesh.faces)
-    rep.base.min_angle_deg = std::min(rep.base.min_angle_deg,
-        min_triangle_angle_deg(base.mesh.positions[f[0]], base.mesh.positions[f[1]], base.mesh.positions[f[2]]));
+    rep.base.min_angle_deg =
+        std::min(rep.base.min_angle_deg,
+                 min_triangle_angle_deg(base.mesh.positions[f[0]], base.mesh.positions[f[1]],
+                                        base.mesh.positions[f[2]]));
   rep.seconds = total.seconds();
   return base;
 }
@@ -425,7 +447,8 @@ BaseMesh decompose_maybe_on_copy(const TriMesh& input, const DecomposeOptions& o
   std::map<std::array<double, 3>, int> by_position;
   for (int v = 0; v < input.num_vertices(); ++v)
     by_position.emplace(std::array<double, 3>{input.positions[v].x(), input.positions[v].y(),
-                                              input.positions[v].z()}, v);
+                                              input.positions[v].z()},
+                        v);
   const auto closest = detail::make_closest_point(input);
   for (size_t v = 0; v < base.input_vertex.size(); ++v) {
     int& iv = base.input_vertex[v];
@@ -482,7 +505,8 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
     const TriMesh& mesh = components[c].mesh;
     DecomposeOptions o = options;
     if (nc > 1 && !o.dump_dir.empty())
-      o.dump_dir = (std::filesystem::path(options.dump_dir) / ("component_" + std::to_string(c))).string();
+      o.dump_dir =
+          (std::filesystem::path(options.dump_dir) / ("component_" + std::to_string(c))).string();
     InverseParameterization* inv = inverse_out ? &inverses[c] : nullptr;
     const std::string name = nc > 1 ? "component " + std::to_string(c) + ": " : std::string();
     if (nc > 1)
@@ -544,7 +568,8 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
     int region_offset = 0;
     for (int c = 0; c < nc; ++c) {
       const BaseMesh& b = bases[c];
-      for (int v : b.input_vertex) base.input_vertex.push_back(v >= 0 ? components[c].vertex_map[v] : -1);
+      for (int v : b.input_vertex)
+        base.input_vertex.push_back(v >= 0 ? components[c].vertex_map[v] : -1);
       int num_regions = 0;
       for (int r : b.face_region) {
         base.face_region.push_back(r >= 0 ? r + region_offset : -1);
@@ -552,13 +577,15 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
       }
       region_offset += num_regions;
       const Vec2 shift(component_uv_offset * c, 0.0);
-      for (const auto& t : b.face_uv) base.face_uv.push_back({t[0] + shift, t[1] + shift, t[2] + shift});
+      for (const auto& t : b.face_uv)
+        base.face_uv.push_back({t[0] + shift, t[1] + shift, t[2] + shift});
       base.face_component.insert(base.face_component.end(), b.mesh.num_faces(), c);
     }
     if (inverse_out) {
       std::vector<std::vector<int>> face_maps;
       for (const Component& comp : components) face_maps.push_back(comp.face_map);
-      *inverse_out = [inverses = std::move(inverses), face_maps = std::move(face_maps)](const Vec2& uv) {
+      *inverse_out = [inverses = std::move(inverses),
+                      face_maps = std::move(face_maps)](const Vec2& uv) {
         const int n = static_cast<int>(inverses.size());
         const int c = std::clamp(uv_component(uv), 0, n - 1);
         InputPoint p = inverses[c](uv - Vec2(component_uv_offset * c, 0.0));
@@ -569,14 +596,15 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
   }
   // The result must have the input's topology (each component's base was checked on its own).
   const Topology bt = analyze_topology(base.mesh);
-  if (bt.num_components != topo.num_components || bt.euler_characteristic != topo.euler_characteristic ||
+  if (bt.num_components != topo.num_components ||
+      bt.euler_characteristic != topo.euler_characteristic ||
       bt.num_boundary_loops != topo.num_boundary_loops || !bt.is_manifold())
-    throw ProcessingError("decompose: the merged base mesh has " + std::to_string(bt.num_components) +
-                          " components, Euler characteristic " + std::to_string(bt.euler_characteristic) +
-                          " and " + std::to_string(bt.num_boundary_loops) + " boundary loops; the input " +
-                          std::to_string(topo.num_components) + ", " +
-                          std::to_string(topo.euler_characteristic) + " and " +
-                          std::to_string(topo.num_boundary_loops));
+    throw ProcessingError(
+        "decompose: the merged base mesh has " + std::to_string(bt.num_components) +
+        " components, Euler characteristic " + std::to_string(bt.euler_characteristic) + " and " +
+        std::to_string(bt.num_boundary_loops) + " boundary loops; the input " +
+        std::to_string(topo.num_components) + ", " + std::to_string(topo.euler_characteristic) +
+        " and " + std::to_string(topo.num_boundary_loops));
   rep.base.num_vertices = bt.num_vertices;
   rep.base.num_faces = bt.num_faces;
   rep.base.euler_characteristic = bt.euler_characteristic;
@@ -584,8 +612,10 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
   if (nc > 1) {
     rep.base.min_angle_deg = 180.0;
     for (const Face& f : base.mesh.faces)
-      rep.base.min_angle_deg = std::min(rep.base.min_angle_deg,
-          min_triangle_angle_deg(base.mesh.positions[f[0]], base.mesh.positions[f[1]], base.mesh.positions[f[2]]));
+      rep.base.min_angle_deg =
+          std::min(rep.base.min_angle_deg,
+                   min_triangle_angle_deg(base.mesh.positions[f[0]], base.mesh.positions[f[1]],
+                                          base.mesh.positions[f[2]]));
   }
   rep.seconds = total.seconds();
   progress("decompose", rep.brief());

@@ -85,9 +85,9 @@ void EdgeCurvesOptions::validate() const {
 std::string EdgeCurvesReport::brief() const {
   std::ostringstream s;
   s << "edge_curves: " << num_region_curves << " region curves (" << num_closed_curves
-    << " closed), " << num_boundary_curves << " boundary + " << num_seam_curves
-    << " seam curves, " << num_junctions << " junctions, " << num_boundary_nodes
-    << " boundary nodes, " << num_saddles << " saddles, " << seconds << " s";
+    << " closed), " << num_boundary_curves << " boundary + " << num_seam_curves << " seam curves, "
+    << num_junctions << " junctions, " << num_boundary_nodes << " boundary nodes, " << num_saddles
+    << " saddles, " << seconds << " s";
   return s.str();
 }
 

@@ -57,15 +57,15 @@ PngWrite png_writer() {
 void write_png(const std::string& path, int width, int height, const std::vector<Rgb>& rgb) {
   if (width <= 0 || height <= 0 ||
       rgb.size() != static_cast<size_t>(width) * static_cast<size_t>(height))
-    throw InvalidInput("write_png: " + path + ": " + std::to_string(rgb.size()) +
-                       " pixels for a " + std::to_string(width) + "x" + std::to_string(height) +
-                       " image");
+    throw InvalidInput("write_png: " + path + ": " + std::to_string(rgb.size()) + " pixels for a " +
+                       std::to_string(width) + "x" + std::to_string(height) + " image");
   // PNG rows run top to bottom; semireg rows run bottom (small v) to top: flip.
   std::vector<std::uint8_t> bytes(rgb.size() * 3);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const Rgb& c = rgb[static_cast<size_t>(height - 1 - y) * width + x];
-      for (int k = 0; k < 3; ++k) bytes[(static_cast<size_t>(y) * width + x) * 3 + k] = to_byte(c[k]);
+      for (int k = 0; k < 3; ++k)
+        bytes[(static_cast<size_t>(y) * width + x) * 3 + k] = to_byte(c[k]);
     }
   // OIIO wants a file name: it gets the exclusively created temporary's /proc/self/fd name, and
   // the rename (or the OutputBatch's commit) puts the file in place.
@@ -78,7 +78,9 @@ void write_png(const std::string& path, int width, int height, const std::vector
 }
 
 RgbImage::RgbImage(int w, int h, Rgb background)
-    : width(w), height(h), pixels(static_cast<size_t>(std::max(w, 0)) * std::max(h, 0), background) {}
+    : width(w),
+      height(h),
+      pixels(static_cast<size_t>(std::max(w, 0)) * std::max(h, 0), background) {}
 
 void RgbImage::set_pixel(int x, int y, const Rgb& c) {
   if (contains(x, y)) pixels[static_cast<size_t>(y) * width + x] = c;

@@ -19,8 +19,8 @@ namespace semireg::domain::detail {
 //! What a parser produces: positions, optional colours, polygons as a flat index list.
 struct PolygonSoup {
   std::vector<Vec3> positions;
-  std::vector<Color> colors;       // empty or one per position
-  std::vector<int> indices;        // all polygons' corners, concatenated
+  std::vector<Color> colors;             // empty or one per position
+  std::vector<int> indices;              // all polygons' corners, concatenated
   std::vector<std::int64_t> offsets{0};  // polygon p is indices[offsets[p] .. offsets[p+1])
   //! Added to a stored index to give the value written in the file (OBJ counts from 1).
   int index_base = 0;
@@ -55,18 +55,22 @@ struct PolygonSoup {
 std::string format_point(const Vec3& p);  // "(x, y, z)" with %.6g
 
 //! Checks that every polygon corner is in range, no polygon repeats a vertex, and every
-//! coordinate is finite; throws naming the first offender. `what_face` names faces ("face", "facet").
+//! coordinate is finite; throws naming the first offender. `what_face` names faces ("face",
+//! "facet").
 void check_soup(const std::string& file, const PolygonSoup& soup, const char* what_face = "face");
 
 //! Reserve at most what the file could hold: a header's counts are not trusted.
-inline std::size_t capped(std::int64_t announced, std::size_t file_bytes, std::size_t min_bytes_each) {
+inline std::size_t capped(std::int64_t announced, std::size_t file_bytes,
+                          std::size_t min_bytes_each) {
   std::size_t cap = file_bytes / (min_bytes_each ? min_bytes_each : 1) + 1;
   return announced < 0 ? 0 : std::min<std::size_t>(static_cast<std::size_t>(announced), cap);
 }
 
 // ---- text scanning
 
-inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+inline bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
+}
 
 //! Splits `line` at whitespace into `out` (views into `line`).
 inline void split(std::string_view line, std::vector<std::string_view>& out) {

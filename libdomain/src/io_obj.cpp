@@ -29,8 +29,8 @@ PolygonSoup parse_obj(const std::string& file, std::string_view text, ReadReport
       any_statement = true;
       const std::size_t v = soup.positions.size();
       if (tok.size() < 4)
-        fail(file, "vertex " + std::to_string(v) + where() + " has " + std::to_string(tok.size() - 1) +
-                       " numbers, expected 3 coordinates");
+        fail(file, "vertex " + std::to_string(v) + where() + " has " +
+                       std::to_string(tok.size() - 1) + " numbers, expected 3 coordinates");
       Vec3 p;
       for (int k = 0; k < 3; ++k)
         if (!parse_double(tok[1 + k], p[k]))
@@ -42,9 +42,11 @@ PolygonSoup parse_obj(const std::string& file, std::string_view text, ReadReport
         for (int k = 0; k < 3; ++k) {
           double x;
           if (!parse_double(tok[4 + k], x))
-            fail(file, "vertex " + std::to_string(v) + where() + ": colour " + quote(tok[4 + k]) + " is not a number");
+            fail(file, "vertex " + std::to_string(v) + where() + ": colour " + quote(tok[4 + k]) +
+                           " is not a number");
           float xf;
-          auto [p2, ec] = std::from_chars(tok[4 + k].data(), tok[4 + k].data() + tok[4 + k].size(), xf);
+          auto [p2, ec] =
+              std::from_chars(tok[4 + k].data(), tok[4 + k].data() + tok[4 + k].size(), xf);
           (void)p2;
           c[k] = ec == std::errc() ? xf : static_cast<float>(x);  // float parse: exact round trip
           c[k] = std::clamp(c[k], 0.0f, 1.0f);
@@ -56,8 +58,8 @@ PolygonSoup parse_obj(const std::string& file, std::string_view text, ReadReport
       any_statement = true;
       const std::int64_t f = soup.num_polygons();
       if (tok.size() < 4)
-        fail(file, "face " + std::to_string(f) + where() + " has " + std::to_string(tok.size() - 1) +
-                       " vertices (at least 3 needed)");
+        fail(file, "face " + std::to_string(f) + where() + " has " +
+                       std::to_string(tok.size() - 1) + " vertices (at least 3 needed)");
       const std::int64_t nv = static_cast<std::int64_t>(soup.positions.size());
       for (std::size_t k = 1; k < tok.size(); ++k) {
         std::string_view t = tok[k].substr(0, tok[k].find('/'));
@@ -65,7 +67,9 @@ PolygonSoup parse_obj(const std::string& file, std::string_view text, ReadReport
         if (!parse_int(t, i))
           fail(file,
                "face " + std::to_string(f) + where() + ": index " + quote(tok[k]) + why_not_int(t));
-        if (i == 0) fail(file, "face " + std::to_string(f) + where() + ": vertex index 0 (OBJ indices start at 1)");
+        if (i == 0)
+          fail(file,
+               "face " + std::to_string(f) + where() + ": vertex index 0 (OBJ indices start at 1)");
         const std::int64_t stored =
             i > 0 ? i - 1 : nv + i;  // negative: relative to the vertices so far
         if (stored < 0)
@@ -84,10 +88,12 @@ PolygonSoup parse_obj(const std::string& file, std::string_view text, ReadReport
   }
   if (!any_statement) fail(file, "not an OBJ file: no 'v' or 'f' statements");
   if (num_with_color > 0) {
-    if (num_with_color == static_cast<std::int64_t>(soup.positions.size())) soup.colors = std::move(colors);
+    if (num_with_color == static_cast<std::int64_t>(soup.positions.size()))
+      soup.colors = std::move(colors);
     else
       report.warnings.push_back("only " + std::to_string(num_with_color) + " of " +
-                                std::to_string(soup.positions.size()) + " vertices have colours; colours ignored");
+                                std::to_string(soup.positions.size()) +
+                                " vertices have colours; colours ignored");
   }
   if (!ignored.empty()) {
     std::string w = "ignored OBJ statements:";

@@ -39,35 +39,47 @@ PolygonSoup parse_off(const std::string& file, std::string_view text, ReadReport
   if (kw.size() >= 3 && kw.substr(kw.size() - 3) == "OFF") {
     std::string_view prefix = kw.substr(0, kw.size() - 3);
     for (char c : prefix) {
-      if (c == 'C') has_color = true;
-      else if (c == 'N') has_normal = true;
-      else fail(file, "unsupported OFF variant " + quote(kw) + " (semireg reads OFF, COFF, NOFF, CNOFF)");
+      if (c == 'C')
+        has_color = true;
+      else if (c == 'N')
+        has_normal = true;
+      else
+        fail(file,
+             "unsupported OFF variant " + quote(kw) + " (semireg reads OFF, COFF, NOFF, CNOFF)");
     }
     if (tok.size() > 1 && tok[1] == "BINARY") fail(file, "binary OFF is not supported");
     first_count = 1;
   } else {
     std::int64_t probe;
-    if (!parse_int(kw, probe)) fail(file, "not an OFF file: first line is " + quote(kw) + ", expected 'OFF'");
+    if (!parse_int(kw, probe))
+      fail(file, "not an OFF file: first line is " + quote(kw) + ", expected 'OFF'");
     report.warnings.push_back("OFF header keyword missing; read as plain OFF");
   }
   report.format = has_color ? "coff" : "off";
 
   // Counts may follow the keyword on the same line.
-  std::vector<std::string_view> counts(tok.begin() + static_cast<std::ptrdiff_t>(first_count), tok.end());
+  std::vector<std::string_view> counts(tok.begin() + static_cast<std::ptrdiff_t>(first_count),
+                                       tok.end());
   if (counts.empty()) {
-    if (!next_tokens(lines, tok)) fail(file, "truncated: no vertex/face counts after the OFF header");
+    if (!next_tokens(lines, tok))
+      fail(file, "truncated: no vertex/face counts after the OFF header");
     counts = tok;
   }
   std::int64_t nv = 0, nf = 0;
   if (counts.size() < 2 || !parse_int(counts[0], nv) || !parse_int(counts[1], nf))
-    fail(file, "bad counts line at line " + std::to_string(lines.line_no()) + ": expected '#vertices #faces #edges'");
-  if (nv < 0 || nf < 0) fail(file, "negative vertex or face count (" + std::to_string(nv) + ", " + std::to_string(nf) + ")");
+    fail(file, "bad counts line at line " + std::to_string(lines.line_no()) +
+                   ": expected '#vertices #faces #edges'");
+  if (nv < 0 || nf < 0)
+    fail(file,
+         "negative vertex or face count (" + std::to_string(nv) + ", " + std::to_string(nf) + ")");
   if (nv > 2'000'000'000 || nf > 2'000'000'000)
     fail(file, "header announces " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
                    " faces, more than semireg can index");
 
   // A short last line is a cut file, not a syntax error: say so.
-  auto cut = [&] { return lines.pos() >= text.size() ? std::string("truncated: ") : std::string(); };
+  auto cut = [&] {
+    return lines.pos() >= text.size() ? std::string("truncated: ") : std::string();
+  };
   PolygonSoup soup;
   // Every vertex line holds at least "0 0 0\n" (6 bytes), every face line "3 0 0 0\n" (8 bytes).
   soup.positions.reserve(capped(nv, text.size(), 6));
@@ -76,10 +88,13 @@ PolygonSoup parse_off(const std::string& file, std::string_view text, ReadReport
   for (std::int64_t v = 0; v < nv; ++v) {
     if (!next_tokens(lines, tok))
       fail(file, "truncated: file ends after " + std::to_string(v) + " of " + std::to_string(nv) +
-                     " vertices announced by the header (first missing: vertex " + std::to_string(v) + ")");
+                     " vertices announced by the header (first missing: vertex " +
+                     std::to_string(v) + ")");
     Vec3 p;
-    if (tok.size() < 3) fail(file, cut() + "vertex " + std::to_string(v) + " (line " + std::to_string(lines.line_no()) +
-                                       ") has " + std::to_string(tok.size()) + " numbers, expected 3 coordinates");
+    if (tok.size() < 3)
+      fail(file, cut() + "vertex " + std::to_string(v) + " (line " +
+                     std::to_string(lines.line_no()) + ") has " + std::to_string(tok.size()) +
+                     " numbers, expected 3 coordinates");
     for (int k = 0; k < 3; ++k)
       if (!parse_double(tok[k], p[k]))
         fail(file, "vertex " + std::to_string(v) + " (line " + std::to_string(lines.line_no()) +
@@ -93,7 +108,8 @@ PolygonSoup parse_off(const std::string& file, std::string_view text, ReadReport
                        "): COFF vertex without a colour");
       for (std::size_t k = 0; k < 3 && k + c0 < tok.size(); ++k) {
         if (!parse_double(tok[c0 + k], c[k]))
-          fail(file, "vertex " + std::to_string(v) + ": colour " + quote(tok[c0 + k]) + " is not a number");
+          fail(file, "vertex " + std::to_string(v) + ": colour " + quote(tok[c0 + k]) +
+                         " is not a number");
         colors_integer = colors_integer && is_integer_token(tok[c0 + k]);
       }
       raw_colors.push_back(c);
@@ -115,16 +131,19 @@ PolygonSoup parse_off(const std::string& file, std::string_view text, ReadReport
   for (std::int64_t f = 0; f < nf; ++f) {
     if (!next_tokens(lines, tok))
       fail(file, "truncated: file ends after " + std::to_string(f) + " of " + std::to_string(nf) +
-                     " faces announced by the header (first missing: face " + std::to_string(f) + ")");
+                     " faces announced by the header (first missing: face " + std::to_string(f) +
+                     ")");
     std::int64_t n;
     if (!parse_int(tok[0], n))
       fail(file, "face " + std::to_string(f) + " (line " + std::to_string(lines.line_no()) +
                      "): vertex count " + quote(tok[0]) + " is not an integer");
-    if (n < 3) fail(file, "face " + std::to_string(f) + " (line " + std::to_string(lines.line_no()) + ") has " +
-                             std::to_string(n) + " vertices (at least 3 needed)");
+    if (n < 3)
+      fail(file, "face " + std::to_string(f) + " (line " + std::to_string(lines.line_no()) +
+                     ") has " + std::to_string(n) + " vertices (at least 3 needed)");
     if (static_cast<std::int64_t>(tok.size()) - 1 < n)
-      fail(file, cut() + "face " + std::to_string(f) + " (line " + std::to_string(lines.line_no()) + ") announces " +
-                     std::to_string(n) + " vertices but lists " + std::to_string(tok.size() - 1));
+      fail(file, cut() + "face " + std::to_string(f) + " (line " + std::to_string(lines.line_no()) +
+                     ") announces " + std::to_string(n) + " vertices but lists " +
+                     std::to_string(tok.size() - 1));
     for (std::int64_t k = 1; k <= n; ++k) {
       std::int64_t i;
       if (!parse_int(tok[k], i))

@@ -13,24 +13,41 @@ namespace {
 enum class Type { kInt8, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kFloat32, kFloat64 };
 
 bool parse_type(std::string_view s, Type& t) {
-  if (s == "char" || s == "int8") t = Type::kInt8;
-  else if (s == "uchar" || s == "uint8") t = Type::kUInt8;
-  else if (s == "short" || s == "int16") t = Type::kInt16;
-  else if (s == "ushort" || s == "uint16") t = Type::kUInt16;
-  else if (s == "int" || s == "int32") t = Type::kInt32;
-  else if (s == "uint" || s == "uint32") t = Type::kUInt32;
-  else if (s == "float" || s == "float32") t = Type::kFloat32;
-  else if (s == "double" || s == "float64") t = Type::kFloat64;
-  else return false;
+  if (s == "char" || s == "int8")
+    t = Type::kInt8;
+  else if (s == "uchar" || s == "uint8")
+    t = Type::kUInt8;
+  else if (s == "short" || s == "int16")
+    t = Type::kInt16;
+  else if (s == "ushort" || s == "uint16")
+    t = Type::kUInt16;
+  else if (s == "int" || s == "int32")
+    t = Type::kInt32;
+  else if (s == "uint" || s == "uint32")
+    t = Type::kUInt32;
+  else if (s == "float" || s == "float32")
+    t = Type::kFloat32;
+  else if (s == "double" || s == "float64")
+    t = Type::kFloat64;
+  else
+    return false;
   return true;
 }
 
 std::size_t type_size(Type t) {
   switch (t) {
-    case Type::kInt8: case Type::kUInt8: return 1;
-    case Type::kInt16: case Type::kUInt16: return 2;
-    case Type::kInt32: case Type::kUInt32: case Type::kFloat32: return 4;
-    case Type::kFloat64: return 8;
+    case Type::kInt8:
+    case Type::kUInt8:
+      return 1;
+    case Type::kInt16:
+    case Type::kUInt16:
+      return 2;
+    case Type::kInt32:
+    case Type::kUInt32:
+    case Type::kFloat32:
+      return 4;
+    case Type::kFloat64:
+      return 8;
   }
   return 1;
 }
@@ -76,14 +93,43 @@ class Body {
     const bool host_little = *reinterpret_cast<const unsigned char*>(&probe) == 1;
     if (big_ == host_little) std::reverse(b, b + n);
     switch (t) {
-      case Type::kInt8: { std::int8_t x; std::memcpy(&x, b, 1); return x; }
-      case Type::kUInt8: return b[0];
-      case Type::kInt16: { std::int16_t x; std::memcpy(&x, b, 2); return x; }
-      case Type::kUInt16: { std::uint16_t x; std::memcpy(&x, b, 2); return x; }
-      case Type::kInt32: { std::int32_t x; std::memcpy(&x, b, 4); return x; }
-      case Type::kUInt32: { std::uint32_t x; std::memcpy(&x, b, 4); return x; }
-      case Type::kFloat32: { float x; std::memcpy(&x, b, 4); return x; }
-      case Type::kFloat64: { double x; std::memcpy(&x, b, 8); return x; }
+      case Type::kInt8: {
+        std::int8_t x;
+        std::memcpy(&x, b, 1);
+        return x;
+      }
+      case Type::kUInt8:
+        return b[0];
+      case Type::kInt16: {
+        std::int16_t x;
+        std::memcpy(&x, b, 2);
+        return x;
+      }
+      case Type::kUInt16: {
+        std::uint16_t x;
+        std::memcpy(&x, b, 2);
+        return x;
+      }
+      case Type::kInt32: {
+        std::int32_t x;
+        std::memcpy(&x, b, 4);
+        return x;
+      }
+      case Type::kUInt32: {
+        std::uint32_t x;
+        std::memcpy(&x, b, 4);
+        return x;
+      }
+      case Type::kFloat32: {
+        float x;
+        std::memcpy(&x, b, 4);
+        return x;
+      }
+      case Type::kFloat64: {
+        double x;
+        std::memcpy(&x, b, 8);
+        return x;
+      }
     }
     return 0.0;
   }
@@ -134,16 +180,22 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
     }
     if (tok[0] == "format") {
       if (tok.size() < 2) fail(file, "bad format line" + where());
-      if (tok[1] == "ascii") ascii = true;
-      else if (tok[1] == "binary_little_endian") big = false;
-      else if (tok[1] == "binary_big_endian") big = true;
-      else fail(file, "unknown PLY format " + quote(tok[1]) + where());
+      if (tok[1] == "ascii")
+        ascii = true;
+      else if (tok[1] == "binary_little_endian")
+        big = false;
+      else if (tok[1] == "binary_big_endian")
+        big = true;
+      else
+        fail(file, "unknown PLY format " + quote(tok[1]) + where());
       have_format = true;
     } else if (tok[0] == "element") {
       std::int64_t n;
       if (tok.size() < 3 || !parse_int(tok[2], n) || n < 0)
         fail(file, "bad element line" + where() + ": expected 'element <name> <count>'");
-      if (n > 2'000'000'000) fail(file, "element " + quote(tok[1]) + " announces " + std::to_string(n) + " items, more than semireg can index");
+      if (n > 2'000'000'000)
+        fail(file, "element " + quote(tok[1]) + " announces " + std::to_string(n) +
+                       " items, more than semireg can index");
       elements.push_back({std::string(tok[1]), n, {}});
     } else if (tok[0] == "property") {
       if (elements.empty()) fail(file, "property before any element" + where());
@@ -155,7 +207,8 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
         if (is_float(p.count_type)) fail(file, "list count type must be an integer type" + where());
         p.name = std::string(tok[4]);
       } else if (tok.size() >= 3) {
-        if (!parse_type(tok[1], p.type)) fail(file, "unknown property type " + quote(tok[1]) + where());
+        if (!parse_type(tok[1], p.type))
+          fail(file, "unknown property type " + quote(tok[1]) + where());
         p.name = std::string(tok[2]);
       } else {
         fail(file, "bad property line" + where());
@@ -183,17 +236,24 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
       for (std::size_t k = 0; k < el.props.size(); ++k) {
         const std::string& n = el.props[k].name;
         if (el.props[k].is_list) continue;
-        if (n == "x") ix = static_cast<int>(k);
-        else if (n == "y") iy = static_cast<int>(k);
-        else if (n == "z") iz = static_cast<int>(k);
-        else if (n == "red" || n == "r" || n == "diffuse_red") ir = static_cast<int>(k);
-        else if (n == "green" || n == "g" || n == "diffuse_green") ig = static_cast<int>(k);
-        else if (n == "blue" || n == "b" || n == "diffuse_blue") ib = static_cast<int>(k);
+        if (n == "x")
+          ix = static_cast<int>(k);
+        else if (n == "y")
+          iy = static_cast<int>(k);
+        else if (n == "z")
+          iz = static_cast<int>(k);
+        else if (n == "red" || n == "r" || n == "diffuse_red")
+          ir = static_cast<int>(k);
+        else if (n == "green" || n == "g" || n == "diffuse_green")
+          ig = static_cast<int>(k);
+        else if (n == "blue" || n == "b" || n == "diffuse_blue")
+          ib = static_cast<int>(k);
       }
       if (ix < 0 || iy < 0 || iz < 0) fail(file, "the vertex element lacks x, y or z");
       const bool color = ir >= 0 && ig >= 0 && ib >= 0;
       std::size_t min_bytes = ascii ? 2 * el.props.size() : 0;
-      for (const Property& p : el.props) min_bytes += ascii ? 0 : (p.is_list ? type_size(p.count_type) : type_size(p.type));
+      for (const Property& p : el.props)
+        min_bytes += ascii ? 0 : (p.is_list ? type_size(p.count_type) : type_size(p.type));
       soup.positions.reserve(capped(el.count, body.remaining(), min_bytes));
       if (color) soup.colors.reserve(capped(el.count, body.remaining(), min_bytes));
       std::vector<double> vals(el.props.size());
@@ -226,12 +286,14 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
       num_polygons = el.count;
       int il = -1;
       for (std::size_t k = 0; k < el.props.size(); ++k)
-        if (el.props[k].is_list && (el.props[k].name == "vertex_indices" || el.props[k].name == "vertex_index"))
+        if (el.props[k].is_list &&
+            (el.props[k].name == "vertex_indices" || el.props[k].name == "vertex_index"))
           il = static_cast<int>(k);
       if (il < 0) fail(file, "the face element has no vertex_indices list");
       if (is_float(el.props[il].type)) fail(file, "face vertex_indices must be integers");
       std::size_t min_bytes = ascii ? 2 * el.props.size() : 0;
-      for (const Property& p : el.props) min_bytes += ascii ? 0 : (p.is_list ? type_size(p.count_type) : type_size(p.type));
+      for (const Property& p : el.props)
+        min_bytes += ascii ? 0 : (p.is_list ? type_size(p.count_type) : type_size(p.type));
       soup.offsets.reserve(capped(el.count, body.remaining(), min_bytes) + 1);
       for (std::int64_t f = 0; f < el.count; ++f) {
         const std::string what = "face " + std::to_string(f);
@@ -244,7 +306,8 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
           double n = body.read(p.count_type, what);
           if (n < 0) fail(file, what + ": negative list length");
           if (static_cast<int>(k) == il && n < 3)
-            fail(file, what + " has " + std::to_string(static_cast<std::int64_t>(n)) + " vertices (at least 3 needed)");
+            fail(file, what + " has " + std::to_string(static_cast<std::int64_t>(n)) +
+                           " vertices (at least 3 needed)");
           for (std::int64_t q = 0; q < static_cast<std::int64_t>(n); ++q) {
             double i = body.read(p.type, what);
             if (static_cast<int>(k) == il) {
@@ -258,7 +321,9 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
       }
     } else {
       // Skip other elements (edges, materials...) value by value: binary needs their sizes.
-      if (el.count > 0) report.warnings.push_back("PLY element '" + el.name + "' (" + std::to_string(el.count) + " items) ignored");
+      if (el.count > 0)
+        report.warnings.push_back("PLY element '" + el.name + "' (" + std::to_string(el.count) +
+                                  " items) ignored");
       // An element without properties has no data to skip, whatever its (maybe absurd) count:
       // looping over it would only spin (fuzz: "element vertexe 0367236804" took > 10 s).
       if (el.props.empty()) continue;

@@ -26,7 +26,8 @@ struct KeyHash {
 
 Key key_of(const Vec3& p) {
   Key k;
-  double c[3] = {p.x() == 0.0 ? 0.0 : p.x(), p.y() == 0.0 ? 0.0 : p.y(), p.z() == 0.0 ? 0.0 : p.z()};  // -0 == +0
+  double c[3] = {p.x() == 0.0 ? 0.0 : p.x(), p.y() == 0.0 ? 0.0 : p.y(),
+                 p.z() == 0.0 ? 0.0 : p.z()};  // -0 == +0
   std::memcpy(&k.x, &c[0], 8);
   std::memcpy(&k.y, &c[1], 8);
   std::memcpy(&k.z, &c[2], 8);
@@ -35,8 +36,8 @@ Key key_of(const Vec3& p) {
 
 // Welds corners with identical positions; fills soup positions/indices. Non-finite corners
 // are kept apart (check_soup reports them).
-void weld(const std::vector<Vec3>& corners, const std::vector<std::int64_t>& offsets, PolygonSoup& soup,
-          ReadReport& report) {
+void weld(const std::vector<Vec3>& corners, const std::vector<std::int64_t>& offsets,
+          PolygonSoup& soup, ReadReport& report) {
   std::unordered_map<Key, int, KeyHash> index;
   index.reserve(corners.size() / 4 + 1);
   std::vector<int> id(corners.size());
@@ -76,12 +77,14 @@ PolygonSoup parse_stl(const std::string& file, std::string_view text, ReadReport
   std::vector<Vec3> corners;
   std::vector<std::int64_t> offsets{0};
   std::uint32_t n = 0;
-  if (text.size() >= 84) std::memcpy(&n, text.data() + 80, 4);  // little-endian on every host we build for
+  if (text.size() >= 84)
+    std::memcpy(&n, text.data() + 80, 4);  // little-endian on every host we build for
   const bool binary = text.size() >= 84 && text.size() == 84 + 50 * static_cast<std::uint64_t>(n);
   std::size_t start = !binary && has_utf8_bom(text) ? 3 : 0;
   while (start < text.size() && is_space(text[start])) ++start;
   // Binary headers often start with "solid" too: a NUL byte early on says binary.
-  const bool has_nul = std::memchr(text.data(), 0, std::min<std::size_t>(text.size(), 4096)) != nullptr;
+  const bool has_nul =
+      std::memchr(text.data(), 0, std::min<std::size_t>(text.size(), 4096)) != nullptr;
   const bool starts_solid = text.compare(start, 5, "solid") == 0 && !has_nul;
   if (binary) {
     report.format = "stl-binary";
@@ -116,7 +119,8 @@ PolygonSoup parse_stl(const std::string& file, std::string_view text, ReadReport
         break;
       }
       if (t != "facet")
-        fail(file, "ascii STL: expected 'facet' or 'endsolid' before facet " + std::to_string(facet) + ", found " + quote(t));
+        fail(file, "ascii STL: expected 'facet' or 'endsolid' before facet " +
+                       std::to_string(facet) + ", found " + quote(t));
       const std::string what = "facet " + std::to_string(facet);
       // normal (ignored) until "outer"
       for (t = next(); !t.empty() && t != "outer"; t = next()) {
@@ -128,7 +132,8 @@ PolygonSoup parse_stl(const std::string& file, std::string_view text, ReadReport
         for (int k = 0; k < 3; ++k) {
           std::string_view c = next();
           if (c.empty()) fail(file, "truncated: file ends inside " + what);
-          if (!parse_double(c, p[k])) fail(file, what + ": coordinate " + quote(c) + " is not a number");
+          if (!parse_double(c, p[k]))
+            fail(file, what + ": coordinate " + quote(c) + " is not a number");
         }
         corners.push_back(p);
       }
@@ -142,7 +147,8 @@ PolygonSoup parse_stl(const std::string& file, std::string_view text, ReadReport
       offsets.push_back(static_cast<std::int64_t>(corners.size()));
       ++facet;
     }
-    if (!ended) fail(file, "truncated: ascii STL without 'endsolid' after facet " + std::to_string(facet));
+    if (!ended)
+      fail(file, "truncated: ascii STL without 'endsolid' after facet " + std::to_string(facet));
     // "endsolid [name]"; anything after that line (a second solid?) is not read.
     pos = std::min(text.find_first_of("\r\n", pos), text.size());
     const std::string_view after = next();
@@ -156,9 +162,10 @@ PolygonSoup parse_stl(const std::string& file, std::string_view text, ReadReport
     fail(file, "not an STL file: " + std::to_string(text.size()) +
                    " bytes, too short for binary STL, and it does not start with 'solid'");
   } else {
-    fail(file, "binary STL size mismatch: the header announces " + std::to_string(n) + " triangles (" +
-                   std::to_string(84 + 50 * static_cast<std::uint64_t>(n)) + " bytes) but the file has " +
-                   std::to_string(text.size()) + " bytes (truncated or not an STL file)");
+    fail(file, "binary STL size mismatch: the header announces " + std::to_string(n) +
+                   " triangles (" + std::to_string(84 + 50 * static_cast<std::uint64_t>(n)) +
+                   " bytes) but the file has " + std::to_string(text.size()) +
+                   " bytes (truncated or not an STL file)");
   }
   if (corners.size() > 2'000'000'000u) fail(file, "too many facets");
   report.num_input_vertices = static_cast<int>(corners.size());

@@ -1,13 +1,13 @@
 #pragma once
 // Internal: a separable Gaussian over the valid pixels of an image only, shared by the shape
 // image smoothing (quantize.cpp) and the stretch map of the zoom lens (zoom_lens.cpp).
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <vector>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 namespace semireg::domain::detail {
 
@@ -24,7 +24,8 @@ inline int oiio_gaussian_radius(double sigma) {
 inline std::vector<double> gaussian_taps(double sigma, int radius) {
   std::vector<double> k(2 * radius + 1);
   double sum = 0.0;
-  for (int i = -radius; i <= radius; ++i) sum += k[i + radius] = std::exp(-0.5 * i * i / (sigma * sigma));
+  for (int i = -radius; i <= radius; ++i)
+    sum += k[i + radius] = std::exp(-0.5 * i * i / (sigma * sigma));
   for (double& x : k) x /= sum;
   return k;
 }

@@ -67,7 +67,8 @@ int count_edges(const TriMesh& mesh) {
   keys.reserve(mesh.faces.size() * 3);
   for (const Face& t : mesh.faces)
     for (int k = 0; k < 3; ++k) {
-      std::uint64_t a = static_cast<std::uint32_t>(t[k]), b = static_cast<std::uint32_t>(t[(k + 1) % 3]);
+      std::uint64_t a = static_cast<std::uint32_t>(t[k]),
+                    b = static_cast<std::uint32_t>(t[(k + 1) % 3]);
       if (a > b) std::swap(a, b);
       keys.push_back(a << 32 | b);
     }

@@ -45,10 +45,10 @@ class UnionFind {
 };
 
 struct EdgeTable {
-  std::vector<int> edge_of;         // per halfedge (3F): its undirected edge
-  std::vector<int> v0, v1;          // per edge: endpoints, v0 < v1
-  std::vector<int> start;           // per edge + 1: range in `halfedges`
-  std::vector<int> halfedges;       // halfedges grouped by edge, ascending within an edge
+  std::vector<int> edge_of;    // per halfedge (3F): its undirected edge
+  std::vector<int> v0, v1;     // per edge: endpoints, v0 < v1
+  std::vector<int> start;      // per edge + 1: range in `halfedges`
+  std::vector<int> halfedges;  // halfedges grouped by edge, ascending within an edge
   int num_edges() const { return static_cast<int>(v0.size()); }
   int num_faces(int e) const { return start[e + 1] - start[e]; }
 };
@@ -63,7 +63,8 @@ inline EdgeTable build_edge_table(const TriMesh& mesh, const std::vector<char>& 
     if (!skip.empty() && skip[f]) continue;
     const Face& tri = mesh.faces[f];
     for (int k = 0; k < 3; ++k) {
-      std::uint64_t a = static_cast<std::uint32_t>(tri[k]), b = static_cast<std::uint32_t>(tri[(k + 1) % 3]);
+      std::uint64_t a = static_cast<std::uint32_t>(tri[k]),
+                    b = static_cast<std::uint32_t>(tri[(k + 1) % 3]);
       if (a > b) std::swap(a, b);
       keys.emplace_back(a << 32 | b, static_cast<int>(3 * f + k));
     }

@@ -35,7 +35,8 @@ void check_soup(const std::string& file, const PolygonSoup& soup, const char* wh
       if (num_nonfinite++ == 0) first_nonfinite = static_cast<int>(v);
     }
   if (num_nonfinite > 0)
-    fail(file, std::to_string(num_nonfinite) + " vertices with non-finite coordinates (first: vertex " +
+    fail(file, std::to_string(num_nonfinite) +
+                   " vertices with non-finite coordinates (first: vertex " +
                    std::to_string(first_nonfinite) + " at " +
                    format_point(soup.positions[first_nonfinite]) + ")");
 
@@ -70,21 +71,25 @@ void check_soup(const std::string& file, const PolygonSoup& soup, const char* wh
     }
   }
   if (num_negative > 0)
-    fail(file, std::to_string(num_negative) + " negative vertex indices (first: " + first_negative + ")");
+    fail(file,
+         std::to_string(num_negative) + " negative vertex indices (first: " + first_negative + ")");
   if (num_range > 0)
-    fail(file, std::to_string(num_range) + " vertex indices out of range (first: " + first_range + ")");
+    fail(file,
+         std::to_string(num_range) + " vertex indices out of range (first: " + first_range + ")");
   if (num_repeat > 0)
-    fail(file, std::to_string(num_repeat) + " " + what_face + "s naming a vertex twice (first: " +
-                   first_repeat + ")");
+    fail(file, std::to_string(num_repeat) + " " + what_face +
+                   "s naming a vertex twice (first: " + first_repeat + ")");
 }
 
 namespace {
 
 // Ear clipping in the polygon's best-fit plane (Newell normal). Falls back to a fan when the
 // polygon is degenerate or self-intersecting (no ear found); returns false in that case.
-bool triangulate_polygon(const std::vector<Vec3>& pos, const int* idx, int n, std::vector<Face>& out) {
+bool triangulate_polygon(const std::vector<Vec3>& pos, const int* idx, int n,
+                         std::vector<Face>& out) {
   auto fan = [&](const std::vector<int>& ring) {
-    for (std::size_t k = 1; k + 1 < ring.size(); ++k) out.push_back({ring[0], ring[k], ring[k + 1]});
+    for (std::size_t k = 1; k + 1 < ring.size(); ++k)
+      out.push_back({ring[0], ring[k], ring[k + 1]});
   };
   std::vector<int> ring(idx, idx + n);
   Vec3 normal = Vec3::Zero();
@@ -100,7 +105,8 @@ bool triangulate_polygon(const std::vector<Vec3>& pos, const int* idx, int n, st
   int axis;
   normal.cwiseAbs().maxCoeff(&axis);
   const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
-  const double sign = normal[axis] > 0 ? 1.0 : -1.0;  // makes the projected polygon counter-clockwise
+  const double sign =
+      normal[axis] > 0 ? 1.0 : -1.0;  // makes the projected polygon counter-clockwise
   std::vector<Vec2> p2(n);
   for (int i = 0; i < n; ++i) p2[i] = Vec2(pos[idx[i]][ua], sign * pos[idx[i]][va]);
   auto cross2 = [](const Vec2& a, const Vec2& b, const Vec2& c) {
@@ -121,7 +127,8 @@ bool triangulate_polygon(const std::vector<Vec3>& pos, const int* idx, int n, st
         if (iq == ia || iq == ib || iq == ic) continue;
         const Vec2& x = p2[iq];
         if (x == a || x == b || x == c) continue;
-        if (cross2(a, b, x) >= 0.0 && cross2(b, c, x) >= 0.0 && cross2(c, a, x) >= 0.0) empty = false;
+        if (cross2(a, b, x) >= 0.0 && cross2(b, c, x) >= 0.0 && cross2(c, a, x) >= 0.0)
+          empty = false;
       }
       if (!empty) continue;
       out.push_back({idx[ia], idx[ib], idx[ic]});
@@ -190,9 +197,12 @@ TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::str
   ReadReport rep;
   PolygonSoup soup;
   const char* what_face = "face";
-  if (ext == ".off") soup = parse_off(path, text, rep);
-  else if (ext == ".obj") soup = parse_obj(path, text, rep);
-  else if (ext == ".ply") soup = parse_ply(path, text, rep);
+  if (ext == ".off")
+    soup = parse_off(path, text, rep);
+  else if (ext == ".obj")
+    soup = parse_obj(path, text, rep);
+  else if (ext == ".ply")
+    soup = parse_ply(path, text, rep);
   else {
     soup = parse_stl(path, text, rep);
     what_face = "facet";
@@ -217,14 +227,16 @@ TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::str
   for (std::int64_t p = 0; p < soup.num_polygons(); ++p) {
     const std::int64_t b = soup.offsets[p], e = soup.offsets[p + 1];
     const int n = static_cast<int>(e - b);
-    if (n < 3) fail(path, std::string(what_face) + " " + std::to_string(p) + " has " + std::to_string(n) +
-                              " vertices (at least 3 needed)");
+    if (n < 3)
+      fail(path, std::string(what_face) + " " + std::to_string(p) + " has " + std::to_string(n) +
+                     " vertices (at least 3 needed)");
     if (n == 3) {
       mesh.faces.push_back({soup.indices[b], soup.indices[b + 1], soup.indices[b + 2]});
       continue;
     }
     ++rep.num_polygons_triangulated;
-    if (!triangulate_polygon(mesh.positions, soup.indices.data() + b, n, mesh.faces)) ++num_fallback;
+    if (!triangulate_polygon(mesh.positions, soup.indices.data() + b, n, mesh.faces))
+      ++num_fallback;
   }
   if (num_fallback > 0)
     rep.warnings.push_back(std::to_string(num_fallback) +
@@ -241,7 +253,8 @@ namespace {
 
 void put_double(std::string& out, double x) {
   char buf[64];
-  auto [p, ec] = std::to_chars(buf, buf + sizeof buf, x);  // shortest representation that round-trips
+  auto [p, ec] =
+      std::to_chars(buf, buf + sizeof buf, x);  // shortest representation that round-trips
   out.append(buf, ec == std::errc() ? p : buf);
 }
 
@@ -278,7 +291,8 @@ std::string off_text(const TriMesh& m) {
     }
   }
   for (const Face& f : m.faces)
-    s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+    s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) +
+         "\n";
   return s;
 }
 
@@ -298,7 +312,8 @@ std::string obj_text(const TriMesh& m) {
     s += '\n';
   }
   for (const Face& f : m.faces)
-    s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
+    s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " +
+         std::to_string(f[2] + 1) + "\n";
   return s;
 }
 
@@ -326,12 +341,13 @@ std::string ply_bytes(const TriMesh& m) {
 void write_mesh(const TriMesh& mesh, const std::string& path) {
   const std::string ext = detail::lower_extension(path);
   if (ext != ".off" && ext != ".obj" && ext != ".ply")
-    throw InvalidOptions(path + ": cannot write extension " + detail::quote(ext.empty() ? "(none)" : ext) +
+    throw InvalidOptions(path + ": cannot write extension " +
+                         detail::quote(ext.empty() ? "(none)" : ext) +
                          " (supported: .obj .off .ply)");
   if (mesh.has_colors() && mesh.colors.size() != mesh.positions.size())
-    throw ProcessingError(path + ": mesh has " + std::to_string(mesh.colors.size()) + " colours for " +
-                          std::to_string(mesh.positions.size()) + " vertices");
-  const std::string content = ext == ".off" ? off_text(mesh)
+    throw ProcessingError(path + ": mesh has " + std::to_string(mesh.colors.size()) +
+                          " colours for " + std::to_string(mesh.positions.size()) + " vertices");
+  const std::string content = ext == ".off"   ? off_text(mesh)
                               : ext == ".obj" ? obj_text(mesh)
                                               : ply_bytes(mesh);
   write_file_atomically(path, [&](std::ostream& out) {

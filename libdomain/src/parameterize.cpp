@@ -125,7 +125,8 @@ SMP::Error_code run(SurfaceMesh& sm, Parameterizer param, HalfedgeIndex bhd, UvM
 // Flatten with one method through CGAL's parameterizers; returns the raw (un-normalised) uv per
 // cut vertex, or throws. parameterize() uses it for LSCM and ARAP; for the fixed-border methods
 // it is the reference of the differential test (detail::flatten_with_cgal).
-std::vector<Vec2> flatten_cgal(const CutMesh& cut, ParamMethod method, const ParameterizeOptions& opt) {
+std::vector<Vec2> flatten_cgal(const CutMesh& cut, ParamMethod method,
+                               const ParameterizeOptions& opt) {
   SurfaceMesh sm;
   const TriMesh& m = cut.mesh;
   sm.reserve(m.num_vertices(), m.num_vertices() + m.num_faces(), m.num_faces());
@@ -150,21 +151,25 @@ std::vector<Vec2> flatten_cgal(const CutMesh& cut, ParamMethod method, const Par
   try {
     switch (method) {
       case ParamMethod::tutte_square:
-        err = run(sm, SMP::Barycentric_mapping_parameterizer_3<SurfaceMesh, SquareBorder>(), bhd, uvmap);
+        err = run(sm, SMP::Barycentric_mapping_parameterizer_3<SurfaceMesh, SquareBorder>(), bhd,
+                  uvmap);
         break;
       case ParamMethod::mean_value_circle:
-        err = run(sm, SMP::Mean_value_coordinates_parameterizer_3<SurfaceMesh, CircleBorder>(), bhd, uvmap);
+        err = run(sm, SMP::Mean_value_coordinates_parameterizer_3<SurfaceMesh, CircleBorder>(), bhd,
+                  uvmap);
         break;
       case ParamMethod::discrete_conformal:
-        err = run(sm, SMP::Discrete_conformal_map_parameterizer_3<SurfaceMesh, CircleBorder>(), bhd, uvmap);
+        err = run(sm, SMP::Discrete_conformal_map_parameterizer_3<SurfaceMesh, CircleBorder>(), bhd,
+                  uvmap);
         break;
       case ParamMethod::lscm:
         err = run(sm, SMP::LSCM_parameterizer_3<SurfaceMesh>(), bhd, uvmap);
         break;
       case ParamMethod::arap: {
         using Arap = SMP::ARAP_parameterizer_3<SurfaceMesh>;
-        err = run(sm, Arap(Arap::Border_parameterizer(), Arap::Solver_traits(), opt.arap_lambda,
-                           static_cast<unsigned>(opt.arap_iterations)),
+        err = run(sm,
+                  Arap(Arap::Border_parameterizer(), Arap::Solver_traits(), opt.arap_lambda,
+                       static_cast<unsigned>(opt.arap_iterations)),
                   bhd, uvmap);
         break;
       }
@@ -254,7 +259,8 @@ void place_on_square(const TriMesh& m, const std::vector<int>& walk, std::vector
   const int n = static_cast<int>(walk.size());
   double total = 0.0;
   const std::vector<double> len = border_lengths(m, walk, name, &total);
-  if (n < 4) throw SolverFailure("parameterize: " + name + ": the border has fewer than 4 vertices");
+  if (n < 4)
+    throw SolverFailure("parameterize: " + name + ": the border has fewer than 4 vertices");
   std::vector<double> offset(n);
   double at = 0.0;
   for (int e = 0; e < n; ++e) {
@@ -281,10 +287,18 @@ void place_on_square(const TriMesh& m, const std::vector<int>& walk, std::vector
   for (int e = 0; e < n; ++e) {
     const double o = offset[e];
     switch (corners_seen) {
-      case 0: uv[walk[e]] = Vec2(o, 0.0); break;
-      case 1: uv[walk[e]] = Vec2(1.0, o - 1.0); break;
-      case 2: uv[walk[e]] = Vec2(3.0 - o, 1.0); break;
-      default: uv[walk[e]] = Vec2(0.0, 4.0 - o); break;
+      case 0:
+        uv[walk[e]] = Vec2(o, 0.0);
+        break;
+      case 1:
+        uv[walk[e]] = Vec2(1.0, o - 1.0);
+        break;
+      case 2:
+        uv[walk[e]] = Vec2(3.0 - o, 1.0);
+        break;
+      default:
+        uv[walk[e]] = Vec2(0.0, 4.0 - o);
+        break;
     }
     if (corner[(e + 1) % n]) ++corners_seen;
   }
@@ -440,8 +454,8 @@ std::vector<Vec2> flatten_fixed_border(const CutMesh& cut, ParamMethod method) {
     Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
     lu.compute(a);
     if (lu.info() != Eigen::Success)
-      throw SolverFailure("parameterize: " + name + ": SparseLU factorisation failed: " +
-                          lu.lastErrorMessage());
+      throw SolverFailure("parameterize: " + name +
+                          ": SparseLU factorisation failed: " + lu.lastErrorMessage());
     x = lu.solve(rhs);
     if (lu.info() != Eigen::Success)
       throw SolverFailure("parameterize: " + name + ": SparseLU solve failed");
@@ -585,8 +599,8 @@ std::vector<double> face_stretch(const TriMesh& mesh, const std::vector<Vec2>& u
   for (int f = 0; f < nf; ++f) {
     const Face& t = mesh.faces[f];
     double linf = 0.0;
-    if (triangle_stretch(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]],
-                         uv[t[0]], uv[t[1]], uv[t[2]], &out[f], &linf)) {
+    if (triangle_stretch(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]], uv[t[0]],
+                         uv[t[1]], uv[t[2]], &out[f], &linf)) {
       sum3 += face_area(mesh, f);
       sumuv += 0.5 * std::abs(signed_area2(uv[t[0]], uv[t[1]], uv[t[2]]));
     } else {
@@ -629,8 +643,8 @@ Parameterization parameterize(const CutMesh& cut, const ParameterizeOptions& opt
     return uv;
   };
 
-  progress("parameterize", to_string(options.method) + " on " +
-                               std::to_string(cut.mesh.num_faces()) + " faces");
+  progress("parameterize",
+           to_string(options.method) + " on " + std::to_string(cut.mesh.num_faces()) + " faces");
   Distortion dist;
   std::string failure;
   std::vector<Vec2> uv = attempt(options.method, &dist, &failure);
@@ -658,9 +672,10 @@ Parameterization parameterize(const CutMesh& cut, const ParameterizeOptions& opt
     rep.fell_back = true;
     if (!failure.empty()) throw SolverFailure("parameterize: fallback failed: " + failure);
     if (!dist.bijective())
-      throw SolverFailure("parameterize: fallback " + to_string(used) + " is not bijective either (" +
-                          std::to_string(dist.num_flipped) + " flipped, " +
-                          std::to_string(dist.num_degenerate) + " degenerate faces)");
+      throw SolverFailure("parameterize: fallback " + to_string(used) +
+                          " is not bijective either (" + std::to_string(dist.num_flipped) +
+                          " flipped, " + std::to_string(dist.num_degenerate) +
+                          " degenerate faces)");
   }
   Parameterization result;
   result.uv = std::move(uv);

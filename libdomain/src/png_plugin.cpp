@@ -2,16 +2,17 @@
 // image_io.cpp loads on the first PNG write. OpenImageIO pulls in ~270 shared libraries (OpenCV,
 // GDAL, ffmpeg, ...) whose loading cost ~0.5 s at every process start; only the --dump-dir
 // panels need it. C interface: the module and the library may not share a C++ ABI assumption.
+#include <OpenImageIO/imageio.h>
+
 #include <cstddef>
 #include <cstring>
 #include <string>
 
-#include <OpenImageIO/imageio.h>
-
 extern "C" __attribute__((visibility("default"))) int semireg_png_write(const char* path, int width,
                                                                         int height,
                                                                         const unsigned char* rgb,
-                                                                        char* error, size_t error_size) {
+                                                                        char* error,
+                                                                        size_t error_size) {
   auto fail = [&](const std::string& why) {
     if (error && error_size > 0) {
       std::strncpy(error, why.c_str(), error_size - 1);

@@ -67,7 +67,8 @@ std::vector<Vec3> smooth_normals(const ShapeImage& image, double sigma_px) {
     values[i] = {image.values[i][0], image.values[i][1], image.values[i][2]};
     valid[i] = image.face[i] >= 0;
   }
-  const std::vector<std::array<double, 3>> blurred = detail::blur_valid(values, valid, w, h, sigma_px, detail::oiio_gaussian_radius(sigma_px));
+  const std::vector<std::array<double, 3>> blurred =
+      detail::blur_valid(values, valid, w, h, sigma_px, detail::oiio_gaussian_radius(sigma_px));
   for (int i = 0; i < n; ++i) {
     if (image.face[i] < 0) continue;
     const Vec3 p(blurred[i][0], blurred[i][1], blurred[i][2]);
@@ -125,7 +126,8 @@ std::vector<int> face_majority(const ShapeImage& image, const std::vector<int>& 
   std::vector<std::pair<int, int>> pairs;
   pairs.reserve(pixel_label.size());
   for (size_t i = 0; i < pixel_label.size(); ++i)
-    if (image.face[i] >= 0 && pixel_label[i] >= 0) pairs.emplace_back(image.face[i], pixel_label[i]);
+    if (image.face[i] >= 0 && pixel_label[i] >= 0)
+      pairs.emplace_back(image.face[i], pixel_label[i]);
   std::sort(pairs.begin(), pairs.end());
   std::vector<int> result(nf, -1);
   for (size_t i = 0; i < pairs.size();) {
@@ -162,8 +164,8 @@ std::vector<int> face_majority(const ShapeImage& image, const std::vector<int>& 
 }  // namespace
 
 std::vector<Vec3> cube_directions() {
-  std::vector<Vec3> d = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0),
-                         Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  std::vector<Vec3> d = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+                         Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
   for (int sx : {1, -1})
     for (int sy : {1, -1})
       for (int sz : {1, -1}) d.push_back(Vec3(sx, sy, sz).normalized());
@@ -175,8 +177,7 @@ void QuantizeOptions::validate() const {
     throw InvalidOptions("quantize: num_clusters = " + std::to_string(num_clusters) +
                          " must be in [1, 64]");
   if (!(blur_sigma_px >= 0.0 && blur_sigma_px <= 20.0))
-    throw InvalidOptions("quantize: blur_sigma_px = " + fmt(blur_sigma_px) +
-                         " must be in [0, 20]");
+    throw InvalidOptions("quantize: blur_sigma_px = " + fmt(blur_sigma_px) + " must be in [0, 20]");
   if (max_iterations < 1)
     throw InvalidOptions("quantize: max_iterations = " + std::to_string(max_iterations) +
                          " must be >= 1");
@@ -221,8 +222,9 @@ PixelSet check_and_weigh_pixels(const ShapeImage& image, const CutMesh& cut,
   PixelSet px;
   for (size_t i = 0; i < n; ++i) {
     int f = image.face[i];
-    if (f >= nf) throw InvalidInput("quantize: pixel " + std::to_string(i) + " has face " +
-                                    std::to_string(f) + " of " + std::to_string(nf));
+    if (f >= nf)
+      throw InvalidInput("quantize: pixel " + std::to_string(i) + " has face " + std::to_string(f) +
+                         " of " + std::to_string(nf));
     if (f >= 0) px.valid.push_back(static_cast<int>(i));
   }
   if (px.valid.empty()) throw InvalidInput("quantize: the shape image has no valid pixel");

@@ -51,8 +51,12 @@ struct Grid {
     nx = std::max(1, static_cast<int>(std::ceil(size.x() / cell)));
     ny = std::max(1, static_cast<int>(std::ceil(size.y() / cell)));
   }
-  int cx(double x) const { return std::clamp(static_cast<int>(std::floor((x - lo.x()) / cell)), 0, nx - 1); }
-  int cy(double y) const { return std::clamp(static_cast<int>(std::floor((y - lo.y()) / cell)), 0, ny - 1); }
+  int cx(double x) const {
+    return std::clamp(static_cast<int>(std::floor((x - lo.x()) / cell)), 0, nx - 1);
+  }
+  int cy(double y) const {
+    return std::clamp(static_cast<int>(std::floor((y - lo.y()) / cell)), 0, ny - 1);
+  }
   // Fill from per-item cell spans: cover(id, emit) calls emit(j, i0, i1) for the cells
   // (i0..i1, j) item id overlaps. In item order, so every cell list is sorted: deterministic.
   // `what` names the grid in the memory check before the item lists are allocated.
@@ -258,9 +262,14 @@ Vec2 InverseMap::closest_boundary_point(const Vec2& p, int* edge, double* t) con
     double bound2 = std::numeric_limits<double>::infinity();
     const Vec2 blo = g.cell_lo(i0, j0), bhi = g.cell_lo(i1 + 1, j1 + 1);
     if (i0 > 0) bound2 = std::min(bound2, point_box_distance2(p, g.lo, Vec2(blo.x(), grid_hi.y())));
-    if (i1 < g.nx - 1) bound2 = std::min(bound2, point_box_distance2(p, Vec2(bhi.x(), g.lo.y()), grid_hi));
-    if (j0 > 0) bound2 = std::min(bound2, point_box_distance2(p, Vec2(blo.x(), g.lo.y()), Vec2(bhi.x(), blo.y())));
-    if (j1 < g.ny - 1) bound2 = std::min(bound2, point_box_distance2(p, Vec2(blo.x(), bhi.y()), Vec2(bhi.x(), grid_hi.y())));
+    if (i1 < g.nx - 1)
+      bound2 = std::min(bound2, point_box_distance2(p, Vec2(bhi.x(), g.lo.y()), grid_hi));
+    if (j0 > 0)
+      bound2 =
+          std::min(bound2, point_box_distance2(p, Vec2(blo.x(), g.lo.y()), Vec2(bhi.x(), blo.y())));
+    if (j1 < g.ny - 1)
+      bound2 = std::min(bound2,
+                        point_box_distance2(p, Vec2(blo.x(), bhi.y()), Vec2(bhi.x(), grid_hi.y())));
     if (best_d2 <= bound2 || !std::isfinite(bound2)) break;
   }
   if (edge) *edge = best_e;
@@ -317,7 +326,9 @@ Vec3 InverseMap::position(int face, const Vec3& b) const {
 std::vector<Vec3> cut_vertex_normals(const CutMesh& cut) {
   const TriMesh& m = cut.mesh;
   const int ni = std::max(cut.num_input_vertices,
-                          cut.input_vertex.empty() ? 0 : 1 + *std::max_element(cut.input_vertex.begin(), cut.input_vertex.end()));
+                          cut.input_vertex.empty() ? 0
+                                                   : 1 + *std::max_element(cut.input_vertex.begin(),
+                                                                           cut.input_vertex.end()));
   std::vector<Vec3> acc(ni, Vec3::Zero());
   for (int f = 0; f < m.num_faces(); ++f) {
     const Face& t = m.faces[f];
@@ -481,15 +492,16 @@ ShapeImage render_shape_image(const CutMesh& cut, const Parameterization& param,
     curvature = cut_vertex_mean_curvature(cut);
     std::vector<double> mags(curvature.size());
     for (size_t v = 0; v < curvature.size(); ++v) mags[v] = std::abs(curvature[v]);
-    const size_t q = std::min(mags.size() - 1,
-                              static_cast<size_t>(options.curvature_percentile * (mags.size() - 1)));
+    const size_t q = std::min(
+        mags.size() - 1, static_cast<size_t>(options.curvature_percentile * (mags.size() - 1)));
     std::nth_element(mags.begin(), mags.begin() + q, mags.end());
     h_ref = mags[q];
     if (!(h_ref > 0)) h_ref = 1.0;  // a flat mesh: every t is 0 anyway
     rep.curvature_reference = h_ref;
   }
 
-  tbb::parallel_for(tbb::blocked_range<int>(0, img.height), [&](const tbb::blocked_range<int>& rows) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, img.height), [&](const tbb::blocked_range<int>&
+                                                                    rows) {
     for (int y = rows.begin(); y < rows.end(); ++y)
       for (int x = 0; x < img.width; ++x) {
         CutSurfacePoint sp;
@@ -499,7 +511,8 @@ ShapeImage render_shape_image(const CutMesh& cut, const Parameterization& param,
         img.bary[idx] = {static_cast<float>(sp.bary[1]), static_cast<float>(sp.bary[2])};
         const Face& t = m.faces[sp.face];
         if (options.shape == ShapeDescriptor::normal) {
-          Vec3 n = sp.bary[0] * normals[t[0]] + sp.bary[1] * normals[t[1]] + sp.bary[2] * normals[t[2]];
+          Vec3 n =
+              sp.bary[0] * normals[t[0]] + sp.bary[1] * normals[t[1]] + sp.bary[2] * normals[t[2]];
           const double len = n.norm();
           n = len > 0 ? Vec3(n / len) : face_normal(m, sp.face);
           img.values[idx] = {static_cast<float>(n.x()), static_cast<float>(n.y()),

@@ -2,12 +2,11 @@
 // quadric cost (with boundary quadrics) and the topology / quality constraints.
 #include "semireg/domain/simplify.hpp"
 
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
-
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 // QuadricT needs vector_traits from the mesh headers first.
 #include <OpenMesh/Core/Geometry/QuadricT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
@@ -215,7 +214,8 @@ void SimplifyOptions::validate() const {
     throw InvalidOptions(s.str());
   };
   if (target_faces < 4) fail("target_faces", target_faces, ">= 4");
-  if (!(min_angle_deg >= 0.0 && min_angle_deg < 60.0)) fail("min_angle_deg", min_angle_deg, "[0, 60)");
+  if (!(min_angle_deg >= 0.0 && min_angle_deg < 60.0))
+    fail("min_angle_deg", min_angle_deg, "[0, 60)");
   if (!(max_normal_deviation_deg > 0.0 && max_normal_deviation_deg < 180.0))
     fail("max_normal_deviation_deg", max_normal_deviation_deg, "(0, 180)");
   if (!(boundary_weight >= 0.0) || !std::isfinite(boundary_weight))
@@ -256,7 +256,8 @@ TriMesh simplify_mesh(const TriMesh& mesh, const SimplifyOptions& options, Simpl
       const Face& t = mesh.faces[f];
       for (int k = 0; k < 3; ++k) {
         if (t[k] < 0 || t[k] >= mesh.num_vertices())
-          throw InvalidInput("simplify: face " + std::to_string(f) + " has an invalid vertex index");
+          throw InvalidInput("simplify: face " + std::to_string(f) +
+                             " has an invalid vertex index");
       }
       auto fh = om.add_face(vh[t[0]], vh[t[1]], vh[t[2]]);
       if (!fh.is_valid()) {
@@ -359,7 +360,8 @@ TriMesh simplify_mesh(const TriMesh& mesh, const SimplifyOptions& options, Simpl
     for (auto v : om.fv_range(f)) t[k++] = v.idx();
     out.faces.push_back(t);
     double a = min_angle(om.point(om.vertex_handle(t[0])), om.point(om.vertex_handle(t[1])),
-                         om.point(om.vertex_handle(t[2]))) * 180.0 / kPi;
+                         om.point(om.vertex_handle(t[2]))) *
+               180.0 / kPi;
     min_all = std::min(min_all, a);
     sum_min += a;
   }

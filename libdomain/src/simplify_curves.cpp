@@ -86,9 +86,9 @@ bool segments_conflict(const Vec2& p, const Vec2& q, int ip, int iq, const Vec2&
 // One simplification unit: a chain of 3D points simplified once, seen in uv by one curve
 // (region / domain boundary) or by the two sides of a seam.
 struct Side {
-  std::vector<Vec2> uv;   // per unit point (valid where covered)
-  std::vector<int> key;   // per unit point: vertex key (see Builder::vertex_for), -2 = not covered
-  std::vector<int> id;    // per unit point: global vertex id, -1 = not yet assigned
+  std::vector<Vec2> uv;  // per unit point (valid where covered)
+  std::vector<int> key;  // per unit point: vertex key (see Builder::vertex_for), -2 = not covered
+  std::vector<int> id;   // per unit point: global vertex id, -1 = not yet assigned
 };
 
 struct Unit {
@@ -97,7 +97,8 @@ struct Unit {
   std::vector<char> keep;
   std::vector<Side> sides;  // 1 or 2
   bool closed = false;
-  std::vector<int> input_id;  // per point: the input vertex (seam / domain-boundary units), else empty
+  std::vector<int>
+      input_id;  // per point: the input vertex (seam / domain-boundary units), else empty
 };
 
 struct Seg {
@@ -121,8 +122,12 @@ class Grid {
   using Cell = std::vector<std::pair<int, int>>;  // (segment, side)
 
  private:
-  int cx(double x) const { return std::clamp(static_cast<int>((x - lo_.x()) * inv_.x()), 0, n_ - 1); }
-  int cy(double y) const { return std::clamp(static_cast<int>((y - lo_.y()) * inv_.y()), 0, n_ - 1); }
+  int cx(double x) const {
+    return std::clamp(static_cast<int>((x - lo_.x()) * inv_.x()), 0, n_ - 1);
+  }
+  int cy(double y) const {
+    return std::clamp(static_cast<int>((y - lo_.y()) * inv_.y()), 0, n_ - 1);
+  }
   Vec2 lo_, inv_;
   int n_;
   std::vector<Cell> cells_;
@@ -179,8 +184,7 @@ class Builder {
       un.keep[k] = 1;
       int m = farthest(un, k, n - 1);
       if (m < 0) m = farthest(un, 0, k);
-      if (m < 0)
-        throw ProcessingError("simplify_curves: cannot keep 3 corners on a closed curve");
+      if (m < 0) throw ProcessingError("simplify_curves: cannot keep 3 corners on a closed curve");
       un.keep[m] = 1;
     }
     std::vector<std::pair<int, int>> stack;
@@ -303,7 +307,9 @@ class Builder {
       for (int i = s.a + 1; i < s.b; ++i) cand.push_back(i);
     } else {
       for (int j = 0; j < kMaxCandidates; ++j)
-        cand.push_back(s.a + 1 + static_cast<int>((static_cast<long long>(j) * (inner - 1)) / (kMaxCandidates - 1)));
+        cand.push_back(
+            s.a + 1 +
+            static_cast<int>((static_cast<long long>(j) * (inner - 1)) / (kMaxCandidates - 1)));
       cand.push_back(farthest(un, s.a, s.b));
     }
     int best = -1, best_conf = 0;
@@ -314,7 +320,8 @@ class Builder {
       if (best >= 0 && best_conf == 0 && d <= best_d) continue;
       int conf = count_conflicts(s.unit, s.a, k) + count_conflicts(s.unit, k, s.b);
       if (avoid >= 0)
-        conf += chord_crosses_chain(Seg{s.unit, s.a, k}, avoid) + chord_crosses_chain(Seg{s.unit, k, s.b}, avoid);
+        conf += chord_crosses_chain(Seg{s.unit, s.a, k}, avoid) +
+                chord_crosses_chain(Seg{s.unit, k, s.b}, avoid);
       if (best < 0 || conf < best_conf || (conf == best_conf && d > best_d))
         best = k, best_conf = conf, best_d = d;
     }
@@ -409,7 +416,8 @@ class Builder {
     if (un.input_id.empty()) return 0;
     const int a = un.input_id[s.a], b = un.input_id[s.b];
     if (a < 0 || b < 0) return 0;
-    const auto lo = static_cast<std::uint64_t>(std::min(a, b)), hi = static_cast<std::uint64_t>(std::max(a, b));
+    const auto lo = static_cast<std::uint64_t>(std::min(a, b)),
+               hi = static_cast<std::uint64_t>(std::max(a, b));
     return ((lo << 32) | hi) + 1;
   }
 
@@ -505,7 +513,8 @@ int check_curves(const std::vector<CurveToSimplify>& curves, const CutMesh& cut,
     if (!cv.cut_vertex.empty() && cv.cut_vertex.size() != cv.uv.size())
       throw InvalidInput(name + ": cut_vertex and uv sizes differ");
     for (int v : cv.cut_vertex)
-      if (v >= nv_cut) throw InvalidInput(name + ": cut vertex " + std::to_string(v) + " out of range");
+      if (v >= nv_cut)
+        throw InvalidInput(name + ": cut vertex " + std::to_string(v) + " out of range");
     if (cv.kind != SimplifyCurveKind::Region) {
       if (cv.cut_vertex.empty()) throw InvalidInput(name + ": a boundary curve needs cut vertices");
       for (int v : cv.cut_vertex)

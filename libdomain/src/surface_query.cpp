@@ -2,15 +2,15 @@
 // single precision and every geometric answer recomputed in double on the input triangles.
 #include "semireg/domain/surface_query.hpp"
 
+#include <embree3/rtcore.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <mutex>
 #include <string>
-
-#include <embree3/rtcore.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "semireg/domain/error.hpp"
 
@@ -34,13 +34,20 @@ void embree_error_function(void* /*user*/, RTCError code, const char* str) {
 
 const char* error_name(RTCError code) {
   switch (code) {
-    case RTC_ERROR_NONE: return "no error";
-    case RTC_ERROR_UNKNOWN: return "unknown error";
-    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
-    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
-    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
-    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
-    case RTC_ERROR_CANCELLED: return "cancelled";
+    case RTC_ERROR_NONE:
+      return "no error";
+    case RTC_ERROR_UNKNOWN:
+      return "unknown error";
+    case RTC_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION:
+      return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU:
+      return "unsupported CPU";
+    case RTC_ERROR_CANCELLED:
+      return "cancelled";
   }
   return "unknown error";
 }
@@ -48,8 +55,8 @@ const char* error_name(RTCError code) {
 void check_embree(RTCDevice device, const char* what) {
   RTCError code = rtcGetDeviceError(device);
   if (code == RTC_ERROR_NONE) return;
-  std::string msg = "surface query: Embree " + std::string(what) + " failed (" +
-                    error_name(code) + ")";
+  std::string msg =
+      "surface query: Embree " + std::string(what) + " failed (" + error_name(code) + ")";
   if (!t_embree_message.empty()) msg += ": " + t_embree_message;
   t_embree_message.clear();
   throw ProcessingError(msg);
@@ -90,8 +97,7 @@ inline double segment_closest(const Vec3& p, const Vec3& a, const Vec3& b, doubl
 }
 
 // Degenerate triangle: the closest point lies on one of its edges.
-double degenerate_closest(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
-                          Vec3* bary) {
+double degenerate_closest(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3* bary) {
   double t0, t1, t2;
   double d0 = segment_closest(p, a, b, &t0);
   double d1 = segment_closest(p, b, c, &t1);
@@ -212,8 +218,8 @@ struct SurfaceQuery::Impl {
   struct PointContext {
     const Impl* impl;
     Vec3 p;
-    double pad;         // added to every (local) culling radius: float rounding of BVH and query
-    double limit2;      // accept only squared distances <= limit2
+    double pad;     // added to every (local) culling radius: float rounding of BVH and query
+    double limit2;  // accept only squared distances <= limit2
     double best2 = kInf;
     int best_face = -1;
     Vec3 best_bary = Vec3::Zero();
@@ -282,7 +288,8 @@ struct SurfaceQuery::Impl {
     const Face& t = mesh.faces[ctx.best_face];
     out.face = ctx.best_face;
     out.barycentric = ctx.best_bary;
-    out.position = ctx.best_bary[0] * mesh.positions[t[0]] + ctx.best_bary[1] * mesh.positions[t[1]] +
+    out.position = ctx.best_bary[0] * mesh.positions[t[0]] +
+                   ctx.best_bary[1] * mesh.positions[t[1]] +
                    ctx.best_bary[2] * mesh.positions[t[2]];
     // Measured to the reported position, so |p - position| == distance exactly; it differs
     // from sqrt(best2) by an ulp at most.
@@ -306,8 +313,8 @@ struct SurfaceQuery::Impl {
   // Embree hit, then Möller–Trumbore in double on the hit face for t and the barycentrics.
   std::optional<SurfacePoint> ray(const Vec3& origin, const Vec3& direction, double t_min,
                                   double t_max) const {
-    if (!origin.allFinite() || !direction.allFinite() || std::isnan(t_min) ||
-        std::isnan(t_max) || !(t_min <= t_max))
+    if (!origin.allFinite() || !direction.allFinite() || std::isnan(t_min) || std::isnan(t_max) ||
+        !(t_min <= t_max))
       return std::nullopt;
     const double dir_len = direction.norm();
     if (!(dir_len > 0.0)) return std::nullopt;
@@ -403,8 +410,8 @@ SurfaceQuery::SurfaceQuery(const TriMesh& mesh) : impl_(std::make_unique<Impl>()
     for (int k = 0; k < 3; ++k)
       if (mesh.faces[f][k] < 0 || mesh.faces[f][k] >= nv)
         throw InvalidInput("surface query: face " + std::to_string(f) + " has vertex index " +
-                           std::to_string(mesh.faces[f][k]) + " outside [0, " +
-                           std::to_string(nv) + ")");
+                           std::to_string(mesh.faces[f][k]) + " outside [0, " + std::to_string(nv) +
+                           ")");
   Impl& im = *impl_;
   im.mesh.positions = mesh.positions;
   im.mesh.faces = mesh.faces;  // colours are not needed for queries
@@ -423,10 +430,12 @@ SurfaceQuery::SurfaceQuery(const TriMesh& mesh) : impl_(std::make_unique<Impl>()
   check_embree(dev, "geometry creation");
   struct GeomGuard {
     RTCGeometry g;
-    ~GeomGuard() { if (g) rtcReleaseGeometry(g); }
+    ~GeomGuard() {
+      if (g) rtcReleaseGeometry(g);
+    }
   } guard{geom};
-  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
+  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                         RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
   check_embree(dev, "vertex buffer allocation");
   auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.faces.size()));

@@ -82,7 +82,8 @@ Topology analyze_topology(const TriMesh& mesh) {
     if (skip[f]) continue;
     for (int k = 0; k < 3; ++k) {
       const int v = mesh.faces[f][k], r = fans.find(static_cast<int>(3 * f + k));
-      if (first_root[v] < 0) first_root[v] = r;
+      if (first_root[v] < 0)
+        first_root[v] = r;
       else if (first_root[v] != r && !pinched[v]) {
         pinched[v] = 1;
         topo.num_nonmanifold_vertices++;

@@ -35,7 +35,8 @@ void TriangulateOptions::validate() const {
     fail("steiner_distance_factor", steiner_distance_factor, "must be > 0");
   if (!(steiner_flat_factor >= 0.0) || !std::isfinite(steiner_flat_factor))
     fail("steiner_flat_factor", steiner_flat_factor, "must be >= 0");
-  if (max_steiner_per_region < 0) fail("max_steiner_per_region", max_steiner_per_region, "must be >= 0");
+  if (max_steiner_per_region < 0)
+    fail("max_steiner_per_region", max_steiner_per_region, "must be >= 0");
   if (!(min_angle_deg >= 0.0 && min_angle_deg < 30.0))
     fail("min_angle_deg", min_angle_deg, "must be in [0, 30)");
   if (!(fold_angle_deg > 0.0 && fold_angle_deg <= 180.0))
@@ -50,8 +51,8 @@ std::string TriangulateReport::brief() const {
   std::ostringstream s;
   s << num_triangles << " triangles, " << num_constraints << " constraints, " << num_steiner
     << " Steiner + " << num_fidelity_steiner << " fidelity + " << num_quality_steiner
-    << " quality points, min angle " << min_angle_deg
-    << " deg, " << num_bad_angle_faces << " faces < min angle, " << num_folded_faces << " folded";
+    << " quality points, min angle " << min_angle_deg << " deg, " << num_bad_angle_faces
+    << " faces < min angle, " << num_folded_faces << " folded";
   return s.str();
 }
 
@@ -92,7 +93,8 @@ class UvGrid {
   }
   void add(int item, const Vec2& a, const Vec2& b) {
     for (int y = cy(a.y()); y <= cy(b.y()); ++y)
-      for (int x = cx(a.x()); x <= cx(b.x()); ++x) cells_[static_cast<size_t>(y) * n_ + x].push_back(item);
+      for (int x = cx(a.x()); x <= cx(b.x()); ++x)
+        cells_[static_cast<size_t>(y) * n_ + x].push_back(item);
   }
   // A triangle in the cells it meets (not its whole box: a fan of long thin faces).
   void add_triangle(int item, const Vec2& a, const Vec2& b, const Vec2& c) {
@@ -114,8 +116,12 @@ class UvGrid {
   }
 
  private:
-  int cx(double x) const { return std::clamp(static_cast<int>((x - lo_.x()) * inv_.x()), 0, n_ - 1); }
-  int cy(double y) const { return std::clamp(static_cast<int>((y - lo_.y()) * inv_.y()), 0, n_ - 1); }
+  int cx(double x) const {
+    return std::clamp(static_cast<int>((x - lo_.x()) * inv_.x()), 0, n_ - 1);
+  }
+  int cy(double y) const {
+    return std::clamp(static_cast<int>((y - lo_.y()) * inv_.y()), 0, n_ - 1);
+  }
   Vec2 lo_, inv_;
   int n_;
   std::vector<std::vector<int>> cells_;
@@ -202,8 +208,8 @@ class Builder {
     rep.num_constraints = static_cast<int>(constraints_.size());
     if (cdt_.number_of_vertices() != vertices_.size()) {
       std::ostringstream s;
-      s << "triangulate: the simplified curves intersect (" << cdt_.number_of_vertices() - vertices_.size()
-        << " intersection vertices created)";
+      s << "triangulate: the simplified curves intersect ("
+        << cdt_.number_of_vertices() - vertices_.size() << " intersection vertices created)";
       throw ProcessingError(s.str());
     }
     mark();
@@ -300,7 +306,8 @@ class Builder {
       for (size_t i = 0; i < cand.size(); ++i) {
         const Vec3& p = m.positions[cand[i]];
         for (auto [a, b] : boundary[r])
-          d[i] = std::min(d[i], point_segment_distance(p, vertices_[a].position, vertices_[b].position));
+          d[i] = std::min(d[i],
+                          point_segment_distance(p, vertices_[a].position, vertices_[b].position));
         // Only vertices whose uv lies in a triangulation component of region r.
         if (component_region_at(uv_[cand[i]]) != r) d[i] = -1.0;
       }
@@ -418,7 +425,8 @@ class Builder {
     for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
       if (f->info().state != 2) continue;
       int i0 = f->vertex(0)->info(), i1 = f->vertex(1)->info(), i2 = f->vertex(2)->info();
-      const Vec3 &a = vertices_[i0].position, &b = vertices_[i1].position, &c = vertices_[i2].position;
+      const Vec3 &a = vertices_[i0].position, &b = vertices_[i1].position,
+                 &c = vertices_[i2].position;
       double ang = min_triangle_angle_deg(a, b, c);
       bool fold = is_folded(f, footprint, fold_cos);
       bool bad = ang < min_angle;
@@ -443,16 +451,26 @@ class Builder {
         bool ok = true;
         auto fc = cdt_.incident_faces(h), done = fc;
         do {
-          if (cdt_.is_infinite(fc)) { ok = false; break; }
+          if (cdt_.is_infinite(fc)) {
+            ok = false;
+            break;
+          }
           fc->info().state = 2;
           fc->info().component = item.component;
           const Vec3& a = vertices_[fc->vertex(0)->info()].position;
           const Vec3& b = vertices_[fc->vertex(1)->info()].position;
           const Vec3& c = vertices_[fc->vertex(2)->info()].position;
-          if (min_triangle_angle_deg(a, b, c) < need) { ok = false; break; }
-          const Vec3 ref = footprint_normal(uvof(fc->vertex(0)), uvof(fc->vertex(1)), uvof(fc->vertex(2)));
+          if (min_triangle_angle_deg(a, b, c) < need) {
+            ok = false;
+            break;
+          }
+          const Vec3 ref =
+              footprint_normal(uvof(fc->vertex(0)), uvof(fc->vertex(1)), uvof(fc->vertex(2)));
           const Vec3 n = (b - a).cross(c - a);
-          if (ref.norm() > 0.0 && n.norm() > 0.0 && n.normalized().dot(ref) < fold_cos) { ok = false; break; }
+          if (ref.norm() > 0.0 && n.norm() > 0.0 && n.normalized().dot(ref) < fold_cos) {
+            ok = false;
+            break;
+          }
         } while (++fc != done);
         if (ok) {
           ++added;
@@ -502,7 +520,9 @@ class Builder {
     });
     const size_t k = std::min(found.size(), static_cast<size_t>(std::max(limit, 0)));
     std::partial_sort(found.begin(), found.begin() + k, found.end(),
-                      [](const auto& x, const auto& y) { return x.first > y.first || (x.first == y.first && x.second < y.second); });
+                      [](const auto& x, const auto& y) {
+                        return x.first > y.first || (x.first == y.first && x.second < y.second);
+                      });
     std::vector<int> out;
     for (size_t i = 0; i < k; ++i) out.push_back(found[i].second);
     return out;
@@ -556,7 +576,8 @@ class Builder {
       const Vec3& a = vertices_[f->vertex(0)->info()].position;
       const Vec3& b = vertices_[f->vertex(1)->info()].position;
       const Vec3& c = vertices_[f->vertex(2)->info()].position;
-      int v = best_inner_m1_vertex(uvof(f->vertex(0)), uvof(f->vertex(1)), uvof(f->vertex(2)), a, b, c);
+      int v =
+          best_inner_m1_vertex(uvof(f->vertex(0)), uvof(f->vertex(1)), uvof(f->vertex(2)), a, b, c);
       if (v >= 0) {
         if (chosen_set.insert(v).second) chosen.push_back(v);
         continue;
@@ -752,12 +773,13 @@ PlanarTriangulation triangulate(const SimplifiedNetwork& network, const CutMesh&
   TriangulateReport rep;
   Builder b(network, cut, uv, face_region, num_regions);
   b.build(rep);
-  rep.num_steiner = b.add_steiner(options.steiner_distance_factor * network.epsilon,
-                                  options.max_steiner_per_region,
-                                  options.steiner_flat_factor * network.epsilon);
+  rep.num_steiner =
+      b.add_steiner(options.steiner_distance_factor * network.epsilon,
+                    options.max_steiner_per_region, options.steiner_flat_factor * network.epsilon);
   if (options.fidelity_factor > 0.0) {
     for (int round = 0; round < options.max_fidelity_rounds; ++round) {
-      const int added = b.fidelity_round(options.fidelity_factor * network.epsilon, &rep.max_deviation);
+      const int added =
+          b.fidelity_round(options.fidelity_factor * network.epsilon, &rep.max_deviation);
       rep.num_fidelity_steiner += added;
       if (added == 0) break;
     }

@@ -17,8 +17,8 @@ namespace semireg::domain {
 
 void ValidateOptions::validate() const {
   if (!std::isfinite(zero_area_tolerance) || zero_area_tolerance < 0.0)
-    throw InvalidOptions("ValidateOptions.zero_area_tolerance = " + std::to_string(zero_area_tolerance) +
-                         ": must be finite and >= 0");
+    throw InvalidOptions("ValidateOptions.zero_area_tolerance = " +
+                         std::to_string(zero_area_tolerance) + ": must be finite and >= 0");
 }
 
 namespace {
@@ -40,7 +40,8 @@ std::string short_number(double x) {
 }
 
 std::string vertex_name(const Work& w, int v) {
-  return "vertex " + std::to_string(w.vertex_origin[v]) + " at " + format_point(w.mesh.positions[v]);
+  return "vertex " + std::to_string(w.vertex_origin[v]) + " at " +
+         format_point(w.mesh.positions[v]);
 }
 
 // Removes faces that repeat the vertex set of an earlier face; returns how many.
@@ -163,7 +164,8 @@ int split_pinched(Work& w, int& added) {
   detail::UnionFind fans = detail::corner_fans(w.mesh, et);
   const int nv = w.mesh.num_vertices();
   std::vector<int> vertex_of_root(w.mesh.faces.size() * 3, -1);
-  std::vector<char> has_fan(static_cast<std::size_t>(nv), 0), pinched(static_cast<std::size_t>(nv), 0);
+  std::vector<char> has_fan(static_cast<std::size_t>(nv), 0),
+      pinched(static_cast<std::size_t>(nv), 0);
   int num_pinched = 0;
   added = 0;
   for (std::size_t f = 0; f < w.mesh.faces.size(); ++f)
@@ -275,26 +277,29 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
   for (int v = 0; v < nv; ++v)
     if (!input.positions[v].allFinite() && rep.num_nonfinite_coordinates++ == 0) first = v;
   if (rep.num_nonfinite_coordinates > 0)
-    fail(std::to_string(rep.num_nonfinite_coordinates) + " vertices with non-finite coordinates (first: vertex " +
-         std::to_string(first) + " at " + format_point(input.positions[first]) + ")");
+    fail(std::to_string(rep.num_nonfinite_coordinates) +
+         " vertices with non-finite coordinates (first: vertex " + std::to_string(first) + " at " +
+         format_point(input.positions[first]) + ")");
   std::string first_text;
   for (int f = 0; f < input.num_faces(); ++f)
     for (int k = 0; k < 3; ++k) {
       const int i = input.faces[f][k];
       if ((i < 0 || i >= nv) && rep.num_out_of_range_indices++ == 0)
-        first_text = "face " + std::to_string(f) + " corner " + std::to_string(k) + " = " + std::to_string(i) +
-                     ", the mesh has " + std::to_string(nv) + " vertices";
+        first_text = "face " + std::to_string(f) + " corner " + std::to_string(k) + " = " +
+                     std::to_string(i) + ", the mesh has " + std::to_string(nv) + " vertices";
     }
   if (rep.num_out_of_range_indices > 0)
-    fail(std::to_string(rep.num_out_of_range_indices) + " vertex indices out of range (first: " + first_text + ")");
+    fail(std::to_string(rep.num_out_of_range_indices) +
+         " vertex indices out of range (first: " + first_text + ")");
   for (int f = 0; f < input.num_faces(); ++f) {
     const Face& t = input.faces[f];
     if ((t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) && rep.num_repeated_vertex_faces++ == 0)
-      first_text = "face " + std::to_string(f) + " = (" + std::to_string(t[0]) + ", " + std::to_string(t[1]) +
-                   ", " + std::to_string(t[2]) + ")";
+      first_text = "face " + std::to_string(f) + " = (" + std::to_string(t[0]) + ", " +
+                   std::to_string(t[1]) + ", " + std::to_string(t[2]) + ")";
   }
   if (rep.num_repeated_vertex_faces > 0)
-    fail(std::to_string(rep.num_repeated_vertex_faces) + " faces naming a vertex twice (first: " + first_text + ")");
+    fail(std::to_string(rep.num_repeated_vertex_faces) +
+         " faces naming a vertex twice (first: " + first_text + ")");
 
   rep.num_input_components = analyze_topology(input).num_components;
   {
@@ -328,8 +333,8 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
       const int nm_plain = find_nonmanifold_edges(plain.mesh).count;
       if (nm_welded > nm_plain) {
         rep.warnings.push_back("not welded: welding " + std::to_string(num_welded) +
-                               " coincident vertices would create " + std::to_string(nm_welded - nm_plain) +
-                               " non-manifold edges");
+                               " coincident vertices would create " +
+                               std::to_string(nm_welded - nm_plain) + " non-manifold edges");
         w = std::move(plain);
         num_dup = dup_plain;
       } else {
@@ -337,7 +342,8 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
         pinched_before_weld =
             analyze_topology(w.mesh).num_nonmanifold_vertices;  // for the split line
         std::string r = "welded " + std::to_string(num_welded) + " coincident vertices";
-        if (collapsed > 0) r += " (dropped " + std::to_string(collapsed) + " faces that collapsed to an edge)";
+        if (collapsed > 0)
+          r += " (dropped " + std::to_string(collapsed) + " faces that collapsed to an edge)";
         // Nothing left to repair: the file has no surface (all its faces were edges or points).
         if (welded.mesh.faces.empty())
           fail("all " + std::to_string(rep.num_input_faces) +
@@ -361,7 +367,8 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
   if (options.remove_isolated_vertices || rep.num_coincident_vertices > 0) {
     remove_unreferenced_vertices(w);
     if (rep.num_isolated_vertices > 0)
-      rep.repairs.push_back("removed " + std::to_string(rep.num_isolated_vertices) + " isolated vertices");
+      rep.repairs.push_back("removed " + std::to_string(rep.num_isolated_vertices) +
+                            " isolated vertices");
   }
 
   {
@@ -369,9 +376,9 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
     rep.num_nonmanifold_edges = nm.count;
     if (nm.count > 0) {
       const int e = nm.first;
-      fail(std::to_string(nm.count) + " non-manifold edges (first: the edge between " + vertex_name(w, nm.table.v0[e]) +
-           " and " + vertex_name(w, nm.table.v1[e]) + ", shared by " + std::to_string(nm.table.num_faces(e)) +
-           " faces)");
+      fail(std::to_string(nm.count) + " non-manifold edges (first: the edge between " +
+           vertex_name(w, nm.table.v0[e]) + " and " + vertex_name(w, nm.table.v1[e]) +
+           ", shared by " + std::to_string(nm.table.num_faces(e)) + " faces)");
     }
   }
 
@@ -403,10 +410,12 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
     if (options.fix_orientation) {
       rep.num_flipped_faces = flipped;
       if (flipped > 0)
-        rep.repairs.push_back("flipped " + std::to_string(flipped) + " faces to make the orientation consistent");
+        rep.repairs.push_back("flipped " + std::to_string(flipped) +
+                              " faces to make the orientation consistent");
     } else if (flipped > 0) {
       rep.num_flipped_faces = 0;
-      rep.warnings.push_back(std::to_string(flipped) + " faces inconsistently oriented (not fixed)");
+      rep.warnings.push_back(std::to_string(flipped) +
+                             " faces inconsistently oriented (not fixed)");
     }
   }
 
@@ -423,7 +432,8 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
            short_number(options.zero_area_tolerance) + " x bounding-box diagonal^2; first: face " +
            std::to_string(w.face_origin[first_zero]) + "): no surface");
     if (rep.num_zero_area_faces > 0)
-      rep.warnings.push_back(std::to_string(rep.num_zero_area_faces) + " zero-area faces kept (first: face " +
+      rep.warnings.push_back(std::to_string(rep.num_zero_area_faces) +
+                             " zero-area faces kept (first: face " +
                              std::to_string(w.face_origin[first_zero]) + ")");
   }
 
@@ -467,10 +477,10 @@ TriMesh load_mesh(const std::string& path, const ReadOptions& read_options,
 std::string ValidationReport::brief() const {
   std::string s = name + ": ";
   if (!errors.empty()) return s + "rejected: " + errors.front();
-  s += std::to_string(topology.num_vertices) + " vertices, " + std::to_string(topology.num_faces) + " faces, " +
-       std::to_string(topology.num_components) + " components, " + std::to_string(topology.num_boundary_loops) +
-       " boundary loops, euler " + std::to_string(topology.euler_characteristic) + ", genus " +
-       std::to_string(topology.genus);
+  s += std::to_string(topology.num_vertices) + " vertices, " + std::to_string(topology.num_faces) +
+       " faces, " + std::to_string(topology.num_components) + " components, " +
+       std::to_string(topology.num_boundary_loops) + " boundary loops, euler " +
+       std::to_string(topology.euler_characteristic) + ", genus " + std::to_string(topology.genus);
   if (!repairs.empty()) {
     s += "; repairs:";
     for (std::size_t i = 0; i < repairs.size(); ++i) s += (i ? ", " : " ") + repairs[i];
@@ -481,14 +491,21 @@ std::string ValidationReport::brief() const {
 
 std::string ValidationReport::to_text() const {
   std::string s;
-  auto line = [&](const std::string& k, const std::string& v) { s += k + std::string(k.size() < 22 ? 22 - k.size() : 1, ' ') + v + "\n"; };
+  auto line = [&](const std::string& k, const std::string& v) {
+    s += k + std::string(k.size() < 22 ? 22 - k.size() : 1, ' ') + v + "\n";
+  };
   line("file", name);
   if (!read.format.empty())
-    line("format", read.format + " (" + std::to_string(read.num_input_vertices) + " vertices, " +
-                       std::to_string(read.num_input_polygons) + " polygons" +
-                       (read.num_polygons_triangulated ? ", " + std::to_string(read.num_polygons_triangulated) + " triangulated" : "") +
-                       (read.num_welded_vertices ? ", " + std::to_string(read.num_welded_vertices) + " corners welded" : "") +
-                       (read.had_colors ? ", vertex colours" : "") + ")");
+    line("format",
+         read.format + " (" + std::to_string(read.num_input_vertices) + " vertices, " +
+             std::to_string(read.num_input_polygons) + " polygons" +
+             (read.num_polygons_triangulated
+                  ? ", " + std::to_string(read.num_polygons_triangulated) + " triangulated"
+                  : "") +
+             (read.num_welded_vertices
+                  ? ", " + std::to_string(read.num_welded_vertices) + " corners welded"
+                  : "") +
+             (read.had_colors ? ", vertex colours" : "") + ")");
   if (!errors.empty()) {
     for (const auto& e : errors) line("error", e);
     return s;
@@ -498,7 +515,8 @@ std::string ValidationReport::to_text() const {
   line("edges", std::to_string(topology.num_edges));
   line("components", std::to_string(topology.num_components) +
                          (num_input_components != topology.num_components
-                              ? " (" + std::to_string(num_input_components) + " before repair)" : ""));
+                              ? " (" + std::to_string(num_input_components) + " before repair)"
+                              : ""));
   line("boundary loops", std::to_string(topology.num_boundary_loops));
   line("euler characteristic", std::to_string(topology.euler_characteristic));
   line("genus", std::to_string(topology.genus));
@@ -507,12 +525,15 @@ std::string ValidationReport::to_text() const {
     const ComponentTopology& ct = topology.components[c];
     line("  component " + std::to_string(c),
          std::to_string(ct.num_vertices) + " V, " + std::to_string(ct.num_edges) + " E, " +
-             std::to_string(ct.num_faces) + " F, " + std::to_string(ct.num_boundary_loops) + " boundary loops, euler " +
-             std::to_string(ct.euler_characteristic) + ", genus " + std::to_string(ct.genus));
+             std::to_string(ct.num_faces) + " F, " + std::to_string(ct.num_boundary_loops) +
+             " boundary loops, euler " + std::to_string(ct.euler_characteristic) + ", genus " +
+             std::to_string(ct.genus));
   }
   if (shown < topology.components.size())
-    line("  ...", std::to_string(topology.components.size() - shown) + " more components (--json lists all)");
-  line("non-manifold vertices", std::to_string(num_nonmanifold_vertices) + (num_nonmanifold_vertices ? " (split)" : ""));
+    line("  ...", std::to_string(topology.components.size() - shown) +
+                      " more components (--json lists all)");
+  line("non-manifold vertices",
+       std::to_string(num_nonmanifold_vertices) + (num_nonmanifold_vertices ? " (split)" : ""));
   line("zero-area faces", std::to_string(num_zero_area_faces));
   line("duplicate faces", std::to_string(num_duplicate_faces));
   line("isolated vertices", std::to_string(num_isolated_vertices));
@@ -535,7 +556,9 @@ std::string ValidationReport::to_json() const {
                {"polygons_triangulated", read.num_polygons_triangulated},
                {"welded_vertices", read.num_welded_vertices},
                {"colors", read.had_colors}};
-  j["input"] = {{"vertices", num_input_vertices}, {"faces", num_input_faces}, {"components", num_input_components}};
+  j["input"] = {{"vertices", num_input_vertices},
+                {"faces", num_input_faces},
+                {"components", num_input_components}};
   j["vertices"] = topology.num_vertices;
   j["faces"] = topology.num_faces;
   j["edges"] = topology.num_edges;

@@ -65,7 +65,8 @@ void close_face_set(const TriMesh& m, const FaceGraph& g, const std::vector<char
         members.push_back(f);
         for (int k = 0; k < 3; ++k) {
           const int o = g.across[f][k];
-          if (o < 0) outside = true;
+          if (o < 0)
+            outside = true;
           else if (!in[o] && comp[o] < 0) {
             comp[o] = s;
             stack.push_back(o);
@@ -112,8 +113,10 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
   auto orient = [](const Vec2& p, const Vec2& q, const Vec2& r) {
     return (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x();
   };
-  const double d1 = orient(a, b, c), d2 = orient(a, b, d), d3 = orient(c, d, a), d4 = orient(c, d, b);
-  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
+  const double d1 = orient(a, b, c), d2 = orient(a, b, d), d3 = orient(c, d, a),
+               d4 = orient(c, d, b);
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 &&
+         d4 != 0;
 }
 
 class LoopPolygon {
@@ -168,7 +171,8 @@ void ZoomLensOptions::validate() const {
     throw InvalidOptions("zoom lens: compression = " + fmt(compression) +
                          " (--zoom-lens) must be 0 (off) or in [2, 1e6]");
   if (!(blur_sigma_px >= 0.0 && blur_sigma_px <= 20.0))
-    throw InvalidOptions("zoom lens: blur_sigma_px = " + fmt(blur_sigma_px) + " must be in [0, 20]");
+    throw InvalidOptions("zoom lens: blur_sigma_px = " + fmt(blur_sigma_px) +
+                         " must be in [0, 20]");
   if (!(min_area_fraction >= 0.0 && min_area_fraction < 0.5))
     throw InvalidOptions("zoom lens: min_area_fraction = " + fmt(min_area_fraction) +
                          " must be in [0, 0.5)");
@@ -176,9 +180,11 @@ void ZoomLensOptions::validate() const {
     throw InvalidOptions("zoom lens: max_lenses = " + std::to_string(max_lenses) +
                          " must be in [1, 64]");
   if (abf_max_faces < 0)
-    throw InvalidOptions("zoom lens: abf_max_faces = " + std::to_string(abf_max_faces) + " must be >= 0");
+    throw InvalidOptions("zoom lens: abf_max_faces = " + std::to_string(abf_max_faces) +
+                         " must be >= 0");
   if (image_size < 8 || image_size > 16384)
-    throw InvalidOptions("zoom lens: image_size = " + std::to_string(image_size) + " must be in [8, 16384]");
+    throw InvalidOptions("zoom lens: image_size = " + std::to_string(image_size) +
+                         " must be in [8, 16384]");
   if (!(margin_px >= 1.0 && margin_px <= 100.0))
     throw InvalidOptions("zoom lens: margin_px = " + fmt(margin_px) + " must be in [1, 100]");
 }
@@ -364,7 +370,8 @@ void LensBuilder::smooth_and_mask() {
     std::vector<std::array<double, 1>> v(logc.size());
     for (size_t i = 0; i < logc.size(); ++i) v[i] = {logc[i]};
     const double sigma = options_.blur_sigma_px;
-    const int radius = std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));  // 3 sigma: a wide mask
+    const int radius =
+        std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));  // 3 sigma: a wide mask
     const auto blurred = detail::blur_valid(v, valid_, image_.width, image_.height, sigma, radius);
     for (size_t i = 0; i < logc.size(); ++i)
       if (valid_[i]) out_.log_compression[i] = static_cast<float>(blurred[i][0]);

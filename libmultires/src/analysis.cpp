@@ -22,21 +22,26 @@ using RowSpMat = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
 void AnalysisOptions::validate() const {
   if (!(huber_delta > 0.0 && huber_delta <= 1.0))
-    throw InvalidOptions("AnalysisOptions.huber_delta = " + std::to_string(huber_delta) + ": must be in (0, 1]");
+    throw InvalidOptions("AnalysisOptions.huber_delta = " + std::to_string(huber_delta) +
+                         ": must be in (0, 1]");
   if (!(tikhonov >= 0.0 && tikhonov <= 1e-3))
-    throw InvalidOptions("AnalysisOptions.tikhonov = " + std::to_string(tikhonov) + ": must be in [0, 1e-3]");
+    throw InvalidOptions("AnalysisOptions.tikhonov = " + std::to_string(tikhonov) +
+                         ": must be in [0, 1e-3]");
   if (!(fairness >= 0.0 && fairness <= 10.0))
     throw InvalidOptions("AnalysisOptions.fairness = " + std::to_string(fairness) +
                          ": must be in [0, 10]");
   if (cg_min_unknowns < 0)
-    throw InvalidOptions("AnalysisOptions.cg_min_unknowns = " + std::to_string(cg_min_unknowns) + ": must be >= 0");
+    throw InvalidOptions("AnalysisOptions.cg_min_unknowns = " + std::to_string(cg_min_unknowns) +
+                         ": must be >= 0");
   if (!(cg_tolerance > 0.0 && cg_tolerance <= 1e-6))
-    throw InvalidOptions("AnalysisOptions.cg_tolerance = " + std::to_string(cg_tolerance) + ": must be in (0, 1e-6]");
+    throw InvalidOptions("AnalysisOptions.cg_tolerance = " + std::to_string(cg_tolerance) +
+                         ": must be in (0, 1e-6]");
   if (cg_max_iterations < 0)
     throw InvalidOptions("AnalysisOptions.cg_max_iterations = " +
                          std::to_string(cg_max_iterations) + ": must be >= 0");
   if (num_threads < 1 || num_threads > 64)
-    throw InvalidOptions("AnalysisOptions.num_threads = " + std::to_string(num_threads) + ": must be in [1, 64]");
+    throw InvalidOptions("AnalysisOptions.num_threads = " + std::to_string(num_threads) +
+                         ": must be in [1, 64]");
 }
 
 std::string AnalysisReport::brief() const {
@@ -52,8 +57,8 @@ namespace {
 void check_samples(const LoopRefiner& refiner, const Eigen::MatrixX3d& finest) {
   const int n = refiner.num_vertices(refiner.num_levels() - 1);
   if (finest.rows() != n)
-    throw InvalidInput("analysis: " + std::to_string(finest.rows()) + " samples for a finest level of " +
-                       std::to_string(n) + " vertices");
+    throw InvalidInput("analysis: " + std::to_string(finest.rows()) +
+                       " samples for a finest level of " + std::to_string(n) + " vertices");
   for (Eigen::Index i = 0; i < finest.rows(); ++i)
     if (!finest.row(i).allFinite())
       throw InvalidInput("analysis: sample " + std::to_string(i) + " is not finite");
@@ -127,9 +132,9 @@ Eigen::MatrixX3d solve_normal(SpMat a, const Eigen::MatrixX3d& rhs, double lambd
 }
 
 // The normal equations of level j, S_j^T S_j x = S_j^T b, built by the recursion
-// A_{L-1} = I, b_{L-1} = b, A_j = R_j^T A_{j+1} R_j, b_j = R_j^T b_{j+1} (R_j: one step as a matrix).
-// Same matrices as forming the tall S_j = R_{L-2} ... R_j, at a fraction of the cost: every A_j is
-// as sparse as a two-ring stencil, whereas S_j of a coarse level has long rows.
+// A_{L-1} = I, b_{L-1} = b, A_j = R_j^T A_{j+1} R_j, b_j = R_j^T b_{j+1} (R_j: one step as a
+// matrix). Same matrices as forming the tall S_j = R_{L-2} ... R_j, at a fraction of the cost:
+// every A_j is as sparse as a two-ring stencil, whereas S_j of a coarse level has long rows.
 class NormalEquations {
  public:
   NormalEquations(const LoopRefiner& r, const Eigen::MatrixX3d& b)
@@ -208,7 +213,8 @@ Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred,
     ceres::Problem::Options po;
     ceres::Problem problem(po);
     ceres::LossFunction* loss = options.robust ? new ceres::HuberLoss(delta) : nullptr;
-    for (Eigen::Index k = 0; k < s.cols(); ++k) problem.AddParameterBlock(&xc[static_cast<size_t>(k)], 1);
+    for (Eigen::Index k = 0; k < s.cols(); ++k)
+      problem.AddParameterBlock(&xc[static_cast<size_t>(k)], 1);
     // One residual per row of `m`: target(w) - sum_k m_wk x_k (target null: 0).
     auto add_rows = [&](const RowSpMat& m, const Eigen::MatrixX3d* target, ceres::LossFunction* l) {
       std::vector<double*> blocks;
@@ -244,10 +250,12 @@ Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred,
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     if (!summary.IsSolutionUsable())
-      throw SolverFailure("analysis: Ceres fit of level " + std::to_string(level) + " failed: " + summary.message);
+      throw SolverFailure("analysis: Ceres fit of level " + std::to_string(level) +
+                          " failed: " + summary.message);
     for (Eigen::Index k = 0; k < s.cols(); ++k) x(k, c) = xc[static_cast<size_t>(k)];
   }
-  if (!x.allFinite()) throw SolverFailure("analysis: Ceres fit of level " + std::to_string(level) + " is not finite");
+  if (!x.allFinite())
+    throw SolverFailure("analysis: Ceres fit of level " + std::to_string(level) + " is not finite");
   return x;
 }
 
@@ -281,7 +289,9 @@ struct DirectFitter::Impl {
         cg_tolerance(o.cg_tolerance),
         cg_max_iterations(o.cg_max_iterations) {}
 
-  bool use_cg(int j) const { return cg_min_unknowns > 0 && r.num_vertices(j) > cg_min_unknowns && cg_fallbacks == 0; }
+  bool use_cg(int j) const {
+    return cg_min_unknowns > 0 && r.num_vertices(j) > cg_min_unknowns && cg_fallbacks == 0;
+  }
 
   const SpMat& transposed_step(int j) {
     SpMat& t = st[static_cast<size_t>(j)];
@@ -362,7 +372,8 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
   Impl& m = *impl_;
   check_samples(m.r, finest);
   if (level < 0 || level > m.top)
-    throw InvalidOptions("analysis: level " + std::to_string(level) + " outside [0, " + std::to_string(m.top) + "]");
+    throw InvalidOptions("analysis: level " + std::to_string(level) + " outside [0, " +
+                         std::to_string(m.top) + "]");
   m.last_solver = "cholmod";
   if (level == m.top) return finest;
   m.build_down_to(level);
@@ -406,7 +417,8 @@ Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::M
   check_samples(refiner, finest);
   const int top = refiner.num_levels() - 1;
   if (level < 0 || level > top)
-    throw InvalidOptions("analysis: level " + std::to_string(level) + " outside [0, " + std::to_string(top) + "]");
+    throw InvalidOptions("analysis: level " + std::to_string(level) + " outside [0, " +
+                         std::to_string(top) + "]");
   if (level == top) return finest;
   // Centre on the samples' centroid: the Tikhonov term then keeps translation invariance.
   const Eigen::RowVector3d centroid = finest.colwise().mean();
@@ -463,8 +475,9 @@ std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen
       Timer tl;
       control[static_cast<size_t>(j)] = fit_level(refiner, j, finest, options);
       rep.level_seconds[static_cast<size_t>(j)] = tl.seconds();
-      progress("analysis", "level " + std::to_string(j) + ": " + std::to_string(refiner.num_vertices(j)) +
-                               " control points in " + std::to_string(tl.seconds()) + " s (" + rep.solver + ")");
+      progress("analysis", "level " + std::to_string(j) + ": " +
+                               std::to_string(refiner.num_vertices(j)) + " control points in " +
+                               std::to_string(tl.seconds()) + " s (" + rep.solver + ")");
     }
   } else if (top > 0) {
     Timer t;
@@ -504,13 +517,13 @@ std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen
 std::vector<Eigen::MatrixX3d> analyze_details(const LoopRefiner& refiner,
                                               const std::vector<Eigen::MatrixX3d>& control) {
   if (static_cast<int>(control.size()) != refiner.num_levels())
-    throw InvalidInput("analysis: control points for " + std::to_string(control.size()) + " levels, expected " +
-                       std::to_string(refiner.num_levels()));
+    throw InvalidInput("analysis: control points for " + std::to_string(control.size()) +
+                       " levels, expected " + std::to_string(refiner.num_levels()));
   std::vector<Eigen::MatrixX3d> details(control.size());
   details[0].resize(0, 3);
   for (int j = 1; j < refiner.num_levels(); ++j)
-    details[static_cast<size_t>(j)] =
-        encode_details(refiner, j, control[static_cast<size_t>(j - 1)], control[static_cast<size_t>(j)]);
+    details[static_cast<size_t>(j)] = encode_details(
+        refiner, j, control[static_cast<size_t>(j - 1)], control[static_cast<size_t>(j)]);
   return details;
 }
 

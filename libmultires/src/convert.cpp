@@ -72,7 +72,8 @@ ResampleResult param_resample(const domain::TriMesh& input, const LoopRefiner& r
   const int finest = refiner.finest_level();
   const int nf0 = refiner.num_faces(0);
   if (static_cast<int>(base.face_uv.size()) != nf0 || !base.inverse)
-    throw ProcessingError("convert: --resample param needs the parametric triangle of every base face");
+    throw ProcessingError(
+        "convert: --resample param needs the parametric triangle of every base face");
   using Corners = std::array<domain::Vec3, 3>;  // barycentrics of a face's corners in its base face
   std::vector<Corners> cur(static_cast<size_t>(nf0));
   for (auto& c : cur) c = {domain::Vec3(1, 0, 0), domain::Vec3(0, 1, 0), domain::Vec3(0, 0, 1)};
@@ -94,7 +95,8 @@ ResampleResult param_resample(const domain::TriMesh& input, const LoopRefiner& r
         domain::Vec3 b;
         if (v < nvj) {
           const int m = corner_of(v);
-          if (m < 0) throw ProcessingError("convert: param resampling: unexpected refinement order");
+          if (m < 0)
+            throw ProcessingError("convert: param resampling: unexpected refinement order");
           b = cur[f][static_cast<size_t>(m)];
         } else {
           int p1 = -1, p2 = -1;
@@ -110,7 +112,8 @@ ResampleResult param_resample(const domain::TriMesh& input, const LoopRefiner& r
           }
           const int m1 = corner_of(p1), m2 = corner_of(p2);
           if (m1 < 0 || m2 < 0 || m1 == m2)
-            throw ProcessingError("convert: param resampling: an edge vertex is not on its parent face");
+            throw ProcessingError(
+                "convert: param resampling: an edge vertex is not on its parent face");
           b = 0.5 * (cur[f][static_cast<size_t>(m1)] + cur[f][static_cast<size_t>(m2)]);
         }
         next[c][static_cast<size_t>(k)] = b;
@@ -156,8 +159,10 @@ ResampleResult param_resample(const domain::TriMesh& input, const LoopRefiner& r
         domain::Color col{0.f, 0.f, 0.f};
         for (int k = 0; k < 3; ++k)
           for (int ch = 0; ch < 3; ++ch)
-            col[static_cast<size_t>(ch)] += static_cast<float>(p.bary[k]) *
-                                             input.colors[static_cast<size_t>(t[static_cast<size_t>(k)])][static_cast<size_t>(ch)];
+            col[static_cast<size_t>(ch)] +=
+                static_cast<float>(p.bary[k]) *
+                input.colors[static_cast<size_t>(t[static_cast<size_t>(k)])]
+                            [static_cast<size_t>(ch)];
         for (float& x : col) x = std::clamp(x, 0.f, 1.f);
         res.colors[s] = col;
       }
@@ -259,8 +264,9 @@ void ConvertOptions::validate() const {
   quality.validate();
   if (domain == BaseDomain::decompose) validate_decompose_options(decompose.get());
   if (resample_mode == ResampleMode::param && domain != BaseDomain::decompose)
-    throw InvalidOptions("convert: resampling mode param needs the decomposition's parametric "
-                         "triangles (domain decompose)");
+    throw InvalidOptions(
+        "convert: resampling mode param needs the decomposition's parametric "
+        "triangles (domain decompose)");
 }
 
 AnalysisOptions hierarchy_analysis_defaults() {
@@ -320,15 +326,19 @@ std::string ConvertReport::to_json() const {
                              {"boundary_loops", simplify.boundary_loops_out}};
   if (domain == "decompose")
     j["base"]["decompose"] = decomposition_json.empty() ? nlohmann::json(nullptr)
-                                                         : nlohmann::json::parse(decomposition_json);
+                                                        : nlohmann::json::parse(decomposition_json);
   if (j["base"].contains("decompose") && j["base"]["decompose"].is_object())
     j["base"]["decompose"].erase("warnings");  // in `warnings` (or `notes`) once, prefixed
   j["num_levels"] = num_levels;
-  j["relax"] = {{"iterations", relax.iterations}, {"moved_last", relax.num_moved},
-                {"rejected_last", relax.num_rejected}, {"fixed", relax.num_fixed},
-                {"mean_move", relax.mean_move}, {"max_move", relax.max_move},
+  j["relax"] = {{"iterations", relax.iterations},
+                {"moved_last", relax.num_moved},
+                {"rejected_last", relax.num_rejected},
+                {"fixed", relax.num_fixed},
+                {"mean_move", relax.mean_move},
+                {"max_move", relax.max_move},
                 {"area_ratio_before", relax.area_ratio_before},
-                {"area_ratio_after", relax.area_ratio_after}, {"seconds", relax.seconds}};
+                {"area_ratio_after", relax.area_ratio_after},
+                {"seconds", relax.seconds}};
   j["repair"] = {{"iterations", repair.iterations},
                  {"samples_moved", repair.num_repaired},
                  {"bad_faces_before", repair.bad_faces_before},
@@ -380,14 +390,18 @@ std::string ConvertReport::to_json() const {
         l["limit_quality"] = nlohmann::json::parse(s.limit_quality.to_json());
     }
     l["limit_error"] = error_json(s.limit, diagonal);
-    if (s.limit_unfitted.measured) l["limit_error_unfitted"] = error_json(s.limit_unfitted, diagonal);
+    if (s.limit_unfitted.measured)
+      l["limit_error_unfitted"] = error_json(s.limit_unfitted, diagonal);
     lv.push_back(l);
   }
   j["levels"] = lv;
   j["finest_control_error"] = error_json(finest_control, diagonal);
-  j["seconds"] = {{"base", base_seconds},       {"refine", refine_seconds},
-                  {"query", query_seconds},     {"resample", resample_seconds},
-                  {"analysis", analysis_seconds}, {"errors", error_seconds},
+  j["seconds"] = {{"base", base_seconds},
+                  {"refine", refine_seconds},
+                  {"query", query_seconds},
+                  {"resample", resample_seconds},
+                  {"analysis", analysis_seconds},
+                  {"errors", error_seconds},
                   {"total", seconds}};
   j["warnings"] = warnings;
   j["notes"] = notes;
@@ -430,8 +444,8 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
     case BaseDomain::simplify: {
       rep.domain = "simplify";
       domain::SimplifyOptions so = options.simplify;
-      so.target_faces = options.base_faces > 0 ? options.base_faces
-                                                : automatic_base_faces(input.num_faces(), L);
+      so.target_faces =
+          options.base_faces > 0 ? options.base_faces : automatic_base_faces(input.num_faces(), L);
       rep.base_faces_requested = so.target_faces;
       // Simplification never adds faces: refuse a target whose hierarchy cannot fit, early.
       check_hierarchy_memory(std::min(so.target_faces, input.num_faces()), L, HierarchyUse::convert,
@@ -469,7 +483,8 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
       base_pos += r;
     }
     if (!base_pos.allFinite()) throw ProcessingError("convert: base interpolation diverged");
-    for (int v = 0; v < base.num_vertices(); ++v) base.positions[static_cast<size_t>(v)] = base_pos.row(v).transpose();
+    for (int v = 0; v < base.num_vertices(); ++v)
+      base.positions[static_cast<size_t>(v)] = base_pos.row(v).transpose();
   }
   Eigen::MatrixX3d lim_pos, lim_nrm;
   refiner->limit(refiner->refine_to(0, L - 1, base_pos), &lim_pos, &lim_nrm);
@@ -499,8 +514,9 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
   for (int pass = 0; pass < reshoot_passes && reshoot_level >= 0; ++pass) {
     progress("convert", "reshooting from the limit surface of a level-" +
                             std::to_string(reshoot_level) + " fit");
-    Eigen::MatrixX3d fit = fitter ? fitter->fit(reshoot_level, result.samples.positions)
-                                  : fit_level(*refiner, reshoot_level, result.samples.positions, options.analysis);
+    Eigen::MatrixX3d fit =
+        fitter ? fitter->fit(reshoot_level, result.samples.positions)
+               : fit_level(*refiner, reshoot_level, result.samples.positions, options.analysis);
     refiner->limit(refiner->refine_to(reshoot_level, L - 1, fit), &lim_pos, &lim_nrm);
     result.samples = resample(input, query, lim_pos, lim_nrm, options.resample, &rep.resample);
   }
@@ -564,7 +580,8 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
         rep.levels[static_cast<size_t>(j)].limit_unfitted =
             to_level_error(domain::compare_meshes(input, query, lim_u, co));
       } else if (options.compare_unfitted) {
-        rep.levels[static_cast<size_t>(j)].limit_unfitted = rep.levels[static_cast<size_t>(j)].limit;
+        rep.levels[static_cast<size_t>(j)].limit_unfitted =
+            rep.levels[static_cast<size_t>(j)].limit;
       }
     }
     if (options.measure_finest_control) {
@@ -579,7 +596,8 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
       if (k != SampleKind::kPlaneFallback && k != SampleKind::kClosestFallback)
         pts.push_back(h.finest().row(i).transpose());
     }
-    for (double d : query.distances(pts)) rep.max_sample_distance = std::max(rep.max_sample_distance, d);
+    for (double d : query.distances(pts))
+      rep.max_sample_distance = std::max(rep.max_sample_distance, d);
     // A finest level far from the input means the base left part of it out of reach of the
     // samples (seen with decomposition bases whose long faces span a concavity): say so.
     const LevelError& fin = rep.levels.back().limit;

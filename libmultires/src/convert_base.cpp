@@ -17,7 +17,8 @@ void validate_decompose_options(const domain::DecomposeOptions* options) {
   if (options) options->validate();
 }
 
-DecomposedBase decompose_base(const domain::TriMesh& input, const domain::DecomposeOptions* options) {
+DecomposedBase decompose_base(const domain::TriMesh& input,
+                              const domain::DecomposeOptions* options) {
   const domain::DecomposeOptions defaults = hierarchy_decompose_defaults();
   domain::DecomposeReport rep;
   domain::BaseMesh bm;

@@ -24,8 +24,9 @@ struct ParamPoint {
 
 struct DecomposedBase {
   domain::TriMesh mesh;
-  std::vector<std::array<domain::Vec2, 3>> face_uv;     //!< BaseMesh::face_uv
-  std::function<ParamPoint(const domain::Vec2&)> inverse;  //!< p^-1 (domain::InverseParameterization)
+  std::vector<std::array<domain::Vec2, 3>> face_uv;  //!< BaseMesh::face_uv
+  std::function<ParamPoint(const domain::Vec2&)>
+      inverse;  //!< p^-1 (domain::InverseParameterization)
   int num_regions = 0;
   std::string brief, json;
   std::vector<std::string> warnings;
@@ -36,6 +37,7 @@ void validate_decompose_options(const domain::DecomposeOptions* options);
 
 //! domain::decompose(input, options or defaults); a ProcessingError is rethrown with the
 //! stage's message and a hint to use `--domain simplify`.
-DecomposedBase decompose_base(const domain::TriMesh& input, const domain::DecomposeOptions* options);
+DecomposedBase decompose_base(const domain::TriMesh& input,
+                              const domain::DecomposeOptions* options);
 
 }  // namespace semireg::multires

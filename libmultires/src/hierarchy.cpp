@@ -16,11 +16,13 @@ namespace semireg::multires {
 namespace {
 Eigen::MatrixX3d base_positions(const domain::TriMesh& base) {
   Eigen::MatrixX3d x(base.num_vertices(), 3);
-  for (int i = 0; i < base.num_vertices(); ++i) x.row(i) = base.positions[static_cast<size_t>(i)].transpose();
+  for (int i = 0; i < base.num_vertices(); ++i)
+    x.row(i) = base.positions[static_cast<size_t>(i)].transpose();
   return x;
 }
 void set_base_positions(domain::TriMesh* base, const Eigen::MatrixX3d& x) {
-  for (int i = 0; i < base->num_vertices(); ++i) base->positions[static_cast<size_t>(i)] = x.row(i).transpose();
+  for (int i = 0; i < base->num_vertices(); ++i)
+    base->positions[static_cast<size_t>(i)] = x.row(i).transpose();
 }
 }  // namespace
 
@@ -32,7 +34,8 @@ void Hierarchy::check(const std::string& what) const {
          std::to_string(refiner->num_levels()));
   if (base.num_vertices() != refiner->num_vertices(0) || base.num_faces() != refiner->num_faces(0))
     fail("base mesh does not match the refinement");
-  if (static_cast<int>(details.size()) != num_levels) fail("details for " + std::to_string(details.size()) + " levels");
+  if (static_cast<int>(details.size()) != num_levels)
+    fail("details for " + std::to_string(details.size()) + " levels");
   for (int j = 1; j < num_levels; ++j) {
     const auto& d = details[static_cast<size_t>(j)];
     if (d.rows() != refiner->num_vertices(j))
@@ -43,13 +46,14 @@ void Hierarchy::check(const std::string& what) const {
   for (const auto& p : base.positions)
     if (!p.allFinite()) fail("base mesh has non-finite positions");
   if (!colors.empty() && static_cast<int>(colors.size()) != refiner->num_vertices(num_levels - 1))
-    fail(std::to_string(colors.size()) + " colours for " + std::to_string(refiner->num_vertices(num_levels - 1)) +
-         " finest-level vertices");
+    fail(std::to_string(colors.size()) + " colours for " +
+         std::to_string(refiner->num_vertices(num_levels - 1)) + " finest-level vertices");
 }
 
 domain::TriMesh Hierarchy::level_mesh(int level) const {
   if (level < 0 || level >= num_levels)
-    throw InvalidOptions("hierarchy: level " + std::to_string(level) + " outside [0, " + std::to_string(num_levels - 1) + "]");
+    throw InvalidOptions("hierarchy: level " + std::to_string(level) + " outside [0, " +
+                         std::to_string(num_levels - 1) + "]");
   domain::TriMesh m = refiner->mesh(level, control[static_cast<size_t>(level)]);
   if (level == num_levels - 1) m.colors = colors;
   return m;
@@ -75,8 +79,8 @@ void Hierarchy::edit(int level, const Eigen::MatrixX3d& new_control) {
                          std::to_string(num_levels - 1) + "]");
   if (new_control.rows() != refiner->num_vertices(level) || !new_control.allFinite())
     throw InvalidInput("hierarchy edit: level " + std::to_string(level) + " needs " +
-                       std::to_string(refiner->num_vertices(level)) + " finite control points, got " +
-                       std::to_string(new_control.rows()));
+                       std::to_string(refiner->num_vertices(level)) +
+                       " finite control points, got " + std::to_string(new_control.rows()));
   if (level == 0) {
     set_base_positions(&base, new_control);
   } else {
@@ -85,8 +89,8 @@ void Hierarchy::edit(int level, const Eigen::MatrixX3d& new_control) {
   }
   control[static_cast<size_t>(level)] = new_control;
   for (int j = level + 1; j < num_levels; ++j)
-    control[static_cast<size_t>(j)] =
-        decode_level(*refiner, j, control[static_cast<size_t>(j - 1)], details[static_cast<size_t>(j)]);
+    control[static_cast<size_t>(j)] = decode_level(*refiner, j, control[static_cast<size_t>(j - 1)],
+                                                   details[static_cast<size_t>(j)]);
 }
 
 std::uint64_t estimate_hierarchy_bytes(std::uint64_t base_faces, int num_levels, HierarchyUse use) {
@@ -108,9 +112,11 @@ void check_hierarchy_memory(std::uint64_t base_faces, int num_levels, HierarchyU
   check_memory(estimate_hierarchy_bytes(base_faces, num_levels, use), what, how, advice);
 }
 
-Hierarchy build_hierarchy_from_samples(std::shared_ptr<const LoopRefiner> refiner, const domain::TriMesh& base,
-                                       const Eigen::MatrixX3d& finest_samples, const AnalysisOptions& options,
-                                       AnalysisReport* report, DirectFitter* fitter) {
+Hierarchy build_hierarchy_from_samples(std::shared_ptr<const LoopRefiner> refiner,
+                                       const domain::TriMesh& base,
+                                       const Eigen::MatrixX3d& finest_samples,
+                                       const AnalysisOptions& options, AnalysisReport* report,
+                                       DirectFitter* fitter) {
   if (!refiner) throw InvalidOptions("build_hierarchy_from_samples: no refiner given");
   Hierarchy h;
   h.refiner = std::move(refiner);
@@ -121,22 +127,24 @@ Hierarchy build_hierarchy_from_samples(std::shared_ptr<const LoopRefiner> refine
   set_base_positions(&h.base, h.control[0]);
   Timer t;
   h.details = analyze_details(*h.refiner, h.control);
-  progress("analysis", "details of " + std::to_string(h.num_levels - 1) + " levels in " + std::to_string(t.seconds()) + " s");
+  progress("analysis", "details of " + std::to_string(h.num_levels - 1) + " levels in " +
+                           std::to_string(t.seconds()) + " s");
   h.provenance.version = semireg::version();
   h.check("build_hierarchy_from_samples");
   return h;
 }
 
 Hierarchy build_hierarchy_from_samples(const domain::TriMesh& base, int num_levels,
-                                       const Eigen::MatrixX3d& finest_samples, const AnalysisOptions& options,
-                                       AnalysisReport* report) {
+                                       const Eigen::MatrixX3d& finest_samples,
+                                       const AnalysisOptions& options, AnalysisReport* report) {
   LoopOptions lo;
   lo.num_levels = num_levels;
   auto refiner = std::make_shared<const LoopRefiner>(base, lo);
   return build_hierarchy_from_samples(std::move(refiner), base, finest_samples, options, report);
 }
 
-Hierarchy hierarchy_from_details(const domain::TriMesh& base, int num_levels, std::vector<Eigen::MatrixX3d> details) {
+Hierarchy hierarchy_from_details(const domain::TriMesh& base, int num_levels,
+                                 std::vector<Eigen::MatrixX3d> details) {
   LoopOptions lo;
   lo.num_levels = num_levels;
   Hierarchy h;

@@ -49,7 +49,8 @@ class Writer {
     bytes(b, sizeof(T));
   }
   void u32(uint64_t v) {
-    if (v > 0xffffffffULL) throw InvalidInput("smr writer: count " + std::to_string(v) + " exceeds 32 bits");
+    if (v > 0xffffffffULL)
+      throw InvalidInput("smr writer: count " + std::to_string(v) + " exceeds 32 bits");
     pod(static_cast<uint32_t>(v));
   }
   void matrix(const Eigen::MatrixX3d& m) {
@@ -71,7 +72,8 @@ class Reader {
   }
   void need(uint64_t n, const std::string& what) const {
     if (n > end_ - pos_)
-      fail("truncated: " + what + " needs " + std::to_string(n) + " bytes, " + std::to_string(end_ - pos_) + " left");
+      fail("truncated: " + what + " needs " + std::to_string(n) + " bytes, " +
+           std::to_string(end_ - pos_) + " left");
   }
   template <class T>
   T pod(const std::string& what) {
@@ -147,7 +149,8 @@ void write_hierarchy(const Hierarchy& h, const std::string& path, const SmrWrite
   h.check(path);
   const LoopRefiner& r = *h.refiner;
   const int L = h.num_levels;
-  const bool with_control = options.include_control_points && static_cast<int>(h.control.size()) == L;
+  const bool with_control =
+      options.include_control_points && static_cast<int>(h.control.size()) == L;
   Writer w;
   w.bytes(kMagic, sizeof kMagic);
   w.u32(kVersion);
@@ -170,7 +173,8 @@ void write_hierarchy(const Hierarchy& h, const std::string& path, const SmrWrite
     for (int j = 0; j < L; ++j) {
       const auto& c = h.control[static_cast<size_t>(j)];
       if (c.rows() != r.num_vertices(j) || !c.allFinite())
-        throw InvalidInput(path + ": control points of level " + std::to_string(j) + " are inconsistent");
+        throw InvalidInput(path + ": control points of level " + std::to_string(j) +
+                           " are inconsistent");
       w.matrix(c);
     }
   for (const domain::Color& c : h.colors)
@@ -178,7 +182,8 @@ void write_hierarchy(const Hierarchy& h, const std::string& path, const SmrWrite
   nlohmann::ordered_json prov;
   prov["input_file"] = h.provenance.input_file;
   prov["input_hash"] = h.provenance.input_hash;
-  prov["version"] = h.provenance.version.empty() ? std::string(semireg::version()) : h.provenance.version;
+  prov["version"] =
+      h.provenance.version.empty() ? std::string(semireg::version()) : h.provenance.version;
   prov["writer"] = std::string("semireg ") + semireg::version();
   if (!h.provenance.options_json.empty()) {
     try {
@@ -196,7 +201,8 @@ void write_hierarchy(const Hierarchy& h, const std::string& path, const SmrWrite
   w.pod(sum);
   const auto& data = w.data();
   write_file_atomically(path, [&](std::ostream& out) {
-    out.write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size()));
+    out.write(reinterpret_cast<const char*>(data.data()),
+              static_cast<std::streamsize>(data.size()));
   });
 }
 
@@ -239,9 +245,11 @@ SmrHeader read_header(Reader& rd, size_t body) {
     rd.fail("unknown flag bits " + hex64(unknown).substr(8) +
             " (this reader knows bits 0 and 1); a newer writer may have added a block");
   if (rd.u32("scheme") != kSchemeLoop) rd.fail("unsupported subdivision scheme (only 1 = Loop)");
-  if (rd.u32("boundary") != kBoundaryEdgeAndCorner) rd.fail("unsupported boundary rule (only 2 = edge and corner)");
+  if (rd.u32("boundary") != kBoundaryEdgeAndCorner)
+    rd.fail("unsupported boundary rule (only 2 = edge and corner)");
   if (rd.u32("corners") != kCornersOneFacePinned) rd.fail("unsupported corner rule (only 1)");
-  if (rd.u32("frames") != kFrameLimitNormalFirstEdge) rd.fail("unsupported frame convention (only 1)");
+  if (rd.u32("frames") != kFrameLimitNormalFirstEdge)
+    rd.fail("unsupported frame convention (only 1)");
   h.levels = rd.u32("level count");
   if (h.levels < 1 || h.levels > kMaxLevelsInFile)
     rd.fail("level count " + std::to_string(h.levels) + " outside [1, 8]");
@@ -389,7 +397,8 @@ Hierarchy parse_hierarchy(const std::string& path, const unsigned char* data, si
   }
   const uint32_t len = rd.u32("provenance length");
   const std::string text = rd.text(len, "provenance");
-  if (rd.pos() != body) rd.fail(std::to_string(body - rd.pos()) + " unexpected bytes before the checksum");
+  if (rd.pos() != body)
+    rd.fail(std::to_string(body - rd.pos()) + " unexpected bytes before the checksum");
   try {
     nlohmann::ordered_json prov = nlohmann::ordered_json::parse(text);
     h.provenance.input_file = prov.value("input_file", "");

@@ -1,5 +1,12 @@
 #include "semireg/multires/loop_refiner.hpp"
 
+#include <opensubdiv/far/error.h>
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/stencilTable.h>
+#include <opensubdiv/far/stencilTableFactory.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -7,13 +14,6 @@
 #include <sstream>
 #include <string>
 #include <unordered_map>
-
-#include <opensubdiv/far/error.h>
-#include <opensubdiv/far/primvarRefiner.h>
-#include <opensubdiv/far/stencilTable.h>
-#include <opensubdiv/far/stencilTableFactory.h>
-#include <opensubdiv/far/topologyDescriptor.h>
-#include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include "semireg/domain/error.hpp"
 
@@ -100,7 +100,9 @@ std::vector<int> check_topology(const domain::TriMesh& base) {
       bad_topology("vertex " + std::to_string(v) + " is used by no face");
 
   // Directed edges: each at most once (else a non-manifold edge or flipped orientation).
-  auto key = [](int a, int b) { return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b); };
+  auto key = [](int a, int b) {
+    return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
+  };
   std::unordered_map<uint64_t, int> directed;
   directed.reserve(static_cast<size_t>(3 * nf));
   for (int f = 0; f < nf; ++f) {
@@ -122,7 +124,8 @@ std::vector<int> check_topology(const domain::TriMesh& base) {
   // path or one cycle.
   std::vector<std::vector<std::pair<int, int>>> link(static_cast<size_t>(nv));
   for (const domain::Face& t : base.faces)
-    for (int k = 0; k < 3; ++k) link[static_cast<size_t>(t[k])].emplace_back(t[(k + 1) % 3], t[(k + 2) % 3]);
+    for (int k = 0; k < 3; ++k)
+      link[static_cast<size_t>(t[k])].emplace_back(t[(k + 1) % 3], t[(k + 2) % 3]);
   std::vector<int> corners;
   for (int v = 0; v < nv; ++v) {
     const auto& l = link[static_cast<size_t>(v)];
@@ -180,7 +183,7 @@ struct LoopRefiner::Impl {
   mutable std::mutex mutex;
   // limit_refiners[j]: refined to j with full topology in level j (j < L-1), built lazily.
   mutable std::vector<std::unique_ptr<Far::TopologyRefiner>> limit_refiners;
-  mutable std::vector<Eigen::SparseMatrix<double>> steps;     // built together, lazily
+  mutable std::vector<Eigen::SparseMatrix<double>> steps;  // built together, lazily
   mutable std::vector<std::unique_ptr<Eigen::SparseMatrix<double>>> to_finest;
 
   std::unique_ptr<Far::TopologyRefiner> make_refiner(int max_level) const {
@@ -202,7 +205,9 @@ struct LoopRefiner::Impl {
     std::unique_ptr<Far::TopologyRefiner> r(
         Factory::Create(desc, Factory::Options(Sdc::SCHEME_LOOP, sdc)));
     std::string errors = take_osd_errors();
-    if (!r) bad_topology("rejected by OpenSubdiv: " + (errors.empty() ? std::string("no reason given") : errors));
+    if (!r)
+      bad_topology("rejected by OpenSubdiv: " +
+                   (errors.empty() ? std::string("no reason given") : errors));
     if (max_level > 0) {
       Far::TopologyRefiner::UniformOptions uo(max_level);
       uo.fullTopologyInLastLevel = true;
@@ -274,7 +279,8 @@ LoopRefiner::LoopRefiner(const domain::TriMesh& base, const LoopOptions& options
   m.corner_weights.assign(m.corners.size(), Sdc::Crease::SHARPNESS_INFINITE);
   m.verts_per_face.assign(base.faces.size(), 3);
   m.base_indices.reserve(3 * base.faces.size());
-  for (const domain::Face& f : base.faces) m.base_indices.insert(m.base_indices.end(), f.begin(), f.end());
+  for (const domain::Face& f : base.faces)
+    m.base_indices.insert(m.base_indices.end(), f.begin(), f.end());
   m.refiner = m.make_refiner(m.num_levels - 1);
   m.limit_refiners.resize(static_cast<size_t>(m.num_levels));
   m.to_finest.resize(static_cast<size_t>(m.num_levels));
@@ -334,7 +340,8 @@ domain::TriMesh LoopRefiner::mesh(int level, const Eigen::MatrixX3d& positions) 
   domain::TriMesh out;
   out.faces = faces(level);
   out.positions.resize(static_cast<size_t>(positions.rows()));
-  for (Eigen::Index i = 0; i < positions.rows(); ++i) out.positions[static_cast<size_t>(i)] = positions.row(i).transpose();
+  for (Eigen::Index i = 0; i < positions.rows(); ++i)
+    out.positions[static_cast<size_t>(i)] = positions.row(i).transpose();
   return out;
 }
 
@@ -351,7 +358,8 @@ Eigen::MatrixX3d LoopRefiner::refine(int level, const Eigen::MatrixX3d& coarse) 
   return from_p3(dst);
 }
 
-Eigen::MatrixX3d LoopRefiner::refine_to(int from_level, int to_level, const Eigen::MatrixX3d& coarse) const {
+Eigen::MatrixX3d LoopRefiner::refine_to(int from_level, int to_level,
+                                        const Eigen::MatrixX3d& coarse) const {
   check_level(from_level, impl_->num_levels, "refine_to from");
   check_level(to_level, impl_->num_levels, "refine_to to");
   if (to_level < from_level)
@@ -382,13 +390,15 @@ void LoopRefiner::limit_at(int level, const Eigen::MatrixX3d& control, Eigen::Ma
   check_rows(control, nv, level, "limit");
   const Far::TopologyRefiner& r = impl_->limit_refiner(level);
   std::vector<P3> src = to_p3(control);
-  std::vector<P3> pos(static_cast<size_t>(nv)), t1(static_cast<size_t>(nv)), t2(static_cast<size_t>(nv));
+  std::vector<P3> pos(static_cast<size_t>(nv)), t1(static_cast<size_t>(nv)),
+      t2(static_cast<size_t>(nv));
   Far::PrimvarRefinerReal<double> pr(r);
   take_osd_errors();
   P3 *out_pos = pos.data(), *out_t1 = t1.data(), *out_t2 = t2.data();
   pr.Limit(src.data(), out_pos, out_t1, out_t2);
   std::string errors = take_osd_errors();
-  if (!errors.empty()) throw ProcessingError("loop refiner: OpenSubdiv limit evaluation failed: " + errors);
+  if (!errors.empty())
+    throw ProcessingError("loop refiner: OpenSubdiv limit evaluation failed: " + errors);
   if (positions) *positions = from_p3(pos);
   if (normals) {
     normals->resize(nv, 3);
@@ -396,7 +406,8 @@ void LoopRefiner::limit_at(int level, const Eigen::MatrixX3d& control, Eigen::Ma
     for (int v = 0; v < nv; ++v) {
       const P3& a = t1[static_cast<size_t>(v)];
       const P3& b = t2[static_cast<size_t>(v)];
-      domain::Vec3 n = domain::Vec3(a.v[0], a.v[1], a.v[2]).cross(domain::Vec3(b.v[0], b.v[1], b.v[2]));
+      domain::Vec3 n =
+          domain::Vec3(a.v[0], a.v[1], a.v[2]).cross(domain::Vec3(b.v[0], b.v[1], b.v[2]));
       double len = n.norm();
       if (!(len > 0.0) || !std::isfinite(len)) {
         if (fallback.empty()) fallback = domain::vertex_normals(mesh(level, control));

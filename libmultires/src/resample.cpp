@@ -28,7 +28,8 @@ domain::Color interpolate_color(const domain::TriMesh& mesh, const SurfacePoint&
   for (int k = 0; k < 3; ++k) {
     const domain::Color& ck = mesh.colors[static_cast<size_t>(t[static_cast<size_t>(k)])];
     for (int ch = 0; ch < 3; ++ch)
-      c[static_cast<size_t>(ch)] += static_cast<float>(sp.barycentric[k]) * ck[static_cast<size_t>(ch)];
+      c[static_cast<size_t>(ch)] +=
+          static_cast<float>(sp.barycentric[k]) * ck[static_cast<size_t>(ch)];
   }
   for (float& v : c) v = std::clamp(v, 0.f, 1.f);
   return c;
@@ -88,7 +89,8 @@ ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery&
     if (!limit_positions.row(i).allFinite())
       throw InvalidInput("resample: limit position " + std::to_string(i) + " is not finite");
   }
-  if (input.mesh().num_faces() != mesh.num_faces() || input.mesh().num_vertices() != mesh.num_vertices())
+  if (input.mesh().num_faces() != mesh.num_faces() ||
+      input.mesh().num_vertices() != mesh.num_vertices())
     throw InvalidInput("resample: the surface query was not built from the input mesh");
   if (mesh.has_colors() && mesh.colors.size() != mesh.positions.size())
     throw InvalidInput("resample: the input has " + std::to_string(mesh.colors.size()) +
@@ -180,13 +182,27 @@ ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery&
   double sum_shift = 0.0;
   for (size_t s = 0; s < static_cast<size_t>(n); ++s) {
     switch (res.kinds[s]) {
-      case SampleKind::kHit: ++rep.num_hits; break;
-      case SampleKind::kWrongSheetFar: ++rep.num_wrong_sheet_far; break;
-      case SampleKind::kWrongSheetFacing: ++rep.num_wrong_sheet_facing; break;
-      case SampleKind::kPlaneFallback: ++rep.num_plane_fallbacks; break;
-      case SampleKind::kClosestFallback: ++rep.num_closest_fallbacks; break;
-      case SampleKind::kNoNormal: ++rep.num_no_normal; break;
-      case SampleKind::kParametric: ++rep.num_parametric; break;
+      case SampleKind::kHit:
+        ++rep.num_hits;
+        break;
+      case SampleKind::kWrongSheetFar:
+        ++rep.num_wrong_sheet_far;
+        break;
+      case SampleKind::kWrongSheetFacing:
+        ++rep.num_wrong_sheet_facing;
+        break;
+      case SampleKind::kPlaneFallback:
+        ++rep.num_plane_fallbacks;
+        break;
+      case SampleKind::kClosestFallback:
+        ++rep.num_closest_fallbacks;
+        break;
+      case SampleKind::kNoNormal:
+        ++rep.num_no_normal;
+        break;
+      case SampleKind::kParametric:
+        ++rep.num_parametric;
+        break;
     }
     if (res.kinds[s] == SampleKind::kPlaneFallback || res.kinds[s] == SampleKind::kClosestFallback)
       rep.max_plane_offset = std::max(rep.max_plane_offset, plane_offset[s]);
@@ -214,13 +230,13 @@ ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery&
   return res;
 }
 
-
 void RelaxOptions::validate() const {
   if (iterations < 0 || iterations > 100)
     throw InvalidOptions("relax: option iterations = " + std::to_string(iterations) +
                          " breaks the rule [0, 100]");
   if (!(step > 0.0 && step <= 1.0))
-    throw InvalidOptions("relax: option step = " + std::to_string(step) + " breaks the rule (0, 1]");
+    throw InvalidOptions("relax: option step = " + std::to_string(step) +
+                         " breaks the rule (0, 1]");
 }
 
 std::string RelaxReport::brief() const {
@@ -275,7 +291,8 @@ void relax_samples(const domain::TriMesh& input, const domain::SurfaceQuery& que
   {
     std::vector<int> fill(start.begin(), start.end() - 1);
     for (size_t f = 0; f < faces.size(); ++f)
-      for (int v : faces[f]) incident[static_cast<size_t>(fill[static_cast<size_t>(v)]++)] = static_cast<int>(f);
+      for (int v : faces[f])
+        incident[static_cast<size_t>(fill[static_cast<size_t>(v)]++)] = static_cast<int>(f);
   }
   std::vector<char> fixed(static_cast<size_t>(n), 0);
   {
@@ -287,12 +304,15 @@ void relax_samples(const domain::TriMesh& input, const domain::SurfaceQuery& que
     for (size_t i = 0; i < edges.size();) {
       size_t j = i;
       while (j < edges.size() && edges[j] == edges[i]) ++j;
-      if (j - i == 1) fixed[static_cast<size_t>(edges[i].first)] = fixed[static_cast<size_t>(edges[i].second)] = 1;
+      if (j - i == 1)
+        fixed[static_cast<size_t>(edges[i].first)] = fixed[static_cast<size_t>(edges[i].second)] =
+            1;
       i = j;
     }
   }
   for (Eigen::Index v = 0; v < n; ++v)
-    if (res.kinds[static_cast<size_t>(v)] == SampleKind::kPlaneFallback) fixed[static_cast<size_t>(v)] = 1;
+    if (res.kinds[static_cast<size_t>(v)] == SampleKind::kPlaneFallback)
+      fixed[static_cast<size_t>(v)] = 1;
   rep.num_fixed = static_cast<int>(std::count(fixed.begin(), fixed.end(), 1));
 
   const bool colors = !res.colors.empty() && input.has_colors();
@@ -309,7 +329,8 @@ void relax_samples(const domain::TriMesh& input, const domain::SurfaceQuery& que
         double area = 0.0;
         for (int k = start[s]; k < start[s + 1]; ++k) {
           const domain::Face& t = faces[static_cast<size_t>(incident[static_cast<size_t>(k)])];
-          const Vec3 a = x.row(t[0]).transpose(), b = x.row(t[1]).transpose(), c = x.row(t[2]).transpose();
+          const Vec3 a = x.row(t[0]).transpose(), b = x.row(t[1]).transpose(),
+                     c = x.row(t[2]).transpose();
           const Vec3 an = (b - a).cross(c - a);
           const double ar = 0.5 * an.norm();
           centroid += ar * (a + b + c) / 3.0;

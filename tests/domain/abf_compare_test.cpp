@@ -35,9 +35,9 @@ void print_row(const std::string& mesh, const std::string& method, double l2, do
 
 void compare(const std::string& name, const TriMesh& mesh) {
   const CutMesh cut = disk_of(mesh);
-  for (ParamMethod method : {ParamMethod::tutte_square, ParamMethod::mean_value_circle,
-                             ParamMethod::discrete_conformal, ParamMethod::lscm,
-                             ParamMethod::arap, ParamMethod::abf}) {
+  for (ParamMethod method :
+       {ParamMethod::tutte_square, ParamMethod::mean_value_circle, ParamMethod::discrete_conformal,
+        ParamMethod::lscm, ParamMethod::arap, ParamMethod::abf}) {
     if (method == ParamMethod::arap && mesh.num_faces() > 20000) {
       print_row(name, "arap", 0, 0, 0, 0, 0, 0, "skipped (> 20k faces)");
       continue;
@@ -48,10 +48,10 @@ void compare(const std::string& name, const TriMesh& mesh) {
     try {
       const Parameterization p = parameterize(cut, opt, &rep);
       const double angle = angle_error_deg(cut.mesh, p.uv).first;
-      print_row(name, to_string(method), rep.stretch_l2, rep.stretch_linf, rep.area_distortion,
-                angle, rep.num_flipped, rep.seconds,
-                rep.fell_back ? "fell back to " + to_string(rep.method_used) + " (numbers of it)"
-                              : "");
+      print_row(
+          name, to_string(method), rep.stretch_l2, rep.stretch_linf, rep.area_distortion, angle,
+          rep.num_flipped, rep.seconds,
+          rep.fell_back ? "fell back to " + to_string(rep.method_used) + " (numbers of it)" : "");
     } catch (const Error& e) {
       print_row(name, to_string(method), 0, 0, 0, 0, rep.num_flipped, 0,
                 std::string("failed: ") + e.what());
@@ -71,8 +71,9 @@ void compare(const std::string& name, const TriMesh& mesh) {
 
 TEST(AbfCompare, Table) {
   set_progress_enabled(false);
-  std::printf("| mesh | method | L2 stretch | Linf stretch | area dist. | mean angle err (deg) | "
-              "flips | time (s) | note |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| mesh | method | L2 stretch | Linf stretch | area dist. | mean angle err (deg) | "
+      "flips | time (s) | note |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const char* name : {"mushroom.off", "head.off", "fandisk.off", "bunny00.off"})
     compare(name, load_mesh(test::mesh_path(name)));
   SimplifyOptions so;

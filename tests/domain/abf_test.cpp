@@ -17,8 +17,8 @@
 namespace semireg::domain {
 namespace {
 
-constexpr double kIsometricTol = 1e-6;   // stretch / area distortion of a flat grid
-constexpr double kAngleTolDeg = 1e-6;    // angle error of a flat grid
+constexpr double kIsometricTol = 1e-6;  // stretch / area distortion of a flat grid
+constexpr double kAngleTolDeg = 1e-6;   // angle error of a flat grid
 
 CutMesh disk_of(const TriMesh& m) { return cut_along_edges(m, {}); }
 
@@ -48,7 +48,8 @@ TEST(Abf, FlatGridIsIsometric) {
 
 TEST(Abf, CurvedDiskConvergesWithoutFlips) {
   TriMesh m = test::make_grid(16, {}, 1.0 / 16);
-  for (Vec3& q : m.positions) q.z() = 0.8 * ((q.x() - 0.5) * (q.x() - 0.5) - 0.6 * (q.y() - 0.5) * (q.y() - 0.5));
+  for (Vec3& q : m.positions)
+    q.z() = 0.8 * ((q.x() - 0.5) * (q.x() - 0.5) - 0.6 * (q.y() - 0.5) * (q.y() - 0.5));
   AbfReport rep;
   AbfOptions opt;
   const Parameterization p = parameterize_abf(disk_of(m), opt, &rep);

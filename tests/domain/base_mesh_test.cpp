@@ -12,8 +12,10 @@ namespace {
 
 TriMesh octahedron() {
   TriMesh m;
-  m.positions = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
-  m.faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  m.positions = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+                 Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
+  m.faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+             {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   return m;
 }
 
@@ -79,13 +81,12 @@ TEST(BaseMesh, TopologyFailuresAreProcessingErrors) {
   EXPECT_EQ(b.mesh.num_faces(), input.num_faces());
 }
 
-
 // A unit square fanned around two vertices 0.001 apart: four needles with angles far below 2
 // degrees. The repair collapses the short edge (no vertex moves) and the base passes its checks.
 TEST(BaseMesh, SmallAnglesAreRepairedWithoutMovingVertices) {
   TriMesh input;
-  input.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(0.5, 0.5, 0),
-                     Vec3(0.501, 0.5, 0)};
+  input.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0),     Vec3(1, 1, 0),
+                     Vec3(0, 1, 0), Vec3(0.5, 0.5, 0), Vec3(0.501, 0.5, 0)};
   input.faces = {{0, 1, 5}, {1, 2, 5}, {2, 3, 4}, {3, 0, 4}, {0, 5, 4}, {5, 2, 4}};
   CutMesh cut = cut_along_edges(input, {});  // one boundary loop: no seam
   ASSERT_EQ(cut.mesh.num_vertices(), input.num_vertices());
@@ -122,7 +123,8 @@ TEST(BaseMesh, SmallAnglesAreRepairedWithoutMovingVertices) {
   ASSERT_EQ(base.face_uv.size(), base.mesh.faces.size());
   for (size_t f = 0; f < base.mesh.faces.size(); ++f) {
     const auto& uv = base.face_uv[f];
-    EXPECT_GT((uv[1] - uv[0]).x() * (uv[2] - uv[0]).y() - (uv[1] - uv[0]).y() * (uv[2] - uv[0]).x(), 0.0);
+    EXPECT_GT((uv[1] - uv[0]).x() * (uv[2] - uv[0]).y() - (uv[1] - uv[0]).y() * (uv[2] - uv[0]).x(),
+              0.0);
     for (int k = 0; k < 3; ++k)  // each corner's uv is its vertex's uv (flat input: uv = xy)
       EXPECT_EQ(uv[k], Vec2(base.mesh.positions[base.mesh.faces[f][k]].x(),
                             base.mesh.positions[base.mesh.faces[f][k]].y()));

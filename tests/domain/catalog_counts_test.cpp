@@ -32,7 +32,8 @@ TEST(CatalogCounts, MatchCgal) {
     SurfaceMesh sm;
     std::vector<SurfaceMesh::Vertex_index> vs;
     vs.reserve(m.mesh.positions.size());
-    for (const Vec3& p : m.mesh.positions) vs.push_back(sm.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z())));
+    for (const Vec3& p : m.mesh.positions)
+      vs.push_back(sm.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z())));
     bool all_added = true;
     for (const Face& t : m.mesh.faces)
       if (sm.add_face(vs[t[0]], vs[t[1]], vs[t[2]]) == SurfaceMesh::null_face()) all_added = false;
@@ -101,7 +102,8 @@ TEST(CatalogCounts, GroupsAreNonEmptyAndRejectionsExplained) {
     SCOPED_TRACE(r.name);
     EXPECT_EQ(r.message.rfind(r.path + ": ", 0), 0u) << r.message;
   }
-  std::printf("catalog: %zu files, %zu load, %zu rejected\n", cat.num_files(), cat.all().size(), cat.bad().size());
+  std::printf("catalog: %zu files, %zu load, %zu rejected\n", cat.num_files(), cat.all().size(),
+              cat.bad().size());
   // docs/io.md, "The CGAL catalog": of the 154 files of the pinned data, 142 load and 12 are
   // rejected, all with "no faces" (point clouds, and kitten.off).
   EXPECT_EQ(cat.num_files(), 154u);

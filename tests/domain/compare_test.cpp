@@ -2,15 +2,15 @@
 // determinism, sampling, options.
 #include "semireg/domain/compare.hpp"
 
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <sstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <tbb/global_control.h>
+#include <sstream>
 
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
@@ -85,7 +85,7 @@ TEST_F(CompareTest, MeshAgainstItselfIsZero) {
   EXPECT_LT(r.hausdorff, tol);
   EXPECT_LT(r.reference_to_test.mean, tol);
   EXPECT_LT(r.test_to_reference.rms, tol);
-  EXPECT_GT(r.psnr, 250.0);  // +inf or a huge number: no error at all
+  EXPECT_GT(r.psnr, 250.0);                            // +inf or a huge number: no error at all
   EXPECT_EQ(r.reference_to_test.num_samples, 200000);  // min_samples beats 10 x 1280 faces
   EXPECT_EQ(r.reference_to_test.num_vertices, sphere.num_vertices());
   EXPECT_NEAR(r.diagonal, 4.0 * std::sqrt(3.0), 0.1);  // bbox of a sphere of radius 2 (polyhedral)
@@ -120,7 +120,8 @@ TEST_F(CompareTest, SphereMovedByATenth) {
   const int steps = 200000;
   for (int i = 0; i < steps; ++i) {
     double c = -1.0 + 2.0 * (i + 0.5) / steps;
-    double dist = std::abs(std::sqrt(radius * radius + shift * shift - 2 * radius * shift * c) - radius);
+    double dist =
+        std::abs(std::sqrt(radius * radius + shift * shift - 2 * radius * shift * c) - radius);
     mean_exact += dist / steps;
     ms_exact += dist * dist / steps;
   }
@@ -130,21 +131,24 @@ TEST_F(CompareTest, SphereMovedByATenth) {
   // plus 4 sigma of Monte-Carlo noise (sigma(d) <= shift / 2 over N samples).
   double sag = 0;
   for (const Face& f : sphere.faces)
-    sag = std::max(sag, radius - ((sphere.positions[f[0]] + sphere.positions[f[1]] +
-                                   sphere.positions[f[2]]) / 3).norm());
+    sag = std::max(
+        sag,
+        radius - ((sphere.positions[f[0]] + sphere.positions[f[1]] + sphere.positions[f[2]]) / 3)
+                     .norm());
   const double mc = 4 * (shift / 2) / std::sqrt(double(r.reference_to_test.num_samples));
   const double tol = 2 * sag + mc;
-  std::printf("[sphere] exact mean %.7f rms %.7f (s/sqrt3 %.7f); Metro mean %.7f / %.7f, rms "
-              "%.7f / %.7f, max %.12f / %.12f; |error| mean %.2g rms %.2g; tol %.3g (sag %.3g); "
-              "%.2f s\n",
-              mean_exact, rms_exact, shift / std::sqrt(3.0), r.reference_to_test.mean,
-              r.test_to_reference.mean, r.reference_to_test.rms, r.test_to_reference.rms,
-              r.reference_to_test.max, r.test_to_reference.max,
-              std::max(std::abs(r.reference_to_test.mean - mean_exact),
-                       std::abs(r.test_to_reference.mean - mean_exact)),
-              std::max(std::abs(r.reference_to_test.rms - rms_exact),
-                       std::abs(r.test_to_reference.rms - rms_exact)),
-              tol, sag, r.seconds);
+  std::printf(
+      "[sphere] exact mean %.7f rms %.7f (s/sqrt3 %.7f); Metro mean %.7f / %.7f, rms "
+      "%.7f / %.7f, max %.12f / %.12f; |error| mean %.2g rms %.2g; tol %.3g (sag %.3g); "
+      "%.2f s\n",
+      mean_exact, rms_exact, shift / std::sqrt(3.0), r.reference_to_test.mean,
+      r.test_to_reference.mean, r.reference_to_test.rms, r.test_to_reference.rms,
+      r.reference_to_test.max, r.test_to_reference.max,
+      std::max(std::abs(r.reference_to_test.mean - mean_exact),
+               std::abs(r.test_to_reference.mean - mean_exact)),
+      std::max(std::abs(r.reference_to_test.rms - rms_exact),
+               std::abs(r.test_to_reference.rms - rms_exact)),
+      tol, sag, r.seconds);
   // The bound is rigorous but loose (both copies share one tessellation, so most of the sag
   // cancels: the printed errors are far smaller); it stays below 5 % of the 0.05 checked.
   EXPECT_LT(tol, 0.05 * 0.05);
@@ -208,7 +212,8 @@ TEST_F(CompareTest, DeterministicForASeedWhateverTheThreadCount) {
   opt.seed = 43;
   CompareResult r3 = compare_meshes(a, b, opt);
   EXPECT_NE(r3.reference_to_test.mean, r1.reference_to_test.mean);
-  EXPECT_NEAR(r3.reference_to_test.mean, r1.reference_to_test.mean, 0.02 * r1.reference_to_test.mean);
+  EXPECT_NEAR(r3.reference_to_test.mean, r1.reference_to_test.mean,
+              0.02 * r1.reference_to_test.mean);
   // The prebuilt-query overload gives the very same numbers.
   opt.seed = 42;
   SurfaceQuery qa(a);

@@ -141,10 +141,10 @@ TEST_P(CutGraphRealMeshes, EveryComponentCutsToADisk) {
   }
   EXPECT_EQ(genus, topo.genus);
   EXPECT_EQ(loops, topo.num_boundary_loops);
-  std::printf("[cut_graph] %-26s F %7d  comps %d  genus %d  loops %3d  cut edges %5d  "
-              "length %.3f diag  %.3f s\n",
-              GetParam(), mesh.num_faces(), topo.num_components, genus, loops, edges, length,
-              seconds);
+  std::printf(
+      "[cut_graph] %-26s F %7d  comps %d  genus %d  loops %3d  cut edges %5d  "
+      "length %.3f diag  %.3f s\n",
+      GetParam(), mesh.num_faces(), topo.num_components, genus, loops, edges, length, seconds);
 }
 
 INSTANTIATE_TEST_SUITE_P(Issue5, CutGraphRealMeshes,

@@ -107,7 +107,8 @@ void expect_closed_cut(const TriMesh& m) {
   }
   // The cut runs between far-apart vertices: at least the distance of the closest-to-diameter
   // pair we can see cheaply, i.e. a good fraction of the bounding-box diagonal.
-  const Vec3 ends = m.positions[seam.input_vertices.front()] - m.positions[seam.input_vertices.back()];
+  const Vec3 ends =
+      m.positions[seam.input_vertices.front()] - m.positions[seam.input_vertices.back()];
   EXPECT_GT(ends.norm(), 0.5 * bbox_diagonal(m));
 }
 

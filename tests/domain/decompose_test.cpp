@@ -51,12 +51,13 @@ std::string check_base(const TriMesh& input, const BaseMesh& base) {
   if (!bt.oriented) return "not consistently oriented";
   if (bt.num_components != 1) return std::to_string(bt.num_components) + " components";
   if (bt.euler_characteristic != in.euler_characteristic)
-    return "Euler characteristic " + std::to_string(bt.euler_characteristic) + " != " +
-           std::to_string(in.euler_characteristic);
+    return "Euler characteristic " + std::to_string(bt.euler_characteristic) +
+           " != " + std::to_string(in.euler_characteristic);
   if (bt.num_boundary_loops != in.num_boundary_loops)
-    return std::to_string(bt.num_boundary_loops) + " boundary loops != " +
-           std::to_string(in.num_boundary_loops);
-  if (base.face_region.size() != base.mesh.faces.size() || base.face_uv.size() != base.mesh.faces.size())
+    return std::to_string(bt.num_boundary_loops) +
+           " boundary loops != " + std::to_string(in.num_boundary_loops);
+  if (base.face_region.size() != base.mesh.faces.size() ||
+      base.face_uv.size() != base.mesh.faces.size())
     return "face_region / face_uv sizes";
   const double diag = bbox_diagonal(input);
   SurfaceQuery q(input);
@@ -68,15 +69,18 @@ std::string check_base(const TriMesh& input, const BaseMesh& base) {
   // Orientation against the input: closed meshes by the signed volume, open ones by the
   // area-weighted agreement of each base face's normal with the input normal under its centroid.
   if (in.num_boundary_loops == 0) {
-    if (signed_volume(input) * signed_volume(base.mesh) <= 0.0) return "orientation flipped (volume)";
+    if (signed_volume(input) * signed_volume(base.mesh) <= 0.0)
+      return "orientation flipped (volume)";
   } else {
     double agree = 0.0;
     for (const Face& f : base.mesh.faces) {
-      const Vec3 &a = base.mesh.positions[f[0]], &b = base.mesh.positions[f[1]], &c = base.mesh.positions[f[2]];
+      const Vec3 &a = base.mesh.positions[f[0]], &b = base.mesh.positions[f[1]],
+                 &c = base.mesh.positions[f[2]];
       SurfacePoint p = q.closest_point((a + b + c) / 3.0);
       if (p.face < 0) continue;
       const Face& g = input.faces[p.face];
-      Vec3 n = (input.positions[g[1]] - input.positions[g[0]]).cross(input.positions[g[2]] - input.positions[g[0]]);
+      Vec3 n = (input.positions[g[1]] - input.positions[g[0]])
+                   .cross(input.positions[g[2]] - input.positions[g[0]]);
       if (n.norm() > 0) agree += (b - a).cross(c - a).dot(n.normalized());
     }
     if (!(agree > 0.0)) return "orientation flipped (normals)";
@@ -85,7 +89,8 @@ std::string check_base(const TriMesh& input, const BaseMesh& base) {
     const Face& t = base.mesh.faces[f];
     double ang = min_triangle_angle_deg(base.mesh.positions[t[0]], base.mesh.positions[t[1]],
                                         base.mesh.positions[t[2]]);
-    if (!(ang >= 2.0)) return "face " + std::to_string(f) + " has a " + std::to_string(ang) + " degree angle";
+    if (!(ang >= 2.0))
+      return "face " + std::to_string(f) + " has a " + std::to_string(ang) + " degree angle";
   }
   return "";
 }

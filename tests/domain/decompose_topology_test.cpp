@@ -78,7 +78,8 @@ TEST(DecomposeTopology, fidelity_pass_keeps_a_genus_two_base_close) {
   const BaseMesh base = decompose(input, o, &rep);
   expect_same_topology(input, base);
   EXPECT_GT(rep.triangulate.num_fidelity_steiner, 0);
-  EXPECT_LT(rep.triangulate.max_deviation, o.triangulate.fidelity_factor * o.simplify.epsilon_percent / 100 *
+  EXPECT_LT(rep.triangulate.max_deviation, o.triangulate.fidelity_factor *
+                                               o.simplify.epsilon_percent / 100 *
                                                bbox_diagonal(input) * 1.0001);
   const double with = compare_meshes(input, base.mesh, co).hausdorff / bbox_diagonal(input);
   EXPECT_LT(with, 0.08);

@@ -1,5 +1,7 @@
 // Readers and writers: round trips in every format, polygon triangulation, STL welding, and every
 // bad input of issue 2 (each must give InvalidInput with a message starting with the file name).
+#include "semireg/domain/mesh_io.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -9,7 +11,6 @@
 #include <string>
 
 #include "semireg/domain/error.hpp"
-#include "semireg/domain/mesh_io.hpp"
 #include "semireg/domain/validate.hpp"
 #include "support/shapes.hpp"
 #include "support/temp_dir.hpp"
@@ -24,7 +25,8 @@ constexpr float kColorTolerance = 1e-6f;
 TriMesh colored_sphere() {
   TriMesh m = test::icosphere(2);
   for (int v = 0; v < m.num_vertices(); ++v)  // multiples of 1/255: exact in every format
-    m.colors.push_back({static_cast<float>((v * 7 % 256) / 255.0), static_cast<float>((v * 13 % 256) / 255.0),
+    m.colors.push_back({static_cast<float>((v * 7 % 256) / 255.0),
+                        static_cast<float>((v * 13 % 256) / 255.0),
                         static_cast<float>((v * 29 % 256) / 255.0)});
   return m;
 }
@@ -32,11 +34,13 @@ TriMesh colored_sphere() {
 void expect_same(const TriMesh& a, const TriMesh& b) {
   ASSERT_EQ(a.num_vertices(), b.num_vertices());
   ASSERT_EQ(a.num_faces(), b.num_faces());
-  for (int v = 0; v < a.num_vertices(); ++v) ASSERT_EQ(a.positions[v], b.positions[v]) << "vertex " << v;
+  for (int v = 0; v < a.num_vertices(); ++v)
+    ASSERT_EQ(a.positions[v], b.positions[v]) << "vertex " << v;
   for (int f = 0; f < a.num_faces(); ++f) ASSERT_EQ(a.faces[f], b.faces[f]) << "face " << f;
   ASSERT_EQ(a.has_colors(), b.has_colors());
   for (std::size_t v = 0; v < a.colors.size(); ++v)
-    for (int k = 0; k < 3; ++k) ASSERT_NEAR(a.colors[v][k], b.colors[v][k], kColorTolerance) << "vertex " << v;
+    for (int k = 0; k < 3; ++k)
+      ASSERT_NEAR(a.colors[v][k], b.colors[v][k], kColorTolerance) << "vertex " << v;
 }
 
 // Little- or big-endian byte serialisation for hand-made binary files.
@@ -83,13 +87,19 @@ TEST(MeshIo, WriteRejectsUnknownExtensionAndBadDirectory) {
 TEST(MeshIo, ReadsCoffColoursIntegerAndFloat) {
   TempDir dir;
   ReadReport rep;
-  TriMesh a = read_mesh(dir.write("a.off", "COFF\n3 1 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n0 1 0 0 0 255 255\n3 0 1 2\n"), &rep);
+  TriMesh a = read_mesh(
+      dir.write("a.off",
+                "COFF\n3 1 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n0 1 0 0 0 255 255\n3 0 1 2\n"),
+      &rep);
   EXPECT_EQ(rep.format, "coff");
   ASSERT_TRUE(a.has_colors());
   EXPECT_FLOAT_EQ(a.colors[0][0], 1.0f);
   EXPECT_FLOAT_EQ(a.colors[1][1], 1.0f);
   EXPECT_FLOAT_EQ(a.colors[2][0], 0.0f);
-  TriMesh b = read_mesh(dir.write("b.off", "COFF\n3 1 0\n0 0 0 0.5 0 0\n1 0 0 0 0.25 0\n0 1 0 0 0 1.0 # blue\n3 0 1 2 0.1 0.2 0.3\n"), &rep);
+  TriMesh b = read_mesh(dir.write("b.off",
+                                  "COFF\n3 1 0\n0 0 0 0.5 0 0\n1 0 0 0 0.25 0\n0 1 0 0 0 1.0 # "
+                                  "blue\n3 0 1 2 0.1 0.2 0.3\n"),
+                        &rep);
   EXPECT_FLOAT_EQ(b.colors[0][0], 0.5f);
   EXPECT_FLOAT_EQ(b.colors[1][1], 0.25f);
   ASSERT_EQ(rep.warnings.size(), 1u);  // the face colour
@@ -121,7 +131,8 @@ TEST(MeshIo, PlyElementWithoutPropertiesAndAHugeCountIsSkippedAtOnce) {
   TempDir dir;
   const std::string ply =
       "ply\nformat binary_big_endian 1.0\nelement vertexe 0367236804 z\nelement face 3\n"
-      "property list uchar uint vertex_indiceN\nend_header\n" + std::string(16, '\0') + " fl";
+      "property list uchar uint vertex_indiceN\nend_header\n" +
+      std::string(16, '\0') + " fl";
   EXPECT_THROW(read_mesh(dir.write("huge.ply", ply)), InvalidInput);
   const std::string ascii =
       "ply\nformat ascii 1.0\nelement marker 2000000000\nelement vertex 3\nproperty float x\n"
@@ -135,10 +146,11 @@ TEST(MeshIo, ReadsBinaryPlyBothEndiannesses) {
   TempDir dir;
   for (bool big : {false, true}) {
     SCOPED_TRACE(big ? "big endian" : "little endian");
-    std::string s = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
-                    " 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
-                    "property uchar red\nproperty uchar green\nproperty uchar blue\n"
-                    "element face 1\nproperty list uchar uint vertex_indices\nend_header\n";
+    std::string s =
+        std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+        " 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+        "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+        "element face 1\nproperty list uchar uint vertex_indices\nend_header\n";
     const double xyz[3][3] = {{0, 0, 0}, {1.0 / 3.0, 0, 0}, {0, 2, 0.1}};
     for (const auto& p : xyz) {
       for (double c : p) put<double>(s, c, big);
@@ -189,7 +201,9 @@ std::string tetra_stl_binary(bool header_says_solid) {
 
 TEST(MeshIo, StlAsciiAndBinaryAreWelded) {
   TempDir dir;
-  struct Case { std::string name, content, format; };
+  struct Case {
+    std::string name, content, format;
+  };
   for (const Case& c : {Case{"a.stl", tetra_stl_ascii(), "stl-ascii"},
                         Case{"b.stl", tetra_stl_binary(false), "stl-binary"},
                         Case{"c.STL", tetra_stl_binary(true), "stl-binary"}}) {
@@ -389,8 +403,10 @@ TEST(MeshIo, PlyDataAfterTheLastElementAndStlAfterEndsolidWarnOrFailWhenStrict) 
 void expect_invalid(const std::string& path, const std::string& needle, bool through_load = true) {
   SCOPED_TRACE(path);
   try {
-    if (through_load) load_mesh(path);
-    else read_mesh(path);
+    if (through_load)
+      load_mesh(path);
+    else
+      read_mesh(path);
     ADD_FAILURE() << "no exception";
   } catch (const InvalidInput& e) {
     const std::string msg = e.what();
@@ -405,7 +421,8 @@ TEST(MeshIoBadInput, MissingFileDirectoryEmpty) {
   expect_invalid(dir.path("missing.off"), "no such file");
   std::filesystem::create_directories(dir.path("folder.off"));
   expect_invalid(dir.path("folder.off"), "is a directory");
-  for (const char* name : {"e.off", "e.obj", "e.ply", "e.stl"}) expect_invalid(dir.write(name, ""), "empty file");
+  for (const char* name : {"e.off", "e.obj", "e.ply", "e.stl"})
+    expect_invalid(dir.write(name, ""), "empty file");
 }
 
 TEST(MeshIoBadInput, RandomBytesInEveryFormat) {
@@ -442,14 +459,21 @@ TEST(MeshIoBadInput, TruncatedFiles) {
 TEST(MeshIoBadInput, LyingCountsDoNotAllocate) {
   TempDir dir;
   // A billion vertices announced, three present: must fail fast without reserving 24 GB.
-  expect_invalid(dir.write("big.off", "OFF\n1000000000 1000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), "truncated");
-  expect_invalid(dir.write("big2.off", "OFF\n3 1000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), "truncated");
-  expect_invalid(dir.write("huge.off", "OFF\n99999999999 1 0\n"), "more than semireg can index");
-  expect_invalid(dir.write("big.ply",
-                           "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\n"
-                           "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
-                           "end_header\n" + std::string(36, '\0')),
+  expect_invalid(
+      dir.write("big.off", "OFF\n1000000000 1000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+      "truncated");
+  expect_invalid(dir.write("big2.off", "OFF\n3 1000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
                  "truncated");
+  expect_invalid(dir.write("huge.off", "OFF\n99999999999 1 0\n"), "more than semireg can index");
+  expect_invalid(
+      dir.write(
+          "big.ply",
+          "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\n"
+          "property float y\nproperty float z\nelement face 1\nproperty list uchar int "
+          "vertex_indices\n"
+          "end_header\n" +
+              std::string(36, '\0')),
+      "truncated");
   // A binary STL header announcing more triangles than the file holds.
   std::string stl = tetra_stl_binary(false);
   const std::uint32_t lie = 4000000000u;
@@ -459,7 +483,8 @@ TEST(MeshIoBadInput, LyingCountsDoNotAllocate) {
 
 TEST(MeshIoBadInput, NonFiniteCoordinates) {
   TempDir dir;
-  expect_invalid(dir.write("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n"), "non-finite");
+  expect_invalid(dir.write("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n"),
+                 "non-finite");
   expect_invalid(dir.write("inf.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 -inf 0\n3 0 1 2\n"), "vertex 2");
   expect_invalid(dir.write("big.obj", "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n"), "non-finite");
   std::string stl = tetra_stl_binary(false);
@@ -470,14 +495,19 @@ TEST(MeshIoBadInput, NonFiniteCoordinates) {
 
 TEST(MeshIoBadInput, BadIndices) {
   TempDir dir;
-  expect_invalid(dir.write("range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"), "out of range (first: face 0 corner 2 = 3");
-  expect_invalid(dir.write("neg.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"), "negative vertex indices (first: face 0 corner 1 = -1)");
-  expect_invalid(dir.write("rep.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1\n"), "naming a vertex twice (first: face 0");
+  expect_invalid(dir.write("range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"),
+                 "out of range (first: face 0 corner 2 = 3");
+  expect_invalid(dir.write("neg.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"),
+                 "negative vertex indices (first: face 0 corner 1 = -1)");
+  expect_invalid(dir.write("rep.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1\n"),
+                 "naming a vertex twice (first: face 0");
   expect_invalid(dir.write("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), "out of range");
   expect_invalid(dir.write("zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), "index 0");
   expect_invalid(dir.write("two.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n"), "at least 3");
-  expect_invalid(dir.write("short.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n"), "announces 4 vertices");
-  expect_invalid(dir.write("word.off", "OFF\n3 1 0\n0 0 0\n1 0 x\n0 1 0\n3 0 1 2\n"), "not a number");
+  expect_invalid(dir.write("short.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n"),
+                 "announces 4 vertices");
+  expect_invalid(dir.write("word.off", "OFF\n3 1 0\n0 0 0\n1 0 x\n0 1 0\n3 0 1 2\n"),
+                 "not a number");
 }
 
 // Issue 16 item 15: indices beyond int were clamped before the range check and reported as
@@ -526,8 +556,10 @@ TEST(MeshIoBadInput, HugeIndicesQuotedAsWritten) {
 TEST(MeshIoBadInput, NonManifoldEdge) {
   TempDir dir;
   // Three triangles on the edge 0-1.
-  expect_invalid(dir.write("fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n"),
-                 "non-manifold edges (first: the edge between vertex 0");
+  expect_invalid(
+      dir.write("fin.off",
+                "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n"),
+      "non-manifold edges (first: the edge between vertex 0");
 }
 
 TEST(MeshIoBadInput, NoFacesAndUnsupportedExtension) {

@@ -1,7 +1,8 @@
 // The fixed-border solves of stage 2 (issues 3 and 6): our assembly + CHOLMOD / SparseLU against
 // CGAL's Fixed_border_parameterizer_3 on the same disks, plus invariants that hold whatever the
 // solver: every interior vertex is the weighted average of its neighbours (weights recomputed
-// here from angles, independently of parameterize.cpp), border on the circle / square by arc length.
+// here from angles, independently of parameterize.cpp), border on the circle / square by arc
+// length.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,8 +19,8 @@
 namespace semireg::domain {
 namespace {
 
-constexpr double kVsCgalTol = 1e-8;      // raw uv (the unit circle / square) against CGAL's
-constexpr double kHarmonicTol = 1e-10;   // residual / (sum of |weights| * uv scale)
+constexpr double kVsCgalTol = 1e-8;     // raw uv (the unit circle / square) against CGAL's
+constexpr double kHarmonicTol = 1e-10;  // residual / (sum of |weights| * uv scale)
 constexpr double kBorderTol = 1e-13;
 
 const ParamMethod kFixed[] = {ParamMethod::tutte_square, ParamMethod::mean_value_circle,
@@ -101,7 +102,8 @@ void expect_border_by_arc_length(const CutMesh& cut, const std::vector<Vec2>& uv
   const auto& b = cut.boundary;
   const int n = static_cast<int>(b.size());
   double total = 0.0;
-  for (int e = 0; e < n; ++e) total += (cut.mesh.positions[b[(e + 1) % n]] - cut.mesh.positions[b[e]]).norm();
+  for (int e = 0; e < n; ++e)
+    total += (cut.mesh.positions[b[(e + 1) % n]] - cut.mesh.positions[b[e]]).norm();
   if (method != ParamMethod::tutte_square) {
     double at = 0.0;
     for (int e = 0; e < n; ++e) {

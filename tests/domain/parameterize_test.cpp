@@ -51,13 +51,11 @@ TEST_P(MushroomParam, bijective_normalised_and_measured) {
   EXPECT_FALSE(r.brief().empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(AllMethods, MushroomParam,
-                         ::testing::Values(ParamMethod::tutte_square, ParamMethod::mean_value_circle,
-                                           ParamMethod::discrete_conformal, ParamMethod::lscm,
-                                           ParamMethod::arap),
-                         [](const ::testing::TestParamInfo<ParamMethod>& method) {
-                           return to_string(method.param);
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    AllMethods, MushroomParam,
+    ::testing::Values(ParamMethod::tutte_square, ParamMethod::mean_value_circle,
+                      ParamMethod::discrete_conformal, ParamMethod::lscm, ParamMethod::arap),
+    [](const ::testing::TestParamInfo<ParamMethod>& method) { return to_string(method.param); });
 
 TEST(Parameterize, free_boundary_reproduces_a_flat_grid) {
   // LSCM of a flat mesh is a similarity: stretch 1, area distortion 1.

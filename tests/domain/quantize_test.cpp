@@ -82,8 +82,9 @@ TEST(Quantize, FindsKnownClusters) {
           EXPECT_EQ(r.label[i], -1);
           continue;
         }
-        int expect = label_at(r, im, Vec2(quadrant(im.pixel_center(x, y)) % 2 ? 0.75 : 0.25,
-                                          quadrant(im.pixel_center(x, y)) / 2 ? 0.75 : 0.25));
+        int expect = label_at(r, im,
+                              Vec2(quadrant(im.pixel_center(x, y)) % 2 ? 0.75 : 0.25,
+                                   quadrant(im.pixel_center(x, y)) / 2 ? 0.75 : 0.25));
         EXPECT_EQ(r.label[i], expect);
         labels.insert(r.label[i]);
       }
@@ -287,7 +288,8 @@ TEST(Quantize, IsDeterministic) {
 // domain border (the background does not bleed in).
 TEST(Quantize, BlurIgnoresBackground) {
   GridDomain g = make_grid(4, flat);
-  auto im = rasterize(g, 32, [](const Vec2&) { return Vec3(0, 0.6, 0.8); }, 6);
+  auto im = rasterize(
+      g, 32, [](const Vec2&) { return Vec3(0, 0.6, 0.8); }, 6);
   QuantizeOptions o;
   o.blur_sigma_px = 3.0;
   o.num_clusters = 14;

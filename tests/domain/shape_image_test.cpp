@@ -227,11 +227,11 @@ TEST(RgbImage, lines_triangles_and_bounds) {
   for (int x = 0; x < 10; ++x) EXPECT_EQ(img.pixel(x, 0)[0], 1.f);
   img.draw_line(Vec2(0.5, 5.5), Vec2(9.5, 5.5), {0, 1, 0}, 2.0);
   EXPECT_EQ(img.pixel(0, 5)[1], 1.f);
-  EXPECT_EQ(img.pixel(2, 5)[1], 0.f);  // dash gap
+  EXPECT_EQ(img.pixel(2, 5)[1], 0.f);                                  // dash gap
   img.fill_triangle(Vec2(0, 0), Vec2(0, 10), Vec2(10, 0), {0, 0, 1});  // clockwise is fine too
   EXPECT_EQ(img.pixel(1, 1)[2], 1.f);
   EXPECT_EQ(img.pixel(9, 9)[2], 0.f);
-  img.set_pixel(-1, 3, {1, 1, 1});  // ignored
+  img.set_pixel(-1, 3, {1, 1, 1});                          // ignored
   img.draw_line(Vec2(-1e9, 0), Vec2(1e9, 1e9), {1, 1, 1});  // clipped, terminates
 }
 

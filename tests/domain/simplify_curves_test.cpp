@@ -110,7 +110,8 @@ struct SeamFixture {
       cut.input_vertex.push_back(i);
       seam.sides[0].push_back(i);
       uv0.emplace_back(x, 0.0);
-      uv1.emplace_back(x, -0.3 * std::sin(M_PI * x) - 0.05 * std::sin(7 * M_PI * x) * std::sin(M_PI * x));
+      uv1.emplace_back(
+          x, -0.3 * std::sin(M_PI * x) - 0.05 * std::sin(7 * M_PI * x) * std::sin(M_PI * x));
     }
     for (int i = 0; i < n; ++i) {
       int v = (i == 0 || i == n - 1) ? i : static_cast<int>(cut.mesh.positions.size());
@@ -191,8 +192,8 @@ TEST(SimplifyCurves, CrossingShortcutIsRefined) {
   SimplifyCurvesOptions o;
   o.epsilon_percent = 1.0;
   for (int order = 0; order < 2; ++order) {
-    std::vector<CurveToSimplify> curves = order ? std::vector<CurveToSimplify>{b, a}
-                                                : std::vector<CurveToSimplify>{a, b};
+    std::vector<CurveToSimplify> curves =
+        order ? std::vector<CurveToSimplify>{b, a} : std::vector<CurveToSimplify>{a, b};
     SimplifyCurvesReport rep;
     SimplifiedNetwork net = simplify_curves(curves, cut, kDiag, o, &rep);
     EXPECT_GT(rep.num_conflict_refinements, 0);

@@ -35,7 +35,8 @@ int count_flipped(const TriMesh& input, const TriMesh& simplified) {
   }
   int flipped = 0;
   for (int f = 0; f < simplified.num_faces(); ++f)
-    if (face_normal(simplified, f).dot(region_normal[f]) < kFlipCos * region_normal[f].norm()) ++flipped;
+    if (face_normal(simplified, f).dot(region_normal[f]) < kFlipCos * region_normal[f].norm())
+      ++flipped;
   return flipped;
 }
 
@@ -70,7 +71,8 @@ TEST(Simplify, BunnyReachesTarget) {
   EXPECT_TRUE(to.is_manifold());
   EXPECT_TRUE(to.oriented);
   EXPECT_EQ(count_flipped(in, out), 0);
-  EXPECT_GT(rep.min_angle_deg, 5.0);  // quality guard (default threshold 15, worse only if input was)
+  EXPECT_GT(rep.min_angle_deg,
+            5.0);  // quality guard (default threshold 15, worse only if input was)
   EXPECT_EQ(rep.output_faces, out.num_faces());
 }
 

@@ -68,8 +68,8 @@ double brute_point_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const V
 double brute_closest(const TriMesh& m, const Vec3& p) {
   double best = std::numeric_limits<double>::infinity();
   for (const Face& f : m.faces)
-    best = std::min(best, brute_point_triangle(p, m.positions[f[0]], m.positions[f[1]],
-                                               m.positions[f[2]]));
+    best = std::min(
+        best, brute_point_triangle(p, m.positions[f[0]], m.positions[f[1]], m.positions[f[2]]));
   return best;
 }
 
@@ -132,7 +132,8 @@ TEST_F(SurfaceQueryTest, PointOnSurfaceHasZeroDistance) {
   SurfaceQuery q(torus_);
   for (int f = 0; f < torus_.num_faces(); f += 37) {
     const Face& t = torus_.faces[f];
-    Vec3 p = 0.2 * torus_.positions[t[0]] + 0.3 * torus_.positions[t[1]] + 0.5 * torus_.positions[t[2]];
+    Vec3 p =
+        0.2 * torus_.positions[t[0]] + 0.3 * torus_.positions[t[1]] + 0.5 * torus_.positions[t[2]];
     EXPECT_LT(q.closest_point(p).distance, 1e-14) << "face " << f;
   }
 }
@@ -421,10 +422,11 @@ TEST_F(SurfaceQueryTest, Throughput) {
   std::clock_t c3 = std::clock();
   auto hits = q.intersect_all(o, dir);
   double ray_s = t3.seconds(), ray_cpu = double(std::clock() - c3) / CLOCKS_PER_SEC;
-  std::printf("[throughput] torus %d faces: build %.3f s; closest point near surface %.2f M/s "
-              "(%.2f M per CPU-s), random in box %.2f M/s; rays %.2f M/s (%.2f M per CPU-s)\n",
-              fine.num_faces(), build_s, near.size() / near_s / 1e6, near.size() / near_cpu / 1e6,
-              far.size() / far_s / 1e6, o.size() / ray_s / 1e6, o.size() / ray_cpu / 1e6);
+  std::printf(
+      "[throughput] torus %d faces: build %.3f s; closest point near surface %.2f M/s "
+      "(%.2f M per CPU-s), random in box %.2f M/s; rays %.2f M/s (%.2f M per CPU-s)\n",
+      fine.num_faces(), build_s, near.size() / near_s / 1e6, near.size() / near_cpu / 1e6,
+      far.size() / far_s / 1e6, o.size() / ray_s / 1e6, o.size() / ray_cpu / 1e6);
   // The timed answers themselves, against brute force on a spread subset (every 2000th query):
   // the bounds the construction guarantees (distance < 2e-3, a hit from inside the tube) would
   // pass with wrong closest points or wrong hits.

@@ -1,8 +1,9 @@
 // analyze_topology on procedural shapes: exact counts, per-component split, boundary loops,
 // non-manifold edges and vertices, orientation.
+#include "semireg/domain/topology.hpp"
+
 #include <gtest/gtest.h>
 
-#include "semireg/domain/topology.hpp"
 #include "support/shapes.hpp"
 
 namespace semireg::domain {

@@ -28,7 +28,8 @@ struct GridFixture {
       for (int i = 0; i <= n; ++i) {
         Vec2 p(double(i) / n, double(j) / n);
         uv.push_back(p);
-        cut.mesh.positions.emplace_back(p.x(), p.y(), bump * std::sin(M_PI * p.x()) * std::sin(M_PI * p.y()));
+        cut.mesh.positions.emplace_back(p.x(), p.y(),
+                                        bump * std::sin(M_PI * p.x()) * std::sin(M_PI * p.y()));
         cut.input_vertex.push_back(id(i, j));
       }
     for (int j = 0; j < n; ++j)
@@ -105,12 +106,14 @@ TEST(Triangulate, ContainsEveryConstraintAndNothingOutside) {
     Vec2 g = (a + b + c) / 3.0;
     EXPECT_TRUE(g.x() > 0 && g.x() < 1 && g.y() > 0 && g.y() < 1);  // inside the domain
     EXPECT_EQ(t.triangle_region[f], g.x() < 0.5 ? 0 : 1);
-    for (int i = 0; i < 3; ++i) edges.insert({std::min(tr[i], tr[(i + 1) % 3]), std::max(tr[i], tr[(i + 1) % 3])});
+    for (int i = 0; i < 3; ++i)
+      edges.insert({std::min(tr[i], tr[(i + 1) % 3]), std::max(tr[i], tr[(i + 1) % 3])});
   }
   EXPECT_NEAR(area, 1.0, 1e-12);  // the whole square, nothing outside it
   for (const SimplifiedCurve& c : net.curves)
     for (size_t k = 1; k < c.vertices.size(); ++k)
-      EXPECT_TRUE(edges.count({std::min(c.vertices[k - 1], c.vertices[k]), std::max(c.vertices[k - 1], c.vertices[k])}))
+      EXPECT_TRUE(edges.count(
+          {std::min(c.vertices[k - 1], c.vertices[k]), std::max(c.vertices[k - 1], c.vertices[k])}))
           << "constraint " << c.vertices[k - 1] << "-" << c.vertices[k] << " missing";
 }
 
@@ -171,7 +174,8 @@ TEST(Triangulate, RejectsMismatchedSizes) {
 }
 
 TEST(Triangulate, MinAngle) {
-  EXPECT_NEAR(min_triangle_angle_deg(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, std::sqrt(3) / 2, 0)), 60.0, 1e-9);
+  EXPECT_NEAR(min_triangle_angle_deg(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, std::sqrt(3) / 2, 0)),
+              60.0, 1e-9);
   EXPECT_EQ(min_triangle_angle_deg(Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(1, 0, 0)), 0.0);
 }
 

@@ -1,14 +1,14 @@
 // validate_and_repair on procedural shapes with exact counts, on each repair, on each rejection,
 // and on the CGAL meshes issue 2 names (pig.stl, boeing.off, degtri_sliding.off, polygon_mesh.off).
+#include "semireg/domain/validate.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <set>
 
-#include <nlohmann/json.hpp>
-
 #include "semireg/domain/error.hpp"
-#include "semireg/domain/validate.hpp"
 #include "support/paths.hpp"
 #include "support/shapes.hpp"
 
@@ -17,7 +17,8 @@ namespace {
 
 double signed_volume(const TriMesh& m) {
   double v = 0;
-  for (const Face& f : m.faces) v += m.positions[f[0]].dot(m.positions[f[1]].cross(m.positions[f[2]])) / 6.0;
+  for (const Face& f : m.faces)
+    v += m.positions[f[0]].dot(m.positions[f[1]].cross(m.positions[f[2]])) / 6.0;
   return v;
 }
 
@@ -89,7 +90,7 @@ TEST(Validate, DuplicateFacesAndIsolatedVerticesRemoved) {
   m.faces.push_back(m.faces[5]);
   m.faces.push_back({m.faces[7][1], m.faces[7][2], m.faces[7][0]});  // same cycle, rotated
   m.faces.push_back({m.faces[9][0], m.faces[9][2], m.faces[9][1]});  // same triangle, reversed
-  m.positions.insert(m.positions.begin(), Vec3(5, 5, 5));             // isolated, shifts indices
+  m.positions.insert(m.positions.begin(), Vec3(5, 5, 5));            // isolated, shifts indices
   for (Face& f : m.faces)
     for (int& v : f) ++v;
   m.positions.emplace_back(7, 7, 7);
@@ -106,7 +107,8 @@ TEST(Validate, PinchedVertexIsSplit) {
   // Two tetrahedra sharing vertex 0 only.
   TriMesh m;
   m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
-  m.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {0, 5, 4}, {0, 4, 6}, {0, 6, 5}, {4, 5, 6}};
+  m.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3},
+             {0, 5, 4}, {0, 4, 6}, {0, 6, 5}, {4, 5, 6}};
   m.colors.assign(7, {0.5f, 0.25f, 1.0f});
   const Topology before = analyze_topology(m);
   EXPECT_EQ(before.num_nonmanifold_vertices, 1);
@@ -217,12 +219,13 @@ TEST(Validate, Rejections) {
   for (int i = 0; i < n; ++i)
     for (int s : {-1, 1}) {
       const double u = 2 * pi * i / n, w = 0.3 * s;
-      mob.positions.emplace_back((1 + w * std::cos(u / 2)) * std::cos(u), (1 + w * std::cos(u / 2)) * std::sin(u),
-                                 w * std::sin(u / 2));
+      mob.positions.emplace_back((1 + w * std::cos(u / 2)) * std::cos(u),
+                                 (1 + w * std::cos(u / 2)) * std::sin(u), w * std::sin(u / 2));
     }
   for (int i = 0; i < n; ++i) {
     const int a = 2 * i, b = 2 * i + 1;
-    const int c = i + 1 < n ? 2 * (i + 1) : 1, d = i + 1 < n ? 2 * (i + 1) + 1 : 0;  // twist at the seam
+    const int c = i + 1 < n ? 2 * (i + 1) : 1,
+              d = i + 1 < n ? 2 * (i + 1) + 1 : 0;  // twist at the seam
     mob.faces.push_back({a, c, d});
     mob.faces.push_back({a, d, b});
   }

@@ -88,7 +88,8 @@ TEST(ZoomLens, FindsTheSqueezedFingerAndOnlyIt) {
   for (int f = 0; f < s.cut.mesh.num_faces(); ++f) {
     const Face& t = s.cut.mesh.faces[f];
     const double zc = (s.cut.mesh.positions[t[0]].z() + s.cut.mesh.positions[t[1]].z() +
-                       s.cut.mesh.positions[t[2]].z()) / 3.0;
+                       s.cut.mesh.positions[t[2]].z()) /
+                      3.0;
     if (zc > 1e-9) finger += face_area(s.cut.mesh, f);
     if (z.lens_of_face[f] >= 0) {
       EXPECT_GT(zc, 0.0) << "lens face " << f << " on the flat part";

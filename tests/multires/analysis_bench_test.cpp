@@ -46,9 +46,10 @@ const Problem& problem() {
     std::normal_distribution<double> n(0, 1e-3 * q.diag);
     for (Eigen::Index i = 0; i < q.finest.rows(); ++i)
       for (int c = 0; c < 3; ++c) q.finest(i, c) += n(rng);
-    std::printf("bench: base %d faces / %d vertices, L = 6, finest %d faces / %d vertices, refine %.3f s\n",
-                q.base.num_faces(), q.base.num_vertices(), q.refiner->num_faces(5), q.refiner->num_vertices(5),
-                q.refine_s);
+    std::printf(
+        "bench: base %d faces / %d vertices, L = 6, finest %d faces / %d vertices, refine %.3f s\n",
+        q.base.num_faces(), q.base.num_vertices(), q.refiner->num_faces(5),
+        q.refiner->num_vertices(5), q.refine_s);
     return q;
   }();
   return p;
@@ -67,15 +68,17 @@ TEST(AnalysisBench, bunny_sized_direct_fit) {
   Timer t_direct;
   const std::clock_t c0 = std::clock();
   auto direct = fit_levels(r, p.finest, {}, &rep);
-  const double direct_s = t_direct.seconds(), direct_cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+  const double direct_s = t_direct.seconds(),
+               direct_cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
   Timer t_det;
   auto details = analyze_details(r, direct);
   const double details_s = t_det.seconds();
   Timer t_syn;
   auto syn = synthesize(r, direct[0], details);
   const double synth_s = t_syn.seconds();
-  std::printf("bench: analysis all levels, cholmod: %.3f s wall, %.3f s cpu (step matrices %.3f s)\n", direct_s,
-              direct_cpu, rep.matrix_seconds);
+  std::printf(
+      "bench: analysis all levels, cholmod: %.3f s wall, %.3f s cpu (step matrices %.3f s)\n",
+      direct_s, direct_cpu, rep.matrix_seconds);
   print_levels("cholmod", rep);
   std::printf("bench: details %.3f s, synthesis %.3f s\n", details_s, synth_s);
   EXPECT_LE((syn.back() - p.finest).rowwise().norm().maxCoeff(), 1e-9 * p.diag);
@@ -92,8 +95,11 @@ TEST(AnalysisBench, bunny_sized_fit_cholmod_vs_ceres) {
   const std::clock_t c0 = std::clock();
   auto ceres = fit_levels(r, p.finest, co, &ceres_rep);
   const double ceres_s = t_ceres.seconds(), ceres_cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
-  std::printf("bench: analysis all levels: cholmod %.3f s wall, ceres %.3f s wall / %.3f s cpu (of which tall S_j "
-              "matrices %.3f s)\n", direct_rep.seconds, ceres_s, ceres_cpu, ceres_rep.matrix_seconds);
+  std::printf(
+      "bench: analysis all levels: cholmod %.3f s wall, ceres %.3f s wall / %.3f s cpu (of which "
+      "tall S_j "
+      "matrices %.3f s)\n",
+      direct_rep.seconds, ceres_s, ceres_cpu, ceres_rep.matrix_seconds);
   print_levels("ceres", ceres_rep);
   for (int j = 0; j < 6; ++j) {
     const double diff = (direct[size_t(j)] - ceres[size_t(j)]).rowwise().norm().maxCoeff();

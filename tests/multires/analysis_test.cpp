@@ -20,7 +20,9 @@ using namespace test_shapes;
 constexpr double kRoundTripTol = 1e-9;    // relative to the bounding-box diagonal
 constexpr double kSolverAgreeTol = 1e-7;  // Ceres vs CHOLMOD, relative to the diagonal
 
-double diag(const Eigen::MatrixX3d& x) { return (x.colwise().maxCoeff() - x.colwise().minCoeff()).norm(); }
+double diag(const Eigen::MatrixX3d& x) {
+  return (x.colwise().maxCoeff() - x.colwise().minCoeff()).norm();
+}
 double max_dist(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
   return (a - b).rowwise().norm().maxCoeff();
 }
@@ -52,7 +54,8 @@ TEST(Analysis, exact_subdivision_surface_is_recovered_at_every_level) {
     Hierarchy h = build_hierarchy_from_samples(r, c.mesh, finest);
     const double d = diag(finest);
     for (int j = 0; j < c.levels; ++j) {
-      EXPECT_LE(max_dist(h.control[size_t(j)], r->refine_to(0, j, p0)), kRoundTripTol * d) << "level " << j;
+      EXPECT_LE(max_dist(h.control[size_t(j)], r->refine_to(0, j, p0)), kRoundTripTol * d)
+          << "level " << j;
       if (j > 0) {
         EXPECT_LE(h.details[size_t(j)].cwiseAbs().maxCoeff(), kRoundTripTol * d);
       }
@@ -73,7 +76,8 @@ TEST(Analysis, general_samples_round_trip_and_fit_is_least_squares) {
     // Synthesis from base + details gives the samples back.
     Hierarchy again = hierarchy_from_details(h.base, h.num_levels, h.details);
     EXPECT_LE(max_dist(again.finest(), finest), kRoundTripTol * d);
-    for (int j = 0; j < c.levels; ++j) EXPECT_LE(max_dist(again.control[size_t(j)], h.control[size_t(j)]), kRoundTripTol * d);
+    for (int j = 0; j < c.levels; ++j)
+      EXPECT_LE(max_dist(again.control[size_t(j)], h.control[size_t(j)]), kRoundTripTol * d);
     // Normal equations: the residual is orthogonal to the columns of S_j.
     for (int j = 0; j + 1 < c.levels; ++j) {
       const auto& s = r->subdivision_matrix(j);
@@ -87,7 +91,8 @@ TEST(Analysis, general_samples_round_trip_and_fit_is_least_squares) {
     }
     // Nested spaces: finer levels fit at least as well.
     ASSERT_EQ(int(rep.rms_residual.size()), c.levels);
-    for (int j = 0; j + 1 < c.levels; ++j) EXPECT_GE(rep.rms_residual[size_t(j)] + 1e-15, rep.rms_residual[size_t(j + 1)]);
+    for (int j = 0; j + 1 < c.levels; ++j)
+      EXPECT_GE(rep.rms_residual[size_t(j)] + 1e-15, rep.rms_residual[size_t(j + 1)]);
     EXPECT_LE(rep.rms_residual.back(), 1e-15);
     EXPECT_GT(rep.rms_residual.front(), 0.0);
   }
@@ -97,10 +102,12 @@ TEST(Analysis, rigid_transform_of_level0_transforms_every_level) {
   for (const Case& c : cases()) {
     SCOPED_TRACE(c.name);
     auto r = std::make_shared<const LoopRefiner>(c.mesh, LoopOptions{c.levels});
-    Eigen::MatrixX3d finest = noisy(r->refine_to(0, r->finest_level(), positions(c.mesh)), 0.02, 13);
+    Eigen::MatrixX3d finest =
+        noisy(r->refine_to(0, r->finest_level(), positions(c.mesh)), 0.02, 13);
     Hierarchy h = build_hierarchy_from_samples(r, c.mesh, finest);
     ASSERT_GT(h.details.back().cwiseAbs().maxCoeff(), 1e-4);  // real details, not a trivial case
-    Eigen::Matrix3d rot = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+    Eigen::Matrix3d rot =
+        Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
     Eigen::RowVector3d shift(3.0, -1.5, 0.25);
     auto transform = [&](const Eigen::MatrixX3d& x) -> Eigen::MatrixX3d {
       return (x * rot.transpose()).rowwise() + shift;
@@ -109,7 +116,8 @@ TEST(Analysis, rigid_transform_of_level0_transforms_every_level) {
     h.edit(0, transform(h.control[0]));
     const double d = diag(finest);
     for (int j = 0; j < c.levels; ++j)
-      EXPECT_LE(max_dist(h.control[size_t(j)], transform(before[size_t(j)])), kRoundTripTol * d) << "level " << j;
+      EXPECT_LE(max_dist(h.control[size_t(j)], transform(before[size_t(j)])), kRoundTripTol * d)
+          << "level " << j;
     // The same through a fresh synthesis from the stored data.
     Hierarchy again = hierarchy_from_details(h.base, h.num_levels, h.details);
     EXPECT_LE(max_dist(again.finest(), transform(finest)), kRoundTripTol * d);
@@ -127,7 +135,8 @@ TEST(Analysis, moving_a_vertex_keeps_coarser_levels_and_finer_details) {
   h.edit(1, edited);
   EXPECT_EQ((h.control[0] - before.control[0]).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(max_dist(h.control[1], edited), 0.0);
-  for (int j = 2; j < 4; ++j) EXPECT_EQ((h.details[size_t(j)] - before.details[size_t(j)]).cwiseAbs().maxCoeff(), 0.0);
+  for (int j = 2; j < 4; ++j)
+    EXPECT_EQ((h.details[size_t(j)] - before.details[size_t(j)]).cwiseAbs().maxCoeff(), 0.0);
   // The edit moved the finer levels near vertex 7 only (it stays a vertex of every level).
   EXPECT_NEAR((h.control[3].row(7) - before.control[3].row(7)).norm(), 0.5, 0.3);
   Eigen::VectorXd moved = (h.control[3] - before.control[3]).rowwise().norm();
@@ -141,7 +150,8 @@ TEST(Analysis, ceres_and_cholmod_agree) {
   for (const Case& c : cases()) {
     SCOPED_TRACE(c.name);
     auto r = std::make_shared<const LoopRefiner>(c.mesh, LoopOptions{c.levels});
-    Eigen::MatrixX3d finest = noisy(r->refine_to(0, r->finest_level(), positions(c.mesh)), 0.01, 21);
+    Eigen::MatrixX3d finest =
+        noisy(r->refine_to(0, r->finest_level(), positions(c.mesh)), 0.01, 21);
     AnalysisOptions ceres_opts;
     ceres_opts.solver = FitSolver::ceres;
     AnalysisReport a, b;
@@ -150,7 +160,8 @@ TEST(Analysis, ceres_and_cholmod_agree) {
     EXPECT_EQ(a.solver, "cholmod");
     EXPECT_EQ(b.solver, "ceres");
     for (int j = 0; j < c.levels; ++j)
-      EXPECT_LE(max_dist(direct[size_t(j)], ceres[size_t(j)]), kSolverAgreeTol * diag(finest)) << "level " << j;
+      EXPECT_LE(max_dist(direct[size_t(j)], ceres[size_t(j)]), kSolverAgreeTol * diag(finest))
+          << "level " << j;
   }
 }
 

@@ -24,10 +24,10 @@ namespace {
 using domain::TriMesh;
 using domain::Vec3;
 
-constexpr double kOnSurface = 1e-6;          // samples vs input, relative to the diagonal
-constexpr double kMeanPercent = 0.0015;      // issue 4 (the paper's bound), % of the diagonal
-constexpr long kErrorSamples = 200000;       // per direction, as docs/convert.md's table
-constexpr double kColorTolerance = 1e-4;     // float colours
+constexpr double kOnSurface = 1e-6;       // samples vs input, relative to the diagonal
+constexpr double kMeanPercent = 0.0015;   // issue 4 (the paper's bound), % of the diagonal
+constexpr long kErrorSamples = 200000;    // per direction, as docs/convert.md's table
+constexpr double kColorTolerance = 1e-4;  // float colours
 
 bool is_fallback(SampleKind k) {
   return k == SampleKind::kPlaneFallback || k == SampleKind::kClosestFallback;
@@ -45,7 +45,8 @@ const TriMesh& bunny() {
     auto* t = new TriMesh(domain::load_mesh(test::mesh_path("bunny00.off")));
     // Colours from the normals, for the colour-transfer check.
     for (const Vec3& v : domain::vertex_normals(*t))
-      t->colors.push_back({static_cast<float>(0.5 * (v.x() + 1)), static_cast<float>(0.5 * (v.y() + 1)),
+      t->colors.push_back({static_cast<float>(0.5 * (v.x() + 1)),
+                           static_cast<float>(0.5 * (v.y() + 1)),
                            static_cast<float>(0.5 * (v.z() + 1))});
     return t;
   }();
@@ -111,9 +112,11 @@ void expect_colours_match(const ConvertResult& res) {
     const Vec3 a = in.positions[t[0]], b = in.positions[t[1]], c = in.positions[t[2]];
     // Barycentric coordinates of p in triangle abc.
     const Vec3 v0 = b - a, v1 = c - a, v2 = p - a;
-    const double d00 = v0.dot(v0), d01 = v0.dot(v1), d11 = v1.dot(v1), d20 = v2.dot(v0), d21 = v2.dot(v1);
+    const double d00 = v0.dot(v0), d01 = v0.dot(v1), d11 = v1.dot(v1), d20 = v2.dot(v0),
+                 d21 = v2.dot(v1);
     const double den = d00 * d11 - d01 * d01;
-    const double wb = (d11 * d20 - d01 * d21) / den, wc = (d00 * d21 - d01 * d20) / den, wa = 1 - wb - wc;
+    const double wb = (d11 * d20 - d01 * d21) / den, wc = (d00 * d21 - d01 * d20) / den,
+                 wa = 1 - wb - wc;
     for (int ch = 0; ch < 3; ++ch) {
       double e = wa * in.colors[t[0]][ch] + wb * in.colors[t[1]][ch] + wc * in.colors[t[2]][ch];
       worst = std::max(worst, std::abs(e - colors[i][ch]));

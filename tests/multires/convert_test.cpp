@@ -198,7 +198,8 @@ TEST(Convert, DecompositionBaseWithParametricResampling) {
     ASSERT_LT(f, input.num_faces());
     const auto& t = input.faces[static_cast<size_t>(f)];
     const Vec3 p = r.hierarchy.finest().row(static_cast<Eigen::Index>(i)).transpose();
-    const Vec3 n = (input.positions[t[1]] - input.positions[t[0]]).cross(input.positions[t[2]] - input.positions[t[0]]);
+    const Vec3 n = (input.positions[t[1]] - input.positions[t[0]])
+                       .cross(input.positions[t[2]] - input.positions[t[0]]);
     EXPECT_LE(std::abs(n.normalized().dot(p - input.positions[t[0]])), 1e-9 * rep.diagonal) << i;
   }
   // Parametric resampling needs the decomposition's parametric triangles.

@@ -29,7 +29,8 @@ Hierarchy sample_hierarchy(bool colours, const TriMesh& base = torus(6, 5), int 
   Hierarchy h = build_hierarchy_from_samples(r, base, finest);
   if (colours) {
     h.colors.resize(size_t(finest.rows()));
-    for (size_t i = 0; i < h.colors.size(); ++i) h.colors[i] = {float(i % 7) / 7.f, 0.25f, float(i % 3) / 3.f};
+    for (size_t i = 0; i < h.colors.size(); ++i)
+      h.colors[i] = {float(i % 7) / 7.f, 0.25f, float(i % 3) / 3.f};
   }
   h.provenance.input_file = "torus.obj";
   h.provenance.input_hash = "fnv1a64:0123456789abcdef";
@@ -88,7 +89,8 @@ TEST(HierarchyIo, without_control_points_the_reader_synthesises_them) {
   o.include_control_points = false;
   write_hierarchy(h, dir.path("d.smr"), o);
   write_hierarchy(h, dir.path("full.smr"));
-  EXPECT_LT(std::filesystem::file_size(dir.path("d.smr")), 0.6 * std::filesystem::file_size(dir.path("full.smr")));
+  EXPECT_LT(std::filesystem::file_size(dir.path("d.smr")),
+            0.6 * std::filesystem::file_size(dir.path("full.smr")));
   Hierarchy back = read_hierarchy(dir.path("d.smr"));
   EXPECT_EQ(back.details.back(), h.details.back());
   const double d = (h.finest().colwise().maxCoeff() - h.finest().colwise().minCoeff()).norm();
@@ -102,8 +104,8 @@ TEST(HierarchyIo, truncated_and_flipped_files_are_rejected) {
   write_hierarchy(h, p);
   const std::string bytes = slurp(p);
   // Every truncation length tried at a few places, plus the empty file.
-  for (size_t len : {size_t(0), size_t(5), size_t(12), size_t(40), bytes.size() / 2, bytes.size() - 9,
-                     bytes.size() - 1}) {
+  for (size_t len : {size_t(0), size_t(5), size_t(12), size_t(40), bytes.size() / 2,
+                     bytes.size() - 9, bytes.size() - 1}) {
     std::string cut = dir.write("t.smr", bytes.substr(0, len));
     expect_invalid(cut, len < 8 ? "bad magic" : len < 20 ? "truncated" : "checksum mismatch");
   }

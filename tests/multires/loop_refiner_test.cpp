@@ -3,15 +3,14 @@
 #include "semireg/multires/loop_refiner.hpp"
 
 #include <gtest/gtest.h>
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include <cmath>
 #include <map>
 #include <random>
 #include <set>
-
-#include <opensubdiv/far/primvarRefiner.h>
-#include <opensubdiv/far/topologyDescriptor.h>
-#include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include "semireg/domain/error.hpp"
 #include "test_shapes.hpp"
@@ -38,8 +37,10 @@ struct P3 {
 };
 
 std::unique_ptr<Far::TopologyRefiner> reference_refiner(const TriMesh& m, int max_level,
-                                                        std::vector<int>* storage, std::vector<int>* nverts,
-                                                        std::vector<int>* corners, std::vector<float>* cw) {
+                                                        std::vector<int>* storage,
+                                                        std::vector<int>* nverts,
+                                                        std::vector<int>* corners,
+                                                        std::vector<float>* cw) {
   std::map<int, int> valence;
   std::map<std::pair<int, int>, int> edge_use;
   for (auto& f : m.faces)
@@ -116,7 +117,8 @@ TEST(LoopRefiner, numbering_matches_opensubdiv_topology_levels) {
     for (int l = 0; l + 1 < c.levels; ++l) {
       const Far::TopologyLevel& tl = ref->GetLevel(l);
       for (int v = 0; v < tl.GetNumVertices(); ++v) ASSERT_EQ(tl.GetVertexChildVertex(v), v);
-      for (int e = 0; e < tl.GetNumEdges(); ++e) ASSERT_EQ(tl.GetEdgeChildVertex(e), tl.GetNumVertices() + e);
+      for (int e = 0; e < tl.GetNumEdges(); ++e)
+        ASSERT_EQ(tl.GetEdgeChildVertex(e), tl.GetNumVertices() + e);
       for (int f = 0; f < tl.GetNumFaces(); ++f) {
         Far::ConstIndexArray ch = tl.GetFaceChildFaces(f);
         ASSERT_EQ(ch.size(), 4);

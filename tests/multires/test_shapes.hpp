@@ -1,8 +1,7 @@
 #pragma once
 // Procedural base meshes for the libmultires tests: closed genus 0, open with corners, genus 1.
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 #include "semireg/domain/mesh.hpp"
 
@@ -13,11 +12,11 @@ using domain::TriMesh;
 inline TriMesh icosahedron() {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   TriMesh m;
-  m.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  m.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-             {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-             {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  m.positions = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  m.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+             {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+             {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   return m;
 }
 
@@ -43,8 +42,8 @@ inline TriMesh torus(int nu, int nv) {
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
       double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
-      m.positions.emplace_back((2 + 0.7 * std::cos(v)) * std::cos(u), (2 + 0.7 * std::cos(v)) * std::sin(u),
-                               0.7 * std::sin(v));
+      m.positions.emplace_back((2 + 0.7 * std::cos(v)) * std::cos(u),
+                               (2 + 0.7 * std::cos(v)) * std::sin(u), 0.7 * std::sin(v));
     }
   auto id = [&](int i, int j) { return ((j + nv) % nv) * nu + (i + nu) % nu; };
   for (int j = 0; j < nv; ++j)

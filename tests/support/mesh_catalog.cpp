@@ -17,7 +17,8 @@ MeshCatalog::MeshCatalog(const std::string& dir) {
     if (!entry.is_regular_file()) continue;
     std::string ext = entry.path().extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl") files.push_back(entry.path());
+    if (ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl")
+      files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
   for (const fs::path& p : files) {
@@ -50,7 +51,8 @@ std::vector<const CatalogMesh*> MeshCatalog::closed_genus0() const {
   });
 }
 std::vector<const CatalogMesh*> MeshCatalog::with_boundary() const {
-  return select(meshes_, [](const CatalogMesh& m) { return m.report.topology.num_boundary_loops > 0; });
+  return select(meshes_,
+                [](const CatalogMesh& m) { return m.report.topology.num_boundary_loops > 0; });
 }
 std::vector<const CatalogMesh*> MeshCatalog::genus_positive() const {
   return select(meshes_, [](const CatalogMesh& m) { return m.report.topology.genus > 0; });
@@ -59,7 +61,8 @@ std::vector<const CatalogMesh*> MeshCatalog::several_components() const {
   return select(meshes_, [](const CatalogMesh& m) { return m.report.topology.num_components > 1; });
 }
 std::vector<const CatalogMesh*> MeshCatalog::small(int max_faces) const {
-  return select(meshes_, [max_faces](const CatalogMesh& m) { return m.mesh.num_faces() <= max_faces; });
+  return select(meshes_,
+                [max_faces](const CatalogMesh& m) { return m.mesh.num_faces() <= max_faces; });
 }
 const CatalogMesh* MeshCatalog::find(const std::string& name) const {
   for (const CatalogMesh& m : meshes_)

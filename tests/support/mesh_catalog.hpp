@@ -28,11 +28,11 @@ class MeshCatalog {
   //! Loads every .obj/.off/.ply/.stl of `dir` (sorted by name).
   explicit MeshCatalog(const std::string& dir);
 
-  const std::vector<CatalogMesh>& all() const { return meshes_; }  //!< every mesh that loads
+  const std::vector<CatalogMesh>& all() const { return meshes_; }     //!< every mesh that loads
   const std::vector<RejectedMesh>& bad() const { return rejected_; }  //!< every mesh rejected
-  std::vector<const CatalogMesh*> closed_genus0() const;       //!< 1 component, no boundary, genus 0
-  std::vector<const CatalogMesh*> with_boundary() const;       //!< at least one boundary loop
-  std::vector<const CatalogMesh*> genus_positive() const;      //!< total genus > 0
+  std::vector<const CatalogMesh*> closed_genus0() const;   //!< 1 component, no boundary, genus 0
+  std::vector<const CatalogMesh*> with_boundary() const;   //!< at least one boundary loop
+  std::vector<const CatalogMesh*> genus_positive() const;  //!< total genus > 0
   std::vector<const CatalogMesh*> several_components() const;  //!< more than one component
   //! Meshes with at most `max_faces` faces (for tests that are slow per mesh).
   std::vector<const CatalogMesh*> small(int max_faces) const;

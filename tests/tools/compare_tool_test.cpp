@@ -1,19 +1,19 @@
 // `semireg compare` as a user runs it: table, JSON that parses, known answers, exit codes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "support/paths.hpp"
 #include "support/temp_dir.hpp"
@@ -51,8 +51,9 @@ class CompareToolTest : public ::testing::Test {
     out.precision(17);
     out << "OFF\n" << nv << " " << nf << " 0\n";
     for (int v = 0; v < nv; ++v)
-      out << xyz[3 * v] + fraction * diag * dir[0] << " " << xyz[3 * v + 1] + fraction * diag * dir[1]
-          << " " << xyz[3 * v + 2] + fraction * diag * dir[2] << "\n";
+      out << xyz[3 * v] + fraction * diag * dir[0] << " "
+          << xyz[3 * v + 1] + fraction * diag * dir[1] << " "
+          << xyz[3 * v + 2] + fraction * diag * dir[2] << "\n";
     std::string rest((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     out << rest;
     return out_path;
@@ -76,7 +77,8 @@ TEST_F(CompareToolTest, SelfCompareJsonIsZero) {
 
 TEST_F(CompareToolTest, MovedMushroomIsOnePercent) {
   const std::string moved = translated_mushroom(0.01);
-  ToolRun r = run(shell_quote(mesh_path("mushroom.off")) + " " + shell_quote(moved) + " --json --seed 7");
+  ToolRun r =
+      run(shell_quote(mesh_path("mushroom.off")) + " " + shell_quote(moved) + " --json --seed 7");
   ASSERT_EQ(r.code, 0) << r.err;
   nlohmann::json j = nlohmann::json::parse(r.out);
   // The translated copy's Hausdorff distance is the translation, attained at a vertex; the
@@ -84,7 +86,8 @@ TEST_F(CompareToolTest, MovedMushroomIsOnePercent) {
   EXPECT_NEAR(j["hausdorff_percent"].get<double>(), 1.0, 1e-9);
   EXPECT_GT(j["psnr_db"].get<double>(), 0.0);
   // Same seed, same numbers; the table mode prints them too.
-  ToolRun again = run(shell_quote(mesh_path("mushroom.off")) + " " + shell_quote(moved) + " --json --seed 7");
+  ToolRun again =
+      run(shell_quote(mesh_path("mushroom.off")) + " " + shell_quote(moved) + " --json --seed 7");
   nlohmann::json k = nlohmann::json::parse(again.out);
   EXPECT_EQ(j["reference_to_test"]["mean"], k["reference_to_test"]["mean"]);
   EXPECT_EQ(j["test_to_reference"]["rms"], k["test_to_reference"]["rms"]);

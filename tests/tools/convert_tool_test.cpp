@@ -1,14 +1,13 @@
 // `semireg convert` end to end: output and report on a small mesh, exit codes, no partial files.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <nlohmann/json.hpp>
-#include <sys/wait.h>
 
 #include "semireg/domain/mesh_io.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
@@ -197,7 +196,8 @@ TEST(ConvertTool, DecompositionFailureExitsWith4AndWritesNothing) {
   for (auto p : other.positions) m.positions.push_back(p + semireg::domain::Vec3(3, 0, 0));
   for (auto f : other.faces) m.faces.push_back({f[0] + nv, f[1] + nv, f[2] + nv});
   semireg::domain::write_mesh(m, in.string());
-  EXPECT_EQ(run("convert '" + in.string() + "' -o '" + out.string() + "' --levels 2 --image-size 8"), 4);
+  EXPECT_EQ(
+      run("convert '" + in.string() + "' -o '" + out.string() + "' --levels 2 --image-size 8"), 4);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(run("convert '" + in.string() + "' -o '" + out.string() +
                 "' --levels 2 --domain simplify --base-faces 100"),

@@ -2,9 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "semireg/domain/mesh_io.hpp"
 #include "semireg/domain/topology.hpp"
@@ -25,27 +24,31 @@ std::string mushroom() { return shell_quote(mesh_path("mushroom.off")); }
 
 TEST(DecomposeTool, WritesTheBaseTheDumpsAndAReport) {
   TempDir dir;
-  const std::string base = dir.path("base.obj"), dump = dir.path("dump"), report = dir.path("r.json");
-  const ToolRun r = decompose(dir, mushroom() + " -o " + shell_quote(base) + " --clusters 6 --dump-dir " +
-                                       shell_quote(dump) + " --report " + shell_quote(report));
+  const std::string base = dir.path("base.obj"), dump = dir.path("dump"),
+                    report = dir.path("r.json");
+  const ToolRun r =
+      decompose(dir, mushroom() + " -o " + shell_quote(base) + " --clusters 6 --dump-dir " +
+                         shell_quote(dump) + " --report " + shell_quote(report));
   ASSERT_EQ(r.code, 0) << r.err;
   ASSERT_TRUE(fs::exists(base));
   const domain::TriMesh b = domain::read_mesh(base);
   const domain::Topology t = domain::analyze_topology(b);
-  const domain::Topology in = domain::analyze_topology(domain::read_mesh(mesh_path("mushroom.off")));
+  const domain::Topology in =
+      domain::analyze_topology(domain::read_mesh(mesh_path("mushroom.off")));
   EXPECT_TRUE(t.is_manifold());
   EXPECT_EQ(t.euler_characteristic, in.euler_characteristic);
   EXPECT_EQ(t.num_boundary_loops, in.num_boundary_loops);
-  for (const char* name : {"param.png", "shape.png", "quantized.png", "regions.png", "curves.png",
-                           "triangulation.png", "base.obj", "wireframe.obj", "partition.ply",
-                           "stretch.png", "zoom_mask.png"}) {
+  for (const char* name :
+       {"param.png", "shape.png", "quantized.png", "regions.png", "curves.png", "triangulation.png",
+        "base.obj", "wireframe.obj", "partition.ply", "stretch.png", "zoom_mask.png"}) {
     const fs::path p = fs::path(dump) / name;
     EXPECT_TRUE(fs::exists(p)) << name;
     if (fs::exists(p)) {
       EXPECT_GT(fs::file_size(p), 0u) << name;
     }
   }
-  const nlohmann::json j = nlohmann::json::parse(slurp(report));  // throws (fails) if it does not parse
+  const nlohmann::json j =
+      nlohmann::json::parse(slurp(report));  // throws (fails) if it does not parse
   EXPECT_EQ(j.at("base").at("num_faces").get<int>(), b.num_faces());
   EXPECT_EQ(j.at("options").at("clusters").get<int>(), 6);
   for (const char* stage : {"cut", "parameterize", "shape_image", "quantize", "edge_curves",
@@ -62,7 +65,7 @@ TEST(DecomposeTool, BadOptionsExitTwo) {
   EXPECT_EQ(decompose(dir, mushroom() + out + " --epsilon -1").code, 2);
   EXPECT_EQ(decompose(dir, mushroom() + out + " --param nonsense").code, 2);
   EXPECT_EQ(decompose(dir, mushroom() + out + " --zoom-lens 1.5").code, 2);  // 0 or >= 2
-  EXPECT_EQ(decompose(dir, mushroom()).code, 2);  // no -o
+  EXPECT_EQ(decompose(dir, mushroom()).code, 2);                             // no -o
   EXPECT_FALSE(fs::exists(dir.path("b.obj")));
 }
 
@@ -71,7 +74,8 @@ TEST(DecomposeTool, BadInputExitsThreeWithoutOutput) {
   const std::string out = dir.path("b.obj");
   ToolRun r = decompose(dir, shell_quote(dir.path("missing.off")) + " -o " + shell_quote(out));
   EXPECT_EQ(r.code, 3) << r.err;
-  r = decompose(dir, shell_quote(dir.write("bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n")) + " -o " + shell_quote(out));
+  r = decompose(dir, shell_quote(dir.write("bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n")) + " -o " +
+                         shell_quote(out));
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("bad.off"), std::string::npos) << r.err;  // the message names the file
   EXPECT_FALSE(fs::exists(out));
@@ -83,7 +87,8 @@ TEST(DecomposeTool, UnwritableOutputsAreUsageErrorsBeforeTheRun) {
   // The dump folder cannot be created (a file is in the way).
   const std::string in_the_way = dir.write("file", "x");
   const std::string out = dir.path("b.obj");
-  ToolRun r = decompose(dir, mushroom() + " -o " + shell_quote(out) + " --dump-dir " + shell_quote(in_the_way));
+  ToolRun r = decompose(
+      dir, mushroom() + " -o " + shell_quote(out) + " --dump-dir " + shell_quote(in_the_way));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--dump-dir"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));

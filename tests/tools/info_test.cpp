@@ -1,13 +1,12 @@
 // `semireg info` as a user runs it: exit codes, one-line error messages, JSON that parses.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
-#include <sys/wait.h>
-
-#include <nlohmann/json.hpp>
 
 #include "support/paths.hpp"
 #include "support/temp_dir.hpp"
@@ -37,14 +36,20 @@ TEST(InfoTool, BadInputsExitThreeWithOneLine) {
   std::mt19937 rng(7);
   std::string bytes(4096, '\0');
   for (char& c : bytes) c = static_cast<char>(rng() & 0xff);
-  for (const char* ext : {".off", ".obj", ".ply", ".stl"}) expect_invalid_input(dir, dir.write(std::string("random") + ext, bytes));
+  for (const char* ext : {".off", ".obj", ".ply", ".stl"})
+    expect_invalid_input(dir, dir.write(std::string("random") + ext, bytes));
   expect_invalid_input(dir, dir.write("truncated.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n"));
   expect_invalid_input(dir, dir.write("lying.off", "OFF\n1000000000 1 0\n0 0 0\n"));
   expect_invalid_input(dir, dir.write("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n"));
   expect_invalid_input(dir, dir.write("range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"));
-  expect_invalid_input(dir, dir.write("negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"));
-  expect_invalid_input(dir, dir.write("repeated.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1\n"));
-  expect_invalid_input(dir, dir.write("fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n"));
+  expect_invalid_input(dir,
+                       dir.write("negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"));
+  expect_invalid_input(dir,
+                       dir.write("repeated.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1\n"));
+  expect_invalid_input(
+      dir,
+      dir.write("fin.off",
+                "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n"));
   expect_invalid_input(dir, dir.write("mesh.xyz", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
   expect_invalid_input(dir, dir.write("short.stl", std::string(84, '\0') + "xx"));
   // Issue 16 item 13: faces that all collapse when welded (was "valid": true with 0 faces), and

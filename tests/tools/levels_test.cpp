@@ -33,7 +33,8 @@ struct ToolRun {
 
 ToolRun run(const TempDir& dir, const std::string& args) {
   const std::string err = dir.path("stderr.txt");
-  const std::string cmd = shell_quote(tool_path()) + " " + args + " >/dev/null 2>" + shell_quote(err);
+  const std::string cmd =
+      shell_quote(tool_path()) + " " + args + " >/dev/null 2>" + shell_quote(err);
   const int status = std::system(cmd.c_str());
   ToolRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -102,7 +103,8 @@ TEST(LevelsTool, ply_keeps_the_colours) {
   TempDir dir;
   multires::Hierarchy h;
   const std::string smr = write_sample(dir, &h);
-  ToolRun r = run(dir, "levels " + shell_quote(smr) + " -o " + shell_quote(dir.path("ply")) + " --format ply");
+  ToolRun r = run(
+      dir, "levels " + shell_quote(smr) + " -o " + shell_quote(dir.path("ply")) + " --format ply");
   ASSERT_EQ(r.code, 0) << r.err;
   domain::TriMesh fine = domain::read_mesh(dir.path("ply/level_2.ply"));
   ASSERT_EQ(fine.colors.size(), h.colors.size());
@@ -124,8 +126,13 @@ TEST(LevelsTool, damaged_file_exits_three_and_names_it) {
   EXPECT_NE(r.err.find("checksum"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.path("x/level_0.obj")));
   EXPECT_EQ(run(dir, "levels " + shell_quote(dir.write("short.smr", bytes.substr(0, 30))) + " -o " +
-                         shell_quote(dir.path("y"))).code, 3);
-  EXPECT_EQ(run(dir, "levels " + shell_quote(smr) + " -o " + shell_quote(dir.path("z")) + " --format stl").code, 2);
+                         shell_quote(dir.path("y")))
+                .code,
+            3);
+  EXPECT_EQ(
+      run(dir, "levels " + shell_quote(smr) + " -o " + shell_quote(dir.path("z")) + " --format stl")
+          .code,
+      2);
 }
 
 // Issue 16 item 7: a directory gave exit 1, a FIFO without a writer blocked `levels` and `info`

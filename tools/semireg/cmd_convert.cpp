@@ -65,11 +65,13 @@ int run_convert(const ConvertArgs& a) {
   o.base_faces = a.base_faces;
   o.domain = multires::parse_base_domain(a.domain);
   if (o.domain != multires::BaseDomain::simplify && a.base_faces != 0)
-    throw InvalidOptions("convert: --base-faces sets the size of a simplified base; use it with "
-                         "--domain simplify (the decomposition's size follows from its regions)");
+    throw InvalidOptions(
+        "convert: --base-faces sets the size of a simplified base; use it with "
+        "--domain simplify (the decomposition's size follows from its regions)");
   if (o.domain != multires::BaseDomain::decompose && a.decomposition.any_set())
-    throw InvalidOptions("convert: the decomposition's options (--clusters, --epsilon, --param, "
-                         "--dump-dir, ...) belong to --domain decompose");
+    throw InvalidOptions(
+        "convert: the decomposition's options (--clusters, --epsilon, --param, "
+        "--dump-dir, ...) belong to --domain decompose");
   auto dec = std::make_shared<domain::DecomposeOptions>(a.decomposition.options());
   o.decompose = dec;
   o.resample_mode = multires::parse_resample_mode(a.resample);
@@ -81,7 +83,8 @@ int run_convert(const ConvertArgs& a) {
   o.analysis.robust = a.robust;
   o.analysis.fairness = a.fairness;
   o.repair.iterations = a.fold_repair;
-  o.analysis.solver = a.solver == "ceres" ? multires::FitSolver::ceres : multires::FitSolver::direct;
+  o.analysis.solver =
+      a.solver == "ceres" ? multires::FitSolver::ceres : multires::FitSolver::direct;
   const std::string errors = a.errors.empty() ? (a.report.empty() ? "finest" : "all") : a.errors;
   o.level_errors = errors == "none"     ? multires::LevelErrors::none
                    : errors == "finest" ? multires::LevelErrors::finest
@@ -117,8 +120,7 @@ int run_convert(const ConvertArgs& a) {
                          {"error_samples", a.error_samples},
                          {"fairness", a.fairness},
                          {"fold_repair", a.fold_repair}};
-  if (o.domain == multires::BaseDomain::decompose)
-    opts["decompose"] = a.decomposition.to_json();
+  if (o.domain == multires::BaseDomain::decompose) opts["decompose"] = a.decomposition.to_json();
   result.hierarchy.provenance.input_file = utf8_safe(a.input);
   result.hierarchy.provenance.input_hash = multires::hash_file(a.input);
   result.hierarchy.provenance.version = version();
@@ -147,9 +149,10 @@ const Register reg(
       sub.add_option("--levels", a->levels, "Number of levels L (L-1 subdivision steps)")
           ->check(CLI::Range(1, multires::kMaxLoopLevels))
           ->capture_default_str();
-      sub.add_option("--domain", a->domain,
-                     "Base domain: decompose (image-space decomposition, paper §3) or simplify (QEM "
-                     "simplification to --base-faces)")
+      sub.add_option(
+             "--domain", a->domain,
+             "Base domain: decompose (image-space decomposition, paper §3) or simplify (QEM "
+             "simplification to --base-faces)")
           ->check(CLI::IsMember({"decompose", "simplify"}))
           ->capture_default_str();
       sub.add_option("--base-faces", a->base_faces,
@@ -167,8 +170,9 @@ const Register reg(
                      "shoot: extra passes shooting from the limit surface of a fit to the samples")
           ->check(CLI::Range(0, 5))
           ->capture_default_str();
-      sub.add_option("--param-reshoot-passes", a->param_reshoot_passes,
-                     "param: reshoot passes after the parametric samples (0: exact p^-1 points only)")
+      sub.add_option(
+             "--param-reshoot-passes", a->param_reshoot_passes,
+             "param: reshoot passes after the parametric samples (0: exact p^-1 points only)")
           ->check(CLI::Range(0, 5))
           ->capture_default_str();
       sub.add_option("--reshoot-level", a->reshoot_level,
@@ -196,7 +200,8 @@ const Register reg(
                      "before the fit (0: off)")
           ->check(CLI::Range(0, 100))
           ->capture_default_str();
-      sub.add_flag("--robust", a->robust, "Robust (Huber) least-squares fit (Ceres), for noisy scans");
+      sub.add_flag("--robust", a->robust,
+                   "Robust (Huber) least-squares fit (Ceres), for noisy scans");
       sub.add_option("--solver", a->solver, "Fit solver: direct (CHOLMOD) or ceres")
           ->check(CLI::IsMember({"direct", "ceres"}))
           ->capture_default_str();

@@ -65,7 +65,9 @@ const Register reg(
     "decompose", "Image-space domain decomposition (paper §3): input mesh -> base mesh",
     [](CLI::App& sub) -> Runner {
       auto a = std::make_shared<DecomposeArgs>();
-      sub.add_option("input", a->input, "Input mesh (OBJ, OFF, PLY, STL): an oriented 2-manifold (any genus, boundary loops, components)")
+      sub.add_option("input", a->input,
+                     "Input mesh (OBJ, OFF, PLY, STL): an oriented 2-manifold (any genus, boundary "
+                     "loops, components)")
           ->required();
       sub.add_option("-o,--output", a->output, "Output base mesh (OBJ, OFF, PLY)")->required();
       a->decomposition.add_options(sub);

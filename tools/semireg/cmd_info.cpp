@@ -18,11 +18,13 @@ struct InfoArgs {
 };
 
 Register info_command(
-    "info", "Read and validate a mesh; print vertices, faces, components, boundary loops, genus, repairs",
+    "info",
+    "Read and validate a mesh; print vertices, faces, components, boundary loops, genus, repairs",
     [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<InfoArgs>();
       sub.add_option("FILE", args->input, "Mesh file (.obj .off .ply .stl)")->required();
-      sub.add_flag("--json", args->json, "Machine-readable report on stdout (docs/cli.md lists the keys)");
+      sub.add_flag("--json", args->json,
+                   "Machine-readable report on stdout (docs/cli.md lists the keys)");
       add_strict_flag(sub, args->read);
       return [args]() -> int {
         domain::ValidationReport report;

@@ -33,7 +33,8 @@ Register levels_command(
     [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<LevelsArgs>();
       sub.add_option("FILE", args->input, "Hierarchy file (.smr)")->required();
-      sub.add_option("-o,--output", args->out_dir, "Output directory (created if missing)")->required();
+      sub.add_option("-o,--output", args->out_dir, "Output directory (created if missing)")
+          ->required();
       sub.add_option("--format", args->format, "Mesh format of the outputs")
           ->check(CLI::IsMember({"obj", "ply"}))
           ->capture_default_str();

@@ -1,10 +1,9 @@
 #pragma once
 // The decomposition's command-line options (paper §3), shared by `semireg decompose` and
 // `semireg convert --domain decompose` so both spell, check and document them the same way.
-#include <string>
-
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "semireg/domain/decompose.hpp"
 
@@ -33,7 +32,8 @@ struct DecomposeCli {
 
   //! Adds the options to `sub`; `help_prefix` starts every help text (e.g. "decompose: ").
   void add_options(CLI::App& sub, const std::string& help_prefix = "");
-  //! True when any option differs from its default (convert rejects them without --domain decompose).
+  //! True when any option differs from its default (convert rejects them without --domain
+  //! decompose).
   bool any_set() const;
   //! The library options (validated by the caller).
   domain::DecomposeOptions options() const;

@@ -16,8 +16,9 @@
 
 int main(int argc, char** argv) {
   using namespace semireg::tool;
-  CLI::App app{"semireg: irregular triangle meshes to Loop multiresolution hierarchies "
-               "(Boier-Martin, SGP 2003)"};
+  CLI::App app{
+      "semireg: irregular triangle meshes to Loop multiresolution hierarchies "
+      "(Boier-Martin, SGP 2003)"};
   app.require_subcommand(1);
   app.fallthrough();  // -q / --no-warnings also after the subcommand
   app.set_version_flag("--version", semireg::version());

@@ -15,32 +15,32 @@
 namespace semireg::domain {
 
 struct AbfOptions {
-  int max_iterations = 30;      //!< cap on the Lagrange-Newton iterations; in [1, 1000]
-  double tolerance = 1e-9;      //!< stop when the largest constraint residual (radians; the
-                                //!< wheel condition as a log-sine sum) is below this; (0, 1e-2]
-  double min_angle_deg = 0.5;   //!< optimal angles beta are clamped to [this, 180 - this] (degenerate
-                                //!< 3D triangles); degrees, (0, 10]
-  void validate() const;        //!< throws InvalidOptions naming the field, value and rule
+  int max_iterations = 30;     //!< cap on the Lagrange-Newton iterations; in [1, 1000]
+  double tolerance = 1e-9;     //!< stop when the largest constraint residual (radians; the
+                               //!< wheel condition as a log-sine sum) is below this; (0, 1e-2]
+  double min_angle_deg = 0.5;  //!< optimal angles beta are clamped to [this, 180 - this]
+                               //!< (degenerate 3D triangles); degrees, (0, 10]
+  void validate() const;       //!< throws InvalidOptions naming the field, value and rule
 };
 
 struct AbfReport {
-  int num_angles = 0;               //!< 3 #F(M1)
-  int num_interior_vertices = 0;    //!< vertices with a 2 pi and a wheel constraint
-  int iterations = 0;               //!< Newton iterations done
-  double initial_residual = 0.0;    //!< largest constraint residual at the 3D angles (radians)
-  double final_residual = 0.0;      //!< largest constraint residual of the final angles
-  bool converged = false;           //!< final_residual < tolerance
+  int num_angles = 0;                 //!< 3 #F(M1)
+  int num_interior_vertices = 0;      //!< vertices with a 2 pi and a wheel constraint
+  int iterations = 0;                 //!< Newton iterations done
+  double initial_residual = 0.0;      //!< largest constraint residual at the 3D angles (radians)
+  double final_residual = 0.0;        //!< largest constraint residual of the final angles
+  bool converged = false;             //!< final_residual < tolerance
   double mean_angle_error_deg = 0.0;  //!< mean |uv angle - 3D angle| over all corners, degrees
   double max_angle_error_deg = 0.0;   //!< largest such difference, degrees
-  double reconstruction_rms = 0.0;  //!< RMS residual of the angle-to-uv least squares (uv units)
-  int num_flipped = 0;              //!< uv faces with negative signed area
-  int num_degenerate = 0;           //!< uv faces with (near) zero area
-  bool boundary_simple = true;      //!< uv boundary polygon without self-intersection
-  double stretch_l2 = 1.0;          //!< Sander et al. L2 stretch of the result (measure_distortion)
-  double stretch_linf = 1.0;        //!< L-infinity stretch
-  double area_distortion = 1.0;     //!< area distortion
-  double solve_seconds = 0.0;       //!< angle optimisation
-  double seconds = 0.0;             //!< total
+  double reconstruction_rms = 0.0;    //!< RMS residual of the angle-to-uv least squares (uv units)
+  int num_flipped = 0;                //!< uv faces with negative signed area
+  int num_degenerate = 0;             //!< uv faces with (near) zero area
+  bool boundary_simple = true;        //!< uv boundary polygon without self-intersection
+  double stretch_l2 = 1.0;       //!< Sander et al. L2 stretch of the result (measure_distortion)
+  double stretch_linf = 1.0;     //!< L-infinity stretch
+  double area_distortion = 1.0;  //!< area distortion
+  double solve_seconds = 0.0;    //!< angle optimisation
+  double seconds = 0.0;          //!< total
   std::vector<std::string> warnings;
   std::string brief() const;
 };

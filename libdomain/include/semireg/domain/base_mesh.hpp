@@ -42,7 +42,7 @@ struct BaseMeshReport {
   int num_angle_repairs = 0;       //!< edge collapses + flips against angles < min_angle_deg
   int euler_characteristic = 0;
   int num_boundary_loops = 0;
-  double min_angle_deg = 0.0;      //!< smallest 3D angle
+  double min_angle_deg = 0.0;  //!< smallest 3D angle
   std::vector<std::string> warnings;
   double seconds = 0.0;
   std::string brief() const;

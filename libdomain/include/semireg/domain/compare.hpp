@@ -33,31 +33,31 @@ namespace semireg::domain {
 class SurfaceQuery;
 
 struct CompareOptions {
-  int samples_per_face = 10;    //!< area samples per face on average; in [0, 10000]
-  long min_samples = 200000;    //!< at least this many area samples per surface; in [1, 1e9]
-  std::uint64_t seed = 1;       //!< random seed; any value
-  bool include_vertices = true; //!< vertices are extra samples for the max
-  void validate() const;        //!< \throw InvalidOptions naming the field, value and rule
+  int samples_per_face = 10;     //!< area samples per face on average; in [0, 10000]
+  long min_samples = 200000;     //!< at least this many area samples per surface; in [1, 1e9]
+  std::uint64_t seed = 1;        //!< random seed; any value
+  bool include_vertices = true;  //!< vertices are extra samples for the max
+  void validate() const;         //!< \throw InvalidOptions naming the field, value and rule
 };
 
 //! Distances from the samples of one surface to the other surface.
 struct OneSidedDistance {
-  double mean = 0;       //!< mean over the area samples
-  double rms = 0;        //!< root mean square over the area samples
-  double max = 0;        //!< max over the area samples and (include_vertices) the vertices
-  long num_samples = 0;  //!< area samples
-  long num_vertices = 0; //!< vertex samples (0 without include_vertices)
+  double mean = 0;        //!< mean over the area samples
+  double rms = 0;         //!< root mean square over the area samples
+  double max = 0;         //!< max over the area samples and (include_vertices) the vertices
+  long num_samples = 0;   //!< area samples
+  long num_vertices = 0;  //!< vertex samples (0 without include_vertices)
 };
 
 struct CompareResult {
   OneSidedDistance reference_to_test;  //!< samples on the reference, distances to the test
   OneSidedDistance test_to_reference;  //!< samples on the test, distances to the reference
-  double hausdorff = 0;  //!< symmetric: max of the two one-sided maxes
-  double rms = 0;        //!< symmetric: sqrt((rms_rt^2 + rms_tr^2) / 2)
-  double mean = 0;       //!< symmetric: (mean_rt + mean_tr) / 2
-  double diagonal = 0;   //!< bounding-box diagonal of the reference: the unit of every percentage
-  double psnr = 0;       //!< 20 log10(diagonal / rms) in dB; +infinity when rms == 0
-  double seconds = 0;    //!< wall time of the comparison
+  double hausdorff = 0;                //!< symmetric: max of the two one-sided maxes
+  double rms = 0;                      //!< symmetric: sqrt((rms_rt^2 + rms_tr^2) / 2)
+  double mean = 0;                     //!< symmetric: (mean_rt + mean_tr) / 2
+  double diagonal = 0;  //!< bounding-box diagonal of the reference: the unit of every percentage
+  double psnr = 0;      //!< 20 log10(diagonal / rms) in dB; +infinity when rms == 0
+  double seconds = 0;   //!< wall time of the comparison
   //! Percentage of the diagonal (0 when the diagonal is 0).
   double percent(double distance) const { return diagonal > 0 ? 100.0 * distance / diagonal : 0.0; }
   //! One line: Hausdorff, rms, mean (absolute and % of diagonal), PSNR.

@@ -11,7 +11,7 @@ namespace semireg::domain {
 
 //! One connected component of a mesh, with the maps back to the mesh it came from.
 struct Component {
-  TriMesh mesh;                 //!< the component: only its referenced vertices, faces in input order
+  TriMesh mesh;  //!< the component: only its referenced vertices, faces in input order
   std::vector<int> vertex_map;  //!< #V(component): component vertex -> mesh vertex
   std::vector<int> face_map;    //!< #F(component): component face -> mesh face
 };

@@ -19,8 +19,9 @@ namespace semireg::domain {
 
 //! One 3D curve of the input that appears twice on the boundary of the flat domain.
 struct Seam {
-  std::vector<int> input_vertices;           //!< the curve, as input-vertex indices, in order
-  std::array<std::vector<int>, 2> sides;     //!< cut-mesh vertex chains; sides[s][i] copies input_vertices[i]
+  std::vector<int> input_vertices;  //!< the curve, as input-vertex indices, in order
+  std::array<std::vector<int>, 2>
+      sides;  //!< cut-mesh vertex chains; sides[s][i] copies input_vertices[i]
   //!< sides[0] is the copy whose boundary edges run along input_vertices in the boundary-loop
   //!< direction, sides[1] the one traversed backwards (the loop meets it from its end).
 };
@@ -38,10 +39,12 @@ struct CutMesh {
   std::vector<Seam> seams;
 
   // --- added by stage 1 (not relied on by the original consumers) ---
-  std::vector<int> boundary_seam_side;   //!< per boundary edge: 0/1 = which side of its seam, -1 = real boundary
-  std::vector<int> boundary_seam_index;  //!< per boundary edge: i such that the edge joins
-                                         //!< sides[s][i] and sides[s][i+1] of its seam, -1 = real boundary
-  int num_input_vertices = 0;            //!< #V of the component the cut was made on
+  std::vector<int>
+      boundary_seam_side;  //!< per boundary edge: 0/1 = which side of its seam, -1 = real boundary
+  std::vector<int>
+      boundary_seam_index;     //!< per boundary edge: i such that the edge joins
+                               //!< sides[s][i] and sides[s][i+1] of its seam, -1 = real boundary
+  int num_input_vertices = 0;  //!< #V of the component the cut was made on
 
   int num_boundary_edges() const { return static_cast<int>(boundary.size()); }
   //! The boundary edge i as (cut vertex, next cut vertex) in loop order.
@@ -67,10 +70,10 @@ struct CutOptions {
 struct CutReport {
   int num_input_vertices = 0;
   int num_input_faces = 0;
-  int num_boundary_loops = 0;     //!< of the input component
-  int genus = 0;                  //!< of the input component
-  int num_cut_edges = 0;          //!< edges of the cut graph (0 for a disk)
-  double cut_length = 0.0;        //!< 3D length of the cut graph
+  int num_boundary_loops = 0;  //!< of the input component
+  int genus = 0;               //!< of the input component
+  int num_cut_edges = 0;       //!< edges of the cut graph (0 for a disk)
+  double cut_length = 0.0;     //!< 3D length of the cut graph
   int num_seams = 0;
   int num_cut_vertices = 0;       //!< #V(M1)
   int num_boundary_vertices = 0;  //!< length of M1's boundary loop

@@ -28,14 +28,15 @@
 namespace semireg::domain {
 
 struct CutGraphOptions {
-  bool shortest_loops = true;   //!< dual tree as a maximum spanning tree by loop length (greedy
-                                //!< system of loops); false = breadth-first dual tree (any loops)
-  int num_diameter_sweeps = 2;  //!< closed genus 0: Dijkstra sweeps for the diameter's ends; [2, 16]
-  void validate() const;        //!< throws InvalidOptions naming the field, value and rule
+  bool shortest_loops = true;  //!< dual tree as a maximum spanning tree by loop length (greedy
+                               //!< system of loops); false = breadth-first dual tree (any loops)
+  int num_diameter_sweeps =
+      2;                  //!< closed genus 0: Dijkstra sweeps for the diameter's ends; [2, 16]
+  void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
 struct CutGraphReport {
-  int num_vertices = 0;        //!< referenced vertices of the component
+  int num_vertices = 0;  //!< referenced vertices of the component
   int num_faces = 0;
   int genus = 0;
   int num_boundary_loops = 0;

@@ -75,20 +75,20 @@ struct DecomposeReport {
   TriangulateReport triangulate;
   BaseMeshReport base;
   double dump_seconds = 0.0;
-  double seconds = 0.0;                  //!< whole pipeline, dumps included
+  double seconds = 0.0;                   //!< whole pipeline, dumps included
   std::vector<std::string> dumped_files;  //!< files written to dump_dir
   std::vector<std::string> warnings;      //!< all stages' warnings, prefixed with the stage
                                           //!< (and "component c: " with several components)
   // Several components: the stage reports above are those of the largest component; `base`
   // describes the merged base mesh; times are the whole run's.
   int num_components = 1;
-  int num_components_as_is = 0;           //!< components below min_component_faces
+  int num_components_as_is = 0;               //!< components below min_component_faces
   std::vector<std::string> component_briefs;  //!< per component: "N faces -> M base faces"
-  int decompose_copy_faces = 0;           //!< faces of the simplified copy of the largest
-                                          //!< component (0 = decomposed on the input itself)
-  double copy_seconds = 0.0;              //!< QEM simplification + projection, all components
-  int num_cut_augmentations = 0;          //!< accepted augmentation paths (largest component)
-  double stretch_before_augmentation = 0.0;  //!< L2 stretch of the first flattening
+  int decompose_copy_faces = 0;               //!< faces of the simplified copy of the largest
+                                              //!< component (0 = decomposed on the input itself)
+  double copy_seconds = 0.0;                  //!< QEM simplification + projection, all components
+  int num_cut_augmentations = 0;              //!< accepted augmentation paths (largest component)
+  double stretch_before_augmentation = 0.0;   //!< L2 stretch of the first flattening
   double augmentation_seconds = 0.0;
   std::string brief() const;
   //! {"stages": {"cut": {...seconds...}, ...}, "base": {...}, "seconds": ..., "warnings": [...]}

@@ -36,8 +36,8 @@ void write_regions_png(const std::string& path, const RegionMap& regions);
 //! curves.png: the regions (dimmed), the curves on top (region curves white, domain boundary
 //! yellow, seams cyan), nodes marked (junctions red, boundary nodes magenta), at `scale` × the
 //! image resolution (1..8).
-void write_curves_png(const std::string& path, const RegionMap& regions,
-                      const ShapeImage& image, const CurveNetwork& network, int scale = 2);
+void write_curves_png(const std::string& path, const RegionMap& regions, const ShapeImage& image,
+                      const CurveNetwork& network, int scale = 2);
 
 //! Maps a uv point to the surface (p^-1, e.g. InverseMap).
 using LiftFunction = std::function<Vec3(const Vec2&)>;

@@ -15,9 +15,9 @@
 namespace semireg::domain {
 
 enum class NodeKind {
-  Junction,        //!< three or more regions meet inside the domain (at a cell centre)
-  Boundary,        //!< on the domain boundary: a region curve ends here, a seam/boundary
-                   //!< piece starts, or the twin of such a point on the other seam side
+  Junction,  //!< three or more regions meet inside the domain (at a cell centre)
+  Boundary,  //!< on the domain boundary: a region curve ends here, a seam/boundary
+             //!< piece starts, or the twin of such a point on the other seam side
 };
 
 //! An end point of curves.
@@ -38,19 +38,19 @@ enum class CurveKind {
 //! One curve of the network: a polyline in uv between two nodes, or a closed loop.
 struct EdgeCurve {
   CurveKind kind = CurveKind::RegionBoundary;
-  std::vector<Vec2> uv;            //!< polyline; uv.front() = node(from).uv, uv.back() = node(to).uv.
-                                   //!< Closed curve without node: from = to = -1, front() == back()
-  int from = -1;                   //!< node index of uv.front(), or -1 (closed, no node)
-  int to = -1;                     //!< node index of uv.back(), or -1 (closed, no node)
+  std::vector<Vec2> uv;  //!< polyline; uv.front() = node(from).uv, uv.back() = node(to).uv.
+                         //!< Closed curve without node: from = to = -1, front() == back()
+  int from = -1;         //!< node index of uv.front(), or -1 (closed, no node)
+  int to = -1;           //!< node index of uv.back(), or -1 (closed, no node)
   std::array<int, 2> regions{-1, -1};  //!< region on the left / right walking from -> to in uv
                                        //!< (-1 = outside the domain)
-  std::vector<int> cut_vertices;   //!< DomainBoundary / Seam: M1 vertices, uv[i] = uv of
-                                   //!< cut_vertices[i] (consecutive along the boundary loop)
-  int seam = -1;                   //!< Seam: index into CutMesh::seams
-  int seam_side = -1;              //!< Seam: 0 or 1 (CutMesh::Seam::sides)
-  int twin = -1;                   //!< Seam: the curve on the other side over the same input
-                                   //!< vertices (its cut_vertices map to the same input vertices,
-                                   //!< possibly in reverse order)
+  std::vector<int> cut_vertices;       //!< DomainBoundary / Seam: M1 vertices, uv[i] = uv of
+                                       //!< cut_vertices[i] (consecutive along the boundary loop)
+  int seam = -1;                       //!< Seam: index into CutMesh::seams
+  int seam_side = -1;                  //!< Seam: 0 or 1 (CutMesh::Seam::sides)
+  int twin = -1;                       //!< Seam: the curve on the other side over the same input
+                  //!< vertices (its cut_vertices map to the same input vertices,
+                  //!< possibly in reverse order)
   bool closed() const { return uv.size() > 1 && from == to && uv.front() == uv.back(); }
 };
 
@@ -71,17 +71,17 @@ struct EdgeCurvesOptions {
 
 struct EdgeCurvesReport {
   int num_nodes = 0;
-  int num_junctions = 0;           //!< interior junction nodes (>= 3 regions)
+  int num_junctions = 0;  //!< interior junction nodes (>= 3 regions)
   int num_boundary_nodes = 0;
   int num_region_curves = 0;
-  int num_closed_curves = 0;       //!< region curves without a junction
-  int num_boundary_curves = 0;     //!< DomainBoundary curves
+  int num_closed_curves = 0;    //!< region curves without a junction
+  int num_boundary_curves = 0;  //!< DomainBoundary curves
   int num_seam_curves = 0;
-  int num_saddles = 0;             //!< two-label saddle cells resolved by the saddle rule
-  int num_dropped_points = 0;      //!< marching-squares points outside the uv domain, dropped
-  int num_merged_nodes = 0;        //!< node merges along curves shorter than merge_nodes_px
-  int num_dropped_curves = 0;      //!< degenerate region curves dropped (e.g. both ends snapped
-                                   //!< to one boundary vertex with nothing in between)
+  int num_saddles = 0;         //!< two-label saddle cells resolved by the saddle rule
+  int num_dropped_points = 0;  //!< marching-squares points outside the uv domain, dropped
+  int num_merged_nodes = 0;    //!< node merges along curves shorter than merge_nodes_px
+  int num_dropped_curves = 0;  //!< degenerate region curves dropped (e.g. both ends snapped
+                               //!< to one boundary vertex with nothing in between)
   std::vector<std::string> warnings;
   double seconds = 0.0;
   std::string brief() const;

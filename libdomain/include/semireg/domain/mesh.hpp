@@ -1,12 +1,11 @@
 #pragma once
 //! \file mesh.hpp
 //! The indexed triangle mesh passed between stages, and a few geometric helpers on it.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 namespace semireg::domain {
 

@@ -12,12 +12,13 @@ namespace semireg::domain {
 
 //! What read_mesh found and changed while reading.
 struct ReadReport {
-  std::string format;               //!< "off", "coff", "obj", "ply-ascii", "ply-binary", "stl-ascii", "stl-binary"
-  int num_input_vertices = 0;       //!< vertices as stored in the file (STL: 3 per facet)
-  int num_input_polygons = 0;       //!< faces as stored in the file, any number of sides
+  std::string
+      format;  //!< "off", "coff", "obj", "ply-ascii", "ply-binary", "stl-ascii", "stl-binary"
+  int num_input_vertices = 0;         //!< vertices as stored in the file (STL: 3 per facet)
+  int num_input_polygons = 0;         //!< faces as stored in the file, any number of sides
   int num_polygons_triangulated = 0;  //!< input faces with more than 3 sides, split into triangles
-  int num_welded_vertices = 0;      //!< vertices merged into an exactly coincident one (STL only)
-  bool had_colors = false;          //!< per-vertex colours were read
+  int num_welded_vertices = 0;        //!< vertices merged into an exactly coincident one (STL only)
+  bool had_colors = false;            //!< per-vertex colours were read
   //! What follows the content the header announced (OFF lines after the announced faces, PLY
   //! data after the last element, ascii STL lines after `endsolid`), e.g. "5 more lines after
   //! the 4 faces the OFF header announces (first: line 11)"; empty when nothing does. Ignored

@@ -17,7 +17,7 @@ enum class ParamMethod {
   discrete_conformal,  //!< fixed boundary (circle), discrete conformal map (cotangent weights)
   lscm,                //!< natural boundary, least-squares conformal (two pinned vertices)
   arap,                //!< natural boundary, as-rigid-as-possible (Liu et al. 2008), LSCM start
-  abf,                 //!< natural boundary, ABF++ (Sheffer et al. 2005; abf.hpp), the paper's choice
+  abf,  //!< natural boundary, ABF++ (Sheffer et al. 2005; abf.hpp), the paper's choice
 };
 
 //! "tutte", "mvc", "dcm", "lscm", "arap", "abf".
@@ -30,13 +30,14 @@ std::vector<std::string> param_method_names();
 bool is_fixed_boundary(ParamMethod method);
 
 struct ParameterizeOptions {
-  ParamMethod method = ParamMethod::discrete_conformal;  //!< see docs/parameterization.md for the default
-  bool allow_fallback = true;        //!< on a non-bijective result, redo with `fallback_method`
+  ParamMethod method =
+      ParamMethod::discrete_conformal;  //!< see docs/parameterization.md for the default
+  bool allow_fallback = true;           //!< on a non-bijective result, redo with `fallback_method`
   ParamMethod fallback_method = ParamMethod::mean_value_circle;  //!< must be fixed-boundary
-  double arap_lambda = 1000.0;       //!< ARAP shape/angle trade-off (CGAL's lambda); >= 0
-  int arap_iterations = 50;          //!< ARAP local/global iterations cap; in [1, 1000]
-  int abf_iterations = 30;           //!< ABF++ Lagrange-Newton iterations cap; in [1, 1000]
-  void validate() const;             //!< throws InvalidOptions naming the field, value and rule
+  double arap_lambda = 1000.0;  //!< ARAP shape/angle trade-off (CGAL's lambda); >= 0
+  int arap_iterations = 50;     //!< ARAP local/global iterations cap; in [1, 1000]
+  int abf_iterations = 30;      //!< ABF++ Lagrange-Newton iterations cap; in [1, 1000]
+  void validate() const;        //!< throws InvalidOptions naming the field, value and rule
 };
 
 //! The flat domain: one uv per cut vertex, normalised to the unit square (min corner 0,
@@ -51,12 +52,13 @@ struct Parameterization {
 //! Stretch is normalised by sqrt(total uv area / total 3D area), so 1 = isometric up to one
 //! global scale. Faces with |signed uv area| <= degenerate tolerance are counted, not measured.
 struct Distortion {
-  double stretch_l2 = 1.0;       //!< sqrt(sum_T A3(T) L2(T)^2 / sum_T A3(T)), >= 1
-  double stretch_linf = 1.0;     //!< max_T Gamma(T) (largest singular value of d(3D)/d(uv))
-  double area_distortion = 1.0;  //!< sum_T A3(T) max(r, 1/r) / sum_T A3(T), r = normalised area ratio; >= 1
-  int num_flipped = 0;           //!< faces with negative signed uv area
-  int num_degenerate = 0;        //!< faces with (near) zero uv area
-  bool boundary_simple = true;   //!< the uv boundary polygon does not self-intersect
+  double stretch_l2 = 1.0;    //!< sqrt(sum_T A3(T) L2(T)^2 / sum_T A3(T)), >= 1
+  double stretch_linf = 1.0;  //!< max_T Gamma(T) (largest singular value of d(3D)/d(uv))
+  double area_distortion =
+      1.0;              //!< sum_T A3(T) max(r, 1/r) / sum_T A3(T), r = normalised area ratio; >= 1
+  int num_flipped = 0;  //!< faces with negative signed uv area
+  int num_degenerate = 0;       //!< faces with (near) zero uv area
+  bool boundary_simple = true;  //!< the uv boundary polygon does not self-intersect
   bool bijective() const { return num_flipped == 0 && num_degenerate == 0 && boundary_simple; }
 };
 
@@ -72,12 +74,12 @@ struct ParameterizeReport {
   ParamMethod method_requested = ParamMethod::discrete_conformal;
   ParamMethod method_used = ParamMethod::discrete_conformal;
   bool fell_back = false;
-  int num_flipped = 0;         //!< of the requested method's result (before any fallback)
-  int num_degenerate = 0;      //!< ditto
-  double stretch_l2 = 1.0;     //!< of the returned map
-  double stretch_linf = 1.0;   //!< of the returned map
-  double area_distortion = 1.0;//!< of the returned map
-  Distortion requested;        //!< full measures of the requested method's own result (before fallback)
+  int num_flipped = 0;           //!< of the requested method's result (before any fallback)
+  int num_degenerate = 0;        //!< ditto
+  double stretch_l2 = 1.0;       //!< of the returned map
+  double stretch_linf = 1.0;     //!< of the returned map
+  double area_distortion = 1.0;  //!< of the returned map
+  Distortion requested;  //!< full measures of the requested method's own result (before fallback)
   double seconds = 0.0;
   std::vector<std::string> warnings;
   std::string brief() const;

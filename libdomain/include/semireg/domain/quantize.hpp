@@ -13,29 +13,29 @@
 namespace semireg::domain {
 
 struct QuantizeOptions {
-  int num_clusters = 14;        //!< K, in [1, 64]; K = 14 seeds with the 14 cube directions
-                                //!< (paper), any other K with k-means++ (fixed `seed`)
-  double blur_sigma_px = 1.5;   //!< Gaussian blur before clustering, in pixels; 0 = none, <= 20
-  int max_iterations = 300;     //!< K-means iteration cap, >= 1 (reported if reached; late
-                                //!< iterations are cheap: Hamerly bounds skip settled pixels)
+  int num_clusters = 14;       //!< K, in [1, 64]; K = 14 seeds with the 14 cube directions
+                               //!< (paper), any other K with k-means++ (fixed `seed`)
+  double blur_sigma_px = 1.5;  //!< Gaussian blur before clustering, in pixels; 0 = none, <= 20
+  int max_iterations = 300;    //!< K-means iteration cap, >= 1 (reported if reached; late
+                               //!< iterations are cheap: Hamerly bounds skip settled pixels)
   double min_region_area_fraction = 0.01;  //!< regions below this fraction of the total 3D
                                            //!< area merge into a neighbour; in [0, 0.5)
-  std::uint64_t seed = 1;       //!< seed of the k-means++ initialisation (K != 14)
-  void validate() const;        //!< throws InvalidOptions naming the field, value and rule
+  std::uint64_t seed = 1;                  //!< seed of the k-means++ initialisation (K != 14)
+  void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
 //! The regions of a shape image (one per pixel) and per M1 face.
 struct RegionMap {
-  int width = 0;                      //!< = ShapeImage::width
-  int height = 0;                     //!< = ShapeImage::height
-  std::vector<int> label;             //!< #pixels region id in [0, num_regions), -1 background
+  int width = 0;           //!< = ShapeImage::width
+  int height = 0;          //!< = ShapeImage::height
+  std::vector<int> label;  //!< #pixels region id in [0, num_regions), -1 background
   int num_regions = 0;
-  std::vector<Vec3> mean_normal;      //!< #regions 3D-area-weighted mean unit normal (input normals)
-  std::vector<double> area_3d;        //!< #regions surface area (world units²) via the face buffer
-  std::vector<int> face_region;       //!< #F(M1): majority region of the face's pixel centres; for
-                                      //!< faces with no pixel centre, the region of the nearest
-                                      //!< face (breadth-first over M1 edge adjacency) that has one
-  std::vector<int> cluster;           //!< #pixels K-means cluster in [0, K), -1 background
+  std::vector<Vec3> mean_normal;  //!< #regions 3D-area-weighted mean unit normal (input normals)
+  std::vector<double> area_3d;    //!< #regions surface area (world units²) via the face buffer
+  std::vector<int> face_region;   //!< #F(M1): majority region of the face's pixel centres; for
+                                  //!< faces with no pixel centre, the region of the nearest
+                                  //!< face (breadth-first over M1 edge adjacency) that has one
+  std::vector<int> cluster;       //!< #pixels K-means cluster in [0, K), -1 background
   std::vector<Vec3> cluster_centers;  //!< #K final K-means centres (unnormalised means)
   std::vector<int> region_cluster;    //!< #regions the cluster of the region's largest component
 
@@ -47,13 +47,13 @@ struct RegionMap {
 };
 
 struct QuantizeReport {
-  int iterations = 0;                  //!< K-means iterations run
-  bool converged = false;              //!< no pixel changed cluster in the last iteration
-  int num_clusters_used = 0;           //!< non-empty clusters
-  int num_components_before_merge = 0; //!< connected components (merged across seams)
-  int num_regions = 0;                 //!< after merging small components
+  int iterations = 0;                   //!< K-means iterations run
+  bool converged = false;               //!< no pixel changed cluster in the last iteration
+  int num_clusters_used = 0;            //!< non-empty clusters
+  int num_components_before_merge = 0;  //!< connected components (merged across seams)
+  int num_regions = 0;                  //!< after merging small components
   int num_valid_pixels = 0;
-  double total_area_3d = 0.0;          //!< sum of pixel areas in 3D (≈ surface area of M1)
+  double total_area_3d = 0.0;  //!< sum of pixel areas in 3D (≈ surface area of M1)
   std::vector<std::string> warnings;
   double seconds = 0.0;
   std::string brief() const;

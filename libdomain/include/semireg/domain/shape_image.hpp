@@ -20,15 +20,14 @@ struct ShapeImage {
   int height = 0;
   Vec2 uv_min = Vec2::Zero();
   double uv_per_pixel = 1.0;
-  std::vector<std::array<float, 3>> values;  //!< #pixels descriptor (unit normal, or curvature), 0 on background
-  std::vector<int> face;                     //!< #pixels face of M1 under the centre, -1 = background
-  std::vector<std::array<float, 2>> bary;    //!< #pixels barycentrics of face vertices 1 and 2
+  std::vector<std::array<float, 3>>
+      values;             //!< #pixels descriptor (unit normal, or curvature), 0 on background
+  std::vector<int> face;  //!< #pixels face of M1 under the centre, -1 = background
+  std::vector<std::array<float, 2>> bary;  //!< #pixels barycentrics of face vertices 1 and 2
 
   int index(int x, int y) const { return y * width + x; }
   bool is_background(int x, int y) const { return face[index(x, y)] < 0; }
-  Vec2 pixel_center(int x, int y) const {
-    return uv_min + Vec2(x + 0.5, y + 0.5) * uv_per_pixel;
-  }
+  Vec2 pixel_center(int x, int y) const { return uv_min + Vec2(x + 0.5, y + 0.5) * uv_per_pixel; }
   //! uv -> continuous pixel coordinates (pixel (x, y) covers [x, x+1) x [y, y+1)).
   Vec2 uv_to_pixel(const Vec2& uv) const { return (uv - uv_min) / uv_per_pixel; }
   int num_pixels() const { return width * height; }
@@ -46,8 +45,8 @@ std::string to_string(ShapeDescriptor shape);
 ShapeDescriptor parse_shape_descriptor(const std::string& name);
 
 struct ShapeImageOptions {
-  int image_size = 512;                            //!< pixels along the longest uv side; in [8, 16384]
-  ShapeDescriptor shape = ShapeDescriptor::normal; //!< per-pixel descriptor
+  int image_size = 512;  //!< pixels along the longest uv side; in [8, 16384]
+  ShapeDescriptor shape = ShapeDescriptor::normal;  //!< per-pixel descriptor
   double curvature_percentile = 0.9;  //!< H_ref = this quantile of |H| over vertices; in (0, 1]
   void validate() const;              //!< throws InvalidOptions naming the field, value and rule
 };
@@ -55,8 +54,8 @@ struct ShapeImageOptions {
 struct ShapeImageReport {
   int width = 0;
   int height = 0;
-  int num_foreground = 0;        //!< pixels whose centre lies in p(M1)
-  int num_faces_hit = 0;         //!< faces of M1 that own at least one pixel centre
+  int num_foreground = 0;            //!< pixels whose centre lies in p(M1)
+  int num_faces_hit = 0;             //!< faces of M1 that own at least one pixel centre
   double curvature_reference = 0.0;  //!< H_ref (curvature descriptor only)
   double seconds = 0.0;
   std::vector<std::string> warnings;
@@ -74,10 +73,10 @@ std::vector<double> cut_vertex_mean_curvature(const CutMesh& cut);
 
 //! A point of M1: a face and barycentric weights of its three vertices, and the 3D position.
 struct CutSurfacePoint {
-  int face = -1;                //!< face of M1
-  Vec3 bary = Vec3::Zero();     //!< weights of mesh.faces[face][0..2], sum 1
-  Vec3 position = Vec3::Zero(); //!< 3D position on M1
-  bool on_boundary_map = false; //!< true if uv was outside every triangle and pi was used
+  int face = -1;                 //!< face of M1
+  Vec3 bary = Vec3::Zero();      //!< weights of mesh.faces[face][0..2], sum 1
+  Vec3 position = Vec3::Zero();  //!< 3D position on M1
+  bool on_boundary_map = false;  //!< true if uv was outside every triangle and pi was used
 };
 
 //! p^-1 (uv -> M1) and p (M1 -> uv) of one parameterization. Built once (uniform grids over the

@@ -23,10 +23,10 @@
 namespace semireg::domain {
 
 struct SimplifyOptions {
-  int target_faces = 262;                //!< stop at this many faces or fewer; >= 4
-  double min_angle_deg = 15.0;           //!< smallest angle allowed in a new face, degrees; [0, 60)
+  int target_faces = 262;       //!< stop at this many faces or fewer; >= 4
+  double min_angle_deg = 15.0;  //!< smallest angle allowed in a new face, degrees; [0, 60)
   double max_normal_deviation_deg = 75.0;  //!< largest turn of a face normal per collapse; (0, 180)
-  double boundary_weight = 100.0;        //!< weight of the boundary-edge quadrics; >= 0
+  double boundary_weight = 100.0;          //!< weight of the boundary-edge quadrics; >= 0
   //! When the constraints stall the decimation above the target, relax min_angle_deg (halving it,
   //! then 0) and max_normal_deviation_deg (towards 90, then 120) and continue; a warning says so.
   bool relax_when_stalled = true;
@@ -39,10 +39,10 @@ struct SimplifyReport {
   int output_faces = 0;
   int output_vertices = 0;
   int num_collapses = 0;
-  int num_relaxations = 0;            //!< how often the quality constraints were relaxed
-  double final_min_angle_deg = 0.0;   //!< min_angle_deg in force at the end
-  double min_angle_deg = 0.0;         //!< smallest angle of the output, degrees
-  double mean_min_angle_deg = 0.0;    //!< mean over faces of each face's smallest angle
+  int num_relaxations = 0;           //!< how often the quality constraints were relaxed
+  double final_min_angle_deg = 0.0;  //!< min_angle_deg in force at the end
+  double min_angle_deg = 0.0;        //!< smallest angle of the output, degrees
+  double mean_min_angle_deg = 0.0;   //!< mean over faces of each face's smallest angle
   int euler_characteristic_in = 0, euler_characteristic_out = 0;
   int boundary_loops_in = 0, boundary_loops_out = 0;
   std::vector<std::string> warnings;

@@ -26,21 +26,25 @@ enum class SimplifyCurveKind { Region, DomainBoundary, Seam };
 //! One edge curve to simplify (a view of the edge-curve network in the form this stage needs).
 struct CurveToSimplify {
   SimplifyCurveKind kind = SimplifyCurveKind::Region;
-  std::vector<Vec2> uv;        //!< #P >= 2 polyline points in uv; closed curves repeat the first point last
-  std::vector<Vec3> position;  //!< #P points in 3D: p^-1(uv) for region curves, exact M1 positions otherwise
-  std::vector<int> cut_vertex; //!< empty, or #P: the M1 vertex at each point (-1 = none); required for
-                               //!< DomainBoundary and Seam curves (every point is an M1 boundary vertex)
-  int from_node = -1;          //!< junction at uv.front(), -1 for a closed curve without junction
-  int to_node = -1;            //!< junction at uv.back()
-  int region_left = -1;        //!< region on each side (-1 = outside the domain)
+  std::vector<Vec2>
+      uv;  //!< #P >= 2 polyline points in uv; closed curves repeat the first point last
+  std::vector<Vec3>
+      position;  //!< #P points in 3D: p^-1(uv) for region curves, exact M1 positions otherwise
+  std::vector<int>
+      cut_vertex;        //!< empty, or #P: the M1 vertex at each point (-1 = none); required for
+                         //!< DomainBoundary and Seam curves (every point is an M1 boundary vertex)
+  int from_node = -1;    //!< junction at uv.front(), -1 for a closed curve without junction
+  int to_node = -1;      //!< junction at uv.back()
+  int region_left = -1;  //!< region on each side (-1 = outside the domain)
   int region_right = -1;
-  int seam = -1;               //!< Seam curves: index into CutMesh::seams
+  int seam = -1;  //!< Seam curves: index into CutMesh::seams
 };
 
 struct SimplifyCurvesOptions {
   double epsilon_percent = 1.5;  //!< DP tolerance in 3D, percent of the bounding-box diagonal; > 0
-  int max_refinements = 100000;  //!< cap on conflict refinements (a ProcessingError beyond it); >= 0
-  void validate() const;         //!< throws InvalidOptions naming the field, value and rule
+  int max_refinements =
+      100000;             //!< cap on conflict refinements (a ProcessingError beyond it); >= 0
+  void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
 struct SimplifiedVertex {
@@ -51,14 +55,15 @@ struct SimplifiedVertex {
 };
 
 struct SimplifiedCurve {
-  int curve = -1;                //!< index of the input curve
+  int curve = -1;  //!< index of the input curve
   SimplifyCurveKind kind = SimplifyCurveKind::Region;
-  std::vector<int> vertices;     //!< >= 2 indices into SimplifiedNetwork::vertices, in curve order
+  std::vector<int> vertices;  //!< >= 2 indices into SimplifiedNetwork::vertices, in curve order
   int region_left = -1;
   int region_right = -1;
 };
 
-//! The simplified polylines. Vertices are shared: a junction (or a boundary M1 vertex) appears once.
+//! The simplified polylines. Vertices are shared: a junction (or a boundary M1 vertex) appears
+//! once.
 struct SimplifiedNetwork {
   std::vector<SimplifiedVertex> vertices;
   std::vector<SimplifiedCurve> curves;  //!< one per input curve, same order
@@ -67,11 +72,11 @@ struct SimplifiedNetwork {
 
 struct SimplifyCurvesReport {
   int num_curves = 0;
-  int points_before = 0;        //!< sum of input curve points
-  int points_after = 0;         //!< vertices of the simplified network
-  int num_segments = 0;         //!< simplified segments (seams counted per side)
+  int points_before = 0;             //!< sum of input curve points
+  int points_after = 0;              //!< vertices of the simplified network
+  int num_segments = 0;              //!< simplified segments (seams counted per side)
   int num_conflict_refinements = 0;  //!< splits caused by crossings / overlaps in uv
-  double max_error = 0.0;       //!< largest 3D distance of an input point to its simplified segment
+  double max_error = 0.0;  //!< largest 3D distance of an input point to its simplified segment
   std::vector<std::string> warnings;
   double seconds = 0.0;
   std::string brief() const;
@@ -88,8 +93,7 @@ struct SimplifyCurvesReport {
 //! \throw InvalidInput for malformed curves (sizes, missing cut vertices); ProcessingError when
 //!        a crossing cannot be removed (two input segments cross).
 SimplifiedNetwork simplify_curves(const std::vector<CurveToSimplify>& curves, const CutMesh& cut,
-                                  double diagonal,
-                                  const SimplifyCurvesOptions& options = {},
+                                  double diagonal, const SimplifyCurvesOptions& options = {},
                                   SimplifyCurvesReport* report = nullptr);
 
 }  // namespace semireg::domain

@@ -54,8 +54,9 @@ class SurfaceQuery {
 
   //! Distances only: closest_points(points, max_distance)[i].distance (infinity where no face
   //! lies within max_distance), without the per-point SurfacePoint storage.
-  std::vector<double> distances(const std::vector<Vec3>& points,
-                                double max_distance = std::numeric_limits<double>::infinity()) const;
+  std::vector<double> distances(
+      const std::vector<Vec3>& points,
+      double max_distance = std::numeric_limits<double>::infinity()) const;
 
   //! First intersection of the ray origin + t * direction with t in [t_min, t_max]
   //! (direction need not be unit; distance = t * |direction|). Back faces are hit too.
@@ -63,9 +64,9 @@ class SurfaceQuery {
   //! for hits behind it). Traversal is Embree's (single precision, robust mode); the returned
   //! t, barycentric coordinates and position are recomputed in double on the hit face, so the
   //! position lies on that triangle. nullopt for a zero direction or an empty t range.
-  std::optional<SurfacePoint> intersect(const Vec3& origin, const Vec3& direction,
-                                        double t_min = 0.0,
-                                        double t_max = std::numeric_limits<double>::infinity()) const;
+  std::optional<SurfacePoint> intersect(
+      const Vec3& origin, const Vec3& direction, double t_min = 0.0,
+      double t_max = std::numeric_limits<double>::infinity()) const;
 
   //! The hit with the smallest |t| on the line origin + t * direction, |t| <= max_abs_t
   //! (normal shooting in both directions). On a tie the hit in front (t >= 0) wins.

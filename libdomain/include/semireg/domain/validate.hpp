@@ -33,18 +33,18 @@ struct ValidationReport {
   int num_input_components = 0;  //!< face components before any repair (boeing.off: 122)
 
   // Problems found (before repair). Those marked * are errors, the rest are repaired or reported.
-  int num_nonfinite_coordinates = 0;  //!< * vertices with a NaN or infinite coordinate
-  int num_out_of_range_indices = 0;   //!< * face corners outside [0, #V)
-  int num_repeated_vertex_faces = 0;  //!< * faces naming one vertex twice
-  int num_nonmanifold_edges = 0;      //!< * edges with more than two faces (after welding)
-  int num_nonmanifold_vertices = 0;   //!< pinched vertices (several fans); split
-  int num_coincident_vertices = 0;    //!< vertices welded into an earlier identical position
-  int num_duplicate_faces = 0;        //!< faces with the vertex set of an earlier face; removed
-  int num_isolated_vertices = 0;      //!< vertices in no face; removed
-  int num_flipped_faces = 0;          //!< faces flipped to make the orientation consistent
+  int num_nonfinite_coordinates = 0;     //!< * vertices with a NaN or infinite coordinate
+  int num_out_of_range_indices = 0;      //!< * face corners outside [0, #V)
+  int num_repeated_vertex_faces = 0;     //!< * faces naming one vertex twice
+  int num_nonmanifold_edges = 0;         //!< * edges with more than two faces (after welding)
+  int num_nonmanifold_vertices = 0;      //!< pinched vertices (several fans); split
+  int num_coincident_vertices = 0;       //!< vertices welded into an earlier identical position
+  int num_duplicate_faces = 0;           //!< faces with the vertex set of an earlier face; removed
+  int num_isolated_vertices = 0;         //!< vertices in no face; removed
+  int num_flipped_faces = 0;             //!< faces flipped to make the orientation consistent
   int num_nonorientable_components = 0;  //!< * components that admit no consistent orientation
-  int num_zero_area_faces = 0;        //!< kept (docs/io.md), reported as a warning
-  int num_vertices_added_by_split = 0;  //!< new vertices made by splitting pinched vertices
+  int num_zero_area_faces = 0;           //!< kept (docs/io.md), reported as a warning
+  int num_vertices_added_by_split = 0;   //!< new vertices made by splitting pinched vertices
 
   //! The repaired mesh (all zero when an error stopped validation).
   Topology topology;
@@ -72,7 +72,8 @@ struct ValidationReport {
 //!        non-finite coordinates, out-of-range indices, a face repeating a vertex,
 //!        non-manifold edges, non-orientable components, colours not matching the vertices.
 //!        `report` (if given) is filled as far as validation got, with the message in `errors`.
-TriMesh validate_and_repair(TriMesh mesh, const std::string& name, const ValidateOptions& options = {},
+TriMesh validate_and_repair(TriMesh mesh, const std::string& name,
+                            const ValidateOptions& options = {},
                             ValidationReport* report = nullptr);
 
 //! read_mesh + validate_and_repair: what every command uses to load its input.

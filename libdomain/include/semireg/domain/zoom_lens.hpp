@@ -29,9 +29,10 @@ struct ZoomLensOptions {
   //! 0 = no zoom lens; else in [2, 1e6]. Default 8 (docs/any_topology.md: bunny00's left ear,
   //! 5.2 % of the area in 0.03 % of the uv area). (`--zoom-lens`)
   double compression = 8.0;
-  double blur_sigma_px = 2.0;         //!< smoothing of the log-compression image; in [0, 20]
-  double min_area_fraction = 0.005;   //!< lenses below this fraction of the 3D area are dropped; [0, 0.5)
-  int max_lenses = 4;                 //!< the largest lenses (3D area) are kept; in [1, 64]
+  double blur_sigma_px = 2.0;  //!< smoothing of the log-compression image; in [0, 20]
+  double min_area_fraction =
+      0.005;           //!< lenses below this fraction of the 3D area are dropped; [0, 0.5)
+  int max_lenses = 4;  //!< the largest lenses (3D area) are kept; in [1, 64]
   //! Lens faces keep this far (pixels of the global image, in uv) from the domain boundary, so
   //! a lens never meets the cut or a real boundary; in [1, 100].
   double margin_px = 4.0;
@@ -52,28 +53,28 @@ struct ZoomLensOptions {
   //! (`malformed_curve`: one lens loop piece cut to a single point, which it reports).
   enum class Fault { none, merge, malformed_curve };
   Fault fault = Fault::none;
-  void validate() const;              //!< throws InvalidOptions naming the field, value and rule
+  void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
 //! One lens: a topological disk of M1 faces decomposed on its own.
 struct ZoomLensInfo {
-  int num_faces = 0;              //!< M1 faces in the lens
-  double area_fraction = 0.0;     //!< 3D area / area of M1
-  double uv_area_fraction = 0.0;  //!< global uv area / uv area of M1
-  double compression = 0.0;       //!< (3D fraction / uv fraction) / median face ratio
-  int num_loop_vertices = 0;      //!< vertices of the exact lens boundary loop
-  int num_regions = 0;            //!< regions of the lens's own quantization
-  int num_lens_curves = 0;        //!< lens region curves merged into the global network
+  int num_faces = 0;                   //!< M1 faces in the lens
+  double area_fraction = 0.0;          //!< 3D area / area of M1
+  double uv_area_fraction = 0.0;       //!< global uv area / uv area of M1
+  double compression = 0.0;            //!< (3D fraction / uv fraction) / median face ratio
+  int num_loop_vertices = 0;           //!< vertices of the exact lens boundary loop
+  int num_regions = 0;                 //!< regions of the lens's own quantization
+  int num_lens_curves = 0;             //!< lens region curves merged into the global network
   int num_global_curves_attached = 0;  //!< global curves re-attached to the loop
-  int num_loop_curves = 0;        //!< pieces of the loop between nodes
-  std::string param_brief;        //!< the lens's parameterization report
+  int num_loop_curves = 0;             //!< pieces of the loop between nodes
+  std::string param_brief;             //!< the lens's parameterization report
 };
 
 struct ZoomLensReport {
-  double median_ratio = 0.0;      //!< 3D-area-weighted median of (uv area / 3D area), normalised
-  double max_compression = 0.0;   //!< largest face compression (median ratio / face ratio)
-  int num_masked_pixels = 0;      //!< pixels above the threshold after smoothing
-  int num_candidates = 0;         //!< face components of the mask before filtering
+  double median_ratio = 0.0;     //!< 3D-area-weighted median of (uv area / 3D area), normalised
+  double max_compression = 0.0;  //!< largest face compression (median ratio / face ratio)
+  int num_masked_pixels = 0;     //!< pixels above the threshold after smoothing
+  int num_candidates = 0;        //!< face components of the mask before filtering
   std::vector<ZoomLensInfo> lenses;
   std::vector<std::string> warnings;
   double seconds = 0.0;
@@ -82,21 +83,21 @@ struct ZoomLensReport {
 
 //! What the lenses add, and what the dumps show.
 struct ZoomLensResult {
-  bool applied = false;           //!< at least one lens was merged
+  bool applied = false;  //!< at least one lens was merged
   //! The global regions with the lens pixels relabelled (one id per lens, for the dumps) and
   //! face_region / num_regions covering the lens regions too (what triangulate takes).
   RegionMap regions;
-  CurveNetwork network;           //!< the merged network, in the global uv
-  EdgeCurvesReport curves_report; //!< of the global extraction with the lens pixels taken out
+  CurveNetwork network;                //!< the merged network, in the global uv
+  EdgeCurvesReport curves_report;      //!< of the global extraction with the lens pixels taken out
   std::vector<float> log_compression;  //!< #pixels smoothed log2 compression (0 on background)
   std::vector<char> mask;              //!< #pixels 1 = above the threshold
   std::vector<int> lens_of_face;       //!< #F(M1) lens index, -1 = none
   struct Lens {
-    TriMesh mesh;                 //!< the lens submesh (3D, M1 positions)
-    std::vector<int> m1_face;     //!< #F(lens) -> M1 face
+    TriMesh mesh;              //!< the lens submesh (3D, M1 positions)
+    std::vector<int> m1_face;  //!< #F(lens) -> M1 face
     ShapeImage image;
     RegionMap regions;
-    CurveNetwork network;         //!< in the lens's own uv
+    CurveNetwork network;  //!< in the lens's own uv
   };
   std::vector<Lens> lenses;
 };

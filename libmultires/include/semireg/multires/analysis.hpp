@@ -8,11 +8,10 @@
 //! translation invariant) serves x, y and z. Solvers: CHOLMOD supernodal Cholesky through Eigen
 //! (default, fastest), or Ceres (analytic Jacobians, one scalar parameter block per control
 //! point and coordinate); the robust fit (Huber loss, for noisy scans) always uses Ceres.
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "semireg/multires/loop_refiner.hpp"
 
@@ -65,10 +64,10 @@ struct AnalysisReport {
   //! per level j < L-1: the solver that produced it: "cholmod", "cg", "cg -> cholmod" (CG did not
   //! converge, CHOLMOD solved it; also a warning) or "ceres"
   std::vector<std::string> level_solver;
-  std::vector<int> num_control;         //!< #V_j per level
-  std::vector<double> rms_residual;     //!< per level j: RMS of p^{L-1} - S_j p^j (world units)
-  std::vector<double> level_seconds;    //!< per level j: matrix + factorisation + solve
-  double matrix_seconds = 0;            //!< building the subdivision matrices
+  std::vector<int> num_control;       //!< #V_j per level
+  std::vector<double> rms_residual;   //!< per level j: RMS of p^{L-1} - S_j p^j (world units)
+  std::vector<double> level_seconds;  //!< per level j: matrix + factorisation + solve
+  double matrix_seconds = 0;          //!< building the subdivision matrices
   double seconds = 0;
   std::vector<std::string> warnings;
   std::string brief() const;

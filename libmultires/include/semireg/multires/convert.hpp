@@ -73,9 +73,10 @@ struct ConvertOptions {
   //! dump folder of the Figure 5 panels, ...); null = hierarchy_decompose_defaults() (include
   //! semireg/domain/decompose.hpp to build one).
   std::shared_ptr<const domain::DecomposeOptions> decompose;
-  //! Base size for `simplify` (ignored by `decompose`, whose size follows from the regions); 0 = automatic: round(3.5 * #F_input / 4^(L-1)) clamped to
-  //! [20, 20000] (the finest level then has about 3.5 times the input's faces, enough samples to
-  //! resolve it; bunny00 with L = 6 gives 258, the paper's bunny base had 262). >= 0; 1..3 invalid.
+  //! Base size for `simplify` (ignored by `decompose`, whose size follows from the regions); 0 =
+  //! automatic: round(3.5 * #F_input / 4^(L-1)) clamped to [20, 20000] (the finest level then has
+  //! about 3.5 times the input's faces, enough samples to resolve it; bunny00 with L = 6 gives 258,
+  //! the paper's bunny base had 262). >= 0; 1..3 invalid.
   int base_faces = 0;
   domain::SimplifyOptions simplify;  //!< target_faces is overwritten by base_faces
   //! Move the base control points so that the limit surface of the base passes through the base
@@ -134,8 +135,8 @@ struct LevelStats {
   int level = 0;
   int num_vertices = 0;
   int num_faces = 0;
-  LevelError limit;           //!< limit surface of the fitted level j vs the input
-  LevelError limit_unfitted;  //!< the same without the fit (compare_unfitted)
+  LevelError limit;             //!< limit surface of the fitted level j vs the input
+  LevelError limit_unfitted;    //!< the same without the fit (compare_unfitted)
   double fit_rms_residual = 0;  //!< RMS of p^{L-1} - S_j p^j (analysis), absolute
   //! measure_quality: the control mesh of level j (reference: the level's limit normals at the
   //! face corners, summed) and, on the finest level only, its limit surface.
@@ -147,24 +148,24 @@ struct ConvertReport {
   std::string input_name;
   int input_vertices = 0, input_faces = 0;
   bool input_has_colors = false;
-  double diagonal = 0;  //!< input bounding-box diagonal: the unit of every percentage
-  std::string domain;   //!< "decompose" or "simplify"
+  double diagonal = 0;        //!< input bounding-box diagonal: the unit of every percentage
+  std::string domain;         //!< "decompose" or "simplify"
   std::string resample_mode;  //!< "shoot" or "param"
   int base_faces_requested = 0;
   int base_vertices = 0, base_faces = 0;
   double base_interpolation_residual = 0;  //!< max |b - Lim(p)| after the iterations, absolute
   int num_levels = 0;
-  domain::SimplifyReport simplify;       //!< domain == simplify
+  domain::SimplifyReport simplify;  //!< domain == simplify
   //! domain == decompose: domain::DecomposeReport::brief() and to_json() of the decomposition.
   std::string decomposition_brief, decomposition_json;
-  int base_regions = 0;  //!< decompose: regions of the quantized shape image
-  ResampleReport resample;          //!< the last resampling pass
-  ResampleReport resample_first;    //!< the first pass (from the base's limit surface)
-  RelaxReport relax;                //!< the relaxation of the final samples
-  RepairReport repair;              //!< the fold repair of the final samples
+  int base_regions = 0;           //!< decompose: regions of the quantized shape image
+  ResampleReport resample;        //!< the last resampling pass
+  ResampleReport resample_first;  //!< the first pass (from the base's limit surface)
+  RelaxReport relax;              //!< the relaxation of the final samples
+  RepairReport repair;            //!< the fold repair of the final samples
   AnalysisReport analysis;
   std::vector<LevelStats> levels;
-  LevelError finest_control;  //!< the finest control mesh (the remesh itself) vs the input
+  LevelError finest_control;       //!< the finest control mesh (the remesh itself) vs the input
   double max_sample_distance = 0;  //!< largest distance of a non-fallback sample to the input
   // Per-stage wall times, seconds.
   double base_seconds = 0, refine_seconds = 0, query_seconds = 0, resample_seconds = 0,
@@ -178,8 +179,8 @@ struct ConvertReport {
 };
 
 struct ConvertResult {
-  Hierarchy hierarchy;      //!< colours set when the input had colours
-  ResampleResult samples;   //!< the finest-level samples and what happened to each
+  Hierarchy hierarchy;     //!< colours set when the input had colours
+  ResampleResult samples;  //!< the finest-level samples and what happened to each
 };
 
 //! Converts `input` (a validated mesh: load_mesh) into an L-level Loop hierarchy.

@@ -17,7 +17,8 @@ struct SmrWriteOptions {
   void validate() const {}
 };
 
-//! Writes atomically (write_file_atomically). \throws IoError, InvalidInput (inconsistent hierarchy).
+//! Writes atomically (write_file_atomically). \throws IoError, InvalidInput (inconsistent
+//! hierarchy).
 void write_hierarchy(const Hierarchy& hierarchy, const std::string& path,
                      const SmrWriteOptions& options = {});
 

@@ -9,11 +9,10 @@
 //! Numbering (checked against OpenSubdiv's TopologyLevel in loop_refiner_test): at every level
 //! the vertices of the coarser level keep their indices, then come the edge vertices in the
 //! coarser level's edge order; the children of face f are faces 4f..4f+3.
-#include <memory>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <memory>
+#include <vector>
 
 #include "semireg/domain/mesh.hpp"
 
@@ -45,7 +44,7 @@ class LoopRefiner {
   LoopRefiner(LoopRefiner&&) noexcept;
   LoopRefiner& operator=(LoopRefiner&&) noexcept;
 
-  int num_levels() const;            //!< L
+  int num_levels() const;  //!< L
   int finest_level() const { return num_levels() - 1; }
   int num_vertices(int level) const;  //!< \pre 0 <= level < L
   int num_faces(int level) const;     //!< = #F_0 * 4^level

@@ -16,11 +16,10 @@
 //! off the surface by their recorded offset.
 //! Colours: where the input has vertex colours, each sample gets the barycentric interpolation
 //! of the colours of the face it lies on (for plane points: at their closest surface point).
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "semireg/domain/mesh.hpp"
 
@@ -52,45 +51,45 @@ struct ResampleOptions {
 
 //! What happened to one sample.
 enum class SampleKind : std::uint8_t {
-  kHit = 0,              //!< normal shooting hit, accepted
-  kWrongSheetFar = 1,    //!< hit too far compared with the closest point -> closest point
-  kWrongSheetFacing = 2, //!< hit face oriented against the limit normal -> closest point
-  kPlaneFallback = 3,    //!< no hit; point on the plane of the closest face (paper)
-  kClosestFallback = 4,  //!< no hit and the plane point was off the surface -> closest point
-  kNoNormal = 5,         //!< degenerate limit normal -> closest point
-  kParametric = 6,       //!< `--resample param`: p^-1 of a dyadic point of the base face's
-                         //!< parametric triangle (exact surface point, no ray)
+  kHit = 0,               //!< normal shooting hit, accepted
+  kWrongSheetFar = 1,     //!< hit too far compared with the closest point -> closest point
+  kWrongSheetFacing = 2,  //!< hit face oriented against the limit normal -> closest point
+  kPlaneFallback = 3,     //!< no hit; point on the plane of the closest face (paper)
+  kClosestFallback = 4,   //!< no hit and the plane point was off the surface -> closest point
+  kNoNormal = 5,          //!< degenerate limit normal -> closest point
+  kParametric = 6,        //!< `--resample param`: p^-1 of a dyadic point of the base face's
+                          //!< parametric triangle (exact surface point, no ray)
 };
 
 struct ResampleResult {
-  Eigen::MatrixX3d positions;          //!< #samples x 3, the finest-level control points
-  std::vector<domain::Color> colors;   //!< #samples, or empty when the input has no colours
-  std::vector<SampleKind> kinds;       //!< #samples
-  std::vector<int> faces;              //!< #samples, the input face each sample lies on / nearest
+  Eigen::MatrixX3d positions;         //!< #samples x 3, the finest-level control points
+  std::vector<domain::Color> colors;  //!< #samples, or empty when the input has no colours
+  std::vector<SampleKind> kinds;      //!< #samples
+  std::vector<int> faces;             //!< #samples, the input face each sample lies on / nearest
   //! #samples: 0 for points placed on an input face, the measured offset for plane points.
   std::vector<double> surface_distance;
-  std::vector<double> shift;           //!< #samples, distance from the limit position to the sample
+  std::vector<double> shift;  //!< #samples, distance from the limit position to the sample
   //! `n` samples of `kind`, no face, zero distances; black colours when `with_colors`.
   void reset(int n, SampleKind kind, bool with_colors);
 };
 
 struct ResampleReport {
   int num_samples = 0;
-  int num_hits = 0;                 //!< accepted normal-shooting hits
-  int num_wrong_sheet_far = 0;      //!< guard: hit too far -> closest point
-  int num_wrong_sheet_facing = 0;   //!< guard: hit facing away -> closest point
-  int num_plane_fallbacks = 0;      //!< no hit -> plane point (kept, within max_plane_offset)
-  int num_closest_fallbacks = 0;    //!< no hit -> closest point (plane point was off-surface)
-  int num_no_normal = 0;            //!< degenerate limit normal -> closest point
-  int num_parametric = 0;           //!< `--resample param`: samples placed through p^-1
-  int num_boundary_map = 0;         //!< of those, uv outside the flat mesh (boundary map pi)
-  int num_misses = 0;               //!< rays without any hit = plane + closest fallbacks
-  double max_plane_offset = 0.0;    //!< largest off-surface distance of the paper's plane points
-                                    //!< (all misses, kept or not), absolute units
+  int num_hits = 0;                   //!< accepted normal-shooting hits
+  int num_wrong_sheet_far = 0;        //!< guard: hit too far -> closest point
+  int num_wrong_sheet_facing = 0;     //!< guard: hit facing away -> closest point
+  int num_plane_fallbacks = 0;        //!< no hit -> plane point (kept, within max_plane_offset)
+  int num_closest_fallbacks = 0;      //!< no hit -> closest point (plane point was off-surface)
+  int num_no_normal = 0;              //!< degenerate limit normal -> closest point
+  int num_parametric = 0;             //!< `--resample param`: samples placed through p^-1
+  int num_boundary_map = 0;           //!< of those, uv outside the flat mesh (boundary map pi)
+  int num_misses = 0;                 //!< rays without any hit = plane + closest fallbacks
+  double max_plane_offset = 0.0;      //!< largest off-surface distance of the paper's plane points
+                                      //!< (all misses, kept or not), absolute units
   double max_surface_distance = 0.0;  //!< largest sample-to-surface distance, absolute
   double max_surface_distance_non_fallback = 0.0;  //!< the same over hits and guards only
-  double mean_shift = 0.0, max_shift = 0.0;  //!< limit position -> sample distance, absolute
-  double diagonal = 0.0;            //!< the input's bounding-box diagonal (the unit of the options)
+  double mean_shift = 0.0, max_shift = 0.0;        //!< limit position -> sample distance, absolute
+  double diagonal = 0.0;  //!< the input's bounding-box diagonal (the unit of the options)
   bool colors_transferred = false;
   std::vector<std::string> warnings;
   double seconds = 0.0;
@@ -127,10 +126,10 @@ struct RelaxOptions {
 
 struct RelaxReport {
   int iterations = 0;
-  int num_moved = 0;         //!< samples moved in the last iteration
-  int num_rejected = 0;      //!< moves rejected in the last iteration (flip or far projection)
-  int num_fixed = 0;         //!< boundary samples and off-surface plane points, never moved
-  double mean_move = 0.0;    //!< mean distance a sample moved over all iterations (absolute)
+  int num_moved = 0;       //!< samples moved in the last iteration
+  int num_rejected = 0;    //!< moves rejected in the last iteration (flip or far projection)
+  int num_fixed = 0;       //!< boundary samples and off-surface plane points, never moved
+  double mean_move = 0.0;  //!< mean distance a sample moved over all iterations (absolute)
   double max_move = 0.0;
   double area_ratio_before = 0.0;  //!< largest / median finest face area, before
   double area_ratio_after = 0.0;   //!< the same, after
