@@ -1,6 +1,7 @@
 #include "semireg/multires/edit.hpp"
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <cmath>
 #include <string>
 
@@ -80,6 +81,32 @@ Similarity Similarity::after(const Similarity& first) const {
   s.scale = scale * first.scale;
   s.rotation = rotation * first.rotation;
   s.translation = scale * (rotation * first.translation) + translation;
+  return s;
+}
+
+Similarity similarity_from_matrix(const Eigen::Matrix4d& matrix, const std::string& what) {
+  if (!matrix.allFinite()) throw InvalidOptions(what + ": the matrix has a non-finite entry");
+  if (matrix.row(3).head<3>().cwiseAbs().maxCoeff() > 1e-12 || std::abs(matrix(3, 3) - 1) > 1e-12)
+    throw InvalidOptions(what + ": the last row must be 0 0 0 1 (no projective part)");
+  const Eigen::Matrix3d a = matrix.topLeftCorner<3, 3>();
+  const double det = a.determinant();
+  if (!(det > 0))
+    throw InvalidOptions(what + ": the 3x3 part has determinant " + std::to_string(det) +
+                         " (a mirror or a collapse, not a similarity)");
+  Similarity s;
+  s.scale = std::cbrt(det);
+  s.rotation = a / s.scale;
+  s.translation = matrix.topRightCorner<3, 1>();
+  const double off = (s.rotation.transpose() * s.rotation - Eigen::Matrix3d::Identity()).norm();
+  if (off > 1e-9)
+    throw InvalidOptions(what +
+                         ": the 3x3 part is not a uniform scale times a rotation (|R^T R - "
+                         "I| = " +
+                         std::to_string(off) + "; a shear or a non-uniform scale)");
+  // Re-orthonormalise the last rounding bits so validate()'s 1e-9 rule holds after composition.
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(s.rotation, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  s.rotation = svd.matrixU() * svd.matrixV().transpose();
+  s.validate();
   return s;
 }
 

@@ -66,6 +66,33 @@ TEST(Edit, a_similarity_moves_every_level_and_details_scale_with_it) {
   EXPECT_LE((b.after(a).apply(x) - b.apply(a.apply(x))).norm(), 1e-14);
 }
 
+TEST(Edit, a_4x4_matrix_gives_its_similarity_and_refuses_shears_mirrors_and_projections) {
+  Similarity s;
+  s.scale = 1.7;
+  s.rotation = axis_rotation(Eigen::Vector3d(1, -2, 0.5), 71.0);
+  s.translation = Eigen::Vector3d(3, -1, 2);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.topLeftCorner<3, 3>() = s.scale * s.rotation;
+  m.topRightCorner<3, 1>() = s.translation;
+  const Similarity back = similarity_from_matrix(m, "m.txt");
+  EXPECT_NEAR(back.scale, s.scale, 1e-14);
+  EXPECT_LE((back.rotation - s.rotation).norm(), 1e-14);
+  EXPECT_LE((back.translation - s.translation).norm(), 1e-14);
+  Eigen::Matrix4d shear = m;
+  shear(0, 1) += 0.1;
+  EXPECT_THROW(similarity_from_matrix(shear, "m.txt"), InvalidOptions);
+  Eigen::Matrix4d mirror = Eigen::Matrix4d::Identity();
+  mirror(2, 2) = -1;
+  EXPECT_THROW(similarity_from_matrix(mirror, "m.txt"), InvalidOptions);
+  Eigen::Matrix4d stretch = Eigen::Matrix4d::Identity();
+  stretch(0, 0) = 2;
+  EXPECT_THROW(similarity_from_matrix(stretch, "m.txt"), InvalidOptions);
+  Eigen::Matrix4d projective = m;
+  projective(3, 0) = 0.01;
+  EXPECT_THROW(similarity_from_matrix(projective, "m.txt"), InvalidOptions);
+  EXPECT_THROW(similarity_from_matrix(Eigen::Matrix4d::Zero(), "m.txt"), InvalidOptions);
+}
+
 TEST(Edit, similarity_validate_refuses_reflections_and_bad_scales) {
   Similarity s;
   s.scale = 0;

@@ -125,6 +125,39 @@ TEST(EditTool, motion_options_move_every_level_by_the_similarity) {
   EXPECT_EQ(p["edits"][3]["edit"]["by"], "1,1,0,-30");
 }
 
+TEST(EditTool, a_matrix_file_moves_every_level_and_a_shear_is_refused_with_exit_3) {
+  Edit e;
+  // 2 x (rotation by 90 degrees about z) + (1, 2, 3), row-major, with a comment and commas.
+  const std::string m = e.dir.path("m.txt");
+  std::ofstream(m) << "# similarity\n0,-2,0,1\n2 0 0 2\n0 0 2 3\n0 0 0 1\n";
+  const ToolRun r = e.edit("--matrix " + shell_quote(m));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const multires::Hierarchy o = multires::read_hierarchy(e.out);
+  Eigen::Matrix3d A;
+  A << 0, -2, 0, 2, 0, 0, 0, 0, 2;
+  for (int j = 0; j < 4; ++j) {
+    const Eigen::MatrixX3d expect =
+        (e.h.control[size_t(j)] * A.transpose()).rowwise() + Eigen::RowVector3d(1, 2, 3);
+    EXPECT_LE((o.control[size_t(j)] - expect).cwiseAbs().maxCoeff(), 1e-9 * diag(expect))
+        << "level " << j;
+  }
+  const nlohmann::json p = nlohmann::json::parse(o.provenance.options_json);
+  EXPECT_EQ(p["edits"][0]["edit"]["op"], "matrix");
+  EXPECT_DOUBLE_EQ(p["edits"][0]["edit"]["scale"].get<double>(), 2.0);
+
+  const std::string shear = e.dir.path("shear.txt");
+  std::ofstream(shear) << "1 0.5 0 0  0 1 0 0  0 0 1 0  0 0 0 1\n";
+  const ToolRun bad = e.edit("--matrix " + shell_quote(shear));
+  EXPECT_EQ(bad.code, 3) << bad.err;
+  EXPECT_NE(bad.err.find("shear.txt"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("not a uniform scale times a rotation"), std::string::npos) << bad.err;
+  const std::string short_file = e.dir.path("short.txt");
+  std::ofstream(short_file) << "1 0 0\n";
+  const ToolRun few = e.edit("--matrix " + shell_quote(short_file));
+  EXPECT_EQ(few.code, 3) << few.err;
+  EXPECT_NE(few.err.find("3 numbers, --matrix wants 16"), std::string::npos) << few.err;
+}
+
 TEST(EditTool, editing_an_edited_file_continues_the_edits_list) {
   // docs/editing.md / format.md: one entry per operation, appended by every further edit.
   Edit e;

@@ -1,10 +1,11 @@
 // semireg edit IN.smr -o OUT.smr [operations...]: multiresolution editing from the command line
 // (docs/editing.md). The operations run in the order given: --replace-level J MESH (an edited
 // level mesh as `semireg levels` wrote it; finer levels follow in their new frames),
-// --detail-gain J=G|all=G, --translate x,y,z, --scale s, --rotate axis,degrees,
+// --detail-gain J=G|all=G, --translate x,y,z, --scale s, --rotate axis,degrees, --matrix FILE,
 // --transfer-details FROM.smr (levels from --levels J..K). The provenance records the edits.
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -33,6 +34,7 @@ struct EditArgs {
   std::vector<std::string> translate;
   std::vector<double> scale;
   std::vector<std::string> rotate;
+  std::vector<std::string> matrix;
   std::vector<std::string> transfer;
   std::string levels;
   bool force_name = false;
@@ -83,6 +85,43 @@ multires::Similarity rotation(const std::string& text) {
   return m;
 }
 
+// --matrix FILE: 16 numbers (whitespace or commas, '#' comments), a row-major 4x4 homogeneous
+// matrix acting on column vectors; exit 3 naming the file when it is not a similarity.
+multires::Similarity matrix_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InvalidInput(path + ": cannot open the --matrix file");
+  std::vector<double> v;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    line = line.substr(0, line.find('#'));
+    for (char& c : line)
+      if (c == ',' || c == '\t' || c == '\r') c = ' ';
+    std::istringstream s(line);
+    std::string field;
+    while (s >> field) {
+      char* end = nullptr;
+      const double x = std::strtod(field.c_str(), &end);
+      if (*end != '\0' || !std::isfinite(x))
+        throw InvalidInput(path + ":" + std::to_string(line_no) + ": '" + field +
+                           "' is not a finite number (--matrix wants 16 numbers, a 4x4 matrix)");
+      v.push_back(x);
+    }
+  }
+  if (v.size() != 16)
+    throw InvalidInput(path + ": " + std::to_string(v.size()) +
+                       " numbers, --matrix wants 16 (a row-major 4x4 matrix)");
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m(r, c) = v[size_t(4 * r + c)];
+  try {
+    return multires::similarity_from_matrix(m, path);
+  } catch (const InvalidOptions& e) {
+    throw InvalidInput(e.what());  // a bad file, not a bad option: exit 3 like other inputs
+  }
+}
+
 std::pair<int, int> level_range(const std::string& text, int num_levels) {
   if (text.empty()) return {1, num_levels - 1};
   const size_t dots = text.find("..");
@@ -101,6 +140,7 @@ void check_outputs(const EditArgs& a) {
   for (size_t k = 1; k < a.replace_level.size(); k += 2)
     plan.add_input("--replace-level", a.replace_level[k]);
   for (const std::string& from : a.transfer) plan.add_input("--transfer-details", from);
+  for (const std::string& m : a.matrix) plan.add_input("--matrix", m);
   plan.add_file("-o", a.output, {".smr"});
   plan.force_name = a.force_name;
   plan.offer_force_name = true;
@@ -143,7 +183,8 @@ int run_edit(const EditArgs& a, const CLI::App& sub) {
       edits.push_back({{"op", "detail-gain"}, {"level", lv}, {"gain", gain[0]}});
       progress("edit", "details of " + (level < 0 ? std::string("every level") : "level " + lv) +
                            " x " + g.substr(eq + 1));
-    } else if (name == "--translate" || name == "--scale" || name == "--rotate") {
+    } else if (name == "--translate" || name == "--scale" || name == "--rotate" ||
+               name == "--matrix") {
       multires::Similarity m;
       nlohmann::json e = {{"op", name.substr(2)}};
       if (name == "--translate") {
@@ -156,6 +197,13 @@ int run_edit(const EditArgs& a, const CLI::App& sub) {
         m.scale = a.scale.at(k);
         if (!(m.scale > 0)) throw InvalidOptions("--scale: must be > 0");
         e["by"] = m.scale;
+      } else if (name == "--matrix") {
+        const std::string& path = a.matrix.at(k);
+        m = matrix_file(path);
+        e["file"] = utf8_safe(path);
+        e["file_hash"] = multires::hash_file(path);
+        e["scale"] = m.scale;
+        e["translation"] = {m.translation.x(), m.translation.y(), m.translation.z()};
       } else {
         m = rotation(a.rotate.at(k));
         e["by"] = a.rotate.at(k);
@@ -219,6 +267,10 @@ const Register reg(
           ->allow_extra_args(false);
       sub.add_option("--rotate", a->rotate,
                      "x|y|z,DEGREES or AX,AY,AZ,DEGREES: rotate about the origin")
+          ->allow_extra_args(false);
+      sub.add_option("--matrix", a->matrix,
+                     "FILE: a 4x4 similarity matrix (16 numbers, row-major, column vectors; "
+                     "uniform scale x rotation + translation) applied to the whole hierarchy")
           ->allow_extra_args(false);
       sub.add_option(
              "--transfer-details", a->transfer,

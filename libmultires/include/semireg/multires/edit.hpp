@@ -38,6 +38,12 @@ struct Similarity {
   Similarity after(const Similarity& first) const;
 };
 
+//! The similarity of a 4x4 homogeneous matrix (column vectors: x' = M [x; 1]). The last row must be
+//! 0 0 0 1 and the upper 3x3 block s R with s > 0 and R a proper rotation (to 1e-9 relative):
+//! details live in orthonormal frames, so a shear, a non-uniform scale or a mirror has no exact
+//! meaning for them. \throws InvalidOptions naming `what` and the failed rule.
+Similarity similarity_from_matrix(const Eigen::Matrix4d& matrix, const std::string& what);
+
 //! The rotation by `degrees` about `axis` (any non-zero length). \throws InvalidOptions for a zero
 //! axis.
 Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& axis, double degrees);
