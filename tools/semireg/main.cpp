@@ -13,6 +13,7 @@
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/version.hpp"
+#include "threads_option.hpp"
 
 int main(int argc, char** argv) {
   using namespace semireg::tool;
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   bool quiet = false, no_warnings = false;
   app.add_flag("-q,--quiet", quiet, "No progress messages on stderr (warnings still show)");
   app.add_flag("--no-warnings", no_warnings, "No warnings on stderr (reports still list them)");
+  add_threads_option(app);
   // One line, in the documented form: "semireg: error: <command>: <what>; see --help".
   app.failure_message([](const CLI::App* top, const CLI::Error& e) {
     std::string where = "semireg";
@@ -50,6 +52,7 @@ int main(int argc, char** argv) {
   // CLI11 calls an unknown command "a subcommand is required": name it instead.
   for (int i = 1; i < argc; ++i) {
     const std::string word = argv[i];
+    if (word == "--threads") ++i;  // the one top-level option with a separate value
     if (word.empty() || word[0] == '-') continue;
     if (std::none_of(commands.begin(), commands.end(),
                      [&](const Command& c) { return c.name == word; })) {
@@ -73,6 +76,7 @@ int main(int argc, char** argv) {
   }
   semireg::set_progress_enabled(!quiet);
   set_warnings_enabled(!no_warnings);
+  apply_threads();
   semireg::install_temporary_cleanup();
   // The library reports, the tool prints.
   semireg::set_progress_sink([](const std::string& stage, const std::string& message) {
