@@ -25,7 +25,8 @@ packages=(build-essential cmake ninja-build pkg-config ccache clang clang-format
   libosd-dev libopenmesh-dev libcgal-dev libopenimageio-dev openimageio-tools
   libembree-dev libceres-dev libeigen3-dev libtbb-dev libsuitesparse-dev
   libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev python3 time
-  chromium)  # chromium (+ node and npm below): the TinyUSDZ browser check of `semireg export`
+  chromium  # chromium (+ node and npm below): the TinyUSDZ browser check of `semireg export`
+  slurm-wlm munge)  # the one-node cluster of tests/slurm (semireg batch --slurm, docs/batch.md)
 # Debian's nodejs and npm only where no node/npm is installed: a machine's own Node.js build
 # (e.g. one that bundles npm) conflicts with Debian's npm package.
 command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)

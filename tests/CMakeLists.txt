@@ -145,3 +145,15 @@ add_test(NAME TopologySweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/topology_sweep_check.sh ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/topology_sweep.md)
 set_tests_properties(TopologySweep PROPERTIES LABELS "sweep;tools" TIMEOUT 1500)
+# docs/batch.md: semireg batch end to end (30 catalog meshes + a broken one, --jobs 2, a kill
+# midway and the resume, rows against single conversions).
+add_test(NAME BatchTool
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/batch_test.sh $<TARGET_FILE:semireg>
+                 ${PROJECT_SOURCE_DIR}/data/meshes ${CMAKE_CURRENT_BINARY_DIR}/batch_test)
+set_tests_properties(BatchTool PROPERTIES LABELS tools TIMEOUT 600)
+# docs/batch.md: semireg batch --slurm on a one-node cluster started by the test (munge and
+# slurm-wlm from scripts/setup.sh; skipped, exit 77, where they are not installed).
+add_test(NAME SlurmBatch
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_batch_test.sh $<TARGET_FILE:semireg>
+                 ${PROJECT_SOURCE_DIR}/data/meshes)
+set_tests_properties(SlurmBatch PROPERTIES LABELS "slurm;tools" TIMEOUT 600 SKIP_RETURN_CODE 77)
