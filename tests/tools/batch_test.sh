@@ -3,8 +3,10 @@
 # --jobs 2 at --levels 3, killed (SIGKILL) midway, then re-run. Checks: the re-run converts only
 # what had no stored row and keeps the rest byte for byte; every row matches a single
 # `semireg convert` of the same input (counts, errors, identical .smr bytes); the broken input is
-# a failed row (exit 3, its message) and the batch exits 4; name clashes get _2; a changed input
-# is converted again, an unchanged batch converts nothing.
+# a failed row (exit 3, its message), so is a manifest line naming no file, and the batch exits 4;
+# name clashes get _2; a changed input is converted again, an unchanged batch converts nothing.
+# Last, --slurm-script-only without a cluster: one array task run by hand, then the merge script
+# (4 ok rows, the rest "missing", exit 4).
 # Usage: batch_test.sh SEMIREG_BINARY MESH_DIR WORK_DIR
 set -u
 semireg="${1:?semireg binary}"
@@ -21,7 +23,8 @@ names="3torus P beam blob-closed blob cactus cheese-box corner corner_poly corne
   octahedron pipe"
 : > "$work/list.txt"
 for n in $names; do echo "$meshes/$n.off" >> "$work/list.txt"; done
-echo "# a comment line, then a blank one" >> "$work/list.txt"; echo >> "$work/list.txt"
+echo "# a comment line, then a blank one, then a file that is not there" >> "$work/list.txt"
+echo >> "$work/list.txt"; echo "missing.off" >> "$work/list.txt"
 cp "$meshes/cube-shuffled.off" "$work/clash/cube.off"  # 30th mesh, same stem as cube.off
 printf 'OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 9\n' > "$work/clash/broken.off"
 out="$work/out"
@@ -52,10 +55,12 @@ ok = [r for r in rows if r["status"] == "ok"]
 bad = {r["name"]: r for r in rows if r["status"] != "ok"}
 kept = [r for r in rows if r["run"] == "kept"]
 errors = []
-if len(rows) != 31: errors.append(f"{len(rows)} rows, not 31")
+if len(rows) != 32: errors.append(f"{len(rows)} rows, not 32")
 if len(ok) != 30: errors.append(f"{len(ok)} ok rows, not 30: {sorted(bad)}")
-if list(bad) != ["broken"] or bad["broken"]["exit_code"] != 3 or "broken.off" not in bad["broken"]["message"]:
+if sorted(bad) != ["broken", "missing"] or bad["broken"]["exit_code"] != 3 or "broken.off" not in bad["broken"]["message"]:
     errors.append(f"the failed rows: {bad}")
+elif "does not exist" not in bad["missing"]["message"] or "list.txt line 32" not in bad["missing"]["message"]:
+    errors.append(f"the missing manifest line: {bad['missing']}")
 if len(kept) != stored: errors.append(f"{len(kept)} rows kept, {stored} were stored before the re-run")
 if not any(r["name"] == "cube_2" and r["input"].endswith("clash/cube.off") for r in rows):
     errors.append("the clash: no cube_2 for clash/cube.off")
@@ -92,9 +97,22 @@ PY
 
 # 4. Nothing changed: nothing converted. A changed input: that one converted again.
 "$semireg" -q "${args[@]}" > /dev/null 2>&1
-check "third run: converted" 1 "$(grep -c '"run": "converted"' "$out/summary.json")"  # the broken one
+check "third run: converted" 2 "$(grep -c '"run": "converted"' "$out/summary.json")"  # broken, missing
 printf '\n' >> "$work/clash/cube.off"  # same mesh, other bytes: other hash
 "$semireg" -q "${args[@]}" > /dev/null 2>&1
-check "after changing clash/cube.off: converted" 2 "$(grep -c '"run": "converted"' "$out/summary.json")"
-check "csv rows" 32 "$(wc -l < "$out/summary.csv")"
+check "after changing clash/cube.off: converted" 3 "$(grep -c '"run": "converted"' "$out/summary.json")"
+check "csv rows" 33 "$(wc -l < "$out/summary.csv")"
+
+# 5. --slurm-script-only without a cluster: the scripts, one task run by hand, then the merge.
+"$semireg" -q batch "$work/list.txt" -o "$work/sl" --slurm --slurm-script-only --per-task 4 --levels 3 > "$work/sl.txt" 2>&1
+check "script-only exit code" 0 $?
+check "array range" "#SBATCH --array=0-7" "$(grep -- '--array' "$work/sl/batch/slurm/array.sbatch")"
+check "nothing submitted" 1 "$(grep -c '^submit with: ' "$work/sl.txt")"
+SLURM_ARRAY_TASK_ID=1 bash "$work/sl/batch/slurm/array.sbatch" > /dev/null 2>&1
+check "task 1 exit code" 0 $?
+bash "$work/sl/batch/slurm/merge.sbatch" > /dev/null 2>&1
+check "merge exit code (rows missing)" 4 $?
+check "merged: ok rows (task 1 = inputs 4-7)" 4 "$(grep -c '"status": "ok"' "$work/sl/summary.json")"
+check "merged: missing rows (30 inputs: the list alone)" 26 "$(grep -c '"status": "missing"' "$work/sl/summary.json")"
+check "merged: failed rows (no task ran the missing line)" 0 "$(grep -c '"status": "failed"' "$work/sl/summary.json")"
 exit $fail
