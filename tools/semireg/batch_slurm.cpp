@@ -65,6 +65,8 @@ std::string sbatch(const std::vector<std::string>& args) {
   while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
   const int status = ::pclose(p);
   while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  for (char& c : out)
+    if (c == '\n' || c == '\r') c = ' ';  // errors are one line (docs/cli.md)
   if (status != 0 || out.empty())
     throw ProcessingError("batch: sbatch failed (" + cmd +
                           "): " + (out.empty() ? "no output" : out));
