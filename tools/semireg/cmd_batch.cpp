@@ -15,6 +15,7 @@
 #include "batch_runner.hpp"
 #include "batch_slurm.hpp"
 #include "command.hpp"
+#include "output_plan.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 #include "threads_option.hpp"
@@ -151,9 +152,12 @@ int run_batch_command(const BatchArgs& a) {
   ConvertForwarding::check(convert_args);
   if (a.slurm && (a.merge || a.task >= 0))
     throw InvalidOptions("batch: --slurm submits the tasks and the merge; not with --task/--merge");
+  const std::vector<BatchInput> all = expand_inputs(a.inputs);  // a usage error creates nothing
+  OutputPlan plan;  // the same directory rules as levels -o DIR and --dump-dir
+  plan.add_directory("-o", a.outdir);
+  plan.check();
   const BatchLayout layout{a.outdir};
   layout.create();
-  const std::vector<BatchInput> all = expand_inputs(a.inputs);
   const std::string key = options_key(convert_args);
   if (a.slurm) return run_slurm(a, layout, all, convert_args);
   const std::string summary = (fs::path(a.outdir) / "summary").string();
