@@ -36,7 +36,9 @@ target_sources(semireg_domain PRIVATE
   src/simplify_curves.cpp
   src/triangulate.cpp
   src/base_mesh.cpp
+  src/base_shape.cpp  # flips and on-surface moves for 3D angles (issue 12)
   src/decompose.cpp
+  src/decompose_size.cpp  # --base-faces: epsilon searched for a base size (issue 12)
   src/cut.cpp
   src/parameterize.cpp
   src/shape_image.cpp

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "decompose_size.hpp"
 #include "semireg/domain/components.hpp"
 #include "semireg/domain/decomposition_dumps.hpp"
 #include "semireg/domain/error.hpp"
@@ -38,6 +39,7 @@ void DecomposeOptions::validate() const {
   simplify.validate();
   triangulate.validate();
   base.validate();
+  shape.validate();
   if (decompose_faces < 0 || decompose_faces > 10000000 ||
       (decompose_faces > 0 && decompose_faces < 100))
     throw InvalidOptions("decompose: decompose_faces = " + std::to_string(decompose_faces) +
@@ -45,6 +47,21 @@ void DecomposeOptions::validate() const {
   if (augment_cut_iterations < 0 || augment_cut_iterations > 32)
     throw InvalidOptions("decompose: augment_cut_iterations = " +
                          std::to_string(augment_cut_iterations) + ": must be in [0, 32]");
+  if (base_faces < 0 || base_faces > 1000000 || (base_faces > 0 && base_faces < 4))
+    throw InvalidOptions("decompose: base_faces = " + std::to_string(base_faces) +
+                         ": must be 0 (off) or in [4, 1000000]");
+  if (!(base_faces_tolerance > 0.0 && base_faces_tolerance < 1.0))
+    throw InvalidOptions("decompose: base_faces_tolerance = " +
+                         std::to_string(base_faces_tolerance) + ": must be in (0, 1)");
+  if (base_faces_max_tries < 2 || base_faces_max_tries > 64)
+    throw InvalidOptions("decompose: base_faces_max_tries = " +
+                         std::to_string(base_faces_max_tries) + ": must be in [2, 64]");
+  if (!(base_faces_min_epsilon > 0.0 && base_faces_min_epsilon < base_faces_max_epsilon &&
+        base_faces_max_epsilon <= 50.0))
+    throw InvalidOptions(
+        "decompose: base_faces_min_epsilon = " + std::to_string(base_faces_min_epsilon) +
+        ", base_faces_max_epsilon = " + std::to_string(base_faces_max_epsilon) +
+        ": must satisfy 0 < min < max <= 50");
   if (min_component_faces < 0 || min_component_faces > 1000000)
     throw InvalidOptions("decompose: min_component_faces = " + std::to_string(min_component_faces) +
                          ": must be in [0, 1000000]");
@@ -60,6 +77,9 @@ std::string DecomposeReport::brief() const {
     << ", quantize " << quantize.seconds << ", curves " << curves.seconds << ", simplify "
     << simplify.seconds << ", triangulate " << triangulate.seconds << ", base " << base.seconds
     << ", dumps " << dump_seconds << ")";
+  if (base_faces_target > 0)
+    s << "; base size " << base_faces_target << ": epsilon " << epsilon_used << " % after "
+      << size_tries.size() << " tries (" << size_search_seconds << " s)";
   return s.str();
 }
 
@@ -102,6 +122,16 @@ std::string DecomposeReport::to_json() const {
                                 {"num_quality_steiner", triangulate.num_quality_steiner},
                                 {"min_angle_deg", triangulate.min_angle_deg}};
   j["stages"]["base_mesh"] = {{"seconds", base.seconds}, {"brief", base.brief()}};
+  j["stages"]["base_shape"] = {{"seconds", shape.seconds},
+                               {"brief", shape.brief()},
+                               {"min_angle_before", shape.min_angle_before},
+                               {"min_angle_after", shape.min_angle_after},
+                               {"angle_bins_deg", kAngleBinLower},
+                               {"histogram_before", shape.histogram_before},
+                               {"histogram_after", shape.histogram_after},
+                               {"num_flips", shape.num_flips},
+                               {"num_interior_moves", shape.num_interior_moves},
+                               {"num_curve_moves", shape.num_curve_moves}};
   {
     json lenses = json::array();
     for (const ZoomLensInfo& l : zoom.lenses)
@@ -136,6 +166,17 @@ std::string DecomposeReport::to_json() const {
   j["cut_augmentation"] = {{"accepted", num_cut_augmentations},
                            {"stretch_before", stretch_before_augmentation},
                            {"seconds", augmentation_seconds}};
+  {
+    json tries = json::array();
+    for (const BaseSizeTry& t : size_tries)
+      tries.push_back({{"epsilon_percent", t.epsilon_percent},
+                       {"base_faces", t.base_faces},
+                       {"failure", t.failure}});
+    j["base_size"] = {{"target_faces", base_faces_target},
+                      {"epsilon_percent", epsilon_used},
+                      {"tries", tries},
+                      {"seconds", size_search_seconds}};
+  }
   j["dump_seconds"] = dump_seconds;
   j["dumped_files"] = dumped_files;
   j["seconds"] = seconds;
@@ -239,6 +280,9 @@ BaseMesh component_as_is(const TriMesh& input, const DecomposeOptions& options,
         std::min(rep.base.min_angle_deg,
                  min_triangle_angle_deg(base.mesh.positions[f[0]], base.mesh.positions[f[1]],
                                         base.mesh.positions[f[2]]));
+  // Not shaped (its faces are the input's): the report says so with equal angles.
+  rep.shape.min_angle_before = rep.shape.min_angle_after = rep.base.min_angle_deg;
+  rep.shape.histogram_before = rep.shape.histogram_after = min_angle_histogram(base.mesh);
   rep.seconds = total.seconds();
   return base;
 }
@@ -398,6 +442,24 @@ PlanarTriangulation triangulate_curves(const FlatDomain& domain, const Decompose
   return simplify_and_triangulate(domain, flat.network, flat.regions, options, rep);
 }
 
+// Stage 8b: flips and on-surface moves for better 3D angles (issue 12), through p^-1.
+void improve_shape(const FlatDomain& domain, const CurveNetwork& curves,
+                   const DecomposeOptions& options, DecomposeReport& rep, BaseMesh& base) {
+  if (options.shape.target_angle_deg <= 0.0) {
+    rep.shape.min_angle_before = rep.shape.min_angle_after = rep.base.min_angle_deg;
+    rep.shape.histogram_before = rep.shape.histogram_after = min_angle_histogram(base.mesh);
+    return;
+  }
+  progress("decompose", "base shape");
+  const InverseMap& inverse = domain.inverse;
+  const double tolerance = options.simplify.epsilon_percent * domain.diagonal / 100.0;
+  improve_base_shape(
+      base, [&inverse](const Vec2& uv) { return inverse.locate(uv).position; }, curves, tolerance,
+      options.shape, &rep.shape);
+  rep.base.min_angle_deg = rep.shape.min_angle_after;
+  progress("base_shape", rep.shape.brief());
+}
+
 // The §3 pipeline on one connected component.
 BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& options,
                              DecomposeReport& rep, InverseParameterization* inverse_out) {
@@ -418,6 +480,7 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
   progress("decompose", "base mesh");
   BaseMesh base = build_base_mesh(tri, domain.cut, input, options.base, &rep.base);
   add_warnings(rep, "base_mesh", rep.base.warnings);
+  improve_shape(domain, flat.curves(), options, rep, base);
   observers.base_mesh(base);
 
   observers.report(rep);
@@ -484,6 +547,7 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
                    InverseParameterization* inverse_out) {
   Timer total;
   options.validate();
+  if (options.base_faces > 0) return detail::decompose_to_size(input, options, report, inverse_out);
   const Topology topo = analyze_topology(input);
   if (topo.num_faces == 0) throw ProcessingError("decompose: the input has no faces");
   if (!topo.is_manifold() || !topo.oriented)

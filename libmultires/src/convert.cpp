@@ -432,7 +432,8 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
       rep.domain = "decompose";
       progress("convert", "base domain: decomposing " + std::to_string(input.num_faces()) +
                               " faces (paper §3)");
-      decomposed = decompose_base(input, options.decompose.get());
+      rep.base_faces_requested = options.base_faces;
+      decomposed = decompose_base(input, options.decompose.get(), options.base_faces);
       DecomposedBase& d = decomposed;
       base = d.mesh;
       rep.decomposition_brief = std::move(d.brief);

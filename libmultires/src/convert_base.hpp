@@ -36,8 +36,9 @@ struct DecomposedBase {
 void validate_decompose_options(const domain::DecomposeOptions* options);
 
 //! domain::decompose(input, options or defaults); a ProcessingError is rethrown with the
-//! stage's message and a hint to use `--domain simplify`.
-DecomposedBase decompose_base(const domain::TriMesh& input,
-                              const domain::DecomposeOptions* options);
+//! stage's message and a hint to use `--domain simplify`. `base_faces` > 0 overrides
+//! DecomposeOptions::base_faces (the epsilon search for a base size).
+DecomposedBase decompose_base(const domain::TriMesh& input, const domain::DecomposeOptions* options,
+                              int base_faces = 0);
 
 }  // namespace semireg::multires

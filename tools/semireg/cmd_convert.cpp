@@ -64,10 +64,6 @@ int run_convert(const ConvertArgs& a) {
   o.measure_quality = !a.report.empty();         // the same for the fold statistics
   o.base_faces = a.base_faces;
   o.domain = multires::parse_base_domain(a.domain);
-  if (o.domain != multires::BaseDomain::simplify && a.base_faces != 0)
-    throw InvalidOptions(
-        "convert: --base-faces sets the size of a simplified base; use it with "
-        "--domain simplify (the decomposition's size follows from its regions)");
   if (o.domain != multires::BaseDomain::decompose && a.decomposition.any_set())
     throw InvalidOptions(
         "convert: the decomposition's options (--clusters, --epsilon, --param, "
@@ -156,10 +152,12 @@ const Register reg(
           ->check(CLI::IsMember({"decompose", "simplify"}))
           ->capture_default_str();
       sub.add_option("--base-faces", a->base_faces,
-                     "Base mesh faces for --domain simplify (0: about 3.5 x input faces / 4^(L-1))")
+                     "Base mesh faces: simplify: the QEM target (0: about 3.5 x input faces / "
+                     "4^(L-1)); decompose: --epsilon is searched so the base has about N faces "
+                     "(within 10 %; 0: the size follows from --epsilon)")
           ->check(CLI::Range(0, 10000000))
           ->capture_default_str();
-      a->decomposition.add_options(sub, "decompose: ");
+      a->decomposition.add_options(sub, "decompose: ", false);
       sub.add_option("--resample", a->resample,
                      "Sample placement: shoot (rays along the limit normals, with guards) or param "
                      "(--domain decompose only: p^-1 of the dyadic points of the base faces' "

@@ -22,10 +22,12 @@ DecomposeCli::DecomposeCli(const domain::DecomposeOptions& d)
       min_component_faces(d.min_component_faces),
       decompose_faces(d.decompose_faces),
       augment_cut(d.augment_cut_iterations),
+      shape_angle(d.shape.target_angle_deg),
+      base_faces(d.base_faces),
       zoom_lens(d.zoom.compression),
       zoom_param(domain::to_string(d.zoom.param_method)) {}
 
-void DecomposeCli::add_options(CLI::App& sub, const std::string& p) {
+void DecomposeCli::add_options(CLI::App& sub, const std::string& p, bool with_base_faces) {
   sub.add_option("--dump-dir", dump_dir,
                  p + "write the Figure 5 panels (param, shape, quantized, regions, curves, "
                      "triangulation .png; base.obj, wireframe.obj, partition.ply) here");
@@ -48,6 +50,12 @@ void DecomposeCli::add_options(CLI::App& sub, const std::string& p) {
                  p + "curve simplification tolerance, percent of the bounding-box diagonal")
       ->check(number_above(0, false))
       ->capture_default_str();
+  if (with_base_faces)
+    sub.add_option("--base-faces", base_faces,
+                   p + "search --epsilon (starting from it) so the base has about N faces "
+                       "(within 10 %; 0 = off: the size follows from --epsilon)")
+        ->check(CLI::Range(0, 1000000))
+        ->capture_default_str();
   sub.add_option("--steiner", steiner,
                  p + "Steiner points while a region vertex is this many epsilons from the "
                      "region's boundary and earlier Steiner points")
@@ -62,6 +70,11 @@ void DecomposeCli::add_options(CLI::App& sub, const std::string& p) {
                  p + "fidelity pass: insert the input vertex inside a base face while it is more "
                      "than this many epsilons from the face's plane (0 = off)")
       ->check(number_above(0, true))
+      ->capture_default_str();
+  sub.add_option("--shape-angle", shape_angle,
+                 p + "base shaping: flips and on-surface vertex moves where a base face's "
+                     "smallest 3D angle is below this many degrees (0 = off)")
+      ->check(CLI::Range(0.0, 59.9))
       ->capture_default_str();
   sub.add_option("--min-component-faces", min_component_faces,
                  p + "components with fewer faces are their own base mesh (not decomposed)")
@@ -92,7 +105,8 @@ bool DecomposeCli::any_set() const {
          shape != d.shape || clusters != d.clusters || epsilon != d.epsilon ||
          steiner != d.steiner || steiner_flat != d.steiner_flat || fidelity != d.fidelity ||
          min_component_faces != d.min_component_faces || decompose_faces != d.decompose_faces ||
-         augment_cut != d.augment_cut || zoom_lens != d.zoom_lens || zoom_param != d.zoom_param;
+         augment_cut != d.augment_cut || base_faces != d.base_faces ||
+         shape_angle != d.shape_angle || zoom_lens != d.zoom_lens || zoom_param != d.zoom_param;
 }
 
 domain::DecomposeOptions DecomposeCli::options() const {
@@ -109,6 +123,8 @@ domain::DecomposeOptions DecomposeCli::options() const {
   o.min_component_faces = min_component_faces;
   o.decompose_faces = decompose_faces;
   o.augment_cut_iterations = augment_cut;
+  o.base_faces = base_faces;
+  o.shape.target_angle_deg = shape_angle;
   o.zoom.compression = zoom_lens;
   o.zoom.param_method = domain::parse_param_method(zoom_param);
   return o;
@@ -127,6 +143,8 @@ nlohmann::json DecomposeCli::to_json() const {
           {"min_component_faces", min_component_faces},
           {"decompose_faces", decompose_faces},
           {"augment_cut", augment_cut},
+          {"base_faces", base_faces},
+          {"shape_angle", shape_angle},
           {"zoom_lens", zoom_lens},
           {"zoom_param", zoom_param},
           {"dump_dir", dump_dir}};

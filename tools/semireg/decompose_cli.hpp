@@ -27,11 +27,14 @@ struct DecomposeCli {
   int min_component_faces;
   int decompose_faces;
   int augment_cut;
+  double shape_angle;
+  int base_faces;  // decompose's --base-faces (convert has its own, shared with simplify)
   double zoom_lens;
   std::string zoom_param;
 
   //! Adds the options to `sub`; `help_prefix` starts every help text (e.g. "decompose: ").
-  void add_options(CLI::App& sub, const std::string& help_prefix = "");
+  //! `with_base_faces`: also --base-faces (convert declares its own for both domains).
+  void add_options(CLI::App& sub, const std::string& help_prefix = "", bool with_base_faces = true);
   //! True when any option differs from its default (convert rejects them without --domain
   //! decompose).
   bool any_set() const;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "semireg/domain/base_mesh.hpp"
+#include "semireg/domain/base_shape.hpp"
 #include "semireg/domain/cut.hpp"
 #include "semireg/domain/decompose_observer.hpp"
 #include "semireg/domain/edge_curves.hpp"
@@ -33,6 +34,7 @@ struct DecomposeOptions {
   ZoomLensOptions zoom;            //!< stage 4b, §5 layered parameterization (`--zoom-lens`)
   TriangulateOptions triangulate;  //!< stage 7
   BaseMeshOptions base;            //!< stage 8
+  BaseShapeOptions shape;          //!< stage 8b: flips and on-surface moves (issue 12)
   //! If not empty: write param.png, shape.png, quantized.png, regions.png, curves.png,
   //! triangulation.png, base.obj, wireframe.obj and partition.ply there (created if missing);
   //! with the zoom lens also stretch.png, zoom_mask.png and per lens k lens_k_shape.png,
@@ -58,7 +60,27 @@ struct DecomposeOptions {
   //! re-flatten, kept while the L2 stretch of the map decreases. In [0, 32]; 0 = off (default).
   //! (`--augment-cut`)
   int augment_cut_iterations = 0;
+  //! Base size control (issue 12): if > 0, the curve tolerance simplify.epsilon_percent is
+  //! searched (bracketing, then bisection in log epsilon) so that the base has about this many
+  //! faces (within base_faces_tolerance); simplify.epsilon_percent is the first try. The whole
+  //! pipeline runs once per try. 0 = off: the size follows from epsilon. 0 or in [4, 1e6].
+  //! (`--base-faces`)
+  int base_faces = 0;
+  //! Accepted relative distance |faces - base_faces| / base_faces; in (0, 1).
+  double base_faces_tolerance = 0.1;
+  //! At most this many decompositions in the search; in [2, 64].
+  int base_faces_max_tries = 14;
+  //! The epsilon range of the search (percent of the diagonal); 0 < min < max <= 50.
+  double base_faces_min_epsilon = 0.1;
+  double base_faces_max_epsilon = 20.0;
   void validate() const;  //!< validates every stage's options (InvalidOptions)
+};
+
+//! One decomposition of the base-size search.
+struct BaseSizeTry {
+  double epsilon_percent = 0.0;
+  int base_faces = 0;   //!< 0 when the decomposition failed
+  std::string failure;  //!< the error of a failed try (empty on success)
 };
 
 struct DecomposeReport {
@@ -74,6 +96,7 @@ struct DecomposeReport {
   SimplifyCurvesReport simplify;
   TriangulateReport triangulate;
   BaseMeshReport base;
+  BaseShapeReport shape;
   double dump_seconds = 0.0;
   double seconds = 0.0;                   //!< whole pipeline, dumps included
   std::vector<std::string> dumped_files;  //!< files written to dump_dir
@@ -90,6 +113,12 @@ struct DecomposeReport {
   int num_cut_augmentations = 0;              //!< accepted augmentation paths (largest component)
   double stretch_before_augmentation = 0.0;   //!< L2 stretch of the first flattening
   double augmentation_seconds = 0.0;
+  //! Base size control (DecomposeOptions::base_faces): the target (0 = off), the epsilon the
+  //! result was built with, and every try in order.
+  int base_faces_target = 0;
+  double epsilon_used = 0.0;
+  std::vector<BaseSizeTry> size_tries;
+  double size_search_seconds = 0.0;  //!< all tries (the result's own run included)
   std::string brief() const;
   //! {"stages": {"cut": {...seconds...}, ...}, "base": {...}, "seconds": ..., "warnings": [...]}
   std::string to_json() const;

@@ -73,10 +73,11 @@ struct ConvertOptions {
   //! dump folder of the Figure 5 panels, ...); null = hierarchy_decompose_defaults() (include
   //! semireg/domain/decompose.hpp to build one).
   std::shared_ptr<const domain::DecomposeOptions> decompose;
-  //! Base size for `simplify` (ignored by `decompose`, whose size follows from the regions); 0 =
-  //! automatic: round(3.5 * #F_input / 4^(L-1)) clamped to [20, 20000] (the finest level then has
-  //! about 3.5 times the input's faces, enough samples to resolve it; bunny00 with L = 6 gives 258,
-  //! the paper's bunny base had 262). >= 0; 1..3 invalid.
+  //! Base size. `simplify`: the QEM target; 0 = automatic: round(3.5 * #F_input / 4^(L-1))
+  //! clamped to [20, 20000] (the finest level then has about 3.5 times the input's faces, enough
+  //! samples to resolve it; bunny00 with L = 6 gives 258, the paper's bunny base had 262).
+  //! `decompose`: if > 0, overrides DecomposeOptions::base_faces (epsilon searched for about this
+  //! many faces, within 10 %); 0 = the size follows from epsilon. >= 0; 1..3 invalid.
   int base_faces = 0;
   domain::SimplifyOptions simplify;  //!< target_faces is overwritten by base_faces
   //! Move the base control points so that the limit surface of the base passes through the base

@@ -1,0 +1,229 @@
+// Issue 12: the base's 3D shapes (flips, on-surface moves) and the base size control (epsilon
+// searched for --base-faces).
+#include "semireg/domain/base_shape.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+#include <string>
+
+#include "semireg/domain/decompose.hpp"
+#include "semireg/domain/error.hpp"
+#include "semireg/domain/surface_query.hpp"
+#include "semireg/domain/topology.hpp"
+#include "semireg/domain/triangulate.hpp"
+#include "semireg/domain/validate.hpp"
+#include "support/paths.hpp"
+
+namespace semireg::domain {
+namespace {
+
+double smallest_angle(const TriMesh& m) {
+  double a = 180.0;
+  for (const Face& f : m.faces)
+    a = std::min(a,
+                 min_triangle_angle_deg(m.positions[f[0]], m.positions[f[1]], m.positions[f[2]]));
+  return a;
+}
+
+// A flat 4 x 4 grid of the unit square (uv = xy), two regions (x < 0.5 and x > 0.5), with the
+// interior vertex (0.25, 0.25) pushed next to (0.25, 0.5): slivers far below 20 degrees.
+struct Grid {
+  BaseMesh base;
+  int pushed = -1;
+};
+
+Grid grid() {
+  Grid g;
+  const int n = 4;
+  auto id = [&](int i, int j) { return j * (n + 1) + i; };
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) g.base.mesh.positions.emplace_back(i / 4.0, j / 4.0, 0.0);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int region = i < 2 ? 0 : 1;
+      g.base.mesh.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      g.base.mesh.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      g.base.face_region.push_back(region);
+      g.base.face_region.push_back(region);
+    }
+  g.pushed = id(1, 1);
+  g.base.mesh.positions[g.pushed] = Vec3(0.24, 0.49, 0.0);  // near (0.25, 0.5): slivers
+  for (const Face& f : g.base.mesh.faces) {
+    std::array<Vec2, 3> uv;
+    for (int k = 0; k < 3; ++k) uv[k] = g.base.mesh.positions[f[k]].head<2>();
+    g.base.face_uv.push_back(uv);
+  }
+  g.base.input_vertex.assign(g.base.mesh.num_vertices(), 7);
+  return g;
+}
+
+std::set<std::pair<int, int>> region_edges(const BaseMesh& b) {
+  std::map<std::pair<int, int>, std::vector<int>> ef;
+  for (int f = 0; f < b.mesh.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = b.mesh.faces[f][k], c = b.mesh.faces[f][(k + 1) % 3];
+      ef[{std::min(a, c), std::max(a, c)}].push_back(f);
+    }
+  std::set<std::pair<int, int>> out;
+  for (const auto& [e, fs] : ef)
+    if (fs.size() == 2 && b.face_region[fs[0]] != b.face_region[fs[1]]) out.insert(e);
+  return out;
+}
+
+void expect_positive_uv(const BaseMesh& b) {
+  ASSERT_EQ(b.face_uv.size(), b.mesh.faces.size());
+  for (const auto& t : b.face_uv)
+    EXPECT_GT((t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x(), 0.0);
+}
+
+const SurfaceOfUv plane = [](const Vec2& uv) { return Vec3(uv.x(), uv.y(), 0.0); };
+
+TEST(BaseShape, RepairsSliversOfAFlatGridAndKeepsTheRegionCurve) {
+  Grid g = grid();
+  const double before = smallest_angle(g.base.mesh);
+  ASSERT_LT(before, 5.0);
+  const auto curve_before = region_edges(g.base);
+  BaseShapeReport rep;
+  improve_base_shape(g.base, plane, CurveNetwork{}, 0.01, {}, &rep);
+  EXPECT_DOUBLE_EQ(rep.min_angle_before, before);
+  EXPECT_GE(rep.min_angle_after, 20.0) << rep.brief();
+  EXPECT_DOUBLE_EQ(rep.min_angle_after, smallest_angle(g.base.mesh));
+  EXPECT_GT(rep.num_interior_moves, 0);
+  EXPECT_EQ(region_edges(g.base), curve_before);  // x = 0.5 is never flipped away
+  expect_positive_uv(g.base);
+  // Every corner's uv maps to its vertex (the surface of the plane: position = uv).
+  for (int f = 0; f < g.base.mesh.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LT(
+          (g.base.mesh.positions[g.base.mesh.faces[f][k]].head<2>() - g.base.face_uv[f][k]).norm(),
+          1e-15);
+  EXPECT_EQ(g.base.input_vertex[g.pushed], -1);  // it moved off its input vertex
+  const Topology t = analyze_topology(g.base.mesh);
+  EXPECT_TRUE(t.is_manifold());
+  EXPECT_TRUE(t.oriented);
+  EXPECT_EQ(t.num_faces, 32);
+}
+
+TEST(BaseShape, CreaseEdgesAndCornersStay) {
+  Grid g = grid();
+  // The pushed vertex is a corner: it may not move; its edges are creases: they may not flip.
+  g.base.mesh.corners.push_back({g.pushed});
+  for (const Face& f : g.base.mesh.faces)
+    for (int k = 0; k < 3; ++k)
+      if (f[k] == g.pushed) g.base.mesh.creases.push_back({f[k], f[(k + 1) % 3]});
+  const Vec3 p = g.base.mesh.positions[g.pushed];
+  const auto faces = g.base.mesh.faces;
+  BaseShapeReport rep;
+  improve_base_shape(g.base, plane, CurveNetwork{}, 0.01, {}, &rep);
+  EXPECT_EQ(g.base.mesh.positions[g.pushed], p);
+  for (const CreaseEdge& c : g.base.mesh.creases) {
+    bool found = false;
+    for (const Face& f : g.base.mesh.faces)
+      for (int k = 0; k < 3; ++k)
+        found |=
+            (f[k] == c.v0 && f[(k + 1) % 3] == c.v1) || (f[k] == c.v1 && f[(k + 1) % 3] == c.v0);
+    EXPECT_TRUE(found) << c.v0 << "-" << c.v1;
+  }
+}
+
+TEST(BaseShape, OptionsAreChecked) {
+  BaseShapeOptions o;
+  o.target_angle_deg = 60.0;
+  EXPECT_THROW(o.validate(), InvalidOptions);
+  o = {};
+  o.max_rounds = 0;
+  EXPECT_THROW(o.validate(), InvalidOptions);
+  EXPECT_NO_THROW(BaseShapeOptions{}.validate());
+}
+
+const TriMesh& mushroom() {
+  static const TriMesh m = load_mesh(test::mesh_path("mushroom.off"));
+  return m;
+}
+
+// On a real decomposition: shaping raises the smallest angle, keeps every region-curve edge and
+// the faces per region, and every moved vertex lies on the input.
+TEST(BaseShape, MushroomDecompositionKeepsItsRegionCurvesOnTheInput) {
+  DecomposeOptions off;
+  off.shape.target_angle_deg = 0.0;
+  DecomposeReport rep_off, rep_on;
+  const BaseMesh b0 = decompose(mushroom(), off, &rep_off);
+  const BaseMesh b1 = decompose(mushroom(), DecomposeOptions{}, &rep_on);
+  EXPECT_EQ(b1.mesh.num_faces(), b0.mesh.num_faces());
+  EXPECT_EQ(b1.mesh.num_vertices(), b0.mesh.num_vertices());
+  EXPECT_EQ(rep_on.shape.min_angle_before, rep_off.base.min_angle_deg);
+  EXPECT_GT(rep_on.base.min_angle_deg, rep_off.base.min_angle_deg) << rep_on.shape.brief();
+  EXPECT_DOUBLE_EQ(rep_on.base.min_angle_deg, smallest_angle(b1.mesh));
+  // Curve vertices slide but curve edges keep their ends' identities.
+  EXPECT_EQ(region_edges(b1), region_edges(b0));
+  std::map<int, int> per_region0, per_region1;
+  for (int r : b0.face_region) ++per_region0[r];
+  for (int r : b1.face_region) ++per_region1[r];
+  EXPECT_EQ(per_region1, per_region0);
+  expect_positive_uv(b1);
+  const SurfaceQuery q(mushroom());
+  const double diag = bbox_diagonal(mushroom());
+  int moved = 0;
+  for (int v = 0; v < b1.mesh.num_vertices(); ++v) {
+    if (b1.mesh.positions[v] == b0.mesh.positions[v]) continue;
+    ++moved;
+    EXPECT_LT((q.closest_point(b1.mesh.positions[v]).position - b1.mesh.positions[v]).norm(),
+              1e-9 * diag);
+  }
+  EXPECT_GT(moved, 0);
+  const Topology t = analyze_topology(b1.mesh);
+  EXPECT_TRUE(t.is_manifold());
+  EXPECT_EQ(t.euler_characteristic, analyze_topology(mushroom()).euler_characteristic);
+}
+
+TEST(BaseSize, EpsilonIsSearchedForTheRequestedFaces) {
+  for (int target : {80, 300}) {
+    DecomposeOptions o;
+    o.base_faces = target;
+    DecomposeReport rep;
+    const BaseMesh b = decompose(mushroom(), o, &rep);
+    EXPECT_LE(std::abs(b.mesh.num_faces() - target), 0.1 * target) << rep.brief();
+    EXPECT_EQ(rep.base_faces_target, target);
+    ASSERT_FALSE(rep.size_tries.empty());
+    EXPECT_LE(static_cast<int>(rep.size_tries.size()), o.base_faces_max_tries);
+    bool used = false;
+    for (const BaseSizeTry& t : rep.size_tries)
+      used |= t.epsilon_percent == rep.epsilon_used && t.base_faces == b.mesh.num_faces();
+    EXPECT_TRUE(used) << "the reported epsilon is one of the tries";
+    EXPECT_EQ(rep.base.num_faces, b.mesh.num_faces());
+  }
+}
+
+TEST(BaseSize, UnreachableTargetsSayTheRange) {
+  for (int target : {20000, 4}) {
+    DecomposeOptions o;
+    o.base_faces = target;
+    o.base_faces_min_epsilon = 0.5;  // mushroom: 476 faces there (docs/decomposition.md), fast
+    try {
+      decompose(mushroom(), o);
+      ADD_FAILURE() << target << " faces should be out of reach";
+    } catch (const ProcessingError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("out of reach"), std::string::npos) << m;
+      EXPECT_NE(m.find("between"), std::string::npos) << m;
+      EXPECT_NE(m.find("epsilon"), std::string::npos) << m;
+    }
+  }
+}
+
+TEST(BaseSize, OptionsAreChecked) {
+  DecomposeOptions o;
+  o.base_faces = 2;
+  EXPECT_THROW(o.validate(), InvalidOptions);
+  o.base_faces = 100;
+  o.base_faces_tolerance = 0.0;
+  EXPECT_THROW(o.validate(), InvalidOptions);
+  o.base_faces_tolerance = 0.1;
+  o.base_faces_min_epsilon = 30.0;
+  EXPECT_THROW(o.validate(), InvalidOptions);
+}
+
+}  // namespace
+}  // namespace semireg::domain
