@@ -2,7 +2,9 @@
 # Issue 5 sweep: `semireg decompose` and `semireg convert` (default --domain decompose) on EVERY
 # mesh in data/meshes, each under `timeout 60`. Prints a markdown table: mesh, input topology
 # (faces, components, genus, boundary loops), decompose outcome (ok / exit code + message), base
-# faces, whether the base keeps chi / loops / components, decompose time, convert outcome + time.
+# faces, whether the base keeps chi / loops / components, decompose time, convert outcome + time,
+# and the decompose base's smallest 3D angle before -> after the base shaping (issue 12), with the
+# distribution of the smallest angles over all meshes after the table.
 #
 # Usage: bench/topology_sweep.sh [BUILD_DIR] [OUT.md] [-- extra decompose/convert options]
 #   SWEEP_CONVERT=0 skips convert; SWEEP_MESHES="a.off b.off" restricts the set; SWEEP_TIMEOUT=60;
@@ -29,8 +31,8 @@ first_error() {  # the tool's error line, shortened for a table cell
 }
 
 {
-echo "| mesh | faces | comp. | genus | loops | decompose | base faces | topology kept | decompose s | convert | convert s |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| mesh | faces | comp. | genus | loops | decompose | base faces | topology kept | decompose s | convert | convert s | base min angle ° (shaping before → after) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 for name in $meshes; do
   mesh="$here/data/meshes/$name"
   [ -f "$mesh" ] || continue
@@ -45,9 +47,11 @@ for name in $meshes; do
   rc=$?
   t1=$(date +%s.%N)
   dsec=$(printf "%.2f" "$(echo "$t1 - $t0" | bc)")
-  base="-"; kept="-"
+  base="-"; kept="-"; angle="-"
   if [ $rc -eq 0 ]; then
     outcome="ok"
+    angle="$(python3 -c 'import json,sys; s=json.load(open(sys.argv[1]))["stages"].get("base_shape", {}); print("%.1f → %.1f" % (s["min_angle_before"], s["min_angle_after"]))' "$work/report.json" 2>/dev/null || echo "-")"
+    [ "$angle" != "-" ] && echo "$angle" | cut -d" " -f3 >> "$work/angles.txt"
     "$tool" info "$work/base.obj" > "$work/binfo.txt" 2>/dev/null
     base="$(field faces "$work/binfo.txt")"
     if [ "$(field components "$work/binfo.txt")" = "$comps" ] &&
@@ -69,6 +73,12 @@ for name in $meshes; do
     else conv="exit $crc: $(first_error "$work/conv.err")"; fi
   fi
   [ -z "$faces" ] && faces="-" && comps="-" && genus="-" && loops="-"
-  echo "| $name | $faces | $comps | $genus | $loops | $outcome | $base | $kept | $dsec | $conv | $csec |"
+  echo "| $name | $faces | $comps | $genus | $loops | $outcome | $base | $kept | $dsec | $conv | $csec | $angle |"
 done
+if [ -s "$work/angles.txt" ]; then
+  echo
+  echo "Smallest base angle after shaping, over the $(wc -l < "$work/angles.txt") decomposed meshes:"
+  awk '{ a = $1 + 0; b = a < 2 ? "< 2" : a < 5 ? "2-5" : a < 10 ? "5-10" : a < 15 ? "10-15" : a < 20 ? "15-20" : ">= 20"; n[b]++ }
+       END { split("< 2,2-5,5-10,10-15,15-20,>= 20", k, ","); s = ""; for (i = 1; i <= 6; i++) s = s k[i] " deg: " (n[k[i]] + 0) (i < 6 ? ", " : ""); print s }' "$work/angles.txt"
+fi
 } > "$out"

@@ -154,7 +154,12 @@ TEST(BaseShape, MushroomDecompositionKeepsItsRegionCurvesOnTheInput) {
   EXPECT_EQ(b1.mesh.num_faces(), b0.mesh.num_faces());
   EXPECT_EQ(b1.mesh.num_vertices(), b0.mesh.num_vertices());
   EXPECT_EQ(rep_on.shape.min_angle_before, rep_off.base.min_angle_deg);
-  EXPECT_GT(rep_on.base.min_angle_deg, rep_off.base.min_angle_deg) << rep_on.shape.brief();
+  // Fewer faces below 10 degrees, the smallest angle never lower (mushroom's smallest sits at a
+  // junction, which does not move: docs/decomposition.md).
+  const auto& hb = rep_on.shape.histogram_before;
+  const auto& ha = rep_on.shape.histogram_after;
+  EXPECT_LT(ha[0] + ha[1] + ha[2], hb[0] + hb[1] + hb[2]) << rep_on.shape.brief();
+  EXPECT_GE(rep_on.base.min_angle_deg, rep_off.base.min_angle_deg) << rep_on.shape.brief();
   EXPECT_DOUBLE_EQ(rep_on.base.min_angle_deg, smallest_angle(b1.mesh));
   // Curve vertices slide but curve edges keep their ends' identities.
   EXPECT_EQ(region_edges(b1), region_edges(b0));
