@@ -305,23 +305,6 @@ class BaseShaper {
         const double m = star_min_with(v, uv, p);
         if (m > best) best = m, best_uv = uv, best_p = p;
       }
-    // Then a compass search around the best so far (8 directions, halving steps from a quarter
-    // of the star's uv radius): the two targets above miss stars pulled by one short edge.
-    double radius = 0.0;
-    for (int f : vf_[v])
-      for (const Vec2& q : b_.face_uv[f]) radius = std::max(radius, (q - here).norm());
-    for (double step = 0.25 * radius; step > 0.01 * radius; step *= 0.5)
-      for (int it = 0, improved = 1; improved && it < 16; ++it) {
-        improved = 0;
-        const Vec2 from = best_uv;
-        for (int k = 0; k < 8; ++k) {
-          const double t = k * M_PI / 4.0;
-          const Vec2 uv = from + step * Vec2(std::cos(t), std::sin(t));
-          const Vec3 p = surface_(uv);
-          const double m = star_min_with(v, uv, p);
-          if (m > best) best = m, best_uv = uv, best_p = p, improved = 1;
-        }
-      }
     if (best_uv == here) return false;
     move_to(v, best_uv, best_p);
     return true;

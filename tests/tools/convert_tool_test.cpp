@@ -148,9 +148,9 @@ TEST(ConvertTool, BadOptionsExitWith2) {
   EXPECT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
                 "' --domain simplify --base-faces 2"),
             2);
-  // --base-faces sizes a simplified base only; the decomposition options need --domain decompose.
+  // --base-faces 1..3 is refused for the decomposition too; its options need --domain decompose.
   EXPECT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
-                "' --base-faces 100"),
+                "' --base-faces 2"),
             2);
   EXPECT_EQ(run("convert '" + semireg::test::mesh_path("mushroom.off") + "' -o '" + out.string() +
                 "' --domain simplify --clusters 8"),
@@ -181,6 +181,31 @@ TEST(ConvertTool, DefaultDomainIsTheDecomposition) {
   EXPECT_TRUE(fs::exists(dump / "base.obj"));
   semireg::multires::Hierarchy h = semireg::multires::read_hierarchy(out.string());
   EXPECT_EQ(h.base.num_faces(), j["base"]["faces"].get<int>());
+  fs::remove_all(d);
+}
+
+// Issue 12: --base-faces sizes the decomposition's base (epsilon searched, within 10 %); a size
+// out of reach is exit 4 naming the reachable range, and nothing is written.
+TEST(ConvertTool, BaseFacesSizesTheDecomposition) {
+  fs::path d = temp_dir("size");
+  fs::path out = d / "mushroom.smr", rep = d / "report.json";
+  const std::string mesh = semireg::test::mesh_path("mushroom.off");
+  ASSERT_EQ(run("convert '" + mesh + "' -o '" + out.string() +
+                "' --levels 2 --errors none --base-faces 100 --report '" + rep.string() + "'"),
+            0);
+  std::ifstream in(rep);
+  nlohmann::json j = nlohmann::json::parse(in);
+  const int faces = j["base"]["faces"].get<int>();
+  EXPECT_LE(std::abs(faces - 100), 10) << faces;
+  const nlohmann::json size = j["base"]["decompose"]["base_size"];
+  EXPECT_EQ(size["target_faces"].get<int>(), 100);
+  EXPECT_GT(size["epsilon_percent"].get<double>(), 0.0);
+  EXPECT_GE(size["tries"].size(), 1u);
+  fs::path out2 = d / "big.smr";
+  EXPECT_EQ(run("convert '" + mesh + "' -o '" + out2.string() +
+                "' --levels 2 --base-faces 20000 --epsilon 0.5"),
+            4);
+  EXPECT_FALSE(fs::exists(out2));
   fs::remove_all(d);
 }
 
