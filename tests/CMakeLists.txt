@@ -66,7 +66,8 @@ semireg_add_test(edge_curves_test SOURCES domain/edge_curves_test.cpp LABELS dom
 semireg_add_test(simplify_curves_test SOURCES domain/simplify_curves_test.cpp LABELS domain)
 semireg_add_test(triangulate_test SOURCES domain/triangulate_test.cpp LABELS domain)
 semireg_add_test(base_mesh_test SOURCES domain/base_mesh_test.cpp LABELS domain)
-# issue 12: flips and on-surface moves of the base, the epsilon search for --base-faces (~10 s)
+# issue 12: flips and on-surface moves of the base, the epsilon search for --base-faces (about 20
+# decompositions of mushroom: 36-69 s at load 20 on the 2 cores; not timed idle)
 semireg_add_test(base_shape_test SOURCES domain/base_shape_test.cpp LABELS domain)
 semireg_add_test(surface_query_test SOURCES domain/surface_query_test.cpp LIBS TBB::tbb LABELS domain)
 semireg_add_test(compare_test SOURCES domain/compare_test.cpp LIBS TBB::tbb nlohmann_json::nlohmann_json LABELS domain)
