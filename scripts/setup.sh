@@ -65,13 +65,16 @@ if [ ! -f "$meshes/.complete" ]; then
   echo "setup: $(ls "$meshes" | wc -l) meshes in data/meshes/" >&2
 fi
 
-# The TinyUSDZ check of `semireg export` (tests/browser, CTest label browser): the npm packages
-# tinyusdz (WebAssembly) and playwright-core (drives /usr/bin/chromium) in the build folder,
-# pinned to the versions the check was written against.
-if [ ! -f "$build_dir/browser/node_modules/tinyusdz/tinyusdz.wasm" ] && command -v npm >/dev/null; then
-  echo "setup: npm install tinyusdz playwright-core into $build_dir/browser" >&2
+# The browser checks (tests/browser, CTest label browser): the npm packages tinyusdz (WebAssembly,
+# the check of `semireg export`), playwright-core (drives /usr/bin/chromium) and three (the HTML
+# report's viewer, inlined into every page at build time: tools/CMakeLists.txt) in the build
+# folder, pinned to the versions the checks and the page were written against.
+if { [ ! -f "$build_dir/browser/node_modules/tinyusdz/tinyusdz.wasm" ] ||
+     [ ! -f "$build_dir/browser/node_modules/three/build/three.core.js" ]; } && command -v npm >/dev/null; then
+  echo "setup: npm install tinyusdz playwright-core three into $build_dir/browser" >&2
   mkdir -p "$build_dir/browser"
-  (cd "$build_dir/browser" && npm install --no-audit --no-fund tinyusdz@0.9.0-rc10 playwright-core@1.66.0 >&2)
+  (cd "$build_dir/browser" &&
+     npm install --no-audit --no-fund tinyusdz@0.9.0-rc10 playwright-core@1.66.0 three@0.187.0 >&2)
 fi
 
 if [ "$do_build" -eq 1 ]; then

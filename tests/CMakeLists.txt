@@ -107,6 +107,18 @@ if(SEMIREG_NODE AND EXISTS /usr/bin/chromium AND EXISTS "${semireg_browser_modul
                    ${semireg_browser_modules} ${PROJECT_SOURCE_DIR}/data/meshes/mushroom.off)
   set_tests_properties(export_tinyusdz PROPERTIES LABELS browser TIMEOUT 120)
 endif()
+# The HTML report (convert --html) in headless Chromium (docs/report.md): needs the viewer's
+# three.js built in (tools/CMakeLists.txt) and playwright-core. Pages and screenshots of every
+# section stay in build/tests/report_check/.
+if(SEMIREG_NODE AND EXISTS /usr/bin/chromium AND semireg_three_dir
+   AND EXISTS "${semireg_browser_modules}/playwright-core/index.mjs")
+  add_test(NAME report_browser
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_check.sh $<TARGET_FILE:semireg>
+                   ${semireg_browser_modules} ${CMAKE_CURRENT_BINARY_DIR}/report_check
+                   ${PROJECT_SOURCE_DIR}/data/meshes/mushroom.off
+                   ${PROJECT_SOURCE_DIR}/data/meshes/fandisk.off)
+  set_tests_properties(report_browser PROPERTIES LABELS browser TIMEOUT 300)
+endif()
 semireg_add_test(compare_tool_test SOURCES tools/compare_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(memory_limit_test SOURCES tools/memory_limit_test.cpp LABELS tools)
 semireg_add_test(info_test SOURCES tools/info_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)

@@ -6,6 +6,7 @@
 
 #include "command.hpp"
 #include "decompose_cli.hpp"
+#include "html_report.hpp"
 #include "memory_option.hpp"
 #include "output_plan.hpp"
 #include "semireg/domain/decompose.hpp"
@@ -23,6 +24,7 @@ struct ConvertArgs {
   std::string input;
   std::string output;
   std::string report;
+  std::string html;  // --html: the visual report (html_report.hpp)
   int levels = 5;
   std::string domain = "decompose";
   int base_faces = 0;
@@ -50,18 +52,79 @@ void check_outputs(const ConvertArgs& a) {
   plan.add_input("input", a.input);
   plan.add_file("-o", a.output, {".smr"});
   if (!a.report.empty()) plan.add_file("--report", a.report);
+  if (!a.html.empty()) plan.add_file("--html", a.html, {".html", ".htm"});
   if (!a.decomposition.dump_dir.empty()) plan.add_directory("--dump-dir", a.decomposition.dump_dir);
   plan.force_name = a.force_name;
   plan.offer_force_name = true;
   plan.check();
 }
 
+//! --html after a successful run (the other outputs are committed: the panels are in place).
+void write_page(const ConvertArgs& a, const HtmlCapture& html, const domain::TriMesh& input,
+                const multires::ConvertResult& result, nlohmann::json run, OutputBatch& outputs) {
+  HtmlReportData d;
+  d.command = "convert";
+  d.run = std::move(run);
+  d.log = html.log();
+  d.panels = read_report_panels(html.dump_dir());
+  d.partition = read_partition(html.dump_dir());
+  d.hierarchy = &result.hierarchy;
+  d.input = &input;
+  const auto& s = result.samples;
+  for (size_t i = 0; i < s.kinds.size(); ++i) {
+    const multires::SampleKind k = s.kinds[i];
+    auto& to =
+        k == multires::SampleKind::kPlaneFallback || k == multires::SampleKind::kClosestFallback
+            ? d.fallbacks
+            : d.guards;
+    if (k != multires::SampleKind::kHit && k != multires::SampleKind::kParametric)
+      to.push_back(s.positions.row(static_cast<Eigen::Index>(i)).transpose());
+  }
+  const HtmlReportStats st = write_html_report(a.html, d);
+  outputs.commit();  // the page alone: the rest is committed already
+  progress("convert", a.html + ": HTML report, " + std::to_string(st.bytes / 1024) + " KiB");
+}
+
+//! --html after a failure: the input's counts, the options, the progress up to the failure and
+//! its reason. With a private dump folder the panels drawn so far are kept for the page (the
+//! batch then holds only them); a --dump-dir of the user's stays all or none.
+void write_failure_page(const ConvertArgs& a, const HtmlCapture& html, const domain::TriMesh& input,
+                        const domain::ValidationReport& vrep, const Error& e,
+                        OutputBatch& outputs) {
+  HtmlReportData d;
+  d.command = "convert";
+  d.failure = e.what();
+  d.exit_code = dynamic_cast<const InvalidOptions*>(&e)    ? kUsageError
+                : dynamic_cast<const InvalidInput*>(&e)    ? kInvalidInput
+                : dynamic_cast<const ProcessingError*>(&e) ? kProcessingFailure
+                                                           : kInternalError;
+  d.log = html.log();
+  d.run = {{"input",
+            {{"name", a.input}, {"vertices", input.num_vertices()}, {"faces", input.num_faces()}}},
+           {"validation", nlohmann::json::parse(vrep.to_json())},
+           {"options", {{"levels", a.levels}, {"domain", a.domain}}},
+           {"version", version()}};
+  if (a.domain == "decompose") d.run["options"]["decompose"] = a.decomposition.to_json();
+  if (html.private_dump_dir()) {
+    outputs.commit();
+    d.panels = read_report_panels(html.dump_dir());
+    d.partition = read_partition(html.dump_dir());
+  } else if (!a.decomposition.dump_dir.empty()) {
+    d.missing.push_back(
+        "The panels of a failed run are not kept when --dump-dir is given (that "
+        "folder is written all or none); run without --dump-dir to see them.");
+  }
+  write_html_report(a.html, d);
+  outputs.commit();
+}
+
 int run_convert(const ConvertArgs& a) {
   Timer timer;
   multires::ConvertOptions o;
   o.num_levels = a.levels;
-  o.measure_finest_control = !a.report.empty();  // only the report shows it
-  o.measure_quality = !a.report.empty();         // the same for the fold statistics
+  const bool reporting = !a.report.empty() || !a.html.empty();
+  o.measure_finest_control = reporting;  // only the reports show it
+  o.measure_quality = reporting;         // the same for the fold statistics
   o.base_faces = a.base_faces;
   o.domain = multires::parse_base_domain(a.domain);
   if (o.domain != multires::BaseDomain::simplify && a.base_faces != 0)
@@ -73,6 +136,12 @@ int run_convert(const ConvertArgs& a) {
         "convert: the decomposition's options (--clusters, --epsilon, --param, "
         "--dump-dir, ...) belong to --domain decompose");
   auto dec = std::make_shared<domain::DecomposeOptions>(a.decomposition.options());
+  std::unique_ptr<HtmlCapture> html;  // the panels (a private dump folder) and the progress lines
+  if (!a.html.empty()) {
+    html = std::make_unique<HtmlCapture>(a.decomposition.dump_dir,
+                                         o.domain == multires::BaseDomain::decompose);
+    if (o.domain == multires::BaseDomain::decompose) dec->dump_dir = html->dump_dir();
+  }
   o.decompose = dec;
   o.resample_mode = multires::parse_resample_mode(a.resample);
   o.reshoot_passes = a.reshoot_passes;
@@ -85,7 +154,7 @@ int run_convert(const ConvertArgs& a) {
   o.repair.iterations = a.fold_repair;
   o.analysis.solver =
       a.solver == "ceres" ? multires::FitSolver::ceres : multires::FitSolver::direct;
-  const std::string errors = a.errors.empty() ? (a.report.empty() ? "finest" : "all") : a.errors;
+  const std::string errors = a.errors.empty() ? (reporting ? "all" : "finest") : a.errors;
   o.level_errors = errors == "none"     ? multires::LevelErrors::none
                    : errors == "finest" ? multires::LevelErrors::finest
                                         : multires::LevelErrors::all;
@@ -98,12 +167,18 @@ int run_convert(const ConvertArgs& a) {
 
   progress("convert", "reading " + a.input);
   domain::ValidationReport vrep;
-  domain::TriMesh input = domain::load_mesh(a.input, a.read, &vrep);
-  progress("convert", vrep.brief());
-
+  domain::TriMesh input;
   multires::ConvertReport rep;
   rep.input_name = a.input;
-  multires::ConvertResult result = multires::convert(input, o, &rep);
+  multires::ConvertResult result;
+  try {
+    input = domain::load_mesh(a.input, a.read, &vrep);
+    progress("convert", vrep.brief());
+    result = multires::convert(input, o, &rep);
+  } catch (const Error& e) {  // the page shows what was done up to here, and why it stopped
+    if (html) write_failure_page(a, *html, input, vrep, e, outputs);
+    throw;
+  }
 
   nlohmann::json opts = {{"levels", a.levels},
                          {"domain", a.domain},
@@ -129,14 +204,16 @@ int run_convert(const ConvertArgs& a) {
   progress("convert", "writing " + a.output);
   multires::write_hierarchy(result.hierarchy, a.output);
   nlohmann::json j;
-  if (!a.report.empty()) {
+  if (reporting) {
     j = nlohmann::json::parse(rep.to_json());
     j["validation"] = nlohmann::json::parse(vrep.to_json());
     j["options"] = opts;
     j["output"] = a.output;
   }
-  finish_command("convert", a.report, std::move(j),
-                 with_reading_warnings(a.input, vrep.read, rep.warnings), timer.seconds(), outputs);
+  nlohmann::json run = finish_command("convert", a.report, std::move(j),
+                                      with_reading_warnings(a.input, vrep.read, rep.warnings),
+                                      timer.seconds(), outputs);
+  if (html) write_page(a, *html, input, result, std::move(run), outputs);
   return kOk;
 }
 
@@ -216,6 +293,9 @@ const Register reg(
           ->check(CLI::Range(1000L, 100000000L))
           ->capture_default_str();
       sub.add_option("--report", a->report, "Write a JSON report to this file");
+      sub.add_option("--html", a->html,
+                     "Write a self-contained HTML report (.html): the run, the decomposition "
+                     "panels, error plots, a 3D viewer of every level; also for a failed run");
       sub.add_flag("--force-name", a->force_name,
                    "Write the .smr under an -o name without the .smr extension");
       add_strict_flag(sub, a->read);

@@ -89,21 +89,24 @@ void print_warnings(const std::string& command, const std::vector<std::string>& 
       std::fprintf(stderr, "[%s] warning: %s\n", command.c_str(), w.c_str());
 }
 
-void finish_command(const std::string& command, const std::string& report_path,
-                    nlohmann::json report, const std::vector<std::string>& warnings, double seconds,
-                    OutputBatch& outputs) {
-  if (!report_path.empty()) {
+nlohmann::json finish_command(const std::string& command, const std::string& report_path,
+                              nlohmann::json report, const std::vector<std::string>& warnings,
+                              double seconds, OutputBatch& outputs) {
+  if (report.is_object() || !report_path.empty()) {
     report["version"] = version();
     report["tool_seconds"] = seconds;  // reading, the stages and writing
     report["warnings"] = coded_list(warnings);
     if (report.contains("notes") && report["notes"].is_array())
       report["notes"] = coded_list(report["notes"].get<std::vector<std::string>>());
+  }
+  if (!report_path.empty()) {
     const std::string text = json_text(report, 2) + "\n";
     write_file_atomically(report_path, [&](std::ostream& out) { out << text; });
   }
   outputs.commit();
   print_warnings(command, warnings);
   progress(command, "done in " + std::to_string(seconds) + " s");
+  return report;
 }
 
 }  // namespace semireg::tool

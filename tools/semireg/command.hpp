@@ -65,9 +65,10 @@ void set_warnings_enabled(bool enabled);
 
 //! The end of a command whose outputs wait in `outputs`: the `--report` JSON (if `report_path` is
 //! not empty; with the tool's version and total time added) joins them, all are committed, then
-//! the warnings and the total time are printed.
-void finish_command(const std::string& command, const std::string& report_path,
-                    nlohmann::json report, const std::vector<std::string>& warnings, double seconds,
-                    OutputBatch& outputs);
+//! the warnings and the total time are printed. Returns the report as written (or as it would
+//! be: convert --html shows it without --report).
+nlohmann::json finish_command(const std::string& command, const std::string& report_path,
+                              nlohmann::json report, const std::vector<std::string>& warnings,
+                              double seconds, OutputBatch& outputs);
 
 }  // namespace semireg::tool

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The HTML report of `semireg convert --html` in headless Chromium (docs/report.md): convert each
+# mesh with --report and --html, check the page against the JSON report (report_check.mjs), and
+# the page of a failed conversion (exit 4). Screenshots and pages stay in OUT_DIR.
+# usage: report_check.sh SEMIREG NODE_MODULES OUT_DIR MESH...
+set -euo pipefail
+semireg=$1 modules=$2 out=$3
+shift 3
+here=$(cd "$(dirname "$0")" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+mkdir -p "$out"
+start=$(date +%s%N)
+for mesh in "$@"; do
+  name=$(basename "${mesh%.*}")
+  "$semireg" -q --no-warnings convert "$mesh" -o "$work/$name.smr" --report "$work/$name.json" \
+    --html "$out/$name.html"
+  echo "$name: $(stat -c %s "$out/$name.html") bytes"
+  node "$here/report_check.mjs" "$modules" "$out/$name.html" "$work/$name.json" "$out" "$name"
+done
+# A conversion that fails (an 8-pixel shape image cannot be decomposed): exit 4, and the page
+# still shows the run up to the failure and the reason.
+first=$1
+rc=0
+"$semireg" -q --no-warnings convert "$first" -o "$work/failed.smr" --image-size 8 --levels 2 \
+  --html "$out/failed.html" 2>"$work/failed.err" || rc=$?
+if [ "$rc" -ne 4 ]; then
+  echo "FAIL the failing conversion exited $rc, not 4: $(cat "$work/failed.err")" >&2
+  exit 1
+fi
+[ ! -e "$work/failed.smr" ] || { echo "FAIL a failed conversion left its .smr" >&2; exit 1; }
+node "$here/report_check.mjs" "$modules" "$out/failed.html" - "$out" failed --failed
+echo "report check: $(( ($(date +%s%N) - start) / 1000000 )) ms"
