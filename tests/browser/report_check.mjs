@@ -40,6 +40,8 @@ try {
     const log = await tab.evaluate(() => document.getElementById('log').textContent);
     check(log.includes('[convert]'), `${name}: the progress up to the failure is shown`);
     check(viewer === 'empty', `${name}: the viewer says there are no levels (got ${viewer})`);
+    const panels = await tab.evaluate(() => document.querySelectorAll('figure.panel img').length);
+    check(panels >= 4, `${name}: the panels drawn before the failure are shown (got ${panels})`);
   } else {
     check(viewer === 'ready', `${name}: the viewer started (got ${viewer})`);
     const cap = await tab.evaluate(() => JSON.parse(document.getElementById('semireg-data').textContent).display_faces);
@@ -89,6 +91,12 @@ try {
   check(consoleErrors.length === 0, `${name}: console errors: ${consoleErrors.join(' | ')}`);
   for (const id of ['run', 'decomposition', 'errors', 'viewer-section']) {
     await tab.locator('#' + id).screenshot({ path: path.join(outDir, `${name}_${id}.png`) });
+  }
+  if (!failed) {  // the viewer twice more: the regions on the input, the finest level's error
+    for (const mode of ['regions', 'error']) {
+      await tab.evaluate((m) => window.semireg.setMode(m), mode);
+      await tab.locator('#viewer-section').screenshot({ path: path.join(outDir, `${name}_viewer-${mode}.png`) });
+    }
   }
   console.log(`${name}: page loaded in ${loadSeconds.toFixed(2)} s, viewer ${viewer}, ${problems.length} problems`);
 } finally {

@@ -18,11 +18,12 @@ for mesh in "$@"; do
   echo "$name: $(stat -c %s "$out/$name.html") bytes"
   node "$here/report_check.mjs" "$modules" "$out/$name.html" "$work/$name.json" "$out" "$name"
 done
-# A conversion that fails (an 8-pixel shape image cannot be decomposed): exit 4, and the page
-# still shows the run up to the failure and the reason.
-first=$1
+# A conversion that fails: the last mesh (fandisk in CTest) from an 8-pixel shape image, whose
+# curves cross and cannot be refined: exit 4, and the page still shows the run up to the failure
+# and the reason.
+last=${*: -1}
 rc=0
-"$semireg" -q --no-warnings convert "$first" -o "$work/failed.smr" --image-size 8 --levels 2 \
+"$semireg" -q --no-warnings convert "$last" -o "$work/failed.smr" --image-size 8 --levels 2 \
   --html "$out/failed.html" 2>"$work/failed.err" || rc=$?
 if [ "$rc" -ne 4 ]; then
   echo "FAIL the failing conversion exited $rc, not 4: $(cat "$work/failed.err")" >&2
