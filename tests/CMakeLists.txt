@@ -123,6 +123,7 @@ semireg_add_test(compare_tool_test SOURCES tools/compare_tool_test.cpp LIBS nloh
 semireg_add_test(memory_limit_test SOURCES tools/memory_limit_test.cpp LABELS tools)
 semireg_add_test(info_test SOURCES tools/info_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(convert_tool_test SOURCES tools/convert_tool_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS tools)
+semireg_add_test(html_report_test SOURCES tools/html_report_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS tools)
 # decomposition end to end (issue 3): mushroom, and every catalog mesh in scope with the
 # decomposition's and the hierarchy's defaults (in the default run since issue 18)
 semireg_add_test(decompose_test SOURCES domain/decompose_test.cpp LABELS domain)

@@ -14,10 +14,17 @@ start=$(date +%s%N)
 for mesh in "$@"; do
   name=$(basename "${mesh%.*}")
   "$semireg" -q --no-warnings convert "$mesh" -o "$work/$name.smr" --report "$work/$name.json" \
-    --html "$out/$name.html"
+    --html "$out/$name.html" --dump-dir "$work/$name.dump"
   echo "$name: $(stat -c %s "$out/$name.html") bytes"
   node "$here/report_check.mjs" "$modules" "$out/$name.html" "$work/$name.json" "$out" "$name"
 done
+# `semireg report` after the fact, from the first mesh's .smr, JSON report and dump folder: the
+# same checks (the error colours come from the input named in the .smr's provenance).
+first=$(basename "${1%.*}")
+"$semireg" -q report "$work/$first.smr" --json "$work/$first.json" --dump-dir "$work/$first.dump" \
+  -o "$out/${first}_report_command.html"
+node "$here/report_check.mjs" "$modules" "$out/${first}_report_command.html" "$work/$first.json" \
+  "$out" "${first}_report_command"
 # A conversion that fails: the last mesh (fandisk in CTest) from an 8-pixel shape image, whose
 # curves cross and cannot be refined: exit 4, and the page still shows the run up to the failure
 # and the reason.
