@@ -2,17 +2,16 @@
 // (file://, no server), the viewer starts, no console errors, the level slider shows each level
 // with the vertex count the JSON report gives, the plots have one point per measured level and
 // series, the fold table one row per level; a screenshot of each section goes to OUT_DIR.
-// usage: node report_check.mjs NODE_MODULES PAGE.html REPORT.json|- OUT_DIR NAME [--failed]
+// usage: node report_check.mjs NODE_MODULES OUT_DIR PAGE.html REPORT.json NAME [PAGE REPORT NAME ...]
+//   (REPORT "-": the page of a failed run). One browser for every page.
 import { createRequire } from 'node:module';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
 
-const [modules, page, reportPath, outDir, name, flag] = process.argv.slice(2);
+const [modules, outDir, ...pages] = process.argv.slice(2);
 const require = createRequire(path.join(path.resolve(modules), 'noop.js'));
 const { chromium } = require('playwright-core');
-const failed = flag === '--failed';
-const report = reportPath === '-' ? null : JSON.parse(readFileSync(reportPath, 'utf8'));
 
 const problems = [];
 const check = (ok, what) => { if (!ok) problems.push(what); };
@@ -21,7 +20,9 @@ const browser = await chromium.launch({
   executablePath: '/usr/bin/chromium',
   args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
 });
-try {
+async function checkPage(page, reportPath, name) {
+  const failed = reportPath === '-';
+  const report = failed ? null : JSON.parse(readFileSync(reportPath, 'utf8'));
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 } });
   const tab = await ctx.newPage();
   const consoleErrors = [];
@@ -98,7 +99,12 @@ try {
       await tab.locator('#viewer-section').screenshot({ path: path.join(outDir, `${name}_viewer-${mode}.png`) });
     }
   }
-  console.log(`${name}: page loaded in ${loadSeconds.toFixed(2)} s, viewer ${viewer}, ${problems.length} problems`);
+  console.log(`${name}: page loaded in ${loadSeconds.toFixed(2)} s, viewer ${viewer}, ${problems.length} problems so far`);
+  await ctx.close();
+}
+
+try {
+  for (let i = 0; i + 2 < pages.length; i += 3) await checkPage(pages[i], pages[i + 1], pages[i + 2]);
 } finally {
   await browser.close();
 }

@@ -132,19 +132,10 @@ std::string edges_b64(const std::vector<Edge>& edges) {
 }
 
 std::vector<Edge> base_edges(const domain::TriMesh& base) {
-  std::vector<Edge> out;
+  std::vector<Edge> out;  // every undirected edge once, boundary edges included
   for (const domain::Face& f : base.faces)
     for (int k = 0; k < 3; ++k)
-      if (f[k] < f[(k + 1) % 3]) out.push_back({f[k], f[(k + 1) % 3]});
-  for (const domain::Face& f : base.faces)  // boundary edges, seen once in the other direction
-    for (int k = 0; k < 3; ++k) {
-      const Edge e{f[(k + 1) % 3], f[k]};
-      if (e[0] < e[1]) continue;
-      bool twin = false;
-      for (const domain::Face& g : base.faces)
-        for (int q = 0; q < 3 && !twin; ++q) twin = g[q] == e[1] && g[(q + 1) % 3] == e[0];
-      if (!twin) out.push_back({e[1], e[0]});
-    }
+      out.push_back({std::min(f[k], f[(k + 1) % 3]), std::max(f[k], f[(k + 1) % 3])});
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
@@ -335,7 +326,6 @@ std::optional<std::pair<domain::TriMesh, std::vector<domain::Color>>> read_parti
   const auto bad = [&](const std::string& what) {
     return InvalidInput(path.string() + ": " + what);
   };
-  std::string word;
   long nv = -1, nf = -1;
   for (std::string line; std::getline(in, line) && line != "end_header";) {
     std::istringstream s(line);
