@@ -41,6 +41,10 @@ add_executable(semireg
   semireg/memory_option.cpp
   semireg/decompose_cli.cpp
   semireg/output_plan.cpp
+  semireg/threads_option.cpp
+  semireg/batch_plan.cpp
+  semireg/batch_runner.cpp
+  semireg/batch_slurm.cpp
   semireg/cmd_info.cpp
   semireg/cmd_levels.cpp
   semireg/cmd_edit.cpp
@@ -51,10 +55,11 @@ add_executable(semireg
   semireg/cmd_report.cpp
   semireg/html_report.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
+  semireg/cmd_batch.cpp
 )
 target_include_directories(semireg PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/semireg)
 target_link_libraries(semireg PRIVATE semireg::multires semireg::domain CLI11::CLI11
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json TBB::tbb)
 semireg_warnings(semireg)
 set_target_properties(semireg PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS semireg EXPORT semiregTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
