@@ -41,7 +41,9 @@ struct ConvertForwarding {
     for (const CLI::Option* opt : convert_app.get_options()) {
       if (!opt->nonpositional() || opt->get_lnames().empty()) continue;
       const std::string name = opt->get_lnames()[0];
-      if (name == "help" || name == "output" || name == "report" || name == "force-name") continue;
+      if (name == "help" || name == "output" || name == "report" || name == "force-name" ||
+          name == "html")  // one page per conversion would be one path for all: not forwarded
+        continue;
       const bool flag = opt->get_items_expected_max() == 0;
       const std::string spelled = "--" + name;
       if (sub.get_option_no_throw(spelled) != nullptr) continue;  // batch's own meaning wins
