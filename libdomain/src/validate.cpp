@@ -244,136 +244,179 @@ int orient(Work& w, bool apply, int& nonorientable, int& first_bad_face) {
   return flipped;
 }
 
-}  // namespace
+// validate_and_repair() as a short driver over its named checks and repairs (issue 14). A
+// check that no repair can fix ends in fail(), which stores the report and throws.
+class Validator {
+ public:
+  Validator(const std::string& name, const ValidateOptions& options, ValidationReport* report)
+      : name_(name), options_(options), report_(report) {
+    if (report_) rep_.read = report_->read;
+    rep_.name = name;
+  }
 
-TriMesh validate_and_repair(TriMesh input, const std::string& name, const ValidateOptions& options,
-                            ValidationReport* report) {
-  options.validate();
-  Timer timer;
-  ValidationReport rep;
-  if (report) rep.read = report->read;
-  rep.name = name;
-  rep.num_input_vertices = input.num_vertices();
-  rep.num_input_faces = input.num_faces();
-  auto finish = [&] {
-    rep.seconds = timer.seconds();
-    if (report) *report = rep;
-  };
-  auto fail = [&](const std::string& message) {
-    rep.errors.push_back(message);
+  TriMesh run(TriMesh input) {
+    rep_.num_input_vertices = input.num_vertices();
+    rep_.num_input_faces = input.num_faces();
+    check_elements(input);
+    count_input(input);
+    Work w = start_work(std::move(input));
+    weld_and_remove_duplicates(w);
+    remove_unreferenced(w);
+    check_nonmanifold_edges(w);
+    split_pinched_vertices(w);
+    orient_faces(w);
+    check_zero_area(w);
+    rep_.topology = analyze_topology(w.mesh);
     finish();
-    throw InvalidInput(name + ": " + message);
-  };
+    return std::move(w.mesh);
+  }
 
-  const int nv = input.num_vertices();
-  if (input.faces.empty())
-    fail(nv == 0 ? std::string("no vertices and no faces")
-                 : "no faces (" + std::to_string(nv) + " vertices only: a point cloud?)");
-  if (input.has_colors() && input.colors.size() != input.positions.size())
-    fail(std::to_string(input.colors.size()) + " colours for " + std::to_string(nv) + " vertices");
+ private:
+  void finish() {
+    rep_.seconds = timer_.seconds();
+    if (report_) *report_ = rep_;
+  }
+  [[noreturn]] void fail(const std::string& message) {
+    rep_.errors.push_back(message);
+    finish();
+    throw InvalidInput(name_ + ": " + message);
+  }
 
   // Element checks that no repair can fix.
-  int first = -1;
-  for (int v = 0; v < nv; ++v)
-    if (!input.positions[v].allFinite() && rep.num_nonfinite_coordinates++ == 0) first = v;
-  if (rep.num_nonfinite_coordinates > 0)
-    fail(std::to_string(rep.num_nonfinite_coordinates) +
-         " vertices with non-finite coordinates (first: vertex " + std::to_string(first) + " at " +
-         format_point(input.positions[first]) + ")");
-  std::string first_text;
-  for (int f = 0; f < input.num_faces(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int i = input.faces[f][k];
-      if ((i < 0 || i >= nv) && rep.num_out_of_range_indices++ == 0)
-        first_text = "face " + std::to_string(f) + " corner " + std::to_string(k) + " = " +
-                     std::to_string(i) + ", the mesh has " + std::to_string(nv) + " vertices";
-    }
-  if (rep.num_out_of_range_indices > 0)
-    fail(std::to_string(rep.num_out_of_range_indices) +
-         " vertex indices out of range (first: " + first_text + ")");
-  for (int f = 0; f < input.num_faces(); ++f) {
-    const Face& t = input.faces[f];
-    if ((t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) && rep.num_repeated_vertex_faces++ == 0)
-      first_text = "face " + std::to_string(f) + " = (" + std::to_string(t[0]) + ", " +
-                   std::to_string(t[1]) + ", " + std::to_string(t[2]) + ")";
+  void check_elements(const TriMesh& input) {
+    const int nv = input.num_vertices();
+    if (input.faces.empty())
+      fail(nv == 0 ? std::string("no vertices and no faces")
+                   : "no faces (" + std::to_string(nv) + " vertices only: a point cloud?)");
+    if (input.has_colors() && input.colors.size() != input.positions.size())
+      fail(std::to_string(input.colors.size()) + " colours for " + std::to_string(nv) +
+           " vertices");
+    check_coordinates(input);
+    check_indices(input);
+    check_repeated_vertices(input);
   }
-  if (rep.num_repeated_vertex_faces > 0)
-    fail(std::to_string(rep.num_repeated_vertex_faces) +
-         " faces naming a vertex twice (first: " + first_text + ")");
 
-  rep.num_input_components = analyze_topology(input).num_components;
-  {
-    std::vector<char> referenced(static_cast<std::size_t>(nv), 0);
+  void check_coordinates(const TriMesh& input) {
+    int first = -1;
+    for (int v = 0; v < input.num_vertices(); ++v)
+      if (!input.positions[v].allFinite() && rep_.num_nonfinite_coordinates++ == 0) first = v;
+    if (rep_.num_nonfinite_coordinates > 0)
+      fail(std::to_string(rep_.num_nonfinite_coordinates) +
+           " vertices with non-finite coordinates (first: vertex " + std::to_string(first) +
+           " at " + format_point(input.positions[first]) + ")");
+  }
+
+  void check_indices(const TriMesh& input) {
+    const int nv = input.num_vertices();
+    std::string first_text;
+    for (int f = 0; f < input.num_faces(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int i = input.faces[f][k];
+        if ((i < 0 || i >= nv) && rep_.num_out_of_range_indices++ == 0)
+          first_text = "face " + std::to_string(f) + " corner " + std::to_string(k) + " = " +
+                       std::to_string(i) + ", the mesh has " + std::to_string(nv) + " vertices";
+      }
+    if (rep_.num_out_of_range_indices > 0)
+      fail(std::to_string(rep_.num_out_of_range_indices) +
+           " vertex indices out of range (first: " + first_text + ")");
+  }
+
+  void check_repeated_vertices(const TriMesh& input) {
+    std::string first_text;
+    for (int f = 0; f < input.num_faces(); ++f) {
+      const Face& t = input.faces[f];
+      if ((t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) && rep_.num_repeated_vertex_faces++ == 0)
+        first_text = "face " + std::to_string(f) + " = (" + std::to_string(t[0]) + ", " +
+                     std::to_string(t[1]) + ", " + std::to_string(t[2]) + ")";
+    }
+    if (rep_.num_repeated_vertex_faces > 0)
+      fail(std::to_string(rep_.num_repeated_vertex_faces) +
+           " faces naming a vertex twice (first: " + first_text + ")");
+  }
+
+  void count_input(const TriMesh& input) {
+    rep_.num_input_components = analyze_topology(input).num_components;
+    std::vector<char> referenced(static_cast<std::size_t>(input.num_vertices()), 0);
     for (const Face& t : input.faces)
       for (int v : t) referenced[v] = 1;
-    for (char r : referenced) rep.num_isolated_vertices += r ? 0 : 1;
+    for (char r : referenced) rep_.num_isolated_vertices += r ? 0 : 1;
   }
 
-  Work w;
-  w.mesh = std::move(input);
-  w.vertex_origin.resize(static_cast<std::size_t>(nv));
-  std::iota(w.vertex_origin.begin(), w.vertex_origin.end(), 0);
-  w.face_origin.resize(w.mesh.faces.size());
-  std::iota(w.face_origin.begin(), w.face_origin.end(), 0);
+  static Work start_work(TriMesh input) {
+    Work w;
+    const int nv = input.num_vertices();
+    w.mesh = std::move(input);
+    w.vertex_origin.resize(static_cast<std::size_t>(nv));
+    std::iota(w.vertex_origin.begin(), w.vertex_origin.end(), 0);
+    w.face_origin.resize(w.mesh.faces.size());
+    std::iota(w.face_origin.begin(), w.face_origin.end(), 0);
+    return w;
+  }
 
   // Welding stitches exactly coincident vertices (separately stored patches, seams). It is
   // undone if it would create non-manifold edges the unwelded mesh does not have: then the
   // coincidence is a touching of distinct sheets, not a seam.
-  int num_dup = 0;
-  int pinched_before_weld = -1;  // -1: no welding
-  if (options.weld_coincident_vertices) {
-    Work welded = w;
-    int collapsed = 0, first_collapsed = -1;
-    const int num_welded = weld_coincident(welded, collapsed, first_collapsed);
-    if (num_welded > 0) {
-      const int dup_welded = options.remove_duplicate_faces ? remove_duplicate_faces(welded) : 0;
-      Work plain = w;
-      const int dup_plain = options.remove_duplicate_faces ? remove_duplicate_faces(plain) : 0;
-      const int nm_welded = find_nonmanifold_edges(welded.mesh).count;
-      const int nm_plain = find_nonmanifold_edges(plain.mesh).count;
-      if (nm_welded > nm_plain) {
-        rep.warnings.push_back("not welded: welding " + std::to_string(num_welded) +
-                               " coincident vertices would create " +
-                               std::to_string(nm_welded - nm_plain) + " non-manifold edges");
-        w = std::move(plain);
-        num_dup = dup_plain;
-      } else {
-        rep.num_coincident_vertices = num_welded;
-        pinched_before_weld =
-            analyze_topology(w.mesh).num_nonmanifold_vertices;  // for the split line
-        std::string r = "welded " + std::to_string(num_welded) + " coincident vertices";
-        if (collapsed > 0)
-          r += " (dropped " + std::to_string(collapsed) + " faces that collapsed to an edge)";
-        // Nothing left to repair: the file has no surface (all its faces were edges or points).
-        if (welded.mesh.faces.empty())
-          fail("all " + std::to_string(rep.num_input_faces) +
-               " faces collapse to an edge or a point when the coincident vertices are welded "
-               "(first: face " +
-               std::to_string(first_collapsed) + "): no surface");
-        rep.repairs.push_back(r);
-        w = std::move(welded);
-        num_dup = dup_welded;
-      }
-    } else if (options.remove_duplicate_faces) {
+  void weld_and_remove_duplicates(Work& w) {
+    int num_dup = 0;
+    if (options_.weld_coincident_vertices) {
+      Work welded = w;
+      int collapsed = 0, first_collapsed = -1;
+      const int num_welded = weld_coincident(welded, collapsed, first_collapsed);
+      if (num_welded > 0)
+        num_dup = keep_weld_or_not(w, std::move(welded), num_welded, collapsed, first_collapsed);
+      else if (options_.remove_duplicate_faces)
+        num_dup = remove_duplicate_faces(w);
+    } else if (options_.remove_duplicate_faces) {
       num_dup = remove_duplicate_faces(w);
     }
-  } else if (options.remove_duplicate_faces) {
-    num_dup = remove_duplicate_faces(w);
+    rep_.num_duplicate_faces = num_dup;
+    if (num_dup > 0)
+      rep_.repairs.push_back("removed " + std::to_string(num_dup) + " duplicate faces");
   }
-  rep.num_duplicate_faces = num_dup;
-  if (num_dup > 0) rep.repairs.push_back("removed " + std::to_string(num_dup) + " duplicate faces");
+
+  // w becomes the welded or the plain mesh, both without duplicate faces; returns how many
+  // duplicates the chosen one had.
+  int keep_weld_or_not(Work& w, Work welded, int num_welded, int collapsed, int first_collapsed) {
+    const int dup_welded = options_.remove_duplicate_faces ? remove_duplicate_faces(welded) : 0;
+    Work plain = w;
+    const int dup_plain = options_.remove_duplicate_faces ? remove_duplicate_faces(plain) : 0;
+    const int nm_welded = find_nonmanifold_edges(welded.mesh).count;
+    const int nm_plain = find_nonmanifold_edges(plain.mesh).count;
+    if (nm_welded > nm_plain) {
+      rep_.warnings.push_back("not welded: welding " + std::to_string(num_welded) +
+                              " coincident vertices would create " +
+                              std::to_string(nm_welded - nm_plain) + " non-manifold edges");
+      w = std::move(plain);
+      return dup_plain;
+    }
+    rep_.num_coincident_vertices = num_welded;
+    pinched_before_weld_ = analyze_topology(w.mesh).num_nonmanifold_vertices;  // for the split line
+    std::string r = "welded " + std::to_string(num_welded) + " coincident vertices";
+    if (collapsed > 0)
+      r += " (dropped " + std::to_string(collapsed) + " faces that collapsed to an edge)";
+    // Nothing left to repair: the file has no surface (all its faces were edges or points).
+    if (welded.mesh.faces.empty())
+      fail("all " + std::to_string(rep_.num_input_faces) +
+           " faces collapse to an edge or a point when the coincident vertices are welded "
+           "(first: face " +
+           std::to_string(first_collapsed) + "): no surface");
+    rep_.repairs.push_back(r);
+    w = std::move(welded);
+    return dup_welded;
+  }
 
   // Unreferenced vertices: the isolated ones of the input plus those welding emptied.
-  if (options.remove_isolated_vertices || rep.num_coincident_vertices > 0) {
+  void remove_unreferenced(Work& w) {
+    if (!options_.remove_isolated_vertices && rep_.num_coincident_vertices == 0) return;
     remove_unreferenced_vertices(w);
-    if (rep.num_isolated_vertices > 0)
-      rep.repairs.push_back("removed " + std::to_string(rep.num_isolated_vertices) +
-                            " isolated vertices");
+    if (rep_.num_isolated_vertices > 0)
+      rep_.repairs.push_back("removed " + std::to_string(rep_.num_isolated_vertices) +
+                             " isolated vertices");
   }
 
-  {
+  void check_nonmanifold_edges(const Work& w) {
     const NonManifoldEdges nm = find_nonmanifold_edges(w.mesh);
-    rep.num_nonmanifold_edges = nm.count;
+    rep_.num_nonmanifold_edges = nm.count;
     if (nm.count > 0) {
       const int e = nm.first;
       fail(std::to_string(nm.count) + " non-manifold edges (first: the edge between " +
@@ -382,64 +425,77 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
     }
   }
 
-  if (options.split_pinched_vertices) {
+  void split_pinched_vertices(Work& w) {
+    if (!options_.split_pinched_vertices) {
+      const Topology t = analyze_topology(w.mesh);
+      rep_.num_nonmanifold_vertices = t.num_nonmanifold_vertices;
+      return;
+    }
     int added = 0;
-    rep.num_nonmanifold_vertices = split_pinched(w, added);
-    rep.num_vertices_added_by_split = added;
-    if (rep.num_nonmanifold_vertices > 0)
-      rep.repairs.push_back(
-          "split " + std::to_string(rep.num_nonmanifold_vertices) +
+    rep_.num_nonmanifold_vertices = split_pinched(w, added);
+    rep_.num_vertices_added_by_split = added;
+    if (rep_.num_nonmanifold_vertices > 0)
+      rep_.repairs.push_back(
+          "split " + std::to_string(rep_.num_nonmanifold_vertices) +
           " pinched (non-manifold) vertices into " + std::to_string(added) + " new vertices" +
-          (pinched_before_weld >= 0 && rep.num_nonmanifold_vertices > pinched_before_weld
-               ? " (" + std::to_string(rep.num_nonmanifold_vertices - pinched_before_weld) +
+          (pinched_before_weld_ >= 0 && rep_.num_nonmanifold_vertices > pinched_before_weld_
+               ? " (" + std::to_string(rep_.num_nonmanifold_vertices - pinched_before_weld_) +
                      " of them pinched by the welding above: sheets that only touch there stay "
                      "apart)"
                : ""));
-  } else {
-    const Topology t = analyze_topology(w.mesh);
-    rep.num_nonmanifold_vertices = t.num_nonmanifold_vertices;
   }
 
-  {
+  void orient_faces(Work& w) {
     int bad = 0, first_bad = -1;
-    const int flipped = orient(w, options.fix_orientation, bad, first_bad);
-    rep.num_nonorientable_components = bad;
+    const int flipped = orient(w, options_.fix_orientation, bad, first_bad);
+    rep_.num_nonorientable_components = bad;
     if (bad > 0)
       fail(std::to_string(bad) + " non-orientable components (first: the one with face " +
            std::to_string(w.face_origin[first_bad]) + "), e.g. a Moebius strip");
-    if (options.fix_orientation) {
-      rep.num_flipped_faces = flipped;
+    if (options_.fix_orientation) {
+      rep_.num_flipped_faces = flipped;
       if (flipped > 0)
-        rep.repairs.push_back("flipped " + std::to_string(flipped) +
-                              " faces to make the orientation consistent");
+        rep_.repairs.push_back("flipped " + std::to_string(flipped) +
+                               " faces to make the orientation consistent");
     } else if (flipped > 0) {
-      rep.num_flipped_faces = 0;
-      rep.warnings.push_back(std::to_string(flipped) +
-                             " faces inconsistently oriented (not fixed)");
+      rep_.num_flipped_faces = 0;
+      rep_.warnings.push_back(std::to_string(flipped) +
+                              " faces inconsistently oriented (not fixed)");
     }
   }
 
-  {
+  void check_zero_area(const Work& w) {
     const double diag = bbox_diagonal(w.mesh);
-    const double threshold = options.zero_area_tolerance * diag * diag;
+    const double threshold = options_.zero_area_tolerance * diag * diag;
     int first_zero = -1;
     for (int f = 0; f < w.mesh.num_faces(); ++f)
-      if (face_area(w.mesh, f) <= threshold && rep.num_zero_area_faces++ == 0) first_zero = f;
+      if (face_area(w.mesh, f) <= threshold && rep_.num_zero_area_faces++ == 0) first_zero = f;
     // Kept when some faces have area (docs/io.md), but a mesh of zero-area faces only has no
     // surface: every later stage would fail on it with a message from the wrong stage.
-    if (rep.num_zero_area_faces == w.mesh.num_faces())
-      fail("all " + std::to_string(rep.num_zero_area_faces) + " faces have zero area (area <= " +
-           short_number(options.zero_area_tolerance) + " x bounding-box diagonal^2; first: face " +
+    if (rep_.num_zero_area_faces == w.mesh.num_faces())
+      fail("all " + std::to_string(rep_.num_zero_area_faces) + " faces have zero area (area <= " +
+           short_number(options_.zero_area_tolerance) + " x bounding-box diagonal^2; first: face " +
            std::to_string(w.face_origin[first_zero]) + "): no surface");
-    if (rep.num_zero_area_faces > 0)
-      rep.warnings.push_back(std::to_string(rep.num_zero_area_faces) +
-                             " zero-area faces kept (first: face " +
-                             std::to_string(w.face_origin[first_zero]) + ")");
+    if (rep_.num_zero_area_faces > 0)
+      rep_.warnings.push_back(std::to_string(rep_.num_zero_area_faces) +
+                              " zero-area faces kept (first: face " +
+                              std::to_string(w.face_origin[first_zero]) + ")");
   }
 
-  rep.topology = analyze_topology(w.mesh);
-  finish();
-  return std::move(w.mesh);
+  const std::string& name_;
+  const ValidateOptions& options_;
+  ValidationReport* report_;
+  Timer timer_;
+  ValidationReport rep_;
+  int pinched_before_weld_ = -1;  // -1: no welding
+};
+
+}  // namespace
+
+TriMesh validate_and_repair(TriMesh input, const std::string& name, const ValidateOptions& options,
+                            ValidationReport* report) {
+  options.validate();
+  return Validator(name, options, report).run(std::move(input));
 }
 
 TriMesh load_mesh(const std::string& path, ValidationReport* report) {
