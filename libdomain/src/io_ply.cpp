@@ -155,9 +155,31 @@ class Body {
   std::size_t pos_ = 0;
 };
 
-}  // namespace
+struct Header {
+  std::vector<Element> elements;
+  bool ascii = false, big_endian = false;
+  std::size_t body_start = 0;  //!< offset of the first byte after the header
+};
 
-PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport& report) {
+Property parse_property(const std::string& file, const std::vector<std::string_view>& tok,
+                        const std::string& where) {
+  Property p;
+  if (tok.size() >= 5 && tok[1] == "list") {
+    p.is_list = true;
+    if (!parse_type(tok[2], p.count_type) || !parse_type(tok[3], p.type))
+      fail(file, "unknown property type" + where);
+    if (is_float(p.count_type)) fail(file, "list count type must be an integer type" + where);
+    p.name = std::string(tok[4]);
+  } else if (tok.size() >= 3) {
+    if (!parse_type(tok[1], p.type)) fail(file, "unknown property type " + quote(tok[1]) + where);
+    p.name = std::string(tok[2]);
+  } else {
+    fail(file, "bad property line" + where);
+  }
+  return p;
+}
+
+Header parse_header(const std::string& file, std::string_view text) {
   if (text.substr(0, 3) != "ply" || text.size() < 4 || (text[3] != '\n' && text[3] != '\r'))
     fail(file, "not a PLY file: it does not start with the line 'ply'");
   // Header lines end as the first one does. A CR-only header's "end_header\r" may be followed
@@ -167,8 +189,8 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
   std::string_view line;
   std::vector<std::string_view> tok;
   lines.next(line);
-  std::vector<Element> elements;
-  bool ascii = false, big = false, have_format = false, ended = false;
+  Header h;
+  bool have_format = false, ended = false;
   while (lines.next(line)) {
     split(line, tok);
     if (tok.empty()) continue;
@@ -181,11 +203,11 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
     if (tok[0] == "format") {
       if (tok.size() < 2) fail(file, "bad format line" + where());
       if (tok[1] == "ascii")
-        ascii = true;
+        h.ascii = true;
       else if (tok[1] == "binary_little_endian")
-        big = false;
+        h.big_endian = false;
       else if (tok[1] == "binary_big_endian")
-        big = true;
+        h.big_endian = true;
       else
         fail(file, "unknown PLY format " + quote(tok[1]) + where());
       have_format = true;
@@ -196,149 +218,160 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
       if (n > 2'000'000'000)
         fail(file, "element " + quote(tok[1]) + " announces " + std::to_string(n) +
                        " items, more than semireg can index");
-      elements.push_back({std::string(tok[1]), n, {}});
+      h.elements.push_back({std::string(tok[1]), n, {}});
     } else if (tok[0] == "property") {
-      if (elements.empty()) fail(file, "property before any element" + where());
-      Property p;
-      if (tok.size() >= 5 && tok[1] == "list") {
-        p.is_list = true;
-        if (!parse_type(tok[2], p.count_type) || !parse_type(tok[3], p.type))
-          fail(file, "unknown property type" + where());
-        if (is_float(p.count_type)) fail(file, "list count type must be an integer type" + where());
-        p.name = std::string(tok[4]);
-      } else if (tok.size() >= 3) {
-        if (!parse_type(tok[1], p.type))
-          fail(file, "unknown property type " + quote(tok[1]) + where());
-        p.name = std::string(tok[2]);
-      } else {
-        fail(file, "bad property line" + where());
-      }
-      elements.back().props.push_back(p);
+      if (h.elements.empty()) fail(file, "property before any element" + where());
+      h.elements.back().props.push_back(parse_property(file, tok, where()));
     } else {
       fail(file, "unexpected header line " + quote(line) + where());
     }
   }
   if (!ended) fail(file, "truncated: the PLY header has no 'end_header'");
   if (!have_format) fail(file, "the PLY header has no 'format' line");
-  report.format = ascii ? "ply-ascii" : "ply-binary";
+  h.body_start = lines.pos() - (cr_only && lines.terminator() == 2 ? 1 : 0);
+  return h;
+}
 
-  const std::size_t body_start = lines.pos() - (cr_only && lines.terminator() == 2 ? 1 : 0);
-  Body body(file, text.substr(std::min(body_start, text.size())), ascii, big);
+// The fewest bytes one item of `el` takes in the body (bounds the reservations).
+std::size_t min_item_bytes(const Element& el, bool ascii) {
+  std::size_t min_bytes = ascii ? 2 * el.props.size() : 0;
+  for (const Property& p : el.props)
+    min_bytes += ascii ? 0 : (p.is_list ? type_size(p.count_type) : type_size(p.type));
+  return min_bytes;
+}
+
+// Reads (and drops) the values of one list property.
+void skip_list(const std::string& file, Body& body, const Property& p, const std::string& what) {
+  double n = body.read(p.count_type, what);
+  if (n < 0) fail(file, what + ": negative list length");
+  for (std::int64_t q = 0; q < static_cast<std::int64_t>(n); ++q) body.read(p.type, what);
+}
+
+void read_vertices(const std::string& file, const Element& el, bool ascii, Body& body,
+                   PolygonSoup& soup) {
+  int ix = -1, iy = -1, iz = -1, ir = -1, ig = -1, ib = -1;
+  for (std::size_t k = 0; k < el.props.size(); ++k) {
+    const std::string& n = el.props[k].name;
+    if (el.props[k].is_list) continue;
+    if (n == "x")
+      ix = static_cast<int>(k);
+    else if (n == "y")
+      iy = static_cast<int>(k);
+    else if (n == "z")
+      iz = static_cast<int>(k);
+    else if (n == "red" || n == "r" || n == "diffuse_red")
+      ir = static_cast<int>(k);
+    else if (n == "green" || n == "g" || n == "diffuse_green")
+      ig = static_cast<int>(k);
+    else if (n == "blue" || n == "b" || n == "diffuse_blue")
+      ib = static_cast<int>(k);
+  }
+  if (ix < 0 || iy < 0 || iz < 0) fail(file, "the vertex element lacks x, y or z");
+  const bool color = ir >= 0 && ig >= 0 && ib >= 0;
+  const std::size_t min_bytes = min_item_bytes(el, ascii);
+  soup.positions.reserve(capped(el.count, body.remaining(), min_bytes));
+  if (color) soup.colors.reserve(capped(el.count, body.remaining(), min_bytes));
+  std::vector<double> vals(el.props.size());
+  for (std::int64_t v = 0; v < el.count; ++v) {
+    const std::string what = "vertex " + std::to_string(v);
+    for (std::size_t k = 0; k < el.props.size(); ++k) {
+      const Property& p = el.props[k];
+      if (p.is_list)
+        skip_list(file, body, p, what);
+      else
+        vals[k] = body.read(p.type, what);
+    }
+    soup.positions.emplace_back(vals[ix], vals[iy], vals[iz]);
+    if (color) {
+      Color c;
+      const int ic[3] = {ir, ig, ib};
+      for (int q = 0; q < 3; ++q) {
+        const double x = vals[ic[q]];
+        const bool f = is_float(el.props[ic[q]].type);
+        c[q] = static_cast<float>(std::clamp(f ? x : x / 255.0, 0.0, 1.0));
+      }
+      soup.colors.push_back(c);
+    }
+  }
+}
+
+void read_faces(const std::string& file, const Element& el, bool ascii, Body& body,
+                PolygonSoup& soup) {
+  int il = -1;
+  for (std::size_t k = 0; k < el.props.size(); ++k)
+    if (el.props[k].is_list &&
+        (el.props[k].name == "vertex_indices" || el.props[k].name == "vertex_index"))
+      il = static_cast<int>(k);
+  if (il < 0) fail(file, "the face element has no vertex_indices list");
+  if (is_float(el.props[il].type)) fail(file, "face vertex_indices must be integers");
+  soup.offsets.reserve(capped(el.count, body.remaining(), min_item_bytes(el, ascii)) + 1);
+  for (std::int64_t f = 0; f < el.count; ++f) {
+    const std::string what = "face " + std::to_string(f);
+    for (std::size_t k = 0; k < el.props.size(); ++k) {
+      const Property& p = el.props[k];
+      if (!p.is_list) {
+        body.read(p.type, what);
+        continue;
+      }
+      if (static_cast<int>(k) != il) {
+        skip_list(file, body, p, what);
+        continue;
+      }
+      double n = body.read(p.count_type, what);
+      if (n < 0) fail(file, what + ": negative list length");
+      if (n < 3)
+        fail(file, what + " has " + std::to_string(static_cast<std::int64_t>(n)) +
+                       " vertices (at least 3 needed)");
+      for (std::int64_t q = 0; q < static_cast<std::int64_t>(n); ++q) {
+        // Any PLY integer type (up to uint32) is exact in an int64.
+        const auto written = static_cast<std::int64_t>(body.read(p.type, what));
+        soup.push_index(written, written);
+      }
+    }
+    soup.offsets.push_back(static_cast<std::int64_t>(soup.indices.size()));
+  }
+}
+
+// Skips other elements (edges, materials...) value by value: binary needs their sizes.
+void skip_element(const std::string& file, const Element& el, Body& body, ReadReport& report) {
+  if (el.count > 0)
+    report.warnings.push_back("PLY element '" + el.name + "' (" + std::to_string(el.count) +
+                              " items) ignored");
+  // An element without properties has no data to skip, whatever its (maybe absurd) count:
+  // looping over it would only spin (fuzz: "element vertexe 0367236804" took > 10 s).
+  if (el.props.empty()) return;
+  for (std::int64_t i = 0; i < el.count; ++i) {
+    const std::string what = el.name + " " + std::to_string(i);
+    for (const Property& p : el.props) {
+      if (p.is_list)
+        skip_list(file, body, p, what);
+      else
+        body.read(p.type, what);
+    }
+  }
+}
+
+}  // namespace
+
+PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport& report) {
+  const Header h = parse_header(file, text);
+  report.format = h.ascii ? "ply-ascii" : "ply-binary";
+  Body body(file, text.substr(std::min(h.body_start, text.size())), h.ascii, h.big_endian);
   PolygonSoup soup;
   bool seen_vertex = false;
   std::int64_t num_vertices = 0, num_polygons = 0;
-  for (const Element& el : elements) {
+  for (const Element& el : h.elements) {
     if (el.name == "vertex") {
       if (seen_vertex) fail(file, "two vertex elements");
       seen_vertex = true;
       num_vertices = el.count;
-      int ix = -1, iy = -1, iz = -1, ir = -1, ig = -1, ib = -1;
-      for (std::size_t k = 0; k < el.props.size(); ++k) {
-        const std::string& n = el.props[k].name;
-        if (el.props[k].is_list) continue;
-        if (n == "x")
-          ix = static_cast<int>(k);
-        else if (n == "y")
-          iy = static_cast<int>(k);
-        else if (n == "z")
-          iz = static_cast<int>(k);
-        else if (n == "red" || n == "r" || n == "diffuse_red")
-          ir = static_cast<int>(k);
-        else if (n == "green" || n == "g" || n == "diffuse_green")
-          ig = static_cast<int>(k);
-        else if (n == "blue" || n == "b" || n == "diffuse_blue")
-          ib = static_cast<int>(k);
-      }
-      if (ix < 0 || iy < 0 || iz < 0) fail(file, "the vertex element lacks x, y or z");
-      const bool color = ir >= 0 && ig >= 0 && ib >= 0;
-      std::size_t min_bytes = ascii ? 2 * el.props.size() : 0;
-      for (const Property& p : el.props)
-        min_bytes += ascii ? 0 : (p.is_list ? type_size(p.count_type) : type_size(p.type));
-      soup.positions.reserve(capped(el.count, body.remaining(), min_bytes));
-      if (color) soup.colors.reserve(capped(el.count, body.remaining(), min_bytes));
-      std::vector<double> vals(el.props.size());
-      for (std::int64_t v = 0; v < el.count; ++v) {
-        const std::string what = "vertex " + std::to_string(v);
-        for (std::size_t k = 0; k < el.props.size(); ++k) {
-          const Property& p = el.props[k];
-          if (p.is_list) {
-            double n = body.read(p.count_type, what);
-            if (n < 0) fail(file, what + ": negative list length");
-            for (std::int64_t q = 0; q < static_cast<std::int64_t>(n); ++q) body.read(p.type, what);
-          } else {
-            vals[k] = body.read(p.type, what);
-          }
-        }
-        soup.positions.emplace_back(vals[ix], vals[iy], vals[iz]);
-        if (color) {
-          Color c;
-          const int ic[3] = {ir, ig, ib};
-          for (int q = 0; q < 3; ++q) {
-            const double x = vals[ic[q]];
-            const bool f = is_float(el.props[ic[q]].type);
-            c[q] = static_cast<float>(std::clamp(f ? x : x / 255.0, 0.0, 1.0));
-          }
-          soup.colors.push_back(c);
-        }
-      }
+      read_vertices(file, el, h.ascii, body, soup);
     } else if (el.name == "face") {
       if (!seen_vertex) fail(file, "the face element comes before the vertex element");
       num_polygons = el.count;
-      int il = -1;
-      for (std::size_t k = 0; k < el.props.size(); ++k)
-        if (el.props[k].is_list &&
-            (el.props[k].name == "vertex_indices" || el.props[k].name == "vertex_index"))
-          il = static_cast<int>(k);
-      if (il < 0) fail(file, "the face element has no vertex_indices list");
-      if (is_float(el.props[il].type)) fail(file, "face vertex_indices must be integers");
-      std::size_t min_bytes = ascii ? 2 * el.props.size() : 0;
-      for (const Property& p : el.props)
-        min_bytes += ascii ? 0 : (p.is_list ? type_size(p.count_type) : type_size(p.type));
-      soup.offsets.reserve(capped(el.count, body.remaining(), min_bytes) + 1);
-      for (std::int64_t f = 0; f < el.count; ++f) {
-        const std::string what = "face " + std::to_string(f);
-        for (std::size_t k = 0; k < el.props.size(); ++k) {
-          const Property& p = el.props[k];
-          if (!p.is_list) {
-            body.read(p.type, what);
-            continue;
-          }
-          double n = body.read(p.count_type, what);
-          if (n < 0) fail(file, what + ": negative list length");
-          if (static_cast<int>(k) == il && n < 3)
-            fail(file, what + " has " + std::to_string(static_cast<std::int64_t>(n)) +
-                           " vertices (at least 3 needed)");
-          for (std::int64_t q = 0; q < static_cast<std::int64_t>(n); ++q) {
-            double i = body.read(p.type, what);
-            if (static_cast<int>(k) == il) {
-              // Any PLY integer type (up to uint32) is exact in an int64.
-              const auto written = static_cast<std::int64_t>(i);
-              soup.push_index(written, written);
-            }
-          }
-        }
-        soup.offsets.push_back(static_cast<std::int64_t>(soup.indices.size()));
-      }
+      read_faces(file, el, h.ascii, body, soup);
     } else {
-      // Skip other elements (edges, materials...) value by value: binary needs their sizes.
-      if (el.count > 0)
-        report.warnings.push_back("PLY element '" + el.name + "' (" + std::to_string(el.count) +
-                                  " items) ignored");
-      // An element without properties has no data to skip, whatever its (maybe absurd) count:
-      // looping over it would only spin (fuzz: "element vertexe 0367236804" took > 10 s).
-      if (el.props.empty()) continue;
-      for (std::int64_t i = 0; i < el.count; ++i) {
-        const std::string what = el.name + " " + std::to_string(i);
-        for (const Property& p : el.props) {
-          if (p.is_list) {
-            double n = body.read(p.count_type, what);
-            if (n < 0) fail(file, what + ": negative list length");
-            for (std::int64_t q = 0; q < static_cast<std::int64_t>(n); ++q) body.read(p.type, what);
-          } else {
-            body.read(p.type, what);
-          }
-        }
-      }
+      skip_element(file, el, body, report);
     }
   }
   if (!seen_vertex) fail(file, "the PLY file has no vertex element");
