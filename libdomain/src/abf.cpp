@@ -212,15 +212,13 @@ std::pair<double, double> angle_error_deg(const TriMesh& mesh, const std::vector
   return {sum / n * 180.0 / M_PI, worst * 180.0 / M_PI};
 }
 
-Parameterization parameterize_abf(const CutMesh& cut, const AbfOptions& options,
-                                  AbfReport* report) {
-  options.validate();
-  const Timer timer;
-  const std::string problem = check_cut_mesh(cut);
-  if (!problem.empty()) throw InvalidInput("abf: the cut mesh is not a disk: " + problem);
+namespace {
+
+// The angle problem of M1: interior vertices numbered 0..ni-1 in vertex order, the optimal
+// angles beta (3D angles, scaled to 2 pi around interior vertices, clamped) and their weights.
+Problem build_problem(const CutMesh& cut, const AbfOptions& options, AbfReport& rep) {
   const TriMesh& m = cut.mesh;
   const int nv = m.num_vertices(), nf = m.num_faces();
-  AbfReport rep;
   Problem p;
   p.nf = nf;
   p.interior.assign(nv, 0);
@@ -263,80 +261,108 @@ Parameterization parameterize_abf(const CutMesh& cut, const AbfOptions& options,
                           "] degrees: the flattening keeps those triangles less faithful",
                       "Usually harmless (the input has very thin triangles there)"));
   p.weight = p.beta.cwiseInverse().cwiseAbs2();  // w = 1 / beta^2
+  return p;
+}
 
-  // J1 (F x 3F): each triangle's three angles.
-  SpMat j1(nf, 3 * nf);
-  {
+// ABF++'s Newton iterations on the angles (Sheffer et al. 2005): the Lagrangian's linear system
+// reduced to the vertex constraints, one sparse LDL^T per iteration on a fixed pattern.
+class AngleSolver {
+ public:
+  AngleSolver(const Problem& p, const AbfOptions& options, AbfReport& rep)
+      : p_(p), options_(options), rep_(rep), j1_(p.nf, 3 * p.nf) {
+    // J1 (F x 3F): each triangle's three angles.
     std::vector<Triplet> t;
-    t.reserve(3 * nf);
-    for (int c = 0; c < 3 * nf; ++c) t.emplace_back(c / 3, c, 1.0);
-    j1.setFromTriplets(t.begin(), t.end());
+    t.reserve(3 * p.nf);
+    for (int c = 0; c < 3 * p.nf; ++c) t.emplace_back(c / 3, c, 1.0);
+    j1_.setFromTriplets(t.begin(), t.end());
+    alpha_ = p.beta;
+    lambda_tri_ = VecX::Zero(p.nf);
+    lambda_v_ = VecX::Zero(2 * p.ni);
   }
-  VecX alpha = p.beta;
-  VecX lambda_tri = VecX::Zero(nf), lambda_v = VecX::Zero(2 * p.ni);
-  VecX c = constraints(p, alpha);
-  rep.initial_residual = c.size() ? c.cwiseAbs().maxCoeff() : 0.0;
-  rep.final_residual = rep.initial_residual;
-  const Timer solve_timer;
-  Eigen::SimplicialLDLT<SpMat> ldlt;
-  bool analysed = false;
-  progress("abf", std::to_string(nf) + " faces, " + std::to_string(p.ni) +
-                      " interior vertices, initial residual " +
-                      std::to_string(rep.initial_residual));
-  const double angle_eps = 1e-7;
-  while (rep.final_residual >= options.tolerance && rep.iterations < options.max_iterations) {
-    const SpMat j2 = vertex_jacobian(p, alpha);
+
+  VecX solve() {
+    c_ = constraints(p_, alpha_);
+    rep_.initial_residual = c_.size() ? c_.cwiseAbs().maxCoeff() : 0.0;
+    rep_.final_residual = rep_.initial_residual;
+    const Timer solve_timer;
+    progress("abf", std::to_string(p_.nf) + " faces, " + std::to_string(p_.ni) +
+                        " interior vertices, initial residual " +
+                        std::to_string(rep_.initial_residual));
+    while (rep_.final_residual >= options_.tolerance && rep_.iterations < options_.max_iterations)
+      newton_step();
+    rep_.solve_seconds = solve_timer.seconds();
+    rep_.converged = rep_.final_residual < options_.tolerance;
+    if (!rep_.converged)
+      rep_.warnings.push_back(coded_warning(
+          "abf.not-converged",
+          "not converged after " + std::to_string(rep_.iterations) + " iterations (residual " +
+              std::to_string(rep_.final_residual) + "): the angles are only approximately optimal",
+          "Usually harmless if the map is bijective; else try --param lscm"));
+    return alpha_;
+  }
+
+ private:
+  void newton_step() {
+    const int nf = p_.nf;
+    const SpMat j2 = vertex_jacobian(p_, alpha_);
     // Gradient of the Lagrangian and the Newton right-hand sides.
-    const VecX grad = 2.0 * p.weight.cwiseProduct(alpha - p.beta) + j1.transpose() * lambda_tri +
-                      j2.transpose() * lambda_v;
+    const VecX grad = 2.0 * p_.weight.cwiseProduct(alpha_ - p_.beta) +
+                      j1_.transpose() * lambda_tri_ + j2.transpose() * lambda_v_;
     const VecX b1 = -grad;
-    const VecX lam_inv = (2.0 * p.weight).cwiseInverse();  // L^-1
-    VecX a11 = j1 * lam_inv;                               // diagonal of J1 L^-1 J1^T
+    const VecX lam_inv = (2.0 * p_.weight).cwiseInverse();  // L^-1
+    VecX a11 = j1_ * lam_inv;                               // diagonal of J1 L^-1 J1^T
     const SpMat j2l = j2 * lam_inv.asDiagonal();
-    const SpMat a12 = (j1 * j2l.transpose()).eval();  // F x 2nI
+    const SpMat a12 = (j1_ * j2l.transpose()).eval();  // F x 2nI
     const SpMat a22 = (j2l * j2.transpose()).eval();
     const VecX a11_inv = a11.cwiseInverse();
     const SpMat s = (a22 - SpMat(a12.transpose() * a11_inv.asDiagonal() * a12)).eval();
     const VecX lb1 = lam_inv.cwiseProduct(b1);
-    const VecX c1 = j1 * lb1 + c.head(nf);  // J1 L^-1 b1 - b2_tri, b2 = -C
-    const VecX c2 = j2 * lb1 + c.tail(2 * p.ni);
+    const VecX c1 = j1_ * lb1 + c_.head(nf);  // J1 L^-1 b1 - b2_tri, b2 = -C
+    const VecX c2 = j2 * lb1 + c_.tail(2 * p_.ni);
     const VecX rhs = c2 - a12.transpose() * a11_inv.cwiseProduct(c1);
-    if (!analysed) {
-      ldlt.analyzePattern(s);
-      analysed = true;
+    if (!analysed_) {
+      ldlt_.analyzePattern(s);
+      analysed_ = true;
     }
-    ldlt.factorize(s);
-    if (ldlt.info() != Eigen::Success)
+    ldlt_.factorize(s);
+    if (ldlt_.info() != Eigen::Success)
       throw SolverFailure("abf: the reduced ABF++ system could not be factorised at iteration " +
-                          std::to_string(rep.iterations + 1));
-    const VecX dl2 = ldlt.solve(rhs);
+                          std::to_string(rep_.iterations + 1));
+    const VecX dl2 = ldlt_.solve(rhs);
     const VecX dl1 = a11_inv.cwiseProduct(c1 - a12 * dl2);
-    const VecX da = lam_inv.cwiseProduct(b1 - j1.transpose() * dl1 - j2.transpose() * dl2);
+    const VecX da = lam_inv.cwiseProduct(b1 - j1_.transpose() * dl1 - j2.transpose() * dl2);
     if (!finite(dl2) || !finite(da))
       throw SolverFailure("abf: non-finite Newton step at iteration " +
-                          std::to_string(rep.iterations + 1));
-    alpha += da;
-    for (int k = 0; k < alpha.size(); ++k)
-      alpha[k] = std::clamp(alpha[k], angle_eps, M_PI - angle_eps);
-    lambda_tri += dl1;
-    lambda_v += dl2;
-    c = constraints(p, alpha);
-    rep.final_residual = c.cwiseAbs().maxCoeff();
-    ++rep.iterations;
-    progress("abf", "iteration " + std::to_string(rep.iterations) + ": residual " +
-                        std::to_string(rep.final_residual));
+                          std::to_string(rep_.iterations + 1));
+    apply_step(da, dl1, dl2);
   }
-  rep.solve_seconds = solve_timer.seconds();
-  rep.converged = rep.final_residual < options.tolerance;
-  if (!rep.converged)
-    rep.warnings.push_back(coded_warning(
-        "abf.not-converged",
-        "not converged after " + std::to_string(rep.iterations) + " iterations (residual " +
-            std::to_string(rep.final_residual) + "): the angles are only approximately optimal",
-        "Usually harmless if the map is bijective; else try --param lscm"));
 
-  std::vector<Vec2> uv = angles_to_uv(cut, alpha, &rep.reconstruction_rms);
-  // Orient and normalise as parameterize() does: mirror if reversed, min corner 0, longest side 1.
+  void apply_step(const VecX& da, const VecX& dl1, const VecX& dl2) {
+    const double angle_eps = 1e-7;
+    alpha_ += da;
+    for (int k = 0; k < alpha_.size(); ++k)
+      alpha_[k] = std::clamp(alpha_[k], angle_eps, M_PI - angle_eps);
+    lambda_tri_ += dl1;
+    lambda_v_ += dl2;
+    c_ = constraints(p_, alpha_);
+    rep_.final_residual = c_.cwiseAbs().maxCoeff();
+    ++rep_.iterations;
+    progress("abf", "iteration " + std::to_string(rep_.iterations) + ": residual " +
+                        std::to_string(rep_.final_residual));
+  }
+
+  const Problem& p_;
+  const AbfOptions& options_;
+  AbfReport& rep_;
+  SpMat j1_;
+  VecX alpha_, lambda_tri_, lambda_v_, c_;
+  Eigen::SimplicialLDLT<SpMat> ldlt_;
+  bool analysed_ = false;
+};
+
+// Orient and normalise as parameterize() does: mirror if reversed, min corner 0, longest side 1.
+// Returns the normalised extent.
+Vec2 normalise_uv(const TriMesh& m, std::vector<Vec2>& uv, AbfReport& rep) {
   double total = 0.0;
   for (const Face& t : m.faces) total += signed_area2(uv[t[0]], uv[t[1]], uv[t[2]]);
   if (total < 0)
@@ -350,15 +376,18 @@ Parameterization parameterize_abf(const CutMesh& cut, const AbfOptions& options,
   if (!(side > 0)) throw SolverFailure("abf: all uv coordinates coincide");
   for (Vec2& q : uv) q = (q - lo_uv) / side;
   rep.reconstruction_rms /= side;
+  return (hi_uv - lo_uv) / side;
+}
 
-  const Distortion d = measure_distortion(m, uv, cut.boundary);
+void measure_map(const CutMesh& cut, const std::vector<Vec2>& uv, AbfReport& rep) {
+  const Distortion d = measure_distortion(cut.mesh, uv, cut.boundary);
   rep.num_flipped = d.num_flipped;
   rep.num_degenerate = d.num_degenerate;
   rep.boundary_simple = d.boundary_simple;
   rep.stretch_l2 = d.stretch_l2;
   rep.stretch_linf = d.stretch_linf;
   rep.area_distortion = d.area_distortion;
-  std::tie(rep.mean_angle_error_deg, rep.max_angle_error_deg) = angle_error_deg(m, uv);
+  std::tie(rep.mean_angle_error_deg, rep.max_angle_error_deg) = angle_error_deg(cut.mesh, uv);
   if (!d.bijective())
     rep.warnings.push_back(
         coded_warning("abf.not-bijective",
@@ -366,10 +395,25 @@ Parameterization parameterize_abf(const CutMesh& cut, const AbfOptions& options,
                           std::to_string(d.num_degenerate) + " degenerate faces" +
                           (d.boundary_simple ? "" : ", self-intersecting boundary"),
                       "A fallback parameterization follows; --param lscm avoids the attempt"));
+}
+
+}  // namespace
+
+Parameterization parameterize_abf(const CutMesh& cut, const AbfOptions& options,
+                                  AbfReport* report) {
+  options.validate();
+  const Timer timer;
+  const std::string problem = check_cut_mesh(cut);
+  if (!problem.empty()) throw InvalidInput("abf: the cut mesh is not a disk: " + problem);
+  AbfReport rep;
+  const Problem p = build_problem(cut, options, rep);
+  const VecX alpha = AngleSolver(p, options, rep).solve();
+  std::vector<Vec2> uv = angles_to_uv(cut, alpha, &rep.reconstruction_rms);
   Parameterization out;
+  out.extent = normalise_uv(cut.mesh, uv, rep);
+  measure_map(cut, uv, rep);
   out.uv = std::move(uv);
   out.method = ParamMethod::abf;
-  out.extent = (hi_uv - lo_uv) / side;
   rep.seconds = timer.seconds();
   if (report) *report = rep;
   return out;
