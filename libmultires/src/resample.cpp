@@ -75,12 +75,11 @@ std::string ResampleReport::brief() const {
   return buf;
 }
 
-ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery& input,
-                        const Eigen::MatrixX3d& limit_positions,
-                        const Eigen::MatrixX3d& limit_normals, const ResampleOptions& options,
-                        ResampleReport* report) {
-  Timer timer;
-  options.validate();
+namespace {
+
+void check_resample_inputs(const domain::TriMesh& mesh, const domain::SurfaceQuery& input,
+                           const Eigen::MatrixX3d& limit_positions,
+                           const Eigen::MatrixX3d& limit_normals) {
   if (limit_positions.rows() != limit_normals.rows())
     throw InvalidInput("resample: " + std::to_string(limit_positions.rows()) +
                        " limit positions but " + std::to_string(limit_normals.rows()) + " normals");
@@ -95,76 +94,168 @@ ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery&
   if (mesh.has_colors() && mesh.colors.size() != mesh.positions.size())
     throw InvalidInput("resample: the input has " + std::to_string(mesh.colors.size()) +
                        " colours for " + std::to_string(mesh.positions.size()) + " vertices");
+}
+
+// One sample: shoot along the limit normal both ways, guard against the wrong sheet, fall back
+// to the plane of the closest face (paper §4), then to the closest point.
+class Shooter {
+ public:
+  Shooter(const domain::TriMesh& mesh, const domain::SurfaceQuery& input,
+          const ResampleOptions& options, double diag)
+      : mesh_(mesh),
+        input_(input),
+        options_(options),
+        slack_(options.wrong_sheet_slack * diag),
+        max_plane_(options.max_plane_offset * diag) {}
+
+  //! The chosen surface point of sample x (normal nrm); sets its kind and its plane offset.
+  SurfacePoint shoot(const Vec3& x, Vec3 nrm, SampleKind* kind, double* plane_offset) const {
+    // The closest point is only needed for the far-hit test of a hit beyond the slack (a
+    // nearer hit passes it whatever the closest distance), for misses and for no normal:
+    // computed lazily, the result is the same.
+    SurfacePoint cp;
+    bool have_cp = false;
+    auto closest = [&]() -> const SurfacePoint& {
+      if (!have_cp) cp = input_.closest_point(x), have_cp = true;
+      return cp;
+    };
+    *kind = SampleKind::kHit;
+    double nlen = nrm.norm();
+    if (!(nlen > 1e-12) || !nrm.allFinite()) {
+      *kind = SampleKind::kNoNormal;
+      return closest();
+    }
+    nrm /= nlen;
+    // Both directions: the closest hit wins; on a tie the one in front.
+    std::optional<SurfacePoint> best = input_.intersect(x, nrm, 0.0);
+    std::optional<SurfacePoint> back = input_.intersect(x, -nrm, 0.0);
+    if (back && (!best || back->distance < best->distance)) best = back;
+    if (!best) return plane_fallback(x, nrm, closest(), kind, plane_offset);
+    const Vec3 fn = domain::face_normal(mesh_, best->face);
+    if (best->distance > slack_ &&
+        best->distance > options_.wrong_sheet_factor * closest().distance + slack_) {
+      *kind = SampleKind::kWrongSheetFar;
+      return closest();
+    }
+    if (fn.dot(nrm) < options_.min_normal_dot) {
+      *kind = SampleKind::kWrongSheetFacing;
+      return closest();
+    }
+    return *best;
+  }
+
+ private:
+  // Paper: intersect the line with the plane of the closest input face.
+  SurfacePoint plane_fallback(const Vec3& x, const Vec3& nrm, const SurfacePoint& cp,
+                              SampleKind* kind, double* plane_offset) const {
+    SurfacePoint chosen = cp;
+    const Vec3 fn = domain::face_normal(mesh_, cp.face);
+    const double denom = fn.dot(nrm);
+    bool plane_ok = false;
+    if (std::abs(denom) > 1e-6) {
+      const double t = fn.dot(cp.position - x) / denom;
+      const Vec3 q = x + t * nrm;
+      const SurfacePoint qc = input_.closest_point(q);
+      *plane_offset = qc.distance;
+      if (q.allFinite() && qc.distance <= max_plane_) {
+        chosen = qc;
+        chosen.position = q;
+        chosen.distance = qc.distance;
+        plane_ok = true;
+      }
+    } else {
+      *plane_offset = std::numeric_limits<double>::infinity();
+    }
+    *kind = plane_ok ? SampleKind::kPlaneFallback : SampleKind::kClosestFallback;
+    return chosen;
+  }
+
+  const domain::TriMesh& mesh_;
+  const domain::SurfaceQuery& input_;
+  const ResampleOptions& options_;
+  const double slack_, max_plane_;
+};
+
+void count_kind(SampleKind kind, ResampleReport& rep) {
+  switch (kind) {
+    case SampleKind::kHit:
+      ++rep.num_hits;
+      break;
+    case SampleKind::kWrongSheetFar:
+      ++rep.num_wrong_sheet_far;
+      break;
+    case SampleKind::kWrongSheetFacing:
+      ++rep.num_wrong_sheet_facing;
+      break;
+    case SampleKind::kPlaneFallback:
+      ++rep.num_plane_fallbacks;
+      break;
+    case SampleKind::kClosestFallback:
+      ++rep.num_closest_fallbacks;
+      break;
+    case SampleKind::kNoNormal:
+      ++rep.num_no_normal;
+      break;
+    case SampleKind::kParametric:
+      ++rep.num_parametric;
+      break;
+  }
+}
+
+// The counts, distances and shifts of the samples, and the guard warning.
+void summarise(const ResampleResult& res, const std::vector<double>& plane_offset,
+               ResampleReport& rep) {
+  const size_t n = res.kinds.size();
+  double sum_shift = 0.0;
+  for (size_t s = 0; s < n; ++s) {
+    count_kind(res.kinds[s], rep);
+    if (res.kinds[s] == SampleKind::kPlaneFallback || res.kinds[s] == SampleKind::kClosestFallback)
+      rep.max_plane_offset = std::max(rep.max_plane_offset, plane_offset[s]);
+    rep.max_surface_distance = std::max(rep.max_surface_distance, res.surface_distance[s]);
+    if (res.kinds[s] != SampleKind::kPlaneFallback && res.kinds[s] != SampleKind::kClosestFallback)
+      rep.max_surface_distance_non_fallback =
+          std::max(rep.max_surface_distance_non_fallback, res.surface_distance[s]);
+    sum_shift += res.shift[s];
+    rep.max_shift = std::max(rep.max_shift, res.shift[s]);
+  }
+  rep.num_misses = rep.num_fallbacks();
+  rep.mean_shift = n > 0 ? sum_shift / static_cast<double>(n) : 0.0;
+  if (n > 0 && rep.num_guards() > static_cast<Eigen::Index>(n) / 20) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "resample: %d of %d samples (%.1f %%) needed a wrong-sheet guard: the base "
+                  "domain is far from the surface in places, so details there are long",
+                  rep.num_guards(), rep.num_samples, 100.0 * rep.num_guards() / rep.num_samples);
+    rep.warnings.push_back(coded_warning(
+        "resample.wrong-sheet-guards", buf,
+        "If the hierarchy's error is high, try a smaller --epsilon or --domain simplify"));
+  }
+}
+
+}  // namespace
+
+ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery& input,
+                        const Eigen::MatrixX3d& limit_positions,
+                        const Eigen::MatrixX3d& limit_normals, const ResampleOptions& options,
+                        ResampleReport* report) {
+  Timer timer;
+  options.validate();
+  check_resample_inputs(mesh, input, limit_positions, limit_normals);
+  const Eigen::Index n = limit_positions.rows();
   const double diag = domain::bbox_diagonal(mesh);
-  const double slack = options.wrong_sheet_slack * diag;
-  const double max_plane = options.max_plane_offset * diag;
   const bool colors = options.transfer_colors && mesh.has_colors();
+  const Shooter shooter(mesh, input, options, diag);
 
   ResampleResult res;
   res.reset(n, SampleKind::kHit, colors);
   std::vector<double> plane_offset(static_cast<size_t>(n), 0.0);
-
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, 256), [&](const auto& range) {
     for (Eigen::Index i = range.begin(); i != range.end(); ++i) {
       const size_t s = static_cast<size_t>(i);
       const Vec3 x = limit_positions.row(i).transpose();
-      Vec3 nrm = limit_normals.row(i).transpose();
-      // The closest point is only needed for the far-hit test of a hit beyond the slack (a
-      // nearer hit passes it whatever the closest distance), for misses and for no normal:
-      // computed lazily, the result is the same.
-      SurfacePoint cp;
-      bool have_cp = false;
-      auto closest = [&]() -> const SurfacePoint& {
-        if (!have_cp) cp = input.closest_point(x), have_cp = true;
-        return cp;
-      };
-      SurfacePoint chosen;
-      SampleKind kind = SampleKind::kHit;
-      double nlen = nrm.norm();
-      if (!(nlen > 1e-12) || !nrm.allFinite()) {
-        kind = SampleKind::kNoNormal;
-        chosen = closest();
-      } else {
-        nrm /= nlen;
-        // Both directions: the closest hit wins; on a tie the one in front.
-        std::optional<SurfacePoint> best = input.intersect(x, nrm, 0.0);
-        std::optional<SurfacePoint> back = input.intersect(x, -nrm, 0.0);
-        if (back && (!best || back->distance < best->distance)) best = back;
-        if (best) {
-          const Vec3 fn = domain::face_normal(mesh, best->face);
-          if (best->distance > slack &&
-              best->distance > options.wrong_sheet_factor * closest().distance + slack) {
-            chosen = closest();
-            kind = SampleKind::kWrongSheetFar;
-          } else if (fn.dot(nrm) < options.min_normal_dot) {
-            kind = SampleKind::kWrongSheetFacing;
-            chosen = closest();
-          } else {
-            chosen = *best;
-          }
-        } else {
-          // Paper: intersect the line with the plane of the closest input face.
-          chosen = closest();
-          const Vec3 fn = domain::face_normal(mesh, cp.face);
-          const double denom = fn.dot(nrm);
-          bool plane_ok = false;
-          if (std::abs(denom) > 1e-6) {
-            const double t = fn.dot(cp.position - x) / denom;
-            const Vec3 q = x + t * nrm;
-            const SurfacePoint qc = input.closest_point(q);
-            plane_offset[s] = qc.distance;
-            if (q.allFinite() && qc.distance <= max_plane) {
-              chosen = qc;
-              chosen.position = q;
-              chosen.distance = qc.distance;
-              plane_ok = true;
-            }
-          } else {
-            plane_offset[s] = std::numeric_limits<double>::infinity();
-          }
-          kind = plane_ok ? SampleKind::kPlaneFallback : SampleKind::kClosestFallback;
-        }
-      }
+      SampleKind kind;
+      const SurfacePoint chosen =
+          shooter.shoot(x, limit_normals.row(i).transpose(), &kind, &plane_offset[s]);
       res.kinds[s] = kind;
       res.faces[s] = chosen.face;
       res.positions.row(i) = chosen.position.transpose();
@@ -179,52 +270,7 @@ ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery&
   rep.num_samples = static_cast<int>(n);
   rep.diagonal = diag;
   rep.colors_transferred = colors;
-  double sum_shift = 0.0;
-  for (size_t s = 0; s < static_cast<size_t>(n); ++s) {
-    switch (res.kinds[s]) {
-      case SampleKind::kHit:
-        ++rep.num_hits;
-        break;
-      case SampleKind::kWrongSheetFar:
-        ++rep.num_wrong_sheet_far;
-        break;
-      case SampleKind::kWrongSheetFacing:
-        ++rep.num_wrong_sheet_facing;
-        break;
-      case SampleKind::kPlaneFallback:
-        ++rep.num_plane_fallbacks;
-        break;
-      case SampleKind::kClosestFallback:
-        ++rep.num_closest_fallbacks;
-        break;
-      case SampleKind::kNoNormal:
-        ++rep.num_no_normal;
-        break;
-      case SampleKind::kParametric:
-        ++rep.num_parametric;
-        break;
-    }
-    if (res.kinds[s] == SampleKind::kPlaneFallback || res.kinds[s] == SampleKind::kClosestFallback)
-      rep.max_plane_offset = std::max(rep.max_plane_offset, plane_offset[s]);
-    rep.max_surface_distance = std::max(rep.max_surface_distance, res.surface_distance[s]);
-    if (res.kinds[s] != SampleKind::kPlaneFallback && res.kinds[s] != SampleKind::kClosestFallback)
-      rep.max_surface_distance_non_fallback =
-          std::max(rep.max_surface_distance_non_fallback, res.surface_distance[s]);
-    sum_shift += res.shift[s];
-    rep.max_shift = std::max(rep.max_shift, res.shift[s]);
-  }
-  rep.num_misses = rep.num_fallbacks();
-  rep.mean_shift = n > 0 ? sum_shift / static_cast<double>(n) : 0.0;
-  if (n > 0 && rep.num_guards() > n / 20) {
-    char buf[200];
-    std::snprintf(buf, sizeof buf,
-                  "resample: %d of %d samples (%.1f %%) needed a wrong-sheet guard: the base "
-                  "domain is far from the surface in places, so details there are long",
-                  rep.num_guards(), rep.num_samples, 100.0 * rep.num_guards() / rep.num_samples);
-    rep.warnings.push_back(coded_warning(
-        "resample.wrong-sheet-guards", buf,
-        "If the hierarchy's error is high, try a smaller --epsilon or --domain simplify"));
-  }
+  summarise(res, plane_offset, rep);
   rep.seconds = timer.seconds();
   if (report) *report = rep;
   return res;
