@@ -409,229 +409,306 @@ std::string ConvertReport::to_json() const {
                 nlohmann::json::error_handler_t::replace);  // names need not be UTF-8
 }
 
-ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& options,
-                      ConvertReport* report) {
-  Timer total;
-  options.validate();
-  if (input.faces.empty()) throw InvalidInput("convert: the input mesh has no faces");
-  ConvertReport rep;
-  rep.input_vertices = input.num_vertices();
-  rep.input_faces = input.num_faces();
-  rep.input_has_colors = input.has_colors();
-  rep.diagonal = domain::bbox_diagonal(input);
-  rep.num_levels = options.num_levels;
-  const int L = options.num_levels;
+namespace {
+
+// convert() as a short driver over its named steps (issue 14): each step reads the input and the
+// options, fills its part of the report and hands the next step what it needs.
+class Converter {
+ public:
+  Converter(const domain::TriMesh& input, const ConvertOptions& options)
+      : input_(input), options_(options), L_(options.num_levels) {}
+
+  ConvertResult run(ConvertReport* report) {
+    Timer total;
+    options_.validate();
+    if (input_.faces.empty()) throw InvalidInput("convert: the input mesh has no faces");
+    describe_input();
+    build_base();
+    refine();
+    resample_input();
+    analyse();
+    measure_levels();
+    rep_.seconds = total.seconds();
+    progress("convert", rep_.brief());
+    if (report) *report = rep_;
+    return std::move(result_);
+  }
+
+ private:
+  void describe_input() {
+    rep_.input_vertices = input_.num_vertices();
+    rep_.input_faces = input_.num_faces();
+    rep_.input_has_colors = input_.has_colors();
+    rep_.diagonal = domain::bbox_diagonal(input_);
+    rep_.num_levels = options_.num_levels;
+  }
 
   // 1. Base domain.
-  Timer t;
-  domain::TriMesh base;
-  DecomposedBase decomposed;
-  rep.resample_mode = to_string(options.resample_mode);
-  switch (options.domain) {
-    case BaseDomain::decompose: {
-      rep.domain = "decompose";
-      progress("convert", "base domain: decomposing " + std::to_string(input.num_faces()) +
-                              " faces (paper §3)");
-      decomposed = decompose_base(input, options.decompose.get());
-      DecomposedBase& d = decomposed;
-      base = d.mesh;
-      rep.decomposition_brief = std::move(d.brief);
-      rep.decomposition_json = std::move(d.json);
-      rep.base_regions = d.num_regions;
-      for (const auto& w : d.warnings) rep.warnings.push_back("decompose: " + w);
-      break;
+  void build_base() {
+    Timer t;
+    rep_.resample_mode = to_string(options_.resample_mode);
+    switch (options_.domain) {
+      case BaseDomain::decompose:
+        decomposed_base();
+        break;
+      case BaseDomain::simplify:
+        simplified_base();
+        break;
     }
-    case BaseDomain::simplify: {
-      rep.domain = "simplify";
-      domain::SimplifyOptions so = options.simplify;
-      so.target_faces =
-          options.base_faces > 0 ? options.base_faces : automatic_base_faces(input.num_faces(), L);
-      rep.base_faces_requested = so.target_faces;
-      // Simplification never adds faces: refuse a target whose hierarchy cannot fit, early.
-      check_hierarchy_memory(std::min(so.target_faces, input.num_faces()), L, HierarchyUse::convert,
-                             "convert", "lower --base-faces or --levels");
-      progress("convert", "base domain: simplifying " + std::to_string(input.num_faces()) +
-                              " faces to " + std::to_string(so.target_faces));
-      base = domain::simplify_mesh(input, so, &rep.simplify);
-      for (const auto& w : rep.simplify.warnings) rep.warnings.push_back(w);
-      break;
-    }
+    base_.colors.clear();
+    rep_.base_faces = base_.num_faces();
+    rep_.base_vertices = base_.num_vertices();
+    rep_.base_seconds = t.seconds();
   }
-  base.colors.clear();
-  rep.base_faces = base.num_faces();
-  rep.base_vertices = base.num_vertices();
-  rep.base_seconds = t.seconds();
+
+  void decomposed_base() {
+    rep_.domain = "decompose";
+    progress("convert", "base domain: decomposing " + std::to_string(input_.num_faces()) +
+                            " faces (paper §3)");
+    decomposed_ = decompose_base(input_, options_.decompose.get());
+    DecomposedBase& d = decomposed_;
+    base_ = d.mesh;
+    rep_.decomposition_brief = std::move(d.brief);
+    rep_.decomposition_json = std::move(d.json);
+    rep_.base_regions = d.num_regions;
+    for (const auto& w : d.warnings) rep_.warnings.push_back("decompose: " + w);
+  }
+
+  void simplified_base() {
+    rep_.domain = "simplify";
+    domain::SimplifyOptions so = options_.simplify;
+    so.target_faces = options_.base_faces > 0 ? options_.base_faces
+                                              : automatic_base_faces(input_.num_faces(), L_);
+    rep_.base_faces_requested = so.target_faces;
+    // Simplification never adds faces: refuse a target whose hierarchy cannot fit, early.
+    check_hierarchy_memory(std::min(so.target_faces, input_.num_faces()), L_, HierarchyUse::convert,
+                           "convert", "lower --base-faces or --levels");
+    progress("convert", "base domain: simplifying " + std::to_string(input_.num_faces()) +
+                            " faces to " + std::to_string(so.target_faces));
+    base_ = domain::simplify_mesh(input_, so, &rep_.simplify);
+    for (const auto& w : rep_.simplify.warnings) rep_.warnings.push_back(w);
+  }
 
   // 2. Refinement and the smooth domain K^{L-1}: limit positions and normals.
-  t = Timer();
-  progress("convert", "Loop refinement to level " + std::to_string(L - 1));
-  LoopOptions lo;
-  lo.num_levels = L;
-  check_hierarchy_memory(static_cast<std::uint64_t>(base.num_faces()), L, HierarchyUse::convert,
-                         "convert", "lower --levels");
-  auto refiner = std::make_shared<const LoopRefiner>(base, lo);
-  Eigen::MatrixX3d base_pos = to_matrix(base.positions);
-  if (options.base_interpolation_iterations > 0) {
+  void refine() {
+    Timer t;
+    progress("convert", "Loop refinement to level " + std::to_string(L_ - 1));
+    LoopOptions lo;
+    lo.num_levels = L_;
+    check_hierarchy_memory(static_cast<std::uint64_t>(base_.num_faces()), L_, HierarchyUse::convert,
+                           "convert", "lower --levels");
+    refiner_ = std::make_shared<const LoopRefiner>(base_, lo);
+    Eigen::MatrixX3d base_pos = to_matrix(base_.positions);
+    if (options_.base_interpolation_iterations > 0) interpolate_base(base_pos);
+    refiner_->limit(refiner_->refine_to(0, L_ - 1, base_pos), &lim_pos_, &lim_nrm_);
+    rep_.refine_seconds = t.seconds();
+  }
+
+  // Moves the base vertices so that the level-0 limit surface interpolates them.
+  void interpolate_base(Eigen::MatrixX3d& base_pos) {
     const Eigen::MatrixX3d target = base_pos;
-    const double tol = 1e-9 * rep.diagonal;
+    const double tol = 1e-9 * rep_.diagonal;
     Eigen::MatrixX3d lim;
-    for (int it = 0; it < options.base_interpolation_iterations; ++it) {
-      refiner->limit_at(0, base_pos, &lim, nullptr);
+    for (int it = 0; it < options_.base_interpolation_iterations; ++it) {
+      refiner_->limit_at(0, base_pos, &lim, nullptr);
       const Eigen::MatrixX3d r = target - lim;
-      rep.base_interpolation_residual = r.rowwise().norm().maxCoeff();
-      if (rep.base_interpolation_residual <= tol) break;
+      rep_.base_interpolation_residual = r.rowwise().norm().maxCoeff();
+      if (rep_.base_interpolation_residual <= tol) break;
       base_pos += r;
     }
     if (!base_pos.allFinite()) throw ProcessingError("convert: base interpolation diverged");
-    for (int v = 0; v < base.num_vertices(); ++v)
-      base.positions[static_cast<size_t>(v)] = base_pos.row(v).transpose();
+    for (int v = 0; v < base_.num_vertices(); ++v)
+      base_.positions[static_cast<size_t>(v)] = base_pos.row(v).transpose();
   }
-  Eigen::MatrixX3d lim_pos, lim_nrm;
-  refiner->limit(refiner->refine_to(0, L - 1, base_pos), &lim_pos, &lim_nrm);
-  rep.refine_seconds = t.seconds();
 
   // 3. Resampling the input.
-  t = Timer();
-  domain::SurfaceQuery query(input);
-  rep.query_seconds = t.seconds();
-  t = Timer();
-  progress("convert", "resampling " + std::to_string(lim_pos.rows()) + " samples");
-  // The direct fits share their normal matrices and factorisations between the reshoot passes
-  // and the final analysis (they depend on the refinement only).
-  std::unique_ptr<DirectFitter> fitter;
-  if (options.analysis.solver == FitSolver::direct && !options.analysis.robust)
-    fitter = std::make_unique<DirectFitter>(*refiner, options.analysis);
-  ConvertResult result;
-  const bool param = options.resample_mode == ResampleMode::param;
-  if (param)
-    result.samples = param_resample(input, *refiner, decomposed, lim_pos, rep.diagonal,
-                                    options.resample.transfer_colors, &rep.resample);
-  else
-    result.samples = resample(input, query, lim_pos, lim_nrm, options.resample, &rep.resample);
-  rep.resample_first = rep.resample;
-  const int reshoot_level = std::min(options.reshoot_level, L - 2);
-  const int reshoot_passes = param ? options.param_reshoot_passes : options.reshoot_passes;
-  for (int pass = 0; pass < reshoot_passes && reshoot_level >= 0; ++pass) {
-    progress("convert", "reshooting from the limit surface of a level-" +
-                            std::to_string(reshoot_level) + " fit");
-    Eigen::MatrixX3d fit =
-        fitter ? fitter->fit(reshoot_level, result.samples.positions)
-               : fit_level(*refiner, reshoot_level, result.samples.positions, options.analysis);
-    refiner->limit(refiner->refine_to(reshoot_level, L - 1, fit), &lim_pos, &lim_nrm);
-    result.samples = resample(input, query, lim_pos, lim_nrm, options.resample, &rep.resample);
+  void resample_input() {
+    Timer t;
+    query_ = std::make_unique<domain::SurfaceQuery>(input_);
+    rep_.query_seconds = t.seconds();
+    t = Timer();
+    progress("convert", "resampling " + std::to_string(lim_pos_.rows()) + " samples");
+    // The direct fits share their normal matrices and factorisations between the reshoot passes
+    // and the final analysis (they depend on the refinement only).
+    if (options_.analysis.solver == FitSolver::direct && !options_.analysis.robust)
+      fitter_ = std::make_unique<DirectFitter>(*refiner_, options_.analysis);
+    const bool param = options_.resample_mode == ResampleMode::param;
+    if (param)
+      result_.samples = param_resample(input_, *refiner_, decomposed_, lim_pos_, rep_.diagonal,
+                                       options_.resample.transfer_colors, &rep_.resample);
+    else
+      result_.samples =
+          resample(input_, *query_, lim_pos_, lim_nrm_, options_.resample, &rep_.resample);
+    rep_.resample_first = rep_.resample;
+    reshoot(param ? options_.param_reshoot_passes : options_.reshoot_passes);
+    relax_and_repair();
+    for (const auto& w : rep_.resample.warnings) rep_.warnings.push_back(w);
+    rep_.resample_seconds = t.seconds();
   }
-  if (options.relax.iterations > 0) {
-    progress("convert", "relaxing the samples on the input (" +
-                            std::to_string(options.relax.iterations) + " iterations)");
-    relax_samples(input, query, refiner->faces(L - 1), options.relax, &result.samples, &rep.relax);
+
+  // Shoots again from the limit surface of a coarse fit of the samples.
+  void reshoot(int passes) {
+    const int reshoot_level = std::min(options_.reshoot_level, L_ - 2);
+    for (int pass = 0; pass < passes && reshoot_level >= 0; ++pass) {
+      progress("convert", "reshooting from the limit surface of a level-" +
+                              std::to_string(reshoot_level) + " fit");
+      Eigen::MatrixX3d fit = fitter_ ? fitter_->fit(reshoot_level, result_.samples.positions)
+                                     : fit_level(*refiner_, reshoot_level,
+                                                 result_.samples.positions, options_.analysis);
+      refiner_->limit(refiner_->refine_to(reshoot_level, L_ - 1, fit), &lim_pos_, &lim_nrm_);
+      result_.samples =
+          resample(input_, *query_, lim_pos_, lim_nrm_, options_.resample, &rep_.resample);
+    }
   }
-  if (options.repair.iterations > 0) {
-    repair_folds(input, query, refiner->faces(L - 1), options.repair, &result.samples, &rep.repair);
-    progress("convert", rep.repair.brief());
-    if (rep.repair.bad_faces_after > 0)
-      rep.warnings.push_back(rep.repair.brief() +
-                             ": some finest faces are still folded or collapsed");
+
+  void relax_and_repair() {
+    if (options_.relax.iterations > 0) {
+      progress("convert", "relaxing the samples on the input (" +
+                              std::to_string(options_.relax.iterations) + " iterations)");
+      relax_samples(input_, *query_, refiner_->faces(L_ - 1), options_.relax, &result_.samples,
+                    &rep_.relax);
+    }
+    if (options_.repair.iterations > 0) {
+      repair_folds(input_, *query_, refiner_->faces(L_ - 1), options_.repair, &result_.samples,
+                   &rep_.repair);
+      progress("convert", rep_.repair.brief());
+      if (rep_.repair.bad_faces_after > 0)
+        rep_.warnings.push_back(rep_.repair.brief() +
+                                ": some finest faces are still folded or collapsed");
+    }
   }
-  for (const auto& w : rep.resample.warnings) rep.warnings.push_back(w);
-  rep.resample_seconds = t.seconds();
 
   // 4. Analysis.
-  t = Timer();
-  progress("convert", "analysis (" + std::string(options.analysis.robust ? "robust " : "") +
-                          "least-squares fit of " + std::to_string(L - 1) + " levels)");
-  result.hierarchy = build_hierarchy_from_samples(refiner, base, result.samples.positions,
-                                                  options.analysis, &rep.analysis, fitter.get());
-  result.hierarchy.colors = result.samples.colors;
-  for (const auto& w : rep.analysis.warnings) rep.warnings.push_back(w);
-  rep.analysis_seconds = t.seconds();
+  void analyse() {
+    Timer t;
+    progress("convert", "analysis (" + std::string(options_.analysis.robust ? "robust " : "") +
+                            "least-squares fit of " + std::to_string(L_ - 1) + " levels)");
+    result_.hierarchy =
+        build_hierarchy_from_samples(refiner_, base_, result_.samples.positions, options_.analysis,
+                                     &rep_.analysis, fitter_.get());
+    result_.hierarchy.colors = result_.samples.colors;
+    for (const auto& w : rep_.analysis.warnings) rep_.warnings.push_back(w);
+    rep_.analysis_seconds = t.seconds();
+  }
 
   // 5. Level statistics and errors.
-  t = Timer();
-  const Hierarchy& h = result.hierarchy;
-  for (int j = 0; j < L; ++j) {
-    LevelStats s;
-    s.level = j;
-    s.num_vertices = refiner->num_vertices(j);
-    s.num_faces = refiner->num_faces(j);
-    if (j < static_cast<int>(rep.analysis.rms_residual.size()))
-      s.fit_rms_residual = rep.analysis.rms_residual[static_cast<size_t>(j)];
-    rep.levels.push_back(s);
+  void measure_levels() {
+    Timer t;
+    const Hierarchy& h = result_.hierarchy;
+    for (int j = 0; j < L_; ++j) {
+      LevelStats s;
+      s.level = j;
+      s.num_vertices = refiner_->num_vertices(j);
+      s.num_faces = refiner_->num_faces(j);
+      if (j < static_cast<int>(rep_.analysis.rms_residual.size()))
+        s.fit_rms_residual = rep_.analysis.rms_residual[static_cast<size_t>(j)];
+      rep_.levels.push_back(s);
+    }
+    if (options_.measure_quality) {
+      progress("convert", "fold statistics of every level");
+      for (int j = 0; j < L_; ++j)
+        measure_level_quality(*refiner_, h, j, options_.quality,
+                              &rep_.levels[static_cast<size_t>(j)]);
+    }
+    if (options_.level_errors != LevelErrors::none) {
+      measure_level_errors();
+      measure_sample_distance();
+      judge_finest_error();
+    }
+    rep_.error_seconds = t.seconds();
   }
-  if (options.measure_quality) {
-    progress("convert", "fold statistics of every level");
-    for (int j = 0; j < L; ++j)
-      measure_level_quality(*refiner, h, j, options.quality, &rep.levels[static_cast<size_t>(j)]);
-  }
-  if (options.level_errors != LevelErrors::none) {
+
+  void measure_level_errors() {
+    const Hierarchy& h = result_.hierarchy;
     domain::CompareOptions co;
     co.samples_per_face = 0;
-    co.min_samples = options.error_samples;
+    co.min_samples = options_.error_samples;
     co.include_vertices = true;
-    const int first = options.level_errors == LevelErrors::all ? 0 : L - 1;
-    for (int j = first; j < L; ++j) {
+    const int first = options_.level_errors == LevelErrors::all ? 0 : L_ - 1;
+    for (int j = first; j < L_; ++j) {
       progress("convert", "error of level " + std::to_string(j));
-      domain::TriMesh lim = level_limit_mesh(*refiner, j, h.control[static_cast<size_t>(j)]);
-      rep.levels[static_cast<size_t>(j)].limit =
-          to_level_error(domain::compare_meshes(input, query, lim, co));
-      if (options.compare_unfitted && j < L - 1) {
+      domain::TriMesh lim = level_limit_mesh(*refiner_, j, h.control[static_cast<size_t>(j)]);
+      LevelStats& level = rep_.levels[static_cast<size_t>(j)];
+      level.limit = to_level_error(domain::compare_meshes(input_, *query_, lim, co));
+      if (options_.compare_unfitted && j < L_ - 1) {
         // Unfitted: level j keeps the samples at its own vertices (parents keep their indices).
-        Eigen::MatrixX3d sub = h.finest().topRows(refiner->num_vertices(j));
-        domain::TriMesh lim_u = level_limit_mesh(*refiner, j, sub);
-        rep.levels[static_cast<size_t>(j)].limit_unfitted =
-            to_level_error(domain::compare_meshes(input, query, lim_u, co));
-      } else if (options.compare_unfitted) {
-        rep.levels[static_cast<size_t>(j)].limit_unfitted =
-            rep.levels[static_cast<size_t>(j)].limit;
+        Eigen::MatrixX3d sub = h.finest().topRows(refiner_->num_vertices(j));
+        domain::TriMesh lim_u = level_limit_mesh(*refiner_, j, sub);
+        level.limit_unfitted = to_level_error(domain::compare_meshes(input_, *query_, lim_u, co));
+      } else if (options_.compare_unfitted) {
+        level.limit_unfitted = level.limit;
       }
     }
-    if (options.measure_finest_control) {
-      const domain::TriMesh remesh = refiner->mesh(L - 1, h.finest());
-      rep.finest_control = to_level_error(domain::compare_meshes(input, query, remesh, co));
+    if (options_.measure_finest_control) {
+      const domain::TriMesh remesh = refiner_->mesh(L_ - 1, h.finest());
+      rep_.finest_control = to_level_error(domain::compare_meshes(input_, *query_, remesh, co));
     }
-    // Independent check that the samples lie on the input (hits and guards; fallbacks may not).
+  }
+
+  // Independent check that the samples lie on the input (hits and guards; fallbacks may not).
+  void measure_sample_distance() {
+    const Hierarchy& h = result_.hierarchy;
     std::vector<domain::Vec3> pts;
     pts.reserve(static_cast<size_t>(h.finest().rows()));
     for (Eigen::Index i = 0; i < h.finest().rows(); ++i) {
-      SampleKind k = result.samples.kinds[static_cast<size_t>(i)];
+      SampleKind k = result_.samples.kinds[static_cast<size_t>(i)];
       if (k != SampleKind::kPlaneFallback && k != SampleKind::kClosestFallback)
         pts.push_back(h.finest().row(i).transpose());
     }
-    for (double d : query.distances(pts))
-      rep.max_sample_distance = std::max(rep.max_sample_distance, d);
-    // A finest level far from the input means the base left part of it out of reach of the
-    // samples (seen with decomposition bases whose long faces span a concavity): say so.
-    const LevelError& fin = rep.levels.back().limit;
-    const double percent = rep.diagonal > 0 ? 100.0 * fin.hausdorff / rep.diagonal : 0.0;
-    if (fin.measured && percent > options.warn_hausdorff_percent) {
+    for (double d : query_->distances(pts))
+      rep_.max_sample_distance = std::max(rep_.max_sample_distance, d);
+  }
+
+  // A finest level far from the input means the base left part of it out of reach of the
+  // samples (seen with decomposition bases whose long faces span a concavity): say so.
+  void judge_finest_error() {
+    const LevelError& fin = rep_.levels.back().limit;
+    const double percent = rep_.diagonal > 0 ? 100.0 * fin.hausdorff / rep_.diagonal : 0.0;
+    if (fin.measured && percent > options_.warn_hausdorff_percent) {
       char buf[256];
       std::snprintf(buf, sizeof buf,
                     "the finest limit surface is %.2f %% of the diagonal from the input at worst "
                     "(Hausdorff; input -> remesh mean %.3f %%): the %s base leaves part of the "
                     "input out of reach",
-                    percent, 100.0 * fin.mean_from_input / rep.diagonal, rep.domain.c_str());
-      rep.warnings.push_back(coded_warning(
-          "convert.far-from-input", buf,
-          rep.domain == "simplify" ? "Try more --levels or a larger --base-faces"
-                                   : "Compare with --domain simplify, or try a smaller --epsilon"));
+                    percent, 100.0 * fin.mean_from_input / rep_.diagonal, rep_.domain.c_str());
+      rep_.warnings.push_back(
+          coded_warning("convert.far-from-input", buf,
+                        rep_.domain == "simplify"
+                            ? "Try more --levels or a larger --base-faces"
+                            : "Compare with --domain simplify, or try a smaller --epsilon"));
     }
-    if (fin.measured && percent <= options.warn_hausdorff_percent) {
+    if (fin.measured && percent <= options_.warn_hausdorff_percent) {
       // These explain a far result; this one is close, so they did not hurt it (issue 16).
       auto explains = [](const std::string& w) {
         const std::string c = warning_code(w);
         return c == "resample.wrong-sheet-guards" || c == "triangulate.folded-faces" ||
                c == "quantize.kmeans-cap";
       };
-      auto keep = std::stable_partition(rep.warnings.begin(), rep.warnings.end(),
+      auto keep = std::stable_partition(rep_.warnings.begin(), rep_.warnings.end(),
                                         [&](const std::string& w) { return !explains(w); });
-      rep.notes.assign(keep, rep.warnings.end());
-      rep.warnings.erase(keep, rep.warnings.end());
+      rep_.notes.assign(keep, rep_.warnings.end());
+      rep_.warnings.erase(keep, rep_.warnings.end());
     }
   }
-  rep.error_seconds = t.seconds();
-  rep.seconds = total.seconds();
-  progress("convert", rep.brief());
-  if (report) *report = rep;
-  return result;
+
+  const domain::TriMesh& input_;
+  const ConvertOptions& options_;
+  const int L_;
+  ConvertReport rep_;
+  domain::TriMesh base_;
+  DecomposedBase decomposed_;
+  std::shared_ptr<const LoopRefiner> refiner_;
+  Eigen::MatrixX3d lim_pos_, lim_nrm_;
+  std::unique_ptr<domain::SurfaceQuery> query_;
+  std::unique_ptr<DirectFitter> fitter_;
+  ConvertResult result_;
+};
+
+}  // namespace
+
+ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& options,
+                      ConvertReport* report) {
+  return Converter(input, options).run(report);
 }
 
 }  // namespace semireg::multires
