@@ -46,7 +46,6 @@ target_sources(semireg_domain PRIVATE
   src/cut_graph.cpp
   src/components.cpp
   src/abf.cpp
-  src/decompose_project.cpp
   src/zoom_lens.cpp  # §5 layered parameterization
   src/flat_domain.cpp  # stages 3-5 on one flat domain (main path and lenses)
 )

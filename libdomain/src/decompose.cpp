@@ -17,16 +17,11 @@
 #include "semireg/domain/mesh_io.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/simplify.hpp"
+#include "semireg/domain/surface_query.hpp"
 #include "semireg/domain/topology.hpp"
 #include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
-
-namespace detail {
-// decompose_project.cpp (its own TU: surface_query.hpp's SurfacePoint clashes with
-// shape_image.hpp's)
-std::function<void(const Vec3&, int*, Vec3*, Vec3*)> make_closest_point(const TriMesh& mesh);
-}  // namespace detail
 
 void DecomposeOptions::validate() const {
   cut.validate();
@@ -199,9 +194,9 @@ std::vector<CurveToSimplify> curves_to_simplify(const CurveNetwork& net, const C
 // p^-1 of a flat domain onto the (component's) input faces.
 InverseParameterization input_inverse(const FlatDomain& domain) {
   return [inverse = domain.inverse, input_face = domain.cut.input_face](const Vec2& uv) {
-    const auto s = inverse.locate(uv);
-    return InputPoint{input_face.at(static_cast<size_t>(s.face)), s.bary, s.position,
-                      s.on_boundary_map};
+    SurfacePoint s = inverse.locate(uv);
+    s.face = input_face.at(static_cast<size_t>(s.face));
+    return s;
   };
 }
 
@@ -449,7 +444,8 @@ BaseMesh decompose_maybe_on_copy(const TriMesh& input, const DecomposeOptions& o
     by_position.emplace(std::array<double, 3>{input.positions[v].x(), input.positions[v].y(),
                                               input.positions[v].z()},
                         v);
-  const auto closest = detail::make_closest_point(input);
+  // Closest points on the input (one Embree scene, shared by the inverse below).
+  const auto query = std::make_shared<const SurfaceQuery>(input);
   for (size_t v = 0; v < base.input_vertex.size(); ++v) {
     int& iv = base.input_vertex[v];
     if (iv >= 0) {
@@ -458,17 +454,13 @@ BaseMesh decompose_maybe_on_copy(const TriMesh& input, const DecomposeOptions& o
       iv = it == by_position.end() ? -1 : it->second;
     }
     if (iv < 0) {  // a region-curve point on the copy: onto the input
-      int face;
-      Vec3 bary, position;
-      closest(base.mesh.positions[v], &face, &bary, &position);
-      base.mesh.positions[v] = position;
+      base.mesh.positions[v] = query->closest_point(base.mesh.positions[v]).position;
     }
   }
   if (inverse_out)
-    *inverse_out = [on_copy = std::move(on_copy), closest](const Vec2& uv) {
-      const InputPoint c = on_copy(uv);
-      InputPoint p;
-      closest(c.position, &p.face, &p.bary, &p.position);
+    *inverse_out = [on_copy = std::move(on_copy), query](const Vec2& uv) {
+      const SurfacePoint c = on_copy(uv);
+      SurfacePoint p = query->closest_point(c.position);
       p.on_boundary_map = c.on_boundary_map;
       return p;
     };
@@ -588,7 +580,7 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
                       face_maps = std::move(face_maps)](const Vec2& uv) {
         const int n = static_cast<int>(inverses.size());
         const int c = std::clamp(uv_component(uv), 0, n - 1);
-        InputPoint p = inverses[c](uv - Vec2(component_uv_offset * c, 0.0));
+        SurfacePoint p = inverses[c](uv - Vec2(component_uv_offset * c, 0.0));
         p.face = face_maps[c].at(static_cast<size_t>(p.face));
         return p;
       };

@@ -199,7 +199,7 @@ InverseMap::InverseMap(const CutMesh& cut, const Parameterization& param) {
 
 int InverseMap::num_faces() const { return static_cast<int>(impl_->faces.size()); }
 
-bool InverseMap::locate_inside(const Vec2& p, CutSurfacePoint* out) const {
+bool InverseMap::locate_inside(const Vec2& p, SurfacePoint* out) const {
   const Impl& im = *impl_;
   const Grid& g = im.tri_grid;
   const double slack = 1e-12;
@@ -222,7 +222,7 @@ bool InverseMap::locate_inside(const Vec2& p, CutSurfacePoint* out) const {
   }
   if (best < 0) return false;
   out->face = best;
-  out->bary = best_b;
+  out->barycentric = best_b;
   out->position = position(best, best_b);
   out->on_boundary_map = false;
   return true;
@@ -277,8 +277,8 @@ Vec2 InverseMap::closest_boundary_point(const Vec2& p, int* edge, double* t) con
   return best_q;
 }
 
-CutSurfacePoint InverseMap::locate(const Vec2& uv) const {
-  CutSurfacePoint sp;
+SurfacePoint InverseMap::locate(const Vec2& uv) const {
+  SurfacePoint sp;
   if (locate_inside(uv, &sp)) return sp;
   const Impl& im = *impl_;
   // pi: the closest point of dD, then onto M1 along that boundary edge.
@@ -289,30 +289,30 @@ CutSurfacePoint InverseMap::locate(const Vec2& uv) const {
   closest_boundary_point(q, &e, &t);
   const int f = im.boundary_face[e], k = im.boundary_corner[e];
   sp.face = f;
-  sp.bary = Vec3::Zero();
-  sp.bary[k] = 1.0 - t;
-  sp.bary[(k + 1) % 3] = t;
-  sp.position = position(f, sp.bary);
+  sp.barycentric = Vec3::Zero();
+  sp.barycentric[k] = 1.0 - t;
+  sp.barycentric[(k + 1) % 3] = t;
+  sp.position = position(f, sp.barycentric);
   sp.on_boundary_map = true;
   return sp;
 }
 
-CutSurfacePoint InverseMap::locate_pixel(const ShapeImage& image, int x, int y) const {
+SurfacePoint InverseMap::locate_pixel(const ShapeImage& image, int x, int y) const {
   const int idx = image.index(x, y);
-  CutSurfacePoint sp;
+  SurfacePoint sp;
   sp.face = image.face[idx];
   const auto& b = image.bary[idx];
-  sp.bary = Vec3(1.0 - b[0] - b[1], b[0], b[1]);
-  sp.position = position(sp.face, sp.bary);
+  sp.barycentric = Vec3(1.0 - b[0] - b[1], b[0], b[1]);
+  sp.position = position(sp.face, sp.barycentric);
   return sp;
 }
 
 Vec2 InverseMap::uv_of_vertex(int cut_vertex) const { return impl_->uv[cut_vertex]; }
 
-Vec2 InverseMap::uv_of(const CutSurfacePoint& point) const {
+Vec2 InverseMap::uv_of(const SurfacePoint& point) const {
   const Face& t = impl_->faces[point.face];
-  return point.bary[0] * impl_->uv[t[0]] + point.bary[1] * impl_->uv[t[1]] +
-         point.bary[2] * impl_->uv[t[2]];
+  return point.barycentric[0] * impl_->uv[t[0]] + point.barycentric[1] * impl_->uv[t[1]] +
+         point.barycentric[2] * impl_->uv[t[2]];
 }
 
 Vec3 InverseMap::position(int face, const Vec3& b) const {
@@ -504,22 +504,22 @@ ShapeImage render_shape_image(const CutMesh& cut, const Parameterization& param,
                                                                     rows) {
     for (int y = rows.begin(); y < rows.end(); ++y)
       for (int x = 0; x < img.width; ++x) {
-        CutSurfacePoint sp;
+        SurfacePoint sp;
         if (!map.locate_inside(img.pixel_center(x, y), &sp)) continue;
         const int idx = img.index(x, y);
         img.face[idx] = sp.face;
-        img.bary[idx] = {static_cast<float>(sp.bary[1]), static_cast<float>(sp.bary[2])};
+        img.bary[idx] = {static_cast<float>(sp.barycentric[1]), static_cast<float>(sp.barycentric[2])};
         const Face& t = m.faces[sp.face];
         if (options.shape == ShapeDescriptor::normal) {
           Vec3 n =
-              sp.bary[0] * normals[t[0]] + sp.bary[1] * normals[t[1]] + sp.bary[2] * normals[t[2]];
+              sp.barycentric[0] * normals[t[0]] + sp.barycentric[1] * normals[t[1]] + sp.barycentric[2] * normals[t[2]];
           const double len = n.norm();
           n = len > 0 ? Vec3(n / len) : face_normal(m, sp.face);
           img.values[idx] = {static_cast<float>(n.x()), static_cast<float>(n.y()),
                              static_cast<float>(n.z())};
         } else {
-          const double h = sp.bary[0] * curvature[t[0]] + sp.bary[1] * curvature[t[1]] +
-                           sp.bary[2] * curvature[t[2]];
+          const double h = sp.barycentric[0] * curvature[t[0]] + sp.barycentric[1] * curvature[t[1]] +
+                           sp.barycentric[2] * curvature[t[2]];
           const double a = 0.5 * kPi * std::tanh(h / h_ref);
           img.values[idx] = {static_cast<float>(std::sin(a)), static_cast<float>(std::cos(a)), 0.f};
         }

@@ -727,9 +727,10 @@ void LensBuilder::add_lens_curves(int k) {
   const Built& b = built_[k];
   const InverseMap& lens_inverse = b.domain.inverse;
   auto to_global = [&](const Vec2& p) {
-    const CutSurfacePoint s = lens_inverse.locate(p);
+    const SurfacePoint s = lens_inverse.locate(p);
     const Face& t = m_.faces[lens.m1_face[s.face]];
-    return Vec2(s.bary[0] * uv_[t[0]] + s.bary[1] * uv_[t[1]] + s.bary[2] * uv_[t[2]]);
+    return Vec2(s.barycentric[0] * uv_[t[0]] + s.barycentric[1] * uv_[t[1]] +
+                s.barycentric[2] * uv_[t[2]]);
   };
   std::vector<int> junction(lens.network.nodes.size(), -1);
   auto node_of = [&](int n) {

@@ -149,7 +149,7 @@ ResampleResult param_resample(const domain::TriMesh& input, const LoopRefiner& r
   tbb::parallel_for(tbb::blocked_range<int>(0, nv), [&](const tbb::blocked_range<int>& r) {
     for (int v = r.begin(); v < r.end(); ++v) {
       const size_t s = static_cast<size_t>(v);
-      const ParamPoint p = base.inverse(uv[s]);
+      const domain::SurfacePoint p = base.inverse(uv[s]);
       res.positions.row(v) = p.position.transpose();
       res.faces[s] = p.face;
       boundary[s] = p.on_boundary_map ? 1 : 0;
@@ -160,7 +160,7 @@ ResampleResult param_resample(const domain::TriMesh& input, const LoopRefiner& r
         for (int k = 0; k < 3; ++k)
           for (int ch = 0; ch < 3; ++ch)
             col[static_cast<size_t>(ch)] +=
-                static_cast<float>(p.bary[k]) *
+                static_cast<float>(p.barycentric[k]) *
                 input.colors[static_cast<size_t>(t[static_cast<size_t>(k)])]
                             [static_cast<size_t>(ch)];
         for (float& x : col) x = std::clamp(x, 0.f, 1.f);

@@ -32,10 +32,7 @@ DecomposedBase decompose_base(const domain::TriMesh& input,
   DecomposedBase out;
   out.mesh = std::move(bm.mesh);
   out.face_uv = std::move(bm.face_uv);
-  out.inverse = [inverse](const domain::Vec2& uv) {
-    const domain::InputPoint p = inverse(uv);
-    return ParamPoint{p.face, p.bary, p.position, p.on_boundary_map};
-  };
+  out.inverse = std::move(inverse);
   out.num_regions = rep.quantize.num_regions;
   out.brief = rep.brief();
   out.json = rep.to_json();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "semireg/domain/mesh.hpp"
+#include "semireg/domain/surface_point.hpp"
 
 namespace semireg::domain {
 struct DecomposeOptions;
@@ -14,19 +15,11 @@ struct DecomposeOptions;
 
 namespace semireg::multires {
 
-//! domain::InputPoint, mirrored (decompose.hpp cannot be included next to surface_query.hpp).
-struct ParamPoint {
-  int face = -1;
-  domain::Vec3 bary = domain::Vec3::Zero();
-  domain::Vec3 position = domain::Vec3::Zero();
-  bool on_boundary_map = false;
-};
-
 struct DecomposedBase {
   domain::TriMesh mesh;
   std::vector<std::array<domain::Vec2, 3>> face_uv;  //!< BaseMesh::face_uv
-  std::function<ParamPoint(const domain::Vec2&)>
-      inverse;  //!< p^-1 (domain::InverseParameterization)
+  //! p^-1 (domain::InverseParameterization, spelled out: decompose.hpp stays in convert_base.cpp)
+  std::function<domain::SurfacePoint(const domain::Vec2&)> inverse;
   int num_regions = 0;
   std::string brief, json;
   std::vector<std::string> warnings;

@@ -47,7 +47,7 @@ void expect_inverse_in_component(const TriMesh& input, const BaseMesh& base,
     const auto& t = base.face_uv[f];
     const Vec2 centroid = (t[0] + t[1] + t[2]) / 3.0;
     EXPECT_EQ(uv_component(centroid), base.face_component[f]);
-    const InputPoint p = inverse(centroid);
+    const SurfacePoint p = inverse(centroid);
     ASSERT_GE(p.face, 0);
     ASSERT_LT(p.face, input.num_faces());
     EXPECT_EQ(comp_of_face[p.face], base.face_component[f]) << "base face " << f;
@@ -151,10 +151,10 @@ TEST(DecomposeTopology, decomposition_on_a_simplified_copy) {
   EXPECT_EQ(rep.cut.num_input_faces, rep.decompose_copy_faces);  // the pipeline ran on the copy
   // p^-1 lands on the full input: the returned point lies on its input face.
   const auto& t = base.face_uv[0];
-  const InputPoint p = inverse((t[0] + t[1] + t[2]) / 3.0);
+  const SurfacePoint p = inverse((t[0] + t[1] + t[2]) / 3.0);
   const Face& f = input.faces[p.face];
-  const Vec3 q = p.bary[0] * input.positions[f[0]] + p.bary[1] * input.positions[f[1]] +
-                 p.bary[2] * input.positions[f[2]];
+  const Vec3 q = p.barycentric[0] * input.positions[f[0]] + p.barycentric[1] * input.positions[f[1]] +
+                 p.barycentric[2] * input.positions[f[2]];
   EXPECT_LT((q - p.position).norm(), 1e-9);
 }
 

@@ -61,9 +61,9 @@ TEST(ShapeImage, p_of_p_inverse_is_identity_on_pixel_centres) {
     for (int x = 0; x < img.width; ++x) {
       if (img.is_background(x, y)) continue;
       ++n;
-      const CutSurfacePoint sp = map.locate_pixel(img, x, y);
+      const SurfacePoint sp = map.locate_pixel(img, x, y);
       ASSERT_LT((map.uv_of(sp) - img.pixel_center(x, y)).norm(), kUvTol) << x << "," << y;
-      const CutSurfacePoint direct = map.locate(img.pixel_center(x, y));
+      const SurfacePoint direct = map.locate(img.pixel_center(x, y));
       EXPECT_FALSE(direct.on_boundary_map);
       EXPECT_LT((direct.position - sp.position).norm(), 1e-5 * bbox_diagonal(f.input));
     }
@@ -75,7 +75,7 @@ TEST(ShapeImage, p_inverse_of_p_is_identity_on_vertices) {
     const InverseMap map(f->cut, f->param);
     const double tol = kPositionTol * bbox_diagonal(f->input);
     for (int v = 0; v < f->cut.mesh.num_vertices(); ++v) {
-      const CutSurfacePoint sp = map.locate(map.uv_of_vertex(v));
+      const SurfacePoint sp = map.locate(map.uv_of_vertex(v));
       ASSERT_GE(sp.face, 0);
       ASSERT_LT((sp.position - f->cut.mesh.positions[v]).norm(), tol) << "vertex " << v;
       EXPECT_LT((map.uv_of(sp) - f->param.uv[v]).norm(), 1e-12);
@@ -91,7 +91,7 @@ TEST(ShapeImage, outside_points_use_the_closest_boundary_point) {
   int outside = 0;
   for (int i = 0; i < 2000; ++i) {
     const Vec2 q(coord(rng), coord(rng));
-    const CutSurfacePoint sp = map.locate(q);
+    const SurfacePoint sp = map.locate(q);
     if (!sp.on_boundary_map) continue;
     ++outside;
     // brute force closest point on the boundary polygon
@@ -105,8 +105,8 @@ TEST(ShapeImage, outside_points_use_the_closest_boundary_point) {
     const Vec2 on = map.uv_of(sp);
     EXPECT_NEAR((on - q).norm(), best, 1e-12);
     // the 3D point lies on a boundary edge of M1: one barycentric is zero
-    EXPECT_NEAR(std::min({sp.bary[0], sp.bary[1], sp.bary[2]}), 0.0, 1e-15);
-    EXPECT_LT((sp.position - map.position(sp.face, sp.bary)).norm(), 1e-15);
+    EXPECT_NEAR(std::min({sp.barycentric[0], sp.barycentric[1], sp.barycentric[2]}), 0.0, 1e-15);
+    EXPECT_LT((sp.position - map.position(sp.face, sp.barycentric)).norm(), 1e-15);
   }
   EXPECT_GT(outside, 500);  // the disk covers about pi/4 of [0,1]^2 of the sampled [-0.3,1.3]^2
   // The corner of the square is outside the circle border.
@@ -165,7 +165,7 @@ TEST(ShapeImage, seams_share_normals_and_rendering_is_deterministic) {
   const ShapeImage b = render_shape_image(f.cut, f.param, o);
   EXPECT_EQ(a.face, b.face);
   EXPECT_EQ(a.values, b.values);
-  EXPECT_EQ(a.bary, b.bary);
+  EXPECT_EQ(a.barycentric, b.barycentric);
 }
 
 TEST(ShapeImage, curvature_of_a_sphere_is_one_over_radius) {

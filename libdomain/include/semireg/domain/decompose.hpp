@@ -41,7 +41,7 @@ struct DecomposeOptions {
   //! If not null: told what every stage made (decompose_observer.hpp), as the dump writer is.
   //! Not owned; must outlive the call.
   DecomposeObserver* observer = nullptr;
-  //! Several components (issue 5): each is decomposed on its own and the bases merged. A
+  //! Several components: each is decomposed on its own and the bases merged. A
   //! component with fewer faces than this is its own base mesh (cut and flattened for its
   //! parametric triangles, not simplified): the §3 pipeline needs a few hundred faces to form
   //! regions of several pixels and curves of several points. In [0, 1e6]; 0 = always decompose.
@@ -53,7 +53,7 @@ struct DecomposeOptions {
   //! docs/any_topology.md for the measured effect of the paper's ~1,700). In [0, 1e7], != 1..99.
   //! (`--decompose-faces`)
   int decompose_faces = 0;
-  //! Cut augmentation (Gu, Gortler, Hoppe 2002; issue 5 item 2): up to this many times, add a
+  //! Cut augmentation (Gu, Gortler, Hoppe 2002): up to this many times, add a
   //! cut path from the vertex of worst stretch (largest per-face L2 stretch) to the cut and
   //! re-flatten, kept while the L2 stretch of the map decreases. In [0, 32]; 0 = off (default).
   //! (`--augment-cut`)
@@ -95,18 +95,11 @@ struct DecomposeReport {
   std::string to_json() const;
 };
 
-//! A point of the input surface reached through p^-1 (for parametric resampling).
-struct InputPoint {
-  int face = -1;                 //!< face of the input mesh
-  Vec3 bary = Vec3::Zero();      //!< weights of input.faces[face][0..2], sum 1
-  Vec3 position = Vec3::Zero();  //!< on that input face
-  bool on_boundary_map = false;  //!< uv was outside every flat triangle: the boundary map pi
-};
-
-//! p^-1 of the decomposition's flat domain: uv in the frame of BaseMesh::face_uv -> the input
-//! surface. Self-contained (shares the built point-location grids, not the input), read-only and
-//! safe for concurrent calls.
-using InverseParameterization = std::function<InputPoint(const Vec2& uv)>;
+//! p^-1 of the decomposition's flat domain: uv in the frame of BaseMesh::face_uv -> a point of
+//! the input surface (SurfacePoint::face a face of the input; on_boundary_map set where uv was
+//! outside every flat triangle). Self-contained (shares the built point-location grids, not the
+//! input), read-only and safe for concurrent calls.
+using InverseParameterization = std::function<SurfacePoint(const Vec2& uv)>;
 
 //! Several components: BaseMesh::face_uv of component c's faces is shifted by
 //! (component_uv_offset * c, 0) (each component's domain lies in [0, 1]^2), so one uv frame

@@ -1,7 +1,6 @@
 #pragma once
 //! \file shape_image.hpp
 //! Paper §3.1: the shape image of p(M1) and the maps p / p^-1 between image, uv and surface.
-//! (Owner: decomposition stage 3. Fields may be added; the ones below are relied on downstream.)
 #include <array>
 #include <memory>
 #include <string>
@@ -10,6 +9,7 @@
 #include "semireg/domain/cut.hpp"
 #include "semireg/domain/mesh.hpp"
 #include "semireg/domain/parameterize.hpp"
+#include "semireg/domain/surface_point.hpp"
 
 namespace semireg::domain {
 
@@ -71,16 +71,9 @@ std::vector<Vec3> cut_vertex_normals(const CutMesh& cut);
 //! Real-boundary vertices get the average of their interior neighbours (0 if none).
 std::vector<double> cut_vertex_mean_curvature(const CutMesh& cut);
 
-//! A point of M1: a face and barycentric weights of its three vertices, and the 3D position.
-struct CutSurfacePoint {
-  int face = -1;                 //!< face of M1
-  Vec3 bary = Vec3::Zero();      //!< weights of mesh.faces[face][0..2], sum 1
-  Vec3 position = Vec3::Zero();  //!< 3D position on M1
-  bool on_boundary_map = false;  //!< true if uv was outside every triangle and pi was used
-};
-
-//! p^-1 (uv -> M1) and p (M1 -> uv) of one parameterization. Built once (uniform grids over the
-//! uv triangles and over the boundary edges), then read-only: safe for concurrent queries.
+//! p^-1 (uv -> M1: a SurfacePoint on a face of M1) and p (M1 -> uv) of one parameterization.
+//! Built once (uniform grids over the uv triangles and over the boundary edges), then
+//! read-only: safe for concurrent queries.
 //! Copies share the built state.
 class InverseMap {
  public:
@@ -90,19 +83,19 @@ class InverseMap {
   //! p^-1(uv): the face containing uv (barycentric tolerance 1e-9) or, if none, the boundary
   //! map pi: the closest point on the boundary polygon dD, mapped to M1 along that edge.
   //! O(1) on average.
-  CutSurfacePoint locate(const Vec2& uv) const;
+  SurfacePoint locate(const Vec2& uv) const;
   //! Only the point-location part: false (and `out` untouched) if uv is in no triangle.
-  bool locate_inside(const Vec2& uv, CutSurfacePoint* out) const;
+  bool locate_inside(const Vec2& uv, SurfacePoint* out) const;
   //! The closest point of dD to uv: boundary edge index i (joining boundary[i], boundary[i+1])
   //! and the parameter t in [0, 1] along it. O(1) on average.
   Vec2 closest_boundary_point(const Vec2& uv, int* edge = nullptr, double* t = nullptr) const;
   //! O(1) lookup through the shape image's face/bary buffer. \pre pixel is not background.
-  CutSurfacePoint locate_pixel(const ShapeImage& image, int x, int y) const;
+  SurfacePoint locate_pixel(const ShapeImage& image, int x, int y) const;
 
   //! p(v) for a cut vertex.
   Vec2 uv_of_vertex(int cut_vertex) const;
   //! p of a surface point (barycentric interpolation of the face's uv).
-  Vec2 uv_of(const CutSurfacePoint& point) const;
+  Vec2 uv_of(const SurfacePoint& point) const;
   //! 3D position of face f at barycentrics b.
   Vec3 position(int face, const Vec3& bary) const;
 

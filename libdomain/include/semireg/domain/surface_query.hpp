@@ -12,16 +12,9 @@
 #include <vector>
 
 #include "semireg/domain/mesh.hpp"
+#include "semireg/domain/surface_point.hpp"
 
 namespace semireg::domain {
-
-//! A point on the surface: face, barycentric coordinates (of vertices 0, 1, 2), position.
-struct SurfacePoint {
-  int face = -1;
-  Vec3 barycentric = Vec3::Zero();
-  Vec3 position = Vec3::Zero();
-  double distance = std::numeric_limits<double>::infinity();  //!< from the query point / origin
-};
 
 class SurfaceQuery {
  public:

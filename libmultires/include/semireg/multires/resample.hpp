@@ -23,9 +23,7 @@
 
 #include "semireg/domain/mesh.hpp"
 
-// Forward declaration only: include semireg/domain/surface_query.hpp to build a SurfaceQuery
-// (not included here, so that users of convert.hpp may include decompose.hpp, whose
-// shape_image.hpp has another domain::SurfacePoint).
+// Only used by reference here: include semireg/domain/surface_query.hpp to build one.
 namespace semireg::domain {
 class SurfaceQuery;
 }
