@@ -1,6 +1,6 @@
 #pragma once
 //! \file abf.hpp
-//! Issue 5, item 3: ABF++ (Sheffer, Lévy, Mogilnitsky, Bogomyakov 2005; the angle-based
+//! ABF++ (Sheffer, Lévy, Mogilnitsky, Bogomyakov 2005; the angle-based
 //! flattening of Sheffer & de Sturler 2001 that the paper used) on a cut mesh (a disk).
 //! Eigen only (no CGAL): the angle optimisation solves its Newton systems with the ABF++ block
 //! reduction and Eigen's SimplicialLDLT; the uv come from the angles by a sparse least-squares

@@ -1,6 +1,6 @@
 #pragma once
 //! \file components.hpp
-//! Several connected components (issue 5, item 4): split a mesh into its face-connected
+//! Several connected components: split a mesh into its face-connected
 //! components so each is cut, flattened and decomposed on its own, and merge the per-component
 //! results back into one mesh.
 #include <vector>

@@ -1,14 +1,13 @@
 #pragma once
 //! \file cut.hpp
 //! Paper §3.1: cut a mesh component to a topological disk M1, keeping the cut as seams.
-//! (Owner: decomposition stage 1. Fields may be added; the ones below are relied on downstream.)
 //!
-//! Design for any topology: the cut is a *cut graph* (a set of input edges). `cut_along_edges`
-//! turns any cut graph into the cut mesh and its seams; the stage `cut_to_disk` only chooses the
-//! graph (today: one shortest path on a closed genus-0 component, nothing on a disk). A cut graph
-//! for genus > 0 or several boundary loops (tree-cotree, issue 5) plugs into `cut_along_edges`
-//! unchanged: seams are the chains of the graph between its nodes (graph vertices of degree != 2
-//! or on the input boundary), each appearing twice on the disk boundary.
+//! Any topology: the cut is a *cut graph* (a set of input edges). `cut_along_edges` turns any
+//! cut graph into the cut mesh and its seams; the stage `cut_to_disk` only chooses the graph:
+//! nothing on a disk, a shortest path (or a tree of them) on a closed genus-0 component, and the
+//! tree-cotree cut graph of cut_graph.hpp for genus > 0 or several boundary loops. Seams are the
+//! chains of the graph between its nodes (graph vertices of degree != 2 or on the input
+//! boundary), each appearing twice on the disk boundary.
 #include <array>
 #include <string>
 #include <vector>
@@ -38,7 +37,7 @@ struct CutMesh {
                                    //!< the seam it belongs to, or -1 for a real boundary edge
   std::vector<Seam> seams;
 
-  // --- added by stage 1 (not relied on by the original consumers) ---
+  // Which seam side each boundary edge is on, and where.
   std::vector<int>
       boundary_seam_side;  //!< per boundary edge: 0/1 = which side of its seam, -1 = real boundary
   std::vector<int>
@@ -87,10 +86,11 @@ struct CutReport {
 //! seams, boundary_seam all -1. A closed genus-0 component is cut along the shortest edge path
 //! between the ends of an approximate diameter (double Dijkstra sweep), which becomes one seam;
 //! with num_extremities > 2, the farthest vertex from the cut so far is joined to it by its
-//! shortest path, repeatedly (a tree: one seam per branch).
+//! shortest path, repeatedly (a tree: one seam per branch). Any other genus or number of
+//! boundary loops is cut along compute_cut_graph's graph (cut_graph.hpp).
 //! \pre one connected, oriented 2-manifold component (what validation guarantees).
-//! \throw InvalidInput if the mesh is empty, not oriented/manifold or has several components.
-//! \throw ProcessingError for genus > 0 or several boundary loops (the any-topology issue).
+//! \throw InvalidInput if the mesh is empty, not oriented/manifold, has several components or a
+//!        pinched boundary vertex. \throw ProcessingError if no cut path or cut graph exists.
 CutMesh cut_to_disk(const TriMesh& component, const CutOptions& options = {},
                     CutReport* report = nullptr);
 

@@ -1,6 +1,6 @@
 #pragma once
 //! \file cut_graph.hpp
-//! Issue 5, item 1: a cut graph for a component of any genus and any number of boundary loops,
+//! A cut graph for a component of any genus and any number of boundary loops,
 //! so that `cut_along_edges` (cut.hpp) turns the component into a topological disk.
 //!
 //! Construction (tree-cotree, Eppstein 2003; greedy system of loops, Erickson & Whittlesey 2005),

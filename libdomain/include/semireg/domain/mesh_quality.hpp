@@ -1,6 +1,6 @@
 #pragma once
 //! \file mesh_quality.hpp
-//! Fold statistics of a triangle mesh (issue 11): how usable it is as a cage to edit, as input to
+//! Fold statistics of a triangle mesh: how usable it is as a cage to edit, as input to
 //! a boolean tool, as a surface to render. Per interior edge, the turning angle between its two
 //! faces' normals (a "fold" turns by more than 120 degrees); faces touching a fold; zero-area
 //! faces; coincident vertices (distinct vertices at exactly the same position); self-intersecting

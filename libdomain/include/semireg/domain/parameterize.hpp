@@ -67,7 +67,7 @@ struct Distortion {
 Distortion measure_distortion(const TriMesh& mesh, const std::vector<Vec2>& uv,
                               const std::vector<int>& boundary = {});
 
-//! Per-face normalised L2 stretch (#F; 0 for degenerate faces): the stretch map (issue 5).
+//! Per-face normalised L2 stretch (#F; 0 for degenerate faces): the stretch map.
 std::vector<double> face_stretch(const TriMesh& mesh, const std::vector<Vec2>& uv);
 
 struct ParameterizeReport {

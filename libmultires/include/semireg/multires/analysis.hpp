@@ -31,7 +31,7 @@ struct AnalysisOptions {
   double huber_delta = 1e-3;
   //! Tikhonov weight relative to the mean diagonal of S^T S. Range [0, 1e-3].
   double tikhonov = 1e-12;
-  //! Fair cages (issue 11): the fit of level j minimises
+  //! Fair cages: the fit of level j minimises
   //!   |S_j p - p^{L-1}|^2 + lambda_j |U_j p|^2,
   //!   lambda_j = fairness * 4^-j * mean diag(S_j^T S_j) / mean diag(U_j^T U_j),
   //! U_j the umbrella operator of level j's control mesh (p_i minus the mean of its neighbours):

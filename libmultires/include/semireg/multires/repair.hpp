@@ -1,6 +1,6 @@
 #pragma once
 //! \file repair.hpp
-//! A fold-free finest level (issue 11): the samples must lie on the input in the same order as
+//! A fold-free finest level: the samples must lie on the input in the same order as
 //! their faces on the domain. A finest face is bad when it folds (its normal has a non-positive
 //! dot product with the input's normals at its three samples, summed), collapses (area at most
 //! `min_area_relative` x diagonal^2) or has a sample at exactly the position of another sample.
