@@ -13,6 +13,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(SEMIREG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEMIREG_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SEMIREG_FUZZ "Build libFuzzer targets for the mesh readers (needs clang)" OFF)
+option(SEMIREG_WERROR "Warnings in the project's own targets are errors (-Werror)" ON)
 
 find_program(SEMIREG_CCACHE ccache)
 if(SEMIREG_CCACHE)
@@ -27,9 +28,11 @@ endif()
 include(GNUInstallDirs)
 include(cmake/SemiregDependencies.cmake)
 
-# Warnings per target, not globally: dependency headers stay quiet.
+# Warnings per target, not globally: dependency headers stay quiet. The project's own targets
+# build without a warning (GCC 12, Release), and -Werror keeps it so.
 function(semireg_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+                                           $<$<BOOL:${SEMIREG_WERROR}>:-Werror>)
 endfunction()
 
 add_subdirectory(libdomain)

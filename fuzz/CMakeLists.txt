@@ -1,20 +1,18 @@
 # libFuzzer targets, one per reader format and one for the .smr reader (SEMIREG_FUZZ=ON, clang
-# only). They compile SEMIREG_DOMAIN_IO_SOURCES directly (no libdomain, no CGAL), once, into an
-# object library. scripts/test.sh builds them in build-fuzz with CC=clang CXX=clang++ and runs
-# each for a few seconds on fuzz/corpus/<format>.
+# only). They link libdomain's I/O foundation, the object library semireg_domain_io (no CGAL),
+# compiled here with the sanitizers and libFuzzer's coverage. scripts/test.sh builds them in
+# build-fuzz with CC=clang CXX=clang++ and runs each for a few seconds on fuzz/corpus/<format>.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SEMIREG_FUZZ needs clang (configure with CC=clang CXX=clang++)")
 endif()
 set(_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-add_library(semireg_fuzz_io OBJECT ${SEMIREG_DOMAIN_IO_SOURCES})
-target_include_directories(semireg_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR}/libdomain/include
-                           ${PROJECT_SOURCE_DIR}/libdomain/src)
-target_compile_options(semireg_fuzz_io PUBLIC ${_san} -fsanitize=fuzzer-no-link)
-target_link_libraries(semireg_fuzz_io PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_options(semireg_domain_io PUBLIC ${_san} -fsanitize=fuzzer-no-link)
+# The readers' private helpers (io_detail.hpp) for fuzz_reader.cpp.
+target_include_directories(semireg_domain_io INTERFACE ${PROJECT_SOURCE_DIR}/libdomain/src)
 foreach(fmt off obj ply stl)
   add_executable(fuzz_${fmt} fuzz_reader.cpp)
   target_compile_definitions(fuzz_${fmt} PRIVATE SEMIREG_FUZZ_EXT=".${fmt}")
-  target_link_libraries(fuzz_${fmt} PRIVATE semireg_fuzz_io)
+  target_link_libraries(fuzz_${fmt} PRIVATE semireg_domain_io)
   target_link_options(fuzz_${fmt} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
 
@@ -27,6 +25,6 @@ set(_mr ${PROJECT_SOURCE_DIR}/libmultires/src)
 add_executable(fuzz_smr fuzz_smr.cpp ${_mr}/frames.cpp ${_mr}/loop_refiner.cpp ${_mr}/synthesis.cpp
                ${_mr}/analysis.cpp ${_mr}/hierarchy.cpp ${_mr}/hierarchy_io.cpp)
 target_include_directories(fuzz_smr PRIVATE ${PROJECT_SOURCE_DIR}/libmultires/include)
-target_link_libraries(fuzz_smr PRIVATE semireg_fuzz_io TBB::tbb OpenSubdiv::osdCPU Ceres::ceres
+target_link_libraries(fuzz_smr PRIVATE semireg_domain_io TBB::tbb OpenSubdiv::osdCPU Ceres::ceres
                       SuiteSparse::CHOLMOD)
 target_link_options(fuzz_smr PRIVATE -fsanitize=fuzzer,address,undefined)

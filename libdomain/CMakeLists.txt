@@ -5,9 +5,11 @@ add_library(semireg_domain SHARED)
 add_library(semireg::domain ALIAS semireg_domain)
 set_target_properties(semireg_domain PROPERTIES EXPORT_NAME domain OUTPUT_NAME semireg_domain)
 
-# Foundation: mesh type, readers/writers, validation. Also compiled into the sanitizer and
-# fuzz targets on their own (tests/CMakeLists.txt), so keep this list free of CGAL.
-set(SEMIREG_DOMAIN_IO_SOURCES
+# The I/O foundation, its own CGAL-free target: mesh type, readers/writers, validation,
+# topology, the progress sink and the version. An object library: its objects go into
+# libsemireg_domain, and the sanitizer test (tests/CMakeLists.txt) and the fuzz targets
+# (fuzz/CMakeLists.txt) link it without building the rest of libdomain. Keep it free of CGAL.
+add_library(semireg_domain_io OBJECT
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/atomic_file.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/input_file.cpp
@@ -20,11 +22,15 @@ set(SEMIREG_DOMAIN_IO_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/io_ply.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/io_stl.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/topology.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/validate.cpp
-  CACHE INTERNAL "")
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/validate.cpp)
+target_include_directories(semireg_domain_io
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(semireg_domain_io PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+semireg_warnings(semireg_domain_io)
 
 target_sources(semireg_domain PRIVATE
-  ${SEMIREG_DOMAIN_IO_SOURCES}
+  $<TARGET_OBJECTS:semireg_domain_io>
   # surface queries and the Metro distance
   src/surface_query.cpp
   src/compare.cpp
@@ -52,13 +58,18 @@ target_sources(semireg_domain PRIVATE
 
 target_include_directories(semireg_domain PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # private headers by folder: "mesh/mesh_graph.hpp"
 target_link_libraries(semireg_domain
   PUBLIC Eigen3::Eigen
   PRIVATE TBB::tbb embree OpenMeshCore OpenMeshTools ${CMAKE_DL_LIBS}
           CGAL::CGAL CGAL::Eigen3_support nlohmann_json::nlohmann_json
           SuiteSparse::CHOLMOD)  # parameterize.cpp: the fixed-border solves
 semireg_warnings(semireg_domain)
+# GCC 12 at -O3 sees a maybe-uninitialized value inside OpenMesh's property vectors (inlined
+# from OpenMesh headers into simplify.cpp): reported, but not an error.
+set_source_files_properties(src/simplify.cpp PROPERTIES COMPILE_OPTIONS
+                            "$<$<BOOL:${SEMIREG_WERROR}>:-Wno-error=maybe-uninitialized>")
 target_link_options(semireg_domain PRIVATE -Wl,--no-undefined)
 
 # The PNG writer: the only OpenImageIO user, a module loaded by image_io.cpp on the first PNG

@@ -10,22 +10,32 @@ labels=(-LE slow)
 [ "${1:-}" = "--slow" ] && labels=()
 
 bash "$here/scripts/setup.sh"
-# Habits: the tree is clang-formatted (seconds).
+# Habits: the tree is clang-formatted (seconds) and clang-tidy clean (.clang-tidy; the files
+# changed against main, in parallel: scripts/check_tidy.sh --all checks everything).
 bash "$here/scripts/check_format.sh"
+bash "$here/scripts/check_tidy.sh" "$here/build"
 tests_start=$(date +%s)
 # --no-tests=error: a label or build mistake that selects nothing fails instead of passing.
 ctest --test-dir "$here/build" "${labels[@]}" --no-tests=error --output-on-failure -j"$(nproc)" --timeout 600
 echo "test: ctest done in $(( $(date +%s) - tests_start )) s" >&2
 
-# Sanitizers: the input/validation tests under AddressSanitizer + UndefinedBehaviorSanitizer.
-# Only one target (io_sanitize_test: the io/validate/topology tests compiled with the CGAL-free
-# SEMIREG_DOMAIN_IO_SOURCES), so this costs about a minute, not a second full build.
+# Sanitizers: AddressSanitizer + UndefinedBehaviorSanitizer on the input/validation tests
+# (io_sanitize_test, on the CGAL-free I/O foundation semireg_domain_io) and on the decomposition
+# of small inputs (decompose_sanitize_test: libdomain with the sanitizers, no libmultires, no
+# tool). Warnings are not errors here (-O2 and the sanitizers give other flow warnings than the
+# Release build, which has -Werror).
 asan="$here/build-asan"
-echo "test: sanitizer build of the io/validation tests in $asan" >&2
-cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEMIREG_SANITIZE=ON >&2
-cmake --build "$asan" --target io_sanitize_test -j"$(nproc)" >&2
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  "$asan/tests/io_sanitize_test" --gtest_brief=1
+echo "test: sanitizer build of the io/validation and decomposition tests in $asan" >&2
+cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEMIREG_SANITIZE=ON \
+  -DSEMIREG_WERROR=OFF >&2
+cmake --build "$asan" --target io_sanitize_test decompose_sanitize_test -j"$(nproc)" >&2
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+"$asan/tests/io_sanitize_test" --gtest_brief=1
+# Small inputs only: icospheres, a torus next to an icosphere, head.off (2918 faces, 3 loops).
+asan_start=$(date +%s)
+"$asan/tests/decompose_sanitize_test" --gtest_brief=1 --gtest_filter='DecomposeObserver.*:Progress.*:DumpPalette.*:DecomposeTopology.three_boundary_loops:DecomposeTopology.tiny_component_is_used_as_is:DecomposeTopology.bad_min_component_faces_is_rejected'
+echo "test: decomposition under the sanitizers in $(( $(date +%s) - asan_start )) s" >&2
+unset ASAN_OPTIONS UBSAN_OPTIONS
 
 # Fuzzing: one libFuzzer target per reader (the four mesh formats and .smr), ~15 s each on the
 # seed corpus in fuzz/corpus/.
@@ -34,7 +44,7 @@ if command -v clang++ >/dev/null 2>&1 && ls /usr/lib/llvm-*/lib/clang/*/lib/linu
   fuzz="$here/build-fuzz"
   echo "test: fuzzing the readers (build in $fuzz)" >&2
   CC=clang CXX=clang++ cmake -S "$here" -B "$fuzz" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DSEMIREG_FUZZ=ON -DSEMIREG_BUILD_TESTS=OFF >&2
+    -DSEMIREG_FUZZ=ON -DSEMIREG_BUILD_TESTS=OFF -DSEMIREG_WERROR=OFF >&2
   cmake --build "$fuzz" --target fuzz_off fuzz_obj fuzz_ply fuzz_stl fuzz_smr -j"$(nproc)" >&2
   for fmt in off obj ply stl smr; do
     work="$fuzz/corpus/$fmt"

@@ -42,18 +42,30 @@ semireg_add_test(memory_budget_test SOURCES domain/memory_budget_test.cpp LABELS
 semireg_add_test(topology_test SOURCES domain/topology_test.cpp LABELS domain)
 semireg_add_test(catalog_counts_test SOURCES domain/catalog_counts_test.cpp LIBS CGAL::CGAL LABELS domain)
 if(SEMIREG_SANITIZE)
-  # The io/validate tests compiled with SEMIREG_DOMAIN_IO_SOURCES directly: no libdomain, no CGAL,
-  # so the sanitizer build (scripts/test.sh, build-asan) compiles only this.
-  add_executable(io_sanitize_test ${SEMIREG_DOMAIN_IO_SOURCES}
+  # The io/validate tests on libdomain's I/O foundation (semireg_domain_io: no CGAL), so this
+  # target needs no full libdomain.
+  add_executable(io_sanitize_test
     domain/mesh_io_test.cpp domain/validate_test.cpp domain/topology_test.cpp
     support/paths.cpp support/shapes.cpp)
-  target_include_directories(io_sanitize_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-    ${PROJECT_SOURCE_DIR}/libdomain/include)
+  target_include_directories(io_sanitize_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(io_sanitize_test PRIVATE
     SEMIREG_MESH_DIR="${PROJECT_SOURCE_DIR}/data/meshes" SEMIREG_TOOL_PATH="")
-  target_link_libraries(io_sanitize_test PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_link_libraries(io_sanitize_test PRIVATE semireg_domain_io nlohmann_json::nlohmann_json
+                        GTest::gtest_main)
   gtest_discover_tests(io_sanitize_test TEST_PREFIX "sanitize." PROPERTIES LABELS "domain;sanitize"
                        DISCOVERY_TIMEOUT 60)
+  # The decomposition under the sanitizers: the observer tests and the any-topology tests (small
+  # procedural and catalog inputs; scripts/test.sh picks the small ones). Links libdomain
+  # (built with the sanitizers too), not the tool, so the sanitizer build stays libdomain-sized.
+  add_executable(decompose_sanitize_test
+    domain/decompose_observer_test.cpp domain/decompose_topology_test.cpp
+    support/paths.cpp support/shapes.cpp)
+  target_include_directories(decompose_sanitize_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(decompose_sanitize_test PRIVATE
+    SEMIREG_MESH_DIR="${PROJECT_SOURCE_DIR}/data/meshes" SEMIREG_TOOL_PATH="")
+  target_link_libraries(decompose_sanitize_test PRIVATE semireg::domain GTest::gtest_main)
+  gtest_discover_tests(decompose_sanitize_test TEST_PREFIX "sanitize." PROPERTIES
+                       LABELS "domain;sanitize" DISCOVERY_TIMEOUT 60)
 endif()
 # decomposition stages 1-3 (cut, parameterize, shape image)
 semireg_add_test(cut_test SOURCES domain/cut_test.cpp LABELS domain)
