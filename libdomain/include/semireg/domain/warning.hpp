@@ -18,7 +18,7 @@ inline std::string warning_code(const std::string& warning) {
   if (warning.empty() || warning.back() != ']') return "";
   const size_t open = warning.rfind(" [");
   if (open == std::string::npos) return "";
-  const std::string code = warning.substr(open + 2, warning.size() - open - 3);
+  std::string code = warning.substr(open + 2, warning.size() - open - 3);  // moved out
   for (char c : code)
     if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '-')) return "";
   return code;
