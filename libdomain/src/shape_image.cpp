@@ -508,17 +508,19 @@ ShapeImage render_shape_image(const CutMesh& cut, const Parameterization& param,
         if (!map.locate_inside(img.pixel_center(x, y), &sp)) continue;
         const int idx = img.index(x, y);
         img.face[idx] = sp.face;
-        img.bary[idx] = {static_cast<float>(sp.barycentric[1]), static_cast<float>(sp.barycentric[2])};
+        img.bary[idx] = {static_cast<float>(sp.barycentric[1]),
+                         static_cast<float>(sp.barycentric[2])};
         const Face& t = m.faces[sp.face];
         if (options.shape == ShapeDescriptor::normal) {
-          Vec3 n =
-              sp.barycentric[0] * normals[t[0]] + sp.barycentric[1] * normals[t[1]] + sp.barycentric[2] * normals[t[2]];
+          Vec3 n = sp.barycentric[0] * normals[t[0]] + sp.barycentric[1] * normals[t[1]] +
+                   sp.barycentric[2] * normals[t[2]];
           const double len = n.norm();
           n = len > 0 ? Vec3(n / len) : face_normal(m, sp.face);
           img.values[idx] = {static_cast<float>(n.x()), static_cast<float>(n.y()),
                              static_cast<float>(n.z())};
         } else {
-          const double h = sp.barycentric[0] * curvature[t[0]] + sp.barycentric[1] * curvature[t[1]] +
+          const double h = sp.barycentric[0] * curvature[t[0]] +
+                           sp.barycentric[1] * curvature[t[1]] +
                            sp.barycentric[2] * curvature[t[2]];
           const double a = 0.5 * kPi * std::tanh(h / h_ref);
           img.values[idx] = {static_cast<float>(std::sin(a)), static_cast<float>(std::cos(a)), 0.f};

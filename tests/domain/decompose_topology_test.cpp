@@ -153,7 +153,8 @@ TEST(DecomposeTopology, decomposition_on_a_simplified_copy) {
   const auto& t = base.face_uv[0];
   const SurfacePoint p = inverse((t[0] + t[1] + t[2]) / 3.0);
   const Face& f = input.faces[p.face];
-  const Vec3 q = p.barycentric[0] * input.positions[f[0]] + p.barycentric[1] * input.positions[f[1]] +
+  const Vec3 q = p.barycentric[0] * input.positions[f[0]] +
+                 p.barycentric[1] * input.positions[f[1]] +
                  p.barycentric[2] * input.positions[f[2]];
   EXPECT_LT((q - p.position).norm(), 1e-9);
 }
