@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 
+#include "helpers.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/memory_budget.hpp"
 #include "semireg/domain/progress.hpp"
@@ -24,7 +25,7 @@ namespace {
 constexpr double kBaryTolerance = 1e-9;  // point-in-triangle slack, in barycentric units
 constexpr double kPi = 3.14159265358979323846;
 
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+using detail::cross2;
 
 double point_box_distance2(const Vec2& p, const Vec2& lo, const Vec2& hi) {
   const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
