@@ -81,7 +81,7 @@ std::vector<Eigen::MatrixX3d> synthesize(const LoopRefiner& refiner, const Eigen
                        " levels, need " + std::to_string(to_level + 1));
   check_rows(level0, refiner.num_vertices(0), "level-0 control points");
   std::vector<Eigen::MatrixX3d> out;
-  out.reserve(static_cast<size_t>(to_level + 1));
+  out.reserve(static_cast<size_t>(to_level) + 1);
   out.push_back(level0);
   for (int j = 1; j <= to_level; ++j)
     out.push_back(decode_level(refiner, j, out.back(), details[static_cast<size_t>(j)]));

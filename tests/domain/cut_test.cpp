@@ -93,10 +93,11 @@ void expect_closed_cut(const TriMesh& m) {
   for (int i = 0; i < k; ++i) {
     EXPECT_EQ(cut.input_vertex[seam.sides[0][i]], seam.input_vertices[i]);
     EXPECT_EQ(cut.input_vertex[seam.sides[1][i]], seam.input_vertices[i]);
-    if (i == 0 || i == k - 1)
+    if (i == 0 || i == k - 1) {
       EXPECT_EQ(seam.sides[0][i], seam.sides[1][i]);
-    else
+    } else {
       EXPECT_NE(seam.sides[0][i], seam.sides[1][i]);
+    }
   }
   EXPECT_EQ(cut.mesh.num_vertices(), m.num_vertices() + (k - 2));
   // The whole boundary is the seam, twice.

@@ -165,7 +165,7 @@ TEST(ShapeImage, seams_share_normals_and_rendering_is_deterministic) {
   const ShapeImage b = render_shape_image(f.cut, f.param, o);
   EXPECT_EQ(a.face, b.face);
   EXPECT_EQ(a.values, b.values);
-  EXPECT_EQ(a.barycentric, b.barycentric);
+  EXPECT_EQ(a.bary, b.bary);
 }
 
 TEST(ShapeImage, curvature_of_a_sphere_is_one_over_radius) {
@@ -182,7 +182,9 @@ TEST(ShapeImage, curvature_of_a_sphere_is_one_over_radius) {
   // H = H_ref everywhere: t = (pi/2) tanh(1)
   const double t = 0.5 * 3.14159265358979323846 * std::tanh(1.0);
   for (int i = 0; i < img.num_pixels(); ++i) {
-    if (img.face[i] >= 0) EXPECT_NEAR(img.values[i][0], std::sin(t), 0.01);
+    if (img.face[i] >= 0) {
+      EXPECT_NEAR(img.values[i][0], std::sin(t), 0.01);
+    }
   }
 }
 

@@ -116,8 +116,12 @@ TEST(ZoomLens, MergedNetworkJoinsAtLoopVerticesAndStaysInsideTheDomain) {
   for (const EdgeCurve& c : net.curves) {
     ASSERT_GE(c.uv.size(), 2u);
     for (const Vec2& p : c.uv) ASSERT_TRUE(p.allFinite());
-    if (c.from >= 0) EXPECT_LT((c.uv.front() - net.nodes[c.from].uv).norm(), 1e-12);
-    if (c.to >= 0) EXPECT_LT((c.uv.back() - net.nodes[c.to].uv).norm(), 1e-12);
+    if (c.from >= 0) {
+      EXPECT_LT((c.uv.front() - net.nodes[c.from].uv).norm(), 1e-12);
+    }
+    if (c.to >= 0) {
+      EXPECT_LT((c.uv.back() - net.nodes[c.to].uv).norm(), 1e-12);
+    }
     if (c.kind == CurveKind::RegionBoundary && !c.cut_vertices.empty()) {
       // A loop piece: every point is an M1 vertex at its exact uv, not on the domain boundary.
       ++loop_pieces;
@@ -210,7 +214,9 @@ void expect_fallback(ZoomLensOptions::Fault fault, const std::string& cause) {
   EXPECT_FALSE(rep.zoom_applied);
   ASSERT_EQ(count_code(rep, "zoom.not-applied"), 1);
   for (const std::string& w : rep.warnings) {
-    if (warning_code(w) == "zoom.not-applied") EXPECT_NE(w.find(cause), std::string::npos) << w;
+    if (warning_code(w) == "zoom.not-applied") {
+      EXPECT_NE(w.find(cause), std::string::npos) << w;
+    }
   }
   expect_same_base(b, b_off);
   EXPECT_EQ(b.mesh.num_faces(), rep_off.base.num_faces);

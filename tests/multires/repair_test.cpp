@@ -52,7 +52,9 @@ TEST(Repair, UntanglesFoldedAndCoincidentSamplesOnTheSurface) {
   for (Eigen::Index i = 0; i < s.positions.rows(); ++i) {
     EXPECT_LE(q.closest_point(s.positions.row(i).transpose()).distance, 1e-12) << i;
     const int x = int(i) % n, y = int(i) / n;
-    if (x == 0 || y == 0 || x == n - 1 || y == n - 1) EXPECT_EQ(s.positions.row(i), p.row(i)) << i;
+    if (x == 0 || y == 0 || x == n - 1 || y == n - 1) {
+      EXPECT_EQ(s.positions.row(i), p.row(i)) << i;
+    }
   }
   domain::TriMesh after = input;
   for (int i = 0; i < p.rows(); ++i) after.positions[size_t(i)] = s.positions.row(i).transpose();
