@@ -306,7 +306,7 @@ struct DirectFitter::Impl {
       const SpMat& step = r.step_matrix(j);
       const SpMat& t = transposed_step(j);
       a[static_cast<size_t>(j)] =
-          j == top - 1 ? SpMat(t * step) : SpMat(t * SpMat(a[static_cast<size_t>(j + 1)] * step));
+          j == top - 1 ? SpMat(t * step) : SpMat(t * SpMat(a[static_cast<size_t>(j) + 1] * step));
       lowest_built = j;
     }
   }
