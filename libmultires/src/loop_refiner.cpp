@@ -47,10 +47,13 @@ std::string take_osd_errors() {
   return s;
 }
 
-// Primvar type for PrimvarRefiner: three doubles.
+// Primvar type for PrimvarRefiner: three doubles. Clear / AddWithWeight are the names
+// OpenSubdiv's PrimvarRefiner calls.
 struct P3 {
   double v[3];
+  // NOLINTNEXTLINE(readability-identifier-naming)
   void Clear(void* = nullptr) { v[0] = v[1] = v[2] = 0.0; }
+  // NOLINTNEXTLINE(readability-identifier-naming)
   void AddWithWeight(const P3& s, double w) {
     v[0] += w * s.v[0];
     v[1] += w * s.v[1];
@@ -104,7 +107,7 @@ std::vector<int> check_topology(const domain::TriMesh& base) {
     return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
   };
   std::unordered_map<uint64_t, int> directed;
-  directed.reserve(static_cast<size_t>(3 * nf));
+  directed.reserve(3 * static_cast<size_t>(nf));
   for (int f = 0; f < nf; ++f) {
     const domain::Face& t = base.faces[static_cast<size_t>(f)];
     for (int k = 0; k < 3; ++k) {
@@ -444,7 +447,7 @@ const Eigen::SparseMatrix<double>& LoopRefiner::subdivision_matrix(int j) const 
   for (int l = top - 1; l >= j; --l) {
     auto& slot = m.to_finest[static_cast<size_t>(l)];
     if (slot) continue;
-    const auto& finer = *m.to_finest[static_cast<size_t>(l + 1)];
+    const auto& finer = *m.to_finest[static_cast<size_t>(l) + 1];
     slot = std::make_unique<Eigen::SparseMatrix<double>>(
         l + 1 == top ? m.steps[static_cast<size_t>(l)]
                      : Eigen::SparseMatrix<double>(finer * m.steps[static_cast<size_t>(l)]));
