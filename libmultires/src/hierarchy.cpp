@@ -123,6 +123,8 @@ Hierarchy build_hierarchy_from_samples(std::shared_ptr<const LoopRefiner> refine
   h.num_levels = h.refiner->num_levels();
   h.base.faces = base.faces;
   h.base.positions = base.positions;
+  h.base.creases = base.creases;
+  h.base.corners = base.corners;
   h.control = fit_levels(*h.refiner, finest_samples, options, report, fitter);
   set_base_positions(&h.base, h.control[0]);
   Timer t;
@@ -152,6 +154,8 @@ Hierarchy hierarchy_from_details(const domain::TriMesh& base, int num_levels,
   h.num_levels = num_levels;
   h.base.faces = base.faces;
   h.base.positions = base.positions;
+  h.base.creases = base.creases;
+  h.base.corners = base.corners;
   h.details = std::move(details);
   if (!h.details.empty()) h.details[0].resize(0, 3);
   h.resynthesize();

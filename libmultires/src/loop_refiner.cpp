@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -162,6 +163,79 @@ std::vector<int> check_topology(const domain::TriMesh& base) {
   return corners;
 }
 
+// The base's sharp-feature tags as OpenSubdiv takes them: every crease an interior or boundary
+// edge of the base, finite sharpness >= 0 (clamped to SHARPNESS_INFINITE), duplicates combined
+// with max, sharpness 0 dropped; user corners combined with the pinned boundary corners by max.
+struct BaseTags {
+  std::vector<int> crease_pairs;
+  std::vector<float> crease_weights;
+  std::vector<int> corners;
+  std::vector<float> corner_weights;
+  std::vector<domain::CreaseEdge> creases;     // level 0, as the writers see them
+  std::vector<domain::CornerVertex> corners0;  // user corners of level 0
+};
+
+double checked_sharpness(double s, const std::string& what) {
+  if (!std::isfinite(s) || s < 0.0) {
+    std::ostringstream os;
+    os << what << " has sharpness " << s << ": must be finite and >= 0";
+    bad_topology(os.str());
+  }
+  return std::min(s, domain::kInfiniteSharpness);
+}
+
+BaseTags base_tags(const domain::TriMesh& base, const std::vector<int>& pinned) {
+  const int nv = base.num_vertices();
+  auto key = [](int a, int b) {
+    if (a > b) std::swap(a, b);
+    return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
+  };
+  std::unordered_map<uint64_t, int> faces_of_edge;
+  for (const domain::Face& t : base.faces)
+    for (int k = 0; k < 3; ++k) ++faces_of_edge[key(t[k], t[(k + 1) % 3])];
+  std::map<uint64_t, double> edges;  // ordered: the same tags give the same arrays
+  for (size_t i = 0; i < base.creases.size(); ++i) {
+    const domain::CreaseEdge& c = base.creases[i];
+    const std::string what = "crease " + std::to_string(i) + " (" + std::to_string(c.v0) + ", " +
+                             std::to_string(c.v1) + ")";
+    if (c.v0 < 0 || c.v0 >= nv || c.v1 < 0 || c.v1 >= nv || c.v0 == c.v1)
+      bad_topology(what + " does not name two distinct vertices in [0, " + std::to_string(nv) +
+                   ")");
+    if (!faces_of_edge.count(key(c.v0, c.v1))) bad_topology(what + " is not an edge of the mesh");
+    double& s = edges[key(c.v0, c.v1)];
+    s = std::max(s, checked_sharpness(c.sharpness, what));
+  }
+  std::map<int, double> verts;
+  for (int v : pinned) verts[v] = domain::kInfiniteSharpness;
+  std::map<int, double> user;
+  for (size_t i = 0; i < base.corners.size(); ++i) {
+    const domain::CornerVertex& c = base.corners[i];
+    const std::string what =
+        "corner " + std::to_string(i) + " (vertex " + std::to_string(c.v) + ")";
+    if (c.v < 0 || c.v >= nv) bad_topology(what + " is outside [0, " + std::to_string(nv) + ")");
+    const double s = checked_sharpness(c.sharpness, what);
+    verts[c.v] = std::max(verts[c.v], s);
+    user[c.v] = std::max(user[c.v], s);
+  }
+  BaseTags t;
+  for (auto [k, s] : edges) {
+    // A boundary edge is infinitely sharp by the boundary rule already: no tag needed.
+    if (s <= 0.0 || faces_of_edge[k] < 2) continue;
+    const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
+    t.crease_pairs.insert(t.crease_pairs.end(), {a, b});
+    t.crease_weights.push_back(static_cast<float>(s));
+    t.creases.push_back({a, b, s});
+  }
+  for (auto [v, s] : verts) {
+    if (s <= 0.0) continue;
+    t.corners.push_back(v);
+    t.corner_weights.push_back(static_cast<float>(s));
+  }
+  for (auto [v, s] : user)  // the sharpness OpenSubdiv uses: max with a pinned corner
+    if (s > 0.0) t.corners0.push_back({v, verts[v]});
+  return t;
+}
+
 }  // namespace
 
 void LoopOptions::validate() const {
@@ -175,8 +249,11 @@ struct LoopRefiner::Impl {
   int num_base_vertices = 0;
   std::vector<int> verts_per_face;
   std::vector<int> base_indices;
-  std::vector<int> corners;
-  std::vector<float> corner_weights;
+  std::vector<int> corners;  // pinned boundary corners (one incident face)
+  BaseTags tags;             // creases and corners as OpenSubdiv takes them
+  // Each level's sharp edges and user corners (inherited as OpenSubdiv refines them).
+  std::vector<std::vector<domain::CreaseEdge>> level_creases;
+  std::vector<std::vector<domain::CornerVertex>> level_corners;
   std::unique_ptr<Far::TopologyRefiner> refiner;  // refined to L-1, full topology
   std::vector<std::vector<domain::Face>> faces;
 
@@ -192,12 +269,17 @@ struct LoopRefiner::Impl {
     desc.numFaces = static_cast<int>(verts_per_face.size());
     desc.numVertsPerFace = verts_per_face.data();
     desc.vertIndicesPerFace = base_indices.data();
-    desc.numCorners = static_cast<int>(corners.size());
-    desc.cornerVertexIndices = corners.empty() ? nullptr : corners.data();
-    desc.cornerWeights = corner_weights.empty() ? nullptr : corner_weights.data();
+    desc.numCorners = static_cast<int>(tags.corners.size());
+    desc.cornerVertexIndices = tags.corners.empty() ? nullptr : tags.corners.data();
+    desc.cornerWeights = tags.corner_weights.empty() ? nullptr : tags.corner_weights.data();
+    desc.numCreases = static_cast<int>(tags.crease_weights.size());
+    desc.creaseVertexIndexPairs = tags.crease_pairs.empty() ? nullptr : tags.crease_pairs.data();
+    desc.creaseWeights = tags.crease_weights.empty() ? nullptr : tags.crease_weights.data();
 
     Sdc::Options sdc;
     sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+    // Semi-sharp creases lose 1 of sharpness per level (OpenSubdiv's "normal" crease method,
+    // also USD's default); kept as the .smr documents it.
     sdc.SetCreasingMethod(Sdc::Options::CREASE_UNIFORM);
     using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
     install_callbacks();
@@ -225,6 +307,31 @@ struct LoopRefiner::Impl {
     auto& slot = limit_refiners[static_cast<size_t>(level)];
     if (!slot) slot = make_refiner(level);
     return *slot;
+  }
+
+  // Level 0: the base's tags; finer levels: OpenSubdiv's inherited edge and vertex sharpness
+  // (interior edges only: boundary edges are sharp by the boundary rule; user corners keep
+  // their vertex index, pinned boundary corners are not listed).
+  void collect_level_tags() {
+    level_creases.assign(static_cast<size_t>(num_levels), {});
+    level_corners.assign(static_cast<size_t>(num_levels), {});
+    level_creases[0] = tags.creases;
+    level_corners[0] = tags.corners0;
+    for (int l = 1; l < num_levels; ++l) {
+      const Far::TopologyLevel& tl = refiner->GetLevel(l);
+      auto& ce = level_creases[static_cast<size_t>(l)];
+      if (!tags.creases.empty())
+        for (int e = 0; e < tl.GetNumEdges(); ++e) {
+          const double s = tl.GetEdgeSharpness(e);
+          if (!(s > 0.0) || tl.GetEdgeFaces(e).size() < 2) continue;
+          Far::ConstIndexArray ev = tl.GetEdgeVertices(e);
+          ce.push_back({ev[0], ev[1], s});
+        }
+      for (const domain::CornerVertex& c : tags.corners0) {
+        const double s = tl.GetVertexSharpness(c.v);
+        if (s > 0.0) level_corners[static_cast<size_t>(l)].push_back({c.v, s});
+      }
+    }
   }
 
   void build_steps() const {  // \pre mutex held
@@ -276,7 +383,7 @@ LoopRefiner::LoopRefiner(const domain::TriMesh& base, const LoopOptions& options
   m.num_levels = options.num_levels;
   m.num_base_vertices = base.num_vertices();
   m.corners = check_topology(base);
-  m.corner_weights.assign(m.corners.size(), Sdc::Crease::SHARPNESS_INFINITE);
+  m.tags = base_tags(base, m.corners);
   m.verts_per_face.assign(base.faces.size(), 3);
   m.base_indices.reserve(3 * base.faces.size());
   for (const domain::Face& f : base.faces)
@@ -296,6 +403,7 @@ LoopRefiner::LoopRefiner(const domain::TriMesh& base, const LoopOptions& options
       fl[static_cast<size_t>(f)] = {fv[0], fv[1], fv[2]};
     }
   }
+  m.collect_level_tags();
 }
 
 LoopRefiner::~LoopRefiner() = default;
@@ -327,6 +435,17 @@ const std::vector<domain::Face>& LoopRefiner::faces(int level) const {
   return impl_->faces[static_cast<size_t>(level)];
 }
 const std::vector<int>& LoopRefiner::pinned_corners() const { return impl_->corners; }
+bool LoopRefiner::has_creases() const {
+  return !impl_->tags.creases.empty() || !impl_->tags.corners0.empty();
+}
+const std::vector<domain::CreaseEdge>& LoopRefiner::creases(int level) const {
+  check_level(level, impl_->num_levels, "creases of");
+  return impl_->level_creases[static_cast<size_t>(level)];
+}
+const std::vector<domain::CornerVertex>& LoopRefiner::corners(int level) const {
+  check_level(level, impl_->num_levels, "corners of");
+  return impl_->level_corners[static_cast<size_t>(level)];
+}
 
 static void check_rows(const Eigen::MatrixX3d& m, int expected, int level, const char* what) {
   if (m.rows() != expected)
@@ -339,6 +458,8 @@ domain::TriMesh LoopRefiner::mesh(int level, const Eigen::MatrixX3d& positions) 
   check_rows(positions, num_vertices(level), level, "mesh");
   domain::TriMesh out;
   out.faces = faces(level);
+  out.creases = creases(level);
+  out.corners = corners(level);
   out.positions.resize(static_cast<size_t>(positions.rows()));
   for (Eigen::Index i = 0; i < positions.rows(); ++i)
     out.positions[static_cast<size_t>(i)] = positions.row(i).transpose();

@@ -3,7 +3,11 @@
 //! Uniform Loop refinement of a base triangle mesh (paper §4), backed by OpenSubdiv's Far
 //! TopologyRefiner with Sdc::SCHEME_LOOP in double precision. Boundary rule: the boundary is a
 //! cubic B-spline curve (VTX_BOUNDARY_EDGE_AND_CORNER) and every boundary vertex with exactly one
-//! incident face is pinned (an infinitely sharp corner). The analysis, synthesis, tests and the
+//! incident face is pinned (an infinitely sharp corner). The base's sharp-feature tags
+//! (TriMesh::creases, TriMesh::corners: OpenSubdiv crease and corner sharpness, creasing method
+//! CREASE_UNIFORM) go into the refinement, so every level, the limit, the stencils and the
+//! subdivision matrices are creased as OpenSubdiv defines; each level's inherited tags are
+//! exposed for the writers. The analysis, synthesis, tests and the
 //! level dumps all use these operators, so they agree with OpenSubdiv exactly.
 //!
 //! Numbering (checked against OpenSubdiv's TopologyLevel in loop_refiner_test): at every level
@@ -34,10 +38,13 @@ struct LoopOptions {
 //! matrices of that refinement. Immutable after construction; const members are thread-safe.
 class LoopRefiner {
  public:
-  //! Builds and refines. Only the connectivity of `base` is used (positions, colours ignored).
+  //! Builds and refines. Only the connectivity and the crease/corner tags of `base` are used
+  //! (positions, colours ignored).
   //! \throws InvalidInput ("loop refiner: ...") for an empty mesh, a face index out of range, a
   //!   degenerate face, a vertex used by no face, a non-manifold edge or vertex, inconsistent
-  //!   orientation, or any topology OpenSubdiv rejects (its error callback text is included).
+  //!   orientation, or any topology OpenSubdiv rejects (its error callback text is included);
+  //!   a crease that is not an edge of the base, a corner out of range, or a sharpness that is
+  //!   not finite and >= 0 (sharpness above kInfiniteSharpness counts as infinite).
   //! \throws InvalidOptions for bad options.
   explicit LoopRefiner(const domain::TriMesh& base, const LoopOptions& options = {});
   ~LoopRefiner();
@@ -50,7 +57,8 @@ class LoopRefiner {
   int num_faces(int level) const;     //!< = #F_0 * 4^level
   //! The triangles of a level (orientation of the base kept); children of face f are 4f..4f+3.
   const std::vector<domain::Face>& faces(int level) const;
-  //! `positions` as a mesh on the connectivity of `level` (#V_level rows).
+  //! `positions` as a mesh on the connectivity of `level` (#V_level rows), with the level's
+  //! creases and corners.
   domain::TriMesh mesh(int level, const Eigen::MatrixX3d& positions) const;
 
   //! One Loop step: control points of `level` (#V_level x 3) -> those of level + 1.
@@ -84,6 +92,16 @@ class LoopRefiner {
   int num_edges(int level) const;
   //! Boundary vertices of the base with exactly one incident face (pinned corners).
   const std::vector<int>& pinned_corners() const;
+  //! True when the base has crease or corner tags (after dropping sharpness 0).
+  bool has_creases() const;
+  //! The sharp interior edges of a level with their sharpness as OpenSubdiv inherited it (level
+  //! 0: the base's tags, duplicates combined by max; finer levels: each crease edge splits into
+  //! two, semi-sharp ones lose 1 per level). Boundary edges are sharp by the boundary rule and
+  //! not listed.
+  const std::vector<domain::CreaseEdge>& creases(int level) const;
+  //! The base's corner tags at a level (same vertex index; semi-sharp ones decay by 1 per
+  //! level); the pinned boundary corners are not listed.
+  const std::vector<domain::CornerVertex>& corners(int level) const;
 
  private:
   struct Impl;
