@@ -18,7 +18,8 @@ namespace semireg::multires {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'E', 'M', 'I', 'R', 'E', 'G', 'H'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;        // written; 2 added the crease/corner section
+constexpr uint32_t kOldestVersion = 1;  // still read
 constexpr uint32_t kFlagColors = 1u << 0;
 constexpr uint32_t kFlagControl = 1u << 1;
 constexpr uint32_t kSchemeLoop = 1;
@@ -144,6 +145,23 @@ std::string hash_file(const std::string& path) {
   return "fnv1a64:" + hex64(h);
 }
 
+namespace {
+// Version 2: the base's crease and corner tags, as given (the refiner combines duplicates).
+void write_tags(Writer& w, const domain::TriMesh& base) {
+  w.u32(base.creases.size());
+  for (const domain::CreaseEdge& c : base.creases) {
+    w.u32(static_cast<uint64_t>(c.v0));
+    w.u32(static_cast<uint64_t>(c.v1));
+    w.pod(c.sharpness);
+  }
+  w.u32(base.corners.size());
+  for (const domain::CornerVertex& c : base.corners) {
+    w.u32(static_cast<uint64_t>(c.v));
+    w.pod(c.sharpness);
+  }
+}
+}  // namespace
+
 void write_hierarchy(const Hierarchy& h, const std::string& path, const SmrWriteOptions& options) {
   options.validate();
   h.check(path);
@@ -168,6 +186,7 @@ void write_hierarchy(const Hierarchy& h, const std::string& path, const SmrWrite
     for (int k = 0; k < 3; ++k) w.u32(static_cast<uint64_t>(f[k]));
   for (const domain::Vec3& p : h.base.positions)
     for (int c = 0; c < 3; ++c) w.pod(p[c]);
+  write_tags(w, h.base);
   for (int j = 1; j < L; ++j) w.matrix(h.details[static_cast<size_t>(j)]);
   if (with_control)
     for (int j = 0; j < L; ++j) {
@@ -232,13 +251,13 @@ ExpectedCounts loop_counts(uint64_t v0, uint64_t e0, uint64_t f0, uint32_t level
 // The header up to the per-level counts, with every count checked against F_j = F_0 4^j and
 // against the bytes the file holds, before any of them sizes an allocation.
 struct SmrHeader {
-  uint32_t flags = 0, levels = 0;
+  uint32_t version = 0, flags = 0, levels = 0;
   std::vector<uint32_t> nv, nf;
 };
 SmrHeader read_header(Reader& rd, size_t body) {
   SmrHeader h;
   rd.text(sizeof kMagic, "magic");
-  rd.u32("version");
+  h.version = rd.u32("version");
   h.flags = rd.u32("flags");
   // Never ignored: a flag may add a block, and skipping it would misread what follows.
   if (const uint32_t unknown = h.flags & ~(kFlagColors | kFlagControl))
@@ -267,6 +286,7 @@ SmrHeader read_header(Reader& rd, size_t body) {
               std::to_string(uint64_t(nf0) << (2 * j)));
   // Bytes the counts need, all in 64 bits (at most 8 levels of 2^32 vertices: no overflow).
   uint64_t need = uint64_t(nf0) * 12 + uint64_t(nv0) * 24 + 4;
+  if (h.version >= 2) need += 8;  // crease and corner counts
   for (uint32_t j = 1; j < h.levels; ++j) need += uint64_t(h.nv[j]) * 24;
   if (h.flags & kFlagControl)
     for (uint32_t j = 0; j < h.levels; ++j) need += uint64_t(h.nv[j]) * 24;
@@ -276,6 +296,41 @@ SmrHeader read_header(Reader& rd, size_t body) {
             std::to_string(h.nv[h.levels - 1]) + " finest vertices) need " + std::to_string(need) +
             " more bytes, the file holds " + std::to_string(body - rd.pos()));
   return h;
+}
+
+double read_sharpness(Reader& rd, const std::string& what) {
+  const double s = rd.pod<double>(what);
+  if (!std::isfinite(s) || s < 0.0) rd.fail(what + " has sharpness that is not finite and >= 0");
+  return s;
+}
+
+// The crease and corner section (version 2); counts checked against the bytes left before they
+// size anything, indices against the base. Whether a crease is an edge the refiner checks.
+void read_tags(Reader& rd, uint32_t nv0, domain::TriMesh* base) {
+  const uint32_t nc = rd.u32("crease count");
+  rd.need(uint64_t(nc) * 16 + 4, "creases");
+  base->creases.resize(nc);
+  for (uint32_t i = 0; i < nc; ++i) {
+    domain::CreaseEdge& c = base->creases[i];
+    const std::string what = "crease " + std::to_string(i);
+    const uint32_t a = rd.u32(what), b = rd.u32(what);
+    if (a >= nv0 || b >= nv0 || a == b)
+      rd.fail(what + " (" + std::to_string(a) + ", " + std::to_string(b) +
+              ") does not name two distinct base vertices below " + std::to_string(nv0));
+    c.v0 = static_cast<int>(a);
+    c.v1 = static_cast<int>(b);
+    c.sharpness = read_sharpness(rd, what);
+  }
+  const uint32_t nk = rd.u32("corner count");
+  rd.need(uint64_t(nk) * 12, "corners");
+  base->corners.resize(nk);
+  for (uint32_t i = 0; i < nk; ++i) {
+    const std::string what = "corner " + std::to_string(i);
+    const uint32_t v = rd.u32(what);
+    if (v >= nv0) rd.fail(what + " has vertex " + std::to_string(v) + " >= " + std::to_string(nv0));
+    base->corners[i].v = static_cast<int>(v);
+    base->corners[i].sharpness = read_sharpness(rd, what);
+  }
 }
 
 domain::TriMesh read_base(Reader& rd, const SmrHeader& head) {
@@ -293,6 +348,7 @@ domain::TriMesh read_base(Reader& rd, const SmrHeader& head) {
   Eigen::MatrixX3d p0 = rd.matrix(nv0, "base positions");
   base.positions.resize(nv0);
   for (uint32_t i = 0; i < nv0; ++i) base.positions[i] = p0.row(i).transpose();
+  if (head.version >= 2) read_tags(rd, nv0, &base);
   const ExpectedCounts expected =
       loop_counts(nv0, static_cast<uint64_t>(domain::count_edges(base)), nf0, head.levels);
   for (uint32_t j = 1; j < head.levels; ++j)
@@ -314,9 +370,10 @@ void check_magic_and_version(const std::string& path, const unsigned char* data,
     auto* b = reinterpret_cast<unsigned char*>(&version);
     std::reverse(b, b + 4);
   }
-  if (version != kVersion)
+  if (version < kOldestVersion || version > kVersion)
     throw InvalidInput(path + ": format version " + std::to_string(version) +
-                       " is not supported (this is " + std::to_string(kVersion) +
+                       " is not supported (this reads " + std::to_string(kOldestVersion) + " to " +
+                       std::to_string(kVersion) +
                        (version > kVersion ? "; a newer semireg wrote it)" : ")"));
 }
 

@@ -195,9 +195,9 @@ TEST(HierarchyIo, newer_version_and_unknown_flag_bits_are_refused) {
     return b;
   };
   std::string newer = slurp(p);
-  newer[8] = 2;
+  newer[8] = 3;
   expect_invalid(dir.write("n.smr", resum(newer)),
-                 "format version 2 is not supported (this is 1; a newer semireg wrote it)");
+                 "format version 3 is not supported (this reads 1 to 2; a newer semireg wrote it)");
   std::string flagged = slurp(p);
   flagged[12] |= 4;
   expect_invalid(dir.write("f.smr", resum(flagged)), "unknown flag bits 00000004");

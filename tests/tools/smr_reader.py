@@ -189,7 +189,8 @@ def main():
     data = open(smr, "rb").read()
     r = Reader(data)
     check(r.take("8s")[0] == b"SEMIREGH", "magic")
-    check(r.u32() == 1, "version")
+    version = r.u32()
+    check(version in (1, 2), "version %d (1 or 2)" % version)
     flags = r.u32()
     check(flags & ~3 == 0, "flags has unknown bits: %#x" % flags)
     check(flags & 2, "semireg convert writes the control-point block (flag bit 1)")
@@ -209,6 +210,18 @@ def main():
     base_faces = [tuple(flat[3 * i:3 * i + 3]) for i in range(f0)]
     check(all(0 <= v < v0 for t in base_faces for v in t), "a base face index out of range")
     base = r.points(v0)
+    creases, corner_tags = [], []
+    if version >= 2:  # crease and corner tags of the base
+        for _ in range(r.u32()):
+            a, b, s = r.take("IId")
+            check(a < v0 and b < v0 and a != b and math.isfinite(s) and s >= 0, "a crease tag")
+            creases.append((a, b, s))
+        for _ in range(r.u32()):
+            v, s = r.take("Id")
+            check(v < v0 and math.isfinite(s) and s >= 0, "a corner tag")
+            corner_tags.append((v, s))
+    # This reader's Loop step has the smooth, boundary and pinned-corner rules only.
+    check(not creases and not corner_tags, "crease tags: not checked by this reader")
     details = [None] + [r.points(nv[j]) for j in range(1, levels)]
     control = [r.points(nv[j]) for j in range(levels)]
     colours = r.points(nv[-1], "f") if flags & 1 else None

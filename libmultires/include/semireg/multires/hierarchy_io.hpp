@@ -1,7 +1,8 @@
 #pragma once
 //! \file hierarchy_io.hpp
-//! The .smr hierarchy file (format version 1, specified in docs/format.md): little-endian
-//! binary; magic, version, scheme and boundary options, frame convention, base mesh, per-level
+//! The .smr hierarchy file (format version 2, specified in docs/format.md; version 1 files, which
+//! have no crease/corner section, are still read): little-endian binary; magic, version, scheme
+//! and boundary options, frame convention, base mesh with its crease and corner tags, per-level
 //! counts, details per level (binary doubles), optionally every level's control points and the
 //! finest colours, provenance JSON, and an FNV-1a 64 checksum over all bytes before it.
 #include <cstdint>
