@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <unordered_set>
 
 #include "io_detail.hpp"
 #include "semireg/domain/atomic_file.hpp"
@@ -178,6 +179,37 @@ TriMesh read_mesh(const std::string& path, const ReadOptions& options, ReadRepor
 
 namespace detail {
 
+// The OBJ tags onto the triangulated mesh: every vertex in range, every crease an edge of the
+// mesh (of its polygons or of their triangulation), named by the line of the first offender.
+void attach_tags(const std::string& path, const PolygonSoup& soup, TriMesh* mesh) {
+  const int nv = mesh->num_vertices();
+  const auto line = [](std::int64_t l) { return " (line " + std::to_string(l) + ")"; };
+  for (std::size_t i = 0; i < soup.corners.size(); ++i)
+    if (soup.corners[i].v >= nv)
+      fail(path, "'t corner' tag" + line(soup.corner_lines[i]) + ": vertex " +
+                     std::to_string(soup.corners[i].v) + " >= " + std::to_string(nv) +
+                     " vertices (tag indices count from 0)");
+  if (!soup.creases.empty()) {
+    std::unordered_set<std::uint64_t> edges;
+    const auto key = [](int a, int b) {
+      return (std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b));
+    };
+    for (const Face& f : mesh->faces)
+      for (int k = 0; k < 3; ++k) edges.insert(key(f[k], f[(k + 1) % 3]));
+    for (std::size_t i = 0; i < soup.creases.size(); ++i) {
+      const CreaseEdge& c = soup.creases[i];
+      const std::string what = "'t crease' tag" + line(soup.crease_lines[i]) + ": (" +
+                               std::to_string(c.v0) + ", " + std::to_string(c.v1) + ")";
+      if (c.v0 >= nv || c.v1 >= nv)
+        fail(path, what + " names a vertex >= " + std::to_string(nv) +
+                       " vertices (tag indices count from 0)");
+      if (!edges.count(key(c.v0, c.v1))) fail(path, what + " is not an edge of the mesh");
+    }
+  }
+  mesh->creases = soup.creases;
+  mesh->corners = soup.corners;
+}
+
 TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::string_view text,
                        ReadReport* report, const ReadOptions& options) {
   if (text.empty()) fail(path, "empty file");
@@ -241,6 +273,7 @@ TriMesh read_mesh_text(const std::string& path, const std::string& ext, std::str
   if (num_fallback > 0)
     rep.warnings.push_back(std::to_string(num_fallback) +
                            " degenerate or self-intersecting polygons triangulated as fans");
+  attach_tags(path, soup, &mesh);
   if (report) *report = std::move(rep);
   return mesh;
 }
@@ -314,6 +347,17 @@ std::string obj_text(const TriMesh& m) {
   for (const Face& f : m.faces)
     s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " +
          std::to_string(f[2] + 1) + "\n";
+  // OpenSubdiv's shape-format tags: 0-based vertex indices, one sharpness each.
+  for (const CreaseEdge& c : m.creases) {
+    s += "t crease 2/1 " + std::to_string(c.v0) + " " + std::to_string(c.v1) + " ";
+    put_double(s, c.sharpness);
+    s += '\n';
+  }
+  for (const CornerVertex& c : m.corners) {
+    s += "t corner 1/1 " + std::to_string(c.v) + " ";
+    put_double(s, c.sharpness);
+    s += '\n';
+  }
   return s;
 }
 
@@ -323,7 +367,11 @@ std::string ply_bytes(const TriMesh& m) {
   s += "property double x\nproperty double y\nproperty double z\n";
   if (m.has_colors()) s += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   s += "element face " + std::to_string(m.num_faces()) + "\n";
-  s += "property list uchar int vertex_indices\nend_header\n";
+  s += "property list uchar int vertex_indices\n";
+  if (!m.creases.empty())  // the crease edges, as the PLY edge element (vertex1, vertex2)
+    s += "element edge " + std::to_string(m.creases.size()) +
+         "\nproperty int vertex1\nproperty int vertex2\nproperty double crease\n";
+  s += "end_header\n";
   for (int v = 0; v < m.num_vertices(); ++v) {
     for (int k = 0; k < 3; ++k) put_le<double>(s, m.positions[v][k]);
     if (m.has_colors())
@@ -332,6 +380,11 @@ std::string ply_bytes(const TriMesh& m) {
   for (const Face& f : m.faces) {
     s += static_cast<char>(3);
     for (int k = 0; k < 3; ++k) put_le<std::int32_t>(s, f[k]);
+  }
+  for (const CreaseEdge& c : m.creases) {
+    put_le<std::int32_t>(s, c.v0);
+    put_le<std::int32_t>(s, c.v1);
+    put_le<double>(s, c.sharpness);
   }
   return s;
 }

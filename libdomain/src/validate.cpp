@@ -6,6 +6,7 @@
 #include <cstring>
 #include <deque>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <unordered_map>
 
 #include "io_detail.hpp"
@@ -140,6 +141,11 @@ int weld_coincident(Work& w, int& collapsed, int& first_collapsed) {
   }
   collapsed = 0;
   if (welded == 0) return 0;
+  // Tags move to the vertex their vertex merges into (still an input index: remap_tags).
+  const int n = static_cast<int>(rep.size());
+  auto to_rep = [&](int v) { return v >= 0 && v < n ? rep[static_cast<std::size_t>(v)] : v; };
+  for (CreaseEdge& c : w.mesh.creases) c.v0 = to_rep(c.v0), c.v1 = to_rep(c.v1);
+  for (CornerVertex& c : w.mesh.corners) c.v = to_rep(c.v);
   std::size_t out = 0;
   for (std::size_t f = 0; f < w.mesh.faces.size(); ++f) {
     Face t = w.mesh.faces[f];
@@ -242,6 +248,45 @@ int orient(Work& w, bool apply, int& nonorientable, int& first_bad_face) {
     }
   }
   return flipped;
+}
+
+// The input's crease and corner tags (indices of the caller's mesh) on the repaired mesh: a
+// welded vertex keeps the tags of all it merged, a split one gives them to every copy; a crease
+// whose edge the repairs removed is dropped (counted). Returns the number dropped.
+int remap_tags(Work& w) {
+  TriMesh& m = w.mesh;
+  if (!m.has_creases()) return 0;
+  std::vector<std::vector<int>> now(w.vertex_origin.size());
+  int max_origin = -1;
+  for (int v : w.vertex_origin) max_origin = std::max(max_origin, v);
+  now.assign(static_cast<std::size_t>(max_origin + 1), {});
+  for (std::size_t v = 0; v < w.vertex_origin.size(); ++v)
+    if (w.vertex_origin[v] >= 0)
+      now[static_cast<std::size_t>(w.vertex_origin[v])].push_back(int(v));
+  std::set<std::pair<int, int>> edges;
+  for (const Face& t : m.faces)
+    for (int k = 0; k < 3; ++k) edges.insert(std::minmax(t[k], t[(k + 1) % 3]));
+  auto copies = [&](int v) -> const std::vector<int>& {
+    static const std::vector<int> none;
+    return v >= 0 && v < static_cast<int>(now.size()) ? now[static_cast<std::size_t>(v)] : none;
+  };
+  std::vector<CreaseEdge> creases;
+  int dropped = 0;
+  for (const CreaseEdge& c : m.creases) {
+    const std::size_t before = creases.size();
+    for (int a : copies(c.v0))
+      for (int b : copies(c.v1))
+        if (edges.count(std::minmax(a, b))) creases.push_back({a, b, c.sharpness});
+    dropped += creases.size() == before ? 1 : 0;
+  }
+  std::vector<CornerVertex> corners;
+  for (const CornerVertex& c : m.corners) {
+    for (int v : copies(c.v)) corners.push_back({v, c.sharpness});
+    dropped += copies(c.v).empty() ? 1 : 0;
+  }
+  m.creases = std::move(creases);
+  m.corners = std::move(corners);
+  return dropped;
 }
 
 }  // namespace
@@ -437,6 +482,10 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
                              std::to_string(w.face_origin[first_zero]) + ")");
   }
 
+  if (const int dropped = remap_tags(w))
+    rep.warnings.push_back(std::to_string(dropped) +
+                           " crease/corner tags dropped: the repairs above removed their edge or "
+                           "vertex");
   rep.topology = analyze_topology(w.mesh);
   finish();
   return std::move(w.mesh);
