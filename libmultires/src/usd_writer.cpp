@@ -50,7 +50,35 @@ void write_array(std::ostream& out, const std::string& indent, size_t items, F i
   out << "]";
 }
 
-// The attributes of level j's control mesh (points, topology, extent, finest-level colours).
+// UsdGeomMesh's crease and corner arrays for a level's inherited tags (OpenSubdiv's sharpness,
+// as UsdGeomMesh takes it): each crease edge a run of two vertices.
+void write_tags(const domain::TriMesh& m, std::ostream& out, const std::string& indent) {
+  if (!m.creases.empty()) {
+    out << indent << "int[] creaseIndices = ";
+    write_array(out, indent, 2 * m.creases.size(), [&](size_t i) {
+      const auto& c = m.creases[i / 2];
+      return std::to_string(i % 2 ? c.v1 : c.v0);
+    });
+    out << "\n" << indent << "int[] creaseLengths = ";
+    write_array(out, indent, m.creases.size(), [](size_t) { return std::string("2"); });
+    out << "\n" << indent << "float[] creaseSharpnesses = ";
+    write_array(out, indent, m.creases.size(),
+                [&](size_t i) { return num(m.creases[i].sharpness); });
+    out << "\n";
+  }
+  if (!m.corners.empty()) {
+    out << indent << "int[] cornerIndices = ";
+    write_array(out, indent, m.corners.size(),
+                [&](size_t i) { return std::to_string(m.corners[i].v); });
+    out << "\n" << indent << "float[] cornerSharpnesses = ";
+    write_array(out, indent, m.corners.size(),
+                [&](size_t i) { return num(m.corners[i].sharpness); });
+    out << "\n";
+  }
+}
+
+// The attributes of level j's control mesh (points, topology, extent, finest-level colours,
+// crease and corner tags).
 void write_level(const Hierarchy& h, int j, std::ostream& out, const std::string& indent,
                  UsdExportReport* report) {
   const domain::TriMesh m = h.level_mesh(j);
@@ -80,10 +108,13 @@ void write_level(const Hierarchy& h, int j, std::ostream& out, const std::string
     });
     out << " (\n" << indent << "    interpolation = \"vertex\"\n" << indent << ")\n";
   }
+  write_tags(m, out, indent);
   // Levels are written coarse to fine: the last one is the default (finest) variant.
   report->points = m.num_vertices();
   report->faces = m.num_faces();
   report->colors = m.has_colors();
+  report->creases = static_cast<int>(m.creases.size());
+  report->corners = static_cast<int>(m.corners.size());
   ++report->levels_written;
 }
 
@@ -109,7 +140,6 @@ UsdExportReport write_usda(const Hierarchy& h, std::ostream& out, const UsdExpor
   out << "    uniform token orientation = \"rightHanded\"\n"
       << "    uniform token subdivisionScheme = \"loop\"\n"
       << "    token interpolateBoundary = \"edgeAndCorner\"\n";
-  // No crease/corner arrays: the .smr has no sharp features yet (issue 12 adds them).
   if (!o.all_levels) {
     write_level(h, level, out, "    ", &report);
   } else {

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The `semireg export` .usda read by TinyUSDZ in headless Chromium (docs/export.md): convert a
 # catalog mesh, export every level as variants and one level alone, and check what TinyUSDZ read
-# against the level meshes `semireg levels` writes (counted here from the OBJ text).
-# usage: export_check.sh SEMIREG NODE_MODULES MESH
+# against the level meshes `semireg levels` writes (counted here from the OBJ text). With
+# CREASED_MESH, also a hierarchy with crease tags (--domain simplify --tag-base-creases 40): the
+# crease and corner arrays TinyUSDZ read against the `t crease` / `t corner` lines of the levels.
+# usage: export_check.sh SEMIREG NODE_MODULES MESH [CREASED_MESH]
 set -euo pipefail
-semireg=$1 modules=$2 mesh=$3
+semireg=$1 modules=$2 mesh=$3 creased=${4:-}
 here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -26,3 +28,22 @@ node "$here/usd_check.mjs" "$modules" "$work/all.usda" --expect "{$common,\"upAx
 node "$here/usd_check.mjs" "$modules" "$work/one.usda" --expect "{$common,\"upAxis\":\"Z\",\
 \"metersPerUnit\":0.01,\"variantSelection\":null,\"variants\":{},\
 \"points\":$(count v "$work/lv/level_1.obj"),\"faces\":$(count f "$work/lv/level_1.obj")}"
+
+[ -n "$creased" ] || exit 0
+"$semireg" convert "$creased" -o "$work/c.smr" --levels 3 --domain simplify --tag-base-creases 40 \
+  --no-warnings 2>/dev/null
+"$semireg" levels "$work/c.smr" -o "$work/clv" 2>/dev/null
+"$semireg" export "$work/c.smr" -o "$work/c1.usda" --level 1 2>/dev/null
+"$semireg" export "$work/c.smr" -o "$work/call.usda" --all-levels 2>/dev/null
+tags() {  # the expected crease fields of level $1
+  local n k
+  n=$(grep -c "^t crease " "$work/clv/level_$1.obj") k=$(grep -c "^t corner " "$work/clv/level_$1.obj")
+  [ "$n" -gt 0 ] || { echo "export_check: level $1 of $creased has no crease tags" >&2; exit 1; }
+  echo "\"creaseIndices\":$((2 * n)),\"creaseLengths\":$n,\"creaseLengthValues\":[2],\
+\"creaseSharpnesses\":[10],\"cornerIndices\":$k,\"cornerSharpnesses\":$([ "$k" -gt 0 ] && echo '[10]' || echo '[]')"
+}
+node "$here/usd_check.mjs" "$modules" "$work/c1.usda" --expect "{$common,$(tags 1),\
+\"points\":$(count v "$work/clv/level_1.obj"),\"faces\":$(count f "$work/clv/level_1.obj")}"
+# --all-levels: the first arrays in the file are level 0's.
+node "$here/usd_check.mjs" "$modules" "$work/call.usda" --expect "{$common,$(tags 0),\
+\"variantSelection\":\"level_2\"}"

@@ -30,6 +30,16 @@ function summary(r) {
     variants: {}, meshes: r.meshes.length,
   };
   if (r.meshes.length) Object.assign(s, { points: r.meshes[0].points, faces: r.meshes[0].faces });
+  // The crease and corner arrays TinyUSDZ parsed (the first prim or variant that has them):
+  // element counts, and the distinct sharpness values.
+  const items = (name) => {
+    const m = t.match(new RegExp(name + ' = \\[([^\\]]*)\\]'));
+    return m ? m[1].split(',').map((x) => x.trim()).filter((x) => x.length) : [];
+  };
+  for (const name of ['creaseIndices', 'creaseLengths', 'cornerIndices']) s[name] = items(name).length;
+  for (const name of ['creaseSharpnesses', 'cornerSharpnesses'])
+    s[name] = [...new Set(items(name).map(Number))].sort((a, b) => a - b);
+  s.creaseLengthValues = [...new Set(items('creaseLengths').map(Number))];
   // Each variant of the set `level`: the point count of its points array.
   const vs = t.indexOf('variantSet "level"');
   if (vs >= 0) {

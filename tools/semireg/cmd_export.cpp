@@ -72,20 +72,28 @@ int run_export(const ExportArgs& a) {
     multires::UsdExportReport r;
     write_file_atomically(a.output,
                           [&](std::ostream& out) { r = multires::write_usda(h, out, o); });
-    progress("export", a.output + ": " +
-                           (a.all_levels ? std::to_string(r.levels_written) +
-                                               " levels as variants, default level " +
-                                               std::to_string(h.num_levels - 1) + ": "
-                                         : "level " + std::to_string(level) + ": ") +
-                           std::to_string(r.points) + " points, " + std::to_string(r.faces) +
-                           " faces" + (r.colors ? ", displayColor" : ""));
+    progress("export",
+             a.output + ": " +
+                 (a.all_levels
+                      ? std::to_string(r.levels_written) + " levels as variants, default level " +
+                            std::to_string(h.num_levels - 1) + ": "
+                      : "level " + std::to_string(level) + ": ") +
+                 std::to_string(r.points) + " points, " + std::to_string(r.faces) + " faces" +
+                 (r.colors ? ", displayColor" : "") +
+                 (r.creases + r.corners > 0 ? ", " + std::to_string(r.creases) + " crease edges, " +
+                                                  std::to_string(r.corners) + " corners"
+                                            : ""));
     finish_command("export", "", nlohmann::json(), r.warnings, timer.seconds(), outputs);
   } else {
     const domain::TriMesh m = h.level_mesh(level);
     domain::write_mesh(m, a.output);
-    progress("export", a.output + ": level " + std::to_string(level) + ": " +
-                           std::to_string(m.num_vertices()) + " vertices, " +
-                           std::to_string(m.num_faces()) + " faces");
+    progress("export",
+             a.output + ": level " + std::to_string(level) + ": " +
+                 std::to_string(m.num_vertices()) + " vertices, " + std::to_string(m.num_faces()) +
+                 " faces" +
+                 (m.has_creases() ? ", " + std::to_string(m.creases.size()) + " crease edges, " +
+                                        std::to_string(m.corners.size()) + " corners"
+                                  : ""));
     finish_command("export", "", nlohmann::json(), {}, timer.seconds(), outputs);
   }
   return kOk;

@@ -3,7 +3,9 @@
 //! A hierarchy as USD text (.usda, docs/export.md): one UsdGeomMesh prim per export with
 //! `subdivisionScheme = "loop"`, so renderers that subdivide (OpenSubdiv) see the Loop limit
 //! surface of the written control mesh. Written directly, without a USD library. Crease and
-//! corner arrays are written only when the hierarchy has creases; today's .smr has none.
+//! corner arrays (creaseIndices, creaseLengths, creaseSharpnesses, cornerIndices,
+//! cornerSharpnesses) are written when the level has tags: each level's as the Loop refinement
+//! inherited them (LoopRefiner::creases), so every variant renders the same limit surface.
 #include <ostream>
 #include <string>
 #include <vector>
@@ -27,6 +29,8 @@ struct UsdExportReport {
   int points = 0;  //!< of the default (written or finest) level
   int faces = 0;
   bool colors = false;  //!< primvars:displayColor written (finest level)
+  int creases = 0;      //!< crease edges written for the default level (2-vertex runs)
+  int corners = 0;      //!< corner vertices written for the default level
   std::vector<std::string> warnings;
 };
 
