@@ -8,6 +8,7 @@ target_sources(semireg_multires PRIVATE
   src/frames.cpp
   # refinement, analysis, synthesis, hierarchy file
   src/loop_refiner.cpp
+  src/crease_tags.cpp
   src/synthesis.cpp
   src/analysis.cpp
   src/hierarchy.cpp

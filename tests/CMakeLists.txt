@@ -37,6 +37,7 @@ endfunction()
 # --- libdomain
 # foundation: mesh io, validation, topology (catalog_counts_test is the one CGAL test TU)
 semireg_add_test(mesh_io_test SOURCES domain/mesh_io_test.cpp LABELS domain)
+semireg_add_test(obj_tags_test SOURCES domain/obj_tags_test.cpp LABELS domain)
 semireg_add_test(validate_test SOURCES domain/validate_test.cpp LIBS nlohmann_json::nlohmann_json LABELS domain)
 semireg_add_test(memory_budget_test SOURCES domain/memory_budget_test.cpp LABELS domain)
 semireg_add_test(topology_test SOURCES domain/topology_test.cpp LABELS domain)
@@ -80,6 +81,9 @@ semireg_add_test(decompose_observer_test SOURCES domain/decompose_observer_test.
 # --- libmultires
 semireg_add_test(frames_test SOURCES multires/frames_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(loop_refiner_test SOURCES multires/loop_refiner_test.cpp LIBS semireg::multires OpenSubdiv::osdCPU LABELS multires)
+# crease and corner tags: refiner vs OpenSubdiv, inherited tags, creased cube, .smr (issue 12)
+semireg_add_test(creases_test SOURCES multires/creases_test.cpp LIBS semireg::multires OpenSubdiv::osdCPU LABELS multires)
+target_compile_definitions(creases_test PRIVATE SEMIREG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # hand-written Loop masks: an oracle independent of OpenSubdiv (issue 18)
 semireg_add_test(loop_masks_test SOURCES multires/loop_masks_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(analysis_test SOURCES multires/analysis_test.cpp LIBS semireg::multires LABELS multires)
@@ -90,12 +94,17 @@ semireg_add_test(analysis_bench_test SOURCES multires/analysis_bench_test.cpp LI
 semireg_add_test(resample_test SOURCES multires/resample_test.cpp LIBS semireg::multires TBB::tbb LABELS multires)
 semireg_add_test(repair_test SOURCES multires/repair_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(convert_test SOURCES multires/convert_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS multires)
+# creases end to end: cube.off (default run), fandisk near-edge vs smooth (slow) (issue 12)
+semireg_add_test(convert_creases_test SOURCES multires/convert_creases_test.cpp LIBS semireg::multires LABELS multires)
+semireg_add_test(convert_creases_slow_test SOURCES multires/convert_creases_test.cpp LIBS semireg::multires LABELS "multires;slow")
+target_compile_definitions(convert_creases_slow_test PRIVATE SEMIREG_CREASES_SLOW=1)
 # bunny00 at L = 6, three bases (issue 4's bounds; in the default run since issue 18)
 semireg_add_test(convert_quality_test SOURCES multires/convert_quality_test.cpp LIBS semireg::multires LABELS multires)
 # --- tools
 semireg_add_test(levels_test SOURCES tools/levels_test.cpp LIBS semireg::multires LABELS tools)
 semireg_add_test(edit_test SOURCES tools/edit_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(export_test SOURCES tools/export_test.cpp LIBS semireg::multires LABELS tools)
+semireg_add_test(creases_tool_test SOURCES tools/creases_tool_test.cpp LIBS semireg::domain LABELS tools)
 # The export read by TinyUSDZ (WebAssembly) in headless Chromium (docs/export.md): registered when
 # /usr/bin/chromium, node and build/browser/node_modules (scripts/setup.sh) are there.
 find_program(SEMIREG_NODE node)
@@ -104,7 +113,8 @@ if(SEMIREG_NODE AND EXISTS /usr/bin/chromium AND EXISTS "${semireg_browser_modul
    AND EXISTS "${semireg_browser_modules}/playwright-core/index.mjs")
   add_test(NAME export_tinyusdz
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/export_check.sh $<TARGET_FILE:semireg>
-                   ${semireg_browser_modules} ${PROJECT_SOURCE_DIR}/data/meshes/mushroom.off)
+                   ${semireg_browser_modules} ${PROJECT_SOURCE_DIR}/data/meshes/mushroom.off
+                   ${PROJECT_SOURCE_DIR}/data/meshes/cube.off)
   set_tests_properties(export_tinyusdz PROPERTIES LABELS browser TIMEOUT 120)
 endif()
 semireg_add_test(compare_tool_test SOURCES tools/compare_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)

@@ -16,6 +16,7 @@
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/surface_query.hpp"
 #include "semireg/domain/warning.hpp"
+#include "semireg/multires/crease_tags.hpp"
 
 namespace semireg::multires {
 namespace {
@@ -254,6 +255,8 @@ void ConvertOptions::validate() const {
   relax.validate();
   repair.validate();
   if (!(warn_hausdorff_percent > 0)) fail("warn_hausdorff_percent", warn_hausdorff_percent, "> 0");
+  if (!(base_crease_angle >= 0 && base_crease_angle < 180))
+    fail("base_crease_angle", base_crease_angle, "[0, 180) degrees");
   if (error_samples < 1000 || error_samples > 100000000)
     fail("error_samples", static_cast<double>(error_samples), "[1000, 1e8]");
   domain::SimplifyOptions s = simplify;
@@ -458,6 +461,11 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
     }
   }
   base.colors.clear();
+  if (options.base_crease_angle > 0) {
+    const CreaseTagReport tags = tag_base_creases(input, options.base_crease_angle, &base);
+    progress("convert", "base creases: " + tags.brief());
+    rep.notes.push_back("base creases (--tag-base-creases): " + tags.brief());
+  }
   rep.base_faces = base.num_faces();
   rep.base_vertices = base.num_vertices();
   rep.base_seconds = t.seconds();
@@ -509,6 +517,16 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
   else
     result.samples = resample(input, query, lim_pos, lim_nrm, options.resample, &rep.resample);
   rep.resample_first = rep.resample;
+  // Crease vertices' samples onto the input's feature edges (a ray lands beside a sharp edge).
+  std::vector<domain::CreaseEdge> features = input.creases;
+  if (options.base_crease_angle > 0)
+    for (const auto& e : sharp_edges(input, options.base_crease_angle)) features.push_back(e);
+  SnapReport snap;
+  const auto snap_samples = [&] {
+    snap = snap_crease_samples(input, features, refiner->creases(L - 1), refiner->corners(L - 1),
+                               0.05 * rep.diagonal, &result.samples);
+  };
+  snap_samples();
   const int reshoot_level = std::min(options.reshoot_level, L - 2);
   const int reshoot_passes = param ? options.param_reshoot_passes : options.reshoot_passes;
   for (int pass = 0; pass < reshoot_passes && reshoot_level >= 0; ++pass) {
@@ -519,6 +537,7 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
                : fit_level(*refiner, reshoot_level, result.samples.positions, options.analysis);
     refiner->limit(refiner->refine_to(reshoot_level, L - 1, fit), &lim_pos, &lim_nrm);
     result.samples = resample(input, query, lim_pos, lim_nrm, options.resample, &rep.resample);
+    snap_samples();
   }
   if (options.relax.iterations > 0) {
     progress("convert", "relaxing the samples on the input (" +
@@ -531,6 +550,13 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
     if (rep.repair.bad_faces_after > 0)
       rep.warnings.push_back(rep.repair.brief() +
                              ": some finest faces are still folded or collapsed");
+  }
+  if (!features.empty() && refiner->has_creases()) {
+    const SnapReport after_resampling = snap;
+    snap_samples();  // after relaxing and repairing, which move samples along the surface
+    snap.max_move = std::max(snap.max_move, after_resampling.max_move);  // the last rays' moves
+    progress("convert", snap.brief());
+    rep.notes.push_back(snap.brief());
   }
   for (const auto& w : rep.resample.warnings) rep.warnings.push_back(w);
   rep.resample_seconds = t.seconds();

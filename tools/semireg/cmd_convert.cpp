@@ -42,6 +42,7 @@ struct ConvertArgs {
   long error_samples = multires::ConvertOptions{}.error_samples;
   bool force_name = false;
   domain::ReadOptions read;
+  double tag_base_creases = 0;  // interim crease tags of the base (issue 12)
 };
 
 //! Every path convert writes, checked before the conversion starts.
@@ -91,6 +92,7 @@ int run_convert(const ConvertArgs& a) {
                                         : multires::LevelErrors::all;
   o.compare_unfitted = a.unfitted;
   o.error_samples = a.error_samples;
+  o.base_crease_angle = a.tag_base_creases;
   o.validate();
   check_outputs(a);
   const NewDirectoryCleanup made_dump_dir(a.decomposition.dump_dir);  // outlives the batch
@@ -120,6 +122,7 @@ int run_convert(const ConvertArgs& a) {
                          {"error_samples", a.error_samples},
                          {"fairness", a.fairness},
                          {"fold_repair", a.fold_repair}};
+  if (a.tag_base_creases > 0) opts["tag_base_creases"] = a.tag_base_creases;
   if (o.domain == multires::BaseDomain::decompose) opts["decompose"] = a.decomposition.to_json();
   result.hierarchy.provenance.input_file = utf8_safe(a.input);
   result.hierarchy.provenance.input_hash = multires::hash_file(a.input);
@@ -160,6 +163,14 @@ const Register reg(
           ->check(CLI::Range(0, 10000000))
           ->capture_default_str();
       a->decomposition.add_options(sub, "decompose: ");
+      // Interim (issue 12): until the domains tag their own crease curves.
+      sub.add_option("--tag-base-creases", a->tag_base_creases,
+                     "Crease tags for the base: base edges sharper than DEG degrees whose ends "
+                     "are input vertices on input edges sharper than DEG (the --domain simplify "
+                     "base) become infinitely sharp creases, their ends and junctions corners "
+                     "(0: off)")
+          ->check(CLI::Range(0.0, 179.0))
+          ->capture_default_str();
       sub.add_option("--resample", a->resample,
                      "Sample placement: shoot (rays along the limit normals, with guards) or param "
                      "(--domain decompose only: p^-1 of the dyadic points of the base faces' "

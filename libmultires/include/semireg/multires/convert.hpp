@@ -79,6 +79,10 @@ struct ConvertOptions {
   //! the paper's bunny base had 262). >= 0; 1..3 invalid.
   int base_faces = 0;
   domain::SimplifyOptions simplify;  //!< target_faces is overwritten by base_faces
+  //! Interim crease tags (issue 12, until the domains tag their own crease curves): > 0 tags
+  //! the base's edges as tag_base_creases (crease_tags.hpp) does with this angle in degrees;
+  //! 0 = off (the default): the base keeps the tags its domain gave it. [0, 180).
+  double base_crease_angle = 0.0;
   //! Move the base control points so that the limit surface of the base passes through the base
   //! vertices (which lie on the input): fixed-point iterations p += b - Lim(p). Without it the
   //! Loop limit shrinks away from the input (about 1 % of the diagonal on bunny00 with 262

@@ -1,0 +1,54 @@
+#pragma once
+//! \file crease_tags.hpp
+//! Interim crease tags for a base mesh whose vertices are input vertices (the `--domain
+//! simplify` base: QEM collapses keep vertex positions), from the input's dihedral angles: the
+//! end-to-end path for creases until the domains tag their own crease curves (issue 12).
+#include <string>
+#include <vector>
+
+#include "semireg/domain/mesh.hpp"
+#include "semireg/multires/resample.hpp"
+
+namespace semireg::multires {
+
+struct CreaseTagReport {
+  int input_sharp_edges = 0;  //!< input edges whose dihedral angle exceeds the threshold
+  int matched_vertices = 0;   //!< base vertices at exactly the position of an input vertex
+  int creases = 0;            //!< base edges tagged (infinitely sharp)
+  int corners = 0;            //!< base vertices tagged (ends and junctions of crease curves)
+  std::string brief() const;
+};
+
+//! Replaces `base`'s crease and corner tags: a base edge becomes an infinitely sharp crease when
+//! its dihedral angle exceeds `angle_degrees` and both its ends are input vertices (matched by
+//! exact position) that lie on an input edge sharper than `angle_degrees`; a base vertex where
+//! one or three or more crease edges meet becomes an infinitely sharp corner (OpenSubdiv's rule
+//! for the ends and junctions of crease curves). \pre 0 < angle_degrees < 180.
+CreaseTagReport tag_base_creases(const domain::TriMesh& input, double angle_degrees,
+                                 domain::TriMesh* base);
+
+//! The dihedral angle of every manifold interior edge of `mesh` above `angle_degrees`, as
+//! crease edges (sharpness kInfiniteSharpness); used by tag_base_creases and the tests.
+std::vector<domain::CreaseEdge> sharp_edges(const domain::TriMesh& mesh, double angle_degrees);
+
+struct SnapReport {
+  int snapped = 0;        //!< samples moved onto an input feature edge (finest crease vertices)
+  int corners = 0;        //!< of those, moved onto an input feature end or junction
+  int too_far = 0;        //!< crease samples left where they were: no feature within reach
+  double max_move = 0.0;  //!< largest move, absolute units
+  std::string brief() const;
+};
+
+//! Moves the finest-level samples of crease vertices onto the input's feature edges
+//! (`features`: input edges, e.g. sharp_edges(input, angle) and the input's own tags): a vertex
+//! on two crease edges of `creases` (the finest level's, LoopRefiner::creases) to the closest
+//! point of a feature edge, one where one or three or more meet or a tagged corner to the
+//! closest feature end or junction. Rays along the limit normals land beside a sharp edge, not
+//! on it, and the limit crease would follow them; samples farther than `max_move` stay.
+SnapReport snap_crease_samples(const domain::TriMesh& input,
+                               const std::vector<domain::CreaseEdge>& features,
+                               const std::vector<domain::CreaseEdge>& creases,
+                               const std::vector<domain::CornerVertex>& corners, double max_move,
+                               ResampleResult* samples);
+
+}  // namespace semireg::multires
