@@ -22,7 +22,8 @@ endforeach()
 # against the (uninstrumented) OpenSubdiv, TBB, Ceres and CHOLMOD they use. Seeds in
 # fuzz/corpus/smr: `semireg convert M --domain simplify --levels L` of small catalog meshes
 # (tetrahedron L=1 and 3, pyramid L=4, cube-ouvert L=3 (boundary), colored_tetra.ply L=3
-# (colours), mpi_triang L=2, eight L=2), two of them also without the control-point block.
+# (colours), mpi_triang L=2, eight L=2), two of them also without the control-point block; all
+# version 1 (before the crease section) but creased_cube_L2 (cube.off --tag-base-creases 40, v2).
 set(_mr ${PROJECT_SOURCE_DIR}/libmultires/src)
 add_executable(fuzz_smr fuzz_smr.cpp ${_mr}/frames.cpp ${_mr}/loop_refiner.cpp ${_mr}/synthesis.cpp
                ${_mr}/analysis.cpp ${_mr}/hierarchy.cpp ${_mr}/hierarchy_io.cpp)
