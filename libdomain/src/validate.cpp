@@ -13,6 +13,7 @@
 #include "mesh_graph.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 
@@ -483,9 +484,11 @@ TriMesh validate_and_repair(TriMesh input, const std::string& name, const Valida
   }
 
   if (const int dropped = remap_tags(w))
-    rep.warnings.push_back(std::to_string(dropped) +
-                           " crease/corner tags dropped: the repairs above removed their edge or "
-                           "vertex");
+    rep.warnings.push_back(coded_warning(
+        "validate.tags-dropped",
+        std::to_string(dropped) +
+            " crease/corner tags dropped: the repairs above removed their edge or vertex",
+        "Try tagging the repaired mesh (semireg info lists the repairs)"));
   rep.topology = analyze_topology(w.mesh);
   finish();
   return std::move(w.mesh);

@@ -464,7 +464,6 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
   if (options.base_crease_angle > 0) {
     const CreaseTagReport tags = tag_base_creases(input, options.base_crease_angle, &base);
     progress("convert", "base creases: " + tags.brief());
-    rep.notes.push_back("base creases (--tag-base-creases): " + tags.brief());
   }
   rep.base_faces = base.num_faces();
   rep.base_vertices = base.num_vertices();
@@ -556,7 +555,6 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
     snap_samples();  // after relaxing and repairing, which move samples along the surface
     snap.max_move = std::max(snap.max_move, after_resampling.max_move);  // the last rays' moves
     progress("convert", snap.brief());
-    rep.notes.push_back(snap.brief());
   }
   for (const auto& w : rep.resample.warnings) rep.warnings.push_back(w);
   rep.resample_seconds = t.seconds();
