@@ -6,12 +6,14 @@
 #include <cstring>
 #include <deque>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <unordered_map>
 
 #include "io_detail.hpp"
 #include "mesh_graph.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
+#include "semireg/domain/warning.hpp"
 
 namespace semireg::domain {
 
@@ -140,6 +142,11 @@ int weld_coincident(Work& w, int& collapsed, int& first_collapsed) {
   }
   collapsed = 0;
   if (welded == 0) return 0;
+  // Tags move to the vertex their vertex merges into (still an input index: remap_tags).
+  const int n = static_cast<int>(rep.size());
+  auto to_rep = [&](int v) { return v >= 0 && v < n ? rep[static_cast<std::size_t>(v)] : v; };
+  for (CreaseEdge& c : w.mesh.creases) c.v0 = to_rep(c.v0), c.v1 = to_rep(c.v1);
+  for (CornerVertex& c : w.mesh.corners) c.v = to_rep(c.v);
   std::size_t out = 0;
   for (std::size_t f = 0; f < w.mesh.faces.size(); ++f) {
     Face t = w.mesh.faces[f];
@@ -244,6 +251,45 @@ int orient(Work& w, bool apply, int& nonorientable, int& first_bad_face) {
   return flipped;
 }
 
+// The input's crease and corner tags (indices of the caller's mesh) on the repaired mesh: a
+// welded vertex keeps the tags of all it merged, a split one gives them to every copy; a crease
+// whose edge the repairs removed is dropped (counted). Returns the number dropped.
+int remap_tags(Work& w) {
+  TriMesh& m = w.mesh;
+  if (!m.has_creases()) return 0;
+  std::vector<std::vector<int>> now(w.vertex_origin.size());
+  int max_origin = -1;
+  for (int v : w.vertex_origin) max_origin = std::max(max_origin, v);
+  now.assign(static_cast<std::size_t>(max_origin + 1), {});
+  for (std::size_t v = 0; v < w.vertex_origin.size(); ++v)
+    if (w.vertex_origin[v] >= 0)
+      now[static_cast<std::size_t>(w.vertex_origin[v])].push_back(int(v));
+  std::set<std::pair<int, int>> edges;
+  for (const Face& t : m.faces)
+    for (int k = 0; k < 3; ++k) edges.insert(std::minmax(t[k], t[(k + 1) % 3]));
+  auto copies = [&](int v) -> const std::vector<int>& {
+    static const std::vector<int> none;
+    return v >= 0 && v < static_cast<int>(now.size()) ? now[static_cast<std::size_t>(v)] : none;
+  };
+  std::vector<CreaseEdge> creases;
+  int dropped = 0;
+  for (const CreaseEdge& c : m.creases) {
+    const std::size_t before = creases.size();
+    for (int a : copies(c.v0))
+      for (int b : copies(c.v1))
+        if (edges.count(std::minmax(a, b))) creases.push_back({a, b, c.sharpness});
+    dropped += creases.size() == before ? 1 : 0;
+  }
+  std::vector<CornerVertex> corners;
+  for (const CornerVertex& c : m.corners) {
+    for (int v : copies(c.v)) corners.push_back({v, c.sharpness});
+    dropped += copies(c.v).empty() ? 1 : 0;
+  }
+  m.creases = std::move(creases);
+  m.corners = std::move(corners);
+  return dropped;
+}
+
 // validate_and_repair() as a short driver over its named checks and repairs (issue 14). A
 // check that no repair can fix ends in fail(), which stores the report and throws.
 class Validator {
@@ -266,6 +312,12 @@ class Validator {
     split_pinched_vertices(w);
     orient_faces(w);
     check_zero_area(w);
+    if (const int dropped = remap_tags(w))
+      rep_.warnings.push_back(coded_warning(
+          "validate.tags-dropped",
+          std::to_string(dropped) +
+              " crease/corner tags dropped: the repairs above removed their edge or vertex",
+          "Try tagging the repaired mesh (semireg info lists the repairs)"));
     rep_.topology = analyze_topology(w.mesh);
     finish();
     return std::move(w.mesh);

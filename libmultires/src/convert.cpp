@@ -16,6 +16,7 @@
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/surface_query.hpp"
 #include "semireg/domain/warning.hpp"
+#include "semireg/multires/crease_tags.hpp"
 
 namespace semireg::multires {
 namespace {
@@ -254,6 +255,8 @@ void ConvertOptions::validate() const {
   relax.validate();
   repair.validate();
   if (!(warn_hausdorff_percent > 0)) fail("warn_hausdorff_percent", warn_hausdorff_percent, "> 0");
+  if (!(base_crease_angle >= 0 && base_crease_angle < 180))
+    fail("base_crease_angle", base_crease_angle, "[0, 180) degrees");
   if (error_samples < 1000 || error_samples > 100000000)
     fail("error_samples", static_cast<double>(error_samples), "[1000, 1e8]");
   domain::SimplifyOptions s = simplify;
@@ -456,6 +459,10 @@ class Converter {
         break;
     }
     base_.colors.clear();
+    if (options_.base_crease_angle > 0) {
+      const CreaseTagReport tags = tag_base_creases(input_, options_.base_crease_angle, &base_);
+      progress("convert", "base creases: " + tags.brief());
+    }
     rep_.base_faces = base_.num_faces();
     rep_.base_vertices = base_.num_vertices();
     rep_.base_seconds = t.seconds();
@@ -541,8 +548,19 @@ class Converter {
       result_.samples =
           resample(input_, *query_, lim_pos_, lim_nrm_, options_.resample, &rep_.resample);
     rep_.resample_first = rep_.resample;
+    // Crease vertices' samples onto the input's feature edges (a ray lands beside a sharp edge).
+    features_ = input_.creases;
+    if (options_.base_crease_angle > 0)
+      for (const auto& e : sharp_edges(input_, options_.base_crease_angle)) features_.push_back(e);
+    snap_samples();
     reshoot(param ? options_.param_reshoot_passes : options_.reshoot_passes);
     relax_and_repair();
+    if (!features_.empty() && refiner_->has_creases()) {
+      const SnapReport after_resampling = snap_;
+      snap_samples();  // after relaxing and repairing, which move samples along the surface
+      snap_.max_move = std::max(snap_.max_move, after_resampling.max_move);  // the last rays'
+      progress("convert", snap_.brief());
+    }
     for (const auto& w : rep_.resample.warnings) rep_.warnings.push_back(w);
     rep_.resample_seconds = t.seconds();
   }
@@ -559,7 +577,13 @@ class Converter {
       refiner_->limit(refiner_->refine_to(reshoot_level, L_ - 1, fit), &lim_pos_, &lim_nrm_);
       result_.samples =
           resample(input_, *query_, lim_pos_, lim_nrm_, options_.resample, &rep_.resample);
+      snap_samples();
     }
+  }
+
+  void snap_samples() {
+    snap_ = snap_crease_samples(input_, features_, refiner_->creases(L_ - 1),
+                                refiner_->corners(L_ - 1), 0.05 * rep_.diagonal, &result_.samples);
   }
 
   void relax_and_repair() {
@@ -703,6 +727,8 @@ class Converter {
   std::unique_ptr<domain::SurfaceQuery> query_;
   std::unique_ptr<DirectFitter> fitter_;
   ConvertResult result_;
+  std::vector<domain::CreaseEdge> features_;  // the input's sharp edges (tags and detected)
+  SnapReport snap_;
 };
 
 }  // namespace
