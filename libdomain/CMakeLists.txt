@@ -37,6 +37,7 @@ target_sources(semireg_domain PRIVATE
   src/triangulate.cpp
   src/base_mesh.cpp
   src/decompose.cpp
+  src/decompose_options.cpp  # the user-facing options, described once
   src/cut.cpp
   src/parameterize.cpp
   src/shape_image.cpp

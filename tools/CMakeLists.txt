@@ -3,7 +3,7 @@ add_executable(semireg
   semireg/main.cpp
   semireg/command.cpp
   semireg/memory_option.cpp
-  semireg/decompose_cli.cpp
+  semireg/option_cli.hpp
   semireg/output_plan.cpp
   semireg/cmd_info.cpp
   semireg/cmd_levels.cpp

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "semireg/domain/components.hpp"
+#include "semireg/domain/decompose_options.hpp"
 #include "semireg/domain/decomposition_dumps.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/flat_domain.hpp"
@@ -29,6 +30,8 @@ std::function<void(const Vec3&, int*, Vec3*, Vec3*)> make_closest_point(const Tr
 }  // namespace detail
 
 void DecomposeOptions::validate() const {
+  // The user-facing options first, so a refusal names the option as typed (--clusters).
+  validate_options(decompose_option_specs(), *this, "decompose");
   cut.validate();
   param.validate();
   image.validate();
@@ -38,16 +41,6 @@ void DecomposeOptions::validate() const {
   simplify.validate();
   triangulate.validate();
   base.validate();
-  if (decompose_faces < 0 || decompose_faces > 10000000 ||
-      (decompose_faces > 0 && decompose_faces < 100))
-    throw InvalidOptions("decompose: decompose_faces = " + std::to_string(decompose_faces) +
-                         ": must be 0 (off) or in [100, 10000000]");
-  if (augment_cut_iterations < 0 || augment_cut_iterations > 32)
-    throw InvalidOptions("decompose: augment_cut_iterations = " +
-                         std::to_string(augment_cut_iterations) + ": must be in [0, 32]");
-  if (min_component_faces < 0 || min_component_faces > 1000000)
-    throw InvalidOptions("decompose: min_component_faces = " + std::to_string(min_component_faces) +
-                         ": must be in [0, 1000000]");
 }
 
 std::string DecomposeReport::brief() const {

@@ -16,6 +16,7 @@
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/surface_query.hpp"
 #include "semireg/domain/warning.hpp"
+#include "semireg/multires/convert_options.hpp"
 
 namespace semireg::multires {
 namespace {
@@ -240,22 +241,11 @@ void ConvertOptions::validate() const {
     s << "convert: option " << field << " = " << value << " breaks the rule " << rule;
     throw InvalidOptions(s.str());
   };
-  // The refiner's own range, checked here so a bad L fails before the base is computed.
-  static_assert(kMaxLoopLevels == 8, "the rule text below names the range");
-  if (num_levels < 1 || num_levels > kMaxLoopLevels) fail("num_levels", num_levels, "[1, 8]");
-  if (base_faces < 0 || (base_faces > 0 && base_faces < 4))
-    fail("base_faces", base_faces, "0 (automatic) or >= 4");
-  if (base_interpolation_iterations < 0 || base_interpolation_iterations > 1000)
-    fail("base_interpolation_iterations", base_interpolation_iterations, "[0, 1000]");
-  if (reshoot_passes < 0 || reshoot_passes > 5) fail("reshoot_passes", reshoot_passes, "[0, 5]");
-  if (param_reshoot_passes < 0 || param_reshoot_passes > 5)
-    fail("param_reshoot_passes", param_reshoot_passes, "[0, 5]");
-  if (reshoot_level < 0) fail("reshoot_level", reshoot_level, ">= 0");
+  // The user-facing options first, so a refusal names the option as typed (--levels).
+  validate_options(convert_option_specs(), *this, "convert");
   relax.validate();
   repair.validate();
   if (!(warn_hausdorff_percent > 0)) fail("warn_hausdorff_percent", warn_hausdorff_percent, "> 0");
-  if (error_samples < 1000 || error_samples > 100000000)
-    fail("error_samples", static_cast<double>(error_samples), "[1000, 1e8]");
   domain::SimplifyOptions s = simplify;
   s.target_faces = std::max(4, s.target_faces);
   s.validate();

@@ -5,15 +5,17 @@
 #include <utility>
 
 #include "command.hpp"
-#include "decompose_cli.hpp"
 #include "memory_option.hpp"
+#include "option_cli.hpp"
 #include "output_plan.hpp"
 #include "semireg/domain/decompose.hpp"
+#include "semireg/domain/decompose_options.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/validate.hpp"
 #include "semireg/domain/version.hpp"
 #include "semireg/multires/convert.hpp"
+#include "semireg/multires/convert_options.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 
 namespace semireg::tool {
@@ -23,23 +25,10 @@ struct ConvertArgs {
   std::string input;
   std::string output;
   std::string report;
-  int levels = 5;
-  std::string domain = "decompose";
-  int base_faces = 0;
-  DecomposeCli decomposition{multires::hierarchy_decompose_defaults()};  // --domain decompose
-  std::string resample = "shoot";
-  int reshoot_passes = multires::ConvertOptions{}.reshoot_passes;
-  int reshoot_level = multires::ConvertOptions{}.reshoot_level;
-  int relax = multires::ConvertOptions{}.relax.iterations;
-  int param_reshoot_passes = multires::ConvertOptions{}.param_reshoot_passes;
-  int base_interpolation = multires::ConvertOptions{}.base_interpolation_iterations;
-  bool robust = false;
-  double fairness = multires::ConvertOptions{}.analysis.fairness;
-  int fold_repair = multires::ConvertOptions{}.repair.iterations;
-  std::string solver = "direct";
-  std::string errors;  // empty: "all" with --report, else "finest"
-  bool unfitted = false;
-  long error_samples = multires::ConvertOptions{}.error_samples;
+  // The options, from the library's tables (convert_options.hpp, decompose_options.hpp).
+  CliOptions<multires::ConvertOptions> conversion{multires::convert_option_specs(), {}};
+  CliOptions<domain::DecomposeOptions> decomposition{domain::decompose_option_specs(),
+                                                     multires::hierarchy_decompose_defaults()};
   bool force_name = false;
   domain::ReadOptions read;
 };
@@ -50,7 +39,8 @@ void check_outputs(const ConvertArgs& a) {
   plan.add_input("input", a.input);
   plan.add_file("-o", a.output, {".smr"});
   if (!a.report.empty()) plan.add_file("--report", a.report);
-  if (!a.decomposition.dump_dir.empty()) plan.add_directory("--dump-dir", a.decomposition.dump_dir);
+  const std::string dump_dir = a.decomposition.values().dump_dir;
+  if (!dump_dir.empty()) plan.add_directory("--dump-dir", dump_dir);
   plan.force_name = a.force_name;
   plan.offer_force_name = true;
   plan.check();
@@ -58,42 +48,16 @@ void check_outputs(const ConvertArgs& a) {
 
 int run_convert(const ConvertArgs& a) {
   Timer timer;
-  multires::ConvertOptions o;
-  o.num_levels = a.levels;
+  multires::ConvertOptions o = a.conversion.values();
   o.measure_finest_control = !a.report.empty();  // only the report shows it
   o.measure_quality = !a.report.empty();         // the same for the fold statistics
-  o.base_faces = a.base_faces;
-  o.domain = multires::parse_base_domain(a.domain);
-  if (o.domain != multires::BaseDomain::simplify && a.base_faces != 0)
-    throw InvalidOptions(
-        "convert: --base-faces sets the size of a simplified base; use it with "
-        "--domain simplify (the decomposition's size follows from its regions)");
-  if (o.domain != multires::BaseDomain::decompose && a.decomposition.any_set())
-    throw InvalidOptions(
-        "convert: the decomposition's options (--clusters, --epsilon, --param, "
-        "--dump-dir, ...) belong to --domain decompose");
-  auto dec = std::make_shared<domain::DecomposeOptions>(a.decomposition.options());
-  o.decompose = dec;
-  o.resample_mode = multires::parse_resample_mode(a.resample);
-  o.reshoot_passes = a.reshoot_passes;
-  o.param_reshoot_passes = a.param_reshoot_passes;
-  o.reshoot_level = a.reshoot_level;
-  o.relax.iterations = a.relax;
-  o.base_interpolation_iterations = a.base_interpolation;
-  o.analysis.robust = a.robust;
-  o.analysis.fairness = a.fairness;
-  o.repair.iterations = a.fold_repair;
-  o.analysis.solver =
-      a.solver == "ceres" ? multires::FitSolver::ceres : multires::FitSolver::direct;
-  const std::string errors = a.errors.empty() ? (a.report.empty() ? "finest" : "all") : a.errors;
-  o.level_errors = errors == "none"     ? multires::LevelErrors::none
-                   : errors == "finest" ? multires::LevelErrors::finest
-                                        : multires::LevelErrors::all;
-  o.compare_unfitted = a.unfitted;
-  o.error_samples = a.error_samples;
+  if (!a.conversion.given("errors") && a.report.empty())
+    o.level_errors = multires::LevelErrors::finest;
+  multires::check_option_combination(o, a.decomposition.changed());
+  o.decompose = std::make_shared<domain::DecomposeOptions>(a.decomposition.values());
   o.validate();
   check_outputs(a);
-  const NewDirectoryCleanup made_dump_dir(a.decomposition.dump_dir);  // outlives the batch
+  const NewDirectoryCleanup made_dump_dir(o.decompose->dump_dir);  // outlives the batch
   OutputBatch outputs;  // the .smr, the report and the dumps: all or none
 
   progress("convert", "reading " + a.input);
@@ -105,26 +69,13 @@ int run_convert(const ConvertArgs& a) {
   rep.input_name = a.input;
   multires::ConvertResult result = multires::convert(input, o, &rep);
 
-  nlohmann::json opts = {{"levels", a.levels},
-                         {"domain", a.domain},
-                         {"base_faces", a.base_faces},
-                         {"base_faces_used", rep.base_faces},
-                         {"robust", a.robust},
-                         {"strict", a.read.strict},
-                         {"solver", a.solver},
-                         {"resample", a.resample},
-                         {"reshoot_passes", a.reshoot_passes},
-                         {"reshoot_level", a.reshoot_level},
-                         {"relax", a.relax},
-                         {"base_interpolation", a.base_interpolation},
-                         {"error_samples", a.error_samples},
-                         {"fairness", a.fairness},
-                         {"fold_repair", a.fold_repair}};
-  if (o.domain == multires::BaseDomain::decompose) opts["decompose"] = a.decomposition.to_json();
-  result.hierarchy.provenance.input_file = utf8_safe(a.input);
-  result.hierarchy.provenance.input_hash = multires::hash_file(a.input);
-  result.hierarchy.provenance.version = version();
-  result.hierarchy.provenance.options_json = json_text(opts);
+  multires::record_provenance(result.hierarchy, o, rep, a.input);
+  // The report shows every option (the provenance only those that shape the hierarchy).
+  nlohmann::json opts = options_json(multires::convert_option_specs(), o);
+  opts["base_faces_used"] = rep.base_faces;
+  opts["strict"] = a.read.strict;
+  if (o.domain == multires::BaseDomain::decompose)
+    opts["decompose"] = options_json(domain::decompose_option_specs(), *o.decompose);
 
   progress("convert", "writing " + a.output);
   multires::write_hierarchy(result.hierarchy, a.output);
@@ -146,75 +97,8 @@ const Register reg(
       auto a = std::make_shared<ConvertArgs>();
       sub.add_option("input", a->input, "Input mesh (OBJ, OFF, PLY, STL)")->required();
       sub.add_option("-o,--output", a->output, "Output hierarchy file (.smr)")->required();
-      sub.add_option("--levels", a->levels, "Number of levels L (L-1 subdivision steps)")
-          ->check(CLI::Range(1, multires::kMaxLoopLevels))
-          ->capture_default_str();
-      sub.add_option(
-             "--domain", a->domain,
-             "Base domain: decompose (image-space decomposition, paper §3) or simplify (QEM "
-             "simplification to --base-faces)")
-          ->check(CLI::IsMember({"decompose", "simplify"}))
-          ->capture_default_str();
-      sub.add_option("--base-faces", a->base_faces,
-                     "Base mesh faces for --domain simplify (0: about 3.5 x input faces / 4^(L-1))")
-          ->check(CLI::Range(0, 10000000))
-          ->capture_default_str();
-      a->decomposition.add_options(sub, "decompose: ");
-      sub.add_option("--resample", a->resample,
-                     "Sample placement: shoot (rays along the limit normals, with guards) or param "
-                     "(--domain decompose only: p^-1 of the dyadic points of the base faces' "
-                     "parametric triangles, no rays)")
-          ->check(CLI::IsMember({"shoot", "param"}))
-          ->capture_default_str();
-      sub.add_option("--reshoot-passes", a->reshoot_passes,
-                     "shoot: extra passes shooting from the limit surface of a fit to the samples")
-          ->check(CLI::Range(0, 5))
-          ->capture_default_str();
-      sub.add_option(
-             "--param-reshoot-passes", a->param_reshoot_passes,
-             "param: reshoot passes after the parametric samples (0: exact p^-1 points only)")
-          ->check(CLI::Range(0, 5))
-          ->capture_default_str();
-      sub.add_option("--reshoot-level", a->reshoot_level,
-                     "shoot: level fitted for a reshoot pass (clamped to L-2)")
-          ->check(CLI::Range(0, 9))
-          ->capture_default_str();
-      sub.add_option("--relax", a->relax,
-                     "Iterations of tangential relaxation of the final samples on the input "
-                     "(evens out the finest faces; 0: off)")
-          ->check(CLI::Range(0, 100))
-          ->capture_default_str();
-      sub.add_option("--base-interpolation", a->base_interpolation,
-                     "Iterations moving the base control points so that the base's limit surface "
-                     "passes through the base vertices (0: off)")
-          ->check(CLI::Range(0, 1000))
-          ->capture_default_str();
-      sub.add_option("--fairness", a->fairness,
-                     "Weight of the fair-cage term of the fit, which pulls each level's control "
-                     "points towards the surface samples at its vertices (0: the paper's plain "
-                     "least-squares fit; docs/convert.md)")
-          ->check(CLI::Range(0.0, 10.0))
-          ->capture_default_str();
-      sub.add_option("--fold-repair", a->fold_repair,
-                     "Sweeps untangling folded, collapsed or coincident finest faces on the input "
-                     "before the fit (0: off)")
-          ->check(CLI::Range(0, 100))
-          ->capture_default_str();
-      sub.add_flag("--robust", a->robust,
-                   "Robust (Huber) least-squares fit (Ceres), for noisy scans");
-      sub.add_option("--solver", a->solver, "Fit solver: direct (CHOLMOD) or ceres")
-          ->check(CLI::IsMember({"direct", "ceres"}))
-          ->capture_default_str();
-      sub.add_option("--errors", a->errors,
-                     "Levels whose limit-surface error is measured: none, finest, all "
-                     "(default: all with --report, else finest)")
-          ->check(CLI::IsMember({"none", "finest", "all"}));
-      sub.add_flag("--unfitted", a->unfitted, "Also measure the errors without the fit");
-      sub.add_option(
-             "--error-samples", a->error_samples,
-             "Area samples per surface and direction for the level errors (plus every vertex)")
-          ->check(CLI::Range(1000L, 100000000L))
-          ->capture_default_str();
+      a->conversion.add_to(sub);
+      a->decomposition.add_to(sub, "decompose: ");
       sub.add_option("--report", a->report, "Write a JSON report to this file");
       sub.add_flag("--force-name", a->force_name,
                    "Write the .smr under an -o name without the .smr extension");

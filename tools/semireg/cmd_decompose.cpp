@@ -5,10 +5,11 @@
 #include <utility>
 
 #include "command.hpp"
-#include "decompose_cli.hpp"
 #include "memory_option.hpp"
+#include "option_cli.hpp"
 #include "output_plan.hpp"
 #include "semireg/domain/decompose.hpp"
+#include "semireg/domain/decompose_options.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/mesh_io.hpp"
 #include "semireg/domain/progress.hpp"
@@ -21,21 +22,21 @@ struct DecomposeArgs {
   std::string input;
   std::string output;
   std::string report;
-  DecomposeCli decomposition;
+  CliOptions<domain::DecomposeOptions> decomposition{domain::decompose_option_specs(), {}};
   domain::ReadOptions read;
 };
 
 int run_decompose(const DecomposeArgs& a) {
   Timer timer;
-  const domain::DecomposeOptions o = a.decomposition.options();
+  const domain::DecomposeOptions o = a.decomposition.values();
   o.validate();
   OutputPlan plan;
   plan.add_input("input", a.input);
   plan.add_file("-o", a.output, {".obj", ".off", ".ply"});  // the formats write_mesh knows
   if (!a.report.empty()) plan.add_file("--report", a.report);
-  if (!a.decomposition.dump_dir.empty()) plan.add_directory("--dump-dir", a.decomposition.dump_dir);
+  if (!o.dump_dir.empty()) plan.add_directory("--dump-dir", o.dump_dir);
   plan.check();
-  const NewDirectoryCleanup made_dump_dir(a.decomposition.dump_dir);  // outlives the batch
+  const NewDirectoryCleanup made_dump_dir(o.dump_dir);  // outlives the batch
   OutputBatch outputs;  // the base, the report and the dumps: all or none
 
   progress("decompose", "reading " + a.input);
@@ -70,7 +71,7 @@ const Register reg(
                      "loops, components)")
           ->required();
       sub.add_option("-o,--output", a->output, "Output base mesh (OBJ, OFF, PLY)")->required();
-      a->decomposition.add_options(sub);
+      a->decomposition.add_to(sub);
       add_strict_flag(sub, a->read);
       sub.add_option("--report", a->report, "Write a JSON report to this file");
       add_max_memory_option(sub);

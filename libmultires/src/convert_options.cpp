@@ -1,0 +1,181 @@
+// The conversion's options, described once, and the provenance the .smr records from them.
+#include "semireg/multires/convert_options.hpp"
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "semireg/domain/decompose_options.hpp"
+#include "semireg/domain/version.hpp"
+#include "semireg/multires/hierarchy_io.hpp"
+#include "semireg/multires/loop_refiner.hpp"
+
+namespace semireg::multires {
+namespace {
+
+using Spec = OptionSpec<ConvertOptions>;
+
+std::string level_errors_name(LevelErrors e) {
+  return e == LevelErrors::none ? "none" : e == LevelErrors::finest ? "finest" : "all";
+}
+
+std::vector<Spec> sampling_specs() {
+  std::vector<Spec> t;
+  t.push_back(choice_option<ConvertOptions>(
+      "resample",
+      "Sample placement: shoot (rays along the limit normals, with guards) or param (--domain "
+      "decompose only: p^-1 of the dyadic points of the base faces' parametric triangles, no rays)",
+      {"shoot", "param"}, [](const ConvertOptions& o) { return to_string(o.resample_mode); },
+      [](ConvertOptions& o, const std::string& v) { o.resample_mode = parse_resample_mode(v); }));
+  t.push_back(integer_option<ConvertOptions>(
+      "reshoot-passes",
+      "shoot: extra passes shooting from the limit surface of a fit to the samples", 0, 5,
+      [](auto& o) -> auto& { return o.reshoot_passes; }));
+  t.push_back(integer_option<ConvertOptions>(
+      "param-reshoot-passes",
+      "param: reshoot passes after the parametric samples (0: exact p^-1 points only)", 0, 5,
+      [](auto& o) -> auto& { return o.param_reshoot_passes; }));
+  t.push_back(integer_option<ConvertOptions>(
+      "reshoot-level", "shoot: level fitted for a reshoot pass (clamped to L-2)", 0, 9,
+      [](auto& o) -> auto& { return o.reshoot_level; }));
+  t.push_back(integer_option<ConvertOptions>(
+      "relax",
+      "Iterations of tangential relaxation of the final samples on the input (evens out the "
+      "finest faces; 0: off)",
+      0, 100, [](auto& o) -> auto& { return o.relax.iterations; }));
+  t.push_back(integer_option<ConvertOptions>(
+      "base-interpolation",
+      "Iterations moving the base control points so that the base's limit surface passes through "
+      "the base vertices (0: off)",
+      0, 1000, [](auto& o) -> auto& { return o.base_interpolation_iterations; }));
+  return t;
+}
+
+std::vector<Spec> fit_specs() {
+  std::vector<Spec> t;
+  t.push_back(real_option<ConvertOptions>(
+      "fairness",
+      "Weight of the fair-cage term of the fit, which pulls each level's control points towards "
+      "the surface samples at its vertices (0: the paper's plain least-squares fit; "
+      "docs/convert.md)",
+      0.0, 10.0, false, [](auto& o) -> auto& { return o.analysis.fairness; }));
+  t.push_back(integer_option<ConvertOptions>(
+      "fold-repair",
+      "Sweeps untangling folded, collapsed or coincident finest faces on the input before the fit "
+      "(0: off)",
+      0, 100, [](auto& o) -> auto& { return o.repair.iterations; }));
+  t.push_back(flag_option<ConvertOptions>(
+      "robust", "Robust (Huber) least-squares fit (Ceres), for noisy scans",
+      [](auto& o) -> auto& { return o.analysis.robust; }));
+  t.push_back(choice_option<ConvertOptions>(
+      "solver", "Fit solver: direct (CHOLMOD) or ceres", {"direct", "ceres"},
+      [](const ConvertOptions& o) {
+        return std::string(o.analysis.solver == FitSolver::ceres ? "ceres" : "direct");
+      },
+      [](ConvertOptions& o, const std::string& v) {
+        o.analysis.solver = v == "ceres" ? FitSolver::ceres : FitSolver::direct;
+      }));
+  return t;
+}
+
+std::vector<Spec> measurement_specs() {
+  std::vector<Spec> t;
+  t.push_back(choice_option<ConvertOptions>(
+      "errors",
+      "Levels whose limit-surface error is measured: none, finest, all (default: all with "
+      "--report, else finest)",
+      {"none", "finest", "all"},
+      [](const ConvertOptions& o) { return level_errors_name(o.level_errors); },
+      [](ConvertOptions& o, const std::string& v) {
+        o.level_errors = v == "none"     ? LevelErrors::none
+                         : v == "finest" ? LevelErrors::finest
+                                         : LevelErrors::all;
+      }));
+  t.back().show_default = false;  // the front end picks it (the help says how)
+  t.back().shapes_result = false;
+  t.push_back(flag_option<ConvertOptions>(
+      "unfitted", "Also measure the errors without the fit",
+      [](auto& o) -> auto& { return o.compare_unfitted; }));
+  t.back().shapes_result = false;
+  t.push_back(integer_option<ConvertOptions>(
+      "error-samples",
+      "Area samples per surface and direction for the level errors (plus every vertex)", 1000,
+      100000000, [](auto& o) -> auto& { return o.error_samples; }));
+  t.back().shapes_result = false;
+  return t;
+}
+
+std::vector<Spec> make_specs() {
+  std::vector<Spec> t;
+  t.push_back(integer_option<ConvertOptions>(
+      "levels", "Number of levels L (L-1 subdivision steps)", 1, kMaxLoopLevels,
+      [](auto& o) -> auto& { return o.num_levels; }));
+  t.push_back(choice_option<ConvertOptions>(
+      "domain",
+      "Base domain: decompose (image-space decomposition, paper §3) or simplify (QEM "
+      "simplification to --base-faces)",
+      {"decompose", "simplify"}, [](const ConvertOptions& o) { return to_string(o.domain); },
+      [](ConvertOptions& o, const std::string& v) { o.domain = parse_base_domain(v); }));
+  t.push_back(integer_option<ConvertOptions>(
+      "base-faces", "Base mesh faces for --domain simplify (0: about 3.5 x input faces / 4^(L-1))",
+      0, 10000000, [](auto& o) -> auto& { return o.base_faces; }));
+  t.back().rule = [](const OptionValue& v) -> std::string {
+    const long long n = std::get<long long>(v);
+    return n == 0 || n >= 4 ? "" : "must be 0 (automatic) or >= 4";
+  };
+  for (auto* part : {&sampling_specs, &fit_specs, &measurement_specs})
+    for (Spec& s : (*part)()) t.push_back(std::move(s));
+  return t;
+}
+
+nlohmann::json value_json(const OptionValue& v) {
+  return std::visit([](const auto& x) { return nlohmann::json(x); }, v);
+}
+
+}  // namespace
+
+const std::vector<OptionSpec<ConvertOptions>>& convert_option_specs() {
+  static const std::vector<Spec> specs = make_specs();
+  return specs;
+}
+
+void check_option_combination(const ConvertOptions& o, bool decomposition_changed) {
+  if (o.domain != BaseDomain::simplify && o.base_faces != 0)
+    throw InvalidOptions(
+        "convert: --base-faces sets the size of a simplified base; use it with --domain simplify "
+        "(the decomposition's size follows from its regions)");
+  if (o.domain != BaseDomain::decompose && decomposition_changed)
+    throw InvalidOptions(
+        "convert: the decomposition's options (--clusters, --epsilon, --param, --dump-dir, ...) "
+        "belong to --domain decompose");
+}
+
+std::string provenance_options_json(const ConvertOptions& o, const ConvertReport& report) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const Spec& s : convert_option_specs())
+    if (s.shapes_result) j[s.key()] = value_json(s.get(o));
+  j["base_faces_used"] = report.base_faces;
+  if (o.domain == BaseDomain::decompose) {
+    const domain::DecomposeOptions d = o.decompose ? *o.decompose : hierarchy_decompose_defaults();
+    nlohmann::json dj = nlohmann::json::object();
+    for (const auto& s : domain::decompose_option_specs())
+      if (s.shapes_result) dj[s.key()] = value_json(s.get(d));
+    j["decompose"] = dj;
+  }
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+void record_provenance(Hierarchy& h, const ConvertOptions& o, const ConvertReport& report,
+                       const std::string& input_path) {
+  h.provenance.version = version();
+  h.provenance.options_json = provenance_options_json(o, report);
+  if (input_path.empty()) return;
+  // The name as valid UTF-8 (the file's JSON header must parse).
+  h.provenance.input_file =
+      nlohmann::json::parse(
+          nlohmann::json(input_path).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace))
+          .get<std::string>();
+  h.provenance.input_hash = hash_file(input_path);
+}
+
+}  // namespace semireg::multires
