@@ -12,6 +12,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(SEMIREG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEMIREG_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(SEMIREG_PYTHON "Build the semireg Python module (pybind11; docs/python.md)" ON)
 option(SEMIREG_FUZZ "Build libFuzzer targets for the mesh readers (needs clang)" OFF)
 
 find_program(SEMIREG_CCACHE ccache)
@@ -39,6 +40,9 @@ add_subdirectory(tools)
 if(SEMIREG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SEMIREG_PYTHON)
+  add_subdirectory(python)  # after enable_testing: it adds the pytest run
 endif()
 if(SEMIREG_FUZZ)
   add_subdirectory(fuzz)  # libFuzzer targets for the readers (clang)

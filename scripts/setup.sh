@@ -25,6 +25,7 @@ packages=(build-essential cmake ninja-build pkg-config ccache clang clang-format
   libosd-dev libopenmesh-dev libcgal-dev libopenimageio-dev openimageio-tools
   libembree-dev libceres-dev libeigen3-dev libtbb-dev libsuitesparse-dev
   libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev python3 time
+  python3-dev python3-pybind11 python3-numpy python3-pytest
   chromium)  # chromium (+ node and npm below): the TinyUSDZ browser check of `semireg export`
 # Debian's nodejs and npm only where no node/npm is installed: a machine's own Node.js build
 # (e.g. one that bundles npm) conflicts with Debian's npm package.
