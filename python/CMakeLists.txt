@@ -23,7 +23,11 @@ set_target_properties(semireg_python PROPERTIES
 target_link_libraries(semireg_python PRIVATE semireg::multires semireg::domain TBB::tbb)
 semireg_warnings(semireg_python)
 
-set(SEMIREG_PYTHON_INSTALL_DIR "${Python3_SITEARCH}" CACHE PATH
+# The interpreter's own directory for locally installed modules (Debian:
+# /usr/local/lib/python3.11/dist-packages, on sys.path; /usr/lib/python3 belongs to dpkg).
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                OUTPUT_VARIABLE semireg_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(SEMIREG_PYTHON_INSTALL_DIR "${semireg_platlib}" CACHE PATH
     "Where cmake --install puts the semireg Python module")
 install(TARGETS semireg_python LIBRARY DESTINATION ${SEMIREG_PYTHON_INSTALL_DIR})
 
