@@ -70,6 +70,13 @@ TEST(OptionTables, ConversionOptionsAreCheckedUnderTheirTypedNames) {
                                         [](const multires::ConvertOptions& o) { o.validate(); });
 }
 
+// `semireg convert` and the Python convert() take both tables: a name in both would be one
+// command-line option with two meanings (CLI11 refuses it when the command is registered).
+TEST(OptionTables, NoNameInBothTables) {
+  for (const auto& c : multires::convert_option_specs())
+    EXPECT_EQ(find_option(domain::decompose_option_specs(), c.name), nullptr) << c.name;
+}
+
 TEST(OptionTables, RulesInsideTheRangeNameTheOption) {
   domain::DecomposeOptions d;
   d.decompose_faces = 50;
