@@ -45,6 +45,7 @@ target_sources(semireg_domain PRIVATE
   src/base_shape.cpp  # flips and on-surface moves for 3D angles (issue 12)
   src/decompose.cpp
   src/decompose_size.cpp  # --base-faces: epsilon searched for a base size (issue 12)
+  src/decompose_options.cpp  # the user-facing options, described once
   src/cut.cpp
   src/parameterize.cpp
   src/shape_image.cpp

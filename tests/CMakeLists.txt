@@ -113,6 +113,7 @@ semireg_add_test(convert_test SOURCES multires/convert_test.cpp LIBS semireg::mu
 semireg_add_test(convert_creases_test SOURCES multires/convert_creases_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(convert_creases_slow_test SOURCES multires/convert_creases_test.cpp LIBS semireg::multires LABELS "multires;slow")
 target_compile_definitions(convert_creases_slow_test PRIVATE SEMIREG_CREASES_SLOW=1)
+semireg_add_test(option_tables_test SOURCES multires/option_tables_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS multires)
 # bunny00 at L = 6, three bases (issue 4's bounds; in the default run since issue 18)
 semireg_add_test(convert_quality_test SOURCES multires/convert_quality_test.cpp LIBS semireg::multires LABELS multires)
 # --- tools

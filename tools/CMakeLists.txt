@@ -39,7 +39,7 @@ add_executable(semireg
   semireg/main.cpp
   semireg/command.cpp
   semireg/memory_option.cpp
-  semireg/decompose_cli.cpp
+  semireg/option_cli.hpp
   semireg/output_plan.cpp
   semireg/threads_option.cpp
   semireg/batch_plan.cpp

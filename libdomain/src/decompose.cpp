@@ -12,6 +12,7 @@
 
 #include "decompose_size.hpp"
 #include "semireg/domain/components.hpp"
+#include "semireg/domain/decompose_options.hpp"
 #include "semireg/domain/decomposition_dumps.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/flat_domain.hpp"
@@ -25,6 +26,8 @@
 namespace semireg::domain {
 
 void DecomposeOptions::validate() const {
+  // The user-facing options first, so a refusal names the option as typed (--clusters).
+  validate_options(decompose_command_option_specs(), *this, "decompose");
   cut.validate();
   param.validate();
   image.validate();
@@ -35,16 +38,7 @@ void DecomposeOptions::validate() const {
   triangulate.validate();
   base.validate();
   shape.validate();
-  if (decompose_faces < 0 || decompose_faces > 10000000 ||
-      (decompose_faces > 0 && decompose_faces < 100))
-    throw InvalidOptions("decompose: decompose_faces = " + std::to_string(decompose_faces) +
-                         ": must be 0 (off) or in [100, 10000000]");
-  if (augment_cut_iterations < 0 || augment_cut_iterations > 32)
-    throw InvalidOptions("decompose: augment_cut_iterations = " +
-                         std::to_string(augment_cut_iterations) + ": must be in [0, 32]");
-  if (base_faces < 0 || base_faces > 1000000 || (base_faces > 0 && base_faces < 4))
-    throw InvalidOptions("decompose: base_faces = " + std::to_string(base_faces) +
-                         ": must be 0 (off) or in [4, 1000000]");
+  // Internal fields of the base-size search (the user-facing --base-faces is in the table).
   if (!(base_faces_tolerance > 0.0 && base_faces_tolerance < 1.0))
     throw InvalidOptions("decompose: base_faces_tolerance = " +
                          std::to_string(base_faces_tolerance) + ": must be in (0, 1)");
@@ -57,9 +51,6 @@ void DecomposeOptions::validate() const {
         "decompose: base_faces_min_epsilon = " + std::to_string(base_faces_min_epsilon) +
         ", base_faces_max_epsilon = " + std::to_string(base_faces_max_epsilon) +
         ": must satisfy 0 < min < max <= 50");
-  if (min_component_faces < 0 || min_component_faces > 1000000)
-    throw InvalidOptions("decompose: min_component_faces = " + std::to_string(min_component_faces) +
-                         ": must be in [0, 1000000]");
 }
 
 std::string DecomposeReport::brief() const {
