@@ -49,6 +49,8 @@ target_sources(semireg_domain PRIVATE
   src/decompose_project.cpp
   src/zoom_lens.cpp  # §5 layered parameterization
   src/flat_domain.cpp  # stages 3-5 on one flat domain (main path and lenses)
+  src/creases.cpp  # sharp features (issue 12)
+  src/crease_alignment.cpp  # regions and base along the sharp curves
 )
 
 target_include_directories(semireg_domain PUBLIC

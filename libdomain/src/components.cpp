@@ -73,6 +73,14 @@ std::vector<Component> split_components(const TriMesh& mesh) {
       c.mesh.faces.push_back({local[t[0]], local[t[1]], local[t[2]]});
     }
   }
+  // Crease tags go with their vertices (a tag across two components names no edge: dropped).
+  auto valid = [&](int v) { return v >= 0 && v < nv && local[v] >= 0; };
+  auto comp_of = [&](int v) { return comp_of_root[find_root(parent, v)]; };
+  for (const CreaseEdge& e : mesh.creases)
+    if (valid(e.v0) && valid(e.v1) && comp_of(e.v0) == comp_of(e.v1))
+      out[comp_of(e.v0)].mesh.creases.push_back({local[e.v0], local[e.v1], e.sharpness});
+  for (const CornerVertex& c : mesh.corners)
+    if (valid(c.v)) out[comp_of(c.v)].mesh.corners.push_back({local[c.v], c.sharpness});
   return out;
 }
 
@@ -92,6 +100,9 @@ TriMesh merge_components(const std::vector<TriMesh>& meshes) {
     if (keep_colors) out.colors.insert(out.colors.end(), m.colors.begin(), m.colors.end());
     for (const Face& t : m.faces)
       out.faces.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    for (const CreaseEdge& e : m.creases)
+      out.creases.push_back({e.v0 + offset, e.v1 + offset, e.sharpness});
+    for (const CornerVertex& c : m.corners) out.corners.push_back({c.v + offset, c.sharpness});
   }
   return out;
 }

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "crease_alignment.hpp"
 #include "semireg/domain/components.hpp"
 #include "semireg/domain/decomposition_dumps.hpp"
 #include "semireg/domain/error.hpp"
@@ -38,6 +39,7 @@ void DecomposeOptions::validate() const {
   simplify.validate();
   triangulate.validate();
   base.validate();
+  creases.validate();
   if (decompose_faces < 0 || decompose_faces > 10000000 ||
       (decompose_faces > 0 && decompose_faces < 100))
     throw InvalidOptions("decompose: decompose_faces = " + std::to_string(decompose_faces) +
@@ -123,6 +125,19 @@ std::string DecomposeReport::to_json() const {
                                 {"num_masked_pixels", zoom.num_masked_pixels},
                                 {"lenses", lenses}};
   }
+  j["stages"]["creases"] = {{"brief", creases.brief()},
+                            {"num_detected_edges", creases.num_detected_edges},
+                            {"num_tagged_edges", creases.num_tagged_edges},
+                            {"num_spur_edges", creases.num_spur_edges},
+                            {"num_sharp_edges", creases.num_sharp_edges},
+                            {"num_curves", creases.num_curves},
+                            {"num_patches", creases.num_patches},
+                            {"num_base_creases", creases.num_base_creases},
+                            {"num_base_corners", creases.num_base_corners},
+                            {"num_snapped", creases.num_snapped},
+                            {"max_snap", creases.max_snap},
+                            {"num_unsnapped", creases.num_unsnapped},
+                            {"num_unaligned_edges", creases.num_unaligned_edges}};
   j["base"] = {{"num_vertices", base.num_vertices},
                {"num_faces", base.num_faces},
                {"euler_characteristic", base.euler_characteristic},
@@ -205,6 +220,27 @@ InverseParameterization input_inverse(const FlatDomain& domain) {
   };
 }
 
+CreaseReport sum_crease_reports(const std::vector<DecomposeReport>& reps) {
+  CreaseReport s;
+  for (const DecomposeReport& r : reps) {
+    const CreaseReport& c = r.creases;
+    s.num_detected_edges += c.num_detected_edges;
+    s.num_tagged_edges += c.num_tagged_edges;
+    s.num_ignored_tags += c.num_ignored_tags;
+    s.num_spur_edges += c.num_spur_edges;
+    s.num_sharp_edges += c.num_sharp_edges;
+    s.num_curves += c.num_curves;
+    s.num_patches += c.num_patches;
+    s.num_base_creases += c.num_base_creases;
+    s.num_base_corners += c.num_base_corners;
+    s.num_snapped += c.num_snapped;
+    s.max_snap = std::max(s.max_snap, c.max_snap);
+    s.num_unsnapped += c.num_unsnapped;
+    s.num_unaligned_edges += c.num_unaligned_edges;
+  }
+  return s;
+}
+
 void add_warnings(DecomposeReport& rep, const std::string& stage,
                   const std::vector<std::string>& ws) {
   for (const auto& w : ws) rep.warnings.push_back(stage + ": " + w);
@@ -218,7 +254,9 @@ BaseMesh component_as_is(const TriMesh& input, const DecomposeOptions& options,
   CutMesh cut = cut_to_disk(input, options.cut, &rep.cut);
   Parameterization param = parameterize(cut, options.param, &rep.param);
   BaseMesh base;
-  base.mesh = input;
+  base.mesh = with_crease_tags(input, find_sharp_features(input, options.creases, &rep.creases));
+  rep.creases.num_base_creases = static_cast<int>(base.mesh.creases.size());
+  rep.creases.num_base_corners = static_cast<int>(base.mesh.corners.size());
   base.input_vertex.resize(input.num_vertices());
   for (int v = 0; v < input.num_vertices(); ++v) base.input_vertex[v] = v;
   base.face_region.assign(input.num_faces(), -1);
@@ -398,12 +436,51 @@ PlanarTriangulation triangulate_curves(const FlatDomain& domain, const Decompose
   return simplify_and_triangulate(domain, flat.network, flat.regions, options, rep);
 }
 
+// The base along the sharp curves: vertices between patches snapped onto them (within the
+// curve tolerance), the edges there tagged as creases.
+void align_with_creases(const TriMesh& input, const FlatDomain& domain,
+                        const FlatDecomposition& flat, const SharpFeatures& sharp,
+                        const DecomposeOptions& options, DecomposeReport& rep, BaseMesh& base) {
+  if (domain.input_patch.empty()) {
+    rep.creases.num_unaligned_edges = rep.creases.num_sharp_edges;
+    if (!sharp.empty())
+      rep.warnings.push_back(coded_warning(
+          "creases.unaligned",
+          "creases: " + std::to_string(rep.creases.num_sharp_edges) +
+              " sharp edges separate no parts of the surface: no base edge follows them",
+          "Lower --crease-angle to find the curves that close them, or --creases none"));
+    return;
+  }
+  if (flat.zoom.applied)
+    rep.warnings.push_back(coded_warning(
+        "creases.zoom-lens",
+        "creases: the zoom lens replaced the regions of its parts; sharp curves through them "
+        "are followed only where the lens regions happen to",
+        "Compare with --zoom-lens 0"));
+  const double tolerance = options.simplify.epsilon_percent / 100.0 * domain.diagonal;
+  detail::align_base_to_creases(base, input, domain.cut, domain.param.uv, sharp, domain.input_patch,
+                                flat.curve_regions().face_region, tolerance, rep.creases);
+  rep.creases.num_unaligned_edges = detail::count_unaligned_edges(input, sharp, domain.input_patch);
+  if (rep.creases.num_unsnapped > 0)
+    rep.warnings.push_back(coded_warning(
+        "creases.unsnapped",
+        "creases: " + std::to_string(rep.creases.num_unsnapped) +
+            " base vertices between two sharp-curve patches are farther than the curve "
+            "tolerance from a sharp curve: their edges are not creases",
+        "Try a larger --image-size"));
+  progress("creases", rep.creases.brief());
+}
+
 // The §3 pipeline on one connected component.
 BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& options,
                              DecomposeReport& rep, InverseParameterization* inverse_out) {
   Timer total;
   ComponentObservers observers(options, input);
-  const FlatDomain domain = flatten_component(input, options, rep);
+  const SharpFeatures sharp = find_sharp_features(input, options.creases, &rep.creases);
+  add_warnings(rep, "creases", rep.creases.warnings);
+  FlatDomain domain = flatten_component(input, options, rep);
+  if (!sharp.empty() && rep.creases.num_patches > 1)
+    domain.input_patch = face_patches(input, sharp);
   observers.flattened(domain);
   if (inverse_out) *inverse_out = input_inverse(domain);
 
@@ -418,6 +495,7 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
   progress("decompose", "base mesh");
   BaseMesh base = build_base_mesh(tri, domain.cut, input, options.base, &rep.base);
   add_warnings(rep, "base_mesh", rep.base.warnings);
+  align_with_creases(input, domain, flat, sharp, options, rep, base);
   observers.base_mesh(base);
 
   observers.report(rep);
@@ -550,6 +628,7 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
     double copy_seconds = 0.0;
     for (const auto& r : reps) copy_seconds += r.copy_seconds;
     rep.copy_seconds = copy_seconds;
+    rep.creases = sum_crease_reports(reps);
   }
 
   BaseMesh base;
@@ -564,7 +643,7 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
     // parametric triangles of component c shifted by (component_uv_offset * c, 0).
     std::vector<TriMesh> meshes;
     for (const BaseMesh& b : bases) meshes.push_back(b.mesh);
-    base.mesh = merge_components(meshes);
+    base.mesh = merge_components(meshes);  // carries each base's crease tags
     int region_offset = 0;
     for (int c = 0; c < nc; ++c) {
       const BaseMesh& b = bases[c];

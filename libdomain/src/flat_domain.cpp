@@ -3,6 +3,7 @@
 
 #include <utility>
 
+#include "crease_alignment.hpp"
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/decompose_observer.hpp"
 #include "semireg/domain/error.hpp"
@@ -64,6 +65,11 @@ FlatDecomposition decompose_flat(const FlatDomain& domain, const DecomposeOption
   progress(stage, "quantize");
   flat.regions =
       quantize(flat.image, domain.cut, domain.param.uv, options.quantize, &report.quantize);
+  if (!domain.input_patch.empty()) {  // sharp curves are region boundaries
+    detail::split_regions_at_patches(flat.regions, flat.image, domain.cut, domain.input_patch,
+                                     options.quantize.min_region_area_fraction);
+    report.quantize.num_regions = flat.regions.num_regions;
+  }
   add_warnings(report, "quantize", report.quantize.warnings);
   if (observer) observer->regions(domain, flat.regions);
 

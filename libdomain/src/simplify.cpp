@@ -12,6 +12,7 @@
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModBaseT.hh>
 
+#include "semireg/domain/creases.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/warning.hpp"
@@ -118,8 +119,61 @@ class ModSemireg : public OpenMesh::Decimater::ModBaseT<OmMesh> {
     mesh_.property(quadrics_, ci.v1) += mesh_.property(quadrics_, ci.v0);
   }
 
+  //! Crease tags as pairs of vertex indices of the (garbage-collected) mesh; corners fixed.
+  void set_creases(const std::vector<CreaseEdge>& creases, const std::vector<int>& corners) {
+    crease_at_.assign(mesh_.n_vertices(), {});
+    for (const CreaseEdge& c : creases) {
+      crease_at_[c.v0].push_back({c.v1, c.sharpness});
+      crease_at_[c.v1].push_back({c.v0, c.sharpness});
+    }
+    fixed_.assign(mesh_.n_vertices(), 0);
+    for (int v : corners) fixed_[v] = 1;
+  }
+
+  //! The crease edges now, as vertex-index pairs (v0 < v1).
+  std::vector<CreaseEdge> creases() const {
+    std::vector<CreaseEdge> out;
+    for (size_t v = 0; v < crease_at_.size(); ++v)
+      for (const auto& [w, s] : crease_at_[v])
+        if (static_cast<int>(v) < w) out.push_back({static_cast<int>(v), w, s});
+    return out;
+  }
+
+  // A crease vertex moves only along its crease: the crease edges of v0 go to v1.
+  void preprocess_collapse(const CollapseInfo& ci) override {
+    if (crease_at_.empty()) return;
+    const int v0 = ci.v0.idx(), v1 = ci.v1.idx();
+    auto drop = [&](int at, int w) {
+      auto& l = crease_at_[at];
+      l.erase(std::remove_if(l.begin(), l.end(), [&](const auto& x) { return x.first == w; }),
+              l.end());
+    };
+    for (const auto& [w, sharpness] : crease_at_[v0]) {
+      drop(w, v0);
+      if (w == v1) continue;
+      const auto& l1 = crease_at_[v1];
+      if (std::none_of(l1.begin(), l1.end(), [&](const auto& x) { return x.first == w; })) {
+        crease_at_[v1].push_back({w, sharpness});
+        crease_at_[w].push_back({v1, sharpness});
+      }
+    }
+    crease_at_[v0].clear();
+  }
+
  private:
+  // Never collapse across a crease: a vertex on a crease collapses only along it (when it is
+  // inside one crease curve), a corner or a crease end or junction not at all.
+  bool crease_legal(const CollapseInfo& ci) const {
+    if (crease_at_.empty()) return true;
+    const int v0 = ci.v0.idx(), v1 = ci.v1.idx();
+    if (fixed_[v0]) return false;
+    const auto& l = crease_at_[v0];
+    if (l.empty()) return true;
+    return l.size() == 2 && (l[0].first == v1 || l[1].first == v1);
+  }
+
   bool legal(const CollapseInfo& ci) {
+    if (!crease_legal(ci)) return false;
     const bool b0 = mesh_.is_boundary(ci.v0);
     const bool edge_boundary = mesh_.is_boundary(ci.v0v1) || mesh_.is_boundary(ci.v1v0);
     if (b0) {
@@ -169,7 +223,28 @@ class ModSemireg : public OpenMesh::Decimater::ModBaseT<OmMesh> {
   double max_cos_allowed_ = 1.0;
   double min_cos_ = 0.0;
   OpenMesh::VPropHandleT<Quadric> quadrics_;
+  std::vector<std::vector<std::pair<int, double>>> crease_at_;  // per vertex: crease neighbours
+  std::vector<char> fixed_;                                     // per vertex: a corner tag
 };
+
+// The input's crease tags in the decimated mesh's vertex numbering (tags on dropped vertices or
+// naming no vertex go).
+struct CreaseTags {
+  std::vector<CreaseEdge> creases;
+  std::vector<int> corners;
+};
+
+CreaseTags crease_tags(const TriMesh& mesh, const std::vector<int>& now_of) {
+  CreaseTags t;
+  const int nv = static_cast<int>(now_of.size());
+  auto at = [&](int v) { return v >= 0 && v < nv ? now_of[v] : -1; };
+  for (const CreaseEdge& c : mesh.creases)
+    if (at(c.v0) >= 0 && at(c.v1) >= 0 && at(c.v0) != at(c.v1))
+      t.creases.push_back({at(c.v0), at(c.v1), c.sharpness});
+  for (const CornerVertex& c : mesh.corners)
+    if (at(c.v) >= 0) t.corners.push_back(at(c.v));
+  return t;
+}
 
 struct OmTopology {
   int euler = 0;
@@ -268,9 +343,16 @@ TriMesh simplify_mesh(const TriMesh& mesh, const SimplifyOptions& options, Simpl
     }
     omerr().enable();
   }
+  OpenMesh::VPropHandleT<int> original;  // input vertex index, through garbage collections
+  om.add_property(original);
+  for (auto v : om.vertices()) om.property(original, v) = v.idx();
   for (auto v : om.vertices())
     if (om.is_isolated(v)) om.delete_vertex(v, false);
   om.garbage_collection();
+  std::vector<int> now_of(mesh.positions.size(), -1);  // input vertex -> current index
+  for (auto v : om.vertices()) now_of[om.property(original, v)] = v.idx();
+  const CreaseTags tags = crease_tags(mesh, now_of);
+  std::vector<CreaseEdge> creases_now = tags.creases;  // in current indices
 
   OmTopology topo_in = om_topology(om);
   rep.euler_characteristic_in = topo_in.euler;
@@ -287,6 +369,7 @@ TriMesh simplify_mesh(const TriMesh& mesh, const SimplifyOptions& options, Simpl
     dec.module(hmod).set_min_angle_deg(angle_now);
     dec.module(hmod).set_max_normal_deviation_deg(max_dev);
     if (!dec.initialize()) throw ProcessingError("simplify: the decimater did not initialise");
+    dec.module(hmod).set_creases(tags.creases, tags.corners);
     size_t faces = om.n_faces();
     (void)faces;
     for (;;) {
@@ -314,7 +397,15 @@ TriMesh simplify_mesh(const TriMesh& mesh, const SimplifyOptions& options, Simpl
       dec.module(hmod).set_min_angle_deg(angle_now);
       dec.module(hmod).set_max_normal_deviation_deg(max_dev);
     }
+    creases_now = dec.module(hmod).creases();
+    for (CreaseEdge& c : creases_now) {  // current index -> input index (survives the collection)
+      c.v0 = om.property(original, om.vertex_handle(c.v0));
+      c.v1 = om.property(original, om.vertex_handle(c.v1));
+    }
     om.garbage_collection();
+    std::fill(now_of.begin(), now_of.end(), -1);
+    for (auto v : om.vertices()) now_of[om.property(original, v)] = v.idx();
+    for (CreaseEdge& c : creases_now) c.v0 = now_of[c.v0], c.v1 = now_of[c.v1];
     if (om.n_faces() > target) {
       rep.warnings.push_back(coded_warning(
           "simplify.above-target",
@@ -364,6 +455,14 @@ TriMesh simplify_mesh(const TriMesh& mesh, const SimplifyOptions& options, Simpl
                180.0 / kPi;
     min_all = std::min(min_all, a);
     sum_min += a;
+  }
+  out.creases = std::move(creases_now);
+  out.corners = crease_corners(out, out.creases);
+  for (const CornerVertex& c : mesh.corners) {  // tagged corners never move, so they survive
+    const int v = c.v >= 0 && c.v < static_cast<int>(now_of.size()) ? now_of[c.v] : -1;
+    const bool listed = std::any_of(out.corners.begin(), out.corners.end(),
+                                    [&](const CornerVertex& x) { return x.v == v; });
+    if (v >= 0 && !listed) out.corners.push_back({v, c.sharpness});
   }
   rep.output_faces = out.num_faces();
   rep.output_vertices = out.num_vertices();

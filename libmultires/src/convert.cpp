@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "convert_base.hpp"
+#include "semireg/domain/creases.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/surface_query.hpp"
@@ -256,6 +257,7 @@ void ConvertOptions::validate() const {
   if (!(warn_hausdorff_percent > 0)) fail("warn_hausdorff_percent", warn_hausdorff_percent, "> 0");
   if (error_samples < 1000 || error_samples > 100000000)
     fail("error_samples", static_cast<double>(error_samples), "[1000, 1e8]");
+  creases.validate();
   domain::SimplifyOptions s = simplify;
   s.target_faces = std::max(4, s.target_faces);
   s.validate();
@@ -432,7 +434,7 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
       rep.domain = "decompose";
       progress("convert", "base domain: decomposing " + std::to_string(input.num_faces()) +
                               " faces (paper §3)");
-      decomposed = decompose_base(input, options.decompose.get());
+      decomposed = decompose_base(input, options.decompose.get(), options.creases);
       DecomposedBase& d = decomposed;
       base = d.mesh;
       rep.decomposition_brief = std::move(d.brief);
@@ -452,7 +454,10 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
                              "convert", "lower --base-faces or --levels");
       progress("convert", "base domain: simplifying " + std::to_string(input.num_faces()) +
                               " faces to " + std::to_string(so.target_faces));
-      base = domain::simplify_mesh(input, so, &rep.simplify);
+      // QEM never collapses across the sharp curves: they stay chains of base crease edges.
+      base = domain::simplify_mesh(
+          domain::with_crease_tags(input, domain::find_sharp_features(input, options.creases)), so,
+          &rep.simplify);
       for (const auto& w : rep.simplify.warnings) rep.warnings.push_back(w);
       break;
     }

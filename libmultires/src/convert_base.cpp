@@ -17,14 +17,15 @@ void validate_decompose_options(const domain::DecomposeOptions* options) {
   if (options) options->validate();
 }
 
-DecomposedBase decompose_base(const domain::TriMesh& input,
-                              const domain::DecomposeOptions* options) {
-  const domain::DecomposeOptions defaults = hierarchy_decompose_defaults();
+DecomposedBase decompose_base(const domain::TriMesh& input, const domain::DecomposeOptions* options,
+                              const domain::CreaseOptions& creases) {
+  domain::DecomposeOptions o = options ? *options : hierarchy_decompose_defaults();
+  o.creases = creases;
   domain::DecomposeReport rep;
   domain::BaseMesh bm;
   domain::InverseParameterization inverse;
   try {
-    bm = domain::decompose(input, options ? *options : defaults, &rep, &inverse);
+    bm = domain::decompose(input, o, &rep, &inverse);
   } catch (const ProcessingError& e) {
     throw ProcessingError(std::string("convert: the domain decomposition failed: ") + e.what() +
                           " (use --domain simplify for a base by QEM simplification)");

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "semireg/domain/creases.hpp"
 #include "semireg/domain/mesh.hpp"
 
 namespace semireg::domain {
@@ -36,8 +37,9 @@ struct DecomposedBase {
 void validate_decompose_options(const domain::DecomposeOptions* options);
 
 //! domain::decompose(input, options or defaults); a ProcessingError is rethrown with the
-//! stage's message and a hint to use `--domain simplify`.
-DecomposedBase decompose_base(const domain::TriMesh& input,
-                              const domain::DecomposeOptions* options);
+//! stage's message and a hint to use `--domain simplify`. `creases` replaces options->creases
+//! (ConvertOptions::creases is the one setting for both domains).
+DecomposedBase decompose_base(const domain::TriMesh& input, const domain::DecomposeOptions* options,
+                              const domain::CreaseOptions& creases);
 
 }  // namespace semireg::multires

@@ -74,6 +74,7 @@ int run_convert(const ConvertArgs& a) {
         "--dump-dir, ...) belong to --domain decompose");
   auto dec = std::make_shared<domain::DecomposeOptions>(a.decomposition.options());
   o.decompose = dec;
+  o.creases = a.decomposition.crease_options();
   o.resample_mode = multires::parse_resample_mode(a.resample);
   o.reshoot_passes = a.reshoot_passes;
   o.param_reshoot_passes = a.param_reshoot_passes;

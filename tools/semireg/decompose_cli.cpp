@@ -23,7 +23,9 @@ DecomposeCli::DecomposeCli(const domain::DecomposeOptions& d)
       decompose_faces(d.decompose_faces),
       augment_cut(d.augment_cut_iterations),
       zoom_lens(d.zoom.compression),
-      zoom_param(domain::to_string(d.zoom.param_method)) {}
+      zoom_param(domain::to_string(d.zoom.param_method)),
+      creases(domain::to_string_creases(d.creases.enabled)),
+      crease_angle(d.creases.angle_deg) {}
 
 void DecomposeCli::add_options(CLI::App& sub, const std::string& p) {
   sub.add_option("--dump-dir", dump_dir,
@@ -84,6 +86,27 @@ void DecomposeCli::add_options(CLI::App& sub, const std::string& p) {
   sub.add_option("--zoom-param", zoom_param, p + "parameterization of each zoom lens")
       ->check(CLI::IsMember(domain::param_method_names()))
       ->capture_default_str();
+  add_crease_options(sub, p);
+}
+
+void DecomposeCli::add_crease_options(CLI::App& sub, const std::string& p) {
+  sub.add_option("--creases", creases,
+                 p + "sharp features: auto (edges sharper than --crease-angle and the input's "
+                     "crease tags become creases of the base) or none")
+      ->check(CLI::IsMember({"auto", "none"}))
+      ->capture_default_str();
+  sub.add_option("--crease-angle", crease_angle,
+                 p + "an edge whose faces turn by more than this many degrees is sharp "
+                     "(180: only the input's tags)")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
+}
+
+domain::CreaseOptions DecomposeCli::crease_options() const {
+  domain::CreaseOptions c = defaults.creases;
+  c.enabled = domain::parse_creases_mode(creases);
+  c.angle_deg = crease_angle;
+  return c;
 }
 
 bool DecomposeCli::any_set() const {
@@ -111,6 +134,7 @@ domain::DecomposeOptions DecomposeCli::options() const {
   o.augment_cut_iterations = augment_cut;
   o.zoom.compression = zoom_lens;
   o.zoom.param_method = domain::parse_param_method(zoom_param);
+  o.creases = crease_options();
   return o;
 }
 
@@ -129,6 +153,8 @@ nlohmann::json DecomposeCli::to_json() const {
           {"augment_cut", augment_cut},
           {"zoom_lens", zoom_lens},
           {"zoom_param", zoom_param},
+          {"creases", creases},
+          {"crease_angle", crease_angle},
           {"dump_dir", dump_dir}};
 }
 

@@ -29,9 +29,15 @@ struct DecomposeCli {
   int augment_cut;
   double zoom_lens;
   std::string zoom_param;
+  std::string creases;  // --creases auto|none (both domains: not counted by any_set())
+  double crease_angle;  // --crease-angle
 
   //! Adds the options to `sub`; `help_prefix` starts every help text (e.g. "decompose: ").
   void add_options(CLI::App& sub, const std::string& help_prefix = "");
+  //! Adds only --creases and --crease-angle (add_options calls it).
+  void add_crease_options(CLI::App& sub, const std::string& help_prefix = "");
+  //! The sharp-feature options (both base domains use them).
+  domain::CreaseOptions crease_options() const;
   //! True when any option differs from its default (convert rejects them without --domain
   //! decompose).
   bool any_set() const;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "semireg/domain/base_mesh.hpp"
+#include "semireg/domain/creases.hpp"
 #include "semireg/domain/cut.hpp"
 #include "semireg/domain/decompose_observer.hpp"
 #include "semireg/domain/edge_curves.hpp"
@@ -33,6 +34,10 @@ struct DecomposeOptions {
   ZoomLensOptions zoom;            //!< stage 4b, §5 layered parameterization (`--zoom-lens`)
   TriangulateOptions triangulate;  //!< stage 7
   BaseMeshOptions base;            //!< stage 8
+  //! Sharp features (`--creases`, `--crease-angle`): the sharp curves of each component (and
+  //! the input's crease tags) are region boundaries; base edges along them are creases
+  //! (BaseMesh::mesh.creases / corners).
+  CreaseOptions creases;
   //! If not empty: write param.png, shape.png, quantized.png, regions.png, curves.png,
   //! triangulation.png, base.obj, wireframe.obj and partition.ply there (created if missing);
   //! with the zoom lens also stretch.png, zoom_mask.png and per lens k lens_k_shape.png,
@@ -74,6 +79,7 @@ struct DecomposeReport {
   SimplifyCurvesReport simplify;
   TriangulateReport triangulate;
   BaseMeshReport base;
+  CreaseReport creases;  //!< counts summed over the components
   double dump_seconds = 0.0;
   double seconds = 0.0;                   //!< whole pipeline, dumps included
   std::vector<std::string> dumped_files;  //!< files written to dump_dir

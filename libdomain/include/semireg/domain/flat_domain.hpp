@@ -25,6 +25,9 @@ struct FlatDomain {
   Parameterization param;  //!< p, bijective onto the unit square's domain
   InverseMap inverse;      //!< p^-1 and p of `param`
   double diagonal = 0.0;   //!< bounding-box diagonal of the surface (tolerances are relative to it)
+  //! Per face of the input component: its patch between sharp curves (creases.hpp), or empty
+  //! (no sharp curves, or a zoom lens): quantize's regions are split by patch when set.
+  std::vector<int> input_patch;
   FlatDomain(CutMesh cut, Parameterization param, double diagonal);
 };
 

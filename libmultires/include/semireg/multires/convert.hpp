@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "semireg/domain/compare.hpp"
+#include "semireg/domain/creases.hpp"
 #include "semireg/domain/mesh.hpp"
 #include "semireg/domain/mesh_quality.hpp"
 #include "semireg/domain/simplify.hpp"
@@ -79,6 +80,10 @@ struct ConvertOptions {
   //! the paper's bunny base had 262). >= 0; 1..3 invalid.
   int base_faces = 0;
   domain::SimplifyOptions simplify;  //!< target_faces is overwritten by base_faces
+  //! Sharp features for both domains (`--creases`, `--crease-angle`): the decomposition aligns
+  //! the base with them (replacing decompose->creases), QEM never collapses across them; the
+  //! base mesh carries them as crease / corner tags.
+  domain::CreaseOptions creases;
   //! Move the base control points so that the limit surface of the base passes through the base
   //! vertices (which lie on the input): fixed-point iterations p += b - Lim(p). Without it the
   //! Loop limit shrinks away from the input (about 1 % of the diagonal on bunny00 with 262
