@@ -202,6 +202,12 @@ class BaseAligner {
     const EdgeTable t = build_edge_table(input_);
     std::map<std::uint64_t, int> index;
     for (int e = 0; e < t.num_edges(); ++e) index.emplace(undirected_edge_key(t.v0[e], t.v1[e]), e);
+    longest_edge_at_.assign(input_.num_vertices(), 0.0);
+    for (int e = 0; e < t.num_edges(); ++e) {
+      const double l = (input_.positions[t.v0[e]] - input_.positions[t.v1[e]]).norm();
+      longest_edge_at_[t.v0[e]] = std::max(longest_edge_at_[t.v0[e]], l);
+      longest_edge_at_[t.v1[e]] = std::max(longest_edge_at_[t.v1[e]], l);
+    }
     vertex_patches_.resize(input_.num_vertices());
     for (int f = 0; f < input_.num_faces(); ++f)
       for (int v : input_.faces[f]) vertex_patches_[v].push_back(patch_[f]);
@@ -300,12 +306,17 @@ class BaseAligner {
     for (int v = 0; v < nv; ++v) {
       if (ps[v].size() < 2) continue;
       const Vec3 p = base_.mesh.positions[v];
+      // A curve end on a seam or boundary sits on the M1 boundary vertex nearest in uv, up to
+      // two input edges from where the sharp curve crosses: it may move that far.
+      const int iv =
+          static_cast<size_t>(v) < base_.input_vertex.size() ? base_.input_vertex[v] : -1;
+      const double reach = tolerance + (iv >= 0 ? 2.0 * longest_edge_at_[iv] : 0.0);
       SnapTarget target;
       bool found = ps[v].size() >= 3 && closest_junction(p, ps[v], target) &&
-                   (target.position - p).norm() <= tolerance;
+                   (target.position - p).norm() <= reach;
       if (!found) found = closest_on_segments(p, ps[v], target);
       const double d = found ? (target.position - p).norm() : 0.0;
-      if (!found || d > tolerance) {
+      if (!found || d > reach) {
         ++rep.num_unsnapped;
         continue;
       }
@@ -390,6 +401,7 @@ class BaseAligner {
   std::vector<SharpSegment> segments_;
   std::vector<int> sharp_vertices_;               // input vertices on a separating sharp edge
   std::vector<std::vector<int>> vertex_patches_;  // per input vertex: patches around it
+  std::vector<double> longest_edge_at_;           // per input vertex
   std::vector<int> face_patch_;                   // per base face
   std::vector<SnapTarget> targets_;               // per base vertex
   std::vector<char> on_curve_;                    // per base vertex: snapped onto a curve

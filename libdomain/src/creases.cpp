@@ -114,6 +114,71 @@ int drop_spurs(const TriMesh& mesh, const detail::EdgeTable& t, std::vector<char
   return dropped;
 }
 
+// Per face: its patch (faces joined across every edge that is not sharp), roots of a union-find.
+std::vector<int> patch_roots(const TriMesh& mesh, const detail::EdgeTable& t,
+                             const std::vector<char>& sharp) {
+  detail::UnionFind uf(mesh.faces.size());
+  for (int e = 0; e < t.num_edges(); ++e) {
+    if (sharp[e]) continue;
+    for (int i = t.start[e] + 1; i < t.start[e + 1]; ++i)
+      uf.unite(t.halfedges[t.start[e]] / 3, t.halfedges[i] / 3);
+  }
+  std::vector<int> root(mesh.faces.size());
+  for (int f = 0; f < mesh.num_faces(); ++f) root[f] = uf.find(f);
+  return root;
+}
+
+// Patches below `min_area` cannot become regions of their own (quantize merges such regions):
+// smallest first, each joins the neighbour it shares the longest sharp boundary with, and the
+// sharp edges between joined patches are dropped (input tags stay). Returns the edges dropped;
+// `dangling` counts those dropped inside one patch.
+int merge_small_patches(const TriMesh& mesh, const detail::EdgeTable& t, std::vector<char>& sharp,
+                        const std::vector<char>& keep, double min_area, int* dangling) {
+  const std::vector<int> face_root = patch_roots(mesh, t, sharp);
+  const int nf = mesh.num_faces();
+  std::vector<double> area(nf, 0.0);
+  for (int f = 0; f < nf; ++f) area[face_root[f]] += face_area(mesh, f);
+  std::map<std::pair<int, int>, double> shared;  // (patch, patch) -> sharp length between them
+  for (int e = 0; e < t.num_edges(); ++e) {
+    if (!sharp[e] || t.num_faces(e) != 2) continue;
+    const int a = face_root[t.halfedges[t.start[e]] / 3];
+    const int b = face_root[t.halfedges[t.start[e] + 1] / 3];
+    if (a != b)
+      shared[std::minmax(a, b)] += (mesh.positions[t.v0[e]] - mesh.positions[t.v1[e]]).norm();
+  }
+  detail::UnionFind joined(nf);
+  for (;;) {
+    std::map<int, std::map<int, double>> adj;  // current roots
+    for (const auto& [ab, len] : shared) {
+      const int a = joined.find(ab.first), b = joined.find(ab.second);
+      if (a != b) adj[a][b] += len, adj[b][a] += len;
+    }
+    int small = -1;
+    for (const auto& [p, nbrs] : adj)
+      if (area[p] < min_area && (small < 0 || area[p] < area[small])) small = p;
+    if (small < 0) break;
+    int best = -1;
+    for (const auto& [o, len] : adj[small])
+      if (best < 0 || len > adj[small][best]) best = o;
+    const double total = area[small] + area[best];
+    joined.unite(small, best);
+    area[joined.find(small)] = total;
+  }
+  int dropped = 0;
+  for (int e = 0; e < t.num_edges(); ++e) {
+    if (!sharp[e] || keep[e] || t.num_faces(e) != 2) continue;
+    const int a = face_root[t.halfedges[t.start[e]] / 3];
+    const int b = face_root[t.halfedges[t.start[e] + 1] / 3];
+    // Between two joined patches, or inside one patch (a dangling curve that closes nothing: no
+    // region boundary can follow it): dropped, counted apart.
+    if (a == b)
+      sharp[e] = 0, ++*dangling;
+    else if (joined.find(a) == joined.find(b))
+      sharp[e] = 0, ++dropped;
+  }
+  return dropped;
+}
+
 std::vector<char> boundary_vertices(const TriMesh& mesh, const detail::EdgeTable& t) {
   std::vector<char> on(mesh.num_vertices(), 0);
   for (int e = 0; e < t.num_edges(); ++e)
@@ -166,6 +231,9 @@ void CreaseOptions::validate() const {
   if (!(max_smooth_ratio >= 0.0 && max_smooth_ratio <= 1.0))
     throw InvalidOptions("creases: max_smooth_ratio = " + detail::fmt(max_smooth_ratio) +
                          ": must be in [0, 1]");
+  if (!(min_patch_percent >= 0.0 && min_patch_percent <= 100.0))
+    throw InvalidOptions("creases: min_patch_percent = " + detail::fmt(min_patch_percent) +
+                         ": must be in [0, 100]");
   if (!(min_spur_percent >= 0.0 && min_spur_percent <= 100.0))
     throw InvalidOptions("creases: min_spur_percent = " + detail::fmt(min_spur_percent) +
                          ": must be in [0, 100]");
@@ -181,13 +249,15 @@ bool parse_creases_mode(const std::string& name) {
 
 std::string CreaseReport::brief() const {
   char buf[320];
-  std::snprintf(buf, sizeof buf,
-                "creases: %d sharp edges (%d detected, %d tagged, %d spur edges dropped) in %d "
-                "curves, %d patches; base: %d crease edges, %d corners, %d vertices snapped "
-                "(max %.3g), %d unaligned sharp edges",
-                num_sharp_edges, num_detected_edges, num_tagged_edges, num_spur_edges, num_curves,
-                num_patches, num_base_creases, num_base_corners, num_snapped, max_snap,
-                num_unaligned_edges);
+  std::snprintf(
+      buf, sizeof buf,
+      "creases: %d sharp edges (%d detected, %d tagged; dropped: %d spur, %d small-patch, "
+      "%d dangling) in %d curves, %d patches; base: %d crease edges, %d corners, %d vertices "
+      "snapped "
+      "(max %.3g), %d unaligned sharp edges",
+      num_sharp_edges, num_detected_edges, num_tagged_edges, num_spur_edges, num_small_patch_edges,
+      num_dangling_edges, num_curves, num_patches, num_base_creases, num_base_corners, num_snapped,
+      max_snap, num_unaligned_edges);
   return buf;
 }
 
@@ -226,6 +296,10 @@ SharpFeatures find_sharp_features(const TriMesh& mesh, const CreaseOptions& opti
   }
   const double min_length = options.min_spur_percent / 100.0 * bbox_diagonal(mesh);
   rep.num_spur_edges = drop_spurs(mesh, t, sharp, tagged, on_boundary, min_length);
+  rep.num_small_patch_edges = merge_small_patches(
+      mesh, t, sharp, tagged, options.min_patch_percent / 100.0 * surface_area(mesh),
+      &rep.num_dangling_edges);
+  rep.num_spur_edges += drop_spurs(mesh, t, sharp, tagged, on_boundary, min_length);
   for (int e = 0; e < t.num_edges(); ++e)
     if (sharp[e]) out.edges.push_back({t.v0[e], t.v1[e], sharpness[e]});
   for (const auto& chain : chain_edges(mesh, t, sharp, on_boundary))

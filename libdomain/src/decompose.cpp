@@ -129,6 +129,8 @@ std::string DecomposeReport::to_json() const {
                             {"num_detected_edges", creases.num_detected_edges},
                             {"num_tagged_edges", creases.num_tagged_edges},
                             {"num_spur_edges", creases.num_spur_edges},
+                            {"num_small_patch_edges", creases.num_small_patch_edges},
+                            {"num_dangling_edges", creases.num_dangling_edges},
                             {"num_sharp_edges", creases.num_sharp_edges},
                             {"num_curves", creases.num_curves},
                             {"num_patches", creases.num_patches},
@@ -228,6 +230,8 @@ CreaseReport sum_crease_reports(const std::vector<DecomposeReport>& reps) {
     s.num_tagged_edges += c.num_tagged_edges;
     s.num_ignored_tags += c.num_ignored_tags;
     s.num_spur_edges += c.num_spur_edges;
+    s.num_small_patch_edges += c.num_small_patch_edges;
+    s.num_dangling_edges += c.num_dangling_edges;
     s.num_sharp_edges += c.num_sharp_edges;
     s.num_curves += c.num_curves;
     s.num_patches += c.num_patches;
@@ -451,13 +455,9 @@ void align_with_creases(const TriMesh& input, const FlatDomain& domain,
           "Lower --crease-angle to find the curves that close them, or --creases none"));
     return;
   }
-  if (flat.zoom.applied)
-    rep.warnings.push_back(coded_warning(
-        "creases.zoom-lens",
-        "creases: the zoom lens replaced the regions of its parts; sharp curves through them "
-        "are followed only where the lens regions happen to",
-        "Compare with --zoom-lens 0"));
-  const double tolerance = options.simplify.epsilon_percent / 100.0 * domain.diagonal;
+  // A region-curve vertex between two patches lies on their sharp curve up to the image's
+  // accuracy (a few pixels, more where nodes merged): it may move up to 3 epsilon.
+  const double tolerance = 3.0 * options.simplify.epsilon_percent / 100.0 * domain.diagonal;
   detail::align_base_to_creases(base, input, domain.cut, domain.param.uv, sharp, domain.input_patch,
                                 flat.curve_regions().face_region, tolerance, rep.creases);
   rep.creases.num_unaligned_edges = detail::count_unaligned_edges(input, sharp, domain.input_patch);
@@ -472,12 +472,11 @@ void align_with_creases(const TriMesh& input, const FlatDomain& domain,
 }
 
 // The §3 pipeline on one connected component.
-BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& options,
-                             DecomposeReport& rep, InverseParameterization* inverse_out) {
+BaseMesh decompose_component_with(const TriMesh& input, const DecomposeOptions& options,
+                                  const SharpFeatures& sharp, DecomposeReport& rep,
+                                  InverseParameterization* inverse_out) {
   Timer total;
   ComponentObservers observers(options, input);
-  const SharpFeatures sharp = find_sharp_features(input, options.creases, &rep.creases);
-  add_warnings(rep, "creases", rep.creases.warnings);
   FlatDomain domain = flatten_component(input, options, rep);
   if (!sharp.empty() && rep.creases.num_patches > 1)
     domain.input_patch = face_patches(input, sharp);
@@ -501,6 +500,35 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
   observers.report(rep);
   rep.seconds = total.seconds();
   return base;
+}
+
+// The component along its sharp curves; when the split regions cannot be simplified or
+// triangulated (their curves crowd near a seam), the plain decomposition with a warning.
+BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& options,
+                             DecomposeReport& rep, InverseParameterization* inverse_out) {
+  CreaseReport found;
+  const SharpFeatures sharp = find_sharp_features(input, options.creases, &found);
+  rep.creases = found;
+  add_warnings(rep, "creases", found.warnings);
+  if (sharp.empty() || found.num_patches < 2)
+    return decompose_component_with(input, options, sharp, rep, inverse_out);
+  const std::vector<std::string> warnings = rep.warnings;
+  try {
+    return decompose_component_with(input, options, sharp, rep, inverse_out);
+  } catch (const InvalidOptions&) {
+    throw;
+  } catch (const Error& e) {
+    rep = DecomposeReport{};
+    rep.warnings = warnings;
+    rep.warnings.push_back(coded_warning(
+        "creases.not-aligned",
+        std::string("creases: the regions split along the sharp curves failed (") + e.what() +
+            "): the base is decomposed without following them and carries no creases",
+        "Try another --crease-angle or --image-size, or --domain simplify"));
+    found.num_unaligned_edges = found.num_sharp_edges;
+    rep.creases = found;
+    return decompose_component_with(input, options, SharpFeatures{}, rep, inverse_out);
+  }
 }
 
 // §5: decompose a QEM-simplified copy of a large component (options.decompose_faces).

@@ -73,7 +73,10 @@ FlatDecomposition decompose_flat(const FlatDomain& domain, const DecomposeOption
   add_warnings(report, "quantize", report.quantize.warnings);
   if (observer) observer->regions(domain, flat.regions);
 
-  if (options.zoom.compression > 0.0) run_zoom_lens(domain, options, report, observer, stage, flat);
+  // The lens would replace the regions of its parts by its own, which know nothing of the
+  // sharp curves: with sharp curves to follow, no lens.
+  if (options.zoom.compression > 0.0 && domain.input_patch.empty())
+    run_zoom_lens(domain, options, report, observer, stage, flat);
   // The plain curves only without a lens (at 1.2M faces an extraction takes ~0.9 s); the
   // fallback below extracts them when the merged curves fail.
   if (flat.zoom.applied)

@@ -24,6 +24,11 @@ struct CreaseOptions {
   //! A dangling sharp chain (one end free, not on a junction or boundary) shorter than this
   //! percentage of the bounding-box diagonal is a spur and dropped; in [0, 100].
   double min_spur_percent = 5.0;
+  //! A part of the surface the sharp curves enclose with less than this percentage of the area
+  //! is too small to be a region (quantize merges regions below 1 %): it joins the neighbour it
+  //! shares the longest sharp boundary with and the sharp edges between them are dropped (a
+  //! scan's noise encloses many such parts); in [0, 100].
+  double min_patch_percent = 1.0;
   void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
@@ -42,10 +47,14 @@ struct SharpFeatures {
 };
 
 struct CreaseReport {
-  int num_detected_edges = 0;   //!< edges above the angle before spur removal
-  int num_tagged_edges = 0;     //!< input tags that are edges of the mesh
-  int num_ignored_tags = 0;     //!< input tags that are no edge of the mesh (dropped)
-  int num_spur_edges = 0;       //!< edges dropped as short spurs
+  int num_detected_edges = 0;     //!< edges above the angle before spur removal
+  int num_tagged_edges = 0;       //!< input tags that are edges of the mesh
+  int num_ignored_tags = 0;       //!< input tags that are no edge of the mesh (dropped)
+  int num_spur_edges = 0;         //!< edges dropped as short spurs
+  int num_small_patch_edges = 0;  //!< edges dropped between joined small patches
+  //! Edges dropped because both their faces are in one patch: a dangling curve that separates
+  //! nothing, which no region boundary (so no base edge) can follow. Input tags stay.
+  int num_dangling_edges = 0;
   int num_sharp_edges = 0;      //!< result
   int num_curves = 0;           //!< chains of the result
   int num_patches = 0;          //!< parts of the surface the sharp curves separate
@@ -60,8 +69,10 @@ struct CreaseReport {
   std::string brief() const;
 };
 
-//! Find the sharp curves of `mesh` (options.angle_deg), drop short spurs and union the result with
-//! mesh.creases (edges of the mesh only). Empty when !options.enabled.
+//! Find the sharp curves of `mesh` (options.angle_deg), drop short spurs, the curves between
+//! parts too small for a region and the curves that separate nothing (CreaseReport counts each),
+//! and union the result with mesh.creases (edges of the mesh only, always kept). Empty when
+//! !options.enabled.
 //! \pre `mesh` is a validated mesh.
 SharpFeatures find_sharp_features(const TriMesh& mesh, const CreaseOptions& options = {},
                                   CreaseReport* report = nullptr);
