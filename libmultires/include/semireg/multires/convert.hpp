@@ -84,6 +84,10 @@ struct ConvertOptions {
   //! the base with them (replacing decompose->creases), QEM never collapses across them; the
   //! base mesh carries them as crease / corner tags.
   domain::CreaseOptions creases;
+  //! Interim crease tags (issue 12, until the domains tag their own crease curves): > 0 tags
+  //! the base's edges as tag_base_creases (crease_tags.hpp) does with this angle in degrees;
+  //! 0 = off (the default): the base keeps the tags its domain gave it. [0, 180).
+  double base_crease_angle = 0.0;
   //! Move the base control points so that the limit surface of the base passes through the base
   //! vertices (which lie on the input): fixed-point iterations p += b - Lim(p). Without it the
   //! Loop limit shrinks away from the input (about 1 % of the diagonal on bunny00 with 262
