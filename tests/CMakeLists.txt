@@ -76,7 +76,7 @@ semireg_add_test(abf_test SOURCES domain/abf_test.cpp LABELS domain)
 semireg_add_test(components_test SOURCES domain/components_test.cpp LABELS domain)
 semireg_add_test(abf_compare_test SOURCES domain/abf_compare_test.cpp LABELS domain slow bench)
 semireg_add_test(simplify_test SOURCES domain/simplify_test.cpp LABELS domain)
-semireg_add_test(creases_test SOURCES domain/creases_test.cpp LABELS domain)
+semireg_add_test(crease_detection_test SOURCES domain/crease_detection_test.cpp LABELS domain)
 semireg_add_test(zoom_lens_test SOURCES domain/zoom_lens_test.cpp LABELS domain)
 semireg_add_test(decompose_observer_test SOURCES domain/decompose_observer_test.cpp LABELS domain)
 # --- libmultires

@@ -191,6 +191,7 @@ class BaseAligner {
   }
 
   void run(const std::vector<int>& m1_face_region, double tolerance, CreaseReport& rep) {
+    tolerance_ = tolerance;
     base_face_patches(m1_face_region);
     snap_vertices(tolerance, rep);
     update_face_uv();
@@ -385,6 +386,14 @@ class BaseAligner {
       const int pb = face_patch_[t.halfedges[t.start[e] + 1] / 3];
       if (pa < 0 || pb < 0 || pa == pb) continue;
       const Vec3 mid = 0.5 * (base_.mesh.positions[t.v0[e]] + base_.mesh.positions[t.v1[e]]);
+      // Both ends on the curve but the edge a shortcut off it (two curves of the same patches):
+      // a crease there would pin the limit surface to a line through the smooth part.
+      SnapTarget on;
+      const std::vector<int> pair{std::min(pa, pb), std::max(pa, pb)};
+      if (!closest_on_segments(mid, pair, on) || (on.position - mid).norm() > tolerance_) {
+        ++rep.num_shortcut_edges;
+        continue;
+      }
       creases.push_back({t.v0[e], t.v1[e], sharpness_near(mid, pa, pb)});
     }
     base_.mesh.creases = std::move(creases);
@@ -398,6 +407,7 @@ class BaseAligner {
   const CutMesh& cut_;
   const std::vector<Vec2>& uv_;
   const std::vector<int>& patch_;
+  double tolerance_ = 0.0;
   std::vector<SharpSegment> segments_;
   std::vector<int> sharp_vertices_;               // input vertices on a separating sharp edge
   std::vector<std::vector<int>> vertex_patches_;  // per input vertex: patches around it

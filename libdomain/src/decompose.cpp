@@ -139,6 +139,7 @@ std::string DecomposeReport::to_json() const {
                             {"num_snapped", creases.num_snapped},
                             {"max_snap", creases.max_snap},
                             {"num_unsnapped", creases.num_unsnapped},
+                            {"num_shortcut_edges", creases.num_shortcut_edges},
                             {"num_unaligned_edges", creases.num_unaligned_edges}};
   j["base"] = {{"num_vertices", base.num_vertices},
                {"num_faces", base.num_faces},
@@ -240,6 +241,7 @@ CreaseReport sum_crease_reports(const std::vector<DecomposeReport>& reps) {
     s.num_snapped += c.num_snapped;
     s.max_snap = std::max(s.max_snap, c.max_snap);
     s.num_unsnapped += c.num_unsnapped;
+    s.num_shortcut_edges += c.num_shortcut_edges;
     s.num_unaligned_edges += c.num_unaligned_edges;
   }
   return s;

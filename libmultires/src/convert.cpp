@@ -523,7 +523,10 @@ ConvertResult convert(const domain::TriMesh& input, const ConvertOptions& option
     result.samples = resample(input, query, lim_pos, lim_nrm, options.resample, &rep.resample);
   rep.resample_first = rep.resample;
   // Crease vertices' samples onto the input's feature edges (a ray lands beside a sharp edge).
-  std::vector<domain::CreaseEdge> features = input.creases;
+  // The input's sharp curves as the domains found them (input tags included).
+  std::vector<domain::CreaseEdge> features =
+      options.creases.enabled ? domain::find_sharp_features(input, options.creases).edges
+                              : input.creases;
   if (options.base_crease_angle > 0)
     for (const auto& e : sharp_edges(input, options.base_crease_angle)) features.push_back(e);
   SnapReport snap;

@@ -63,6 +63,8 @@ struct CreaseReport {
   int num_snapped = 0;          //!< base vertices moved onto a sharp curve
   double max_snap = 0.0;        //!< largest such move (world units)
   int num_unsnapped = 0;        //!< base vertices between patches too far from any sharp curve
+  int num_shortcut_edges = 0;   //!< base edges between patches, both ends on the curve, whose
+                                //!< middle is off it (not tagged)
   int num_unaligned_edges = 0;  //!< sharp edges that separate no patches (dangling chains):
                                 //!< no region boundary follows them
   std::vector<std::string> warnings;

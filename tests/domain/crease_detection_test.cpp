@@ -46,7 +46,7 @@ double worst_sharp_edge_distance(const TriMesh& input, const SharpFeatures& shar
   return worst;
 }
 
-TEST(Creases, cube_has_twelve_sharp_edges_six_patches_and_eight_corners) {
+TEST(CreaseDetection, cube_has_twelve_sharp_edges_six_patches_and_eight_corners) {
   const TriMesh cube = load("cube.off");
   CreaseReport rep;
   const SharpFeatures sharp = find_sharp_features(cube, {}, &rep);
@@ -59,7 +59,7 @@ TEST(Creases, cube_has_twelve_sharp_edges_six_patches_and_eight_corners) {
   for (const CreaseEdge& c : tagged.creases) EXPECT_EQ(c.sharpness, kInfiniteSharpness);
 }
 
-TEST(Creases, none_finds_nothing_and_a_flat_angle_finds_nothing) {
+TEST(CreaseDetection, none_finds_nothing_and_a_flat_angle_finds_nothing) {
   const TriMesh cube = load("cube.off");
   CreaseOptions off;
   off.enabled = false;
@@ -69,7 +69,7 @@ TEST(Creases, none_finds_nothing_and_a_flat_angle_finds_nothing) {
   EXPECT_TRUE(find_sharp_features(cube, wide).empty());
 }
 
-TEST(Creases, input_tags_count_with_their_sharpness_and_bad_tags_are_reported) {
+TEST(CreaseDetection, input_tags_count_with_their_sharpness_and_bad_tags_are_reported) {
   TriMesh cube = load("cube.off");
   const Face& f = cube.faces[0];
   cube.creases.push_back({f[0], f[1], 2.5});  // an edge of the mesh, possibly a flat diagonal
@@ -85,7 +85,7 @@ TEST(Creases, input_tags_count_with_their_sharpness_and_bad_tags_are_reported) {
   EXPECT_FALSE(rep.warnings.empty());
 }
 
-TEST(Creases, options_are_validated) {
+TEST(CreaseDetection, options_are_validated) {
   CreaseOptions o;
   o.angle_deg = 0.0;
   EXPECT_THROW(o.validate(), InvalidOptions);
@@ -101,7 +101,7 @@ TEST(Creases, options_are_validated) {
 
 // Smooth scans find no sharp curve at the default angle, so their decomposition takes exactly
 // today's path (no patch split, no snapping: the base is unchanged).
-TEST(Creases, smooth_scans_have_no_sharp_curve_at_the_default_angle) {
+TEST(CreaseDetection, smooth_scans_have_no_sharp_curve_at_the_default_angle) {
   for (const char* name : {"bunny00.off", "mushroom.off"}) {
     SCOPED_TRACE(name);
     CreaseReport rep;
@@ -151,7 +151,7 @@ void expect_tags_are_base_edges(const BaseMesh& base) {
 // base crease edges are chords between vertices on the sharp curve, simplified within epsilon
 // of the traced region curve, which itself runs within a few pixels of the sharp curve.
 constexpr double kChordTolerance = 1.5;
-TEST(Creases, decomposition_base_follows_every_sharp_edge) {
+TEST(CreaseDetection, decomposition_base_follows_every_sharp_edge) {
   for (const char* name : {"cube.off", "fandisk-box.off", "part.off", "pinion.off"}) {
     SCOPED_TRACE(name);
     const Decomposed d = decompose_with_creases(name);
@@ -168,7 +168,7 @@ TEST(Creases, decomposition_base_follows_every_sharp_edge) {
 // its separating sharp edges (one junction vertex is not snapped, 85 edges of dangling curves are
 // no tags at all); joint's split regions fail in the curve simplification and it falls back to the
 // plain decomposition with a warning and no tags.
-TEST(Creases, decomposition_partial_alignment_is_measured_and_reported) {
+TEST(CreaseDetection, decomposition_partial_alignment_is_measured_and_reported) {
   {
     const Decomposed d = decompose_with_creases("fandisk.off");
     SCOPED_TRACE(d.report.creases.brief());
@@ -194,7 +194,7 @@ TEST(Creases, decomposition_partial_alignment_is_measured_and_reported) {
 
 // QEM never collapses across a crease: the simplified fandisk keeps every sharp curve as a chain
 // of crease edges whose vertices are input vertices on the curve.
-TEST(Creases, simplification_keeps_the_sharp_curves) {
+TEST(CreaseDetection, simplification_keeps_the_sharp_curves) {
   const TriMesh input = load("fandisk.off");
   const SharpFeatures sharp = find_sharp_features(input);
   ASSERT_FALSE(sharp.empty());
