@@ -1,13 +1,12 @@
 // Sharp features (issue 12): detection, spurs, tags, patches; the decomposition's base follows
 // every sharp curve with crease edges; QEM keeps the creases as chains of base edges.
-#include "semireg/domain/creases.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <limits>
 #include <set>
 
+#include "semireg/domain/creases.hpp"
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/simplify.hpp"
