@@ -27,6 +27,7 @@ Conversion convert_simplified(const TriMesh& input, int levels, double crease_an
   o.num_levels = levels;
   o.domain = BaseDomain::simplify;
   o.base_crease_angle = crease_angle;
+  o.creases.enabled = false;  // the interim --tag-base-creases path alone, not the domain's tags
   o.level_errors = LevelErrors::finest;
   o.measure_quality = false;
   ConvertReport rep;
