@@ -141,6 +141,15 @@ TEST(ZoomLens, MergedNetworkJoinsAtLoopVerticesAndStaysInsideTheDomain) {
   EXPECT_GT(static_cast<int>(used.size()), s.regions.num_regions - 1);
 }
 
+// The finger meets the disk at a 90-degree edge, a sharp curve: with sharp curves to follow the
+// decomposition uses no lens (docs/decomposition.md, "Sharp features"), so the lens tests run
+// with the crease detection off.
+DecomposeOptions lens_options() {
+  DecomposeOptions o;
+  o.creases.enabled = false;
+  return o;
+}
+
 TEST(ZoomLens, DecompositionWithTheLensPutsMoreBaseVerticesOnTheFinger) {
   const TriMesh m = finger_disk();
   auto on_finger = [](const BaseMesh& b) {
@@ -148,11 +157,11 @@ TEST(ZoomLens, DecompositionWithTheLensPutsMoreBaseVerticesOnTheFinger) {
     for (const Vec3& p : b.mesh.positions) n += p.z() > 0.01;
     return n;
   };
-  DecomposeOptions off;
+  DecomposeOptions off = lens_options();
   off.zoom.compression = 0.0;
   DecomposeReport rep_off, rep_on;
   const BaseMesh b_off = decompose(m, off, &rep_off);
-  const BaseMesh b_on = decompose(m, {}, &rep_on);
+  const BaseMesh b_on = decompose(m, lens_options(), &rep_on);
   EXPECT_FALSE(rep_off.zoom_applied);
   ASSERT_TRUE(rep_on.zoom_applied) << rep_on.zoom.brief();
   for (const BaseMesh* b : {&b_off, &b_on}) {
@@ -194,15 +203,15 @@ int count_code(const DecomposeReport& rep, const std::string& code) {
 
 void expect_fallback(ZoomLensOptions::Fault fault, const std::string& cause) {
   const TriMesh m = finger_disk();
-  DecomposeOptions off;
+  DecomposeOptions off = lens_options();
   off.zoom.compression = 0.0;
   DecomposeReport rep_off, rep_on;
   const BaseMesh b_off = decompose(m, off, &rep_off);
-  (void)decompose(m, {}, &rep_on);
+  (void)decompose(m, lens_options(), &rep_on);
   ASSERT_TRUE(rep_on.zoom_applied) << "the finger must get a lens for the fault to matter";
   EXPECT_EQ(count_code(rep_on, "zoom.not-applied"), 0);
 
-  DecomposeOptions faulty;
+  DecomposeOptions faulty = lens_options();
   faulty.zoom.fault = fault;
   DecomposeReport rep;
   BaseMesh b;
