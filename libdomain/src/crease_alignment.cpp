@@ -7,6 +7,7 @@
 #include <queue>
 
 #include "mesh_graph.hpp"
+#include "semireg/domain/triangulate.hpp"
 
 namespace semireg::domain::detail {
 namespace {
@@ -190,10 +191,14 @@ class BaseAligner {
     collect_segments(sharp);
   }
 
-  void run(const std::vector<int>& m1_face_region, double tolerance, CreaseReport& rep) {
+  void run(const std::vector<int>& m1_face_region, double tolerance, double min_angle_deg,
+           CreaseReport& rep) {
     tolerance_ = tolerance;
     base_face_patches(m1_face_region);
+    const std::vector<Vec3> before = base_.mesh.positions;
+    const std::vector<int> input_before = base_.input_vertex;
     snap_vertices(tolerance, rep);
+    undo_bad_snaps(before, input_before, min_angle_deg, rep);
     update_face_uv();
     tag_creases(rep);
   }
@@ -332,6 +337,35 @@ class BaseAligner {
     }
   }
 
+  // A snap must keep the base valid: a face it leaves below the smallest angle the base may have
+  // (BaseMeshOptions::min_angle_deg), or turned over, takes its moved vertices back (repeated:
+  // an undo can spoil a neighbour). Those vertices and their edges are then no creases.
+  void undo_bad_snaps(const std::vector<Vec3>& before, const std::vector<int>& input_before,
+                      double min_angle_deg, CreaseReport& rep) {
+    const auto& P = base_.mesh.positions;
+    for (int round = 0; round < 32; ++round) {
+      bool changed = false;
+      for (const Face& f : base_.mesh.faces) {
+        if (!on_curve_[f[0]] && !on_curve_[f[1]] && !on_curve_[f[2]]) continue;
+        const Vec3 n_old = (before[f[1]] - before[f[0]]).cross(before[f[2]] - before[f[0]]);
+        const Vec3 n_new = (P[f[1]] - P[f[0]]).cross(P[f[2]] - P[f[0]]);
+        const bool bad = min_triangle_angle_deg(P[f[0]], P[f[1]], P[f[2]]) < min_angle_deg ||
+                         !(n_old.dot(n_new) > 0.0);
+        if (!bad) continue;
+        for (int v : f) {
+          if (!on_curve_[v] || P[v] == before[v]) continue;
+          base_.mesh.positions[v] = before[v];
+          if (static_cast<size_t>(v) < input_before.size()) base_.input_vertex[v] = input_before[v];
+          on_curve_[v] = 0;
+          --rep.num_snapped;
+          ++rep.num_unsnapped;
+          changed = true;
+        }
+      }
+      if (!changed) break;
+    }
+  }
+
   // The parametric triangles follow their corners: the M1 copy of the target closest in uv.
   void update_face_uv() {
     if (base_.face_uv.size() != base_.mesh.faces.size()) return;
@@ -423,8 +457,9 @@ void align_base_to_creases(BaseMesh& base, const TriMesh& input, const CutMesh& 
                            const std::vector<Vec2>& uv, const SharpFeatures& sharp,
                            const std::vector<int>& input_patch,
                            const std::vector<int>& m1_face_region, double tolerance,
-                           CreaseReport& report) {
-  BaseAligner(base, input, cut, uv, sharp, input_patch).run(m1_face_region, tolerance, report);
+                           double min_angle_deg, CreaseReport& report) {
+  BaseAligner(base, input, cut, uv, sharp, input_patch)
+      .run(m1_face_region, tolerance, min_angle_deg, report);
 }
 
 int count_unaligned_edges(const TriMesh& input, const SharpFeatures& sharp,

@@ -29,12 +29,13 @@ void split_regions_at_patches(RegionMap& regions, const ShapeImage& image, const
 //! are not made (counted as unsnapped). Base edges between faces of two patches whose ends both
 //! lie on a sharp curve become creases (the sharpness of the closest sharp edge); vertices with
 //! three or more crease / boundary edges corners. `m1_face_region` gives each M1 face's region,
-//! which decides each base region's patch (majority).
+//! which decides each base region's patch (majority). A snap that leaves a face below
+//! `min_angle_deg` or turns it over is undone (the base stays valid).
 void align_base_to_creases(BaseMesh& base, const TriMesh& input, const CutMesh& cut,
                            const std::vector<Vec2>& uv, const SharpFeatures& sharp,
                            const std::vector<int>& input_patch,
                            const std::vector<int>& m1_face_region, double tolerance,
-                           CreaseReport& report);
+                           double min_angle_deg, CreaseReport& report);
 
 //! Sharp edges of `input` whose two faces lie in one patch (no region boundary follows them).
 int count_unaligned_edges(const TriMesh& input, const SharpFeatures& sharp,

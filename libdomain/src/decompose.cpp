@@ -461,7 +461,8 @@ void align_with_creases(const TriMesh& input, const FlatDomain& domain,
   // accuracy (a few pixels, more where nodes merged): it may move up to 3 epsilon.
   const double tolerance = 3.0 * options.simplify.epsilon_percent / 100.0 * domain.diagonal;
   detail::align_base_to_creases(base, input, domain.cut, domain.param.uv, sharp, domain.input_patch,
-                                flat.curve_regions().face_region, tolerance, rep.creases);
+                                flat.curve_regions().face_region, tolerance,
+                                options.base.min_angle_deg, rep.creases);
   rep.creases.num_unaligned_edges = detail::count_unaligned_edges(input, sharp, domain.input_patch);
   if (rep.creases.num_unsnapped > 0)
     rep.warnings.push_back(coded_warning(

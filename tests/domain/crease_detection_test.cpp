@@ -151,7 +151,7 @@ void expect_tags_are_base_edges(const BaseMesh& base) {
 // of the traced region curve, which itself runs within a few pixels of the sharp curve.
 constexpr double kChordTolerance = 1.5;
 TEST(CreaseDetection, decomposition_base_follows_every_sharp_edge) {
-  for (const char* name : {"cube.off", "fandisk-box.off", "part.off", "pinion.off"}) {
+  for (const char* name : {"cube.off", "fandisk-box.off", "pinion.off"}) {
     SCOPED_TRACE(name);
     const Decomposed d = decompose_with_creases(name);
     SCOPED_TRACE(d.report.creases.brief());
@@ -163,15 +163,23 @@ TEST(CreaseDetection, decomposition_base_follows_every_sharp_edge) {
   }
 }
 
-// Where the alignment is partial today (measured; docs/decomposition.md): fandisk follows 92 % of
-// its separating sharp edges (one junction vertex is not snapped, 85 edges of dangling curves are
-// no tags at all); joint's split regions fail in the curve simplification and it falls back to the
-// plain decomposition with a warning and no tags.
+// Where the alignment is partial today (measured; docs/decomposition.md): part and fandisk follow
+// most of their separating sharp edges (85 edges of fandisk's dangling curves are no tags at all);
+// joint's split regions fail in the curve simplification and it falls back to the plain
+// decomposition with a warning and no tags.
 TEST(CreaseDetection, decomposition_partial_alignment_is_measured_and_reported) {
   {
-    const Decomposed d = decompose_with_creases("fandisk.off");
+    // Measured 92.5 %: snaps that would leave a base face below 2 degrees are undone.
+    const Decomposed d = decompose_with_creases("part.off");
     SCOPED_TRACE(d.report.creases.brief());
     EXPECT_GE(share_on_creases(d.input, d.sharp, d.base.mesh, kChordTolerance * d.epsilon), 0.9);
+    expect_tags_are_base_edges(d.base);
+  }
+  {
+    // Measured 76.8 % (the same undone snaps, and a junction too far to snap).
+    const Decomposed d = decompose_with_creases("fandisk.off");
+    SCOPED_TRACE(d.report.creases.brief());
+    EXPECT_GE(share_on_creases(d.input, d.sharp, d.base.mesh, kChordTolerance * d.epsilon), 0.75);
     EXPECT_GT(d.report.creases.num_dangling_edges, 0);
     expect_tags_are_base_edges(d.base);
   }
