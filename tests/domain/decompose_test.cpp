@@ -201,12 +201,14 @@ void sweep(const DecomposeOptions& options, const char* label,
 }
 
 // The decomposition's own defaults (semireg decompose): 54 correct, 0 rejected, 0 wrong; the zoom
-// lens applied on 22, none falls back (docs/any_topology.md, "Catalog").
-TEST(DecomposeCatalog, DecompositionDefaults) { sweep(DecomposeOptions{}, "decompose", {}, 22); }
+// lens applied on 17, none falls back (docs/any_topology.md, "Catalog"). It was 22 before the
+// sharp features (issue 12): a component with sharp curves to follow gets no lens.
+TEST(DecomposeCatalog, DecompositionDefaults) { sweep(DecomposeOptions{}, "decompose", {}, 17); }
 
-// The configuration semireg convert uses (fidelity 1 epsilon): 54 correct too, the lens on 22.
+// The configuration semireg convert uses (fidelity 1 epsilon): 54 correct too, the lens on 17
+// (22 before the sharp features: components with sharp curves get no lens).
 TEST(DecomposeCatalog, HierarchyDefaults) {
-  sweep(multires::hierarchy_decompose_defaults(), "hierarchy", {}, 22);
+  sweep(multires::hierarchy_decompose_defaults(), "hierarchy", {}, 17);
 }
 #endif
 
