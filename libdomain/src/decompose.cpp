@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "crease_alignment.hpp"
 #include "decompose_size.hpp"
 #include "semireg/domain/components.hpp"
 #include "semireg/domain/decompose_options.hpp"
@@ -51,6 +52,7 @@ void DecomposeOptions::validate() const {
         "decompose: base_faces_min_epsilon = " + std::to_string(base_faces_min_epsilon) +
         ", base_faces_max_epsilon = " + std::to_string(base_faces_max_epsilon) +
         ": must satisfy 0 < min < max <= 50");
+  creases.validate();
 }
 
 std::string DecomposeReport::brief() const {
@@ -139,6 +141,22 @@ std::string DecomposeReport::to_json() const {
                                 {"num_masked_pixels", zoom.num_masked_pixels},
                                 {"lenses", lenses}};
   }
+  j["stages"]["creases"] = {{"brief", creases.brief()},
+                            {"num_detected_edges", creases.num_detected_edges},
+                            {"num_tagged_edges", creases.num_tagged_edges},
+                            {"num_spur_edges", creases.num_spur_edges},
+                            {"num_small_patch_edges", creases.num_small_patch_edges},
+                            {"num_dangling_edges", creases.num_dangling_edges},
+                            {"num_sharp_edges", creases.num_sharp_edges},
+                            {"num_curves", creases.num_curves},
+                            {"num_patches", creases.num_patches},
+                            {"num_base_creases", creases.num_base_creases},
+                            {"num_base_corners", creases.num_base_corners},
+                            {"num_snapped", creases.num_snapped},
+                            {"max_snap", creases.max_snap},
+                            {"num_unsnapped", creases.num_unsnapped},
+                            {"num_shortcut_edges", creases.num_shortcut_edges},
+                            {"num_unaligned_edges", creases.num_unaligned_edges}};
   j["base"] = {{"num_vertices", base.num_vertices},
                {"num_faces", base.num_faces},
                {"euler_characteristic", base.euler_characteristic},
@@ -232,6 +250,30 @@ InverseParameterization input_inverse(const FlatDomain& domain) {
   };
 }
 
+CreaseReport sum_crease_reports(const std::vector<DecomposeReport>& reps) {
+  CreaseReport s;
+  for (const DecomposeReport& r : reps) {
+    const CreaseReport& c = r.creases;
+    s.num_detected_edges += c.num_detected_edges;
+    s.num_tagged_edges += c.num_tagged_edges;
+    s.num_ignored_tags += c.num_ignored_tags;
+    s.num_spur_edges += c.num_spur_edges;
+    s.num_small_patch_edges += c.num_small_patch_edges;
+    s.num_dangling_edges += c.num_dangling_edges;
+    s.num_sharp_edges += c.num_sharp_edges;
+    s.num_curves += c.num_curves;
+    s.num_patches += c.num_patches;
+    s.num_base_creases += c.num_base_creases;
+    s.num_base_corners += c.num_base_corners;
+    s.num_snapped += c.num_snapped;
+    s.max_snap = std::max(s.max_snap, c.max_snap);
+    s.num_unsnapped += c.num_unsnapped;
+    s.num_shortcut_edges += c.num_shortcut_edges;
+    s.num_unaligned_edges += c.num_unaligned_edges;
+  }
+  return s;
+}
+
 void add_warnings(DecomposeReport& rep, const std::string& stage,
                   const std::vector<std::string>& ws) {
   for (const auto& w : ws) rep.warnings.push_back(stage + ": " + w);
@@ -245,7 +287,9 @@ BaseMesh component_as_is(const TriMesh& input, const DecomposeOptions& options,
   CutMesh cut = cut_to_disk(input, options.cut, &rep.cut);
   Parameterization param = parameterize(cut, options.param, &rep.param);
   BaseMesh base;
-  base.mesh = input;
+  base.mesh = with_crease_tags(input, find_sharp_features(input, options.creases, &rep.creases));
+  rep.creases.num_base_creases = static_cast<int>(base.mesh.creases.size());
+  rep.creases.num_base_corners = static_cast<int>(base.mesh.corners.size());
   base.input_vertex.resize(input.num_vertices());
   for (int v = 0; v < input.num_vertices(); ++v) base.input_vertex[v] = v;
   base.face_region.assign(input.num_faces(), -1);
@@ -446,12 +490,47 @@ void improve_shape(const FlatDomain& domain, const CurveNetwork& curves,
   progress("base_shape", rep.shape.brief());
 }
 
+// The base along the sharp curves: vertices between patches snapped onto them (within the
+// curve tolerance), the edges there tagged as creases.
+void align_with_creases(const TriMesh& input, const FlatDomain& domain,
+                        const FlatDecomposition& flat, const SharpFeatures& sharp,
+                        const DecomposeOptions& options, DecomposeReport& rep, BaseMesh& base) {
+  if (domain.input_patch.empty()) {
+    rep.creases.num_unaligned_edges = rep.creases.num_sharp_edges;
+    if (!sharp.empty())
+      rep.warnings.push_back(coded_warning(
+          "creases.unaligned",
+          "creases: " + std::to_string(rep.creases.num_sharp_edges) +
+              " sharp edges separate no parts of the surface: no base edge follows them",
+          "Lower --crease-angle to find the curves that close them, or --creases none"));
+    return;
+  }
+  // A region-curve vertex between two patches lies on their sharp curve up to the image's
+  // accuracy (a few pixels, more where nodes merged): it may move up to 3 epsilon.
+  const double tolerance = 3.0 * options.simplify.epsilon_percent / 100.0 * domain.diagonal;
+  detail::align_base_to_creases(base, input, domain.cut, domain.param.uv, sharp, domain.input_patch,
+                                flat.curve_regions().face_region, tolerance,
+                                options.base.min_angle_deg, rep.creases);
+  rep.creases.num_unaligned_edges = detail::count_unaligned_edges(input, sharp, domain.input_patch);
+  if (rep.creases.num_unsnapped > 0)
+    rep.warnings.push_back(coded_warning(
+        "creases.unsnapped",
+        "creases: " + std::to_string(rep.creases.num_unsnapped) +
+            " base vertices between two sharp-curve patches are farther than the curve "
+            "tolerance from a sharp curve: their edges are not creases",
+        "Try a larger --image-size"));
+  progress("creases", rep.creases.brief());
+}
+
 // The §3 pipeline on one connected component.
-BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& options,
-                             DecomposeReport& rep, InverseParameterization* inverse_out) {
+BaseMesh decompose_component_with(const TriMesh& input, const DecomposeOptions& options,
+                                  const SharpFeatures& sharp, DecomposeReport& rep,
+                                  InverseParameterization* inverse_out) {
   Timer total;
   ComponentObservers observers(options, input);
-  const FlatDomain domain = flatten_component(input, options, rep);
+  FlatDomain domain = flatten_component(input, options, rep);
+  if (!sharp.empty() && rep.creases.num_patches > 1)
+    domain.input_patch = face_patches(input, sharp);
   observers.flattened(domain);
   if (inverse_out) *inverse_out = input_inverse(domain);
 
@@ -466,12 +545,42 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
   progress("decompose", "base mesh");
   BaseMesh base = build_base_mesh(tri, domain.cut, input, options.base, &rep.base);
   add_warnings(rep, "base_mesh", rep.base.warnings);
+  align_with_creases(input, domain, flat, sharp, options, rep, base);
   improve_shape(domain, flat.curves(), options, rep, base);
   observers.base_mesh(base);
 
   observers.report(rep);
   rep.seconds = total.seconds();
   return base;
+}
+
+// The component along its sharp curves; when the split regions cannot be simplified or
+// triangulated (their curves crowd near a seam), the plain decomposition with a warning.
+BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& options,
+                             DecomposeReport& rep, InverseParameterization* inverse_out) {
+  CreaseReport found;
+  const SharpFeatures sharp = find_sharp_features(input, options.creases, &found);
+  rep.creases = found;
+  add_warnings(rep, "creases", found.warnings);
+  if (sharp.empty() || found.num_patches < 2)
+    return decompose_component_with(input, options, sharp, rep, inverse_out);
+  const std::vector<std::string> warnings = rep.warnings;
+  try {
+    return decompose_component_with(input, options, sharp, rep, inverse_out);
+  } catch (const InvalidOptions&) {
+    throw;
+  } catch (const Error& e) {
+    rep = DecomposeReport{};
+    rep.warnings = warnings;
+    rep.warnings.push_back(coded_warning(
+        "creases.not-aligned",
+        std::string("creases: the regions split along the sharp curves failed (") + e.what() +
+            "): the base is decomposed without following them and carries no creases",
+        "Try another --crease-angle or --image-size, or --domain simplify"));
+    found.num_unaligned_edges = found.num_sharp_edges;
+    rep.creases = found;
+    return decompose_component_with(input, options, SharpFeatures{}, rep, inverse_out);
+  }
 }
 
 // §5: decompose a QEM-simplified copy of a large component (options.decompose_faces).
@@ -597,6 +706,7 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
     double copy_seconds = 0.0;
     for (const auto& r : reps) copy_seconds += r.copy_seconds;
     rep.copy_seconds = copy_seconds;
+    rep.creases = sum_crease_reports(reps);
   }
 
   BaseMesh base;
@@ -611,7 +721,7 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
     // parametric triangles of component c shifted by (component_uv_offset * c, 0).
     std::vector<TriMesh> meshes;
     for (const BaseMesh& b : bases) meshes.push_back(b.mesh);
-    base.mesh = merge_components(meshes);
+    base.mesh = merge_components(meshes);  // carries each base's crease tags
     int region_offset = 0;
     for (int c = 0; c < nc; ++c) {
       const BaseMesh& b = bases[c];

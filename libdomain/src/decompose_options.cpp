@@ -141,6 +141,9 @@ const std::vector<OptionSpec<DecomposeOptions>>& decompose_command_option_specs(
   static const std::vector<Spec> specs = [] {
     std::vector<Spec> t = make_specs();
     t.insert(t.begin() + 6, base_faces_option());  // after --epsilon, which it searches
+    for (Spec& c :
+         crease_option_specs<DecomposeOptions>([](auto& o) -> auto& { return o.creases; }))
+      t.push_back(std::move(c));
     return t;
   }();
   return specs;

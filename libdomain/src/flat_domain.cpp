@@ -3,6 +3,7 @@
 
 #include <utility>
 
+#include "crease_alignment.hpp"
 #include "semireg/domain/decompose.hpp"
 #include "semireg/domain/decompose_observer.hpp"
 #include "semireg/domain/error.hpp"
@@ -64,10 +65,18 @@ FlatDecomposition decompose_flat(const FlatDomain& domain, const DecomposeOption
   progress(stage, "quantize");
   flat.regions =
       quantize(flat.image, domain.cut, domain.param.uv, options.quantize, &report.quantize);
+  if (!domain.input_patch.empty()) {  // sharp curves are region boundaries
+    detail::split_regions_at_patches(flat.regions, flat.image, domain.cut, domain.input_patch,
+                                     options.quantize.min_region_area_fraction);
+    report.quantize.num_regions = flat.regions.num_regions;
+  }
   add_warnings(report, "quantize", report.quantize.warnings);
   if (observer) observer->regions(domain, flat.regions);
 
-  if (options.zoom.compression > 0.0) run_zoom_lens(domain, options, report, observer, stage, flat);
+  // The lens would replace the regions of its parts by its own, which know nothing of the
+  // sharp curves: with sharp curves to follow, no lens.
+  if (options.zoom.compression > 0.0 && domain.input_patch.empty())
+    run_zoom_lens(domain, options, report, observer, stage, flat);
   // The plain curves only without a lens (at 1.2M faces an extraction takes ~0.9 s); the
   // fallback below extracts them when the merged curves fail.
   if (flat.zoom.applied)

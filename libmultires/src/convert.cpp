@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "convert_base.hpp"
+#include "semireg/domain/creases.hpp"
 #include "semireg/domain/error.hpp"
 #include "semireg/domain/progress.hpp"
 #include "semireg/domain/surface_query.hpp"
@@ -246,6 +247,7 @@ void ConvertOptions::validate() const {
   validate_options(convert_option_specs(), *this, "convert");
   relax.validate();
   repair.validate();
+  creases.validate();
   if (!(warn_hausdorff_percent > 0)) fail("warn_hausdorff_percent", warn_hausdorff_percent, "> 0");
   domain::SimplifyOptions s = simplify;
   s.target_faces = std::max(4, s.target_faces);
@@ -461,7 +463,8 @@ class Converter {
     progress("convert", "base domain: decomposing " + std::to_string(input_.num_faces()) +
                             " faces (paper §3)");
     rep_.base_faces_requested = options_.base_faces;
-    decomposed_ = decompose_base(input_, options_.decompose.get(), options_.base_faces);
+    decomposed_ =
+        decompose_base(input_, options_.decompose.get(), options_.creases, options_.base_faces);
     DecomposedBase& d = decomposed_;
     base_ = d.mesh;
     rep_.decomposition_brief = std::move(d.brief);
@@ -481,7 +484,10 @@ class Converter {
                            "convert", "lower --base-faces or --levels");
     progress("convert", "base domain: simplifying " + std::to_string(input_.num_faces()) +
                             " faces to " + std::to_string(so.target_faces));
-    base_ = domain::simplify_mesh(input_, so, &rep_.simplify);
+    // QEM never collapses across the sharp curves: they stay chains of base crease edges.
+    base_ = domain::simplify_mesh(
+        domain::with_crease_tags(input_, domain::find_sharp_features(input_, options_.creases)), so,
+        &rep_.simplify);
     for (const auto& w : rep_.simplify.warnings) rep_.warnings.push_back(w);
   }
 
@@ -537,7 +543,10 @@ class Converter {
           resample(input_, *query_, lim_pos_, lim_nrm_, options_.resample, &rep_.resample);
     rep_.resample_first = rep_.resample;
     // Crease vertices' samples onto the input's feature edges (a ray lands beside a sharp edge).
-    features_ = input_.creases;
+    // The input's sharp curves as the domains found them (input tags included).
+    features_ = options_.creases.enabled
+                    ? domain::find_sharp_features(input_, options_.creases).edges
+                    : input_.creases;
     if (options_.base_crease_angle > 0)
       for (const auto& e : sharp_edges(input_, options_.base_crease_angle)) features_.push_back(e);
     snap_samples();

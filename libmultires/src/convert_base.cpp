@@ -18,8 +18,9 @@ void validate_decompose_options(const domain::DecomposeOptions* options) {
 }
 
 DecomposedBase decompose_base(const domain::TriMesh& input, const domain::DecomposeOptions* options,
-                              int base_faces) {
+                              const domain::CreaseOptions& creases, int base_faces) {
   domain::DecomposeOptions used = options ? *options : hierarchy_decompose_defaults();
+  used.creases = creases;
   if (base_faces > 0) used.base_faces = base_faces;
   domain::DecomposeReport rep;
   domain::BaseMesh bm;

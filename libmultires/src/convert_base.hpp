@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "semireg/domain/creases.hpp"
 #include "semireg/domain/mesh.hpp"
 #include "semireg/domain/surface_point.hpp"
 
@@ -29,9 +30,10 @@ struct DecomposedBase {
 void validate_decompose_options(const domain::DecomposeOptions* options);
 
 //! domain::decompose(input, options or defaults); a ProcessingError is rethrown with the
-//! stage's message and a hint to use `--domain simplify`. `base_faces` > 0 overrides
+//! stage's message and a hint to use `--domain simplify`. `creases` replaces options->creases
+//! (ConvertOptions::creases is the one setting for both domains); `base_faces` > 0 overrides
 //! DecomposeOptions::base_faces (the epsilon search for a base size).
 DecomposedBase decompose_base(const domain::TriMesh& input, const domain::DecomposeOptions* options,
-                              int base_faces = 0);
+                              const domain::CreaseOptions& creases, int base_faces = 0);
 
 }  // namespace semireg::multires

@@ -126,6 +126,9 @@ std::vector<Spec> make_specs() {
     const long long n = std::get<long long>(v);
     return n == 0 || n >= 4 ? "" : "must be 0 (automatic) or >= 4";
   };
+  for (Spec& c :
+       domain::crease_option_specs<ConvertOptions>([](auto& o) -> auto& { return o.creases; }))
+    t.push_back(std::move(c));
   // Interim (issue 12): until the domains tag their own crease curves.
   t.push_back(real_option<ConvertOptions>(
       "tag-base-creases",

@@ -11,6 +11,7 @@
 
 #include "semireg/domain/base_mesh.hpp"
 #include "semireg/domain/base_shape.hpp"
+#include "semireg/domain/creases.hpp"
 #include "semireg/domain/cut.hpp"
 #include "semireg/domain/decompose_observer.hpp"
 #include "semireg/domain/edge_curves.hpp"
@@ -35,6 +36,10 @@ struct DecomposeOptions {
   TriangulateOptions triangulate;  //!< stage 7
   BaseMeshOptions base;            //!< stage 8
   BaseShapeOptions shape;          //!< stage 8b: flips and on-surface moves (issue 12)
+  //! Sharp features (`--creases`, `--crease-angle`): the sharp curves of each component (and
+  //! the input's crease tags) are region boundaries; base edges along them are creases
+  //! (BaseMesh::mesh.creases / corners).
+  CreaseOptions creases;
   //! If not empty: write param.png, shape.png, quantized.png, regions.png, curves.png,
   //! triangulation.png, base.obj, wireframe.obj and partition.ply there (created if missing);
   //! with the zoom lens also stretch.png, zoom_mask.png and per lens k lens_k_shape.png,
@@ -97,6 +102,7 @@ struct DecomposeReport {
   TriangulateReport triangulate;
   BaseMeshReport base;
   BaseShapeReport shape;
+  CreaseReport creases;  //!< counts summed over the components
   double dump_seconds = 0.0;
   double seconds = 0.0;                   //!< whole pipeline, dumps included
   std::vector<std::string> dumped_files;  //!< files written to dump_dir

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "semireg/domain/compare.hpp"
+#include "semireg/domain/creases.hpp"
 #include "semireg/domain/mesh.hpp"
 #include "semireg/domain/mesh_quality.hpp"
 #include "semireg/domain/simplify.hpp"
@@ -80,6 +81,10 @@ struct ConvertOptions {
   //! many faces, within 10 %); 0 = the size follows from epsilon. >= 0; 1..3 invalid.
   int base_faces = 0;
   domain::SimplifyOptions simplify;  //!< target_faces is overwritten by base_faces
+  //! Sharp features for both domains (`--creases`, `--crease-angle`): the decomposition aligns
+  //! the base with them (replacing decompose->creases), QEM never collapses across them; the
+  //! base mesh carries them as crease / corner tags.
+  domain::CreaseOptions creases;
   //! Interim crease tags (issue 12, until the domains tag their own crease curves): > 0 tags
   //! the base's edges as tag_base_creases (crease_tags.hpp) does with this angle in degrees;
   //! 0 = off (the default): the base keeps the tags its domain gave it. [0, 180).
