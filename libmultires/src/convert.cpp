@@ -349,6 +349,8 @@ std::string ConvertReport::to_json() const {
                  {"collapsed_after", repair.collapsed_after},
                  {"coincident_before", repair.coincident_before},
                  {"coincident_after", repair.coincident_after},
+                 {"fold_edges_before", repair.fold_edges_before},
+                 {"fold_edges_after", repair.fold_edges_after},
                  {"seconds", repair.seconds}};
   j["resample_first_pass"] = {{"hits", resample_first.num_hits},
                               {"guards", resample_first.num_guards()},

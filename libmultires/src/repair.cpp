@@ -21,9 +21,13 @@ using domain::Face;
 using domain::Vec3;
 
 constexpr int kSweeps = 10;  // Jacobi sweeps per round
+// An interior edge folds when its faces' normals turn by more than 120 degrees (the fold measure
+// of `semireg info`, mesh_quality.hpp): cos 120 = -0.5.
+constexpr double kFoldCos = -0.5;
 
 struct Counts {
   int bad = 0, folded = 0, collapsed = 0, coincident = 0;
+  int dihedral = 0;  // interior edges turning by more than 120 degrees
 };
 
 // The state of the finest level: samples, their input normals, which faces are bad and why.
@@ -51,11 +55,29 @@ class FoldState {
     for (const auto& [e, count] : edge_faces)
       if (count == 1)
         fixed_[static_cast<size_t>(e.first)] = fixed_[static_cast<size_t>(e.second)] = 1;
+    interior_pairs(edge_faces);
     for (size_t v = 0; v < n; ++v)
       if (s_.kinds[v] == SampleKind::kPlaneFallback) fixed_[v] = 1;
   }
 
+  // The face pairs across interior edges (a dihedral fold can hide from the per-face test when
+  // a sample sits where the input's normal is not the local one: a spike on a thin part).
+  void interior_pairs(const std::map<std::pair<int, int>, int>& edge_faces) {
+    std::map<std::pair<int, int>, int> first;
+    for (size_t f = 0; f < faces_.size(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const auto e = std::minmax(faces_[f][static_cast<size_t>(k)],
+                                   faces_[f][static_cast<size_t>((k + 1) % 3)]);
+        if (edge_faces.at(e) != 2) continue;
+        const auto [it, inserted] = first.emplace(e, static_cast<int>(f));
+        if (!inserted) pairs_.emplace_back(it->second, static_cast<int>(f));
+      }
+  }
   Vec3 position(int v) const { return s_.positions.row(v).transpose(); }
+  Vec3 finest_normal(int f) const {
+    const Face& t = faces_[static_cast<size_t>(f)];
+    return (position(t[1]) - position(t[0])).cross(position(t[2]) - position(t[0])).normalized();
+  }
   Vec3 face_normal(int f) const {
     const Face& t = input_.faces[static_cast<size_t>(f)];
     const Vec3& a = input_.positions[static_cast<size_t>(t[0])];
@@ -108,6 +130,14 @@ class FoldState {
         for (int v : faces_[f]) (*bad_vertex)[static_cast<size_t>(v)] = 1;
       }
     }
+    // Dihedral folds between two faces that each agree with the input's normals.
+    for (const auto& [f, g] : pairs_)
+      if (finest_normal(f).dot(finest_normal(g)) < kFoldCos) {
+        ++c.dihedral;
+        for (int h : {f, g})
+          for (int v : faces_[static_cast<size_t>(h)]) (*bad_vertex)[static_cast<size_t>(v)] = 1;
+      }
+    c.bad += c.dihedral;
     return c;
   }
   // The untangling move of `v`: the closest input point of the centroid of its one-ring in the
@@ -167,6 +197,7 @@ class FoldState {
   double min_double_area_;
   std::vector<int> start_, incident_;
   std::vector<char> fixed_;
+  std::vector<std::pair<int, int>> pairs_;
 };
 
 }  // namespace
@@ -184,10 +215,11 @@ std::string RepairReport::brief() const {
   char buf[320];
   std::snprintf(
       buf, sizeof buf,
-      "fold repair: %d bad finest faces (%d folded, %d collapsed; %d coincident samples) -> "
-      "%d (%d, %d; %d), %d samples moved on the input in %d rounds, %.2f s",
-      bad_faces_before, folded_before, collapsed_before, coincident_before, bad_faces_after,
-      folded_after, collapsed_after, coincident_after, num_repaired, iterations, seconds);
+      "fold repair: %d bad (%d folded, %d collapsed faces; %d coincident samples; %d fold edges) "
+      "-> %d (%d, %d; %d; %d), %d samples moved on the input in %d rounds, %.2f s",
+      bad_faces_before, folded_before, collapsed_before, coincident_before, fold_edges_before,
+      bad_faces_after, folded_after, collapsed_after, coincident_after, fold_edges_after,
+      num_repaired, iterations, seconds);
   return buf;
 }
 
@@ -212,7 +244,7 @@ void repair_folds(const domain::TriMesh& input, const domain::SurfaceQuery& quer
   std::vector<char> bad;
   Counts c = st.count(&bad);
   rep.bad_faces_before = c.bad, rep.folded_before = c.folded, rep.collapsed_before = c.collapsed;
-  rep.coincident_before = c.coincident;
+  rep.coincident_before = c.coincident, rep.fold_edges_before = c.dihedral;
   // Round r smooths the bad samples and r + 1 rings around them (the rest fixed) with Jacobi
   // sweeps on the surface, like a Tutte embedding of the patch; a round that does not reduce
   // the bad faces is undone.
@@ -249,7 +281,7 @@ void repair_folds(const domain::TriMesh& input, const domain::SurfaceQuery& quer
   for (Eigen::Index v = 0; v < n; ++v)
     moved[static_cast<size_t>(v)] = samples->positions.row(v) != start.positions.row(v);
   rep.bad_faces_after = c.bad, rep.folded_after = c.folded, rep.collapsed_after = c.collapsed;
-  rep.coincident_after = c.coincident;
+  rep.coincident_after = c.coincident, rep.fold_edges_after = c.dihedral;
   rep.num_repaired = static_cast<int>(std::count(moved.begin(), moved.end(), 1));
   rep.seconds = timer.seconds();
   if (report) *report = rep;

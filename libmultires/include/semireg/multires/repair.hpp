@@ -3,7 +3,9 @@
 //! A fold-free finest level (issue 11): the samples must lie on the input in the same order as
 //! their faces on the domain. A finest face is bad when it folds (its normal has a non-positive
 //! dot product with the input's normals at its three samples, summed), collapses (area at most
-//! `min_area_relative` x diagonal^2) or has a sample at exactly the position of another sample.
+//! `min_area_relative` x diagonal^2) or has a sample at exactly the position of another sample;
+//! both faces of an interior edge turning by more than 120 degrees are bad too (a spike whose
+//! faces each still agree with the input's normal at their samples).
 //! Repair, in rounds: round r takes the samples of the bad faces and r + 1 rings around them, and
 //! moves each, in 10 Jacobi sweeps, to the closest input point of the centroid of its one-ring
 //! (within the one-ring's radius: not another sheet), the samples outside the patch fixed -- a
@@ -24,10 +26,12 @@ struct RepairOptions {
 };
 
 struct RepairReport {
-  int bad_faces_before = 0, bad_faces_after = 0;  //!< folded, collapsed or with a coincident sample
-  int folded_before = 0, folded_after = 0;        //!< normal against the input's
-  int collapsed_before = 0, collapsed_after = 0;  //!< near-zero area
+  //! folded, collapsed or with a coincident sample, plus the fold edges
+  int bad_faces_before = 0, bad_faces_after = 0;
+  int folded_before = 0, folded_after = 0;          //!< normal against the input's
+  int collapsed_before = 0, collapsed_after = 0;    //!< near-zero area
   int coincident_before = 0, coincident_after = 0;  //!< samples sharing a position (#V - #distinct)
+  int fold_edges_before = 0, fold_edges_after = 0;  //!< interior edges turning by > 120 degrees
   int num_repaired = 0;                             //!< samples moved
   int iterations = 0;  //!< rounds run (stops early when nothing is bad)
   double seconds = 0.0;

@@ -1,0 +1,99 @@
+// Issue 13 item 3, boolean-ready levels: the finest level of a conversion is handed to CGAL's
+// Polygon_mesh_processing::corefine_and_compute_union with a sphere that cuts through it, as a
+// boolean tool would use it. CGAL's preconditions are checked first and reported by name (closed,
+// consistently oriented, bounding a volume, no self-intersections), then the union must be a valid
+// closed mesh bounding a volume larger than either operand and smaller than their sum.
+// One mesh per test (ctest runs them side by side); the conversion is the default one (L = 5).
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/helpers.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "semireg/domain/mesh_io.hpp"
+#include "semireg/domain/validate.hpp"
+#include "semireg/multires/convert.hpp"
+#include "support/paths.hpp"
+#include "support/shapes.hpp"
+
+namespace semireg::multires {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<K::Point_3>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+Mesh to_cgal(const domain::TriMesh& m) {
+  Mesh out;
+  std::vector<Mesh::Vertex_index> v;
+  v.reserve(m.positions.size());
+  for (const auto& p : m.positions) v.push_back(out.add_vertex(K::Point_3(p.x(), p.y(), p.z())));
+  for (const auto& f : m.faces) {
+    const auto face = out.add_face(v[size_t(f[0])], v[size_t(f[1])], v[size_t(f[2])]);
+    EXPECT_NE(face, Mesh::null_face()) << "the level is not an oriented 2-manifold";
+  }
+  return out;
+}
+
+// An icosphere (support/shapes.hpp) centred at `c` with radius `r`.
+Mesh sphere(const domain::Vec3& c, double r) {
+  domain::TriMesh s = test::icosphere(3);
+  for (auto& p : s.positions) p = c + r * p.normalized();
+  return to_cgal(s);
+}
+
+// What a boolean tool checks before it starts; empty when the mesh is acceptable.
+std::string boolean_problems(const Mesh& m) {
+  std::string p;
+  if (!CGAL::is_closed(m)) p += " not closed;";
+  if (!CGAL::is_triangle_mesh(m)) p += " not a triangle mesh;";
+  std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
+  PMP::self_intersections(m, std::back_inserter(pairs));
+  if (!pairs.empty()) p += " " + std::to_string(pairs.size()) + " self-intersecting face pairs;";
+  if (pairs.empty() && CGAL::is_closed(m) && !PMP::does_bound_a_volume(m))
+    p += " does not bound a volume;";
+  return p;
+}
+
+void expect_union_valid(const std::string& name) {
+  const domain::TriMesh input = domain::load_mesh(test::mesh_path(name));
+  const ConvertResult r = convert(input);
+  const domain::TriMesh finest = r.hierarchy.level_mesh(r.hierarchy.num_levels - 1);
+  Mesh level = to_cgal(finest);
+  const std::string problems = boolean_problems(level);
+  ASSERT_TRUE(problems.empty()) << name << " finest level (" << finest.num_faces()
+                                << " faces):" << problems;
+
+  // A sphere through the surface: centred on a finest vertex, radius a fifth of the diagonal.
+  const double diag = domain::bbox_diagonal(finest);
+  Mesh ball = sphere(finest.positions[0], 0.2 * diag);
+  const double v_level = PMP::volume(level), v_ball = PMP::volume(ball);
+  Mesh result;
+  ASSERT_TRUE(PMP::corefine_and_compute_union(level, ball, result)) << name;
+  EXPECT_TRUE(CGAL::is_valid_polygon_mesh(result)) << name;
+  EXPECT_TRUE(boolean_problems(result).empty()) << name << " union:" << boolean_problems(result);
+  const double v_union = PMP::volume(result);
+  EXPECT_GT(v_union, std::max(v_level, v_ball) * (1 + 1e-9)) << name;
+  EXPECT_LT(v_union, (v_level + v_ball) * (1 - 1e-9)) << name;
+  std::cout << name << ": finest " << finest.num_faces() << " faces, union "
+            << result.number_of_faces() << " faces, volumes level " << v_level << " ball " << v_ball
+            << " union " << v_union << "\n";
+}
+
+TEST(BooleanUnion, mushroom) { expect_union_valid("mushroom.off"); }
+TEST(BooleanUnion, bunny00) { expect_union_valid("bunny00.off"); }
+TEST(BooleanUnion, fandisk) { expect_union_valid("fandisk.off"); }
+TEST(BooleanUnion, cow) { expect_union_valid("cow.off"); }
+TEST(BooleanUnion, femur) { expect_union_valid("femur.off"); }
+TEST(BooleanUnion, elephant) { expect_union_valid("elephant.off"); }
+
+}  // namespace
+}  // namespace semireg::multires
