@@ -4,6 +4,9 @@
 // consistently oriented, bounding a volume, no self-intersections), then the union must be a valid
 // closed mesh bounding a volume larger than either operand and smaller than their sum.
 // One mesh per test (ctest runs them side by side); the conversion is the default one (L = 5).
+// An open input (mushroom.off has a boundary loop) bounds no volume, so a union is undefined: its
+// finest level must keep the input's boundary, be free of self-intersections, and be corefined
+// with the sphere (PMP::corefine, what a clip or a split starts with) without changing its area.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
@@ -51,9 +54,9 @@ Mesh sphere(const domain::Vec3& c, double r) {
 }
 
 // What a boolean tool checks before it starts; empty when the mesh is acceptable.
-std::string boolean_problems(const Mesh& m) {
+std::string boolean_problems(const Mesh& m, bool closed = true) {
   std::string p;
-  if (!CGAL::is_closed(m)) p += " not closed;";
+  if (closed && !CGAL::is_closed(m)) p += " not closed;";
   if (!CGAL::is_triangle_mesh(m)) p += " not a triangle mesh;";
   std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
   PMP::self_intersections(m, std::back_inserter(pairs));
@@ -68,13 +71,28 @@ void expect_union_valid(const std::string& name) {
   const ConvertResult r = convert(input);
   const domain::TriMesh finest = r.hierarchy.level_mesh(r.hierarchy.num_levels - 1);
   Mesh level = to_cgal(finest);
-  const std::string problems = boolean_problems(level);
+  const bool closed = CGAL::is_closed(to_cgal(input));
+  const std::string problems = boolean_problems(level, closed);
   ASSERT_TRUE(problems.empty()) << name << " finest level (" << finest.num_faces()
                                 << " faces):" << problems;
 
   // A sphere through the surface: centred on a finest vertex, radius a fifth of the diagonal.
   const double diag = domain::bbox_diagonal(finest);
   Mesh ball = sphere(finest.positions[0], 0.2 * diag);
+  if (!closed) {
+    ASSERT_FALSE(CGAL::is_closed(level)) << name << ": the input is open, its finest level closed";
+    const double area = PMP::area(level);
+    const auto faces_before = level.number_of_faces();
+    PMP::corefine(level, ball);
+    EXPECT_TRUE(CGAL::is_valid_polygon_mesh(level)) << name;
+    EXPECT_GT(level.number_of_faces(), faces_before) << name << ": the sphere cut nothing";
+    EXPECT_NEAR(PMP::area(level), area, 1e-9 * area) << name;
+    EXPECT_TRUE(boolean_problems(level, false).empty())
+        << name << " corefined:" << boolean_problems(level, false);
+    std::cout << name << " (open): finest " << finest.num_faces() << " faces, corefined "
+              << level.number_of_faces() << " faces\n";
+    return;
+  }
   const double v_level = PMP::volume(level), v_ball = PMP::volume(ball);
   Mesh result;
   ASSERT_TRUE(PMP::corefine_and_compute_union(level, ball, result)) << name;
