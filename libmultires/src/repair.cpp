@@ -158,8 +158,14 @@ class FoldState {
       for (int u : faces_[static_cast<size_t>(incident_[static_cast<size_t>(k)])])
         radius = std::max(radius, (x.row(u).transpose() - centroid).norm());
     *out = query.closest_point(centroid, 0.5 * radius);
-    // Thin parts: a projection onto the opposite sheet faces the other way.
-    return out->face >= 0 && face_normal(out->face).dot(face_normal(s_.faces[s])) > 0;
+    // Thin parts: a projection onto the opposite sheet faces the other way than the input's
+    // normals at the one-ring (not at the sample itself: a folded sample is often the one on the
+    // wrong sheet, and must be able to come back).
+    Vec3 ring_normal = Vec3::Zero();
+    for (int k = start_[s]; k < start_[s + 1]; ++k)
+      for (int u : faces_[static_cast<size_t>(incident_[static_cast<size_t>(k)])])
+        if (u != v) ring_normal += input_normal(u);
+    return out->face >= 0 && face_normal(out->face).dot(ring_normal) > 0;
   }
   void place(int v, const domain::SurfacePoint& sp, bool colors) {
     const size_t s = static_cast<size_t>(v);
