@@ -89,7 +89,7 @@ semireg_add_test(usd_writer_test SOURCES multires/usd_writer_test.cpp LIBS semir
 semireg_add_test(analysis_bench_test SOURCES multires/analysis_bench_test.cpp LIBS semireg::multires LABELS "multires;slow;bench")
 semireg_add_test(resample_test SOURCES multires/resample_test.cpp LIBS semireg::multires TBB::tbb LABELS multires)
 semireg_add_test(repair_test SOURCES multires/repair_test.cpp LIBS semireg::multires LABELS multires)
-semireg_add_test(boolean_union_test SOURCES multires/boolean_union_test.cpp LIBS semireg::multires CGAL::CGAL LABELS "multires;slow")
+semireg_add_test(boolean_union_test SOURCES multires/boolean_union_test.cpp LIBS semireg::multires CGAL::CGAL LABELS multires)
 semireg_add_test(convert_test SOURCES multires/convert_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS multires)
 # bunny00 at L = 6, three bases (issue 4's bounds; in the default run since issue 18)
 semireg_add_test(convert_quality_test SOURCES multires/convert_quality_test.cpp LIBS semireg::multires LABELS multires)
