@@ -112,8 +112,8 @@ void expect_union_valid(const std::string& name) {
 
 TEST(BooleanUnion, bunny00) { expect_union_valid("bunny00.off"); }
 // NOT YET PASSING (issue 13 item 3 open): with --fold-repair 8 their finest levels still have
-// self-intersecting face pairs (measured 19:00 UTC, L = 5): mushroom 171, fandisk 8462, cow ~9900,
-// femur ~39000, elephant ~33000. Run with --gtest_also_run_disabled_tests.
+// self-intersecting face pairs (measure/finest_table.md, L = 5): mushroom 171, fandisk 6904, cow
+// 9860, femur 35477, elephant 32289. Run with --gtest_also_run_disabled_tests.
 TEST(BooleanUnion, DISABLED_mushroom) { expect_union_valid("mushroom.off"); }
 TEST(BooleanUnion, DISABLED_fandisk) { expect_union_valid("fandisk.off"); }
 TEST(BooleanUnion, DISABLED_cow) { expect_union_valid("cow.off"); }
