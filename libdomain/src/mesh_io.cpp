@@ -296,7 +296,8 @@ std::string off_text(const TriMesh& m) {
   return s;
 }
 
-std::string obj_text(const TriMesh& m) {
+// `normals`: null, or #V unit vertex normals (`vn` lines, faces `f a//a b//b c//c`).
+std::string obj_text(const TriMesh& m, const std::vector<Vec3>* normals) {
   std::string s = "# written by semireg\n";
   for (int v = 0; v < m.num_vertices(); ++v) {
     s += "v ";
@@ -311,21 +312,39 @@ std::string obj_text(const TriMesh& m) {
       }
     s += '\n';
   }
-  for (const Face& f : m.faces)
-    s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " +
-         std::to_string(f[2] + 1) + "\n";
+  if (normals)
+    for (const Vec3& n : *normals) {
+      s += "vn ";
+      for (int k = 0; k < 3; ++k) {
+        put_double(s, n[k]);
+        s += k < 2 ? ' ' : '\n';
+      }
+    }
+  for (const Face& f : m.faces) {
+    s += 'f';
+    for (int k = 0; k < 3; ++k) {
+      const std::string i = std::to_string(f[k] + 1);
+      s += ' ' + i;
+      if (normals) s += "//" + i;
+    }
+    s += '\n';
+  }
   return s;
 }
 
-std::string ply_bytes(const TriMesh& m) {
+// `normals`: null, or #V unit vertex normals (float nx ny nz, the common PLY names).
+std::string ply_bytes(const TriMesh& m, const std::vector<Vec3>* normals) {
   std::string s = "ply\nformat binary_little_endian 1.0\ncomment written by semireg\n";
   s += "element vertex " + std::to_string(m.num_vertices()) + "\n";
   s += "property double x\nproperty double y\nproperty double z\n";
+  if (normals) s += "property float nx\nproperty float ny\nproperty float nz\n";
   if (m.has_colors()) s += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   s += "element face " + std::to_string(m.num_faces()) + "\n";
   s += "property list uchar int vertex_indices\nend_header\n";
   for (int v = 0; v < m.num_vertices(); ++v) {
     for (int k = 0; k < 3; ++k) put_le<double>(s, m.positions[v][k]);
+    if (normals)
+      for (int k = 0; k < 3; ++k) put_le<float>(s, static_cast<float>((*normals)[v][k]));
     if (m.has_colors())
       for (int k = 0; k < 3; ++k) s += static_cast<char>(to_byte(m.colors[v][k]));
   }
@@ -336,9 +355,8 @@ std::string ply_bytes(const TriMesh& m) {
   return s;
 }
 
-}  // namespace
-
-void write_mesh(const TriMesh& mesh, const std::string& path) {
+void write_mesh_impl(const TriMesh& mesh, const std::string& path,
+                     const std::vector<Vec3>* normals) {
   const std::string ext = detail::lower_extension(path);
   if (ext != ".off" && ext != ".obj" && ext != ".ply")
     throw InvalidOptions(path + ": cannot write extension " +
@@ -347,12 +365,27 @@ void write_mesh(const TriMesh& mesh, const std::string& path) {
   if (mesh.has_colors() && mesh.colors.size() != mesh.positions.size())
     throw ProcessingError(path + ": mesh has " + std::to_string(mesh.colors.size()) +
                           " colours for " + std::to_string(mesh.positions.size()) + " vertices");
+  if (normals && ext == ".off")
+    throw InvalidOptions(path + ": OFF stores no vertex normals (use .obj or .ply)");
+  if (normals && normals->size() != mesh.positions.size())
+    throw ProcessingError(path + ": " + std::to_string(normals->size()) + " normals for " +
+                          std::to_string(mesh.positions.size()) + " vertices");
   const std::string content = ext == ".off"   ? off_text(mesh)
-                              : ext == ".obj" ? obj_text(mesh)
-                                              : ply_bytes(mesh);
+                              : ext == ".obj" ? obj_text(mesh, normals)
+                                              : ply_bytes(mesh, normals);
   write_file_atomically(path, [&](std::ostream& out) {
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
   });
+}
+
+}  // namespace
+
+void write_mesh(const TriMesh& mesh, const std::string& path) {
+  write_mesh_impl(mesh, path, nullptr);
+}
+
+void write_mesh(const TriMesh& mesh, const std::string& path, const std::vector<Vec3>& normals) {
+  write_mesh_impl(mesh, path, &normals);
 }
 
 }  // namespace semireg::domain

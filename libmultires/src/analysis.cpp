@@ -30,6 +30,9 @@ void AnalysisOptions::validate() const {
   if (!(fairness >= 0.0 && fairness <= 10.0))
     throw InvalidOptions("AnalysisOptions.fairness = " + std::to_string(fairness) +
                          ": must be in [0, 10]");
+  if (!(anchor >= 0.0 && anchor <= 10.0))
+    throw InvalidOptions("AnalysisOptions.anchor = " + std::to_string(anchor) +
+                         ": must be in [0, 10]");
   if (cg_min_unknowns < 0)
     throw InvalidOptions("AnalysisOptions.cg_min_unknowns = " + std::to_string(cg_min_unknowns) +
                          ": must be >= 0");
@@ -113,6 +116,39 @@ SpMat fairness_matrix(const LoopRefiner& r, int level, const SpMat& a, double fa
   return SpMat(rows.transpose()) * rows;
 }
 
+// mu_j of the anchor term (AnalysisOptions::anchor), same 4^-j decay as the fairness.
+double anchor_weight(int level, double mean_diag_a, double anchor) {
+  return anchor > 0 ? anchor * std::pow(0.25, level) * mean_diag_a : 0.0;
+}
+
+bool fair_to_samples(const AnalysisOptions& o) {
+  return o.fairness > 0 && o.fairness_reference == AnalysisOptions::FairnessReference::samples;
+}
+
+// The reference r_j of level j, centred like the data: the samples at the level's own vertices
+// (parents keep their indices, so they are the first #V_j rows).
+Eigen::MatrixX3d level_reference(const Eigen::MatrixX3d& finest, Eigen::Index nv,
+                                 const Eigen::RowVector3d& centroid) {
+  return finest.topRows(nv).rowwise() - centroid;
+}
+
+// The regularisation's share of the right-hand side: lambda U^T U r (reference `samples`) plus
+// mu r, for `fair` = lambda U^T U (may be empty).
+void add_reference_rhs(const SpMat& fair, double mu, bool to_samples, const Eigen::MatrixX3d& ref,
+                       Eigen::MatrixX3d* b) {
+  if (to_samples && fair.size() > 0) *b += fair * ref;
+  if (mu > 0) *b += mu * ref;
+}
+
+SpMat plus_scaled_identity(SpMat m, double mu) {
+  if (mu > 0) {
+    SpMat id(m.rows(), m.cols());
+    id.setIdentity();
+    m += mu * id;
+  }
+  return m;
+}
+
 // Direct: one CHOLMOD factorisation of A + lambda I, three right-hand sides.
 Eigen::MatrixX3d solve_normal(SpMat a, const Eigen::MatrixX3d& rhs, double lambda, int level) {
   if (lambda > 0) {
@@ -181,30 +217,36 @@ class RowCost final : public ceres::CostFunction {
   std::vector<double> w_;
 };
 
-// Tikhonov: r = sqrt(lambda) x.
+// Tikhonov: r = sqrt(lambda) (x - t) (t = 0, or the anchor's reference).
 class RegCost final : public ceres::SizedCostFunction<1, 1> {
  public:
-  explicit RegCost(double sqrt_lambda) : c_(sqrt_lambda) {}
+  explicit RegCost(double sqrt_lambda, double target = 0.0) : c_(sqrt_lambda), t_(target) {}
   bool Evaluate(double const* const* x, double* r, double** jac) const override {
-    r[0] = c_ * x[0][0];
+    r[0] = c_ * (x[0][0] - t_);
     if (jac && jac[0]) jac[0][0] = c_;
     return true;
   }
 
  private:
-  double c_;
+  double c_, t_;
 };
 
-// `fair_rows`: sqrt(lambda_j) U (fairness_matrix), one zero-target residual per row; may be empty.
+// `fair_rows`: sqrt(lambda_j) U (fairness_matrix), one residual per row (target 0, or
+// fair_rows r_j with the reference `samples`); may be empty. `ref`: r_j, centred.
 Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred,
                              const Eigen::MatrixX3d* start, const AnalysisOptions& options,
-                             double delta, int level, const RowSpMat& fair_rows) {
+                             double delta, int level, const RowSpMat& fair_rows,
+                             const Eigen::MatrixX3d& ref) {
   RowSpMat rows = s;
   double mean_diag = 0;
   for (int k = 0; k < rows.outerSize(); ++k)
     for (RowSpMat::InnerIterator it(rows, k); it; ++it) mean_diag += it.value() * it.value();
   mean_diag /= std::max<Eigen::Index>(1, s.cols());
   const double sqrt_lambda = std::sqrt(options.tikhonov * mean_diag);
+  const double sqrt_mu = std::sqrt(anchor_weight(level, mean_diag, options.anchor));
+  const Eigen::MatrixX3d fair_target = fair_to_samples(options) && fair_rows.size() > 0
+                                           ? Eigen::MatrixX3d(fair_rows * ref)
+                                           : Eigen::MatrixX3d();
 
   Eigen::MatrixX3d x = start ? *start : Eigen::MatrixX3d::Zero(s.cols(), 3);
   for (int c = 0; c < 3; ++c) {
@@ -234,7 +276,11 @@ Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred,
     if (sqrt_lambda > 0)
       for (Eigen::Index k = 0; k < s.cols(); ++k)
         problem.AddResidualBlock(new RegCost(sqrt_lambda), nullptr, &xc[static_cast<size_t>(k)]);
-    add_rows(fair_rows, nullptr, nullptr);
+    add_rows(fair_rows, fair_target.size() ? &fair_target : nullptr, nullptr);
+    if (sqrt_mu > 0)
+      for (Eigen::Index k = 0; k < s.cols(); ++k)
+        problem.AddResidualBlock(new RegCost(sqrt_mu, ref(k, c)), nullptr,
+                                 &xc[static_cast<size_t>(k)]);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
@@ -265,11 +311,14 @@ struct DirectFitter::Impl {
   const LoopRefiner& r;
   double tikhonov;
   double fairness;
+  double anchor;
+  bool to_samples;  // fairness measured from the level's samples
   int top;
   std::vector<SpMat> a;  // a[j]: normal matrix of level j, built for j >= lowest_built
   int lowest_built;      // top: none built yet (A_top = I)
   std::vector<std::unique_ptr<Eigen::CholmodSupernodalLLT<SpMat>>> llt;
-  std::vector<SpMat> st;  // st[j]: transposed step matrix of level j (empty until used)
+  std::vector<SpMat> st;    // st[j]: transposed step matrix of level j (empty until used)
+  std::vector<SpMat> fair;  // fair[j]: lambda_j U^T U (empty until used or fairness 0)
   int cg_min_unknowns;
   double cg_tolerance;
   int cg_max_iterations;
@@ -280,11 +329,14 @@ struct DirectFitter::Impl {
       : r(refiner),
         tikhonov(o.tikhonov),
         fairness(o.fairness),
+        anchor(o.anchor),
+        to_samples(fair_to_samples(o)),
         top(refiner.num_levels() - 1),
         a(static_cast<size_t>(top + 1)),
         lowest_built(top),
         llt(static_cast<size_t>(top + 1)),
         st(static_cast<size_t>(top + 1)),
+        fair(static_cast<size_t>(top + 1)),
         cg_min_unknowns(o.cg_min_unknowns),
         cg_tolerance(o.cg_tolerance),
         cg_max_iterations(o.cg_max_iterations) {}
@@ -310,11 +362,20 @@ struct DirectFitter::Impl {
       lowest_built = j;
     }
   }
-  // A_j plus the fairness term.
-  SpMat regularised(int j) const {
+  const SpMat& fairness_of(int j) {
+    SpMat& f = fair[static_cast<size_t>(j)];
+    if (f.size() == 0 && fairness > 0)
+      f = fairness_matrix(r, j, a[static_cast<size_t>(j)], fairness);
+    return f;
+  }
+  double mu(int j) const {
+    return anchor_weight(j, a[static_cast<size_t>(j)].diagonal().mean(), anchor);
+  }
+  // A_j plus the fairness and anchor terms.
+  SpMat regularised(int j) {
     const SpMat& aj = a[static_cast<size_t>(j)];
-    if (!(fairness > 0)) return aj;
-    return aj + fairness_matrix(r, j, aj, fairness);
+    if (!(fairness > 0)) return plus_scaled_identity(aj, mu(j));
+    return plus_scaled_identity(aj + fairness_of(j), mu(j));
   }
   // The same factorisation as solve_normal.
   void factor(int j) {
@@ -380,6 +441,9 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
   const Eigen::RowVector3d centroid = finest.colwise().mean();
   Eigen::MatrixX3d b = finest.rowwise() - centroid;
   for (int j = m.top - 1; j >= level; --j) b = m.transposed_step(j) * b;
+  if (m.fairness > 0 || m.anchor > 0)
+    add_reference_rhs(m.fairness_of(level), m.mu(level), m.to_samples,
+                      level_reference(finest, m.r.num_vertices(level), centroid), &b);
   if (m.use_cg(level)) {
     // Conjugate gradients on the normal equations (symmetric positive definite, well
     // conditioned for the fine levels), warm-started from the samples at the level's own
@@ -423,26 +487,34 @@ Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::M
   // Centre on the samples' centroid: the Tikhonov term then keeps translation invariance.
   const Eigen::RowVector3d centroid = finest.colwise().mean();
   Eigen::MatrixX3d centred = finest.rowwise() - centroid;
+  const Eigen::MatrixX3d ref = level_reference(finest, refiner.num_vertices(level), centroid);
   Eigen::MatrixX3d x;
   if (options.solver == FitSolver::direct || options.robust) {
     NormalEquations ne(refiner, centred);
     while (ne.level() > level) ne.step_down();
     SpMat a = ne.a();
-    if (options.fairness > 0) a += fairness_matrix(refiner, level, ne.a(), options.fairness);
-    x = solve_normal(a, ne.b(), options.tikhonov * ne.a().diagonal().mean(), level);
+    const SpMat fair = fairness_matrix(refiner, level, ne.a(), options.fairness);
+    if (options.fairness > 0) a += fair;
+    const double mu = anchor_weight(level, ne.a().diagonal().mean(), options.anchor);
+    Eigen::MatrixX3d b = ne.b();
+    add_reference_rhs(fair, mu, fair_to_samples(options), ref, &b);
+    x = solve_normal(plus_scaled_identity(a, mu), b, options.tikhonov * ne.a().diagonal().mean(),
+                     level);
   }
   if (options.robust) {
     const SpMat& sj = refiner.subdivision_matrix(level);
     x = solve_ceres(
         sj, centred, &x, options, options.huber_delta * diagonal_of(finest), level,
         fairness_rows(refiner, level, sj.squaredNorm() / std::max<Eigen::Index>(1, sj.cols()),
-                      options.fairness));
+                      options.fairness),
+        ref);
   } else if (options.solver == FitSolver::ceres) {
     const SpMat& sj = refiner.subdivision_matrix(level);
     x = solve_ceres(
         sj, centred, nullptr, options, 1.0, level,
         fairness_rows(refiner, level, sj.squaredNorm() / std::max<Eigen::Index>(1, sj.cols()),
-                      options.fairness));
+                      options.fairness),
+        ref);
   }
   return x.rowwise() + centroid;
 }

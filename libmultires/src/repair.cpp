@@ -2,9 +2,6 @@
 // their samples on the input surface (repair.hpp).
 #include "semireg/multires/repair.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <map>
@@ -149,6 +146,13 @@ class FoldState {
       s_.colors[s] = c;
     }
   }
+  // Bad faces among the one-ring of `v` with `v` at `moved` (null: where it is).
+  int ring_badness(int v, const Vec3* moved) const {
+    int b = 0;
+    for (int k = start_[static_cast<size_t>(v)]; k < start_[static_cast<size_t>(v) + 1]; ++k)
+      b += badness(incident_[static_cast<size_t>(k)], moved ? v : -1, moved) != 0;
+    return b;
+  }
   // The one-ring of every marked vertex, marked too.
   void grow(std::vector<char>* mark) const {
     std::vector<char> out = *mark;
@@ -213,28 +217,38 @@ void repair_folds(const domain::TriMesh& input, const domain::SurfaceQuery& quer
   Counts c = st.count(&bad);
   rep.bad_faces_before = c.bad, rep.folded_before = c.folded, rep.collapsed_before = c.collapsed;
   rep.coincident_before = c.coincident;
-  // Round r smooths the bad samples and r + 1 rings around them (the rest fixed) with Jacobi
-  // sweeps on the surface, like a Tutte embedding of the patch; a round that does not reduce
-  // the bad faces is undone.
+  // Round r takes the samples of the bad faces and r rings around them and moves each, one
+  // after the other (Gauss-Seidel, kSweeps sweeps), to the closest input point of its one-ring's
+  // centroid -- only when that leaves fewer bad faces around it, the same number while it is
+  // itself bad (an untangling step), or none (from round 1 on: the ring makes room). The rest
+  // stays, so accuracy is paid only around the bad faces; a round that does not reduce the bad
+  // faces is undone.
   const ResampleResult start = *samples;
   std::vector<char> moved(static_cast<size_t>(n), 0);
   for (int round = 0; round < options.iterations && c.bad > 0; ++round) {
     std::vector<char> region = bad;
-    for (int g = 0; g <= round; ++g) st.grow(&region);
+    for (int g = 0; g < round; ++g) st.grow(&region);
     std::vector<int> verts;
     for (Eigen::Index v = 0; v < n; ++v)
       if (region[static_cast<size_t>(v)]) verts.push_back(static_cast<int>(v));
     const ResampleResult saved = *samples;
     for (int sweep = 0; sweep < kSweeps; ++sweep) {
-      const Eigen::MatrixX3d x = samples->positions;
-      std::vector<domain::SurfacePoint> sp(verts.size());
-      std::vector<char> ok(verts.size(), 0);
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, verts.size(), 256), [&](const auto& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i)
-          ok[i] = st.untangle(query, x, verts[i], &sp[i]);
-      });
-      for (size_t i = 0; i < verts.size(); ++i)
-        if (ok[i]) st.place(verts[i], sp[i], colors);
+      std::vector<char> co(static_cast<size_t>(n), 0);
+      for (int v : st.coincident()) co[static_cast<size_t>(v)] = 1;
+      int accepted = 0;
+      for (int v : verts) {
+        domain::SurfacePoint sp;
+        if (!st.untangle(query, samples->positions, v, &sp)) continue;
+        const int before = st.ring_badness(v, nullptr) + co[static_cast<size_t>(v)];
+        const int after = st.ring_badness(v, &sp.position);
+        if (after < before || (after == before && before > 0) ||
+            (after == 0 && before == 0 && round > 0)) {
+          st.place(v, sp, colors);
+          co[static_cast<size_t>(v)] = 0;
+          ++accepted;
+        }
+      }
+      if (accepted == 0) break;
     }
     rep.iterations = round + 1;
     std::vector<char> bad_now;

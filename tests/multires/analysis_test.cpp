@@ -320,5 +320,62 @@ TEST(Analysis, fairness_smooths_coarse_cages_and_synthesis_stays_exact) {
   EXPECT_THROW(bad.validate(), InvalidOptions);
 }
 
+// Issue 11: the anchor (mu_j |p - r_j|^2) and the membrane on the displacement from the samples
+// (|U_j (p - r_j)|^2), r_j the samples at level j's vertices. A growing anchor pulls the cage to
+// r_j; the membrane from the samples lowers |U (p - r)|^2 at the price of the data residual;
+// every solver gives the same answer; translation invariance and exact synthesis stay.
+TEST(Analysis, anchor_and_fairness_from_the_samples) {
+  const TriMesh mesh = torus(8, 6);
+  auto r = std::make_shared<const LoopRefiner>(mesh, LoopOptions{4});
+  const Eigen::MatrixX3d finest = noisy(r->refine_to(0, 3, positions(mesh)), 0.05, 12);
+  for (int j = 0; j < 3; ++j) {
+    SCOPED_TRACE(j);
+    const Eigen::MatrixX3d ref = finest.topRows(r->num_vertices(j));
+    double last = max_dist(fit_level(*r, j, finest, {}), ref);
+    for (double w : {0.1, 1.0, 10.0}) {
+      AnalysisOptions o;
+      o.anchor = w;
+      const Eigen::MatrixX3d x = fit_level(*r, j, finest, o);
+      const double d = max_dist(x, ref);
+      EXPECT_LT(d, last) << "anchor " << w;
+      last = d;
+      DirectFitter fitter(*r, o);
+      EXPECT_LE(max_dist(fitter.fit(j, finest), x), 1e-12 * diag(finest));
+      AnalysisOptions ceres = o;
+      ceres.solver = FitSolver::ceres;
+      EXPECT_LE(max_dist(fit_level(*r, j, finest, ceres), x), kSolverAgreeTol * diag(finest));
+      const Eigen::RowVector3d shift(3.0, -2.0, 1.0);
+      const Eigen::MatrixX3d moved = fit_level(*r, j, finest.rowwise() + shift, o);
+      EXPECT_LE(max_dist(moved.rowwise() - shift, x), 1e-9 * diag(finest));
+    }
+    // Membrane from the samples: a smaller |U (p - r)|^2 than the plain fit, a larger residual.
+    AnalysisOptions fs;
+    fs.fairness = 0.5;
+    fs.fairness_reference = AnalysisOptions::FairnessReference::samples;
+    const Eigen::MatrixX3d plain = fit_level(*r, j, finest, {});
+    const Eigen::MatrixX3d x = fit_level(*r, j, finest, fs);
+    EXPECT_LT(membrane_energy(r->faces(j), x - ref), membrane_energy(r->faces(j), plain - ref));
+    EXPECT_LT((finest - r->refine_to(j, 3, plain)).squaredNorm(),
+              (finest - r->refine_to(j, 3, x)).squaredNorm());
+    DirectFitter fitter(*r, fs);
+    EXPECT_LE(max_dist(fitter.fit(j, finest), x), 1e-12 * diag(finest));
+    AnalysisOptions ceres = fs;
+    ceres.solver = FitSolver::ceres;
+    EXPECT_LE(max_dist(fit_level(*r, j, finest, ceres), x), kSolverAgreeTol * diag(finest));
+  }
+  AnalysisOptions both;
+  both.anchor = 1.0;
+  both.fairness = 0.5;
+  both.fairness_reference = AnalysisOptions::FairnessReference::samples;
+  Hierarchy h = build_hierarchy_from_samples(r, mesh, finest, both);
+  const std::vector<Eigen::MatrixX3d> syn = synthesize(*r, h.control[0], h.details);
+  EXPECT_LE(max_dist(syn.back(), finest), kRoundTripTol * diag(finest));
+  AnalysisOptions bad;
+  bad.anchor = -0.1;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+  bad.anchor = 11;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+}
+
 }  // namespace
 }  // namespace semireg::multires

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -152,6 +153,82 @@ TEST(LevelsTool, special_files_exit_three_at_once) {
   EXPECT_EQ(info.code, 3) << info.err;
   EXPECT_NE(info.err.find("is a FIFO (named pipe), not a mesh file"), std::string::npos)
       << info.err;
+}
+
+// The `vn` lines of an OBJ file, in order.
+std::vector<domain::Vec3> obj_normals(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<domain::Vec3> out;
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("vn ", 0) == 0) {
+      std::istringstream ls(line.substr(3));
+      domain::Vec3 n;
+      ls >> n[0] >> n[1] >> n[2];
+      out.push_back(n);
+    }
+  return out;
+}
+
+// Every file carries the limit normals of its level (OBJ vn, faces v//vn; PLY float nx ny nz):
+// unit, equal to the refiner's limit normals, facing like the limit surface's own faces.
+TEST(LevelsTool, writes_the_limit_normals) {
+  TempDir dir;
+  multires::Hierarchy h;
+  const std::string smr = write_sample(dir, &h);
+  const std::string out = dir.path("n");
+  ToolRun r = run(dir, "levels " + shell_quote(smr) + " -o " + shell_quote(out) + " --limit");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (int j = 0; j < 3; ++j) {
+    Eigen::MatrixX3d lim, nrm;
+    h.refiner->limit_at(j, h.control[size_t(j)], &lim, &nrm);
+    for (const std::string stem : {"level_", "limit_"}) {
+      const std::string p = out + "/" + stem + std::to_string(j) + ".obj";
+      const std::vector<domain::Vec3> n = obj_normals(p);
+      ASSERT_EQ(n.size(), size_t(nrm.rows())) << p;
+      for (size_t v = 0; v < n.size(); ++v) {
+        ASSERT_NEAR(n[v].norm(), 1.0, 1e-12) << p << " vn " << v;
+        ASSERT_LE((n[v] - nrm.row(Eigen::Index(v)).transpose()).norm(), 1e-12) << p;
+      }
+      // Faces reference their vertices' normals, and the file still reads back.
+      std::ifstream in(p);
+      std::stringstream text;
+      text << in.rdbuf();
+      EXPECT_NE(text.str().find("f 1//1 "), std::string::npos) << p;
+      EXPECT_EQ(domain::read_mesh(p).num_faces(), h.refiner->num_faces(j));
+    }
+    // Outward: the vertex normals agree with the limit mesh's angle-weighted normals.
+    const std::vector<domain::Vec3> mesh_n = domain::vertex_normals(h.refiner->mesh(j, lim));
+    for (Eigen::Index v = 0; v < nrm.rows(); ++v)
+      ASSERT_GT(nrm.row(v).dot(mesh_n[size_t(v)].transpose()), 0.5) << "level " << j << " " << v;
+  }
+  EXPECT_EQ(obj_normals(out + "/limit.obj").size(), size_t(h.refiner->num_vertices(2)));
+  // PLY: float nx ny nz after the double coordinates (level 0 has no colours: 36-byte records).
+  ASSERT_EQ(run(dir, "levels " + shell_quote(smr) + " -o " + shell_quote(dir.path("p")) +
+                         " --format ply --level 0")
+                .code,
+            0);
+  std::ifstream ply(dir.path("p/level_0.ply"), std::ios::binary);
+  std::stringstream bytes;
+  bytes << ply.rdbuf();
+  const std::string b = bytes.str();
+  const size_t body = b.find("end_header\n") + 11;
+  ASSERT_NE(b.find("property float nx\nproperty float ny\nproperty float nz\n"), std::string::npos);
+  Eigen::MatrixX3d nrm0;
+  h.refiner->limit_at(0, h.control[0], nullptr, &nrm0);
+  for (Eigen::Index v = 0; v < nrm0.rows(); ++v)
+    for (int k = 0; k < 3; ++k) {
+      float f;
+      std::memcpy(&f, b.data() + body + size_t(v) * 36 + 24 + size_t(k) * 4, 4);
+      ASSERT_NEAR(f, nrm0(v, k), 1e-6) << "ply vertex " << v;
+    }
+  // --no-normals: plain files.
+  ASSERT_EQ(run(dir, "levels " + shell_quote(smr) + " -o " + shell_quote(dir.path("plain")) +
+                         " --no-normals --limit")
+                .code,
+            0);
+  EXPECT_TRUE(obj_normals(dir.path("plain/level_1.obj")).empty());
+  EXPECT_TRUE(obj_normals(dir.path("plain/limit.obj")).empty());
 }
 
 }  // namespace

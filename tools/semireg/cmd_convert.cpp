@@ -35,6 +35,11 @@ struct ConvertArgs {
   int base_interpolation = multires::ConvertOptions{}.base_interpolation_iterations;
   bool robust = false;
   double fairness = multires::ConvertOptions{}.analysis.fairness;
+  std::string fairness_reference = multires::ConvertOptions{}.analysis.fairness_reference ==
+                                           multires::AnalysisOptions::FairnessReference::samples
+                                       ? "samples"
+                                       : "zero";
+  double anchor = multires::ConvertOptions{}.analysis.anchor;
   int fold_repair = multires::ConvertOptions{}.repair.iterations;
   std::string solver = "direct";
   std::string errors;  // empty: "all" with --report, else "finest"
@@ -82,6 +87,10 @@ int run_convert(const ConvertArgs& a) {
   o.base_interpolation_iterations = a.base_interpolation;
   o.analysis.robust = a.robust;
   o.analysis.fairness = a.fairness;
+  o.analysis.fairness_reference = a.fairness_reference == "samples"
+                                      ? multires::AnalysisOptions::FairnessReference::samples
+                                      : multires::AnalysisOptions::FairnessReference::zero;
+  o.analysis.anchor = a.anchor;
   o.repair.iterations = a.fold_repair;
   o.analysis.solver =
       a.solver == "ceres" ? multires::FitSolver::ceres : multires::FitSolver::direct;
@@ -119,6 +128,8 @@ int run_convert(const ConvertArgs& a) {
                          {"base_interpolation", a.base_interpolation},
                          {"error_samples", a.error_samples},
                          {"fairness", a.fairness},
+                         {"fairness_reference", a.fairness_reference},
+                         {"anchor", a.anchor},
                          {"fold_repair", a.fold_repair}};
   if (o.domain == multires::BaseDomain::decompose) opts["decompose"] = a.decomposition.to_json();
   result.hierarchy.provenance.input_file = utf8_safe(a.input);
@@ -190,9 +201,18 @@ const Register reg(
           ->check(CLI::Range(0, 1000))
           ->capture_default_str();
       sub.add_option("--fairness", a->fairness,
-                     "Weight of the fair-cage term of the fit, which pulls each level's control "
-                     "points towards the surface samples at its vertices (0: the paper's plain "
-                     "least-squares fit; docs/convert.md)")
+                     "Weight of the fair-cage membrane term of the fit, 4^-j at level j (0: the "
+                     "paper's plain least-squares fit; docs/convert.md)")
+          ->check(CLI::Range(0.0, 10.0))
+          ->capture_default_str();
+      sub.add_option("--fairness-reference", a->fairness_reference,
+                     "What the membrane term measures: zero (the cage itself) or samples (its "
+                     "displacement from the surface samples at the level's vertices)")
+          ->check(CLI::IsMember({"zero", "samples"}))
+          ->capture_default_str();
+      sub.add_option("--anchor", a->anchor,
+                     "Weight of the pull of each coarse control point towards its own surface "
+                     "sample, 4^-j at level j (0: off; docs/convert.md)")
           ->check(CLI::Range(0.0, 10.0))
           ->capture_default_str();
       sub.add_option("--fold-repair", a->fold_repair,

@@ -56,4 +56,9 @@ TriMesh read_mesh(const std::string& path, ReadReport* report = nullptr);
 //! \throw InvalidOptions unknown extension, IoError when the file cannot be written.
 void write_mesh(const TriMesh& mesh, const std::string& path);
 
+//! write_mesh with #V per-vertex unit normals: OBJ `vn` lines (faces `f a//a b//b c//c`), PLY
+//! float `nx ny nz` after the coordinates. read_mesh reads both back (ignoring the normals).
+//! \throw InvalidOptions for .off (no normals there), ProcessingError when the count is not #V.
+void write_mesh(const TriMesh& mesh, const std::string& path, const std::vector<Vec3>& normals);
+
 }  // namespace semireg::domain

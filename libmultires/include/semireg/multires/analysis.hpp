@@ -42,6 +42,15 @@ struct AnalysisOptions {
   //! Synthesis stays exact (the details store whatever the fit leaves). Range [0, 10];
   //! docs/convert.md has the measurement.
   double fairness = 0.0;
+  //! Where the fairness term measures from (issue 11): `zero` = |U_j p|^2 above (a membrane on
+  //! the cage itself, which also shrinks it); `samples` = |U_j (p - r_j)|^2 with r_j the samples at
+  //! level j's own vertices (parents keep their indices): a membrane on the displacement from
+  //! the interpolating cage, which lies on the input, so a smooth offset costs nothing.
+  enum class FairnessReference { zero, samples } fairness_reference = FairnessReference::zero;
+  //! Anchor (issue 11): adds mu_j |p - r_j|^2, mu_j = anchor * 4^-j * mean diag(S_j^T S_j), r_j
+  //! as for FairnessReference::samples: a Tikhonov pull of each control point towards its own
+  //! surface sample. 0 = off. Range [0, 10].
+  double anchor = 0.0;
   //! Direct solver, fit_levels / DirectFitter: levels with more control points than this are
   //! solved by conjugate gradients on the same normal equations (warm start: the samples at the
   //! level's vertices; relative residual cg_tolerance), the others by CHOLMOD; a CG that does

@@ -4,11 +4,13 @@
 //! their faces on the domain. A finest face is bad when it folds (its normal has a non-positive
 //! dot product with the input's normals at its three samples, summed), collapses (area at most
 //! `min_area_relative` x diagonal^2) or has a sample at exactly the position of another sample.
-//! Repair, in rounds: round r takes the samples of the bad faces and r + 1 rings around them, and
-//! moves each, in 10 Jacobi sweeps, to the closest input point of the centroid of its one-ring
-//! (within the one-ring's radius: not another sheet), the samples outside the patch fixed -- a
-//! Tutte-like untangling on the surface that never leaves it. A round that does not reduce the
-//! bad faces is undone. Boundary samples and off-surface plane points never move.
+//! Repair, in rounds: round r takes the samples of the bad faces and r rings around them and
+//! moves each, one after the other (up to 10 sweeps), to the closest input point of the centroid
+//! of its one-ring (within half the one-ring's radius, onto a face facing the same way: not
+//! another sheet) when that leaves fewer bad faces around it, as many while it is itself bad, or
+//! none (from round 1 on); every other sample stays. A round that does not reduce the bad faces is
+//! undone. Samples never leave the surface; boundary samples and off-surface plane points never
+//! move.
 #include <string>
 #include <vector>
 
