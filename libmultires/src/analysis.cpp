@@ -30,6 +30,15 @@ void AnalysisOptions::validate() const {
   if (!(fairness >= 0.0 && fairness <= 10.0))
     throw InvalidOptions("AnalysisOptions.fairness = " + std::to_string(fairness) +
                          ": must be in [0, 10]");
+  if (normal_fit_iterations < 0 || normal_fit_iterations > 100)
+    throw InvalidOptions("AnalysisOptions.normal_fit_iterations = " +
+                         std::to_string(normal_fit_iterations) + ": must be in [0, 100]");
+  if (normal_fit_max_level < 0 || normal_fit_max_level > 7)
+    throw InvalidOptions("AnalysisOptions.normal_fit_max_level = " +
+                         std::to_string(normal_fit_max_level) + ": must be in [0, 7]");
+  if (!(fairness_decay > 0.0 && fairness_decay <= 1.0))
+    throw InvalidOptions("AnalysisOptions.fairness_decay = " + std::to_string(fairness_decay) +
+                         ": must be in (0, 1]");
   if (!(anchor >= 0.0 && anchor <= 10.0))
     throw InvalidOptions("AnalysisOptions.anchor = " + std::to_string(anchor) +
                          ": must be in [0, 10]");
@@ -99,26 +108,28 @@ SpMat umbrella(const std::vector<domain::Face>& faces, int nv) {
 
 // sqrt(lambda_j) U for a level whose normal matrix has mean diagonal `mean_diag_a`, lambda_j =
 // fairness * mean_diag_a / mean diag(U^T U); empty when fairness is 0.
-RowSpMat fairness_rows(const LoopRefiner& r, int level, double mean_diag_a, double fairness) {
+RowSpMat fairness_rows(const LoopRefiner& r, int level, double mean_diag_a, double fairness,
+                       double decay) {
   if (!(fairness > 0)) return RowSpMat();
   const SpMat u = umbrella(r.faces(level), r.num_vertices(level));
   const double utu_diag = u.squaredNorm() / std::max<Eigen::Index>(1, u.cols());
   // Coarse cages need it most; finer levels are better conditioned and pay more in error for it
   // (measured: the same weight at level 2 raised its limit RMS by 12-17 %): a quarter per level.
-  const double w = fairness * std::pow(0.25, level);
+  const double w = fairness * std::pow(decay, level);
   return RowSpMat(std::sqrt(w * mean_diag_a / std::max(1e-300, utu_diag)) * u);
 }
 
 // lambda_j U^T U for the normal matrix `a` of level j (empty when fairness is 0).
-SpMat fairness_matrix(const LoopRefiner& r, int level, const SpMat& a, double fairness) {
+SpMat fairness_matrix(const LoopRefiner& r, int level, const SpMat& a, double fairness,
+                      double decay) {
   if (!(fairness > 0)) return SpMat();
-  const SpMat rows = fairness_rows(r, level, a.diagonal().mean(), fairness);
+  const SpMat rows = fairness_rows(r, level, a.diagonal().mean(), fairness, decay);
   return SpMat(rows.transpose()) * rows;
 }
 
 // mu_j of the anchor term (AnalysisOptions::anchor), same 4^-j decay as the fairness.
-double anchor_weight(int level, double mean_diag_a, double anchor) {
-  return anchor > 0 ? anchor * std::pow(0.25, level) * mean_diag_a : 0.0;
+double anchor_weight(int level, double mean_diag_a, double anchor, double decay) {
+  return anchor > 0 ? anchor * std::pow(decay, level) * mean_diag_a : 0.0;
 }
 
 bool fair_to_samples(const AnalysisOptions& o) {
@@ -147,6 +158,28 @@ SpMat plus_scaled_identity(SpMat m, double mu) {
     m += mu * id;
   }
   return m;
+}
+
+// Unit vertex normals (angle-weighted) of the finest control mesh of `samples`.
+Eigen::MatrixX3d sample_normals(const LoopRefiner& r, const Eigen::MatrixX3d& samples) {
+  const std::vector<domain::Vec3> n = domain::vertex_normals(r.mesh(r.num_levels() - 1, samples));
+  Eigen::MatrixX3d out(samples.rows(), 3);
+  for (Eigen::Index i = 0; i < out.rows(); ++i) out.row(i) = n[static_cast<size_t>(i)].transpose();
+  return out;
+}
+
+// Targets for the normal fit: the current fit x of `level` refined to the finest level, q, moved
+// along the samples' normals to the samples' offset, t = q + n n^T (p - q). Fitting t instead of
+// p leaves the tangential position of the data free, so the fairness can even it out.
+Eigen::MatrixX3d normal_targets(const LoopRefiner& r, int level, const Eigen::MatrixX3d& x,
+                                const Eigen::MatrixX3d& samples, const Eigen::MatrixX3d& normals) {
+  const Eigen::MatrixX3d q = r.refine_to(level, r.num_levels() - 1, x);
+  const Eigen::VectorXd d = (samples - q).cwiseProduct(normals).rowwise().sum();
+  return q + (normals.array().colwise() * d.array()).matrix();
+}
+
+bool normal_fit_applies(const AnalysisOptions& o, int level) {
+  return o.normal_fit_iterations > 0 && level <= o.normal_fit_max_level;
 }
 
 // Direct: one CHOLMOD factorisation of A + lambda I, three right-hand sides.
@@ -243,7 +276,8 @@ Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred,
     for (RowSpMat::InnerIterator it(rows, k); it; ++it) mean_diag += it.value() * it.value();
   mean_diag /= std::max<Eigen::Index>(1, s.cols());
   const double sqrt_lambda = std::sqrt(options.tikhonov * mean_diag);
-  const double sqrt_mu = std::sqrt(anchor_weight(level, mean_diag, options.anchor));
+  const double sqrt_mu =
+      std::sqrt(anchor_weight(level, mean_diag, options.anchor, options.fairness_decay));
   const Eigen::MatrixX3d fair_target = fair_to_samples(options) && fair_rows.size() > 0
                                            ? Eigen::MatrixX3d(fair_rows * ref)
                                            : Eigen::MatrixX3d();
@@ -324,6 +358,7 @@ struct DirectFitter::Impl {
   int cg_max_iterations;
   int cg_fallbacks = 0;
   std::string last_solver;
+  AnalysisOptions options;
 
   Impl(const LoopRefiner& refiner, const AnalysisOptions& o)
       : r(refiner),
@@ -339,7 +374,8 @@ struct DirectFitter::Impl {
         fair(static_cast<size_t>(top + 1)),
         cg_min_unknowns(o.cg_min_unknowns),
         cg_tolerance(o.cg_tolerance),
-        cg_max_iterations(o.cg_max_iterations) {}
+        cg_max_iterations(o.cg_max_iterations),
+        options(o) {}
 
   bool use_cg(int j) const {
     return cg_min_unknowns > 0 && r.num_vertices(j) > cg_min_unknowns && cg_fallbacks == 0;
@@ -365,11 +401,12 @@ struct DirectFitter::Impl {
   const SpMat& fairness_of(int j) {
     SpMat& f = fair[static_cast<size_t>(j)];
     if (f.size() == 0 && fairness > 0)
-      f = fairness_matrix(r, j, a[static_cast<size_t>(j)], fairness);
+      f = fairness_matrix(r, j, a[static_cast<size_t>(j)], fairness, options.fairness_decay);
     return f;
   }
   double mu(int j) const {
-    return anchor_weight(j, a[static_cast<size_t>(j)].diagonal().mean(), anchor);
+    return anchor_weight(j, a[static_cast<size_t>(j)].diagonal().mean(), anchor,
+                         options.fairness_decay);
   }
   // A_j plus the fairness and anchor terms.
   SpMat regularised(int j) {
@@ -437,9 +474,21 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
                          std::to_string(m.top) + "]");
   m.last_solver = "cholmod";
   if (level == m.top) return finest;
+  Eigen::MatrixX3d x = fit_targets(level, finest, finest);
+  if (normal_fit_applies(m.options, level)) {
+    const Eigen::MatrixX3d n = sample_normals(m.r, finest);
+    for (int it = 0; it < m.options.normal_fit_iterations; ++it)
+      x = fit_targets(level, normal_targets(m.r, level, x, finest, n), finest);
+  }
+  return x;
+}
+
+Eigen::MatrixX3d DirectFitter::fit_targets(int level, const Eigen::MatrixX3d& targets,
+                                           const Eigen::MatrixX3d& finest) {
+  Impl& m = *impl_;
   m.build_down_to(level);
   const Eigen::RowVector3d centroid = finest.colwise().mean();
-  Eigen::MatrixX3d b = finest.rowwise() - centroid;
+  Eigen::MatrixX3d b = targets.rowwise() - centroid;
   for (int j = m.top - 1; j >= level; --j) b = m.transposed_step(j) * b;
   if (m.fairness > 0 || m.anchor > 0)
     add_reference_rhs(m.fairness_of(level), m.mu(level), m.to_samples,
@@ -475,27 +524,27 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
 
 const std::string& DirectFitter::last_solver() const { return impl_->last_solver; }
 
-Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::MatrixX3d& finest,
-                           const AnalysisOptions& options) {
-  options.validate();
-  check_samples(refiner, finest);
-  const int top = refiner.num_levels() - 1;
-  if (level < 0 || level > top)
-    throw InvalidOptions("analysis: level " + std::to_string(level) + " outside [0, " +
-                         std::to_string(top) + "]");
-  if (level == top) return finest;
+namespace {
+
+// One fit of level `level` to `targets` (the samples, or normal_targets of them); the centroid
+// and the regularisers' reference come from the samples `finest`.
+Eigen::MatrixX3d fit_level_targets(const LoopRefiner& refiner, int level,
+                                   const Eigen::MatrixX3d& targets, const Eigen::MatrixX3d& finest,
+                                   const AnalysisOptions& options) {
   // Centre on the samples' centroid: the Tikhonov term then keeps translation invariance.
   const Eigen::RowVector3d centroid = finest.colwise().mean();
-  Eigen::MatrixX3d centred = finest.rowwise() - centroid;
+  Eigen::MatrixX3d centred = targets.rowwise() - centroid;
   const Eigen::MatrixX3d ref = level_reference(finest, refiner.num_vertices(level), centroid);
   Eigen::MatrixX3d x;
   if (options.solver == FitSolver::direct || options.robust) {
     NormalEquations ne(refiner, centred);
     while (ne.level() > level) ne.step_down();
     SpMat a = ne.a();
-    const SpMat fair = fairness_matrix(refiner, level, ne.a(), options.fairness);
+    const SpMat fair =
+        fairness_matrix(refiner, level, ne.a(), options.fairness, options.fairness_decay);
     if (options.fairness > 0) a += fair;
-    const double mu = anchor_weight(level, ne.a().diagonal().mean(), options.anchor);
+    const double mu =
+        anchor_weight(level, ne.a().diagonal().mean(), options.anchor, options.fairness_decay);
     Eigen::MatrixX3d b = ne.b();
     add_reference_rhs(fair, mu, fair_to_samples(options), ref, &b);
     x = solve_normal(plus_scaled_identity(a, mu), b, options.tikhonov * ne.a().diagonal().mean(),
@@ -506,17 +555,38 @@ Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::M
     x = solve_ceres(
         sj, centred, &x, options, options.huber_delta * diagonal_of(finest), level,
         fairness_rows(refiner, level, sj.squaredNorm() / std::max<Eigen::Index>(1, sj.cols()),
-                      options.fairness),
+                      options.fairness, options.fairness_decay),
         ref);
   } else if (options.solver == FitSolver::ceres) {
     const SpMat& sj = refiner.subdivision_matrix(level);
     x = solve_ceres(
         sj, centred, nullptr, options, 1.0, level,
         fairness_rows(refiner, level, sj.squaredNorm() / std::max<Eigen::Index>(1, sj.cols()),
-                      options.fairness),
+                      options.fairness, options.fairness_decay),
         ref);
   }
   return x.rowwise() + centroid;
+}
+
+}  // namespace
+
+Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::MatrixX3d& finest,
+                           const AnalysisOptions& options) {
+  options.validate();
+  check_samples(refiner, finest);
+  const int top = refiner.num_levels() - 1;
+  if (level < 0 || level > top)
+    throw InvalidOptions("analysis: level " + std::to_string(level) + " outside [0, " +
+                         std::to_string(top) + "]");
+  if (level == top) return finest;
+  Eigen::MatrixX3d x = fit_level_targets(refiner, level, finest, finest, options);
+  if (normal_fit_applies(options, level)) {
+    const Eigen::MatrixX3d n = sample_normals(refiner, finest);
+    for (int it = 0; it < options.normal_fit_iterations; ++it)
+      x = fit_level_targets(refiner, level, normal_targets(refiner, level, x, finest, n), finest,
+                            options);
+  }
+  return x;
 }
 
 std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen::MatrixX3d& finest,

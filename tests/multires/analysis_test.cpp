@@ -377,5 +377,64 @@ TEST(Analysis, anchor_and_fairness_from_the_samples) {
   EXPECT_THROW(bad.validate(), InvalidOptions);
 }
 
+// Issue 11: the normal fit. Samples of a subdivision surface moved along their tangent planes
+// (what the shooting's tangential distortion does): the normal fit is a majorise-minimise of
+// the residual along the sample normals, so it ends with a smaller normal residual than the plain
+// fit (and a larger 3D one: the plain fit is the 3D least-squares optimum). DirectFitter and
+// fit_level agree, Ceres too, and synthesis still reproduces the samples.
+TEST(Analysis, normal_fit_frees_the_tangential_placement) {
+  const TriMesh mesh = torus(8, 6);
+  auto r = std::make_shared<const LoopRefiner>(mesh, LoopOptions{4});
+  const Eigen::MatrixX3d exact = r->refine_to(0, 3, positions(mesh));
+  const std::vector<domain::Vec3> vn = domain::vertex_normals(r->mesh(3, exact));
+  const Eigen::MatrixX3d noise = noisy(Eigen::MatrixX3d::Zero(exact.rows(), 3), 0.03, 13);
+  Eigen::MatrixX3d finest = exact;
+  Eigen::MatrixX3d n(exact.rows(), 3);
+  for (Eigen::Index i = 0; i < exact.rows(); ++i) {
+    const domain::Vec3 ni = vn[size_t(i)];
+    const domain::Vec3 e = noise.row(i).transpose();
+    finest.row(i) += (e - ni * ni.dot(e)).transpose();  // tangential only
+  }
+  const std::vector<domain::Vec3> sn = domain::vertex_normals(r->mesh(3, finest));
+  for (Eigen::Index i = 0; i < n.rows(); ++i) n.row(i) = sn[size_t(i)].transpose();
+  auto normal_residual = [&](int j, const Eigen::MatrixX3d& x) {
+    return (finest - r->refine_to(j, 3, x)).cwiseProduct(n).rowwise().sum().squaredNorm();
+  };
+  AnalysisOptions nf;
+  nf.normal_fit_iterations = 10;
+  for (int j = 0; j < 3; ++j) {
+    SCOPED_TRACE(j);
+    const Eigen::MatrixX3d plain = fit_level(*r, j, finest, {});
+    const Eigen::MatrixX3d x = fit_level(*r, j, finest, nf);
+    EXPECT_LT(normal_residual(j, x), 0.9 * normal_residual(j, plain));
+    EXPECT_GT((finest - r->refine_to(j, 3, x)).squaredNorm(),
+              (finest - r->refine_to(j, 3, plain)).squaredNorm());
+    DirectFitter fitter(*r, nf);
+    EXPECT_LE(max_dist(fitter.fit(j, finest), x), 1e-12 * diag(finest));
+    AnalysisOptions ceres = nf;
+    ceres.solver = FitSolver::ceres;
+    EXPECT_LE(max_dist(fit_level(*r, j, finest, ceres), x), kSolverAgreeTol * diag(finest));
+  }
+  // Above normal_fit_max_level the plain data term is kept.
+  nf.normal_fit_max_level = 0;
+  EXPECT_LE(max_dist(fit_level(*r, 1, finest, nf), fit_level(*r, 1, finest, {})),
+            1e-12 * diag(finest));
+  AnalysisOptions all;  // convert's defaults (hierarchy_analysis_defaults)
+  all.fairness = 0.05;
+  all.normal_fit_iterations = 10;
+  all.normal_fit_max_level = 3;
+  all.anchor = 0.1;
+  all.fairness_decay = 0.5;
+  Hierarchy h = build_hierarchy_from_samples(r, mesh, finest, all);
+  const std::vector<Eigen::MatrixX3d> syn = synthesize(*r, h.control[0], h.details);
+  EXPECT_LE(max_dist(syn.back(), finest), kRoundTripTol * diag(finest));
+  AnalysisOptions bad;
+  bad.normal_fit_iterations = -1;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+  bad.normal_fit_iterations = 1;
+  bad.fairness_decay = 0;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+}
+
 }  // namespace
 }  // namespace semireg::multires

@@ -40,6 +40,9 @@ struct ConvertArgs {
                                        ? "samples"
                                        : "zero";
   double anchor = multires::ConvertOptions{}.analysis.anchor;
+  int normal_fit = multires::ConvertOptions{}.analysis.normal_fit_iterations;
+  int normal_fit_levels = multires::ConvertOptions{}.analysis.normal_fit_max_level + 1;
+  double fairness_decay = multires::ConvertOptions{}.analysis.fairness_decay;
   int fold_repair = multires::ConvertOptions{}.repair.iterations;
   std::string solver = "direct";
   std::string errors;  // empty: "all" with --report, else "finest"
@@ -91,6 +94,9 @@ int run_convert(const ConvertArgs& a) {
                                       ? multires::AnalysisOptions::FairnessReference::samples
                                       : multires::AnalysisOptions::FairnessReference::zero;
   o.analysis.anchor = a.anchor;
+  o.analysis.normal_fit_iterations = a.normal_fit;
+  o.analysis.normal_fit_max_level = a.normal_fit_levels - 1;
+  o.analysis.fairness_decay = a.fairness_decay;
   o.repair.iterations = a.fold_repair;
   o.analysis.solver =
       a.solver == "ceres" ? multires::FitSolver::ceres : multires::FitSolver::direct;
@@ -130,6 +136,9 @@ int run_convert(const ConvertArgs& a) {
                          {"fairness", a.fairness},
                          {"fairness_reference", a.fairness_reference},
                          {"anchor", a.anchor},
+                         {"normal_fit", a.normal_fit},
+                         {"normal_fit_levels", a.normal_fit_levels},
+                         {"fairness_decay", a.fairness_decay},
                          {"fold_repair", a.fold_repair}};
   if (o.domain == multires::BaseDomain::decompose) opts["decompose"] = a.decomposition.to_json();
   result.hierarchy.provenance.input_file = utf8_safe(a.input);
@@ -209,6 +218,20 @@ const Register reg(
                      "What the membrane term measures: zero (the cage itself) or samples (its "
                      "displacement from the surface samples at the level's vertices)")
           ->check(CLI::IsMember({"zero", "samples"}))
+          ->capture_default_str();
+      sub.add_option("--normal-fit", a->normal_fit,
+                     "Refits of the coarse levels (--normal-fit-levels) that hold only the "
+                     "samples' offset along the surface normal, not their tangential placement "
+                     "(0: the plain data term)")
+          ->check(CLI::Range(0, 100))
+          ->capture_default_str();
+      sub.add_option("--normal-fit-levels", a->normal_fit_levels,
+                     "The normal fit applies to levels 0 .. N-1")
+          ->check(CLI::Range(1, 8))
+          ->capture_default_str();
+      sub.add_option("--fairness-decay", a->fairness_decay,
+                     "Factor of the fairness and anchor weights per level (level j: decay^j)")
+          ->check(CLI::Range(0.01, 1.0))
           ->capture_default_str();
       sub.add_option("--anchor", a->anchor,
                      "Weight of the pull of each coarse control point towards its own surface "

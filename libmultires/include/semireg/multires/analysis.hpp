@@ -51,6 +51,17 @@ struct AnalysisOptions {
   //! as for FairnessReference::samples: a Tikhonov pull of each control point towards its own
   //! surface sample. 0 = off. Range [0, 10].
   double anchor = 0.0;
+  //! Normal fit (issue 11): after the fit of a level j <= normal_fit_max_level, this many refits
+  //! to targets t = q + n n^T (p - q) -- q the current fit refined to the finest level, n the
+  //! unit vertex normals of the finest control mesh of the samples p: the data term then only
+  //! holds the surface's position across it, not the samples' tangential placement (which the
+  //! shooting distorts and the plain fit copies into the coarse cages as folds), and the fairness
+  //! evens the cage out along the surface. 0 = off. Range [0, 100].
+  int normal_fit_iterations = 0;
+  int normal_fit_max_level = 2;  //!< levels above keep the plain data term; [0, 7]
+  //! The fairness and anchor weights of level j carry fairness_decay^j (0.25: a quarter per
+  //! level, see `fairness`). Range (0, 1].
+  double fairness_decay = 0.25;
   //! Direct solver, fit_levels / DirectFitter: levels with more control points than this are
   //! solved by conjugate gradients on the same normal equations (warm start: the samples at the
   //! level's vertices; relative residual cg_tolerance), the others by CHOLMOD; a CG that does
@@ -96,6 +107,12 @@ class DirectFitter {
   DirectFitter& operator=(const DirectFitter&) = delete;
   //! The fit of level j < L-1 of `finest` (#V_{L-1} x 3). \throws as fit_level.
   Eigen::MatrixX3d fit(int level, const Eigen::MatrixX3d& finest);
+
+ private:
+  Eigen::MatrixX3d fit_targets(int level, const Eigen::MatrixX3d& targets,
+                               const Eigen::MatrixX3d& finest);
+
+ public:
   //! Normal matrices and factorisations of levels [lowest, L-2] made ahead (factorisations in
   //! parallel); per-level seconds of that work are added to `level_seconds` if not null.
   void prepare(int lowest, std::vector<double>* level_seconds = nullptr);
