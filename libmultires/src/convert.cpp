@@ -273,10 +273,11 @@ AnalysisOptions hierarchy_analysis_defaults() {
   AnalysisOptions o;
   o.fairness = 0.05;
   // Issue 11, measured on bunny00 / fandisk / mushroom / elephant, both bases (docs/convert.md):
-  // the normal fit of levels 0-3 with a weak anchor and half the weight per level instead of a
-  // quarter cuts the level-0 folds by 2-10x at an equal or lower limit RMS.
+  // the normal fit of levels 0-2 with a weak anchor and half the weight per level instead of a
+  // quarter cuts the level-0 folds 1.6-100x at a limit RMS within 10 % of before (mostly lower).
+  // Level 3 (conjugate gradients) gained little from it for 4x the analysis time.
   o.normal_fit_iterations = 10;
-  o.normal_fit_max_level = 3;
+  o.normal_fit_max_level = 2;
   o.anchor = 0.1;
   o.fairness_decay = 0.5;
   return o;
