@@ -145,3 +145,11 @@ add_test(NAME TopologySweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/topology_sweep_check.sh ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/topology_sweep.md)
 set_tests_properties(TopologySweep PROPERTIES LABELS "sweep;tools" TIMEOUT 1500)
+# Issue 11: every catalog mesh that converts (defaults, L = 5) gives a finest level that, welded
+# at exactly coincident vertices, keeps the input's Euler characteristic, boundary loops and
+# components (bench/weld_sweep.py; exit 1 on a miss). Tens of minutes on 2 cores: slow.
+add_test(NAME WeldSweep
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/bench/weld_sweep.py --tool $<TARGET_FILE:semireg>
+                 --mesh-dir ${PROJECT_SOURCE_DIR}/data/meshes --out ${CMAKE_CURRENT_BINARY_DIR}/weld
+                 --levels 5 --timeout 120)
+set_tests_properties(WeldSweep PROPERTIES LABELS "slow;tools" TIMEOUT 7200)
