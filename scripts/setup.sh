@@ -25,7 +25,8 @@ packages=(build-essential cmake ninja-build pkg-config ccache clang clang-format
   libosd-dev libopenmesh-dev libcgal-dev libopenimageio-dev openimageio-tools
   libembree-dev libceres-dev libeigen3-dev libtbb-dev libsuitesparse-dev
   libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev python3 time
-  chromium)  # chromium (+ node and npm below): the TinyUSDZ browser check of `semireg export`
+  chromium  # chromium (+ node and npm below): the TinyUSDZ browser check of `semireg export`
+  slurm-wlm munge)  # the one-node cluster of tests/slurm (semireg batch --slurm, docs/batch.md)
 # Debian's nodejs and npm only where no node/npm is installed: a machine's own Node.js build
 # (e.g. one that bundles npm) conflicts with Debian's npm package.
 command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
@@ -65,13 +66,16 @@ if [ ! -f "$meshes/.complete" ]; then
   echo "setup: $(ls "$meshes" | wc -l) meshes in data/meshes/" >&2
 fi
 
-# The TinyUSDZ check of `semireg export` (tests/browser, CTest label browser): the npm packages
-# tinyusdz (WebAssembly) and playwright-core (drives /usr/bin/chromium) in the build folder,
-# pinned to the versions the check was written against.
-if [ ! -f "$build_dir/browser/node_modules/tinyusdz/tinyusdz.wasm" ] && command -v npm >/dev/null; then
-  echo "setup: npm install tinyusdz playwright-core into $build_dir/browser" >&2
+# The browser checks (tests/browser, CTest label browser): the npm packages tinyusdz (WebAssembly,
+# the check of `semireg export`), playwright-core (drives /usr/bin/chromium) and three (the HTML
+# report's viewer, inlined into every page at build time: tools/CMakeLists.txt) in the build
+# folder, pinned to the versions the checks and the page were written against.
+if { [ ! -f "$build_dir/browser/node_modules/tinyusdz/tinyusdz.wasm" ] ||
+     [ ! -f "$build_dir/browser/node_modules/three/build/three.core.js" ]; } && command -v npm >/dev/null; then
+  echo "setup: npm install tinyusdz playwright-core three into $build_dir/browser" >&2
   mkdir -p "$build_dir/browser"
-  (cd "$build_dir/browser" && npm install --no-audit --no-fund tinyusdz@0.9.0-rc10 playwright-core@1.66.0 >&2)
+  (cd "$build_dir/browser" &&
+     npm install --no-audit --no-fund tinyusdz@0.9.0-rc10 playwright-core@1.66.0 three@0.187.0 >&2)
 fi
 
 if [ "$do_build" -eq 1 ]; then

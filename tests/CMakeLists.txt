@@ -42,18 +42,30 @@ semireg_add_test(memory_budget_test SOURCES domain/memory_budget_test.cpp LABELS
 semireg_add_test(topology_test SOURCES domain/topology_test.cpp LABELS domain)
 semireg_add_test(catalog_counts_test SOURCES domain/catalog_counts_test.cpp LIBS CGAL::CGAL LABELS domain)
 if(SEMIREG_SANITIZE)
-  # The io/validate tests compiled with SEMIREG_DOMAIN_IO_SOURCES directly: no libdomain, no CGAL,
-  # so the sanitizer build (scripts/test.sh, build-asan) compiles only this.
-  add_executable(io_sanitize_test ${SEMIREG_DOMAIN_IO_SOURCES}
+  # The io/validate tests on libdomain's I/O foundation (semireg_domain_io: no CGAL), so this
+  # target needs no full libdomain.
+  add_executable(io_sanitize_test
     domain/mesh_io_test.cpp domain/validate_test.cpp domain/topology_test.cpp
     support/paths.cpp support/shapes.cpp)
-  target_include_directories(io_sanitize_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-    ${PROJECT_SOURCE_DIR}/libdomain/include)
+  target_include_directories(io_sanitize_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(io_sanitize_test PRIVATE
     SEMIREG_MESH_DIR="${PROJECT_SOURCE_DIR}/data/meshes" SEMIREG_TOOL_PATH="")
-  target_link_libraries(io_sanitize_test PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_link_libraries(io_sanitize_test PRIVATE semireg_domain_io nlohmann_json::nlohmann_json
+                        GTest::gtest_main)
   gtest_discover_tests(io_sanitize_test TEST_PREFIX "sanitize." PROPERTIES LABELS "domain;sanitize"
                        DISCOVERY_TIMEOUT 60)
+  # The decomposition under the sanitizers: the observer tests and the any-topology tests (small
+  # procedural and catalog inputs; scripts/test.sh picks the small ones). Links libdomain
+  # (built with the sanitizers too), not the tool, so the sanitizer build stays libdomain-sized.
+  add_executable(decompose_sanitize_test
+    domain/decompose_observer_test.cpp domain/decompose_topology_test.cpp
+    support/paths.cpp support/shapes.cpp)
+  target_include_directories(decompose_sanitize_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(decompose_sanitize_test PRIVATE
+    SEMIREG_MESH_DIR="${PROJECT_SOURCE_DIR}/data/meshes" SEMIREG_TOOL_PATH="")
+  target_link_libraries(decompose_sanitize_test PRIVATE semireg::domain GTest::gtest_main)
+  gtest_discover_tests(decompose_sanitize_test TEST_PREFIX "sanitize." PROPERTIES
+                       LABELS "domain;sanitize" DISCOVERY_TIMEOUT 60)
 endif()
 # decomposition stages 1-3 (cut, parameterize, shape image)
 semireg_add_test(cut_test SOURCES domain/cut_test.cpp LABELS domain)
@@ -66,6 +78,9 @@ semireg_add_test(edge_curves_test SOURCES domain/edge_curves_test.cpp LABELS dom
 semireg_add_test(simplify_curves_test SOURCES domain/simplify_curves_test.cpp LABELS domain)
 semireg_add_test(triangulate_test SOURCES domain/triangulate_test.cpp LABELS domain)
 semireg_add_test(base_mesh_test SOURCES domain/base_mesh_test.cpp LABELS domain)
+# issue 12: flips and on-surface moves of the base, the epsilon search for --base-faces (about 20
+# decompositions of mushroom: 36-69 s at load 20 on the 2 cores; not timed idle)
+semireg_add_test(base_shape_test SOURCES domain/base_shape_test.cpp LABELS domain)
 semireg_add_test(surface_query_test SOURCES domain/surface_query_test.cpp LIBS TBB::tbb LABELS domain)
 semireg_add_test(compare_test SOURCES domain/compare_test.cpp LIBS TBB::tbb nlohmann_json::nlohmann_json LABELS domain)
 semireg_add_test(mesh_quality_test SOURCES domain/mesh_quality_test.cpp LABELS domain)
@@ -107,10 +122,23 @@ if(SEMIREG_NODE AND EXISTS /usr/bin/chromium AND EXISTS "${semireg_browser_modul
                    ${semireg_browser_modules} ${PROJECT_SOURCE_DIR}/data/meshes/mushroom.off)
   set_tests_properties(export_tinyusdz PROPERTIES LABELS browser TIMEOUT 120)
 endif()
+# The HTML report (convert --html) in headless Chromium (docs/report.md): needs the viewer's
+# three.js built in (tools/CMakeLists.txt) and playwright-core. Pages and screenshots of every
+# section stay in build/tests/report_check/.
+if(SEMIREG_NODE AND EXISTS /usr/bin/chromium AND semireg_three_dir
+   AND EXISTS "${semireg_browser_modules}/playwright-core/index.mjs")
+  add_test(NAME report_browser
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_check.sh $<TARGET_FILE:semireg>
+                   ${semireg_browser_modules} ${CMAKE_CURRENT_BINARY_DIR}/report_check
+                   ${PROJECT_SOURCE_DIR}/data/meshes/mushroom.off
+                   ${PROJECT_SOURCE_DIR}/data/meshes/fandisk.off)
+  set_tests_properties(report_browser PROPERTIES LABELS browser TIMEOUT 300)
+endif()
 semireg_add_test(compare_tool_test SOURCES tools/compare_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(memory_limit_test SOURCES tools/memory_limit_test.cpp LABELS tools)
 semireg_add_test(info_test SOURCES tools/info_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(convert_tool_test SOURCES tools/convert_tool_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS tools)
+semireg_add_test(html_report_test SOURCES tools/html_report_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS tools)
 # decomposition end to end (issue 3): mushroom, and every catalog mesh in scope with the
 # decomposition's and the hierarchy's defaults (in the default run since issue 18)
 semireg_add_test(decompose_test SOURCES domain/decompose_test.cpp LABELS domain)
@@ -145,6 +173,18 @@ add_test(NAME TopologySweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/topology_sweep_check.sh ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/topology_sweep.md)
 set_tests_properties(TopologySweep PROPERTIES LABELS "sweep;tools" TIMEOUT 1500)
+# docs/batch.md: semireg batch end to end (30 catalog meshes + a broken one, --jobs 2, a kill
+# midway and the resume, rows against single conversions).
+add_test(NAME BatchTool
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/batch_test.sh $<TARGET_FILE:semireg>
+                 ${PROJECT_SOURCE_DIR}/data/meshes ${CMAKE_CURRENT_BINARY_DIR}/batch_test)
+set_tests_properties(BatchTool PROPERTIES LABELS tools TIMEOUT 600)
+# docs/batch.md: semireg batch --slurm on a one-node cluster started by the test (munge and
+# slurm-wlm from scripts/setup.sh; skipped, exit 77, where they are not installed).
+add_test(NAME SlurmBatch
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_batch_test.sh $<TARGET_FILE:semireg>
+                 ${PROJECT_SOURCE_DIR}/data/meshes)
+set_tests_properties(SlurmBatch PROPERTIES LABELS "slurm;tools" TIMEOUT 600 SKIP_RETURN_CODE 77)
 # Issue 11: every catalog mesh that converts (defaults, L = 5) gives a finest level that, welded
 # at exactly coincident vertices, keeps the input's Euler characteristic, boundary loops and
 # components (bench/weld_sweep.py; exit 1 on a miss). Tens of minutes on 2 cores: slow.

@@ -17,14 +17,15 @@ void validate_decompose_options(const domain::DecomposeOptions* options) {
   if (options) options->validate();
 }
 
-DecomposedBase decompose_base(const domain::TriMesh& input,
-                              const domain::DecomposeOptions* options) {
-  const domain::DecomposeOptions defaults = hierarchy_decompose_defaults();
+DecomposedBase decompose_base(const domain::TriMesh& input, const domain::DecomposeOptions* options,
+                              int base_faces) {
+  domain::DecomposeOptions used = options ? *options : hierarchy_decompose_defaults();
+  if (base_faces > 0) used.base_faces = base_faces;
   domain::DecomposeReport rep;
   domain::BaseMesh bm;
   domain::InverseParameterization inverse;
   try {
-    bm = domain::decompose(input, options ? *options : defaults, &rep, &inverse);
+    bm = domain::decompose(input, used, &rep, &inverse);
   } catch (const ProcessingError& e) {
     throw ProcessingError(std::string("convert: the domain decomposition failed: ") + e.what() +
                           " (use --domain simplify for a base by QEM simplification)");
@@ -32,10 +33,7 @@ DecomposedBase decompose_base(const domain::TriMesh& input,
   DecomposedBase out;
   out.mesh = std::move(bm.mesh);
   out.face_uv = std::move(bm.face_uv);
-  out.inverse = [inverse](const domain::Vec2& uv) {
-    const domain::InputPoint p = inverse(uv);
-    return ParamPoint{p.face, p.bary, p.position, p.on_boundary_map};
-  };
+  out.inverse = std::move(inverse);
   out.num_regions = rep.quantize.num_regions;
   out.brief = rep.brief();
   out.json = rep.to_json();
