@@ -198,3 +198,11 @@ add_test(NAME SlurmBatch
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_batch_test.sh $<TARGET_FILE:semireg>
                  ${PROJECT_SOURCE_DIR}/data/meshes)
 set_tests_properties(SlurmBatch PROPERTIES LABELS "slurm;tools" TIMEOUT 600 SKIP_RETURN_CODE 77)
+# Issue 11: every catalog mesh that converts (defaults, L = 5) gives a finest level that, welded
+# at exactly coincident vertices, keeps the input's Euler characteristic, boundary loops and
+# components (bench/weld_sweep.py; exit 1 on a miss). Tens of minutes on 2 cores: slow.
+add_test(NAME WeldSweep
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/bench/weld_sweep.py --tool $<TARGET_FILE:semireg>
+                 --mesh-dir ${PROJECT_SOURCE_DIR}/data/meshes --out ${CMAKE_CURRENT_BINARY_DIR}/weld
+                 --levels 5 --timeout 120)
+set_tests_properties(WeldSweep PROPERTIES LABELS "slow;tools" TIMEOUT 7200)

@@ -59,6 +59,48 @@ std::vector<Spec> fit_specs() {
       "the surface samples at its vertices (0: the paper's plain least-squares fit; "
       "docs/convert.md)",
       0.0, 10.0, false, [](auto& o) -> auto& { return o.analysis.fairness; }));
+  t.push_back(choice_option<ConvertOptions>(
+      "fairness-reference",
+      "What the membrane term measures: zero (the cage itself) or samples (its displacement from "
+      "the surface samples at the level's vertices)",
+      {"zero", "samples"},
+      [](const ConvertOptions& o) {
+        return std::string(
+            o.analysis.fairness_reference == AnalysisOptions::FairnessReference::samples ? "samples"
+                                                                                         : "zero");
+      },
+      [](ConvertOptions& o, const std::string& v) {
+        o.analysis.fairness_reference = v == "samples" ? AnalysisOptions::FairnessReference::samples
+                                                       : AnalysisOptions::FairnessReference::zero;
+      }));
+  t.push_back(integer_option<ConvertOptions>(
+      "normal-fit",
+      "Refits of the coarse levels (--normal-fit-levels) that hold only the samples' offset along "
+      "the surface normal, not their tangential placement (0: the plain data term)",
+      0, 100, [](auto& o) -> auto& { return o.analysis.normal_fit_iterations; }));
+  {
+    Spec s;  // typed as a count of levels, stored as the last level
+    s.name = "normal-fit-levels";
+    s.kind = OptionKind::integer;
+    s.help = "The normal fit applies to levels 0 .. N-1";
+    s.low = 1;
+    s.high = 8;
+    s.get = [](const ConvertOptions& o) {
+      return OptionValue(static_cast<long long>(o.analysis.normal_fit_max_level + 1));
+    };
+    s.set = [](ConvertOptions& o, const OptionValue& v) {
+      o.analysis.normal_fit_max_level = static_cast<int>(std::get<long long>(v)) - 1;
+    };
+    t.push_back(std::move(s));
+  }
+  t.push_back(real_option<ConvertOptions>(
+      "fairness-decay", "Factor of the fairness and anchor weights per level (level j: decay^j)",
+      0.01, 1.0, false, [](auto& o) -> auto& { return o.analysis.fairness_decay; }));
+  t.push_back(real_option<ConvertOptions>(
+      "anchor",
+      "Weight of the pull of each coarse control point towards its own surface sample, decayed "
+      "per level like --fairness (0: off; docs/convert.md)",
+      0.0, 10.0, false, [](auto& o) -> auto& { return o.analysis.anchor; }));
   t.push_back(integer_option<ConvertOptions>(
       "fold-repair",
       "Sweeps untangling folded, collapsed or coincident finest faces on the input before the fit "

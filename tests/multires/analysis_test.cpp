@@ -320,5 +320,123 @@ TEST(Analysis, fairness_smooths_coarse_cages_and_synthesis_stays_exact) {
   EXPECT_THROW(bad.validate(), InvalidOptions);
 }
 
+// Issue 11: the anchor (mu_j |p - r_j|^2) and the membrane on the displacement from the samples
+// (|U_j (p - r_j)|^2), r_j the samples at level j's vertices. A growing anchor pulls the cage to
+// r_j; the membrane from the samples lowers |U (p - r)|^2 at the price of the data residual;
+// every solver gives the same answer; translation invariance and exact synthesis stay.
+TEST(Analysis, anchor_and_fairness_from_the_samples) {
+  const TriMesh mesh = torus(8, 6);
+  auto r = std::make_shared<const LoopRefiner>(mesh, LoopOptions{4});
+  const Eigen::MatrixX3d finest = noisy(r->refine_to(0, 3, positions(mesh)), 0.05, 12);
+  for (int j = 0; j < 3; ++j) {
+    SCOPED_TRACE(j);
+    const Eigen::MatrixX3d ref = finest.topRows(r->num_vertices(j));
+    double last = max_dist(fit_level(*r, j, finest, {}), ref);
+    for (double w : {0.1, 1.0, 10.0}) {
+      AnalysisOptions o;
+      o.anchor = w;
+      const Eigen::MatrixX3d x = fit_level(*r, j, finest, o);
+      const double d = max_dist(x, ref);
+      EXPECT_LT(d, last) << "anchor " << w;
+      last = d;
+      DirectFitter fitter(*r, o);
+      EXPECT_LE(max_dist(fitter.fit(j, finest), x), 1e-12 * diag(finest));
+      AnalysisOptions ceres = o;
+      ceres.solver = FitSolver::ceres;
+      EXPECT_LE(max_dist(fit_level(*r, j, finest, ceres), x), kSolverAgreeTol * diag(finest));
+      const Eigen::RowVector3d shift(3.0, -2.0, 1.0);
+      const Eigen::MatrixX3d moved = fit_level(*r, j, finest.rowwise() + shift, o);
+      EXPECT_LE(max_dist(moved.rowwise() - shift, x), 1e-9 * diag(finest));
+    }
+    // Membrane from the samples: a smaller |U (p - r)|^2 than the plain fit, a larger residual.
+    AnalysisOptions fs;
+    fs.fairness = 0.5;
+    fs.fairness_reference = AnalysisOptions::FairnessReference::samples;
+    const Eigen::MatrixX3d plain = fit_level(*r, j, finest, {});
+    const Eigen::MatrixX3d x = fit_level(*r, j, finest, fs);
+    EXPECT_LT(membrane_energy(r->faces(j), x - ref), membrane_energy(r->faces(j), plain - ref));
+    EXPECT_LT((finest - r->refine_to(j, 3, plain)).squaredNorm(),
+              (finest - r->refine_to(j, 3, x)).squaredNorm());
+    DirectFitter fitter(*r, fs);
+    EXPECT_LE(max_dist(fitter.fit(j, finest), x), 1e-12 * diag(finest));
+    AnalysisOptions ceres = fs;
+    ceres.solver = FitSolver::ceres;
+    EXPECT_LE(max_dist(fit_level(*r, j, finest, ceres), x), kSolverAgreeTol * diag(finest));
+  }
+  AnalysisOptions both;
+  both.anchor = 1.0;
+  both.fairness = 0.5;
+  both.fairness_reference = AnalysisOptions::FairnessReference::samples;
+  Hierarchy h = build_hierarchy_from_samples(r, mesh, finest, both);
+  const std::vector<Eigen::MatrixX3d> syn = synthesize(*r, h.control[0], h.details);
+  EXPECT_LE(max_dist(syn.back(), finest), kRoundTripTol * diag(finest));
+  AnalysisOptions bad;
+  bad.anchor = -0.1;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+  bad.anchor = 11;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+}
+
+// Issue 11: the normal fit. Samples of a subdivision surface moved along their tangent planes
+// (what the shooting's tangential distortion does): the normal fit is a majorise-minimise of
+// the residual along the sample normals, so it ends with a smaller normal residual than the plain
+// fit (and a larger 3D one: the plain fit is the 3D least-squares optimum). DirectFitter and
+// fit_level agree, Ceres too, and synthesis still reproduces the samples.
+TEST(Analysis, normal_fit_frees_the_tangential_placement) {
+  const TriMesh mesh = torus(8, 6);
+  auto r = std::make_shared<const LoopRefiner>(mesh, LoopOptions{4});
+  const Eigen::MatrixX3d exact = r->refine_to(0, 3, positions(mesh));
+  const std::vector<domain::Vec3> vn = domain::vertex_normals(r->mesh(3, exact));
+  const Eigen::MatrixX3d noise = noisy(Eigen::MatrixX3d::Zero(exact.rows(), 3), 0.03, 13);
+  Eigen::MatrixX3d finest = exact;
+  Eigen::MatrixX3d n(exact.rows(), 3);
+  for (Eigen::Index i = 0; i < exact.rows(); ++i) {
+    const domain::Vec3 ni = vn[size_t(i)];
+    const domain::Vec3 e = noise.row(i).transpose();
+    finest.row(i) += (e - ni * ni.dot(e)).transpose();  // tangential only
+  }
+  const std::vector<domain::Vec3> sn = domain::vertex_normals(r->mesh(3, finest));
+  for (Eigen::Index i = 0; i < n.rows(); ++i) n.row(i) = sn[size_t(i)].transpose();
+  auto normal_residual = [&](int j, const Eigen::MatrixX3d& x) {
+    return (finest - r->refine_to(j, 3, x)).cwiseProduct(n).rowwise().sum().squaredNorm();
+  };
+  AnalysisOptions nf;
+  nf.normal_fit_iterations = 10;
+  for (int j = 0; j < 3; ++j) {
+    SCOPED_TRACE(j);
+    const Eigen::MatrixX3d plain = fit_level(*r, j, finest, {});
+    const Eigen::MatrixX3d x = fit_level(*r, j, finest, nf);
+    EXPECT_LT(normal_residual(j, x), 0.99 * normal_residual(j, plain))
+        << normal_residual(j, x) << " vs " << normal_residual(j, plain);
+    EXPECT_GT((finest - r->refine_to(j, 3, x)).squaredNorm(),
+              (finest - r->refine_to(j, 3, plain)).squaredNorm());
+    DirectFitter fitter(*r, nf);
+    EXPECT_LE(max_dist(fitter.fit(j, finest), x), 1e-12 * diag(finest));
+    if (j > 0) continue;  // Ceres refits: slow, level 0 is enough
+    AnalysisOptions ceres = nf;
+    ceres.solver = FitSolver::ceres;
+    EXPECT_LE(max_dist(fit_level(*r, j, finest, ceres), x), kSolverAgreeTol * diag(finest));
+  }
+  // Above normal_fit_max_level the plain data term is kept.
+  nf.normal_fit_max_level = 0;
+  EXPECT_LE(max_dist(fit_level(*r, 1, finest, nf), fit_level(*r, 1, finest, {})),
+            1e-12 * diag(finest));
+  AnalysisOptions all;  // convert's defaults (hierarchy_analysis_defaults)
+  all.fairness = 0.05;
+  all.normal_fit_iterations = 10;
+  all.normal_fit_max_level = 2;
+  all.anchor = 0.1;
+  all.fairness_decay = 0.5;
+  Hierarchy h = build_hierarchy_from_samples(r, mesh, finest, all);
+  const std::vector<Eigen::MatrixX3d> syn = synthesize(*r, h.control[0], h.details);
+  EXPECT_LE(max_dist(syn.back(), finest), kRoundTripTol * diag(finest));
+  AnalysisOptions bad;
+  bad.normal_fit_iterations = -1;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+  bad.normal_fit_iterations = 1;
+  bad.fairness_decay = 0;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+}
+
 }  // namespace
 }  // namespace semireg::multires
