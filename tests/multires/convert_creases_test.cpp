@@ -37,7 +37,7 @@ Conversion convert_simplified(const TriMesh& input, int levels, double crease_an
   return r;
 }
 
-TriMesh limit_of(const Hierarchy& h) { return h.limit_mesh(); }
+[[maybe_unused]] TriMesh limit_of(const Hierarchy& h) { return h.limit_mesh(); }
 
 #ifndef SEMIREG_CREASES_SLOW
 TEST(ConvertCreases, cube_limit_is_the_cube_with_creases_and_rounded_without) {
@@ -62,7 +62,7 @@ struct NearSmooth {
   double near_mean = 0, near_max = 0, smooth_mean = 0, smooth_max = 0, hausdorff = 0;
 };
 
-NearSmooth near_vs_smooth(const TriMesh& input, const TriMesh& limit) {
+[[maybe_unused]] NearSmooth near_vs_smooth(const TriMesh& input, const TriMesh& limit) {
   std::set<int> sharp_vertices;
   for (const auto& e : sharp_edges(input, 40.0)) sharp_vertices.insert({e.v0, e.v1});
   std::set<std::pair<int, int>> sharp;
