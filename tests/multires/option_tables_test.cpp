@@ -97,8 +97,9 @@ TEST(OptionTables, RulesInsideTheRangeNameTheOption) {
   c.base_faces = 4;
   EXPECT_NO_THROW(c.validate());
   // The rules between options, in the command line's words.
+  // --base-faces sizes either domain (with decompose: the epsilon search).
   c.domain = multires::BaseDomain::decompose;
-  EXPECT_THROW(multires::check_option_combination(c, false), InvalidOptions);
+  EXPECT_NO_THROW(multires::check_option_combination(c, false));
   c.base_faces = 0;
   EXPECT_NO_THROW(multires::check_option_combination(c, false));
   c.domain = multires::BaseDomain::simplify;

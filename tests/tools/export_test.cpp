@@ -43,8 +43,9 @@ struct Export {
 TEST(ExportTool, obj_and_ply_are_the_level_meshes_semireg_levels_writes) {
   Export e;
   for (const std::string fmt : {"obj", "ply"}) {
-    ASSERT_EQ(run_tool(e.dir, "levels " + shell_quote(e.smr) + " --format " + fmt + " -o " +
-                                  shell_quote(e.dir.path("lv")))
+    // export writes no vertex normals; levels does by default (--no-normals leaves them out).
+    ASSERT_EQ(run_tool(e.dir, "levels " + shell_quote(e.smr) + " --no-normals --format " + fmt +
+                                  " -o " + shell_quote(e.dir.path("lv")))
                   .code,
               0);
     const std::string out = e.dir.path("l1." + fmt);
