@@ -192,6 +192,12 @@ add_test(NAME BatchTool
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/batch_test.sh $<TARGET_FILE:semireg>
                  ${PROJECT_SOURCE_DIR}/data/meshes ${CMAKE_CURRENT_BINARY_DIR}/batch_test)
 set_tests_properties(BatchTool PROPERTIES LABELS tools TIMEOUT 600)
+# docs/editing.md's pictures: bench/move_cage.py's cage edit is accepted by --replace-level and
+# bench/render_mesh.py draws both panels (a few seconds; skipped, exit 77, without numpy).
+add_test(NAME RenderEdit
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/render_edit_test.sh $<TARGET_FILE:semireg>
+                 ${PROJECT_SOURCE_DIR}/data/meshes ${CMAKE_CURRENT_BINARY_DIR}/render_edit_test)
+set_tests_properties(RenderEdit PROPERTIES LABELS tools TIMEOUT 300 SKIP_RETURN_CODE 77)
 # docs/batch.md: semireg batch --slurm on a one-node cluster started by the test (munge and
 # slurm-wlm from scripts/setup.sh; skipped, exit 77, where they are not installed).
 add_test(NAME SlurmBatch
