@@ -146,8 +146,9 @@ def test_invalid_options_are_value_errors_with_the_command_line_message(mushroom
         semireg.convert(V, F, levels=9)
     with pytest.raises(ValueError, match="--decompose-faces = 50: must be 0"):
         semireg.convert(V, F, decompose_faces=50)
-    with pytest.raises(ValueError, match="--base-faces sets the size of a simplified base"):
-        semireg.convert(V, F, base_faces=100)
+    # --base-faces sizes either domain (the decomposition searches epsilon); 1..3 are refused.
+    with pytest.raises(ValueError, match="--base-faces = 2: must be 0 \\(automatic\\) or >= 4"):
+        semireg.convert(V, F, base_faces=2)
     with pytest.raises(ValueError, match="belong to --domain decompose"):
         semireg.convert(V, F, domain="simplify", clusters=8)
     with pytest.raises(ValueError, match="--param = nope: must be one of"):

@@ -37,7 +37,8 @@ struct ConvertForwarding {
   //! Adds to `sub` every option of convert except the ones batch sets per input.
   void mirror(CLI::App& sub) {
     CLI::App convert_app;
-    convert_setup()(convert_app);
+    // The runner owns the variables convert's options write into: keep it while the app lives.
+    const Runner keep = convert_setup()(convert_app);
     for (const CLI::Option* opt : convert_app.get_options()) {
       if (!opt->nonpositional() || opt->get_lnames().empty()) continue;
       const std::string name = opt->get_lnames()[0];
@@ -74,7 +75,7 @@ struct ConvertForwarding {
   //! convert's parser on the forwarded options: its ranges and choices, its messages.
   static void check(const std::vector<std::string>& args) {
     CLI::App convert_app;
-    convert_setup()(convert_app);
+    const Runner keep = convert_setup()(convert_app);  // owns what parse() writes into
     std::vector<std::string> argv = {"INPUT", "-o", "OUTPUT.smr"};
     argv.insert(argv.end(), args.begin(), args.end());
     std::reverse(argv.begin(), argv.end());  // CLI11 takes them last first
