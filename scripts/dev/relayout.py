@@ -48,6 +48,7 @@ LAYOUT = {
     "warning": "core",
     "memory_budget": "core",
     "helpers": "core",
+    "option_spec": "core",
     # mesh: the mesh type and what is computed from connectivity alone
     "mesh": "mesh",
     "surface_point": "mesh",
@@ -69,6 +70,7 @@ LAYOUT = {
     "compare": "query",
     "mesh_quality": "query",
     "simplify": "query",
+    "creases": "query",  # sharp-feature detection; simplify (QEM) keeps what it finds
     # decompose: paper §3 (and §5's zoom lens)
     "cut": "decompose",
     "cut_graph": "decompose",
@@ -86,6 +88,10 @@ LAYOUT = {
     "base_mesh": "decompose",
     "decompose": "decompose",
     "decompose_observer": "decompose",
+    "decompose_options": "decompose",
+    "decompose_size": "decompose",
+    "base_shape": "decompose",
+    "crease_alignment": "decompose",
     # dump: drawing (the only image-writer users)
     "decomposition_dumps": "dump",
     "image_io": "dump",
