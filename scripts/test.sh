@@ -25,16 +25,23 @@ echo "test: ctest done in $(( $(date +%s) - tests_start )) s" >&2
 # tool). Warnings are not errors here (-O2 and the sanitizers give other flow warnings than the
 # Release build, which has -Werror).
 asan="$here/build-asan"
-echo "test: sanitizer build of the io/validation and decomposition tests in $asan" >&2
+# The decomposition tests under the sanitizers need all of libdomain (CGAL, Embree) built with
+# ASan: about 8 more minutes on 2 cores, which would take CI past its budget, so they run with
+# --slow only (the io/validation tests always run).
+asan_targets=(io_sanitize_test)
+[ ${#labels[@]} -eq 0 ] && asan_targets+=(decompose_sanitize_test)
+echo "test: sanitizer build of ${asan_targets[*]} in $asan" >&2
 cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEMIREG_SANITIZE=ON \
   -DSEMIREG_WERROR=OFF >&2
-cmake --build "$asan" --target io_sanitize_test decompose_sanitize_test -j"$(nproc)" >&2
+cmake --build "$asan" --target "${asan_targets[@]}" -j"$(nproc)" >&2
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 "$asan/tests/io_sanitize_test" --gtest_brief=1
+if [ ${#labels[@]} -eq 0 ]; then
 # Small inputs only: icospheres, a torus next to an icosphere, head.off (2918 faces, 3 loops).
 asan_start=$(date +%s)
 "$asan/tests/decompose_sanitize_test" --gtest_brief=1 --gtest_filter='DecomposeObserver.*:Progress.*:DumpPalette.*:DecomposeTopology.three_boundary_loops:DecomposeTopology.tiny_component_is_used_as_is:DecomposeTopology.bad_min_component_faces_is_rejected'
 echo "test: decomposition under the sanitizers in $(( $(date +%s) - asan_start )) s" >&2
+fi
 unset ASAN_OPTIONS UBSAN_OPTIONS
 
 # Fuzzing: one libFuzzer target per reader (the four mesh formats and .smr), ~15 s each on the
