@@ -41,7 +41,9 @@ if(SEMIREG_BUILD_TESTS)
     add_test(NAME python_bindings
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-    set_tests_properties(python_bindings PROPERTIES LABELS "python" TIMEOUT 600
+    # RUN_SERIAL: the GIL test times two threads against one and needs both cores to itself (under
+    # ctest -j2 another test on the second core made it fail: 0.30 s against 1.5 x 0.16 s).
+    set_tests_properties(python_bindings PROPERTIES LABELS "python" TIMEOUT 600 RUN_SERIAL TRUE
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:$ENV{PYTHONPATH};SEMIREG_TOOL=$<TARGET_FILE:semireg>;SEMIREG_MESH_DIR=${PROJECT_SOURCE_DIR}/data/meshes")
   endif()
 endif()

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "convert_base.hpp"
@@ -495,9 +496,8 @@ class Converter {
     progress("convert", "base domain: simplifying " + std::to_string(input_.num_faces()) +
                             " faces to " + std::to_string(so.target_faces));
     // QEM never collapses across the sharp curves: they stay chains of base crease edges.
-    base_ = domain::simplify_mesh(
-        domain::with_crease_tags(input_, domain::find_sharp_features(input_, options_.creases)), so,
-        &rep_.simplify);
+    base_ = domain::simplify_mesh(domain::with_crease_tags(input_, sharp_features()), so,
+                                  &rep_.simplify);
     for (const auto& w : rep_.simplify.warnings) rep_.warnings.push_back(w);
   }
 
@@ -554,9 +554,7 @@ class Converter {
     rep_.resample_first = rep_.resample;
     // Crease vertices' samples onto the input's feature edges (a ray lands beside a sharp edge).
     // The input's sharp curves as the domains found them (input tags included).
-    features_ = options_.creases.enabled
-                    ? domain::find_sharp_features(input_, options_.creases).edges
-                    : input_.creases;
+    features_ = options_.creases.enabled ? sharp_features().edges : input_.creases;
     if (options_.base_crease_angle > 0)
       for (const auto& e : sharp_edges(input_, options_.base_crease_angle)) features_.push_back(e);
     snap_samples();
@@ -586,6 +584,13 @@ class Converter {
           resample(input_, *query_, lim_pos_, lim_nrm_, options_.resample, &rep_.resample);
       snap_samples();
     }
+  }
+
+  // The input's sharp curves (detected + tags), found once per conversion: the QEM base and the
+  // crease-sample snapping both need them.
+  const domain::SharpFeatures& sharp_features() {
+    if (!sharp_) sharp_ = domain::find_sharp_features(input_, options_.creases);
+    return *sharp_;
   }
 
   void snap_samples() {
@@ -734,7 +739,8 @@ class Converter {
   std::unique_ptr<domain::SurfaceQuery> query_;
   std::unique_ptr<DirectFitter> fitter_;
   ConvertResult result_;
-  std::vector<domain::CreaseEdge> features_;  // the input's sharp edges (tags and detected)
+  std::vector<domain::CreaseEdge> features_;    // the input's sharp edges (tags and detected)
+  std::optional<domain::SharpFeatures> sharp_;  // sharp_features(), once computed
   SnapReport snap_;
 };
 
