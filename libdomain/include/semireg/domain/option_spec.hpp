@@ -150,12 +150,12 @@ const OptionSpec<Options>* find_option(const std::vector<OptionSpec<Options>>& s
 //! Helpers for the tables: `field` is a generic lambda giving the member,
 //! `[](auto& o) -> auto& { return o.quantize.num_clusters; }`, so one accessor serves get and set.
 template <class Options, class Field>
-OptionSpec<Options> integer_option(std::string name, std::string help, double low, double high,
-                                   Field field) {
+OptionSpec<Options> integer_option(const std::string& name, const std::string& help, double low,
+                                   double high, Field field) {
   OptionSpec<Options> s;
-  s.name = std::move(name);
+  s.name = name;
   s.kind = OptionKind::integer;
-  s.help = std::move(help);
+  s.help = help;
   s.low = low;
   s.high = high;
   s.get = [field](const Options& o) { return OptionValue(static_cast<long long>(field(o))); };
@@ -167,12 +167,12 @@ OptionSpec<Options> integer_option(std::string name, std::string help, double lo
 }
 
 template <class Options, class Field>
-OptionSpec<Options> real_option(std::string name, std::string help, double low, double high,
-                                bool low_open, Field field) {
+OptionSpec<Options> real_option(const std::string& name, const std::string& help, double low,
+                                double high, bool low_open, Field field) {
   OptionSpec<Options> s;
-  s.name = std::move(name);
+  s.name = name;
   s.kind = OptionKind::real;
-  s.help = std::move(help);
+  s.help = help;
   s.low = low;
   s.high = high;
   s.low_open = low_open;
@@ -182,11 +182,11 @@ OptionSpec<Options> real_option(std::string name, std::string help, double low, 
 }
 
 template <class Options, class Field>
-OptionSpec<Options> flag_option(std::string name, std::string help, Field field) {
+OptionSpec<Options> flag_option(const std::string& name, const std::string& help, Field field) {
   OptionSpec<Options> s;
-  s.name = std::move(name);
+  s.name = name;
   s.kind = OptionKind::flag;
-  s.help = std::move(help);
+  s.help = help;
   s.show_default = false;
   s.get = [field](const Options& o) { return OptionValue(static_cast<bool>(field(o))); };
   s.set = [field](Options& o, const OptionValue& v) { field(o) = std::get<bool>(v); };
@@ -196,13 +196,13 @@ OptionSpec<Options> flag_option(std::string name, std::string help, Field field)
 //! A choice stored as an enum: `to_text` and `from_text` convert (from_text may throw
 //! InvalidOptions; validate_options checks the name first).
 template <class Options, class Get, class Set>
-OptionSpec<Options> choice_option(std::string name, std::string help,
-                                  std::vector<std::string> choices, Get get, Set set) {
+OptionSpec<Options> choice_option(const std::string& name, const std::string& help,
+                                  const std::vector<std::string>& choices, Get get, Set set) {
   OptionSpec<Options> s;
-  s.name = std::move(name);
+  s.name = name;
   s.kind = OptionKind::choice;
-  s.help = std::move(help);
-  s.choices = std::move(choices);
+  s.help = help;
+  s.choices = choices;
   s.get = [get](const Options& o) { return OptionValue(std::string(get(o))); };
   s.set = [set](Options& o, const OptionValue& v) { set(o, std::get<std::string>(v)); };
   return s;
