@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <string_view>
 
-#include "io_detail.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/validate.hpp"
+#include "io/io_detail.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/mesh/validate.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace semireg::domain;

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <vector>
 
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,6 +1,6 @@
 # semireg::domain — mesh I/O and validation, surface queries, and the image-space domain
 # decomposition that produces the base mesh (paper §3).
-configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
+configure_file(src/core/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 add_library(semireg_domain SHARED)
 add_library(semireg::domain ALIAS semireg_domain)
 set_target_properties(semireg_domain PROPERTIES EXPORT_NAME domain OUTPUT_NAME semireg_domain)
@@ -10,19 +10,19 @@ set_target_properties(semireg_domain PROPERTIES EXPORT_NAME domain OUTPUT_NAME s
 # libsemireg_domain, and the sanitizer test (tests/CMakeLists.txt) and the fuzz targets
 # (fuzz/CMakeLists.txt) link it without building the rest of libdomain. Keep it free of CGAL.
 add_library(semireg_domain_io OBJECT
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/atomic_file.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/input_file.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/memory_budget.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/progress.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh/mesh.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io/atomic_file.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io/input_file.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/core/memory_budget.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/core/progress.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_io.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/io_off.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/io_obj.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/io_ply.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/io_stl.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/topology.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/validate.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io/mesh_io.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io/io_off.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io/io_obj.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io/io_ply.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io/io_stl.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh/topology.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh/validate.cpp)
 target_include_directories(semireg_domain_io
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -32,33 +32,33 @@ semireg_warnings(semireg_domain_io)
 target_sources(semireg_domain PRIVATE
   $<TARGET_OBJECTS:semireg_domain_io>
   # surface queries and the Metro distance
-  src/surface_query.cpp
-  src/compare.cpp
-  src/mesh_quality.cpp  # fold statistics (issue 11)
+  src/query/surface_query.cpp
+  src/query/compare.cpp
+  src/query/mesh_quality.cpp  # fold statistics (issue 11)
   # decomposition (paper §3)
-  src/quantize.cpp
-  src/edge_curves.cpp
-  src/decomposition_dumps.cpp
-  src/simplify_curves.cpp
-  src/triangulate.cpp
-  src/base_mesh.cpp
-  src/base_shape.cpp  # flips and on-surface moves for 3D angles (issue 12)
-  src/decompose.cpp
-  src/decompose_size.cpp  # --base-faces: epsilon searched for a base size (issue 12)
-  src/decompose_options.cpp  # the user-facing options, described once
-  src/cut.cpp
-  src/parameterize.cpp
-  src/shape_image.cpp
-  src/image_io.cpp
-  src/simplify.cpp
+  src/decompose/quantize.cpp
+  src/decompose/edge_curves.cpp
+  src/dump/decomposition_dumps.cpp
+  src/decompose/simplify_curves.cpp
+  src/decompose/triangulate.cpp
+  src/decompose/base_mesh.cpp
+  src/decompose/base_shape.cpp  # flips and on-surface moves for 3D angles (issue 12)
+  src/decompose/decompose.cpp
+  src/decompose/decompose_size.cpp  # --base-faces: epsilon searched for a base size (issue 12)
+  src/decompose/decompose_options.cpp  # the user-facing options, described once
+  src/decompose/cut.cpp
+  src/decompose/parameterize.cpp
+  src/decompose/shape_image.cpp
+  src/dump/image_io.cpp
+  src/query/simplify.cpp
   # any topology (issue 5): cut graphs, components, ABF++
-  src/cut_graph.cpp
-  src/components.cpp
-  src/abf.cpp
-  src/zoom_lens.cpp  # §5 layered parameterization
-  src/flat_domain.cpp  # stages 3-5 on one flat domain (main path and lenses)
-  src/creases.cpp  # sharp features (issue 12)
-  src/crease_alignment.cpp  # regions and base along the sharp curves
+  src/decompose/cut_graph.cpp
+  src/mesh/components.cpp
+  src/decompose/abf.cpp
+  src/decompose/zoom_lens.cpp  # §5 layered parameterization
+  src/decompose/flat_domain.cpp  # stages 3-5 on one flat domain (main path and lenses)
+  src/query/creases.cpp  # sharp features (issue 12)
+  src/decompose/crease_alignment.cpp  # regions and base along the sharp curves
 )
 
 target_include_directories(semireg_domain PUBLIC
@@ -73,13 +73,13 @@ target_link_libraries(semireg_domain
 semireg_warnings(semireg_domain)
 # GCC 12 at -O3 sees a maybe-uninitialized value inside OpenMesh's property vectors (inlined
 # from OpenMesh headers into simplify.cpp): reported, but not an error.
-set_source_files_properties(src/simplify.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(src/query/simplify.cpp PROPERTIES COMPILE_OPTIONS
                             "$<$<BOOL:${SEMIREG_WERROR}>:-Wno-error=maybe-uninitialized>")
 target_link_options(semireg_domain PRIVATE -Wl,--no-undefined)
 
 # The PNG writer: the only OpenImageIO user, a module loaded by image_io.cpp on the first PNG
 # (OpenImageIO's ~270 dependencies cost ~0.5 s at every process start otherwise).
-add_library(semireg_png MODULE src/png_plugin.cpp)
+add_library(semireg_png MODULE src/dump/png_plugin.cpp)
 set_target_properties(semireg_png PROPERTIES OUTPUT_NAME semireg_png PREFIX "lib"
                       LIBRARY_OUTPUT_DIRECTORY $<TARGET_FILE_DIR:semireg_domain>)
 target_link_libraries(semireg_png PRIVATE OpenImageIO::OpenImageIO)

@@ -13,14 +13,14 @@
 #include <utility>
 #include <vector>
 
-#include "semireg/domain/compare.hpp"
-#include "semireg/domain/decompose.hpp"
-#include "semireg/domain/decompose_options.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/mesh_quality.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/validate.hpp"
-#include "semireg/domain/version.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/core/version.hpp"
+#include "semireg/domain/decompose/decompose.hpp"
+#include "semireg/domain/decompose/decompose_options.hpp"
+#include "semireg/domain/mesh/validate.hpp"
+#include "semireg/domain/query/compare.hpp"
+#include "semireg/domain/query/mesh_quality.hpp"
 #include "semireg/multires/convert.hpp"
 #include "semireg/multires/convert_options.hpp"
 #include "semireg/multires/edit.hpp"

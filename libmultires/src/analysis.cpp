@@ -11,8 +11,8 @@
 #include <memory>
 #include <sstream>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/progress.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
 #include "semireg/multires/synthesis.hpp"
 
 namespace semireg::multires {

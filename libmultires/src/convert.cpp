@@ -13,11 +13,11 @@
 #include <sstream>
 
 #include "convert_base.hpp"
-#include "semireg/domain/creases.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/surface_query.hpp"
-#include "semireg/domain/warning.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/core/warning.hpp"
+#include "semireg/domain/query/creases.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 #include "semireg/multires/convert_options.hpp"
 #include "semireg/multires/crease_tags.hpp"
 

@@ -1,8 +1,8 @@
 // The decomposition base of convert() (paper §3 via semireg::domain::decompose).
 #include "convert_base.hpp"
 
-#include "semireg/domain/decompose.hpp"
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/decompose/decompose.hpp"
 #include "semireg/multires/convert.hpp"
 
 namespace semireg::multires {

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/creases.hpp"
-#include "semireg/domain/mesh.hpp"
-#include "semireg/domain/surface_point.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
+#include "semireg/domain/mesh/surface_point.hpp"
+#include "semireg/domain/query/creases.hpp"
 
 namespace semireg::domain {
 struct DecomposeOptions;

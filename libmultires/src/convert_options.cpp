@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/decompose_options.hpp"
-#include "semireg/domain/version.hpp"
+#include "semireg/domain/core/version.hpp"
+#include "semireg/domain/decompose/decompose_options.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 #include "semireg/multires/loop_refiner.hpp"
 

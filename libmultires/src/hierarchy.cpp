@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <string>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/memory_budget.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/version.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/memory_budget.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/core/version.hpp"
 #include "semireg/multires/synthesis.hpp"
 
 namespace semireg::multires {

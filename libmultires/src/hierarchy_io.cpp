@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "semireg/domain/atomic_file.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/input_file.hpp"
-#include "semireg/domain/version.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/version.hpp"
+#include "semireg/domain/io/atomic_file.hpp"
+#include "semireg/domain/io/input_file.hpp"
 
 namespace semireg::multires {
 

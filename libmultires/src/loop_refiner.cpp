@@ -16,7 +16,7 @@
 #include <string>
 #include <unordered_map>
 
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 
 namespace semireg::multires {
 

@@ -7,9 +7,9 @@
 #include <map>
 #include <numeric>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/surface_query.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 
 namespace semireg::multires {
 namespace {

@@ -11,10 +11,10 @@
 #include <optional>
 #include <sstream>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/surface_query.hpp"
-#include "semireg/domain/warning.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/core/warning.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 
 namespace semireg::multires {
 namespace {

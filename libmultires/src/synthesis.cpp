@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 
 namespace semireg::multires {
 

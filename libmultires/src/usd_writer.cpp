@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 
 namespace semireg::multires {
 

@@ -6,15 +6,15 @@
 #include <cstdio>
 #include <string>
 
-#include "semireg/domain/abf.hpp"
-#include "semireg/domain/cut.hpp"
-#include "semireg/domain/cut_graph.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/parameterize.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/simplify.hpp"
-#include "semireg/domain/topology.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/decompose/abf.hpp"
+#include "semireg/domain/decompose/cut.hpp"
+#include "semireg/domain/decompose/cut_graph.hpp"
+#include "semireg/domain/decompose/parameterize.hpp"
+#include "semireg/domain/mesh/topology.hpp"
+#include "semireg/domain/mesh/validate.hpp"
+#include "semireg/domain/query/simplify.hpp"
 #include "support/paths.hpp"
 
 namespace semireg::domain {

@@ -1,16 +1,16 @@
 // ABF++ (issue 5, item 3): angle optimisation + angle-to-uv reconstruction on disks.
-#include "semireg/domain/abf.hpp"
+#include "semireg/domain/decompose/abf.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
-#include "semireg/domain/cut.hpp"
-#include "semireg/domain/cut_graph.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/decompose/cut.hpp"
+#include "semireg/domain/decompose/cut_graph.hpp"
+#include "semireg/domain/mesh/validate.hpp"
 #include "support/paths.hpp"
 #include "topo_test_shapes.hpp"
 

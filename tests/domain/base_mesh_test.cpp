@@ -1,11 +1,11 @@
 // Stage 8 (paper §3.5): lifting, seam stitching, cleaning and topology checks.
-#include "semireg/domain/base_mesh.hpp"
+#include "semireg/domain/decompose/base_mesh.hpp"
 
 #include <gtest/gtest.h>
 
-#include "semireg/domain/cut.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/topology.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/decompose/cut.hpp"
+#include "semireg/domain/mesh/topology.hpp"
 
 namespace semireg::domain {
 namespace {

@@ -1,6 +1,6 @@
 // Issue 12: the base's 3D shapes (flips, on-surface moves) and the base size control (epsilon
 // searched for --base-faces).
-#include "semireg/domain/base_shape.hpp"
+#include "semireg/domain/decompose/base_shape.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,12 +8,12 @@
 #include <set>
 #include <string>
 
-#include "semireg/domain/decompose.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/surface_query.hpp"
-#include "semireg/domain/topology.hpp"
-#include "semireg/domain/triangulate.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/decompose/decompose.hpp"
+#include "semireg/domain/decompose/triangulate.hpp"
+#include "semireg/domain/mesh/topology.hpp"
+#include "semireg/domain/mesh/validate.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 #include "support/paths.hpp"
 
 namespace semireg::domain {

@@ -1,6 +1,6 @@
 // The Metro distance: known answers (self, shifted plane, shifted sphere, shifted mushroom),
 // determinism, sampling, options.
-#include "semireg/domain/compare.hpp"
+#include "semireg/domain/query/compare.hpp"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -12,9 +12,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/surface_query.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 #include "support/paths.hpp"
 #include "support/shapes.hpp"
 

@@ -1,11 +1,11 @@
 // Connected components (issue 5, item 4): split, maps back to the input, merge.
-#include "semireg/domain/components.hpp"
+#include "semireg/domain/mesh/components.hpp"
 
 #include <gtest/gtest.h>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/topology.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/mesh/topology.hpp"
+#include "semireg/domain/mesh/validate.hpp"
 #include "support/paths.hpp"
 #include "topo_test_shapes.hpp"
 

@@ -6,12 +6,12 @@
 #include <limits>
 #include <set>
 
-#include "semireg/domain/creases.hpp"
-#include "semireg/domain/decompose.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/simplify.hpp"
-#include "semireg/domain/topology.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/decompose/decompose.hpp"
+#include "semireg/domain/mesh/topology.hpp"
+#include "semireg/domain/mesh/validate.hpp"
+#include "semireg/domain/query/creases.hpp"
+#include "semireg/domain/query/simplify.hpp"
 #include "support/paths.hpp"
 
 namespace semireg::domain {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <string>
 
-#include "semireg/domain/cut.hpp"
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/decompose/cut.hpp"
 
 namespace semireg::domain {
 namespace {

@@ -1,16 +1,16 @@
 // Cut graphs for any genus and boundary count (issue 5, item 1): the cut mesh is always a disk.
-#include "semireg/domain/cut_graph.hpp"
+#include "semireg/domain/decompose/cut_graph.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <set>
 
-#include "semireg/domain/components.hpp"
-#include "semireg/domain/cut.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/topology.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/decompose/cut.hpp"
+#include "semireg/domain/mesh/components.hpp"
+#include "semireg/domain/mesh/topology.hpp"
+#include "semireg/domain/mesh/validate.hpp"
 #include "support/paths.hpp"
 #include "topo_test_shapes.hpp"
 

@@ -1,5 +1,5 @@
 // Stage 1 (paper §3.1): cut_to_disk / cut_along_edges.
-#include "semireg/domain/cut.hpp"
+#include "semireg/domain/decompose/cut.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "param_fixtures.hpp"
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 
 namespace semireg::domain {
 namespace {

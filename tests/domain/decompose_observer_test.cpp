@@ -1,7 +1,7 @@
 // Issue 14 item 2: the stages compute and report what they made through a DecomposeObserver;
 // the dump writer is one observer, progress goes to the sink the caller sets (the library never
 // prints), and every panel colours a region the same way.
-#include "semireg/domain/decompose_observer.hpp"
+#include "semireg/domain/decompose/decompose_observer.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/decompose.hpp"
-#include "semireg/domain/decomposition_dumps.hpp"
-#include "semireg/domain/flat_domain.hpp"
-#include "semireg/domain/progress.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/decompose/decompose.hpp"
+#include "semireg/domain/decompose/flat_domain.hpp"
+#include "semireg/domain/dump/decomposition_dumps.hpp"
 #include "support/shapes.hpp"
 #include "support/temp_dir.hpp"
 

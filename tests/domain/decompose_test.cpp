@@ -1,6 +1,6 @@
 // The whole decomposition (paper §3) end to end: every qualifying catalog mesh gives a correct
 // base mesh or a clean ProcessingError, never a wrong mesh (issue 3, "Done when").
-#include "semireg/domain/decompose.hpp"
+#include "semireg/domain/decompose/decompose.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/mesh_io.hpp"
-#include "semireg/domain/surface_query.hpp"
-#include "semireg/domain/topology.hpp"
-#include "semireg/domain/triangulate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/decompose/triangulate.hpp"
+#include "semireg/domain/io/mesh_io.hpp"
+#include "semireg/domain/mesh/topology.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 #if SEMIREG_DECOMPOSE_CATALOG
 #include "semireg/multires/convert.hpp"  // hierarchy_decompose_defaults()
 #endif

@@ -6,12 +6,12 @@
 #include <set>
 #include <string>
 
-#include "semireg/domain/compare.hpp"
-#include "semireg/domain/components.hpp"
-#include "semireg/domain/decompose.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/topology.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/decompose/decompose.hpp"
+#include "semireg/domain/mesh/components.hpp"
+#include "semireg/domain/mesh/topology.hpp"
+#include "semireg/domain/mesh/validate.hpp"
+#include "semireg/domain/query/compare.hpp"
 #include "support/paths.hpp"
 #include "support/shapes.hpp"
 

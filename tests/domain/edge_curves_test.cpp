@@ -1,5 +1,5 @@
 // Stage 5 (paper §3.3): marching squares, curve linking, junctions, boundary and seam curves.
-#include "semireg/domain/edge_curves.hpp"
+#include "semireg/domain/decompose/edge_curves.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <set>
 
 #include "domain/region_test_shapes.hpp"
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 
 namespace semireg::test {
 namespace {

@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/decompose.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/mesh_io.hpp"
-#include "semireg/domain/simplify_curves.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/decompose/decompose.hpp"
+#include "semireg/domain/decompose/simplify_curves.hpp"
+#include "semireg/domain/io/mesh_io.hpp"
+#include "semireg/domain/mesh/validate.hpp"
 #include "support/paths.hpp"
 
 namespace semireg::domain {

@@ -1,5 +1,5 @@
 // The memory limit: sizes as the user types them, the available memory, the refusal message.
-#include "semireg/domain/memory_budget.hpp"
+#include "semireg/domain/core/memory_budget.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Readers and writers: round trips in every format, polygon triangulation, STL welding, and every
 // bad input of issue 2 (each must give InvalidInput with a message starting with the file name).
-#include "semireg/domain/mesh_io.hpp"
+#include "semireg/domain/io/mesh_io.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <random>
 #include <string>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/mesh/validate.hpp"
 #include "support/shapes.hpp"
 #include "support/temp_dir.hpp"
 

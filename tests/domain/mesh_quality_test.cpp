@@ -1,13 +1,13 @@
 // measure_mesh_quality on small procedural shapes: exact fold, zero-area, coincident-vertex,
 // self-intersection and opposing-normal counts.
-#include "semireg/domain/mesh_quality.hpp"
+#include "semireg/domain/query/mesh_quality.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
 
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 #include "support/shapes.hpp"
 
 namespace semireg::domain {

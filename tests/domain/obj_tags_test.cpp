@@ -7,9 +7,9 @@
 #include <iterator>
 #include <string>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/mesh_io.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/io/mesh_io.hpp"
+#include "semireg/domain/mesh/validate.hpp"
 #include "support/temp_dir.hpp"
 
 namespace semireg::domain {

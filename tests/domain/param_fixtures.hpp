@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
 #include "support/paths.hpp"
 
 namespace semireg::test {

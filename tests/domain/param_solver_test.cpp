@@ -12,9 +12,9 @@
 #include <utility>
 
 #include "param_fixtures.hpp"
-#include "semireg/domain/cut.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/parameterize.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/decompose/cut.hpp"
+#include "semireg/domain/decompose/parameterize.hpp"
 
 namespace semireg::domain {
 namespace {

@@ -1,10 +1,10 @@
 // Stage 2 (paper §3.1): parameterize, bijectivity check, fallback, distortion measures.
-#include "semireg/domain/parameterize.hpp"
+#include "semireg/domain/decompose/parameterize.hpp"
 
 #include <gtest/gtest.h>
 
 #include "param_fixtures.hpp"
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 
 namespace semireg::domain {
 namespace {

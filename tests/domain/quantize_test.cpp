@@ -1,12 +1,12 @@
 // Stage 4 (paper §3.2): K-means quantization and region cleanup on synthetic shape images.
-#include "semireg/domain/quantize.hpp"
+#include "semireg/domain/decompose/quantize.hpp"
 
 #include <gtest/gtest.h>
 
 #include <set>
 
 #include "domain/region_test_shapes.hpp"
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 
 namespace semireg::test {
 namespace {

@@ -7,9 +7,9 @@
 #include <functional>
 #include <vector>
 
-#include "semireg/domain/cut.hpp"
-#include "semireg/domain/quantize.hpp"
-#include "semireg/domain/shape_image.hpp"
+#include "semireg/domain/decompose/cut.hpp"
+#include "semireg/domain/decompose/quantize.hpp"
+#include "semireg/domain/decompose/shape_image.hpp"
 
 namespace semireg::test {
 

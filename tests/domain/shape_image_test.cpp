@@ -1,5 +1,5 @@
 // Stage 3 (paper §3.1): shape image, p^-1 (point location + boundary map pi), dump panels.
-#include "semireg/domain/shape_image.hpp"
+#include "semireg/domain/decompose/shape_image.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,9 +8,9 @@
 #include <random>
 
 #include "param_fixtures.hpp"
-#include "semireg/domain/decomposition_dumps.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/image_io.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/dump/decomposition_dumps.hpp"
+#include "semireg/domain/dump/image_io.hpp"
 
 namespace semireg::domain {
 namespace {

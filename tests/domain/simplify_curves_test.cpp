@@ -1,11 +1,11 @@
 // Stage 6 (paper §3.4): Douglas-Peucker in 3D, seams, conflict refinement.
-#include "semireg/domain/simplify_curves.hpp"
+#include "semireg/domain/decompose/simplify_curves.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 
 namespace semireg::domain {
 namespace {

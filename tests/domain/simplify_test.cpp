@@ -1,6 +1,6 @@
 // QEM simplification: target counts, topology kept, boundaries collapse along themselves,
 // no flipped faces, quality guard.
-#include "semireg/domain/simplify.hpp"
+#include "semireg/domain/query/simplify.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,10 +8,10 @@
 #include <map>
 #include <set>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/surface_query.hpp"
-#include "semireg/domain/topology.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/mesh/topology.hpp"
+#include "semireg/domain/mesh/validate.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 #include "support/paths.hpp"
 
 namespace semireg::domain {

@@ -1,6 +1,6 @@
 // SurfaceQuery against brute force on a procedural torus: closest points, rays in both
 // directions, points exactly on their triangles, batch == single, thread-count independence.
-#include "semireg/domain/surface_query.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -10,9 +10,9 @@
 #include <ctime>
 #include <random>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/mesh/validate.hpp"
 #include "support/paths.hpp"
 
 namespace semireg::domain {

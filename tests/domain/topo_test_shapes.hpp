@@ -6,7 +6,7 @@
 #include <set>
 #include <vector>
 
-#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
 
 namespace semireg::test {
 

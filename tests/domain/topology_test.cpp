@@ -1,6 +1,6 @@
 // analyze_topology on procedural shapes: exact counts, per-component split, boundary loops,
 // non-manifold edges and vertices, orientation.
-#include "semireg/domain/topology.hpp"
+#include "semireg/domain/mesh/topology.hpp"
 
 #include <gtest/gtest.h>
 

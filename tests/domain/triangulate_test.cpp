@@ -1,5 +1,5 @@
 // Stage 7 (paper §3.5, §3.6): constrained Delaunay in uv, outside removed, Steiner points.
-#include "semireg/domain/triangulate.hpp"
+#include "semireg/domain/decompose/triangulate.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <set>
 
-#include "semireg/domain/decomposition_dumps.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/simplify_curves.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/decompose/simplify_curves.hpp"
+#include "semireg/domain/dump/decomposition_dumps.hpp"
 
 namespace semireg::domain {
 namespace {

@@ -1,6 +1,6 @@
 // validate_and_repair on procedural shapes with exact counts, on each repair, on each rejection,
 // and on the CGAL meshes issue 2 names (pig.stl, boeing.off, degtri_sliding.off, polygon_mesh.off).
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/mesh/validate.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 #include "support/paths.hpp"
 #include "support/shapes.hpp"
 

@@ -1,19 +1,19 @@
 // Zoom lens (paper §5, issue 5 item 5): a finger on a flat disk, which a circle-border conformal
 // map squeezes into a dot, is found on the stretch image, decomposed on its own, and its curves
 // join the global ones along the exact lens loop; without compression nothing changes.
-#include "semireg/domain/zoom_lens.hpp"
+#include "semireg/domain/decompose/zoom_lens.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
 
-#include "semireg/domain/decompose.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/flat_domain.hpp"
-#include "semireg/domain/surface_query.hpp"
-#include "semireg/domain/topology.hpp"
-#include "semireg/domain/warning.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/warning.hpp"
+#include "semireg/domain/decompose/decompose.hpp"
+#include "semireg/domain/decompose/flat_domain.hpp"
+#include "semireg/domain/mesh/topology.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 #include "support/shapes.hpp"
 
 namespace semireg::domain {

@@ -7,9 +7,9 @@
 #include <ctime>
 #include <random>
 
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/simplify.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/mesh/validate.hpp"
+#include "semireg/domain/query/simplify.hpp"
 #include "semireg/multires/analysis.hpp"
 #include "semireg/multires/hierarchy.hpp"
 #include "semireg/multires/synthesis.hpp"

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <random>
 
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 #include "semireg/multires/hierarchy.hpp"
 #include "semireg/multires/synthesis.hpp"
 #include "test_shapes.hpp"

@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/mesh_io.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/io/mesh_io.hpp"
+#include "semireg/domain/mesh/validate.hpp"
 #include "semireg/multires/convert.hpp"
 #include "support/paths.hpp"
 #include "support/shapes.hpp"

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <set>
 
-#include "semireg/domain/compare.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/mesh/validate.hpp"
+#include "semireg/domain/query/compare.hpp"
 #include "semireg/multires/convert.hpp"
 #include "semireg/multires/crease_tags.hpp"
 #include "support/paths.hpp"

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/surface_query.hpp"
-#include "semireg/domain/validate.hpp"
-#include "semireg/domain/warning.hpp"
+#include "semireg/domain/core/warning.hpp"
+#include "semireg/domain/mesh/validate.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 #include "semireg/multires/convert.hpp"
 #include "support/paths.hpp"
 

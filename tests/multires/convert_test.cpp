@@ -8,11 +8,11 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/simplify.hpp"
-#include "semireg/domain/surface_query.hpp"
-#include "semireg/domain/topology.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/mesh/topology.hpp"
+#include "semireg/domain/mesh/validate.hpp"
+#include "semireg/domain/query/simplify.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 #include "support/paths.hpp"
 
 namespace semireg::multires {

@@ -16,7 +16,7 @@
 #include <set>
 #include <sstream>
 
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 #include "semireg/multires/hierarchy.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 #include "semireg/multires/loop_refiner.hpp"

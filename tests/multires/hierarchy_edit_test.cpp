@@ -5,7 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 #include "semireg/multires/edit.hpp"
 #include "test_shapes.hpp"
 

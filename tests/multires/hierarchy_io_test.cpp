@@ -9,8 +9,8 @@
 #include <iterator>
 #include <random>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
 #include "support/temp_dir.hpp"
 #include "test_shapes.hpp"
 

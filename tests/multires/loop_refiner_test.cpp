@@ -12,7 +12,7 @@
 #include <random>
 #include <set>
 
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 #include "test_shapes.hpp"
 
 namespace semireg::multires {

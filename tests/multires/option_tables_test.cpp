@@ -7,8 +7,8 @@
 #include <set>
 #include <string>
 
-#include "semireg/domain/decompose_options.hpp"
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/decompose/decompose_options.hpp"
 #include "semireg/multires/convert_options.hpp"
 
 namespace semireg {

@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/mesh_quality.hpp"
-#include "semireg/domain/surface_query.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/query/mesh_quality.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 #include "test_shapes.hpp"
 
 namespace semireg::multires {

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <map>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/surface_query.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 #include "semireg/multires/loop_refiner.hpp"
 
 namespace semireg::multires {

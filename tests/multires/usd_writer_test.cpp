@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 #include "test_shapes.hpp"
 
 namespace semireg::multires {

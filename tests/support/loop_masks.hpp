@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
 
 namespace semireg::test {
 

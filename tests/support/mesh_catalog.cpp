@@ -4,7 +4,7 @@
 #include <cctype>
 #include <filesystem>
 
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
 #include "support/paths.hpp"
 
 namespace semireg::test {

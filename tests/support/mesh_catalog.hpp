@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/mesh.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
+#include "semireg/domain/mesh/validate.hpp"
 
 namespace semireg::test {
 

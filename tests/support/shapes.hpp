@@ -1,6 +1,6 @@
 #pragma once
 // Procedural triangle meshes with known exact counts, for tests.
-#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
 
 namespace semireg::test {
 

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "semireg/domain/mesh_io.hpp"
+#include "semireg/domain/io/mesh_io.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 #include "support/paths.hpp"
 #include "support/shapes.hpp"

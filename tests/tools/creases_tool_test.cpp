@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "semireg/domain/mesh_io.hpp"
+#include "semireg/domain/io/mesh_io.hpp"
 #include "support/paths.hpp"
 #include "support/temp_dir.hpp"
 #include "support/tool_run.hpp"

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "semireg/domain/mesh_io.hpp"
-#include "semireg/domain/topology.hpp"
+#include "semireg/domain/io/mesh_io.hpp"
+#include "semireg/domain/mesh/topology.hpp"
 #include "support/paths.hpp"
 #include "support/temp_dir.hpp"
 #include "support/tool_run.hpp"

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../multires/test_shapes.hpp"
-#include "semireg/domain/mesh_io.hpp"
+#include "semireg/domain/io/mesh_io.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 #include "support/temp_dir.hpp"
 #include "support/tool_run.hpp"

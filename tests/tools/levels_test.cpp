@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "../multires/test_shapes.hpp"
-#include "semireg/domain/mesh_io.hpp"
+#include "semireg/domain/io/mesh_io.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 #include "support/loop_masks.hpp"
 #include "support/paths.hpp"

@@ -17,8 +17,8 @@
 #include <thread>
 #include <vector>
 
-#include "semireg/domain/atomic_file.hpp"
-#include "semireg/domain/image_io.hpp"
+#include "semireg/domain/dump/image_io.hpp"
+#include "semireg/domain/io/atomic_file.hpp"
 #include "support/paths.hpp"
 #include "support/tool_run.hpp"
 

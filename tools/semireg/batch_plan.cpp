@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "command.hpp"
-#include "semireg/domain/atomic_file.hpp"
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/io/atomic_file.hpp"
 
 namespace semireg::tool {
 namespace {

@@ -12,8 +12,8 @@
 #include <map>
 #include <optional>
 
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/progress.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 
 namespace semireg::tool {

@@ -16,8 +16,8 @@
 #include "batch_slurm.hpp"
 #include "command.hpp"
 #include "output_plan.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/progress.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
 #include "threads_option.hpp"
 
 namespace semireg::tool {

@@ -8,9 +8,9 @@
 
 #include "command.hpp"
 #include "memory_option.hpp"
-#include "semireg/domain/compare.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/mesh/validate.hpp"
+#include "semireg/domain/query/compare.hpp"
 
 namespace semireg::tool {
 namespace {

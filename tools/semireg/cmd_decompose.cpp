@@ -8,12 +8,12 @@
 #include "memory_option.hpp"
 #include "option_cli.hpp"
 #include "output_plan.hpp"
-#include "semireg/domain/decompose.hpp"
-#include "semireg/domain/decompose_options.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/mesh_io.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/decompose/decompose.hpp"
+#include "semireg/domain/decompose/decompose_options.hpp"
+#include "semireg/domain/io/mesh_io.hpp"
+#include "semireg/domain/mesh/validate.hpp"
 
 namespace semireg::tool {
 namespace {

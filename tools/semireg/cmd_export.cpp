@@ -9,9 +9,9 @@
 #include "command.hpp"
 #include "memory_option.hpp"
 #include "output_plan.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/mesh_io.hpp"
-#include "semireg/domain/progress.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/io/mesh_io.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 #include "semireg/multires/usd_writer.hpp"
 

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "command.hpp"
-#include "semireg/domain/mesh_quality.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/mesh/validate.hpp"
+#include "semireg/domain/query/mesh_quality.hpp"
 
 namespace semireg::tool {
 namespace {

@@ -12,10 +12,10 @@
 #include "html_report.hpp"
 #include "memory_option.hpp"
 #include "output_plan.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/input_file.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/validate.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/io/input_file.hpp"
+#include "semireg/domain/mesh/validate.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 
 namespace semireg::tool {

@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <utility>
 
-#include "semireg/domain/atomic_file.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/version.hpp"
-#include "semireg/domain/warning.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/core/version.hpp"
+#include "semireg/domain/core/warning.hpp"
+#include "semireg/domain/io/atomic_file.hpp"
 
 namespace semireg::tool {
 

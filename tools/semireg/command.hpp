@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/atomic_file.hpp"
-#include "semireg/domain/mesh_io.hpp"
+#include "semireg/domain/io/atomic_file.hpp"
+#include "semireg/domain/io/mesh_io.hpp"
 
 namespace semireg::tool {
 

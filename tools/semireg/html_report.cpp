@@ -14,13 +14,13 @@
 
 #include "command.hpp"
 #include "report_assets.hpp"
-#include "semireg/domain/atomic_file.hpp"
-#include "semireg/domain/decomposition_dumps.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/input_file.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/surface_query.hpp"
-#include "semireg/domain/version.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/core/version.hpp"
+#include "semireg/domain/dump/decomposition_dumps.hpp"
+#include "semireg/domain/io/atomic_file.hpp"
+#include "semireg/domain/io/input_file.hpp"
+#include "semireg/domain/query/surface_query.hpp"
 
 namespace semireg::tool {
 namespace {

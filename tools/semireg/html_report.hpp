@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
 #include "semireg/multires/hierarchy.hpp"
 
 namespace semireg::tool {

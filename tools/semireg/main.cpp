@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "command.hpp"
-#include "semireg/domain/atomic_file.hpp"
-#include "semireg/domain/error.hpp"
-#include "semireg/domain/progress.hpp"
-#include "semireg/domain/version.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/core/version.hpp"
+#include "semireg/domain/io/atomic_file.hpp"
 #include "threads_option.hpp"
 
 int main(int argc, char** argv) {

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "semireg/domain/memory_budget.hpp"
+#include "semireg/domain/core/memory_budget.hpp"
 
 namespace semireg::tool {
 

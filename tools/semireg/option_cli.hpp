@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "command.hpp"
-#include "semireg/domain/option_spec.hpp"
+#include "semireg/domain/core/option_spec.hpp"
 
 namespace semireg::tool {
 

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <utility>
 
-#include "semireg/domain/atomic_file.hpp"
-#include "semireg/domain/error.hpp"
+#include "semireg/domain/core/error.hpp"
+#include "semireg/domain/io/atomic_file.hpp"
 
 namespace semireg::tool {
 namespace {

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/compare.hpp"
-#include "semireg/domain/creases.hpp"
-#include "semireg/domain/mesh.hpp"
-#include "semireg/domain/mesh_quality.hpp"
-#include "semireg/domain/simplify.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
+#include "semireg/domain/query/compare.hpp"
+#include "semireg/domain/query/creases.hpp"
+#include "semireg/domain/query/mesh_quality.hpp"
+#include "semireg/domain/query/simplify.hpp"
 #include "semireg/multires/analysis.hpp"
 #include "semireg/multires/hierarchy.hpp"
 #include "semireg/multires/repair.hpp"

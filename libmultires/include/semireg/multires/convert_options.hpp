@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/option_spec.hpp"
+#include "semireg/domain/core/option_spec.hpp"
 #include "semireg/multires/convert.hpp"
 
 namespace semireg::domain {

@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
 #include "semireg/multires/hierarchy.hpp"
 
 namespace semireg::multires {

@@ -5,7 +5,7 @@
 //! frame with n the unit limit normal of the subdivided coarser level at the vertex, t the unit
 //! projection of a reference edge (vertex -> its first neighbour in that level) onto the tangent
 //! plane, and b = n x t. Both inputs rotate with the coarse mesh, so the details do too.
-#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
 
 namespace semireg::multires {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
 #include "semireg/multires/analysis.hpp"
 #include "semireg/multires/loop_refiner.hpp"
 

@@ -18,7 +18,7 @@
 #include <memory>
 #include <vector>
 
-#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
 
 namespace semireg::multires {
 

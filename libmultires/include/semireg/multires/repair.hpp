@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
 #include "semireg/multires/resample.hpp"
 
 namespace semireg::multires {

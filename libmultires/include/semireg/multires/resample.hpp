@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "semireg/domain/mesh.hpp"
+#include "semireg/domain/mesh/mesh.hpp"
 
 // Only used by reference here: include semireg/domain/surface_query.hpp to build one.
 namespace semireg::domain {
