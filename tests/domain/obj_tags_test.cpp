@@ -92,9 +92,52 @@ TEST(ObjTags, written_tags_read_back_exactly_and_ply_has_an_edge_element) {
   std::ifstream pin(dir.path("out.ply"), std::ios::binary);
   const std::string ply((std::istreambuf_iterator<char>(pin)), std::istreambuf_iterator<char>());
   EXPECT_NE(ply.find("element edge 1\nproperty int vertex1\nproperty int vertex2\n"
-                     "property double crease\nend_header\n"),
+                     "property double crease\nelement corner 1\nproperty int vertex\n"
+                     "property double corner\nend_header\n"),
             std::string::npos);
-  EXPECT_EQ(read_mesh(dir.path("out.ply")).num_faces(), 2);  // our reader skips the element
+  const TriMesh ply_back = read_mesh(dir.path("out.ply"));  // the tags come back exactly
+  EXPECT_EQ(ply_back.num_faces(), 2);
+  ASSERT_EQ(ply_back.creases.size(), 1u);
+  EXPECT_EQ(std::minmax(ply_back.creases[0].v0, ply_back.creases[0].v1), std::minmax(0, 2));
+  EXPECT_EQ(ply_back.creases[0].sharpness, 0.1);
+  ASSERT_EQ(ply_back.corners.size(), 1u);
+  EXPECT_EQ(ply_back.corners[0].v, 3);
+  EXPECT_EQ(ply_back.corners[0].sharpness, kInfiniteSharpness);
+}
+
+// PLY edge / corner elements from other writers: ascii, sharpness 0 = no tag, a wireframe edge
+// list (no crease property) skipped, a crease on no edge of the mesh refused naming the item.
+TEST(ObjTags, ply_edge_and_corner_elements_read_as_tags) {
+  TempDir dir;
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 2\nproperty list uchar int vertex_indices\n";
+  const std::string verts = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n";
+  const TriMesh m = read_mesh(dir.write(
+      "a.ply", head +
+                   "element edge 2\nproperty int vertex1\nproperty int vertex2\nproperty float "
+                   "crease\nelement corner 1\nproperty uint vertex\nproperty double corner\n"
+                   "end_header\n" +
+                   verts + "0 2 2.5\n0 1 0\n1 10\n"));
+  ASSERT_EQ(m.creases.size(), 1u);
+  EXPECT_EQ(m.creases[0].sharpness, 2.5);
+  ASSERT_EQ(m.corners.size(), 1u);
+  EXPECT_EQ(m.corners[0].v, 1);
+  const TriMesh wire = read_mesh(dir.write(
+      "w.ply", head + "element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n" +
+                   verts + "0 2\n"));
+  EXPECT_TRUE(wire.creases.empty());
+  try {
+    read_mesh(dir.write("bad.ply", head +
+                                       "element edge 2\nproperty int vertex1\nproperty int "
+                                       "vertex2\nproperty double crease\nend_header\n" +
+                                       verts + "0 2 1\n1 3 1\n"));
+    FAIL() << "a crease on a non-edge must be refused";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("PLY edge (item 1): (1, 3) is not an edge"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(ObjTags, validation_keeps_tags_through_welding_and_vertex_removal) {

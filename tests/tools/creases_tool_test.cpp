@@ -1,6 +1,6 @@
 // Creases through the tool (issue 12): `convert --tag-base-creases` on cube.off, then `levels`
-// (OBJ `t crease` / `t corner`, PLY edge element) and `export --format obj`; an OBJ with a bad
-// tag is exit 3 naming the line.
+// (OBJ `t crease` / `t corner`, PLY edge and corner elements, read back) and `export --format obj`;
+// an OBJ with a bad tag is exit 3 naming the line.
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -45,6 +45,16 @@ TEST(CreasesTool, levels_and_export_write_every_levels_inherited_tags) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(slurp(dir.path("ply/level_2.ply")).find("element edge 48\nproperty int vertex1\n"),
             std::string::npos);
+  // ... and reads back with its creases and corners (the PLY reader takes both elements).
+  const domain::TriMesh ply = domain::read_mesh(dir.path("ply/level_2.ply"));
+  const domain::TriMesh obj2 = domain::read_mesh(dir.path("obj/level_2.obj"));
+  ASSERT_EQ(ply.creases.size(), 48u);
+  ASSERT_EQ(ply.corners.size(), 8u);
+  for (size_t i = 0; i < ply.creases.size(); ++i) {
+    EXPECT_EQ(ply.creases[i].v0, obj2.creases[i].v0);
+    EXPECT_EQ(ply.creases[i].v1, obj2.creases[i].v1);
+    EXPECT_EQ(ply.creases[i].sharpness, obj2.creases[i].sharpness);
+  }
   r = run_tool(dir, "export " + shell_quote(smr) + " -o " + shell_quote(dir.path("e.obj")) +
                         " --format obj --level 1");
   ASSERT_EQ(r.code, 0) << r.err;

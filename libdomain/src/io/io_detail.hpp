@@ -28,11 +28,14 @@ struct PolygonSoup {
   //! and the first one below keep their written value so messages quote the file.
   std::int64_t first_high_corner = -1, first_high_value = 0;
   std::int64_t first_low_corner = -1, first_low_value = 0;
-  //! OBJ `t crease` / `t corner` tags (0-based vertex indices, OpenSubdiv's shape format) and
-  //! the line each came from, checked against the faces once they are known.
+  //! OBJ `t crease` / `t corner` tags (0-based vertex indices, OpenSubdiv's shape format) or
+  //! PLY `edge` / `corner` items, and the line (item) each came from, checked against the faces
+  //! once they are known.
   std::vector<CreaseEdge> creases;
   std::vector<CornerVertex> corners;
   std::vector<std::int64_t> crease_lines, corner_lines;
+  //! The tags came from PLY `edge` / `corner` elements: their "lines" are item indices.
+  bool tags_from_ply = false;
   std::int64_t num_polygons() const { return static_cast<std::int64_t>(offsets.size()) - 1; }
 
   //! Appends one corner; `stored` is the 0-based index, `written` the value in the file.

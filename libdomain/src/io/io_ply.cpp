@@ -1,6 +1,8 @@
 // PLY reader: ascii, binary_little_endian, binary_big_endian. Reads vertex x/y/z and
-// red/green/blue (uchar 0-255 or float 0-1), face vertex_indices / vertex_index lists; every
-// other element and property is skipped by its declared type.
+// red/green/blue (uchar 0-255 or float 0-1), face vertex_indices / vertex_index lists, crease
+// tags as an `edge` element with vertex1 / vertex2 / crease (the sharpness; what semireg's
+// writer writes) and corner tags as a `corner` element with vertex / corner; every other
+// element and property is skipped by its declared type.
 #include <cstring>
 #include <string>
 
@@ -332,6 +334,58 @@ void read_faces(const std::string& file, const Element& el, bool ascii, Body& bo
   }
 }
 
+// The index of the scalar property `name` of `el`, -1 if it has none.
+int scalar_property(const Element& el, const char* name) {
+  for (std::size_t k = 0; k < el.props.size(); ++k)
+    if (!el.props[k].is_list && el.props[k].name == name) return static_cast<int>(k);
+  return -1;
+}
+
+// An element that carries crease tags: `edge` with integer vertex1, vertex2 and a crease
+// sharpness, or `corner` with an integer vertex and a corner sharpness. An edge element without
+// a sharpness (a wireframe) is no tag list.
+bool is_tag_element(const Element& el) {
+  const bool edge = el.name == "edge";
+  if (!edge && el.name != "corner") return false;
+  const int a = scalar_property(el, edge ? "vertex1" : "vertex");
+  const int b = edge ? scalar_property(el, "vertex2") : a;
+  const int s = scalar_property(el, edge ? "crease" : "corner");
+  return a >= 0 && b >= 0 && s >= 0 && !is_float(el.props[a].type) && !is_float(el.props[b].type);
+}
+
+// Crease (`edge`) or corner tags, with the item index as their "line" for messages; items with
+// sharpness 0 are no tags (PLY edge lists often carry every edge).
+void read_tags(const std::string& file, const Element& el, Body& body, PolygonSoup& soup) {
+  const bool edge = el.name == "edge";
+  const int ia = scalar_property(el, edge ? "vertex1" : "vertex");
+  const int ib = edge ? scalar_property(el, "vertex2") : ia;
+  const int is = scalar_property(el, edge ? "crease" : "corner");
+  std::vector<double> vals(el.props.size());
+  for (std::int64_t i = 0; i < el.count; ++i) {
+    const std::string what = el.name + " " + std::to_string(i);
+    for (std::size_t k = 0; k < el.props.size(); ++k) {
+      const Property& p = el.props[k];
+      if (p.is_list)
+        skip_list(file, body, p, what);
+      else
+        vals[k] = body.read(p.type, what);
+    }
+    const double s = vals[is];
+    if (!(s >= 0.0)) fail(file, what + ": sharpness " + std::to_string(s) + " (must be >= 0)");
+    if (s == 0.0) continue;
+    const double a = vals[ia], b = vals[ib];
+    if (a < 0 || b < 0 || a > 2e9 || b > 2e9) fail(file, what + ": vertex index out of range");
+    if (edge) {
+      soup.creases.push_back({static_cast<int>(a), static_cast<int>(b), s});
+      soup.crease_lines.push_back(i);
+    } else {
+      soup.corners.push_back({static_cast<int>(a), s});
+      soup.corner_lines.push_back(i);
+    }
+  }
+  soup.tags_from_ply = true;
+}
+
 // Skips other elements (edges, materials...) value by value: binary needs their sizes.
 void skip_element(const std::string& file, const Element& el, Body& body, ReadReport& report) {
   if (el.count > 0)
@@ -370,6 +424,8 @@ PolygonSoup parse_ply(const std::string& file, std::string_view text, ReadReport
       if (!seen_vertex) fail(file, "the face element comes before the vertex element");
       num_polygons = el.count;
       read_faces(file, el, h.ascii, body, soup);
+    } else if (is_tag_element(el)) {
+      read_tags(file, el, body, soup);
     } else {
       skip_element(file, el, body, report);
     }

@@ -183,10 +183,15 @@ namespace detail {
 // mesh (of its polygons or of their triangulation), named by the line of the first offender.
 void attach_tags(const std::string& path, const PolygonSoup& soup, TriMesh* mesh) {
   const int nv = mesh->num_vertices();
-  const auto line = [](std::int64_t l) { return " (line " + std::to_string(l) + ")"; };
+  const bool ply = soup.tags_from_ply;
+  const auto line = [ply](std::int64_t l) {
+    return (ply ? " (item " : " (line ") + std::to_string(l) + ")";
+  };
+  const std::string corner_tag = ply ? "PLY corner" : "'t corner' tag";
+  const std::string crease_tag = ply ? "PLY edge" : "'t crease' tag";
   for (std::size_t i = 0; i < soup.corners.size(); ++i)
     if (soup.corners[i].v >= nv)
-      fail(path, "'t corner' tag" + line(soup.corner_lines[i]) + ": vertex " +
+      fail(path, corner_tag + line(soup.corner_lines[i]) + ": vertex " +
                      std::to_string(soup.corners[i].v) + " >= " + std::to_string(nv) +
                      " vertices (tag indices count from 0)");
   if (!soup.creases.empty()) {
@@ -198,7 +203,7 @@ void attach_tags(const std::string& path, const PolygonSoup& soup, TriMesh* mesh
       for (int k = 0; k < 3; ++k) edges.insert(key(f[k], f[(k + 1) % 3]));
     for (std::size_t i = 0; i < soup.creases.size(); ++i) {
       const CreaseEdge& c = soup.creases[i];
-      const std::string what = "'t crease' tag" + line(soup.crease_lines[i]) + ": (" +
+      const std::string what = crease_tag + line(soup.crease_lines[i]) + ": (" +
                                std::to_string(c.v0) + ", " + std::to_string(c.v1) + ")";
       if (c.v0 >= nv || c.v1 >= nv)
         fail(path, what + " names a vertex >= " + std::to_string(nv) +
@@ -388,6 +393,9 @@ std::string ply_bytes(const TriMesh& m, const std::vector<Vec3>* normals) {
   if (!m.creases.empty())  // the crease edges, as the PLY edge element (vertex1, vertex2)
     s += "element edge " + std::to_string(m.creases.size()) +
          "\nproperty int vertex1\nproperty int vertex2\nproperty double crease\n";
+  if (!m.corners.empty())  // the corner vertices (vertex, sharpness): no PLY standard, our name
+    s += "element corner " + std::to_string(m.corners.size()) +
+         "\nproperty int vertex\nproperty double corner\n";
   s += "end_header\n";
   for (int v = 0; v < m.num_vertices(); ++v) {
     for (int k = 0; k < 3; ++k) put_le<double>(s, m.positions[v][k]);
@@ -403,6 +411,10 @@ std::string ply_bytes(const TriMesh& m, const std::vector<Vec3>* normals) {
   for (const CreaseEdge& c : m.creases) {
     put_le<std::int32_t>(s, c.v0);
     put_le<std::int32_t>(s, c.v1);
+    put_le<double>(s, c.sharpness);
+  }
+  for (const CornerVertex& c : m.corners) {
+    put_le<std::int32_t>(s, c.v);
     put_le<double>(s, c.sharpness);
   }
   return s;
