@@ -510,6 +510,7 @@ class Converter {
     check_hierarchy_memory(static_cast<std::uint64_t>(base_.num_faces()), L_, HierarchyUse::convert,
                            "convert", "lower --levels");
     refiner_ = std::make_shared<const LoopRefiner>(base_, lo);
+    crease_base_positions_ = base_.positions;  // on the sharp curves, before any interpolation
     Eigen::MatrixX3d base_pos = to_matrix(base_.positions);
     if (options_.base_interpolation_iterations > 0) interpolate_base(base_pos);
     refiner_->limit(refiner_->refine_to(0, L_ - 1, base_pos), &lim_pos_, &lim_nrm_);
@@ -594,8 +595,9 @@ class Converter {
   }
 
   void snap_samples() {
-    snap_ = snap_crease_samples(input_, features_, refiner_->creases(L_ - 1),
-                                refiner_->corners(L_ - 1), 0.05 * rep_.diagonal, &result_.samples);
+    snap_ =
+        place_crease_samples(input_, features_, crease_base_positions_, refiner_->creases(L_ - 1),
+                             refiner_->corners(L_ - 1), 0.05 * rep_.diagonal, &result_.samples);
   }
 
   void relax_and_repair() {
@@ -739,8 +741,9 @@ class Converter {
   std::unique_ptr<domain::SurfaceQuery> query_;
   std::unique_ptr<DirectFitter> fitter_;
   ConvertResult result_;
-  std::vector<domain::CreaseEdge> features_;    // the input's sharp edges (tags and detected)
-  std::optional<domain::SharpFeatures> sharp_;  // sharp_features(), once computed
+  std::vector<domain::CreaseEdge> features_;         // the input's sharp edges (tags and detected)
+  std::vector<domain::Vec3> crease_base_positions_;  // the base as built (crease ends on curves)
+  std::optional<domain::SharpFeatures> sharp_;       // sharp_features(), once computed
   SnapReport snap_;
 };
 

@@ -1,10 +1,13 @@
 #include "semireg/multires/crease_tags.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <queue>
+#include <set>
 #include <unordered_map>
 #include <vector>
 
@@ -89,11 +92,11 @@ CreaseTagReport tag_base_creases(const domain::TriMesh& input, double angle_degr
 }
 
 std::string SnapReport::brief() const {
-  char buf[160];
+  char buf[240];
   std::snprintf(buf, sizeof buf,
-                "%d crease samples moved onto input feature edges (%d to ends or junctions), %d "
-                "out of reach, largest move %.3g",
-                snapped, corners, too_far, max_move);
+                "%d crease samples moved onto input feature edges (%d along their base edge's "
+                "feature path, %d to ends or junctions), %d out of reach, largest move %.3g",
+                snapped, on_paths, corners, too_far, max_move);
   return buf;
 }
 
@@ -109,11 +112,14 @@ domain::Vec3 closest_on_segment(const domain::Vec3& p, const domain::Vec3& a,
 
 }  // namespace
 
-SnapReport snap_crease_samples(const domain::TriMesh& input,
-                               const std::vector<domain::CreaseEdge>& features,
-                               const std::vector<domain::CreaseEdge>& creases,
-                               const std::vector<domain::CornerVertex>& corners, double max_move,
-                               ResampleResult* samples) {
+namespace {
+
+// snap_crease_samples on the crease vertices not in `skip` (null: all).
+SnapReport snap_closest(const domain::TriMesh& input,
+                        const std::vector<domain::CreaseEdge>& features,
+                        const std::vector<domain::CreaseEdge>& creases,
+                        const std::vector<domain::CornerVertex>& corners, double max_move,
+                        const std::vector<char>* skip, ResampleResult* samples) {
   SnapReport rep;
   if (features.empty() || (creases.empty() && corners.empty())) return rep;
   const EdgeFaces ef = edge_faces(input);
@@ -129,7 +135,7 @@ SnapReport snap_crease_samples(const domain::TriMesh& input,
   for (const auto& c : corners)
     if (c.v < n) valence[size_t(c.v)] = std::max(valence[size_t(c.v)], 3);
   for (int v = 0; v < n; ++v) {
-    if (valence[size_t(v)] == 0) continue;
+    if (valence[size_t(v)] == 0 || (skip && (*skip)[size_t(v)])) continue;
     const domain::Vec3 p = samples->positions.row(v).transpose();
     double best = max_move * max_move;
     domain::Vec3 to = p;
@@ -170,6 +176,259 @@ SnapReport snap_crease_samples(const domain::TriMesh& input,
       samples->surface_distance[size_t(v)] = 0.0;
     ++rep.snapped;
   }
+  return rep;
+}
+
+}  // namespace
+
+SnapReport snap_crease_samples(const domain::TriMesh& input,
+                               const std::vector<domain::CreaseEdge>& features,
+                               const std::vector<domain::CreaseEdge>& creases,
+                               const std::vector<domain::CornerVertex>& corners, double max_move,
+                               ResampleResult* samples) {
+  return snap_closest(input, features, creases, corners, max_move, nullptr, samples);
+}
+
+namespace {
+
+// The input's feature edges as a graph: closest points on it and shortest paths along it.
+class FeatureGraph {
+ public:
+  struct Point {
+    int edge = -1;   // index into edges_
+    double t = 0.0;  // position = (1 - t) a + t b
+  };
+
+  FeatureGraph(const domain::TriMesh& input, const std::vector<domain::CreaseEdge>& features)
+      : input_(input), at_(size_t(input.num_vertices())) {
+    const EdgeFaces ef = edge_faces(input);
+    std::set<std::pair<int, int>> seen;
+    for (const auto& e : features) {
+      const auto k = std::minmax(e.v0, e.v1);
+      if (k.first < 0 || k.second >= input.num_vertices() || k.first == k.second) continue;
+      if (!seen.insert(k).second) continue;
+      const auto it = ef.find(k);
+      at_[size_t(k.first)].push_back(static_cast<int>(edges_.size()));
+      at_[size_t(k.second)].push_back(static_cast<int>(edges_.size()));
+      edges_.push_back({k.first, k.second});
+      face_.push_back(it != ef.end() && !it->second.empty() ? it->second.front() : -1);
+    }
+  }
+
+  bool empty() const { return edges_.empty(); }
+  domain::Vec3 P(int v) const { return input_.positions[size_t(v)]; }
+  domain::Vec3 position(const Point& q) const {
+    const auto& e = edges_[size_t(q.edge)];
+    return (1.0 - q.t) * P(e[0]) + q.t * P(e[1]);
+  }
+  int face(int edge) const { return face_[size_t(edge)]; }
+
+  // The closest point on a feature edge within `reach` of p; for a corner the closest end or
+  // junction of the features (feature valence != 2) instead, if there is one within reach.
+  bool closest(const domain::Vec3& p, bool corner, double reach, Point* out) const {
+    double best = reach * reach;
+    bool found = false;
+    if (corner)
+      for (int v = 0; v < input_.num_vertices(); ++v) {
+        const auto& at = at_[size_t(v)];
+        if (at.empty() || at.size() == 2) continue;
+        const double d2 = (P(v) - p).squaredNorm();
+        if (d2 <= best)
+          best = d2, found = true, *out = {at[0], edges_[size_t(at[0])][0] == v ? 0.0 : 1.0};
+      }
+    if (found) return true;
+    for (size_t i = 0; i < edges_.size(); ++i) {
+      const domain::Vec3 a = P(edges_[i][0]), d = P(edges_[i][1]) - a;
+      const double l2 = d.squaredNorm();
+      const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+      const double d2 = (a + t * d - p).squaredNorm();
+      if (d2 <= best) best = d2, found = true, *out = {static_cast<int>(i), t};
+    }
+    return found;
+  }
+
+  // The shortest path from a to b along the feature edges, no longer than max_length: its
+  // points (a first, b last) and per segment the feature edge it runs on.
+  bool path(const Point& a, const Point& b, double max_length, std::vector<domain::Vec3>* pts,
+            std::vector<int>* segs) const {
+    pts->assign({position(a)});
+    segs->clear();
+    if (a.edge == b.edge) {
+      pts->push_back(position(b));
+      segs->push_back(a.edge);
+      return (pts->back() - pts->front()).norm() <= max_length;
+    }
+    const int target = dijkstra(a, b, max_length);
+    if (target < 0) return false;
+    std::vector<int> chain;  // vertices from a's edge to b's edge
+    for (int v = target; v >= 0; v = prev_vertex_.at(v)) chain.push_back(v);
+    std::reverse(chain.begin(), chain.end());
+    int edge = a.edge;
+    for (size_t i = 0; i < chain.size(); ++i) {
+      if (i > 0) edge = prev_edge_.at(chain[i]);
+      pts->push_back(P(chain[i]));
+      segs->push_back(edge);
+    }
+    pts->push_back(position(b));
+    segs->push_back(b.edge);
+    return true;
+  }
+
+ private:
+  // Dijkstra from a's edge ends to b's: the end of b's edge the best path arrives at, -1 if none
+  // within max_length. Fills prev_vertex_ / prev_edge_ for the vertices it settles.
+  int dijkstra(const Point& a, const Point& b, double max_length) const {
+    prev_vertex_.clear();
+    prev_edge_.clear();
+    std::map<int, double> dist;
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    const auto& ea = edges_[size_t(a.edge)];
+    const double la = (P(ea[1]) - P(ea[0])).norm();
+    for (int k = 0; k < 2; ++k) {
+      const double d = (k == 0 ? a.t : 1.0 - a.t) * la;
+      dist[ea[size_t(k)]] = d;
+      prev_vertex_[ea[size_t(k)]] = -1;
+      queue.push({d, ea[size_t(k)]});
+    }
+    const auto& eb = edges_[size_t(b.edge)];
+    const double lb = (P(eb[1]) - P(eb[0])).norm();
+    double best = max_length;
+    int target = -1;
+    while (!queue.empty()) {
+      const auto [d, v] = queue.top();
+      queue.pop();
+      if (d > dist[v] || d > best) continue;
+      for (int k = 0; k < 2; ++k)
+        if (eb[size_t(k)] == v) {
+          const double total = d + (k == 0 ? b.t : 1.0 - b.t) * lb;
+          if (total <= best) best = total, target = v;
+        }
+      for (int e : at_[size_t(v)]) {
+        const auto& ed = edges_[size_t(e)];
+        const int w = ed[0] == v ? ed[1] : ed[0];
+        const double dw = d + (P(w) - P(v)).norm();
+        const auto it = dist.find(w);
+        if (dw > best || (it != dist.end() && it->second <= dw)) continue;
+        dist[w] = dw;
+        prev_vertex_[w] = v;
+        prev_edge_[w] = e;
+        queue.push({dw, w});
+      }
+    }
+    return target;
+  }
+
+  const domain::TriMesh& input_;
+  std::vector<std::vector<int>> at_;  // per input vertex: feature edges at it
+  std::vector<std::array<int, 2>> edges_;
+  std::vector<int> face_;  // per feature edge: an input face beside it
+  mutable std::map<int, int> prev_vertex_, prev_edge_;
+};
+
+// The finest crease vertices from base vertex a along one crease child edge to the next base
+// vertex (index < nb), a and that vertex included; empty if the chain branches first.
+std::vector<int> crease_chain(const std::vector<std::vector<int>>& nbrs, int nb, int a, int w) {
+  std::vector<int> chain{a};
+  int prev = a;
+  while (w >= nb && chain.size() <= nbrs.size()) {
+    chain.push_back(w);
+    if (nbrs[size_t(w)].size() != 2) return {};
+    const int next = nbrs[size_t(w)][0] == prev ? nbrs[size_t(w)][1] : nbrs[size_t(w)][0];
+    prev = w;
+    w = next;
+  }
+  if (w >= nb) return {};
+  chain.push_back(w);
+  return chain;
+}
+
+// The point at arc length s along a polyline, and the index of its segment.
+domain::Vec3 at_arc_length(const std::vector<domain::Vec3>& pts, double s, int* seg) {
+  for (size_t i = 0; i + 1 < pts.size(); ++i) {
+    const double l = (pts[i + 1] - pts[i]).norm();
+    if (s <= l || i + 2 == pts.size()) {
+      *seg = static_cast<int>(i);
+      const double t = l > 0 ? std::clamp(s / l, 0.0, 1.0) : 0.0;
+      return (1.0 - t) * pts[i] + t * pts[i + 1];
+    }
+    s -= l;
+  }
+  *seg = 0;
+  return pts.front();
+}
+
+}  // namespace
+
+SnapReport place_crease_samples(const domain::TriMesh& input,
+                                const std::vector<domain::CreaseEdge>& features,
+                                const std::vector<domain::Vec3>& base_positions,
+                                const std::vector<domain::CreaseEdge>& creases,
+                                const std::vector<domain::CornerVertex>& corners, double max_move,
+                                ResampleResult* samples, double max_path_ratio) {
+  const int n = static_cast<int>(samples->positions.rows());
+  const int nb = std::min(static_cast<int>(base_positions.size()), n);
+  const FeatureGraph graph(input, features);
+  std::vector<char> placed(static_cast<size_t>(n), 0);
+  if (graph.empty() || creases.empty())
+    return snap_closest(input, features, creases, corners, max_move, nullptr, samples);
+  std::vector<std::vector<int>> nbrs(static_cast<size_t>(n));
+  for (const auto& c : creases)
+    if (c.v0 < n && c.v1 < n && c.v0 != c.v1)
+      nbrs[size_t(c.v0)].push_back(c.v1), nbrs[size_t(c.v1)].push_back(c.v0);
+  std::vector<char> corner(static_cast<size_t>(n), 0);
+  for (const auto& c : corners)
+    if (c.v < n) corner[size_t(c.v)] = 1;
+  // Each base crease vertex on the features (a corner at an end or junction).
+  std::vector<FeatureGraph::Point> at(static_cast<size_t>(nb));
+  std::vector<char> located(static_cast<size_t>(nb), 0);
+  for (int a = 0; a < nb; ++a)
+    if (!nbrs[size_t(a)].empty())
+      located[size_t(a)] =
+          graph.closest(base_positions[size_t(a)], corner[size_t(a)] || nbrs[size_t(a)].size() != 2,
+                        max_move, &at[size_t(a)]);
+  SnapReport rep;
+  std::vector<domain::Vec3> pts;
+  std::vector<int> segs;
+  for (int a = 0; a < nb; ++a) {
+    if (!located[size_t(a)]) continue;
+    for (int w : nbrs[size_t(a)]) {
+      const std::vector<int> chain = crease_chain(nbrs, nb, a, w);
+      if (chain.size() < 2 || chain.back() <= a || !located[size_t(chain.back())]) continue;
+      const int b = chain.back();
+      const double chord = (base_positions[size_t(b)] - base_positions[size_t(a)]).norm();
+      if (!graph.path(at[size_t(a)], at[size_t(b)], max_path_ratio * chord + 2.0 * max_move, &pts,
+                      &segs))
+        continue;
+      double length = 0.0;
+      for (size_t i = 0; i + 1 < pts.size(); ++i) length += (pts[i + 1] - pts[i]).norm();
+      const int m = static_cast<int>(chain.size()) - 1;
+      for (int i = 0; i <= m; ++i) {
+        const int v = chain[size_t(i)];
+        int seg = 0;
+        const domain::Vec3 q = at_arc_length(pts, length * i / m, &seg);
+        const domain::Vec3 p = samples->positions.row(v).transpose();
+        if (!placed[size_t(v)]) {
+          ++rep.snapped;
+          ++rep.on_paths;
+          rep.corners += v < nb && (corner[size_t(v)] || nbrs[size_t(v)].size() != 2);
+          rep.max_move = std::max(rep.max_move, (q - p).norm());
+        }
+        placed[size_t(v)] = 1;
+        samples->positions.row(v) = q.transpose();
+        const int f = graph.face(segs[size_t(seg)]);
+        if (f >= 0 && v < static_cast<int>(samples->faces.size())) samples->faces[size_t(v)] = f;
+        if (v < static_cast<int>(samples->surface_distance.size()))
+          samples->surface_distance[size_t(v)] = 0.0;
+      }
+    }
+  }
+  const SnapReport rest =
+      snap_closest(input, features, creases, corners, max_move, &placed, samples);
+  rep.snapped += rest.snapped;
+  rep.corners += rest.corners;
+  rep.too_far = rest.too_far;
+  rep.max_move = std::max(rep.max_move, rest.max_move);
   return rep;
 }
 

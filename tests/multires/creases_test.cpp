@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "semireg/domain/core/error.hpp"
+#include "semireg/multires/crease_tags.hpp"
 #include "semireg/multires/hierarchy.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 #include "semireg/multires/loop_refiner.hpp"
@@ -294,6 +295,63 @@ TEST(Creases, limit_of_a_creased_cube_base_is_the_cube) {
   rs.limit(rs.refine_to(0, 4, positions(semi)), &pos, nullptr);
   EXPECT_GT(off_cube(pos), 1e-3);
   EXPECT_LT(off_cube(pos), 0.2);
+}
+
+// Crease samples go ON the input's crease polyline of their own base edge, spaced as the
+// subdivision spaces them. A thin slab (the creased cube flattened to 0.1 in z): every finest
+// crease sample pushed 0.07 up, so the bottom edges' samples are closer to the top edges (0.03)
+// than to their own (0.07); snap_crease_samples takes the nearest feature and lands on the
+// wrong curve, place_crease_samples puts each back on its base edge at i / 8 of its length.
+TEST(Creases, crease_samples_are_placed_on_their_own_curve_at_subdivision_spacing) {
+  TriMesh slab = creased_cube(true);
+  for (Vec3& p : slab.positions) p.z() *= 0.05;
+  const int levels = 4, n_seg = 1 << (levels - 1);
+  LoopRefiner r(slab, {levels});
+  Eigen::MatrixX3d pos;
+  r.limit(r.refine_to(0, levels - 1, positions(slab)), &pos, nullptr);
+  ResampleResult samples;
+  samples.reset(static_cast<int>(pos.rows()), SampleKind::kHit, false);
+  samples.positions = pos;
+  std::set<int> crease_vertices;
+  for (const CreaseEdge& c : r.creases(levels - 1)) crease_vertices.insert({c.v0, c.v1});
+  for (int v : crease_vertices) samples.positions(v, 2) += 0.07;
+  ResampleResult nearest = samples;
+  snap_crease_samples(slab, slab.creases, r.creases(levels - 1), r.corners(levels - 1), 1.0,
+                      &nearest);
+  const SnapReport rep =
+      place_crease_samples(slab, slab.creases, slab.positions, r.creases(levels - 1),
+                           r.corners(levels - 1), 1.0, &samples);
+  EXPECT_EQ(rep.snapped, static_cast<int>(crease_vertices.size()));
+  EXPECT_EQ(rep.on_paths, rep.snapped);
+  EXPECT_EQ(rep.corners, 8);
+  EXPECT_EQ(rep.too_far, 0);
+  // The finest crease chains from base vertex a to base vertex b: vertex i of the chain at
+  // a + i / 8 (b - a), exactly (the refined crease polygon of a straight edge is uniform).
+  std::map<int, std::vector<int>> nbrs;
+  for (const CreaseEdge& c : r.creases(levels - 1))
+    nbrs[c.v0].push_back(c.v1), nbrs[c.v1].push_back(c.v0);
+  int chains = 0, wrong_nearest = 0;
+  for (int a = 0; a < 8; ++a)
+    for (int w : nbrs[a]) {
+      std::vector<int> chain{a};
+      for (int prev = a; w >= 8;) {
+        chain.push_back(w);
+        const int next = nbrs[w][0] == prev ? nbrs[w][1] : nbrs[w][0];
+        prev = w, w = next;
+      }
+      chain.push_back(w);
+      ASSERT_EQ(static_cast<int>(chain.size()), n_seg + 1);
+      const Vec3 pa = slab.positions[a], pb = slab.positions[w];
+      for (int i = 0; i <= n_seg; ++i) {
+        const int v = chain[i];
+        const Vec3 want = pa + (pb - pa) * (static_cast<double>(i) / n_seg);
+        EXPECT_LE((samples.positions.row(v).transpose() - want).norm(), kTol) << "vertex " << v;
+        wrong_nearest += (nearest.positions.row(v).transpose() - want).norm() > 0.05;
+      }
+      ++chains;
+    }
+  EXPECT_EQ(chains, 24);        // each of the 12 edges from both ends
+  EXPECT_GT(wrong_nearest, 0);  // the nearest feature edge is the other curve's for some
 }
 
 Hierarchy noisy_hierarchy(const TriMesh& base, int levels, unsigned seed) {

@@ -33,6 +33,7 @@ std::vector<domain::CreaseEdge> sharp_edges(const domain::TriMesh& mesh, double 
 
 struct SnapReport {
   int snapped = 0;        //!< samples moved onto an input feature edge (finest crease vertices)
+  int on_paths = 0;       //!< of those, placed along the feature path of their base edge
   int corners = 0;        //!< of those, moved onto an input feature end or junction
   int too_far = 0;        //!< crease samples left where they were: no feature within reach
   double max_move = 0.0;  //!< largest move, absolute units
@@ -50,5 +51,25 @@ SnapReport snap_crease_samples(const domain::TriMesh& input,
                                const std::vector<domain::CreaseEdge>& creases,
                                const std::vector<domain::CornerVertex>& corners, double max_move,
                                ResampleResult* samples);
+
+//! Places the finest-level samples of crease vertices ON the input's crease polylines, spaced
+//! as the subdivision spaces them: each base crease edge (a, b) (its end positions
+//! `base_positions[a]`, `[b]`, the base before any interpolation, which lie on a feature curve)
+//! maps to the path of feature edges between the closest feature points of its ends (a shortest
+//! path, accepted when at most `max_path_ratio` times the chord plus 2 max_move), and the
+//! 2^(L-1) - 1 finest vertices its crease children form are put at equal arc-length steps along
+//! it; the ends at the path's ends (a corner: the closest feature end or junction). Rays along
+//! the limit normals land beside a sharp edge, and the closest point of the nearest feature edge
+//! can be on the wrong curve where two run close: the path follows the curve the base edge
+//! stands for. Crease vertices whose base edge has no such path fall back to
+//! snap_crease_samples' closest point (counted in SnapReport::too_far when out of reach).
+//! `creases`/`corners`: the finest level's (LoopRefiner::creases(L-1)); vertices
+//! < base_positions.size() are the base vertices (OpenSubdiv keeps their indices).
+SnapReport place_crease_samples(const domain::TriMesh& input,
+                                const std::vector<domain::CreaseEdge>& features,
+                                const std::vector<domain::Vec3>& base_positions,
+                                const std::vector<domain::CreaseEdge>& creases,
+                                const std::vector<domain::CornerVertex>& corners, double max_move,
+                                ResampleResult* samples, double max_path_ratio = 2.0);
 
 }  // namespace semireg::multires
