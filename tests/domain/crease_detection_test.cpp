@@ -200,10 +200,19 @@ TEST(CreaseDetection, decomposition_partial_alignment_is_measured_and_reported) 
 }
 
 // QEM never collapses across a crease: the simplified fandisk keeps every sharp curve as a chain
-// of crease edges whose vertices are input vertices on the curve.
+// of crease edges whose vertices are input vertices on the curve, its dangling (fading) curves
+// too when asked (what `--domain simplify` asks: they end in darts, not corners).
 TEST(CreaseDetection, simplification_keeps_the_sharp_curves) {
   const TriMesh input = load("fandisk.off");
-  const SharpFeatures sharp = find_sharp_features(input);
+  CreaseReport plain_rep, kept_rep;
+  const SharpFeatures plain = find_sharp_features(input, {}, &plain_rep);
+  CreaseOptions keep;
+  keep.keep_dangling = true;
+  const SharpFeatures sharp = find_sharp_features(input, keep, &kept_rep);
+  EXPECT_GT(kept_rep.num_dangling_edges, 0);
+  EXPECT_EQ(kept_rep.num_dangling_edges, plain_rep.num_dangling_edges);
+  EXPECT_EQ(sharp.edges.size(), plain.edges.size() + size_t(kept_rep.num_dangling_edges));
+  EXPECT_EQ(kept_rep.num_patches, plain_rep.num_patches);  // they separate nothing
   ASSERT_FALSE(sharp.empty());
   SimplifyOptions so;
   so.target_faces = 800;

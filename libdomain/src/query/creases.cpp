@@ -133,7 +133,8 @@ std::vector<int> patch_roots(const TriMesh& mesh, const detail::EdgeTable& t,
 // sharp edges between joined patches are dropped (input tags stay). Returns the edges dropped;
 // `dangling` counts those dropped inside one patch.
 int merge_small_patches(const TriMesh& mesh, const detail::EdgeTable& t, std::vector<char>& sharp,
-                        const std::vector<char>& keep, double min_area, int* dangling) {
+                        const std::vector<char>& keep, double min_area, bool keep_dangling,
+                        int* dangling) {
   const std::vector<int> face_root = patch_roots(mesh, t, sharp);
   const int nf = mesh.num_faces();
   std::vector<double> area(nf, 0.0);
@@ -170,10 +171,12 @@ int merge_small_patches(const TriMesh& mesh, const detail::EdgeTable& t, std::ve
     const int a = face_root[t.halfedges[t.start[e]] / 3];
     const int b = face_root[t.halfedges[t.start[e] + 1] / 3];
     // Between two joined patches, or inside one patch (a dangling curve that closes nothing: no
-    // region boundary can follow it): dropped, counted apart.
-    if (a == b)
-      sharp[e] = 0, ++*dangling;
-    else if (joined.find(a) == joined.find(b))
+    // region boundary can follow it): dropped, counted apart (kept when asked: a QEM base keeps
+    // it as a chain of crease edges, its free ends darts).
+    if (a == b) {
+      ++*dangling;
+      if (!keep_dangling) sharp[e] = 0;
+    } else if (joined.find(a) == joined.find(b))
       sharp[e] = 0, ++dropped;
   }
   return dropped;
@@ -298,7 +301,7 @@ SharpFeatures find_sharp_features(const TriMesh& mesh, const CreaseOptions& opti
   rep.num_spur_edges = drop_spurs(mesh, t, sharp, tagged, on_boundary, min_length);
   rep.num_small_patch_edges = merge_small_patches(
       mesh, t, sharp, tagged, options.min_patch_percent / 100.0 * surface_area(mesh),
-      &rep.num_dangling_edges);
+      options.keep_dangling, &rep.num_dangling_edges);
   rep.num_spur_edges += drop_spurs(mesh, t, sharp, tagged, on_boundary, min_length);
   for (int e = 0; e < t.num_edges(); ++e)
     if (sharp[e]) out.edges.push_back({t.v0[e], t.v1[e], sharpness[e]});

@@ -29,6 +29,11 @@ struct CreaseOptions {
   //! shares the longest sharp boundary with and the sharp edges between them are dropped (a
   //! scan's noise encloses many such parts); in [0, 100].
   double min_patch_percent = 1.0;
+  //! Keep the dangling curves (sharp edges with both faces in one patch: a sharp curve that
+  //! fades out inside a smooth part, as on fandisk). No region boundary of the decomposition can
+  //! follow them, so it drops them (false); a QEM base keeps them as chains of crease edges whose
+  //! free ends are darts, as OpenSubdiv defines a crease end (`--domain simplify` sets true).
+  bool keep_dangling = false;
   void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
@@ -52,8 +57,9 @@ struct CreaseReport {
   int num_ignored_tags = 0;       //!< input tags that are no edge of the mesh (dropped)
   int num_spur_edges = 0;         //!< edges dropped as short spurs
   int num_small_patch_edges = 0;  //!< edges dropped between joined small patches
-  //! Edges dropped because both their faces are in one patch: a dangling curve that separates
-  //! nothing, which no region boundary (so no base edge) can follow. Input tags stay.
+  //! Edges with both their faces in one patch: a dangling curve that separates nothing, which
+  //! no region boundary (so no base edge) can follow; dropped unless keep_dangling. Input tags
+  //! stay.
   int num_dangling_edges = 0;
   int num_sharp_edges = 0;      //!< result
   int num_curves = 0;           //!< chains of the result
