@@ -566,6 +566,13 @@ class Converter {
       snap_samples();  // after relaxing and repairing, which move samples along the surface
       snap_.max_move = std::max(snap_.max_move, after_resampling.max_move);  // the last rays'
       progress("convert", snap_.brief());
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "crease limit: %d crease samples moved (at most %.3g) so that the limit "
+                    "crease runs through the placed points (residual %.3g, %d sweeps)",
+                    crease_limit_.num_vertices, crease_limit_.max_offset,
+                    crease_limit_.max_residual, crease_limit_.num_iterations);
+      progress("convert", buf);
     }
     for (const auto& w : rep_.resample.warnings) rep_.warnings.push_back(w);
     rep_.resample_seconds = t.seconds();
@@ -588,9 +595,14 @@ class Converter {
   }
 
   // The input's sharp curves (detected + tags), found once per conversion: the QEM base and the
-  // crease-sample snapping both need them.
+  // crease-sample snapping both need them. QEM keeps the dangling curves too (fandisk's fading
+  // creases: chains of crease edges ending in darts), which no decomposition region can follow.
   const domain::SharpFeatures& sharp_features() {
-    if (!sharp_) sharp_ = domain::find_sharp_features(input_, options_.creases);
+    if (!sharp_) {
+      domain::CreaseOptions co = options_.creases;
+      co.keep_dangling = options_.domain == BaseDomain::simplify;
+      sharp_ = domain::find_sharp_features(input_, co);
+    }
     return *sharp_;
   }
 
@@ -598,6 +610,10 @@ class Converter {
     snap_ =
         place_crease_samples(input_, features_, crease_base_positions_, refiner_->creases(L_ - 1),
                              refiner_->corners(L_ - 1), 0.05 * rep_.diagonal, &result_.samples);
+    // ... and their limit there (the crease's B-spline would cut the corners of a curved one).
+    if (snap_.snapped > 0)
+      crease_limit_ = interpolate_crease_limit(refiner_->creases(L_ - 1), refiner_->corners(L_ - 1),
+                                               refiner_->faces(L_ - 1), &result_.samples);
   }
 
   void relax_and_repair() {
@@ -745,6 +761,7 @@ class Converter {
   std::vector<domain::Vec3> crease_base_positions_;  // the base as built (crease ends on curves)
   std::optional<domain::SharpFeatures> sharp_;       // sharp_features(), once computed
   SnapReport snap_;
+  CreaseLimitReport crease_limit_;
 };
 
 }  // namespace

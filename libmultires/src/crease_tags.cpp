@@ -432,4 +432,56 @@ SnapReport place_crease_samples(const domain::TriMesh& input,
   return rep;
 }
 
+CreaseLimitReport interpolate_crease_limit(const std::vector<domain::CreaseEdge>& creases,
+                                           const std::vector<domain::CornerVertex>& corners,
+                                           const std::vector<domain::Face>& faces,
+                                           ResampleResult* samples, int max_iterations) {
+  CreaseLimitReport rep;
+  const int n = static_cast<int>(samples->positions.rows());
+  std::vector<std::vector<int>> nbrs(static_cast<size_t>(n));
+  std::vector<char> eligible(static_cast<size_t>(n), 1);
+  for (const auto& c : creases) {
+    if (c.v0 < 0 || c.v1 < 0 || c.v0 >= n || c.v1 >= n || c.v0 == c.v1) continue;
+    nbrs[size_t(c.v0)].push_back(c.v1);
+    nbrs[size_t(c.v1)].push_back(c.v0);
+    if (c.sharpness < domain::kInfiniteSharpness)  // semi-sharp: another limit rule
+      eligible[size_t(c.v0)] = eligible[size_t(c.v1)] = 0;
+  }
+  for (const auto& c : corners)
+    if (c.v >= 0 && c.v < n) eligible[size_t(c.v)] = 0;
+  std::map<std::pair<int, int>, int> edge_count;
+  for (const auto& f : faces)
+    for (int k = 0; k < 3; ++k) ++edge_count[std::minmax(f[k], f[(k + 1) % 3])];
+  for (const auto& [e, k] : edge_count)
+    if (k == 1 && e.first < n && e.second < n)
+      eligible[size_t(e.first)] = eligible[size_t(e.second)] = 0;
+  std::vector<int> moved;
+  for (int v = 0; v < n; ++v)
+    if (eligible[size_t(v)] && nbrs[size_t(v)].size() == 2) moved.push_back(v);
+  rep.num_vertices = static_cast<int>(moved.size());
+  if (moved.empty()) return rep;
+  const Eigen::MatrixX3d target = samples->positions;
+  Eigen::MatrixX3d& c = samples->positions;
+  auto limit = [&](int v) {
+    const auto& nb = nbrs[size_t(v)];
+    return Eigen::RowVector3d((c.row(nb[0]) + 4.0 * c.row(v) + c.row(nb[1])) / 6.0);
+  };
+  std::vector<Eigen::RowVector3d> step(moved.size());
+  for (int it = 0; it < max_iterations; ++it) {
+    rep.num_iterations = it + 1;
+    double worst = 0.0;
+    for (size_t i = 0; i < moved.size(); ++i) {
+      step[i] = target.row(moved[i]) - limit(moved[i]);
+      worst = std::max(worst, step[i].norm());
+    }
+    for (size_t i = 0; i < moved.size(); ++i) c.row(moved[i]) += step[i];
+    if (worst <= 1e-15 * (1.0 + target.cwiseAbs().maxCoeff())) break;
+  }
+  for (int v : moved) {
+    rep.max_offset = std::max(rep.max_offset, (c.row(v) - target.row(v)).norm());
+    rep.max_residual = std::max(rep.max_residual, (limit(v) - target.row(v)).norm());
+  }
+  return rep;
+}
+
 }  // namespace semireg::multires

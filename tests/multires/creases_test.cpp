@@ -354,6 +354,42 @@ TEST(Creases, crease_samples_are_placed_on_their_own_curve_at_subdivision_spacin
   EXPECT_GT(wrong_nearest, 0);  // the nearest feature edge is the other curve's for some
 }
 
+// interpolate_crease_limit makes OpenSubdiv's limit of the infinitely sharp ring of a torus
+// pass through given points on the crease (here: the refined, unlimited ring, which the
+// B-spline limit would pull inwards), leaving every other sample alone.
+TEST(Creases, crease_limit_interpolates_the_placed_crease_samples) {
+  const TriMesh m = tagged_torus();
+  const int levels = 4;
+  LoopRefiner r(m, {levels});
+  const Eigen::MatrixX3d fine = r.refine_to(0, levels - 1, positions(m));
+  ResampleResult samples;
+  samples.reset(static_cast<int>(fine.rows()), SampleKind::kHit, false);
+  samples.positions = fine;
+  Eigen::MatrixX3d before;
+  r.limit(fine, &before, nullptr);
+  const CreaseLimitReport rep = interpolate_crease_limit(
+      r.creases(levels - 1), r.corners(levels - 1), r.faces(levels - 1), &samples);
+  EXPECT_EQ(rep.num_vertices, 8 << (levels - 1));  // the sharp ring's vertices at the finest
+  EXPECT_LE(rep.max_residual, kTol);
+  EXPECT_GT(rep.max_offset, 1e-3);
+  Eigen::MatrixX3d after;
+  r.limit(samples.positions, &after, nullptr);
+  std::set<int> ring;
+  for (const CreaseEdge& c : r.creases(levels - 1))
+    if (c.sharpness >= domain::kInfiniteSharpness) ring.insert({c.v0, c.v1});
+  double worst_before = 0, worst_after = 0;
+  for (int v : ring) {
+    worst_before = std::max(worst_before, (before.row(v) - fine.row(v)).norm());
+    worst_after = std::max(worst_after, (after.row(v) - fine.row(v)).norm());
+  }
+  EXPECT_GT(worst_before, 1e-3);
+  EXPECT_LE(worst_after, 1e-9);
+  for (Eigen::Index v = 0; v < fine.rows(); ++v)
+    if (!ring.count(static_cast<int>(v))) {
+      EXPECT_EQ(samples.positions.row(v), fine.row(v));
+    }
+}
+
 Hierarchy noisy_hierarchy(const TriMesh& base, int levels, unsigned seed) {
   auto r = std::make_shared<const LoopRefiner>(base, LoopOptions{levels});
   std::mt19937 rng(seed);

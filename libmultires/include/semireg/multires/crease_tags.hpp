@@ -72,4 +72,25 @@ SnapReport place_crease_samples(const domain::TriMesh& input,
                                 const std::vector<domain::CornerVertex>& corners, double max_move,
                                 ResampleResult* samples, double max_path_ratio = 2.0);
 
+struct CreaseLimitReport {
+  int num_vertices = 0;       //!< crease samples moved (two infinitely sharp crease edges, no
+                              //!< corner, not on the boundary)
+  int num_iterations = 0;     //!< Jacobi sweeps run
+  double max_offset = 0.0;    //!< largest move off the placed position, absolute units
+  double max_residual = 0.0;  //!< largest |limit - placed| left, absolute units
+};
+
+//! Moves the finest crease control points so that their LIMIT positions, not the control points,
+//! are the placed samples (on the input's crease polyline): the Loop limit of a vertex on an
+//! infinitely sharp crease is (1/6, 2/3, 1/6) of itself and its two crease neighbours (the
+//! cubic B-spline of the crease polygon), which cuts the corners of a curved crease by the
+//! curvature times the sample spacing squared. Jacobi sweeps of c += q - Lim(c) on the vertices
+//! with exactly two infinitely sharp crease edges of `creases`, not in `corners` and not on a
+//! boundary edge of `faces` (the finest level's); the others keep their positions (a corner's
+//! limit is itself). Converges geometrically (the error shrinks by at least 2/3 per sweep).
+CreaseLimitReport interpolate_crease_limit(const std::vector<domain::CreaseEdge>& creases,
+                                           const std::vector<domain::CornerVertex>& corners,
+                                           const std::vector<domain::Face>& faces,
+                                           ResampleResult* samples, int max_iterations = 60);
+
 }  // namespace semireg::multires
