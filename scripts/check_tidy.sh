@@ -68,7 +68,10 @@ regexes=()
 for u in "${units[@]}"; do regexes+=("$(printf '%s' "$here/$u" | sed 's/[.[\*^$()+?{|]/\\&/g')\$"); done
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
-if ! "$runner" -quiet -p "$build" -j "$(nproc)" "${regexes[@]}" >"$log" 2>&1 ||
+# The database is GCC's: clang does not know GCC-only options such as simplify.cpp's
+# -Wno-error=maybe-uninitialized, which is no finding of the code.
+if ! "$runner" -quiet -p "$build" -j "$(nproc)" -extra-arg=-Wno-unknown-warning-option \
+       "${regexes[@]}" >"$log" 2>&1 ||
    grep -q "error:\|warning:" "$log"; then
   grep -A3 "error:\|warning:" "$log" | head -80 >&2
   echo "check_tidy: FAILED ($(grep -c 'error:\|warning:' "$log") diagnostics; $(( $(date +%s) - start )) s)" >&2

@@ -32,7 +32,7 @@ std::string position_key(const domain::Vec3& p) {
   std::string k(24, '\0');
   for (int c = 0; c < 3; ++c) {
     const double x = p[c] == 0.0 ? 0.0 : p[c];
-    std::memcpy(&k[size_t(8 * c)], &x, 8);
+    std::memcpy(&k[8 * static_cast<size_t>(c)], &x, 8);
   }
   return k;
 }
@@ -216,10 +216,10 @@ class FeatureGraph {
   }
 
   bool empty() const { return edges_.empty(); }
-  domain::Vec3 P(int v) const { return input_.positions[size_t(v)]; }
+  domain::Vec3 pos(int v) const { return input_.positions[size_t(v)]; }
   domain::Vec3 position(const Point& q) const {
     const auto& e = edges_[size_t(q.edge)];
-    return (1.0 - q.t) * P(e[0]) + q.t * P(e[1]);
+    return (1.0 - q.t) * pos(e[0]) + q.t * pos(e[1]);
   }
   int face(int edge) const { return face_[size_t(edge)]; }
 
@@ -232,13 +232,13 @@ class FeatureGraph {
       for (int v = 0; v < input_.num_vertices(); ++v) {
         const auto& at = at_[size_t(v)];
         if (at.empty() || at.size() == 2) continue;
-        const double d2 = (P(v) - p).squaredNorm();
+        const double d2 = (pos(v) - p).squaredNorm();
         if (d2 <= best)
           best = d2, found = true, *out = {at[0], edges_[size_t(at[0])][0] == v ? 0.0 : 1.0};
       }
     if (found) return true;
     for (size_t i = 0; i < edges_.size(); ++i) {
-      const domain::Vec3 a = P(edges_[i][0]), d = P(edges_[i][1]) - a;
+      const domain::Vec3 a = pos(edges_[i][0]), d = pos(edges_[i][1]) - a;
       const double l2 = d.squaredNorm();
       const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
       const double d2 = (a + t * d - p).squaredNorm();
@@ -266,7 +266,7 @@ class FeatureGraph {
     int edge = a.edge;
     for (size_t i = 0; i < chain.size(); ++i) {
       if (i > 0) edge = prev_edge_.at(chain[i]);
-      pts->push_back(P(chain[i]));
+      pts->push_back(pos(chain[i]));
       segs->push_back(edge);
     }
     pts->push_back(position(b));
@@ -284,7 +284,7 @@ class FeatureGraph {
     using Item = std::pair<double, int>;
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
     const auto& ea = edges_[size_t(a.edge)];
-    const double la = (P(ea[1]) - P(ea[0])).norm();
+    const double la = (pos(ea[1]) - pos(ea[0])).norm();
     for (int k = 0; k < 2; ++k) {
       const double d = (k == 0 ? a.t : 1.0 - a.t) * la;
       dist[ea[size_t(k)]] = d;
@@ -292,7 +292,7 @@ class FeatureGraph {
       queue.push({d, ea[size_t(k)]});
     }
     const auto& eb = edges_[size_t(b.edge)];
-    const double lb = (P(eb[1]) - P(eb[0])).norm();
+    const double lb = (pos(eb[1]) - pos(eb[0])).norm();
     double best = max_length;
     int target = -1;
     while (!queue.empty()) {
@@ -307,7 +307,7 @@ class FeatureGraph {
       for (int e : at_[size_t(v)]) {
         const auto& ed = edges_[size_t(e)];
         const int w = ed[0] == v ? ed[1] : ed[0];
-        const double dw = d + (P(w) - P(v)).norm();
+        const double dw = d + (pos(w) - pos(v)).norm();
         const auto it = dist.find(w);
         if (dw > best || (it != dist.end() && it->second <= dw)) continue;
         dist[w] = dw;

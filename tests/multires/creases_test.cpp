@@ -77,8 +77,9 @@ TriMesh tagged_grid() {
 
 struct P3 {
   double v[3];
-  void Clear(void* = nullptr) { v[0] = v[1] = v[2] = 0; }
-  void AddWithWeight(const P3& s, double w) {
+  // OpenSubdiv's primvar interface names these.
+  void Clear(void* = nullptr) { v[0] = v[1] = v[2] = 0; }  // NOLINT(readability-identifier-naming)
+  void AddWithWeight(const P3& s, double w) {              // NOLINT(readability-identifier-naming)
     for (int c = 0; c < 3; ++c) v[c] += w * s.v[c];
   }
 };

@@ -148,7 +148,9 @@ class ModSemireg : public OpenMesh::Decimater::ModBaseT<OmMesh> {
       l.erase(std::remove_if(l.begin(), l.end(), [&](const auto& x) { return x.first == w; }),
               l.end());
     };
-    for (const auto& [w, sharpness] : crease_at_[v0]) {
+    for (const auto& crease : crease_at_[v0]) {
+      const int w = crease.first;  // no structured binding: the lambda below captures it
+      const auto sharpness = crease.second;
       drop(w, v0);
       if (w == v1) continue;
       const auto& l1 = crease_at_[v1];
