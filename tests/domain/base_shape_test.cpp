@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <string>
@@ -125,6 +126,84 @@ TEST(BaseShape, CreaseEdgesAndCornersStay) {
         found |=
             (f[k] == c.v0 && f[(k + 1) % 3] == c.v1) || (f[k] == c.v1 && f[(k + 1) % 3] == c.v0);
     EXPECT_TRUE(found) << c.v0 << "-" << c.v1;
+  }
+}
+
+// Three regions meeting at the junction J = (0.5, 0.5) of the grid: region 0 (x < 0.5), 1
+// (x > 0.5, y < 0.5) and 2 (x > 0.5, y > 0.5), with their edge curves (dense uv polylines along
+// x = 0.5 and y = 0.5). The vertex (0.25, 0.5) of region 0 is pushed next to J and pinned (a
+// corner, like J's curve neighbours): only J can open the slivers at it, and only within the
+// curve tolerance.
+struct Junction {
+  BaseMesh base;
+  CurveNetwork curves;
+  int junction = -1;
+  int pinned = -1;
+};
+
+Junction junction_grid() {
+  Junction j;
+  Grid g = grid();
+  j.base = g.base;
+  const int n = 4;
+  auto id = [&](int x, int y) { return y * (n + 1) + x; };
+  j.base.mesh.positions[g.pushed] = Vec3(0.25, 0.25, 0.0);  // the grid's own sliver undone
+  j.junction = id(2, 2);
+  j.pinned = id(1, 2);
+  j.base.mesh.positions[j.pinned] = Vec3(0.46, 0.5, 0.0);
+  for (int f = 0; f < j.base.mesh.num_faces(); ++f) {
+    const Face& t = j.base.mesh.faces[f];
+    for (int k = 0; k < 3; ++k) j.base.face_uv[f][k] = j.base.mesh.positions[t[k]].head<2>();
+    const Vec2 c = (j.base.face_uv[f][0] + j.base.face_uv[f][1] + j.base.face_uv[f][2]) / 3.0;
+    j.base.face_region[f] = c.x() < 0.5 ? 0 : (c.y() < 0.5 ? 1 : 2);
+  }
+  // The pinned vertex and J's three curve neighbours are corners (they stay).
+  for (int v : {j.pinned, id(2, 1), id(2, 3), id(3, 2)}) j.base.mesh.corners.push_back({v});
+  auto line = [&](Vec2 a, Vec2 b) {
+    EdgeCurve c;
+    for (int k = 0; k <= 64; ++k) c.uv.push_back(a + (b - a) * (k / 64.0));
+    c.from = 0;  // nodes are not looked at, only that the ends are nodes
+    c.to = 1;
+    j.curves.curves.push_back(c);
+  };
+  line({0.5, 0.5}, {0.5, 0.0});
+  line({0.5, 0.5}, {0.5, 1.0});
+  line({0.5, 0.5}, {1.0, 0.5});
+  return j;
+}
+
+TEST(BaseShape, JunctionsMoveWithinTheCurveTolerance) {
+  for (const double tolerance : {0.0, 0.01, 0.04}) {
+    Junction j = junction_grid();
+    const double before = smallest_angle(j.base.mesh);
+    ASSERT_LT(before, 10.0);
+    const auto curve_before = region_edges(j.base);
+    BaseShapeOptions o;
+    o.max_rounds = 1;  // one round, no flips: the junction's own move is what is measured
+    o.flip_edges = false;
+    BaseShapeReport rep;
+    improve_base_shape(j.base, plane, j.curves, tolerance, o, &rep);
+    const Vec3 p = j.base.mesh.positions[j.junction];
+    EXPECT_EQ(j.base.mesh.positions[j.pinned], Vec3(0.46, 0.5, 0.0));
+    EXPECT_EQ(region_edges(j.base), curve_before) << tolerance;
+    expect_positive_uv(j.base);
+    if (tolerance == 0.0) {  // J may not leave its curves at all
+      EXPECT_EQ(rep.num_junction_moves, 0);
+      EXPECT_EQ(p, Vec3(0.5, 0.5, 0.0));
+      continue;
+    }
+    EXPECT_EQ(rep.num_junction_moves, 1) << rep.brief();
+    EXPECT_GT(rep.min_angle_after, before + 1.0) << rep.brief();
+    // Each curve's points stay within the tolerance of the base edge from J to its other end.
+    const Vec3 ends[3] = {{0.5, 0.25, 0.0}, {0.5, 0.75, 0.0}, {0.75, 0.5, 0.0}};
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k <= 32; ++k) {  // J to the neighbour a quarter away
+        const Vec2 q2 = j.curves.curves[c].uv[k];
+        const Vec3 q(q2.x(), q2.y(), 0.0);
+        const Vec3 d = ends[c] - p;
+        const double t = std::clamp((q - p).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        EXPECT_LE((q - (p + t * d)).norm(), tolerance + 1e-12) << c << " " << k;
+      }
   }
 }
 

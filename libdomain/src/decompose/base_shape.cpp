@@ -40,10 +40,13 @@ std::array<int, 7> min_angle_histogram(const TriMesh& m) {
 std::string BaseShapeReport::brief() const {
   std::ostringstream s;
   s << "min angle " << min_angle_before << " -> " << min_angle_after << " deg; " << num_flips
-    << " flips, " << num_interior_moves << " interior and " << num_curve_moves
-    << " curve vertex moves in " << num_rounds << " rounds; faces below 10 deg "
+    << " flips, " << num_interior_moves << " interior, " << num_curve_moves << " curve vertex and "
+    << num_junction_moves << " junction moves in " << num_rounds << " rounds; faces below 10 deg "
     << histogram_before[0] + histogram_before[1] + histogram_before[2] << " -> "
-    << histogram_after[0] + histogram_after[1] + histogram_after[2];
+    << histogram_after[0] + histogram_after[1] + histogram_after[2] << " (at the vertex kinds";
+  for (size_t k = 0; k < small_at.size(); ++k)
+    s << " " << kVertexKindNames[k] << " " << small_at[k];
+  s << ")";
   return s.str();
 }
 
@@ -58,7 +61,9 @@ int corner_of(const Face& f, int v) {
   return -1;
 }
 
-enum class VertexKind { fixed, interior, curve };
+// What a vertex may do: interior and curve vertices and junctions move; the rest stay (the
+// reason is kept for the report of what limits the smallest angle).
+enum class VertexKind { interior, curve, junction, seam, boundary, corner, other };
 
 // One run of improve_base_shape on one base.
 class BaseShaper {
@@ -90,14 +95,33 @@ class BaseShaper {
       }
       if (opt_.move_vertices) {
         build();
-        int interior = 0, curve = 0;
-        move_pass(&interior, &curve);
+        int interior = 0, curve = 0, junction = 0;
+        move_pass(&interior, &curve, &junction);
         rep.num_interior_moves += interior;
         rep.num_curve_moves += curve;
-        changed += interior + curve;
+        rep.num_junction_moves += junction;
+        changed += interior + curve + junction;
       }
       rep.num_rounds = round + 1;
       if (changed == 0) break;
+    }
+    count_small_faces(rep);
+  }
+
+  // Faces below 10 degrees after the shaping, by the kind of the vertex at their smallest angle.
+  void count_small_faces(BaseShapeReport& rep) {
+    build();
+    rep.small_at = {};
+    for (const Face& t : b_.mesh.faces) {
+      if (!(min_triangle_angle_deg(P(t[0]), P(t[1]), P(t[2])) < 10.0)) continue;
+      int at = 0;
+      double smallest = 180.0;
+      for (int i = 0; i < 3; ++i) {
+        const Vec3 u = P(t[(i + 1) % 3]) - P(t[i]), w = P(t[(i + 2) % 3]) - P(t[i]);
+        const double a = std::atan2(u.cross(w).norm(), u.dot(w));
+        if (a < smallest) smallest = a, at = i;
+      }
+      ++rep.small_at[static_cast<int>(kind_[t[at]])];
     }
   }
 
@@ -130,7 +154,7 @@ class BaseShaper {
 
   void classify_vertices() {
     const int nv = b_.mesh.num_vertices();
-    kind_.assign(nv, VertexKind::fixed);
+    kind_.assign(nv, VertexKind::other);
     uv_.assign(nv, Vec2::Zero());
     std::vector<int> region_edges(nv, 0), other_special(nv, 0);
     std::vector<char> single_uv(nv, 1);
@@ -153,9 +177,20 @@ class BaseShaper {
       }
     }
     for (int v = 0; v < nv; ++v) {
-      if (!single_uv[v] || other_special[v] || corner_[v] || vf_[v].size() < 3) continue;
-      if (region_edges[v] == 0) kind_[v] = VertexKind::interior;
-      if (region_edges[v] == 2) kind_[v] = VertexKind::curve;
+      if (!single_uv[v])
+        kind_[v] = VertexKind::seam;
+      else if (corner_[v])
+        kind_[v] = VertexKind::corner;
+      else if (other_special[v])
+        kind_[v] = VertexKind::boundary;
+      else if (vf_[v].size() < 3)
+        kind_[v] = VertexKind::other;
+      else if (region_edges[v] == 0)
+        kind_[v] = VertexKind::interior;
+      else if (region_edges[v] == 2 && inside_a_curve(uv_[v]))
+        kind_[v] = VertexKind::curve;
+      else
+        kind_[v] = VertexKind::junction;
     }
   }
 
@@ -329,6 +364,13 @@ class BaseShaper {
     return it == curve_point_.end() ? nullptr : &it->second;
   }
 
+  // uv is a point of an edge curve other than its two ends (a curve vertex, not a node).
+  bool inside_a_curve(const Vec2& uv) const {
+    const auto* p = curve_point(uv);
+    return p && p->second > 0 &&
+           p->second + 1 < static_cast<int>(curves_.curves[p->first].uv.size());
+  }
+
   // Index of uv on curve c: a point of it, or its end node (whose uv the simplification pinned
   // to the node's cut vertex, near the curve's end); -1 if neither.
   int index_on(const EdgeCurve& curve, int c, const Vec2& uv) const {
@@ -385,10 +427,70 @@ class BaseShaper {
     return true;
   }
 
-  void move_pass(int* interior, int* curve) {
+  // The 3D points of the edge curve the region-curve edge (v, w) was simplified from, from v's
+  // end to w's, with the base's own positions at the two ends; false if no curve runs between
+  // them. Where several curves do (two curves between the same nodes), the closest to the edge.
+  bool curve_path(int v, int w, std::vector<Vec3>* path) const {
+    double best = -1.0;
+    for (size_t c = 0; c < curves_.curves.size(); ++c) {
+      const EdgeCurve& curve = curves_.curves[c];
+      if (curve.kind != CurveKind::RegionBoundary || curve.uv.size() < 2) continue;
+      const int iv = index_on(curve, static_cast<int>(c), uv_[v]);
+      const int iw = index_on(curve, static_cast<int>(c), uv_[w]);
+      const int last = static_cast<int>(curve.uv.size()) - 1;
+      if (iv < 0 || iw < 0 || iv == iw || (iv != 0 && iv != last)) continue;
+      std::vector<Vec3> pts;
+      const int step = iw > iv ? 1 : -1;
+      for (int k = iv; k != iw + step; k += step) pts.push_back(surface_(curve.uv[k]));
+      pts.front() = P(v);
+      pts.back() = P(w);
+      double dev = 0.0;
+      for (const Vec3& q : pts) dev = std::max(dev, segment_distance(q, P(v), P(w)));
+      if (best < 0.0 || dev < best) best = dev, *path = std::move(pts);
+    }
+    return best >= 0.0;
+  }
+
+  // Move a junction (or another node of the region curves) in the flat domain, like an interior
+  // vertex, while every edge curve it ends stays within the curve tolerance of its new base edge
+  // (the node's own old position included: it moves by at most about the tolerance).
+  bool move_junction(int v) {
+    const double old_min = star_min(v);
+    if (!(old_min < opt_.target_angle_deg)) return false;
+    const std::vector<int> nb = curve_neighbours(v);
+    if (nb.empty()) return false;
+    std::vector<std::vector<Vec3>> paths(nb.size());
+    for (size_t k = 0; k < nb.size(); ++k)
+      if (!curve_path(v, nb[k], &paths[k])) return false;
+    Vec2 centroid = Vec2::Zero();
+    for (int f : vf_[v])
+      centroid += b_.face_uv[f][(corner_of(b_.mesh.faces[f], v) + 1) % 3] / double(vf_[v].size());
+    const Vec2 here = uv_[v];
+    double best = old_min + 1e-9;
+    Vec2 best_uv = here;
+    Vec3 best_p = P(v);
+    for (const Vec2& target : {equilateral_target(v), centroid})
+      for (double s : {1.0, 0.5, 0.25, 0.125}) {
+        const Vec2 uv = here + s * (target - here);
+        const Vec3 p = surface_(uv);
+        const double m = star_min_with(v, uv, p);
+        if (!(m > best)) continue;
+        bool close = true;
+        for (size_t k = 0; k < nb.size() && close; ++k)
+          for (const Vec3& q : paths[k])
+            if (!(segment_distance(q, p, P(nb[k])) <= tolerance_)) close = false;
+        if (close) best = m, best_uv = uv, best_p = p;
+      }
+    if (best_uv == here) return false;
+    move_to(v, best_uv, best_p);
+    return true;
+  }
+
+  void move_pass(int* interior, int* curve, int* junction) {
     for (int v = 0; v < b_.mesh.num_vertices(); ++v) {
       if (kind_[v] == VertexKind::interior && move_interior(v)) ++*interior;
       if (kind_[v] == VertexKind::curve && move_on_curve(v)) ++*curve;
+      if (kind_[v] == VertexKind::junction && opt_.move_junctions && move_junction(v)) ++*junction;
     }
   }
 

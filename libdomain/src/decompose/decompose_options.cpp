@@ -76,6 +76,11 @@ std::vector<Spec> make_specs() {
       "epsilon", "curve simplification tolerance, percent of the bounding-box diagonal", 0,
       kNoLimit, true, [](auto& o) -> auto& { return o.simplify.epsilon_percent; }));
   t.push_back(real_option<DecomposeOptions>(
+      "merge-nodes",
+      "curve nodes joined by a region curve shorter than this many shape-image pixels merge into "
+      "one (0 = off)",
+      0, 1000, false, [](auto& o) -> auto& { return o.curves.merge_nodes_px; }));
+  t.push_back(real_option<DecomposeOptions>(
       "steiner",
       "Steiner points while a region vertex is this many epsilons from the region's boundary and "
       "earlier Steiner points",

@@ -27,16 +27,24 @@ struct BaseShapeOptions {
   //! Faces whose smallest 3D angle (degrees) is below this are improved; the rest of the base is
   //! left as it is (its faces were placed to follow the input within epsilon). In [0, 60); 0 = off.
   double target_angle_deg = 20.0;
-  int max_rounds = 12;        //!< rounds of (flips, vertex moves); in [1, 100]
-  bool flip_edges = true;     //!< the flips
-  bool move_vertices = true;  //!< the vertex moves (interior and along curves)
-  void validate() const;      //!< throws InvalidOptions naming the field, value and rule
+  int max_rounds = 12;         //!< rounds of (flips, vertex moves); in [1, 100]
+  bool flip_edges = true;      //!< the flips
+  bool move_vertices = true;   //!< the vertex moves (interior and along curves)
+  bool move_junctions = true;  //!< with move_vertices: junctions move too (curves within
+                               //!< the curve tolerance of their edges)
+  void validate() const;       //!< throws InvalidOptions naming the field, value and rule
 };
 
 //! Bins of the smallest-angle distribution: faces with smallest angle in [0, 2), [2, 5), [5, 10),
 //! [10, 15), [15, 20), [20, 30), [30, 60] degrees.
 inline constexpr std::array<double, 7> kAngleBinLower{0.0, 2.0, 5.0, 10.0, 15.0, 20.0, 30.0};
 std::array<int, 7> min_angle_histogram(const TriMesh& mesh);
+
+//! The vertex kinds of BaseShapeReport::small_at: interior, curve and junction vertices move;
+//! seam (two uv copies), boundary (boundary or crease edge), corner and other (valence < 3 or no
+//! single curve) vertices stay.
+inline constexpr std::array<const char*, 7> kVertexKindNames{
+    "interior", "curve", "junction", "seam", "boundary", "corner", "other"};
 
 struct BaseShapeReport {
   double min_angle_before = 0.0;  //!< smallest 3D angle of the base (degrees)
@@ -46,6 +54,10 @@ struct BaseShapeReport {
   int num_flips = 0;
   int num_interior_moves = 0;
   int num_curve_moves = 0;
+  int num_junction_moves = 0;
+  //! Faces below 10 degrees after the shaping by the kind of the vertex at their smallest angle
+  //! (kVertexKindNames: what could move and what stays).
+  std::array<int, 7> small_at{};
   int num_rounds = 0;
   std::vector<std::string> warnings;
   double seconds = 0.0;
