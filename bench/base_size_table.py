@@ -78,11 +78,14 @@ def main():
     ap.add_argument("--only", default="")
     ap.add_argument("--no-shape-off", action="store_true", help="skip the decomposition without base shaping")
     ap.add_argument("--configs", default="", help="only these rows: decompose,decompose-noshape,simplify")
+    ap.add_argument("--decompose-options", default="",
+                    help="more convert options for the decomposition rows, e.g. '--steiner 3'")
     args = ap.parse_args()
     names = [n for n in SIZES if not args.only or n in args.only.split(",")]
-    configs = [("decompose", ["--domain", "decompose"])]
+    more = args.decompose_options.split()
+    configs = [("decompose", ["--domain", "decompose"] + more)]
     if not args.no_shape_off:
-        configs.append(("decompose-noshape", ["--domain", "decompose", "--shape-angle", "0"]))
+        configs.append(("decompose-noshape", ["--domain", "decompose", "--shape-angle", "0"] + more))
     configs.append(("simplify", ["--domain", "simplify"]))
     if args.configs:
         configs = [c for c in configs if c[0] in args.configs.split(",")]

@@ -233,12 +233,13 @@ TEST(BaseShape, MushroomDecompositionKeepsItsRegionCurvesOnTheInput) {
   EXPECT_EQ(b1.mesh.num_faces(), b0.mesh.num_faces());
   EXPECT_EQ(b1.mesh.num_vertices(), b0.mesh.num_vertices());
   EXPECT_EQ(rep_on.shape.min_angle_before, rep_off.base.min_angle_deg);
-  // Fewer faces below 10 degrees, the smallest angle never lower (mushroom's smallest sits at a
-  // junction, which does not move: docs/decomposition.md).
+  // Fewer faces below 10 degrees, the smallest angle higher (mushroom's smallest sits at a
+  // junction: 2.1 degrees before, 5.8 after the junction moves; docs/decomposition.md).
   const auto& hb = rep_on.shape.histogram_before;
   const auto& ha = rep_on.shape.histogram_after;
   EXPECT_LT(ha[0] + ha[1] + ha[2], hb[0] + hb[1] + hb[2]) << rep_on.shape.brief();
-  EXPECT_GE(rep_on.base.min_angle_deg, rep_off.base.min_angle_deg) << rep_on.shape.brief();
+  EXPECT_GT(rep_on.base.min_angle_deg, rep_off.base.min_angle_deg + 1.0) << rep_on.shape.brief();
+  EXPECT_GT(rep_on.shape.num_junction_moves, 0);
   EXPECT_DOUBLE_EQ(rep_on.base.min_angle_deg, smallest_angle(b1.mesh));
   // Curve vertices slide but curve edges keep their ends' identities.
   EXPECT_EQ(region_edges(b1), region_edges(b0));
@@ -260,6 +261,34 @@ TEST(BaseShape, MushroomDecompositionKeepsItsRegionCurvesOnTheInput) {
   const Topology t = analyze_topology(b1.mesh);
   EXPECT_TRUE(t.is_manifold());
   EXPECT_EQ(t.euler_characteristic, analyze_topology(mushroom()).euler_characteristic);
+}
+
+double largest_area_over_mean(const TriMesh& m) {
+  double total = 0.0, largest = 0.0;
+  for (const Face& f : m.faces) {
+    const double a =
+        0.5 *
+        (m.positions[f[1]] - m.positions[f[0]]).cross(m.positions[f[2]] - m.positions[f[0]]).norm();
+    total += a;
+    largest = std::max(largest, a);
+  }
+  return largest * m.num_faces() / total;
+}
+
+// The area pass (TriangulateOptions::area_factor, --steiner-area) splits the largest faces.
+TEST(BaseShape, AreaPassSplitsTheLargestFaces) {
+  DecomposeOptions on;
+  on.triangulate.area_factor = 3.0;
+  DecomposeReport rep_off, rep_on;
+  const BaseMesh b0 = decompose(mushroom(), DecomposeOptions{}, &rep_off);
+  const BaseMesh b1 = decompose(mushroom(), on, &rep_on);
+  EXPECT_EQ(rep_off.triangulate.num_area_steiner, 0);
+  EXPECT_GT(rep_on.triangulate.num_area_steiner, 0) << rep_on.triangulate.brief();
+  EXPECT_GT(b1.mesh.num_faces(), b0.mesh.num_faces());
+  EXPECT_LT(largest_area_over_mean(b1.mesh), largest_area_over_mean(b0.mesh));
+  TriangulateOptions bad;
+  bad.area_factor = 0.5;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
 }
 
 TEST(BaseSize, EpsilonIsSearchedForTheRequestedFaces) {

@@ -79,7 +79,7 @@ std::vector<Spec> make_specs() {
       "merge-nodes",
       "curve nodes joined by a region curve shorter than this many shape-image pixels merge into "
       "one (0 = off)",
-      0, 1000, false, [](auto& o) -> auto& { return o.curves.merge_nodes_px; }));
+      0, kNoLimit, false, [](auto& o) -> auto& { return o.curves.merge_nodes_px; }));
   t.push_back(real_option<DecomposeOptions>(
       "steiner",
       "Steiner points while a region vertex is this many epsilons from the region's boundary and "
@@ -95,6 +95,12 @@ std::vector<Spec> make_specs() {
       "fidelity pass: insert the input vertex inside a base face while it is more than this many "
       "epsilons from the face's plane (0 = off)",
       0, kNoLimit, false, [](auto& o) -> auto& { return o.triangulate.fidelity_factor; }));
+  t.push_back(real_option<DecomposeOptions>(
+      "steiner-area",
+      "area pass: a Steiner point in every base face larger than this many times the mean face "
+      "area (0 = off; > 1)",
+      0, kNoLimit, false, [](auto& o) -> auto& { return o.triangulate.area_factor; }));
+  t.back().rule = zero_or_at_least(1.0001, 1e6, "0 (off) or in (1, 1e6]");
   t.push_back(real_option<DecomposeOptions>(
       "shape-angle",
       "base shaping: flips and on-surface vertex moves where a base face's smallest 3D angle is "

@@ -45,14 +45,17 @@ void TriangulateOptions::validate() const {
   if (!(fidelity_factor >= 0.0) || !std::isfinite(fidelity_factor))
     fail("fidelity_factor", fidelity_factor, "must be >= 0");
   if (max_fidelity_rounds < 0) fail("max_fidelity_rounds", max_fidelity_rounds, "must be >= 0");
+  if (!(area_factor == 0.0 || (area_factor > 1.0 && std::isfinite(area_factor))))
+    fail("area_factor", area_factor, "must be 0 (off) or > 1");
+  if (max_area_rounds < 0) fail("max_area_rounds", max_area_rounds, "must be >= 0");
 }
 
 std::string TriangulateReport::brief() const {
   std::ostringstream s;
   s << num_triangles << " triangles, " << num_constraints << " constraints, " << num_steiner
-    << " Steiner + " << num_fidelity_steiner << " fidelity + " << num_quality_steiner
-    << " quality points, min angle " << min_angle_deg << " deg, " << num_bad_angle_faces
-    << " faces < min angle, " << num_folded_faces << " folded";
+    << " Steiner + " << num_fidelity_steiner << " fidelity + " << num_area_steiner << " area + "
+    << num_quality_steiner << " quality points, min angle " << min_angle_deg << " deg, "
+    << num_bad_angle_faces << " faces < min angle, " << num_folded_faces << " folded";
   return s.str();
 }
 
@@ -354,6 +357,42 @@ class Builder {
       });
       *max_dev = std::max(*max_dev, best_d);
       if (best >= 0 && best_d > tolerance) chosen.push_back(best);
+    }
+    for (int v : chosen) insert_m1_vertex(v);
+    if (!chosen.empty()) mark();
+    return static_cast<int>(chosen.size());
+  }
+
+  // Area pass (issue 12): the finest level gives every base face the same number of samples,
+  // so a base face much larger than the others is where the limit surface is coarsest. Every
+  // inside face whose 3D area exceeds `factor` times the mean gets the interior M1 vertex most
+  // central in it (largest smallest barycentric weight in uv) as a Steiner point.
+  int area_round(double factor) {
+    std::vector<std::pair<CDT::Face_handle, double>> faces;
+    double total = 0.0;
+    for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
+      if (f->info().state != 2) continue;
+      const Vec3& a = vertices_[f->vertex(0)->info()].position;
+      const Vec3& b = vertices_[f->vertex(1)->info()].position;
+      const Vec3& c = vertices_[f->vertex(2)->info()].position;
+      const double area = 0.5 * (b - a).cross(c - a).norm();
+      faces.emplace_back(f, area);
+      total += area;
+    }
+    if (faces.empty()) return 0;
+    const double limit = factor * total / static_cast<double>(faces.size());
+    std::vector<int> chosen;
+    for (const auto& [f, area] : faces) {
+      if (!(area > limit)) continue;
+      const Vec2 pa = uvof(f->vertex(0)), pb = uvof(f->vertex(1)), pc = uvof(f->vertex(2));
+      int best = -1;
+      double best_w = 0.0;
+      for_each_inner_m1_vertex(pa, pb, pc, [&](int v) {
+        Vec3 w;
+        if (barycentric(uv_[v], pa, pb, pc, &w) && w.minCoeff() > best_w)
+          best_w = w.minCoeff(), best = v;
+      });
+      if (best >= 0) chosen.push_back(best);
     }
     for (int v : chosen) insert_m1_vertex(v);
     if (!chosen.empty()) mark();
@@ -781,6 +820,13 @@ PlanarTriangulation triangulate(const SimplifiedNetwork& network, const CutMesh&
       const int added =
           b.fidelity_round(options.fidelity_factor * network.epsilon, &rep.max_deviation);
       rep.num_fidelity_steiner += added;
+      if (added == 0) break;
+    }
+  }
+  if (options.area_factor > 0.0) {
+    for (int round = 0; round < options.max_area_rounds; ++round) {
+      const int added = b.area_round(options.area_factor);
+      rep.num_area_steiner += added;
       if (added == 0) break;
     }
   }

@@ -31,6 +31,12 @@ struct TriangulateOptions {
   //! 23 % of the diagonal from the input without it). >= 0; 0 = off.
   double fidelity_factor = 3.0;
   int max_fidelity_rounds = 6;  //!< rounds of the fidelity pass; >= 0
+  //! Area pass (issue 12): a face whose 3D area exceeds this many times the mean face area gets
+  //! a Steiner point (the M1 vertex most central in it in uv). Every base face gets the same
+  //! number of finest-level samples, so the largest faces bound the finest mean error. 0 = off,
+  //! else > 1.
+  double area_factor = 0.0;
+  int max_area_rounds = 4;  //!< rounds of the area pass; >= 0
   //! Quality pass: a face whose smallest 3D angle is below this (degrees) gets a Steiner point
   //! inside it (an M1 vertex there) when one repairs it: the faces the point creates neither
   //! fold nor stay below this angle (else the point is removed again); in [0, 30).
@@ -49,6 +55,7 @@ struct TriangulateReport {
   int num_steiner = 0;           //!< maximal-ball Steiner points (§3.6)
   int num_quality_steiner = 0;   //!< Steiner points added against folds / small angles
   int num_fidelity_steiner = 0;  //!< Steiner points added by the fidelity pass
+  int num_area_steiner = 0;      //!< Steiner points added by the area pass
   double max_deviation = 0.0;    //!< largest M1-vertex distance to its lifted face (absolute)
   int num_triangles = 0;
   int num_removed_outside = 0;  //!< CDT faces outside the domain
