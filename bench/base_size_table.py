@@ -11,6 +11,7 @@ docs/benchmarks.md (the sizes a user gets without --base-faces).
     bench/base_size_table.py [--tool build/tools/semireg] [--meshes data/meshes] [--levels 5]
                              [--out out/base_size] [--only mushroom,head] [--no-shape-off]
                              [--configs decompose,decompose-noshape,simplify]
+                             [--decompose-options '--steiner-area 3'] [--options '--creases none']
 """
 import argparse
 import json
@@ -80,6 +81,7 @@ def main():
     ap.add_argument("--configs", default="", help="only these rows: decompose,decompose-noshape,simplify")
     ap.add_argument("--decompose-options", default="",
                     help="more convert options for the decomposition rows, e.g. '--steiner 3'")
+    ap.add_argument("--options", default="", help="more convert options for every row, e.g. '--creases none'")
     args = ap.parse_args()
     names = [n for n in SIZES if not args.only or n in args.only.split(",")]
     more = args.decompose_options.split()
@@ -99,7 +101,7 @@ def main():
         n = SIZES[name]
         results[name] = {}
         for tag, extra in configs:
-            r = convert(args, mesh, name, tag, extra + ["--base-faces", str(n)])
+            r = convert(args, mesh, name, tag, extra + args.options.split() + ["--base-faces", str(n)])
             results[name][tag] = r
             if "error" in r:
                 print(f"| {name} | {n} | {tag} | {r['error']} | | | | | | |")
