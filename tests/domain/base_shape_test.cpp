@@ -159,7 +159,7 @@ Junction junction_grid() {
   }
   // The pinned vertex and J's three curve neighbours are corners (they stay).
   for (int v : {j.pinned, id(2, 1), id(2, 3), id(3, 2)}) j.base.mesh.corners.push_back({v});
-  auto line = [&](Vec2 a, Vec2 b) {
+  auto line = [&](const Vec2& a, const Vec2& b) {
     EdgeCurve c;
     for (int k = 0; k <= 64; ++k) c.uv.push_back(a + (b - a) * (k / 64.0));
     c.from = 0;  // nodes are not looked at, only that the ends are nodes

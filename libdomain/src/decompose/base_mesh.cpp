@@ -130,8 +130,8 @@ class AngleRepair {
     for (size_t f = 0; f < b_.mesh.faces.size(); ++f)
       for (int v : b_.mesh.faces[f]) vf_[v].push_back(static_cast<int>(f));
   }
-  const Vec3& P(int v) const { return b_.mesh.positions[v]; }
-  Vec3 normal(const Face& f) const { return (P(f[1]) - P(f[0])).cross(P(f[2]) - P(f[0])); }
+  const Vec3& xyz(int v) const { return b_.mesh.positions[v]; }
+  Vec3 normal(const Face& f) const { return (xyz(f[1]) - xyz(f[0])).cross(xyz(f[2]) - xyz(f[0])); }
   static int corner(const Face& f, int v) {
     for (int i = 0; i < 3; ++i)
       if (f[i] == v) return i;
@@ -326,12 +326,12 @@ class AngleRepair {
           if (best[i][k] < 0.0 || best[k][j] < 0.0) continue;
           const Vec2 &a = uv_of[poly[i]], &b = uv_of[poly[k]], &c = uv_of[poly[j]];
           if (!(cross2(b - a, c - a) > 0.0)) continue;
-          const Vec3& pa = P(poly[i]);
-          const Vec3 nn = (P(poly[k]) - pa).cross(P(poly[j]) - pa);
+          const Vec3& pa = xyz(poly[i]);
+          const Vec3 nn = (xyz(poly[k]) - pa).cross(xyz(poly[j]) - pa);
           if (!(nn.norm() > 0.0) || nn.dot(n_avg) <= min_normal_cos_ * nn.norm() * n_avg.norm())
             continue;
           const double r = std::min(
-              {best[i][k], best[k][j], min_triangle_angle_deg(pa, P(poly[k]), P(poly[j]))});
+              {best[i][k], best[k][j], min_triangle_angle_deg(pa, xyz(poly[k]), xyz(poly[j]))});
           if (r > best[i][j]) best[i][j] = r, split[i][j] = k;
         }
       }
@@ -519,13 +519,13 @@ class AngleRepair {
         if (used_input(iv)) continue;
         const Vec3& m = cut_.mesh.positions[chain[s]];
         const Vec2 um = ua + (arc[s] / arc.back()) * (ub - ua);
-        const Vec3 n1 = (m - P(a)).cross(P(c) - P(a)), n2 = (P(bb) - m).cross(P(c) - m);
+        const Vec3 n1 = (m - xyz(a)).cross(xyz(c) - xyz(a)), n2 = (xyz(bb) - m).cross(xyz(c) - m);
         if (n1.dot(n_old) <= min_normal_cos_ * n1.norm() * n_old.norm() ||
             n2.dot(n_old) <= min_normal_cos_ * n2.norm() * n_old.norm())
           continue;
         if (!(cross2(um - ua, uc - ua) > 0.0) || !(cross2(ub - um, uc - um) > 0.0)) continue;
-        const double r =
-            std::min(min_triangle_angle_deg(P(a), m, P(c)), min_triangle_angle_deg(m, P(bb), P(c)));
+        const double r = std::min(min_triangle_angle_deg(xyz(a), m, xyz(c)),
+                                  min_triangle_angle_deg(m, xyz(bb), xyz(c)));
         if (r > best) best = r, best_s = static_cast<int>(s);
       }
       if (best_s < 0) continue;

@@ -113,11 +113,11 @@ class BaseShaper {
     build();
     rep.small_at = {};
     for (const Face& t : b_.mesh.faces) {
-      if (!(min_triangle_angle_deg(P(t[0]), P(t[1]), P(t[2])) < 10.0)) continue;
+      if (!(min_triangle_angle_deg(xyz(t[0]), xyz(t[1]), xyz(t[2])) < 10.0)) continue;
       int at = 0;
       double smallest = 180.0;
       for (int i = 0; i < 3; ++i) {
-        const Vec3 u = P(t[(i + 1) % 3]) - P(t[i]), w = P(t[(i + 2) % 3]) - P(t[i]);
+        const Vec3 u = xyz(t[(i + 1) % 3]) - xyz(t[i]), w = xyz(t[(i + 2) % 3]) - xyz(t[i]);
         const double a = std::atan2(u.cross(w).norm(), u.dot(w));
         if (a < smallest) smallest = a, at = i;
       }
@@ -126,12 +126,12 @@ class BaseShaper {
   }
 
  private:
-  const Vec3& P(int v) const { return b_.mesh.positions[v]; }
+  const Vec3& xyz(int v) const { return b_.mesh.positions[v]; }
   double face_angle(int f) const {
     const Face& t = b_.mesh.faces[f];
-    return min_triangle_angle_deg(P(t[0]), P(t[1]), P(t[2]));
+    return min_triangle_angle_deg(xyz(t[0]), xyz(t[1]), xyz(t[2]));
   }
-  Vec3 normal(const Face& t) const { return (P(t[1]) - P(t[0])).cross(P(t[2]) - P(t[0])); }
+  Vec3 normal(const Face& t) const { return (xyz(t[1]) - xyz(t[0])).cross(xyz(t[2]) - xyz(t[0])); }
 
   // Adjacency and the vertex kinds of the current base.
   void build() {
@@ -223,8 +223,8 @@ class BaseShaper {
     if (!(cross2(v1[1] - v1[0], v1[2] - v1[0]) > 0.0) ||
         !(cross2(v2[1] - v2[0], v2[2] - v2[0]) > 0.0))
       return false;
-    const double new_min = std::min(min_triangle_angle_deg(P(n1[0]), P(n1[1]), P(n1[2])),
-                                    min_triangle_angle_deg(P(n2[0]), P(n2[1]), P(n2[2])));
+    const double new_min = std::min(min_triangle_angle_deg(xyz(n1[0]), xyz(n1[1]), xyz(n1[2])),
+                                    min_triangle_angle_deg(xyz(n2[0]), xyz(n2[1]), xyz(n2[2])));
     if (!(new_min > old_min + 1e-9)) return false;
     // No fold: both new faces on the side of the old pair's mean normal, within 60 degrees.
     const Vec3 ref = normal(t).normalized() + normal(o).normalized();
@@ -268,7 +268,7 @@ class BaseShaper {
       std::array<Vec2, 3> q = b_.face_uv[f];
       q[c] = uv;
       if (!(cross2(q[1] - q[0], q[2] - q[0]) > 0.0)) return -1.0;
-      std::array<Vec3, 3> x{P(t[0]), P(t[1]), P(t[2])};
+      std::array<Vec3, 3> x{xyz(t[0]), xyz(t[1]), xyz(t[2])};
       const Vec3 n_old = (x[1] - x[0]).cross(x[2] - x[0]);
       x[c] = p;
       const Vec3 n_new = (x[1] - x[0]).cross(x[2] - x[0]);
@@ -300,7 +300,7 @@ class BaseShaper {
       const Face& t = b_.mesh.faces[f];
       const int c = corner_of(t, v);
       const int a = t[(c + 1) % 3], bb = t[(c + 2) % 3];
-      const Vec3 pa = P(a), pb = P(bb), pv = P(v);
+      const Vec3 pa = xyz(a), pb = xyz(bb), pv = xyz(v);
       const Vec3 n3 = (pa - pv).cross(pb - pv);
       if (!(n3.norm() > 0.0)) continue;
       const Vec3 ab = pb - pa;
@@ -332,7 +332,7 @@ class BaseShaper {
     const Vec2 here = uv_[v];
     double best = old_min + 1e-9;
     Vec2 best_uv = here;
-    Vec3 best_p = P(v);
+    Vec3 best_p = xyz(v);
     for (const Vec2& target : {equilateral_target(v), centroid})
       for (double s : {1.0, 0.5, 0.25}) {
         const Vec2 uv = here + s * (target - here);
@@ -407,8 +407,8 @@ class BaseShaper {
     if (!(ia < i && i < ib) || ib - ia < 3) return false;  // closed curves wrapping: left alone
     std::vector<Vec3> pts(ib - ia + 1);
     for (int j = ia; j <= ib; ++j) pts[j - ia] = surface_(curve.uv[j]);
-    pts.front() = P(ia0 == ia ? nb[0] : nb[1]);  // the neighbours themselves (a pinned end)
-    pts.back() = P(ia0 == ia ? nb[1] : nb[0]);
+    pts.front() = xyz(ia0 == ia ? nb[0] : nb[1]);  // the neighbours themselves (a pinned end)
+    pts.back() = xyz(ia0 == ia ? nb[1] : nb[0]);
     double best = old_min + 1e-9;
     int best_j = -1;
     const int step = std::max(1, (ib - ia) / 48);
@@ -442,10 +442,10 @@ class BaseShaper {
       std::vector<Vec3> pts;
       const int step = iw > iv ? 1 : -1;
       for (int k = iv; k != iw + step; k += step) pts.push_back(surface_(curve.uv[k]));
-      pts.front() = P(v);
-      pts.back() = P(w);
+      pts.front() = xyz(v);
+      pts.back() = xyz(w);
       double dev = 0.0;
-      for (const Vec3& q : pts) dev = std::max(dev, segment_distance(q, P(v), P(w)));
+      for (const Vec3& q : pts) dev = std::max(dev, segment_distance(q, xyz(v), xyz(w)));
       if (best < 0.0 || dev < best) best = dev, *path = std::move(pts);
     }
     return best >= 0.0;
@@ -468,7 +468,7 @@ class BaseShaper {
     const Vec2 here = uv_[v];
     double best = old_min + 1e-9;
     Vec2 best_uv = here;
-    Vec3 best_p = P(v);
+    Vec3 best_p = xyz(v);
     for (const Vec2& target : {equilateral_target(v), centroid})
       for (double s : {1.0, 0.5, 0.25, 0.125}) {
         const Vec2 uv = here + s * (target - here);
@@ -478,7 +478,7 @@ class BaseShaper {
         bool close = true;
         for (size_t k = 0; k < nb.size() && close; ++k)
           for (const Vec3& q : paths[k])
-            if (!(segment_distance(q, p, P(nb[k])) <= tolerance_)) close = false;
+            if (!(segment_distance(q, p, xyz(nb[k])) <= tolerance_)) close = false;
         if (close) best = m, best_uv = uv, best_p = p;
       }
     if (best_uv == here) return false;

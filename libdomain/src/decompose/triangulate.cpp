@@ -90,7 +90,8 @@ using Point = K::Point_2;
 // Uniform grid of items (M1 faces or vertices) by their uv bounding boxes.
 class UvGrid {
  public:
-  UvGrid(Vec2 lo, Vec2 hi, int n) : lo_(lo), n_(n), cells_(static_cast<size_t>(n) * n) {
+  UvGrid(const Vec2& lo, const Vec2& hi, int n)
+      : lo_(lo), n_(n), cells_(static_cast<size_t>(n) * n) {
     Vec2 ext = (hi - lo).cwiseMax(Vec2(1e-12, 1e-12));
     inv_ = Vec2(n / ext.x(), n / ext.y());
   }
