@@ -11,6 +11,7 @@ docs/benchmarks.md (the sizes a user gets without --base-faces).
     bench/base_size_table.py [--tool build/tools/semireg] [--meshes data/meshes] [--levels 5]
                              [--out out/base_size] [--only mushroom,head] [--no-shape-off]
                              [--configs decompose,decompose-noshape,simplify]
+                             [--decompose-options '--steiner-area 3'] [--options '--creases none']
 """
 import argparse
 import json
@@ -78,11 +79,15 @@ def main():
     ap.add_argument("--only", default="")
     ap.add_argument("--no-shape-off", action="store_true", help="skip the decomposition without base shaping")
     ap.add_argument("--configs", default="", help="only these rows: decompose,decompose-noshape,simplify")
+    ap.add_argument("--decompose-options", default="",
+                    help="more convert options for the decomposition rows, e.g. '--steiner 3'")
+    ap.add_argument("--options", default="", help="more convert options for every row, e.g. '--creases none'")
     args = ap.parse_args()
     names = [n for n in SIZES if not args.only or n in args.only.split(",")]
-    configs = [("decompose", ["--domain", "decompose"])]
+    more = args.decompose_options.split()
+    configs = [("decompose", ["--domain", "decompose"] + more)]
     if not args.no_shape_off:
-        configs.append(("decompose-noshape", ["--domain", "decompose", "--shape-angle", "0"]))
+        configs.append(("decompose-noshape", ["--domain", "decompose", "--shape-angle", "0"] + more))
     configs.append(("simplify", ["--domain", "simplify"]))
     if args.configs:
         configs = [c for c in configs if c[0] in args.configs.split(",")]
@@ -96,7 +101,7 @@ def main():
         n = SIZES[name]
         results[name] = {}
         for tag, extra in configs:
-            r = convert(args, mesh, name, tag, extra + ["--base-faces", str(n)])
+            r = convert(args, mesh, name, tag, extra + args.options.split() + ["--base-faces", str(n)])
             results[name][tag] = r
             if "error" in r:
                 print(f"| {name} | {n} | {tag} | {r['error']} | | | | | | |")

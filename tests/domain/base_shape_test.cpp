@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <string>
@@ -128,6 +129,84 @@ TEST(BaseShape, CreaseEdgesAndCornersStay) {
   }
 }
 
+// Three regions meeting at the junction J = (0.5, 0.5) of the grid: region 0 (x < 0.5), 1
+// (x > 0.5, y < 0.5) and 2 (x > 0.5, y > 0.5), with their edge curves (dense uv polylines along
+// x = 0.5 and y = 0.5). The vertex (0.25, 0.5) of region 0 is pushed next to J and pinned (a
+// corner, like J's curve neighbours): only J can open the slivers at it, and only within the
+// curve tolerance.
+struct Junction {
+  BaseMesh base;
+  CurveNetwork curves;
+  int junction = -1;
+  int pinned = -1;
+};
+
+Junction junction_grid() {
+  Junction j;
+  Grid g = grid();
+  j.base = g.base;
+  const int n = 4;
+  auto id = [&](int x, int y) { return y * (n + 1) + x; };
+  j.base.mesh.positions[g.pushed] = Vec3(0.25, 0.25, 0.0);  // the grid's own sliver undone
+  j.junction = id(2, 2);
+  j.pinned = id(1, 2);
+  j.base.mesh.positions[j.pinned] = Vec3(0.46, 0.5, 0.0);
+  for (int f = 0; f < j.base.mesh.num_faces(); ++f) {
+    const Face& t = j.base.mesh.faces[f];
+    for (int k = 0; k < 3; ++k) j.base.face_uv[f][k] = j.base.mesh.positions[t[k]].head<2>();
+    const Vec2 c = (j.base.face_uv[f][0] + j.base.face_uv[f][1] + j.base.face_uv[f][2]) / 3.0;
+    j.base.face_region[f] = c.x() < 0.5 ? 0 : (c.y() < 0.5 ? 1 : 2);
+  }
+  // The pinned vertex and J's three curve neighbours are corners (they stay).
+  for (int v : {j.pinned, id(2, 1), id(2, 3), id(3, 2)}) j.base.mesh.corners.push_back({v});
+  auto line = [&](const Vec2& a, const Vec2& b) {
+    EdgeCurve c;
+    for (int k = 0; k <= 64; ++k) c.uv.push_back(a + (b - a) * (k / 64.0));
+    c.from = 0;  // nodes are not looked at, only that the ends are nodes
+    c.to = 1;
+    j.curves.curves.push_back(c);
+  };
+  line({0.5, 0.5}, {0.5, 0.0});
+  line({0.5, 0.5}, {0.5, 1.0});
+  line({0.5, 0.5}, {1.0, 0.5});
+  return j;
+}
+
+TEST(BaseShape, JunctionsMoveWithinTheCurveTolerance) {
+  for (const double tolerance : {0.0, 0.01, 0.04}) {
+    Junction j = junction_grid();
+    const double before = smallest_angle(j.base.mesh);
+    ASSERT_LT(before, 10.0);
+    const auto curve_before = region_edges(j.base);
+    BaseShapeOptions o;
+    o.max_rounds = 1;  // one round, no flips: the junction's own move is what is measured
+    o.flip_edges = false;
+    BaseShapeReport rep;
+    improve_base_shape(j.base, plane, j.curves, tolerance, o, &rep);
+    const Vec3 p = j.base.mesh.positions[j.junction];
+    EXPECT_EQ(j.base.mesh.positions[j.pinned], Vec3(0.46, 0.5, 0.0));
+    EXPECT_EQ(region_edges(j.base), curve_before) << tolerance;
+    expect_positive_uv(j.base);
+    if (tolerance == 0.0) {  // J may not leave its curves at all
+      EXPECT_EQ(rep.num_junction_moves, 0);
+      EXPECT_EQ(p, Vec3(0.5, 0.5, 0.0));
+      continue;
+    }
+    EXPECT_EQ(rep.num_junction_moves, 1) << rep.brief();
+    EXPECT_GT(rep.min_angle_after, before + 1.0) << rep.brief();
+    // Each curve's points stay within the tolerance of the base edge from J to its other end.
+    const Vec3 ends[3] = {{0.5, 0.25, 0.0}, {0.5, 0.75, 0.0}, {0.75, 0.5, 0.0}};
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k <= 32; ++k) {  // J to the neighbour a quarter away
+        const Vec2 q2 = j.curves.curves[c].uv[k];
+        const Vec3 q(q2.x(), q2.y(), 0.0);
+        const Vec3 d = ends[c] - p;
+        const double t = std::clamp((q - p).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        EXPECT_LE((q - (p + t * d)).norm(), tolerance + 1e-12) << c << " " << k;
+      }
+  }
+}
+
 TEST(BaseShape, OptionsAreChecked) {
   BaseShapeOptions o;
   o.target_angle_deg = 60.0;
@@ -154,12 +233,13 @@ TEST(BaseShape, MushroomDecompositionKeepsItsRegionCurvesOnTheInput) {
   EXPECT_EQ(b1.mesh.num_faces(), b0.mesh.num_faces());
   EXPECT_EQ(b1.mesh.num_vertices(), b0.mesh.num_vertices());
   EXPECT_EQ(rep_on.shape.min_angle_before, rep_off.base.min_angle_deg);
-  // Fewer faces below 10 degrees, the smallest angle never lower (mushroom's smallest sits at a
-  // junction, which does not move: docs/decomposition.md).
+  // Fewer faces below 10 degrees, the smallest angle higher (mushroom's smallest sits at a
+  // junction: 2.1 degrees before, 5.8 after the junction moves; docs/decomposition.md).
   const auto& hb = rep_on.shape.histogram_before;
   const auto& ha = rep_on.shape.histogram_after;
   EXPECT_LT(ha[0] + ha[1] + ha[2], hb[0] + hb[1] + hb[2]) << rep_on.shape.brief();
-  EXPECT_GE(rep_on.base.min_angle_deg, rep_off.base.min_angle_deg) << rep_on.shape.brief();
+  EXPECT_GT(rep_on.base.min_angle_deg, rep_off.base.min_angle_deg + 1.0) << rep_on.shape.brief();
+  EXPECT_GT(rep_on.shape.num_junction_moves, 0);
   EXPECT_DOUBLE_EQ(rep_on.base.min_angle_deg, smallest_angle(b1.mesh));
   // Curve vertices slide but curve edges keep their ends' identities.
   EXPECT_EQ(region_edges(b1), region_edges(b0));
@@ -181,6 +261,34 @@ TEST(BaseShape, MushroomDecompositionKeepsItsRegionCurvesOnTheInput) {
   const Topology t = analyze_topology(b1.mesh);
   EXPECT_TRUE(t.is_manifold());
   EXPECT_EQ(t.euler_characteristic, analyze_topology(mushroom()).euler_characteristic);
+}
+
+double largest_area_over_mean(const TriMesh& m) {
+  double total = 0.0, largest = 0.0;
+  for (const Face& f : m.faces) {
+    const double a =
+        0.5 *
+        (m.positions[f[1]] - m.positions[f[0]]).cross(m.positions[f[2]] - m.positions[f[0]]).norm();
+    total += a;
+    largest = std::max(largest, a);
+  }
+  return largest * m.num_faces() / total;
+}
+
+// The area pass (TriangulateOptions::area_factor, --steiner-area) splits the largest faces.
+TEST(BaseShape, AreaPassSplitsTheLargestFaces) {
+  DecomposeOptions on;
+  on.triangulate.area_factor = 3.0;
+  DecomposeReport rep_off, rep_on;
+  const BaseMesh b0 = decompose(mushroom(), DecomposeOptions{}, &rep_off);
+  const BaseMesh b1 = decompose(mushroom(), on, &rep_on);
+  EXPECT_EQ(rep_off.triangulate.num_area_steiner, 0);
+  EXPECT_GT(rep_on.triangulate.num_area_steiner, 0) << rep_on.triangulate.brief();
+  EXPECT_GT(b1.mesh.num_faces(), b0.mesh.num_faces());
+  EXPECT_LT(largest_area_over_mean(b1.mesh), largest_area_over_mean(b0.mesh));
+  TriangulateOptions bad;
+  bad.area_factor = 0.5;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
 }
 
 TEST(BaseSize, EpsilonIsSearchedForTheRequestedFaces) {
