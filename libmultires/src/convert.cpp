@@ -64,6 +64,21 @@ Eigen::MatrixX3d to_matrix(const std::vector<domain::Vec3>& p) {
   return m;
 }
 
+// Barycentric coordinates of `p` (on or near face f) in that face; the centroid if degenerate.
+domain::Vec3 barycentric_on_face(const domain::TriMesh& mesh, int f, const domain::Vec3& p) {
+  const domain::Face& t = mesh.faces[static_cast<size_t>(f)];
+  const domain::Vec3& a = mesh.positions[static_cast<size_t>(t[0])];
+  const domain::Vec3 e1 = mesh.positions[static_cast<size_t>(t[1])] - a;
+  const domain::Vec3 e2 = mesh.positions[static_cast<size_t>(t[2])] - a;
+  const domain::Vec3 d = p - a;
+  const double d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2);
+  const double den = d11 * d22 - d12 * d12;
+  if (!(den > 0.0)) return domain::Vec3::Constant(1.0 / 3.0);
+  const double v = (d22 * d.dot(e1) - d12 * d.dot(e2)) / den;
+  const double w = (d11 * d.dot(e2) - d12 * d.dot(e1)) / den;
+  return {1.0 - v - w, v, w};
+}
+
 // `--resample param`: every finest-level vertex at p^-1 of its dyadic point in the parametric
 // triangle of its base face. The barycentric coordinates of the finest vertices in their base
 // face follow the refinement: children of face f are 4f..4f+3, a parent vertex keeps its index,
@@ -356,6 +371,7 @@ std::string ConvertReport::to_json() const {
                  {"seconds", repair.seconds}};
   j["resample_first_pass"] = {{"hits", resample_first.num_hits},
                               {"guards", resample_first.num_guards()},
+                              {"off_sheet", resample_first.num_off_sheet},
                               {"fallbacks", resample_first.num_fallbacks()},
                               {"mean_shift", resample_first.mean_shift}};
   j["resample"] = {{"mode", resample_mode},
@@ -367,7 +383,13 @@ std::string ConvertReport::to_json() const {
                     {{"total", resample.num_guards()},
                      {"wrong_sheet_far", resample.num_wrong_sheet_far},
                      {"wrong_sheet_facing", resample.num_wrong_sheet_facing},
-                     {"no_normal", resample.num_no_normal}}},
+                     {"no_normal", resample.num_no_normal},
+                     {"off_sheet", resample.num_off_sheet}}},
+                   {"guided",
+                    {{"samples", resample.num_guided},
+                     {"at_reference", resample.num_reference_points},
+                     {"later_hits", resample.num_later_hits},
+                     {"patch_too_big", resample.num_patch_too_big}}},
                    {"fallbacks",
                     {{"total", resample.num_fallbacks()},
                      {"plane", resample.num_plane_fallbacks},
@@ -545,12 +567,13 @@ class Converter {
     if (options_.analysis.solver == FitSolver::direct && !options_.analysis.robust)
       fitter_ = std::make_unique<DirectFitter>(*refiner_, options_.analysis);
     const bool param = options_.resample_mode == ResampleMode::param;
+    if (!param && options_.guide_samples && options_.domain == BaseDomain::decompose) build_guide();
     if (param)
       result_.samples = param_resample(input_, *refiner_, decomposed_, lim_pos_, rep_.diagonal,
                                        options_.resample.transfer_colors, &rep_.resample);
     else
       result_.samples =
-          resample(input_, *query_, lim_pos_, lim_nrm_, options_.resample, &rep_.resample);
+          resample(input_, *query_, lim_pos_, lim_nrm_, options_.resample, &rep_.resample, guide());
     rep_.resample_first = rep_.resample;
     // Crease vertices' samples onto the input's feature edges (a ray lands beside a sharp edge).
     // The input's sharp curves as the domains found them (input tags included).
@@ -581,10 +604,42 @@ class Converter {
                                                  result_.samples.positions, options_.analysis);
       refiner_->limit(refiner_->refine_to(reshoot_level, L_ - 1, fit), &lim_pos_, &lim_nrm_);
       result_.samples =
-          resample(input_, *query_, lim_pos_, lim_nrm_, options_.resample, &rep_.resample);
+          resample(input_, *query_, lim_pos_, lim_nrm_, options_.resample, &rep_.resample, guide());
       snap_samples();
     }
   }
+
+  // The sample guide of a decomposition base: p^-1 of every sample's dyadic point and, as the
+  // sheet patch's radius, guide_radius x the largest distance to a finest neighbour's p^-1 point.
+  void build_guide() {
+    if (!decomposed_.inverse ||
+        static_cast<int>(decomposed_.face_uv.size()) != refiner_->num_faces(0))
+      return;
+    progress("convert", "sample guide: p^-1 of every sample's dyadic point");
+    ResampleReport ref_report;
+    const ResampleResult ref =
+        param_resample(input_, *refiner_, decomposed_, lim_pos_, rep_.diagonal, false, &ref_report);
+    const auto n = static_cast<size_t>(ref.positions.rows());
+    guide_.reference.assign(n, domain::SurfacePoint{});
+    std::vector<double> spacing(n, 0.0);
+    for (const domain::Face& t : refiner_->faces(L_ - 1))
+      for (int k = 0; k < 3; ++k) {
+        const int a = t[static_cast<size_t>(k)], b = t[static_cast<size_t>((k + 1) % 3)];
+        const double d = (ref.positions.row(a) - ref.positions.row(b)).norm();
+        spacing[static_cast<size_t>(a)] = std::max(spacing[static_cast<size_t>(a)], d);
+        spacing[static_cast<size_t>(b)] = std::max(spacing[static_cast<size_t>(b)], d);
+      }
+    guide_.radius.assign(n, 0.0);
+    for (size_t s = 0; s < n; ++s) {
+      domain::SurfacePoint& sp = guide_.reference[s];
+      sp.face = ref.faces[s];
+      sp.position = ref.positions.row(static_cast<Eigen::Index>(s)).transpose();
+      sp.barycentric = barycentric_on_face(input_, sp.face, sp.position);
+      guide_.radius[s] = std::max(options_.guide_radius * spacing[s], 1e-9 * rep_.diagonal);
+    }
+    guide_on_ = true;
+  }
+  const SampleGuide* guide() const { return guide_on_ ? &guide_ : nullptr; }
 
   // The input's sharp curves (detected + tags), found once per conversion: the QEM base and the
   // crease-sample snapping both need them.
@@ -739,6 +794,8 @@ class Converter {
   std::unique_ptr<domain::SurfaceQuery> query_;
   std::unique_ptr<DirectFitter> fitter_;
   ConvertResult result_;
+  SampleGuide guide_;  // build_guide(), when guide_on_
+  bool guide_on_ = false;
   std::vector<domain::CreaseEdge> features_;    // the input's sharp edges (tags and detected)
   std::optional<domain::SharpFeatures> sharp_;  // sharp_features(), once computed
   SnapReport snap_;

@@ -35,6 +35,18 @@ std::vector<Spec> sampling_specs() {
       "param-reshoot-passes",
       "param: reshoot passes after the parametric samples (0: exact p^-1 points only)", 0, 5,
       [](auto& o) -> auto& { return o.param_reshoot_passes; }));
+  t.push_back(choice_option<ConvertOptions>(
+      "sample-guide",
+      "shoot, --domain decompose: none, or param (each hit restricted to the input around p^-1 of "
+      "the sample's dyadic point: the right sheet of thin parts; docs/convert.md)",
+      {"none", "param"},
+      [](const ConvertOptions& o) { return std::string(o.guide_samples ? "param" : "none"); },
+      [](ConvertOptions& o, const std::string& v) { o.guide_samples = v == "param"; }));
+  t.push_back(real_option<ConvertOptions>(
+      "guide-radius",
+      "The guided sample's sheet patch: this factor x the largest distance from its p^-1 point "
+      "to its neighbours'",
+      0.5, 100.0, false, [](auto& o) -> auto& { return o.guide_radius; }));
   t.push_back(integer_option<ConvertOptions>(
       "reshoot-level", "shoot: level fitted for a reshoot pass (clamped to L-2)", 0, 9,
       [](auto& o) -> auto& { return o.reshoot_level; }));

@@ -2,12 +2,14 @@
 #include "semireg/multires/resample.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <sstream>
 
@@ -66,13 +68,24 @@ void ResampleOptions::validate() const {
 std::string ResampleReport::brief() const {
   char buf[320];
   std::snprintf(buf, sizeof buf,
-                "resample: %d samples, %d hits, guards %d (far %d, facing %d, no normal %d), "
+                "resample: %d samples, %d hits, guards %d (far %d, facing %d, no normal %d, off "
+                "sheet %d), "
                 "fallbacks %d (plane %d, closest %d), max off-surface %.3g (non-fallback %.3g), "
                 "%.2f s",
                 num_samples, num_hits, num_guards(), num_wrong_sheet_far, num_wrong_sheet_facing,
-                num_no_normal, num_fallbacks(), num_plane_fallbacks, num_closest_fallbacks,
-                max_surface_distance, max_surface_distance_non_fallback, seconds);
-  return buf;
+                num_no_normal, num_off_sheet, num_fallbacks(), num_plane_fallbacks,
+                num_closest_fallbacks, max_surface_distance, max_surface_distance_non_fallback,
+                seconds);
+  std::string out = buf;
+  if (num_guided > 0 || num_patch_too_big > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "; guided %d (off sheet %d, at the reference %d, later hits %d, patch too big "
+                  "%d)",
+                  num_guided, num_off_sheet, num_reference_points, num_later_hits,
+                  num_patch_too_big);
+    out += buf;
+  }
+  return out;
 }
 
 namespace {
@@ -176,6 +189,174 @@ class Shooter {
   const double slack_, max_plane_;
 };
 
+// The input's faces around each vertex and the faces' bounding spheres: what a guided sample's
+// sheet patch (SampleGuide) is grown from.
+class SheetPatches {
+ public:
+  //! Per thread: stamp[f] == cur marks the faces of the last patch built.
+  struct Scratch {
+    std::vector<unsigned> stamp;
+    unsigned cur = 0;
+    std::vector<int> queue;
+  };
+
+  explicit SheetPatches(const domain::TriMesh& mesh) : mesh_(mesh) {
+    const size_t nv = mesh.positions.size(), nf = mesh.faces.size();
+    start_.assign(nv + 1, 0);
+    for (const domain::Face& t : mesh.faces)
+      for (int v : t) ++start_[static_cast<size_t>(v) + 1];
+    std::partial_sum(start_.begin(), start_.end(), start_.begin());
+    incident_.resize(3 * nf);
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    center_.resize(nf);
+    radius_.resize(nf);
+    for (size_t f = 0; f < nf; ++f) {
+      const domain::Face& t = mesh.faces[f];
+      Vec3 c = Vec3::Zero();
+      for (int v : t) {
+        incident_[static_cast<size_t>(fill[static_cast<size_t>(v)]++)] = static_cast<int>(f);
+        c += mesh.positions[static_cast<size_t>(v)] / 3.0;
+      }
+      double r = 0.0;
+      for (int v : t) r = std::max(r, (mesh.positions[static_cast<size_t>(v)] - c).norm());
+      center_[f] = c;
+      radius_[f] = r;
+    }
+  }
+
+  //! Marks the patch of `ref` (faces reached from ref.face across shared vertices whose bounding
+  //! sphere meets the ball of radius `rho` around ref.position) in `sc`; false (nothing usable)
+  //! when it has more than `max_faces` faces.
+  bool build(const SurfacePoint& ref, double rho, int max_faces, Scratch& sc) const {
+    if (sc.stamp.size() != center_.size()) sc.stamp.assign(center_.size(), 0), sc.cur = 0;
+    if (++sc.cur == 0) std::fill(sc.stamp.begin(), sc.stamp.end(), 0), sc.cur = 1;
+    sc.queue.clear();
+    sc.queue.push_back(ref.face);
+    sc.stamp[static_cast<size_t>(ref.face)] = sc.cur;
+    for (size_t q = 0; q < sc.queue.size(); ++q) {
+      for (int v : mesh_.faces[static_cast<size_t>(sc.queue[q])]) {
+        for (int k = start_[static_cast<size_t>(v)]; k < start_[static_cast<size_t>(v) + 1]; ++k) {
+          const int g = incident_[static_cast<size_t>(k)];
+          const auto gs = static_cast<size_t>(g);
+          if (sc.stamp[gs] == sc.cur || (center_[gs] - ref.position).norm() - radius_[gs] > rho)
+            continue;
+          sc.stamp[gs] = sc.cur;
+          sc.queue.push_back(g);
+          if (static_cast<int>(sc.queue.size()) > max_faces) return false;
+        }
+      }
+    }
+    return true;
+  }
+
+ private:
+  const domain::TriMesh& mesh_;
+  std::vector<int> start_, incident_;
+  std::vector<Vec3> center_;
+  std::vector<double> radius_;
+};
+
+// What happened to a guided sample beyond its kind (ResampleReport's guided counters).
+enum GuideFlag : unsigned char {
+  kGuided = 1,
+  kLaterHit = 2,
+  kReferencePoint = 4,
+  kPatchTooBig = 8
+};
+
+// Guided shooting (SampleGuide): the hits along the line are restricted to the sample's sheet
+// patch; guards fall back to the patch point (the closest point if it lies in the patch, else
+// the reference point).
+class GuidedShooter {
+ public:
+  GuidedShooter(const domain::TriMesh& mesh, const domain::SurfaceQuery& input,
+                const ResampleOptions& options, const SampleGuide& guide, double diag)
+      : mesh_(mesh),
+        input_(input),
+        options_(options),
+        guide_(guide),
+        plain_(mesh, input, options, diag),
+        patches_(mesh),
+        slack_(options.wrong_sheet_slack * diag),
+        step_(1e-6 * diag) {}
+
+  SurfacePoint shoot(size_t s, const Vec3& x, Vec3 nrm, SheetPatches::Scratch& sc, SampleKind* kind,
+                     double* plane_offset, unsigned char* flags) const {
+    const SurfacePoint& ref = guide_.reference[s];
+    if (ref.face < 0) return plain_.shoot(x, nrm, kind, plane_offset);
+    if (!patches_.build(ref, guide_.radius[s], guide_.max_patch_faces, sc)) {
+      *flags = kPatchTooBig;
+      return plain_.shoot(x, nrm, kind, plane_offset);
+    }
+    *flags = kGuided;
+    auto in_patch = [&sc](int f) { return f >= 0 && sc.stamp[static_cast<size_t>(f)] == sc.cur; };
+    auto patch_point = [&]() {
+      SurfacePoint cp = input_.closest_point(x);
+      if (in_patch(cp.face)) return cp;
+      *flags |= kReferencePoint;
+      cp = ref;
+      cp.distance = (x - ref.position).norm();
+      return cp;
+    };
+    *kind = SampleKind::kHit;
+    const double nlen = nrm.norm();
+    if (!(nlen > 1e-12) || !nrm.allFinite()) {
+      *kind = SampleKind::kNoNormal;
+      return patch_point();
+    }
+    nrm /= nlen;
+    const std::optional<SurfacePoint> front = input_.intersect(x, nrm, 0.0);
+    const std::optional<SurfacePoint> back = input_.intersect(x, -nrm, 0.0);
+    if (!front && !back) return plain_.shoot(x, nrm, kind, plane_offset);  // the paper's fallback
+    // The nearest hit on the patch, walking along the line each way.
+    SurfacePoint best;
+    bool have_best = false, later = false;
+    for (int dir = 0; dir < 2; ++dir) {
+      const std::optional<SurfacePoint>& first = dir == 0 ? front : back;
+      if (!first) continue;
+      const Vec3 d = dir == 0 ? nrm : Vec3(-nrm);
+      SurfacePoint h = *first;
+      for (int k = 0; !(have_best && h.distance >= best.distance);) {
+        if (in_patch(h.face)) {
+          best = h, have_best = true, later = k > 0;
+          break;
+        }
+        if (++k >= guide_.max_hits) break;
+        const std::optional<SurfacePoint> next = input_.intersect(x, d, h.distance + step_);
+        if (!next) break;
+        h = *next;
+      }
+    }
+    if (later) *flags |= kLaterHit;
+    if (!have_best) {
+      *kind = SampleKind::kOffSheet;
+      return patch_point();
+    }
+    if (best.distance > slack_) {
+      const SurfacePoint p = patch_point();
+      if (best.distance > options_.wrong_sheet_factor * p.distance + slack_) {
+        *kind = SampleKind::kWrongSheetFar;
+        return p;
+      }
+      *flags &= static_cast<unsigned char>(~kReferencePoint);
+    }
+    if (domain::face_normal(mesh_, best.face).dot(nrm) < options_.min_normal_dot) {
+      *kind = SampleKind::kWrongSheetFacing;
+      return patch_point();
+    }
+    return best;
+  }
+
+ private:
+  const domain::TriMesh& mesh_;
+  const domain::SurfaceQuery& input_;
+  const ResampleOptions& options_;
+  const SampleGuide& guide_;
+  const Shooter plain_;
+  const SheetPatches patches_;
+  const double slack_, step_;
+};
+
 void count_kind(SampleKind kind, ResampleReport& rep) {
   switch (kind) {
     case SampleKind::kHit:
@@ -198,6 +379,9 @@ void count_kind(SampleKind kind, ResampleReport& rep) {
       break;
     case SampleKind::kParametric:
       ++rep.num_parametric;
+      break;
+    case SampleKind::kOffSheet:
+      ++rep.num_off_sheet;
       break;
   }
 }
@@ -232,30 +416,64 @@ void summarise(const ResampleResult& res, const std::vector<double>& plane_offse
   }
 }
 
+void check_guide(const SampleGuide& guide, Eigen::Index n, int num_faces) {
+  if (static_cast<Eigen::Index>(guide.reference.size()) != n ||
+      static_cast<Eigen::Index>(guide.radius.size()) != n)
+    throw InvalidInput("resample: the sample guide has " + std::to_string(guide.reference.size()) +
+                       " references and " + std::to_string(guide.radius.size()) + " radii for " +
+                       std::to_string(n) + " samples");
+  if (guide.max_hits < 1 || guide.max_hits > 64 || guide.max_patch_faces < 1)
+    throw InvalidOptions("resample: sample guide max_hits = " + std::to_string(guide.max_hits) +
+                         " (rule [1, 64]) or max_patch_faces = " +
+                         std::to_string(guide.max_patch_faces) + " (rule >= 1)");
+  for (size_t s = 0; s < guide.reference.size(); ++s) {
+    if (guide.reference[s].face >= num_faces || !(guide.radius[s] > 0.0))
+      throw InvalidInput("resample: sample guide entry " + std::to_string(s) +
+                         " has no input face or a radius that is not > 0");
+  }
+}
+
+void count_guide_flags(const std::vector<unsigned char>& flags, ResampleReport& rep) {
+  for (unsigned char f : flags) {
+    rep.num_guided += (f & kGuided) != 0;
+    rep.num_later_hits += (f & kLaterHit) != 0;
+    rep.num_reference_points += (f & kReferencePoint) != 0;
+    rep.num_patch_too_big += (f & kPatchTooBig) != 0;
+  }
+}
+
 }  // namespace
 
 ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery& input,
                         const Eigen::MatrixX3d& limit_positions,
                         const Eigen::MatrixX3d& limit_normals, const ResampleOptions& options,
-                        ResampleReport* report) {
+                        ResampleReport* report, const SampleGuide* guide) {
   Timer timer;
   options.validate();
   check_resample_inputs(mesh, input, limit_positions, limit_normals);
   const Eigen::Index n = limit_positions.rows();
+  if (guide) check_guide(*guide, n, mesh.num_faces());
   const double diag = domain::bbox_diagonal(mesh);
   const bool colors = options.transfer_colors && mesh.has_colors();
   const Shooter shooter(mesh, input, options, diag);
+  std::optional<GuidedShooter> guided;
+  if (guide) guided.emplace(mesh, input, options, *guide, diag);
+  tbb::enumerable_thread_specific<SheetPatches::Scratch> scratch;
 
   ResampleResult res;
   res.reset(n, SampleKind::kHit, colors);
   std::vector<double> plane_offset(static_cast<size_t>(n), 0.0);
+  std::vector<unsigned char> flags(static_cast<size_t>(n), 0);
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, 256), [&](const auto& range) {
+    SheetPatches::Scratch& sc = scratch.local();
     for (Eigen::Index i = range.begin(); i != range.end(); ++i) {
       const size_t s = static_cast<size_t>(i);
       const Vec3 x = limit_positions.row(i).transpose();
+      const Vec3 nrm = limit_normals.row(i).transpose();
       SampleKind kind;
       const SurfacePoint chosen =
-          shooter.shoot(x, limit_normals.row(i).transpose(), &kind, &plane_offset[s]);
+          guided ? guided->shoot(s, x, nrm, sc, &kind, &plane_offset[s], &flags[s])
+                 : shooter.shoot(x, nrm, &kind, &plane_offset[s]);
       res.kinds[s] = kind;
       res.faces[s] = chosen.face;
       res.positions.row(i) = chosen.position.transpose();
@@ -271,6 +489,7 @@ ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery&
   rep.diagonal = diag;
   rep.colors_transferred = colors;
   summarise(res, plane_offset, rep);
+  count_guide_flags(flags, rep);
   rep.seconds = timer.seconds();
   if (report) *report = rep;
   return res;

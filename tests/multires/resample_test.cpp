@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -218,6 +219,66 @@ TEST(Resample, WrongSheetGuardsTrigger) {
   ResampleResult r2 = resample(two, q, pos, nrm, off_guard);
   EXPECT_EQ(r2.kinds[0], SampleKind::kHit);
   EXPECT_NEAR(r2.positions(0, 2), 0.3, 1e-12);
+}
+
+// A thin slab: top sheet z = 0.05 facing +z, bottom sheet z = 0 facing -z, and a far sheet
+// (x in [3, 4], z = 5, facing +z) that no ray below the slab reaches.
+TriMesh thin_slab() {
+  TriMesh top = grid(8, 0, 1, 0, 1, 0.05);
+  TriMesh bottom = grid(8, 0, 1, 0, 1, 0.0);
+  for (Face& f : bottom.faces) std::swap(f[1], f[2]);
+  const TriMesh far = grid(2, 3, 4, 0, 1, 5.0);
+  TriMesh m = top;
+  const std::array<const TriMesh*, 2> parts = {&bottom, &far};
+  for (const TriMesh* part : parts) {
+    const int off = m.num_vertices();
+    for (const Vec3& p : part->positions) m.positions.push_back(p);
+    for (Face f : part->faces) m.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
+  }
+  return m;
+}
+
+TEST(Resample, GuideKeepsTheHitOnTheReferenceSheet) {
+  const TriMesh slab = thin_slab();
+  domain::SurfaceQuery q(slab);
+  // Both samples lie below the slab with normal +z: the first hit is the bottom sheet (facing
+  // away), so the plain guards take the closest point -- on the bottom.
+  Eigen::MatrixX3d pos(2, 3), nrm(2, 3);
+  pos << 0.43, 0.41, -0.02, 0.61, 0.37, -0.02;
+  nrm << 0, 0, 1, 0, 0, 1;
+  ResampleResult plain = resample(slab, q, pos, nrm);
+  EXPECT_EQ(plain.kinds[0], SampleKind::kWrongSheetFacing);
+  EXPECT_NEAR(plain.positions(0, 2), 0.0, 1e-12);
+
+  // Sample 0 belongs on the top sheet (its reference), sample 1 on the far sheet.
+  SampleGuide guide;
+  guide.reference.resize(2);
+  guide.reference[0] = q.closest_point(Vec3(0.45, 0.40, 0.06));
+  guide.reference[1] = q.closest_point(Vec3(3.5, 0.5, 5.1));
+  guide.radius = {0.03, 0.03};  // below the slab's thickness: the bottom is not in the patch
+  ResampleReport rep;
+  ResampleResult r = resample(slab, q, pos, nrm, {}, &rep, &guide);
+  // Sample 0: the second hit along the line, on the top sheet.
+  EXPECT_EQ(r.kinds[0], SampleKind::kHit);
+  EXPECT_NEAR(r.positions(0, 0), 0.43, 1e-12);
+  EXPECT_NEAR(r.positions(0, 2), 0.05, 1e-12);
+  // Sample 1: no hit and no closest point on its patch -> its reference point.
+  EXPECT_EQ(r.kinds[1], SampleKind::kOffSheet);
+  EXPECT_NEAR((r.positions.row(1) - guide.reference[1].position.transpose()).norm(), 0.0, 1e-12);
+  EXPECT_EQ(rep.num_guided, 2);
+  EXPECT_EQ(rep.num_later_hits, 1);
+  EXPECT_EQ(rep.num_off_sheet, 1);
+  EXPECT_EQ(rep.num_reference_points, 1);
+
+  // A patch larger than the cap: shot unguided, as without a guide.
+  guide.max_patch_faces = 1;
+  ResampleReport big;
+  ResampleResult u = resample(slab, q, pos, nrm, {}, &big, &guide);
+  EXPECT_EQ(big.num_patch_too_big, 2);
+  EXPECT_EQ((u.positions - plain.positions).cwiseAbs().maxCoeff(), 0.0);
+
+  guide.radius.pop_back();
+  EXPECT_THROW(resample(slab, q, pos, nrm, {}, nullptr, &guide), InvalidInput);
 }
 
 TEST(Resample, ColoursAreInterpolatedAtTheSamples) {

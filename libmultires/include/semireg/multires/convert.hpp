@@ -103,6 +103,13 @@ struct ConvertOptions {
   //! The same after `--resample param` (0: the samples stay exact p^-1 points, no rays). [0, 5].
   int param_reshoot_passes = 0;
   int reshoot_level = 2;  //!< level fitted for a reshoot pass; [0, L-2] (clamped to L-2)
+  //! Guided shooting (issue 11, resample.hpp SampleGuide), `--resample shoot` on a decomposition
+  //! base only: every pass restricts each sample's hit to the input around p^-1 of its dyadic
+  //! point (the right sheet, in the domain's order); ignored for other bases.
+  bool guide_samples = false;
+  //! The sheet patch's radius: this factor x the largest distance from the sample's reference
+  //! point to its finest-level neighbours' references; [0.5, 100].
+  double guide_radius = 3.0;
   //! Tangential relaxation of the final samples on the input (resample.hpp, relax_samples).
   RelaxOptions relax;
   //! Fold repair of the final samples, before the fit (repair.hpp): folded, collapsed and

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "semireg/domain/mesh/mesh.hpp"
+#include "semireg/domain/mesh/surface_point.hpp"
 
 // Only used by reference here: include semireg/domain/surface_query.hpp to build one.
 namespace semireg::domain {
@@ -57,6 +58,26 @@ enum class SampleKind : std::uint8_t {
   kNoNormal = 5,          //!< degenerate limit normal -> closest point
   kParametric = 6,        //!< `--resample param`: p^-1 of a dyadic point of the base face's
                           //!< parametric triangle (exact surface point, no ray)
+  kOffSheet = 7,          //!< guided: every hit lies outside the sample's sheet patch -> the
+                          //!< closest point if it lies in the patch, else the reference point
+};
+
+//! Where each sample belongs on the input, for guided shooting (`--sample-guide param`): a
+//! reference surface point per sample (for decomposition bases p^-1 of the sample's dyadic point
+//! in its base face's parametric triangle, which lies on the right sheet and in the domain's
+//! order) and a radius. The sample's sheet patch is the set of input faces reached from the
+//! reference's face across shared vertices without leaving the ball of that radius around the
+//! reference (a face is inside when its bounding sphere meets the ball): the opposite sheet of a
+//! thin part is not reached as long as the radius is below its thickness plus the way round
+//! its rim. A hit is accepted only on a patch face; otherwise the next hits along the line are
+//! tried (up to `max_hits` each way), then the closest point if it lies in the patch, then the
+//! reference itself. Patches larger than `max_patch_faces` are not built (the sample is shot
+//! unguided, as without a guide).
+struct SampleGuide {
+  std::vector<domain::SurfacePoint> reference;  //!< #samples; face -1: no reference (unguided)
+  std::vector<double> radius;                   //!< #samples, absolute units, > 0
+  int max_hits = 4;                             //!< hits tried along the line each way; [1, 64]
+  int max_patch_faces = 4096;                   //!< larger patches: unguided; >= 1
 };
 
 struct ResampleResult {
@@ -73,25 +94,32 @@ struct ResampleResult {
 
 struct ResampleReport {
   int num_samples = 0;
-  int num_hits = 0;                   //!< accepted normal-shooting hits
-  int num_wrong_sheet_far = 0;        //!< guard: hit too far -> closest point
-  int num_wrong_sheet_facing = 0;     //!< guard: hit facing away -> closest point
-  int num_plane_fallbacks = 0;        //!< no hit -> plane point (kept, within max_plane_offset)
-  int num_closest_fallbacks = 0;      //!< no hit -> closest point (plane point was off-surface)
-  int num_no_normal = 0;              //!< degenerate limit normal -> closest point
-  int num_parametric = 0;             //!< `--resample param`: samples placed through p^-1
-  int num_boundary_map = 0;           //!< of those, uv outside the flat mesh (boundary map pi)
-  int num_misses = 0;                 //!< rays without any hit = plane + closest fallbacks
-  double max_plane_offset = 0.0;      //!< largest off-surface distance of the paper's plane points
-                                      //!< (all misses, kept or not), absolute units
-  double max_surface_distance = 0.0;  //!< largest sample-to-surface distance, absolute
+  int num_hits = 0;                //!< accepted normal-shooting hits
+  int num_wrong_sheet_far = 0;     //!< guard: hit too far -> closest point
+  int num_wrong_sheet_facing = 0;  //!< guard: hit facing away -> closest point
+  int num_plane_fallbacks = 0;     //!< no hit -> plane point (kept, within max_plane_offset)
+  int num_closest_fallbacks = 0;   //!< no hit -> closest point (plane point was off-surface)
+  int num_no_normal = 0;           //!< degenerate limit normal -> closest point
+  int num_parametric = 0;          //!< `--resample param`: samples placed through p^-1
+  int num_boundary_map = 0;        //!< of those, uv outside the flat mesh (boundary map pi)
+  int num_misses = 0;              //!< rays without any hit = plane + closest fallbacks
+  int num_guided = 0;              //!< samples shot against their sheet patch (SampleGuide)
+  int num_off_sheet = 0;           //!< guided: no hit on the patch -> closest point / reference
+  int num_reference_points = 0;    //!< guided: placed at the reference point (patch had no closer)
+  int num_later_hits = 0;          //!< guided: accepted hit was not the first one along the line
+  int num_patch_too_big = 0;       //!< guided: patch over max_patch_faces -> shot unguided
+  double max_plane_offset = 0.0;   //!< largest off-surface distance of the paper's plane points
+                                   //!< (all misses, kept or not), absolute units
+  double max_surface_distance = 0.0;               //!< largest sample-to-surface distance, absolute
   double max_surface_distance_non_fallback = 0.0;  //!< the same over hits and guards only
   double mean_shift = 0.0, max_shift = 0.0;        //!< limit position -> sample distance, absolute
   double diagonal = 0.0;  //!< the input's bounding-box diagonal (the unit of the options)
   bool colors_transferred = false;
   std::vector<std::string> warnings;
   double seconds = 0.0;
-  int num_guards() const { return num_wrong_sheet_far + num_wrong_sheet_facing + num_no_normal; }
+  int num_guards() const {
+    return num_wrong_sheet_far + num_wrong_sheet_facing + num_no_normal + num_off_sheet;
+  }
   int num_fallbacks() const { return num_plane_fallbacks + num_closest_fallbacks; }
   std::string brief() const;
 };
@@ -100,12 +128,15 @@ struct ResampleReport {
 //! at the limit points `limit_positions` with unit limit normals `limit_normals` (both
 //! #samples x 3, e.g. LoopRefiner::limit of the finest level). Parallel (TBB) and
 //! deterministic: the result does not depend on the thread count.
+//! With `guide` (its sizes = #samples), each hit is restricted to the sample's sheet patch
+//! (SampleGuide); the far / facing guards then fall back to the patch point, not the global
+//! closest point.
 //! \throw InvalidInput if the sizes differ, a limit position is not finite or `query` does not
 //!        match `input` (face count); InvalidOptions for bad options.
 ResampleResult resample(const domain::TriMesh& input, const domain::SurfaceQuery& query,
                         const Eigen::MatrixX3d& limit_positions,
                         const Eigen::MatrixX3d& limit_normals, const ResampleOptions& options = {},
-                        ResampleReport* report = nullptr);
+                        ResampleReport* report = nullptr, const SampleGuide* guide = nullptr);
 
 //! Tangential relaxation of the resampled finest level (an addition to paper §4). Normal
 //! shooting from a coarse smooth domain bunches samples where the domain is far from the input
