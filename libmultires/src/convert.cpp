@@ -637,6 +637,7 @@ class Converter {
       sp.barycentric = barycentric_on_face(input_, sp.face, sp.position);
       guide_.radius[s] = std::max(options_.guide_radius * spacing[s], 1e-9 * rep_.diagonal);
     }
+    guide_.shift_factor = options_.guide_shift;
     guide_on_ = true;
   }
   const SampleGuide* guide() const { return guide_on_ ? &guide_ : nullptr; }

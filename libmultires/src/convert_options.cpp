@@ -47,6 +47,11 @@ std::vector<Spec> sampling_specs() {
       "The guided sample's sheet patch: this factor x the largest distance from its p^-1 point "
       "to its neighbours'",
       0.5, 100.0, false, [](auto& o) -> auto& { return o.guide_radius; }));
+  t.push_back(real_option<ConvertOptions>(
+      "guide-shift",
+      "... and at least this factor x the distance from the sample's limit point to its p^-1 "
+      "point (0: the spacing only)",
+      0.0, 100.0, false, [](auto& o) -> auto& { return o.guide_shift; }));
   t.push_back(integer_option<ConvertOptions>(
       "reshoot-level", "shoot: level fitted for a reshoot pass (clamped to L-2)", 0, 9,
       [](auto& o) -> auto& { return o.reshoot_level; }));

@@ -284,7 +284,8 @@ class GuidedShooter {
                      double* plane_offset, unsigned char* flags) const {
     const SurfacePoint& ref = guide_.reference[s];
     if (ref.face < 0) return plain_.shoot(x, nrm, kind, plane_offset);
-    if (!patches_.build(ref, guide_.radius[s], guide_.max_patch_faces, sc)) {
+    const double rho = std::max(guide_.radius[s], guide_.shift_factor * (x - ref.position).norm());
+    if (!patches_.build(ref, rho, guide_.max_patch_faces, sc)) {
       *flags = kPatchTooBig;
       return plain_.shoot(x, nrm, kind, plane_offset);
     }
@@ -422,10 +423,12 @@ void check_guide(const SampleGuide& guide, Eigen::Index n, int num_faces) {
     throw InvalidInput("resample: the sample guide has " + std::to_string(guide.reference.size()) +
                        " references and " + std::to_string(guide.radius.size()) + " radii for " +
                        std::to_string(n) + " samples");
-  if (guide.max_hits < 1 || guide.max_hits > 64 || guide.max_patch_faces < 1)
-    throw InvalidOptions("resample: sample guide max_hits = " + std::to_string(guide.max_hits) +
-                         " (rule [1, 64]) or max_patch_faces = " +
-                         std::to_string(guide.max_patch_faces) + " (rule >= 1)");
+  if (guide.max_hits < 1 || guide.max_hits > 64 || guide.max_patch_faces < 1 ||
+      !(guide.shift_factor >= 0.0))
+    throw InvalidOptions(
+        "resample: sample guide max_hits = " + std::to_string(guide.max_hits) +
+        " (rule [1, 64]) or max_patch_faces = " + std::to_string(guide.max_patch_faces) +
+        " (rule >= 1) or shift_factor = " + std::to_string(guide.shift_factor) + " (rule >= 0)");
   for (size_t s = 0; s < guide.reference.size(); ++s) {
     if (guide.reference[s].face >= num_faces || !(guide.radius[s] > 0.0))
       throw InvalidInput("resample: sample guide entry " + std::to_string(s) +

@@ -110,6 +110,8 @@ struct ConvertOptions {
   //! The sheet patch's radius: this factor x the largest distance from the sample's reference
   //! point to its finest-level neighbours' references; [0.5, 100].
   double guide_radius = 3.0;
+  //! ... and at least this factor x the distance from the limit point to its reference; [0, 100].
+  double guide_shift = 1.0;
   //! Tangential relaxation of the final samples on the input (resample.hpp, relax_samples).
   RelaxOptions relax;
   //! Fold repair of the final samples, before the fit (repair.hpp): folded, collapsed and

@@ -76,8 +76,11 @@ enum class SampleKind : std::uint8_t {
 struct SampleGuide {
   std::vector<domain::SurfacePoint> reference;  //!< #samples; face -1: no reference (unguided)
   std::vector<double> radius;                   //!< #samples, absolute units, > 0
-  int max_hits = 4;                             //!< hits tried along the line each way; [1, 64]
-  int max_patch_faces = 4096;                   //!< larger patches: unguided; >= 1
+  //! The patch radius is at least this factor x the distance from the limit point to the
+  //! reference (a domain far from the input meets it farther from the reference); >= 0.
+  double shift_factor = 1.0;
+  int max_hits = 4;            //!< hits tried along the line each way; [1, 64]
+  int max_patch_faces = 4096;  //!< larger patches: unguided; >= 1
 };
 
 struct ResampleResult {
