@@ -112,8 +112,10 @@ void expect_union_valid(const std::string& name) {
 
 TEST(BooleanUnion, bunny00) { expect_union_valid("bunny00.off"); }
 // NOT YET PASSING (issue 13 item 3 open): with --fold-repair 8 their finest levels still have
-// self-intersecting face pairs (docs/finest_table.md, L = 5): mushroom 171, fandisk 6904, cow
-// 9860, femur 35477, elephant 32289. Run with --gtest_also_run_disabled_tests.
+// self-intersecting face pairs (docs/finest_table.md, L = 5, at 4ef5ba4's defaults): mushroom 179,
+// fandisk 13531, cow 12305, femur 38133, elephant 36472; with --sample-guide param as well:
+// mushroom 133, fandisk 11977, cow 11374, femur 37566 (mushroom 113 with --fold-repair 30).
+// Run with --gtest_also_run_disabled_tests.
 TEST(BooleanUnion, DISABLED_mushroom) { expect_union_valid("mushroom.off"); }
 TEST(BooleanUnion, DISABLED_fandisk) { expect_union_valid("fandisk.off"); }
 TEST(BooleanUnion, DISABLED_cow) { expect_union_valid("cow.off"); }
