@@ -334,7 +334,7 @@ class GuidedShooter {
       return patch_point();
     }
     if (best.distance > slack_) {
-      const SurfacePoint p = patch_point();
+      SurfacePoint p = patch_point();
       if (best.distance > options_.wrong_sheet_factor * p.distance + slack_) {
         *kind = SampleKind::kWrongSheetFar;
         return p;
