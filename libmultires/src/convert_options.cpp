@@ -49,8 +49,8 @@ std::vector<Spec> sampling_specs() {
       0.5, 100.0, false, [](auto& o) -> auto& { return o.guide_radius; }));
   t.push_back(real_option<ConvertOptions>(
       "guide-shift",
-      "... and at least this factor x the distance from the sample's limit point to its p^-1 "
-      "point (0: the spacing only)",
+      "The guided sheet patch's radius is also at least this factor x the distance from the "
+      "sample's limit point to its p^-1 point (0: --guide-radius alone)",
       0.0, 100.0, false, [](auto& o) -> auto& { return o.guide_shift; }));
   t.push_back(integer_option<ConvertOptions>(
       "reshoot-level", "shoot: level fitted for a reshoot pass (clamped to L-2)", 0, 9,
