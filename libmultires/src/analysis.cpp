@@ -7,7 +7,9 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <sstream>
 
@@ -42,6 +44,15 @@ void AnalysisOptions::validate() const {
   if (!(anchor >= 0.0 && anchor <= 10.0))
     throw InvalidOptions("AnalysisOptions.anchor = " + std::to_string(anchor) +
                          ": must be in [0, 10]");
+  if (fold_rounds < 0 || fold_rounds > 10)
+    throw InvalidOptions("AnalysisOptions.fold_rounds = " + std::to_string(fold_rounds) +
+                         ": must be in [0, 10]");
+  if (!(fold_boost >= 1.0 && fold_boost <= 1000.0))
+    throw InvalidOptions("AnalysisOptions.fold_boost = " + std::to_string(fold_boost) +
+                         ": must be in [1, 1000]");
+  if (!(fold_angle >= 10.0 && fold_angle <= 179.0))
+    throw InvalidOptions("AnalysisOptions.fold_angle = " + std::to_string(fold_angle) +
+                         ": must be in [10, 179]");
   if (cg_min_unknowns < 0)
     throw InvalidOptions("AnalysisOptions.cg_min_unknowns = " + std::to_string(cg_min_unknowns) +
                          ": must be >= 0");
@@ -107,25 +118,74 @@ SpMat umbrella(const std::vector<domain::Face>& faces, int nv) {
 }
 
 // sqrt(lambda_j) U for a level whose normal matrix has mean diagonal `mean_diag_a`, lambda_j =
-// fairness * mean_diag_a / mean diag(U^T U); empty when fairness is 0.
+// fairness * mean_diag_a / mean diag(U^T U); empty when fairness is 0. `w` (fold reweighting,
+// may be null): per-vertex weights of the umbrella rows, row i scaled by sqrt(w_i).
 RowSpMat fairness_rows(const LoopRefiner& r, int level, double mean_diag_a, double fairness,
-                       double decay) {
+                       double decay, const Eigen::VectorXd* w = nullptr) {
   if (!(fairness > 0)) return RowSpMat();
   const SpMat u = umbrella(r.faces(level), r.num_vertices(level));
   const double utu_diag = u.squaredNorm() / std::max<Eigen::Index>(1, u.cols());
   // Coarse cages need it most; finer levels are better conditioned and pay more in error for it
   // (measured: the same weight at level 2 raised its limit RMS by 12-17 %): a quarter per level.
-  const double w = fairness * std::pow(decay, level);
-  return RowSpMat(std::sqrt(w * mean_diag_a / std::max(1e-300, utu_diag)) * u);
+  const double wl = fairness * std::pow(decay, level);
+  const RowSpMat rows(std::sqrt(wl * mean_diag_a / std::max(1e-300, utu_diag)) * u);
+  if (!w) return rows;
+  return RowSpMat(w->cwiseSqrt().asDiagonal() * rows);
 }
 
-// lambda_j U^T U for the normal matrix `a` of level j (empty when fairness is 0).
+// lambda_j U^T W U for the normal matrix `a` of level j (empty when fairness is 0; W = I when
+// `w` is null).
 SpMat fairness_matrix(const LoopRefiner& r, int level, const SpMat& a, double fairness,
-                      double decay) {
+                      double decay, const Eigen::VectorXd* w = nullptr) {
   if (!(fairness > 0)) return SpMat();
-  const SpMat rows = fairness_rows(r, level, a.diagonal().mean(), fairness, decay);
+  const SpMat rows = fairness_rows(r, level, a.diagonal().mean(), fairness, decay, w);
   return SpMat(rows.transpose()) * rows;
 }
+
+// Fold reweighting (AnalysisOptions::fold_rounds): multiplies by `boost` the weight w_i of every
+// vertex of both faces at each interior edge of (faces, x) whose face normals turn by more than
+// the angle whose cosine is `cos_limit`; w starts at 1. Returns the number of such edges.
+int boost_fold_weights(const std::vector<domain::Face>& faces, const Eigen::MatrixX3d& x,
+                       double cos_limit, double boost, Eigen::VectorXd* w) {
+  if (w->size() != x.rows()) *w = Eigen::VectorXd::Ones(x.rows());
+  std::vector<Eigen::Vector3d> n(faces.size());
+  for (size_t f = 0; f < faces.size(); ++f) {
+    const auto& t = faces[f];
+    const Eigen::Vector3d a = x.row(t[0]).transpose(), b = x.row(t[1]).transpose(),
+                          c = x.row(t[2]).transpose();
+    n[f] = (b - a).cross(c - a);
+    const double len = n[f].norm();
+    n[f] = len > 0 ? Eigen::Vector3d(n[f] / len) : Eigen::Vector3d::Zero();
+  }
+  // (min vertex, max vertex, face) per half-edge; an interior edge is two adjacent entries.
+  std::vector<std::array<int, 3>> he;
+  he.reserve(3 * faces.size());
+  for (size_t f = 0; f < faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = faces[f][static_cast<size_t>(k)],
+                b = faces[f][static_cast<size_t>((k + 1) % 3)];
+      he.push_back({std::min(a, b), std::max(a, b), static_cast<int>(f)});
+    }
+  std::sort(he.begin(), he.end());
+  std::vector<char> mark(static_cast<size_t>(x.rows()), 0);
+  int folds = 0;
+  for (size_t i = 0; i + 1 < he.size(); ++i) {
+    if (he[i][0] != he[i + 1][0] || he[i][1] != he[i + 1][1]) continue;
+    if (i + 2 < he.size() && he[i + 2][0] == he[i][0] && he[i + 2][1] == he[i][1]) continue;
+    const size_t f = static_cast<size_t>(he[i][2]), g = static_cast<size_t>(he[i + 1][2]);
+    if (n[f].isZero() || n[g].isZero() || n[f].dot(n[g]) >= cos_limit) continue;
+    ++folds;
+    for (const size_t h : {f, g})
+      for (const int v : faces[h]) mark[static_cast<size_t>(v)] = 1;
+  }
+  for (Eigen::Index v = 0; v < x.rows(); ++v)
+    if (mark[static_cast<size_t>(v)]) (*w)(v) *= boost;
+  return folds;
+}
+
+// One fit of a level to `targets` (the samples or normal targets of them) with per-vertex
+// fairness weights `w` (null: uniform).
+using TargetFit = std::function<Eigen::MatrixX3d(const Eigen::MatrixX3d&, const Eigen::VectorXd*)>;
 
 // mu_j of the anchor term (AnalysisOptions::anchor), same 4^-j decay as the fairness.
 double anchor_weight(int level, double mean_diag_a, double anchor, double decay) {
@@ -180,6 +240,30 @@ Eigen::MatrixX3d normal_targets(const LoopRefiner& r, int level, const Eigen::Ma
 
 bool normal_fit_applies(const AnalysisOptions& o, int level) {
   return o.normal_fit_iterations > 0 && level <= o.normal_fit_max_level;
+}
+
+// The whole fit of one level: eq. 1 (with the regularisers), the normal refits, then the fold
+// rounds (AnalysisOptions::fold_rounds), each through `fit`.
+Eigen::MatrixX3d fit_level_with(const LoopRefiner& r, int level, const Eigen::MatrixX3d& finest,
+                                const AnalysisOptions& o, const TargetFit& fit) {
+  Eigen::MatrixX3d x = fit(finest, nullptr);
+  const bool nf = normal_fit_applies(o, level);
+  Eigen::MatrixX3d n;
+  if (nf) {
+    n = sample_normals(r, finest);
+    for (int it = 0; it < o.normal_fit_iterations; ++it)
+      x = fit(normal_targets(r, level, x, finest, n), nullptr);
+  }
+  if (!(o.fairness > 0) || o.fold_rounds == 0) return x;
+  const double cos_limit = std::cos(o.fold_angle * M_PI / 180.0);
+  Eigen::VectorXd w;
+  for (int round = 0; round < o.fold_rounds; ++round) {
+    if (boost_fold_weights(r.faces(level), x, cos_limit, o.fold_boost, &w) == 0) break;
+    const int refits = nf ? std::max(1, o.normal_fit_iterations / 2) : 1;
+    for (int it = 0; it < refits; ++it)
+      x = fit(nf ? normal_targets(r, level, x, finest, n) : finest, &w);
+  }
+  return x;
 }
 
 // Direct: one CHOLMOD factorisation of A + lambda I, three right-hand sides.
@@ -432,12 +516,89 @@ struct DirectFitter::Impl {
     llt[static_cast<size_t>(j)] = std::move(f);
   }
   Eigen::MatrixX3d solve(int j, const Eigen::MatrixX3d& rhs) const {
-    Eigen::MatrixX3d x = llt[static_cast<size_t>(j)]->solve(rhs);
-    if (llt[static_cast<size_t>(j)]->info() != Eigen::Success || !x.allFinite())
+    return solve_with(*llt[static_cast<size_t>(j)], j, rhs);
+  }
+  static Eigen::MatrixX3d solve_with(const Eigen::CholmodSupernodalLLT<SpMat>& f, int j,
+                                     const Eigen::MatrixX3d& rhs) {
+    Eigen::MatrixX3d x = f.solve(rhs);
+    if (f.info() != Eigen::Success || !x.allFinite())
       throw SolverFailure("analysis: CHOLMOD solve of level " + std::to_string(j) + " failed");
     return x;
   }
+
+  // A level's system with per-vertex fairness weights (the fold rounds): made for one set of
+  // weights, not cached across fits.
+  struct Weighted {
+    Eigen::VectorXd w;
+    SpMat fair;  // lambda_j U^T W U
+    SpMat m;     // A_j + fair + mu I (+ the Tikhonov term when factorised)
+    std::unique_ptr<Eigen::CholmodSupernodalLLT<SpMat>> llt;
+  };
+  void make_weighted(int j, const Eigen::VectorXd& w, Weighted* ws) {
+    ws->w = w;
+    ws->fair =
+        fairness_matrix(r, j, a[static_cast<size_t>(j)], fairness, options.fairness_decay, &ws->w);
+    ws->m = plus_scaled_identity(a[static_cast<size_t>(j)] + ws->fair, mu(j));
+    ws->llt.reset();
+  }
+  const Eigen::CholmodSupernodalLLT<SpMat>& factor_weighted(int j, Weighted* ws) {
+    if (ws->llt) return *ws->llt;
+    SpMat m = ws->m;
+    const double lambda = tikhonov * a[static_cast<size_t>(j)].diagonal().mean();
+    if (lambda > 0) {
+      SpMat reg(m.rows(), m.cols());
+      reg.setIdentity();
+      m += lambda * reg;
+    }
+    ws->llt = std::make_unique<Eigen::CholmodSupernodalLLT<SpMat>>();
+    ws->llt->compute(m);
+    if (ws->llt->info() != Eigen::Success)
+      throw SolverFailure("analysis: CHOLMOD factorisation of level " + std::to_string(j) +
+                          " failed (normal matrix not positive definite)");
+    return *ws->llt;
+  }
+  Eigen::MatrixX3d fit_targets(int level, const Eigen::MatrixX3d& targets,
+                               const Eigen::MatrixX3d& finest, Weighted* ws);
 };
+
+Eigen::MatrixX3d DirectFitter::Impl::fit_targets(int level, const Eigen::MatrixX3d& targets,
+                                                 const Eigen::MatrixX3d& finest, Weighted* ws) {
+  build_down_to(level);
+  const Eigen::RowVector3d centroid = finest.colwise().mean();
+  Eigen::MatrixX3d b = targets.rowwise() - centroid;
+  for (int j = top - 1; j >= level; --j) b = transposed_step(j) * b;
+  if (fairness > 0 || anchor > 0)
+    add_reference_rhs(ws ? ws->fair : fairness_of(level), mu(level), to_samples,
+                      level_reference(finest, r.num_vertices(level), centroid), &b);
+  if (use_cg(level)) {
+    // Conjugate gradients on the normal equations (symmetric positive definite, well
+    // conditioned for the fine levels), warm-started from the samples at the level's own
+    // vertices (parents keep their indices). Falls back to CHOLMOD if it does not converge.
+    const SpMat sys = ws ? ws->m : regularised(level);
+    Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper> cg;
+    cg.setTolerance(cg_tolerance);
+    cg.setMaxIterations(cg_max_iterations > 0 ? cg_max_iterations
+                                              : std::max<Eigen::Index>(200, sys.rows() / 50));
+    cg.compute(sys);
+    const Eigen::Index nl = sys.rows();
+    const Eigen::MatrixX3d x0 = finest.topRows(nl).rowwise() - centroid;
+    Eigen::MatrixX3d x(nl, 3);
+    bool ok = true;
+    for (int c = 0; c < 3 && ok; ++c) {
+      x.col(c) = cg.solveWithGuess(b.col(c), x0.col(c));
+      ok = cg.info() == Eigen::Success;
+    }
+    if (ok && x.allFinite()) {
+      last_solver = "cg";
+      return x.rowwise() + centroid;
+    }
+    cg_fallbacks++;
+    last_solver = "cg -> cholmod";
+  }
+  if (ws) return solve_with(factor_weighted(level, ws), level, b).rowwise() + centroid;
+  factor(level);
+  return solve(level, b).rowwise() + centroid;
+}
 
 DirectFitter::DirectFitter(const LoopRefiner& refiner, const AnalysisOptions& options) {
   options.validate();
@@ -474,52 +635,14 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
                          std::to_string(m.top) + "]");
   m.last_solver = "cholmod";
   if (level == m.top) return finest;
-  Eigen::MatrixX3d x = fit_targets(level, finest, finest);
-  if (normal_fit_applies(m.options, level)) {
-    const Eigen::MatrixX3d n = sample_normals(m.r, finest);
-    for (int it = 0; it < m.options.normal_fit_iterations; ++it)
-      x = fit_targets(level, normal_targets(m.r, level, x, finest, n), finest);
-  }
-  return x;
-}
-
-Eigen::MatrixX3d DirectFitter::fit_targets(int level, const Eigen::MatrixX3d& targets,
-                                           const Eigen::MatrixX3d& finest) {
-  Impl& m = *impl_;
-  m.build_down_to(level);
-  const Eigen::RowVector3d centroid = finest.colwise().mean();
-  Eigen::MatrixX3d b = targets.rowwise() - centroid;
-  for (int j = m.top - 1; j >= level; --j) b = m.transposed_step(j) * b;
-  if (m.fairness > 0 || m.anchor > 0)
-    add_reference_rhs(m.fairness_of(level), m.mu(level), m.to_samples,
-                      level_reference(finest, m.r.num_vertices(level), centroid), &b);
-  if (m.use_cg(level)) {
-    // Conjugate gradients on the normal equations (symmetric positive definite, well
-    // conditioned for the fine levels), warm-started from the samples at the level's own
-    // vertices (parents keep their indices). Falls back to CHOLMOD if it does not converge.
-    const SpMat a = m.regularised(level);
-    Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper> cg;
-    cg.setTolerance(m.cg_tolerance);
-    cg.setMaxIterations(m.cg_max_iterations > 0 ? m.cg_max_iterations
-                                                : std::max<Eigen::Index>(200, a.rows() / 50));
-    cg.compute(a);
-    const Eigen::Index nl = a.rows();
-    const Eigen::MatrixX3d x0 = finest.topRows(nl).rowwise() - centroid;
-    Eigen::MatrixX3d x(nl, 3);
-    bool ok = true;
-    for (int c = 0; c < 3 && ok; ++c) {
-      x.col(c) = cg.solveWithGuess(b.col(c), x0.col(c));
-      ok = cg.info() == Eigen::Success;
-    }
-    if (ok && x.allFinite()) {
-      m.last_solver = "cg";
-      return x.rowwise() + centroid;
-    }
-    m.cg_fallbacks++;
-    m.last_solver = "cg -> cholmod";
-  }
-  m.factor(level);
-  return m.solve(level, b).rowwise() + centroid;
+  Impl::Weighted ws;
+  return fit_level_with(m.r, level, finest, m.options,
+                        [&](const Eigen::MatrixX3d& targets, const Eigen::VectorXd* w) {
+                          if (!w) return m.fit_targets(level, targets, finest, nullptr);
+                          if (ws.w.size() != w->size() || ws.w != *w)
+                            m.make_weighted(level, *w, &ws);
+                          return m.fit_targets(level, targets, finest, &ws);
+                        });
 }
 
 const std::string& DirectFitter::last_solver() const { return impl_->last_solver; }
@@ -527,10 +650,11 @@ const std::string& DirectFitter::last_solver() const { return impl_->last_solver
 namespace {
 
 // One fit of level `level` to `targets` (the samples, or normal_targets of them); the centroid
-// and the regularisers' reference come from the samples `finest`.
+// and the regularisers' reference come from the samples `finest`; `w`: the fold rounds'
+// per-vertex fairness weights (null: uniform).
 Eigen::MatrixX3d fit_level_targets(const LoopRefiner& refiner, int level,
                                    const Eigen::MatrixX3d& targets, const Eigen::MatrixX3d& finest,
-                                   const AnalysisOptions& options) {
+                                   const AnalysisOptions& options, const Eigen::VectorXd* w) {
   // Centre on the samples' centroid: the Tikhonov term then keeps translation invariance.
   const Eigen::RowVector3d centroid = finest.colwise().mean();
   Eigen::MatrixX3d centred = targets.rowwise() - centroid;
@@ -541,7 +665,7 @@ Eigen::MatrixX3d fit_level_targets(const LoopRefiner& refiner, int level,
     while (ne.level() > level) ne.step_down();
     SpMat a = ne.a();
     const SpMat fair =
-        fairness_matrix(refiner, level, ne.a(), options.fairness, options.fairness_decay);
+        fairness_matrix(refiner, level, ne.a(), options.fairness, options.fairness_decay, w);
     if (options.fairness > 0) a += fair;
     const double mu =
         anchor_weight(level, ne.a().diagonal().mean(), options.anchor, options.fairness_decay);
@@ -555,14 +679,14 @@ Eigen::MatrixX3d fit_level_targets(const LoopRefiner& refiner, int level,
     x = solve_ceres(
         sj, centred, &x, options, options.huber_delta * diagonal_of(finest), level,
         fairness_rows(refiner, level, sj.squaredNorm() / std::max<Eigen::Index>(1, sj.cols()),
-                      options.fairness, options.fairness_decay),
+                      options.fairness, options.fairness_decay, w),
         ref);
   } else if (options.solver == FitSolver::ceres) {
     const SpMat& sj = refiner.subdivision_matrix(level);
     x = solve_ceres(
         sj, centred, nullptr, options, 1.0, level,
         fairness_rows(refiner, level, sj.squaredNorm() / std::max<Eigen::Index>(1, sj.cols()),
-                      options.fairness, options.fairness_decay),
+                      options.fairness, options.fairness_decay, w),
         ref);
   }
   return x.rowwise() + centroid;
@@ -579,14 +703,10 @@ Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::M
     throw InvalidOptions("analysis: level " + std::to_string(level) + " outside [0, " +
                          std::to_string(top) + "]");
   if (level == top) return finest;
-  Eigen::MatrixX3d x = fit_level_targets(refiner, level, finest, finest, options);
-  if (normal_fit_applies(options, level)) {
-    const Eigen::MatrixX3d n = sample_normals(refiner, finest);
-    for (int it = 0; it < options.normal_fit_iterations; ++it)
-      x = fit_level_targets(refiner, level, normal_targets(refiner, level, x, finest, n), finest,
-                            options);
-  }
-  return x;
+  return fit_level_with(refiner, level, finest, options,
+                        [&](const Eigen::MatrixX3d& targets, const Eigen::VectorXd* w) {
+                          return fit_level_targets(refiner, level, targets, finest, options, w);
+                        });
 }
 
 std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen::MatrixX3d& finest,

@@ -102,6 +102,18 @@ std::vector<Spec> fit_specs() {
       "per level like --fairness (0: off; docs/convert.md)",
       0.0, 10.0, false, [](auto& o) -> auto& { return o.analysis.anchor; }));
   t.push_back(integer_option<ConvertOptions>(
+      "fold-rounds",
+      "Rounds that refit each coarse level with a --fold-boost times stronger fairness at the "
+      "vertices of its folds (interior edges turning by more than --fold-angle; 0: off)",
+      0, 10, [](auto& o) -> auto& { return o.analysis.fold_rounds; }));
+  t.push_back(real_option<ConvertOptions>(
+      "fold-boost", "Factor of the fairness weight at a fold's vertices per --fold-rounds round",
+      1.0, 1000.0, false, [](auto& o) -> auto& { return o.analysis.fold_boost; }));
+  t.push_back(real_option<ConvertOptions>(
+      "fold-angle",
+      "Turning angle (degrees) of an interior edge that --fold-rounds treats as a fold", 10.0,
+      179.0, false, [](auto& o) -> auto& { return o.analysis.fold_angle; }));
+  t.push_back(integer_option<ConvertOptions>(
       "fold-repair",
       "Sweeps untangling folded, collapsed or coincident finest faces on the input before the fit "
       "(0: off)",

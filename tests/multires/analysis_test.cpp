@@ -8,6 +8,7 @@
 #include <random>
 
 #include "semireg/domain/core/error.hpp"
+#include "semireg/domain/query/mesh_quality.hpp"
 #include "semireg/multires/hierarchy.hpp"
 #include "semireg/multires/synthesis.hpp"
 #include "test_shapes.hpp"
@@ -435,6 +436,58 @@ TEST(Analysis, normal_fit_frees_the_tangential_placement) {
   EXPECT_THROW(bad.validate(), InvalidOptions);
   bad.normal_fit_iterations = 1;
   bad.fairness_decay = 0;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+}
+
+// Issue 11: the fold rounds. Noisy samples crumple the coarse cages of the plain fair fit; the
+// rounds that weight the fairness up at the folds' vertices leave fewer folds (measured by the
+// project's fold statistics, not the analysis' own count), change nothing on a level without a
+// fold, agree between fit_level and DirectFitter, and synthesis still reproduces the samples.
+TEST(Analysis, fold_rounds_unfold_coarse_cages) {
+  const TriMesh mesh = torus(8, 6);
+  auto r = std::make_shared<const LoopRefiner>(mesh, LoopOptions{4});
+  const Eigen::MatrixX3d exact = r->refine_to(0, 3, positions(mesh));
+  const Eigen::MatrixX3d finest = noisy(exact, 0.25, 5);
+  domain::MeshQualityOptions mq;
+  mq.self_intersection_max_faces = 0;
+  auto folds = [&](int j, const Eigen::MatrixX3d& x) {
+    return domain::measure_mesh_quality(r->mesh(j, x), mq).folds_120;
+  };
+  AnalysisOptions fair;
+  fair.fairness = 0.05;
+  fair.fairness_decay = 0.5;
+  AnalysisOptions rounds = fair;
+  rounds.fold_rounds = 3;
+  int before = 0, after = 0;
+  for (int j = 0; j < 3; ++j) {
+    SCOPED_TRACE(j);
+    const Eigen::MatrixX3d a = fit_level(*r, j, finest, fair);
+    const Eigen::MatrixX3d b = fit_level(*r, j, finest, rounds);
+    before += folds(j, a);
+    after += folds(j, b);
+    EXPECT_LE(folds(j, b), folds(j, a));
+    if (folds(j, a) == 0) {
+      EXPECT_LE(max_dist(a, b), 1e-12 * diag(finest));
+    }
+    DirectFitter fitter(*r, rounds);
+    EXPECT_LE(max_dist(fitter.fit(j, finest), b), 1e-12 * diag(finest));
+  }
+  EXPECT_GT(before, 0) << "the noise must fold the plain fair cages for this test to mean anything";
+  EXPECT_LT(after, before);
+  // Exact samples: no fold, so the rounds change nothing.
+  EXPECT_LE(max_dist(fit_level(*r, 0, exact, rounds), fit_level(*r, 0, exact, fair)),
+            1e-12 * diag(exact));
+  Hierarchy h = build_hierarchy_from_samples(r, mesh, finest, rounds);
+  const std::vector<Eigen::MatrixX3d> syn = synthesize(*r, h.control[0], h.details);
+  EXPECT_LE(max_dist(syn.back(), finest), kRoundTripTol * diag(finest));
+  AnalysisOptions bad;
+  bad.fold_rounds = 11;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+  bad.fold_rounds = 1;
+  bad.fold_boost = 0.5;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+  bad.fold_boost = 8;
+  bad.fold_angle = 180;
   EXPECT_THROW(bad.validate(), InvalidOptions);
 }
 

@@ -59,6 +59,16 @@ struct AnalysisOptions {
   //! evens the cage out along the surface. 0 = off. Range [0, 100].
   int normal_fit_iterations = 0;
   int normal_fit_max_level = 2;  //!< levels above keep the plain data term; [0, 7]
+  //! Fold-aware fairness (issue 11): after the fit of a level (with its normal fit), the vertices
+  //! of both faces at every interior edge of the level's control mesh that turns by more than
+  //! fold_angle degrees get their umbrella rows of the fairness term weighted fold_boost times
+  //! more (cumulative over rounds), and the level is refitted (the normal-fit levels with
+  //! max(1, normal_fit_iterations / 2) normal refits, the others once); up to this many rounds,
+  //! fewer when a round leaves no fold. Local: the rest of the cage keeps the uniform weight, so
+  //! the limit error barely moves. Needs fairness > 0. 0 = off. Range [0, 10].
+  int fold_rounds = 0;
+  double fold_boost = 8.0;    //!< [1, 1000]
+  double fold_angle = 120.0;  //!< degrees, [10, 179]
   //! The fairness and anchor weights of level j carry fairness_decay^j (0.25: a quarter per
   //! level, see `fairness`). Range (0, 1].
   double fairness_decay = 0.25;
@@ -107,12 +117,6 @@ class DirectFitter {
   DirectFitter& operator=(const DirectFitter&) = delete;
   //! The fit of level j < L-1 of `finest` (#V_{L-1} x 3). \throws as fit_level.
   Eigen::MatrixX3d fit(int level, const Eigen::MatrixX3d& finest);
-
- private:
-  Eigen::MatrixX3d fit_targets(int level, const Eigen::MatrixX3d& targets,
-                               const Eigen::MatrixX3d& finest);
-
- public:
   //! Normal matrices and factorisations of levels [lowest, L-2] made ahead (factorisations in
   //! parallel); per-level seconds of that work are added to `level_seconds` if not null.
   void prepare(int lowest, std::vector<double>* level_seconds = nullptr);
