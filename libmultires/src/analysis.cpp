@@ -195,6 +195,9 @@ double anchor_weight(int level, double mean_diag_a, double anchor, double decay)
 bool fair_to_samples(const AnalysisOptions& o) {
   return o.fairness > 0 && o.fairness_reference == AnalysisOptions::FairnessReference::samples;
 }
+bool fold_to_samples(const AnalysisOptions& o) {
+  return o.fairness > 0 && o.fold_reference == AnalysisOptions::FairnessReference::samples;
+}
 
 // The reference r_j of level j, centred like the data: the samples at the level's own vertices
 // (parents keep their indices, so they are the first #V_j rows).
@@ -349,11 +352,13 @@ class RegCost final : public ceres::SizedCostFunction<1, 1> {
 };
 
 // `fair_rows`: sqrt(lambda_j) U (fairness_matrix), one residual per row (target 0, or
-// fair_rows r_j with the reference `samples`); may be empty. `ref`: r_j, centred.
+// fair_rows r_j with the reference `samples`); may be empty. `fold_rows`: the fold rounds' extra
+// rows sqrt(w - 1) sqrt(lambda_j) U (target fold_rows r_j with fold_reference `samples`, else 0);
+// may be empty. `ref`: r_j, centred.
 Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred,
                              const Eigen::MatrixX3d* start, const AnalysisOptions& options,
                              double delta, int level, const RowSpMat& fair_rows,
-                             const Eigen::MatrixX3d& ref) {
+                             const RowSpMat& fold_rows, const Eigen::MatrixX3d& ref) {
   RowSpMat rows = s;
   double mean_diag = 0;
   for (int k = 0; k < rows.outerSize(); ++k)
@@ -364,6 +369,9 @@ Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred,
       std::sqrt(anchor_weight(level, mean_diag, options.anchor, options.fairness_decay));
   const Eigen::MatrixX3d fair_target = fair_to_samples(options) && fair_rows.size() > 0
                                            ? Eigen::MatrixX3d(fair_rows * ref)
+                                           : Eigen::MatrixX3d();
+  const Eigen::MatrixX3d fold_target = fold_to_samples(options) && fold_rows.size() > 0
+                                           ? Eigen::MatrixX3d(fold_rows * ref)
                                            : Eigen::MatrixX3d();
 
   Eigen::MatrixX3d x = start ? *start : Eigen::MatrixX3d::Zero(s.cols(), 3);
@@ -395,6 +403,7 @@ Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred,
       for (Eigen::Index k = 0; k < s.cols(); ++k)
         problem.AddResidualBlock(new RegCost(sqrt_lambda), nullptr, &xc[static_cast<size_t>(k)]);
     add_rows(fair_rows, fair_target.size() ? &fair_target : nullptr, nullptr);
+    add_rows(fold_rows, fold_target.size() ? &fold_target : nullptr, nullptr);
     if (sqrt_mu > 0)
       for (Eigen::Index k = 0; k < s.cols(); ++k)
         problem.AddResidualBlock(new RegCost(sqrt_mu, ref(k, c)), nullptr,
@@ -530,14 +539,16 @@ struct DirectFitter::Impl {
   // weights, not cached across fits.
   struct Weighted {
     Eigen::VectorXd w;
-    SpMat fair;  // lambda_j U^T W U
-    SpMat m;     // A_j + fair + mu I (+ the Tikhonov term when factorised)
+    SpMat fair;   // lambda_j U^T W U
+    SpMat extra;  // lambda_j U^T (W - I) U: the part measured from fold_reference
+    SpMat m;      // A_j + fair + mu I (+ the Tikhonov term when factorised)
     std::unique_ptr<Eigen::CholmodSupernodalLLT<SpMat>> llt;
   };
   void make_weighted(int j, const Eigen::VectorXd& w, Weighted* ws) {
     ws->w = w;
     ws->fair =
         fairness_matrix(r, j, a[static_cast<size_t>(j)], fairness, options.fairness_decay, &ws->w);
+    ws->extra = ws->fair - fairness_of(j);
     ws->m = plus_scaled_identity(a[static_cast<size_t>(j)] + ws->fair, mu(j));
     ws->llt.reset();
   }
@@ -567,9 +578,11 @@ Eigen::MatrixX3d DirectFitter::Impl::fit_targets(int level, const Eigen::MatrixX
   const Eigen::RowVector3d centroid = finest.colwise().mean();
   Eigen::MatrixX3d b = targets.rowwise() - centroid;
   for (int j = top - 1; j >= level; --j) b = transposed_step(j) * b;
-  if (fairness > 0 || anchor > 0)
-    add_reference_rhs(ws ? ws->fair : fairness_of(level), mu(level), to_samples,
-                      level_reference(finest, r.num_vertices(level), centroid), &b);
+  if (fairness > 0 || anchor > 0) {
+    const Eigen::MatrixX3d ref = level_reference(finest, r.num_vertices(level), centroid);
+    add_reference_rhs(fairness_of(level), mu(level), to_samples, ref, &b);
+    if (ws && fold_to_samples(options)) b += ws->extra * ref;
+  }
   if (use_cg(level)) {
     // Conjugate gradients on the normal equations (symmetric positive definite, well
     // conditioned for the fine levels), warm-started from the samples at the level's own
@@ -627,7 +640,7 @@ void DirectFitter::prepare(int lowest, std::vector<double>* level_seconds) {
   tasks.wait();
 }
 
-Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
+Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest, bool fold_rounds) {
   Impl& m = *impl_;
   check_samples(m.r, finest);
   if (level < 0 || level > m.top)
@@ -636,7 +649,9 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest) {
   m.last_solver = "cholmod";
   if (level == m.top) return finest;
   Impl::Weighted ws;
-  return fit_level_with(m.r, level, finest, m.options,
+  AnalysisOptions o = m.options;
+  if (!fold_rounds) o.fold_rounds = 0;
+  return fit_level_with(m.r, level, finest, o,
                         [&](const Eigen::MatrixX3d& targets, const Eigen::VectorXd* w) {
                           if (!w) return m.fit_targets(level, targets, finest, nullptr);
                           if (ws.w.size() != w->size() || ws.w != *w)
@@ -665,29 +680,32 @@ Eigen::MatrixX3d fit_level_targets(const LoopRefiner& refiner, int level,
     while (ne.level() > level) ne.step_down();
     SpMat a = ne.a();
     const SpMat fair =
-        fairness_matrix(refiner, level, ne.a(), options.fairness, options.fairness_decay, w);
-    if (options.fairness > 0) a += fair;
+        fairness_matrix(refiner, level, ne.a(), options.fairness, options.fairness_decay);
+    const SpMat fair_w =
+        w ? fairness_matrix(refiner, level, ne.a(), options.fairness, options.fairness_decay, w)
+          : fair;
+    if (options.fairness > 0) a += fair_w;
     const double mu =
         anchor_weight(level, ne.a().diagonal().mean(), options.anchor, options.fairness_decay);
     Eigen::MatrixX3d b = ne.b();
     add_reference_rhs(fair, mu, fair_to_samples(options), ref, &b);
+    if (w && fold_to_samples(options)) b += SpMat(fair_w - fair) * ref;
     x = solve_normal(plus_scaled_identity(a, mu), b, options.tikhonov * ne.a().diagonal().mean(),
                      level);
   }
-  if (options.robust) {
+  if (options.robust || options.solver == FitSolver::ceres) {
     const SpMat& sj = refiner.subdivision_matrix(level);
+    const double mean_diag = sj.squaredNorm() / std::max<Eigen::Index>(1, sj.cols());
+    const Eigen::VectorXd extra =
+        w ? Eigen::VectorXd(w->array() - 1.0) : Eigen::VectorXd::Zero(sj.cols());
+    const RowSpMat fold_rows = w ? fairness_rows(refiner, level, mean_diag, options.fairness,
+                                                 options.fairness_decay, &extra)
+                                 : RowSpMat();
     x = solve_ceres(
-        sj, centred, &x, options, options.huber_delta * diagonal_of(finest), level,
-        fairness_rows(refiner, level, sj.squaredNorm() / std::max<Eigen::Index>(1, sj.cols()),
-                      options.fairness, options.fairness_decay, w),
-        ref);
-  } else if (options.solver == FitSolver::ceres) {
-    const SpMat& sj = refiner.subdivision_matrix(level);
-    x = solve_ceres(
-        sj, centred, nullptr, options, 1.0, level,
-        fairness_rows(refiner, level, sj.squaredNorm() / std::max<Eigen::Index>(1, sj.cols()),
-                      options.fairness, options.fairness_decay, w),
-        ref);
+        sj, centred, options.robust ? &x : nullptr, options,
+        options.robust ? options.huber_delta * diagonal_of(finest) : 1.0, level,
+        fairness_rows(refiner, level, mean_diag, options.fairness, options.fairness_decay),
+        fold_rows, ref);
   }
   return x.rowwise() + centroid;
 }

@@ -576,9 +576,13 @@ class Converter {
     for (int pass = 0; pass < passes && reshoot_level >= 0; ++pass) {
       progress("convert", "reshooting from the limit surface of a level-" +
                               std::to_string(reshoot_level) + " fit");
-      Eigen::MatrixX3d fit = fitter_ ? fitter_->fit(reshoot_level, result_.samples.positions)
-                                     : fit_level(*refiner_, reshoot_level,
-                                                 result_.samples.positions, options_.analysis);
+      // Without the fold rounds: they make the cages fairer, but a fairer reshoot surface moves
+      // the samples (measured: fandisk finest limit RMS +11 % with them).
+      AnalysisOptions reshoot_options = options_.analysis;
+      reshoot_options.fold_rounds = 0;
+      Eigen::MatrixX3d fit =
+          fitter_ ? fitter_->fit(reshoot_level, result_.samples.positions, false)
+                  : fit_level(*refiner_, reshoot_level, result_.samples.positions, reshoot_options);
       refiner_->limit(refiner_->refine_to(reshoot_level, L_ - 1, fit), &lim_pos_, &lim_nrm_);
       result_.samples =
           resample(input_, *query_, lim_pos_, lim_nrm_, options_.resample, &rep_.resample);

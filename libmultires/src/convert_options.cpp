@@ -113,6 +113,20 @@ std::vector<Spec> fit_specs() {
       "fold-angle",
       "Turning angle (degrees) of an interior edge that --fold-rounds treats as a fold", 10.0,
       179.0, false, [](auto& o) -> auto& { return o.analysis.fold_angle; }));
+  t.push_back(choice_option<ConvertOptions>(
+      "fold-reference",
+      "What the --fold-rounds extra fairness measures: samples (the cage's offset from the "
+      "surface samples at its vertices) or zero (the cage itself)",
+      {"samples", "zero"},
+      [](const ConvertOptions& o) {
+        return std::string(o.analysis.fold_reference == AnalysisOptions::FairnessReference::zero
+                               ? "zero"
+                               : "samples");
+      },
+      [](ConvertOptions& o, const std::string& v) {
+        o.analysis.fold_reference = v == "zero" ? AnalysisOptions::FairnessReference::zero
+                                                : AnalysisOptions::FairnessReference::samples;
+      }));
   t.push_back(integer_option<ConvertOptions>(
       "fold-repair",
       "Sweeps untangling folded, collapsed or coincident finest faces on the input before the fit "

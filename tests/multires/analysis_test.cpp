@@ -458,6 +458,10 @@ TEST(Analysis, fold_rounds_unfold_coarse_cages) {
   fair.fairness_decay = 0.5;
   AnalysisOptions rounds = fair;
   rounds.fold_rounds = 3;
+  // The noise is in the samples themselves here, so the extra weight is measured from zero (the
+  // default reference, the samples, would keep their crumple; on shot samples, which lie on the
+  // surface, it keeps the cage's offset instead: docs/convert.md).
+  rounds.fold_reference = AnalysisOptions::FairnessReference::zero;
   int before = 0, after = 0;
   for (int j = 0; j < 3; ++j) {
     SCOPED_TRACE(j);
@@ -477,9 +481,24 @@ TEST(Analysis, fold_rounds_unfold_coarse_cages) {
   // Exact samples: no fold, so the rounds change nothing.
   EXPECT_LE(max_dist(fit_level(*r, 0, exact, rounds), fit_level(*r, 0, exact, fair)),
             1e-12 * diag(exact));
-  Hierarchy h = build_hierarchy_from_samples(r, mesh, finest, rounds);
-  const std::vector<Eigen::MatrixX3d> syn = synthesize(*r, h.control[0], h.details);
-  EXPECT_LE(max_dist(syn.back(), finest), kRoundTripTol * diag(finest));
+  // The default reference (samples), on level 2 (it folds): the three solver paths agree, and
+  // synthesis stays exact.
+  AnalysisOptions to_samples = fair;
+  to_samples.fold_rounds = 3;
+  const Eigen::MatrixX3d s2 = fit_level(*r, 2, finest, to_samples);
+  EXPECT_GT(max_dist(s2, fit_level(*r, 2, finest, fair)), 1e-6 * diag(finest));
+  DirectFitter fitter2(*r, to_samples);
+  EXPECT_LE(max_dist(fitter2.fit(2, finest), s2), 1e-12 * diag(finest));
+  EXPECT_LE(max_dist(fitter2.fit(2, finest, false), fit_level(*r, 2, finest, fair)),
+            1e-12 * diag(finest));
+  AnalysisOptions ceres = to_samples;
+  ceres.solver = FitSolver::ceres;
+  EXPECT_LE(max_dist(fit_level(*r, 2, finest, ceres), s2), kSolverAgreeTol * diag(finest));
+  for (const AnalysisOptions& o : {rounds, to_samples}) {
+    Hierarchy h = build_hierarchy_from_samples(r, mesh, finest, o);
+    const std::vector<Eigen::MatrixX3d> syn = synthesize(*r, h.control[0], h.details);
+    EXPECT_LE(max_dist(syn.back(), finest), kRoundTripTol * diag(finest));
+  }
   AnalysisOptions bad;
   bad.fold_rounds = 11;
   EXPECT_THROW(bad.validate(), InvalidOptions);

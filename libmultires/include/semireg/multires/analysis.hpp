@@ -69,6 +69,10 @@ struct AnalysisOptions {
   int fold_rounds = 0;
   double fold_boost = 8.0;    //!< [1, 1000]
   double fold_angle = 120.0;  //!< degrees, [10, 179]
+  //! What the fold rounds' extra weight lambda_j (w_i - 1) measures from: `samples` (the
+  //! default) = |U_j (p - r_j)|^2 at the fold's vertices, so the cage keeps its offset from the
+  //! surface (no shrinking, which cost limit RMS); `zero` = |U_j p|^2 like the uniform term.
+  FairnessReference fold_reference = FairnessReference::samples;
   //! The fairness and anchor weights of level j carry fairness_decay^j (0.25: a quarter per
   //! level, see `fairness`). Range (0, 1].
   double fairness_decay = 0.25;
@@ -116,7 +120,9 @@ class DirectFitter {
   DirectFitter(const DirectFitter&) = delete;
   DirectFitter& operator=(const DirectFitter&) = delete;
   //! The fit of level j < L-1 of `finest` (#V_{L-1} x 3). \throws as fit_level.
-  Eigen::MatrixX3d fit(int level, const Eigen::MatrixX3d& finest);
+  //! `fold_rounds` false skips AnalysisOptions::fold_rounds (convert's reshoot fits: the rounds
+  //! are for the cages, and a fairer reshoot surface moved the samples and cost finest RMS).
+  Eigen::MatrixX3d fit(int level, const Eigen::MatrixX3d& finest, bool fold_rounds = true);
   //! Normal matrices and factorisations of levels [lowest, L-2] made ahead (factorisations in
   //! parallel); per-level seconds of that work are added to `level_seconds` if not null.
   void prepare(int lowest, std::vector<double>* level_seconds = nullptr);
