@@ -13,7 +13,7 @@ each level's control mesh against the input (`semireg levels`, then `semireg com
 
 --table prints the markdown table (per mesh x domain x L x level: folds, control-mesh Hausdorff,
 limit Hausdorff, their ratio, limit RMS) of a finished sweep, before / after when two
-configurations are named. --tool-for runs one configuration with another build (an old commit).
+configurations are named (--after A,B: several after-columns). --tool-for runs one configuration with another build (an old commit).
 Every finished row is written to OUT/sweep.json at once, so an interrupted sweep keeps its rows.
 """
 import argparse
@@ -77,11 +77,11 @@ def fmt(v, p):
 
 
 def print_table(res, before, after):
-    """Markdown: one row per run and level; `before / after` cells when both are named."""
+    """Markdown: one row per run and level; `before / after [/ ...]` cells when more are named."""
     cols = [("fold_pct", "folds % >120", 1), ("ctrl_hausdorff", "ctrl H %", 2),
             ("limit_hausdorff", "limit H %", 3), ("ratio", "ctrl/limit H", 2),
             ("rms", "limit RMS %", 4)]
-    names = [before, after] if after else [before]
+    names = [before] + (after.split(",") if after else [])
     head = ["mesh", "domain", "L", "level"] + [c[1] for c in cols]
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))

@@ -50,6 +50,9 @@ void AnalysisOptions::validate() const {
   if (!(fold_boost >= 1.0 && fold_boost <= 1000.0))
     throw InvalidOptions("AnalysisOptions.fold_boost = " + std::to_string(fold_boost) +
                          ": must be in [1, 1000]");
+  if (!(fold_residual_budget >= 0.0 && fold_residual_budget <= 100.0))
+    throw InvalidOptions("AnalysisOptions.fold_residual_budget = " +
+                         std::to_string(fold_residual_budget) + ": must be in [0, 100]");
   if (!(fold_angle >= 10.0 && fold_angle <= 179.0))
     throw InvalidOptions("AnalysisOptions.fold_angle = " + std::to_string(fold_angle) +
                          ": must be in [10, 179]");
@@ -259,12 +262,22 @@ Eigen::MatrixX3d fit_level_with(const LoopRefiner& r, int level, const Eigen::Ma
   }
   if (!(o.fairness > 0) || o.fold_rounds == 0) return x;
   const double cos_limit = std::cos(o.fold_angle * M_PI / 180.0);
+  // The data residual the rounds may spend (fold_residual_budget): along the normals where the
+  // normal fit holds only that.
+  auto residual = [&](const Eigen::MatrixX3d& c) {
+    const Eigen::MatrixX3d d = finest - r.refine_to(level, r.num_levels() - 1, c);
+    return nf ? d.cwiseProduct(n).rowwise().sum().squaredNorm() : d.squaredNorm();
+  };
+  const double limit = residual(x) * std::pow(1.0 + o.fold_residual_budget, 2);
   Eigen::VectorXd w;
   for (int round = 0; round < o.fold_rounds; ++round) {
     if (boost_fold_weights(r.faces(level), x, cos_limit, o.fold_boost, &w) == 0) break;
     const int refits = nf ? std::max(1, o.normal_fit_iterations / 2) : 1;
+    Eigen::MatrixX3d y = x;
     for (int it = 0; it < refits; ++it)
-      x = fit(nf ? normal_targets(r, level, x, finest, n) : finest, &w);
+      y = fit(nf ? normal_targets(r, level, y, finest, n) : finest, &w);
+    if (residual(y) > limit) break;  // over budget: keep the last round's cage
+    x = std::move(y);
   }
   return x;
 }

@@ -113,6 +113,11 @@ std::vector<Spec> fit_specs() {
       "fold-angle",
       "Turning angle (degrees) of an interior edge that --fold-rounds treats as a fold", 10.0,
       179.0, false, [](auto& o) -> auto& { return o.analysis.fold_angle; }));
+  t.push_back(real_option<ConvertOptions>(
+      "fold-budget",
+      "Relative rise of a level's data residual a --fold-rounds round may cost; the first round "
+      "over it is undone (100: no guard)",
+      0.0, 100.0, false, [](auto& o) -> auto& { return o.analysis.fold_residual_budget; }));
   t.push_back(choice_option<ConvertOptions>(
       "fold-reference",
       "What the --fold-rounds extra fairness measures: samples (the cage's offset from the "

@@ -392,7 +392,7 @@ TEST(Analysis, normal_fit_frees_the_tangential_placement) {
   Eigen::MatrixX3d finest = exact;
   Eigen::MatrixX3d n(exact.rows(), 3);
   for (Eigen::Index i = 0; i < exact.rows(); ++i) {
-    const domain::Vec3 ni = vn[size_t(i)];
+    const domain::Vec3& ni = vn[size_t(i)];
     const domain::Vec3 e = noise.row(i).transpose();
     finest.row(i) += (e - ni * ni.dot(e)).transpose();  // tangential only
   }
@@ -462,6 +462,7 @@ TEST(Analysis, fold_rounds_unfold_coarse_cages) {
   // default reference, the samples, would keep their crumple; on shot samples, which lie on the
   // surface, it keeps the cage's offset instead: docs/convert.md).
   rounds.fold_reference = AnalysisOptions::FairnessReference::zero;
+  rounds.fold_residual_budget = 100;  // no guard: the test is about the unfolding
   int before = 0, after = 0;
   for (int j = 0; j < 3; ++j) {
     SCOPED_TRACE(j);
@@ -485,6 +486,17 @@ TEST(Analysis, fold_rounds_unfold_coarse_cages) {
   // synthesis stays exact.
   AnalysisOptions to_samples = fair;
   to_samples.fold_rounds = 3;
+  to_samples.fold_residual_budget = 100;
+  // The budget: 0 undoes every round that costs residual; a budget keeps the residual within it.
+  AnalysisOptions none = to_samples;
+  none.fold_residual_budget = 0;
+  EXPECT_LE(max_dist(fit_level(*r, 2, finest, none), fit_level(*r, 2, finest, fair)),
+            1e-12 * diag(finest));
+  AnalysisOptions guarded = to_samples;
+  guarded.fold_residual_budget = 0.05;
+  auto res = [&](const Eigen::MatrixX3d& x) { return (finest - r->refine_to(2, 3, x)).norm(); };
+  EXPECT_LE(res(fit_level(*r, 2, finest, guarded)),
+            1.05 * res(fit_level(*r, 2, finest, fair)) + 1e-12);
   const Eigen::MatrixX3d s2 = fit_level(*r, 2, finest, to_samples);
   EXPECT_GT(max_dist(s2, fit_level(*r, 2, finest, fair)), 1e-6 * diag(finest));
   DirectFitter fitter2(*r, to_samples);
@@ -507,6 +519,9 @@ TEST(Analysis, fold_rounds_unfold_coarse_cages) {
   EXPECT_THROW(bad.validate(), InvalidOptions);
   bad.fold_boost = 8;
   bad.fold_angle = 180;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+  bad.fold_angle = 120;
+  bad.fold_residual_budget = -0.1;
   EXPECT_THROW(bad.validate(), InvalidOptions);
 }
 

@@ -73,6 +73,11 @@ struct AnalysisOptions {
   //! default) = |U_j (p - r_j)|^2 at the fold's vertices, so the cage keeps its offset from the
   //! surface (no shrinking, which cost limit RMS); `zero` = |U_j p|^2 like the uniform term.
   FairnessReference fold_reference = FairnessReference::samples;
+  //! A fold round is kept only while the level's data residual (RMS of p^{L-1} - S_j p^j, along
+  //! the samples' normals on the normal-fit levels) stays within (1 + this) times that of the fit
+  //! without rounds; the first round that exceeds it is undone and the rounds stop. Range
+  //! [0, 100]; 100 = no guard.
+  double fold_residual_budget = 0.05;
   //! The fairness and anchor weights of level j carry fairness_decay^j (0.25: a quarter per
   //! level, see `fairness`). Range (0, 1].
   double fairness_decay = 0.25;
