@@ -163,9 +163,11 @@ semireg_add_test(epsilon_monotone_test SOURCES domain/epsilon_monotone_test.cpp 
 semireg_add_test(decompose_topology_test SOURCES domain/decompose_topology_test.cpp LABELS domain)
 semireg_add_test(decompose_tool_test SOURCES tools/decompose_tool_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 # The .smr layout and synthesis convention read by an independent Python reader written from
-# docs/format.md (struct only, no semireg code): a mesh with a boundary, and one with colours.
+# docs/format.md (struct only, no semireg code): a mesh with a boundary, one with colours (and
+# QEM's crease tags), and fandisk with crease and corner tags (OpenSubdiv's infinitely sharp rules).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(smr_case IN ITEMS "mushroom|mushroom.off|--levels;3" "cactus_colours|cactus.off|--levels;3;--domain;simplify")
+foreach(smr_case IN ITEMS "mushroom|mushroom.off|--levels;3" "cactus_colours|cactus.off|--levels;3;--domain;simplify"
+                          "fandisk_creases|fandisk.off|--levels;3")
   string(REPLACE "|" ";" smr_fields "${smr_case}")
   list(GET smr_fields 0 smr_name)
   list(GET smr_fields 1 smr_mesh)

@@ -229,7 +229,9 @@ TEST(BaseShape, MushroomDecompositionKeepsItsRegionCurvesOnTheInput) {
   off.shape.target_angle_deg = 0.0;
   DecomposeReport rep_off, rep_on;
   const BaseMesh b0 = decompose(mushroom(), off, &rep_off);
-  const BaseMesh b1 = decompose(mushroom(), DecomposeOptions{}, &rep_on);
+  DecomposeOptions on;
+  on.shape.move_junctions = true;  // opt-in (base_shape.hpp); mushroom's smallest is a junction
+  const BaseMesh b1 = decompose(mushroom(), on, &rep_on);
   EXPECT_EQ(b1.mesh.num_faces(), b0.mesh.num_faces());
   EXPECT_EQ(b1.mesh.num_vertices(), b0.mesh.num_vertices());
   EXPECT_EQ(rep_on.shape.min_angle_before, rep_off.base.min_angle_deg);

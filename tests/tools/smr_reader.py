@@ -123,8 +123,11 @@ def edge_children(coarse_faces, fine_faces, nv_coarse):
     return child
 
 
-def loop_step(coarse, faces, fine_count, child, corners):
-    """q = S p: one Loop step by the hand masks."""
+def loop_step(coarse, faces, fine_count, child, corners, sharp=frozenset()):
+    """q = S p: one Loop step by the hand masks. `sharp`: the infinitely sharp crease edges
+    (min, max) of this level. OpenSubdiv's rules (Sdc, infinitely sharp only): boundary edges
+    are sharp too; a vertex with two sharp edges takes the crease mask, with more (or tagged
+    or pinned) it stays, with fewer (a dart) it is smooth; a sharp edge's vertex is its midpoint."""
     opp = edges_of(faces)
     nv = len(coarse)
     nbr = [set() for _ in range(nv)]
@@ -132,15 +135,14 @@ def loop_step(coarse, faces, fine_count, child, corners):
     for (a, b), o in opp.items():
         nbr[a].add(b)
         nbr[b].add(a)
-        if len(o) == 1:
+        if len(o) == 1 or (a, b) in sharp:
             bnd[a].add(b)
             bnd[b].add(a)
     q = [None] * fine_count
     for v in range(nv):
-        if v in corners:
+        if v in corners or len(bnd[v]) > 2:
             q[v] = coarse[v]
-        elif bnd[v]:
-            check(len(bnd[v]) == 2, "boundary vertex %d has %d boundary edges" % (v, len(bnd[v])))
+        elif len(bnd[v]) == 2:
             u, w = sorted(bnd[v])
             q[v] = tuple(0.75 * coarse[v][c] + 0.125 * (coarse[u][c] + coarse[w][c]) for c in range(3))
         else:
@@ -148,7 +150,7 @@ def loop_step(coarse, faces, fine_count, child, corners):
             be = loop_beta(n)
             q[v] = tuple((1 - n * be) * coarse[v][c] + be * sum(coarse[u][c] for u in nbr[v]) for c in range(3))
     for (a, b), o in opp.items():
-        if len(o) == 1:
+        if len(o) == 1 or (a, b) in sharp:
             p = tuple(0.5 * (coarse[a][c] + coarse[b][c]) for c in range(3))
         else:
             p = tuple(0.375 * (coarse[a][c] + coarse[b][c]) + 0.125 * (coarse[o[0]][c] + coarse[o[1]][c])
@@ -220,8 +222,10 @@ def main():
             v, s = r.take("Id")
             check(v < v0 and math.isfinite(s) and s >= 0, "a corner tag")
             corner_tags.append((v, s))
-    # This reader's Loop step has the smooth, boundary and pinned-corner rules only.
-    check(not creases and not corner_tags, "crease tags: not checked by this reader")
+    # This reader's Loop step has OpenSubdiv's rules for infinitely sharp tags (sharpness >= 10)
+    # only; semi-sharp ones decay per level with blended masks, which it does not implement.
+    check(all(s >= 10 for _, _, s in creases) and all(s >= 10 for _, s in corner_tags),
+          "semi-sharp crease or corner tags: not checked by this reader")
     details = [None] + [r.points(nv[j]) for j in range(1, levels)]
     control = [r.points(nv[j]) for j in range(levels)]
     colours = r.points(nv[-1], "f") if flags & 1 else None
@@ -260,14 +264,19 @@ def main():
     for t in base_faces:
         for v in t:
             count[v] = count.get(v, 0) + 1
-    corners = set(v for v in on_bnd if count[v] == 1)
+    corners = set(v for v in on_bnd if count[v] == 1) | set(v for v, _ in corner_tags)
+    # The crease edges of level 0; each level's are the two halves of the coarser level's.
+    sharp = set((min(a, b), max(a, b)) for a, b, _ in creases)
+    check(all(e in opp0 for e in sharp), "a crease tag on no base edge")
 
     # Synthesis convention, level by level.
     diag = norm(sub(tuple(max(p[c] for p in base) for c in range(3)), tuple(min(p[c] for p in base) for c in range(3))))
     checked = 0
     for j in range(1, levels):
         child = edge_children(faces[j - 1], faces[j], nv[j - 1])
-        q = loop_step(control[j - 1], faces[j - 1], nv[j], child, corners)
+        q = loop_step(control[j - 1], faces[j - 1], nv[j], child, corners, sharp)
+        sharp = set((min(x, child[e]), max(x, child[e])) for e in sharp for x in e)
+        on_crease = set(v for e in sharp for v in e)  # two normals there: not in the share below
         normals = angle_weighted_normals(q, faces[j])
         agree = significant = 0
         for v in range(nv[j]):
@@ -276,7 +285,7 @@ def main():
             le, ld = norm(e), norm(d)
             check(abs(le - ld) <= 1e-9 * diag + 1e-9 * le,
                   "level %d vertex %d: |d| = %.17g but |p - Sp| = %.17g (not an orthonormal frame of q)" % (j, v, ld, le))
-            if le > 1e-9 * diag:
+            if le > 1e-9 * diag and v not in on_crease:
                 significant += 1
                 agree += abs(d[2] - dot(e, normals[v])) <= 0.25 * le
         check(significant > 0, "level %d: no detail to check" % j)
@@ -285,8 +294,9 @@ def main():
               "within 0.25 |e| of the angle-weighted normal's for %.1f %%" % (j, nv[j], significant, 100 * share))
         check(share >= 0.9, "level %d: the detail's n component follows the outward normal for only %.1f %%" % (j, 100 * share))
         checked += nv[j]
-    print("smr_reader: ok: %s, L = %d, V = %s, F = %s, %d bytes, %d details checked, colours %s"
-          % (os.path.basename(mesh), levels, nv, nf, len(data), checked, "yes" if colours else "no"))
+    print("smr_reader: ok: %s, L = %d, V = %s, F = %s, %d bytes, %d details checked, colours %s, "
+          "%d crease and %d corner tags" % (os.path.basename(mesh), levels, nv, nf, len(data), checked,
+                                          "yes" if colours else "no", len(creases), len(corner_tags)))
 
 
 if __name__ == "__main__":

@@ -106,6 +106,10 @@ std::vector<Spec> make_specs() {
       "base shaping: flips and on-surface vertex moves where a base face's smallest 3D angle is "
       "below this many degrees (0 = off)",
       0, 59.9, false, [](auto& o) -> auto& { return o.shape.target_angle_deg; }));
+  t.push_back(flag_option<DecomposeOptions>(
+      "move-junctions",
+      "base shaping also moves the region curves' junctions (within epsilon of their curves)",
+      [](auto& o) -> auto& { return o.shape.move_junctions; }));
   t.push_back(integer_option<DecomposeOptions>(
       "min-component-faces", "components with fewer faces are their own base mesh (not decomposed)",
       0, 1000000, [](auto& o) -> auto& { return o.min_component_faces; }));

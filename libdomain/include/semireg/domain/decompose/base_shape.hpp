@@ -30,8 +30,11 @@ struct BaseShapeOptions {
   int max_rounds = 12;         //!< rounds of (flips, vertex moves); in [1, 100]
   bool flip_edges = true;      //!< the flips
   bool move_vertices = true;   //!< the vertex moves (interior and along curves)
-  bool move_junctions = true;  //!< with move_vertices: junctions move too (curves within
-                               //!< the curve tolerance of their edges)
+  //! With move_vertices: junctions move too (curves within the curve tolerance of their edges).
+  //! Off by default: it raises mushroom's and mannequin-devil's smallest angle (2.1 -> 6.9,
+  //! 3.0 -> 8.2 deg) but gives bunny00's repaired finest level 67 self-intersecting face pairs
+  //! (0 without), so it is `--move-junctions`, opt-in (docs/decomposition.md).
+  bool move_junctions = false;
   void validate() const;       //!< throws InvalidOptions naming the field, value and rule
 };
 
