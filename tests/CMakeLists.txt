@@ -4,15 +4,22 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Support library: the mesh catalog over data/meshes and procedural shapes.
+# The procedural test shapes (support/shapes.hpp), one factory for every test: headers of
+# libdomain and Eigen only, so the sanitizer tests link it next to semireg_domain_io.
+add_library(semireg_test_shapes STATIC support/shapes.cpp)
+target_include_directories(semireg_test_shapes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/libdomain/include)
+target_link_libraries(semireg_test_shapes PUBLIC Eigen3::Eigen)
+semireg_warnings(semireg_test_shapes)
+
+# Support library: the mesh catalog over data/meshes, paths, tool runs; and the shapes.
 add_library(semireg_test_support STATIC
   support/paths.cpp
-  support/shapes.cpp
   support/mesh_catalog.cpp
   support/tool_run.cpp
 )
 target_include_directories(semireg_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(semireg_test_support PUBLIC semireg::domain GTest::gtest)
+target_link_libraries(semireg_test_support PUBLIC semireg::domain semireg_test_shapes GTest::gtest)
 target_compile_definitions(semireg_test_support PUBLIC
   SEMIREG_MESH_DIR="${PROJECT_SOURCE_DIR}/data/meshes"
   SEMIREG_TOOL_PATH="$<TARGET_FILE:semireg>")
@@ -47,12 +54,12 @@ if(SEMIREG_SANITIZE)
   # target needs no full libdomain.
   add_executable(io_sanitize_test
     domain/mesh_io_test.cpp domain/validate_test.cpp domain/topology_test.cpp
-    support/paths.cpp support/shapes.cpp)
+    support/paths.cpp)
   target_include_directories(io_sanitize_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(io_sanitize_test PRIVATE
     SEMIREG_MESH_DIR="${PROJECT_SOURCE_DIR}/data/meshes" SEMIREG_TOOL_PATH="")
-  target_link_libraries(io_sanitize_test PRIVATE semireg_domain_io nlohmann_json::nlohmann_json
-                        GTest::gtest_main)
+  target_link_libraries(io_sanitize_test PRIVATE semireg_domain_io semireg_test_shapes
+                        nlohmann_json::nlohmann_json GTest::gtest_main)
   gtest_discover_tests(io_sanitize_test TEST_PREFIX "sanitize." PROPERTIES LABELS "domain;sanitize"
                        DISCOVERY_TIMEOUT 60)
   # The decomposition under the sanitizers: the observer tests and the any-topology tests (small
@@ -60,11 +67,12 @@ if(SEMIREG_SANITIZE)
   # (built with the sanitizers too), not the tool, so the sanitizer build stays libdomain-sized.
   add_executable(decompose_sanitize_test
     domain/decompose_observer_test.cpp domain/decompose_topology_test.cpp
-    support/paths.cpp support/shapes.cpp)
+    support/paths.cpp)
   target_include_directories(decompose_sanitize_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(decompose_sanitize_test PRIVATE
     SEMIREG_MESH_DIR="${PROJECT_SOURCE_DIR}/data/meshes" SEMIREG_TOOL_PATH="")
-  target_link_libraries(decompose_sanitize_test PRIVATE semireg::domain GTest::gtest_main)
+  target_link_libraries(decompose_sanitize_test PRIVATE semireg::domain semireg_test_shapes
+                        GTest::gtest_main)
   gtest_discover_tests(decompose_sanitize_test TEST_PREFIX "sanitize." PROPERTIES
                        LABELS "domain;sanitize" DISCOVERY_TIMEOUT 60)
 endif()

@@ -12,7 +12,7 @@
 #include "semireg/domain/decompose/cut_graph.hpp"
 #include "semireg/domain/mesh/validate.hpp"
 #include "support/paths.hpp"
-#include "topo_test_shapes.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::domain {
 namespace {
@@ -24,7 +24,7 @@ CutMesh disk_of(const TriMesh& m) { return cut_along_edges(m, {}); }
 
 TEST(Abf, FlatGridIsIsometric) {
   set_progress_enabled(false);
-  const TriMesh grid = test::make_grid(10, {}, 0.1);
+  const TriMesh grid = test::grid(10, 10);
   AbfReport rep;
   const Parameterization p = parameterize_abf(disk_of(grid), {}, &rep);
   EXPECT_TRUE(rep.converged);
@@ -47,7 +47,7 @@ TEST(Abf, FlatGridIsIsometric) {
 }
 
 TEST(Abf, CurvedDiskConvergesWithoutFlips) {
-  TriMesh m = test::make_grid(16, {}, 1.0 / 16);
+  TriMesh m = test::grid(16, 16);
   for (Vec3& q : m.positions)
     q.z() = 0.8 * ((q.x() - 0.5) * (q.x() - 0.5) - 0.6 * (q.y() - 0.5) * (q.y() - 0.5));
   AbfReport rep;
@@ -74,7 +74,7 @@ TEST(Abf, CurvedDiskConvergesWithoutFlips) {
 
 TEST(Abf, AngleSumsHoldAtTheSolution) {
   // On the flattened map every interior vertex's uv angles sum to 2 pi (no folds, no cones).
-  TriMesh m = test::make_grid(12, {}, 1.0 / 12);
+  TriMesh m = test::grid(12, 12);
   for (Vec3& q : m.positions) q.z() = 0.3 * std::sin(3 * q.x()) * std::cos(2 * q.y());
   const CutMesh cut = disk_of(m);
   const Parameterization p = parameterize_abf(cut, {});
@@ -103,7 +103,7 @@ TEST(Abf, RejectsBadOptionsAndNonDisks) {
   bad.min_angle_deg = 20;
   EXPECT_THROW(bad.validate(), InvalidOptions);
   EXPECT_NO_THROW(AbfOptions{}.validate());
-  CutMesh broken = disk_of(test::make_grid(3));
+  CutMesh broken = disk_of(test::grid(3, 3, {0, 3, 0, 3}));
   broken.boundary.pop_back();
   EXPECT_THROW(parameterize_abf(broken), InvalidInput);
 }

@@ -6,18 +6,10 @@
 #include "semireg/domain/core/error.hpp"
 #include "semireg/domain/decompose/cut.hpp"
 #include "semireg/domain/mesh/topology.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::domain {
 namespace {
-
-TriMesh octahedron() {
-  TriMesh m;
-  m.positions = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
-                 Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
-  m.faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
-             {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  return m;
-}
 
 // The planar triangulation whose triangles are exactly the faces of M1 (every vertex a cut vertex).
 PlanarTriangulation triangulation_of(const CutMesh& cut) {
@@ -36,7 +28,7 @@ PlanarTriangulation triangulation_of(const CutMesh& cut) {
 }
 
 TEST(BaseMesh, StitchesSeamCopiesBackIntoTheInput) {
-  TriMesh input = octahedron();
+  TriMesh input = test::octahedron();
   CutMesh cut = cut_along_edges(input, {{4, 0}, {0, 5}});  // a two-edge seam over vertex 0
   ASSERT_GT(cut.mesh.num_vertices(), input.num_vertices());
   BaseMeshReport rep;
@@ -56,7 +48,7 @@ TEST(BaseMesh, StitchesSeamCopiesBackIntoTheInput) {
 }
 
 TEST(BaseMesh, TopologyFailuresAreProcessingErrors) {
-  TriMesh input = octahedron();
+  TriMesh input = test::octahedron();
   CutMesh cut = cut_along_edges(input, {{4, 0}, {0, 5}});
   // A lost face: a boundary appears on a closed input.
   PlanarTriangulation holed = triangulation_of(cut);

@@ -57,19 +57,6 @@ TriMesh translated(TriMesh m, const Vec3& t) {
   return m;
 }
 
-TriMesh grid_patch(int n, double size) {
-  TriMesh m;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) m.positions.emplace_back(size * i / n, size * j / n, 0.0);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
-      m.faces.push_back({a, b, d});
-      m.faces.push_back({a, d, c});
-    }
-  return m;
-}
-
 using test::icosphere;
 
 class CompareTest : public ::testing::Test {
@@ -92,7 +79,7 @@ TEST_F(CompareTest, MeshAgainstItselfIsZero) {
 }
 
 TEST_F(CompareTest, PlanePatchMovedAlongItsNormal) {
-  TriMesh plane = grid_patch(30, 1.0);
+  TriMesh plane = test::grid(30, 30);
   const double d = 0.0137;
   CompareResult r = compare_meshes(plane, translated(plane, Vec3(0, 0, d)));
   // Every sample projects inside the other patch: its distance is d up to rounding.
@@ -272,7 +259,7 @@ TEST_F(CompareTest, SamplesAreAreaUniformAndOnTheSurface) {
 }
 
 TEST_F(CompareTest, JsonAndBrief) {
-  TriMesh plane = grid_patch(4, 1.0);
+  TriMesh plane = test::grid(4, 4);
   CompareOptions opt;
   opt.min_samples = 1000;
   CompareResult r = compare_meshes(plane, translated(plane, Vec3(0, 0, 0.1)), opt);
@@ -287,7 +274,7 @@ TEST_F(CompareTest, JsonAndBrief) {
 }
 
 TEST_F(CompareTest, BadOptionsAndInputs) {
-  TriMesh plane = grid_patch(2, 1.0);
+  TriMesh plane = test::grid(2, 2);
   CompareOptions o;
   o.samples_per_face = -1;
   EXPECT_THROW(compare_meshes(plane, plane, o), InvalidOptions);

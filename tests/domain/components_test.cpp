@@ -7,7 +7,7 @@
 #include "semireg/domain/mesh/topology.hpp"
 #include "semireg/domain/mesh/validate.hpp"
 #include "support/paths.hpp"
-#include "topo_test_shapes.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::domain {
 namespace {
@@ -34,7 +34,7 @@ void expect_maps_consistent(const TriMesh& mesh, const std::vector<Component>& c
 }
 
 TEST(Components, TwoSpheresSplitAndMergeBack) {
-  const TriMesh a = test::make_sphere(10, 6), b = test::make_sphere(8, 5, Vec3(3, 0, 0), 0.5);
+  const TriMesh a = test::uv_sphere(10, 6), b = test::uv_sphere(8, 5, Vec3(3, 0, 0), 0.5);
   const TriMesh both = merge_components({a, b});
   EXPECT_EQ(both.num_vertices(), a.num_vertices() + b.num_vertices());
   EXPECT_EQ(both.num_faces(), a.num_faces() + b.num_faces());
@@ -66,7 +66,7 @@ TEST(Components, InterleavedFacesAndUnreferencedVertices) {
 }
 
 TEST(Components, ColoursAreDroppedUnlessAllHaveThem) {
-  TriMesh a = test::make_sphere(6, 4), b = test::make_sphere(6, 4, Vec3(3, 0, 0));
+  TriMesh a = test::uv_sphere(6, 4), b = test::uv_sphere(6, 4, Vec3(3, 0, 0));
   a.colors.assign(a.num_vertices(), Color{1, 0, 0});
   EXPECT_FALSE(merge_components({a, b}).has_colors());
   b.colors.assign(b.num_vertices(), Color{0, 1, 0});

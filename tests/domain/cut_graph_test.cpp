@@ -12,7 +12,7 @@
 #include "semireg/domain/mesh/topology.hpp"
 #include "semireg/domain/mesh/validate.hpp"
 #include "support/paths.hpp"
-#include "topo_test_shapes.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::domain {
 namespace {
@@ -51,19 +51,19 @@ Outcome cut_and_check(const TriMesh& mesh, int genus, int loops, const CutGraphO
 }
 
 TEST(CutGraph, DiskNeedsNoCut) {
-  const auto o = cut_and_check(test::make_grid(6), 0, 1);
+  const auto o = cut_and_check(test::grid(6, 6, {0, 6, 0, 6}), 0, 1);
   EXPECT_EQ(o.report.num_cut_edges, 0);
   EXPECT_TRUE(o.cut.seams.empty());
 }
 
 TEST(CutGraph, ClosedGenusZeroIsCutAlongOnePath) {
-  const auto o = cut_and_check(test::make_sphere(16, 10), 0, 0);
+  const auto o = cut_and_check(test::uv_sphere(16, 10), 0, 0);
   EXPECT_GE(o.report.num_cut_edges, 2);
   EXPECT_EQ(o.cut.seams.size(), 1u);
 }
 
 TEST(CutGraph, Torus) {
-  const auto o = cut_and_check(test::make_torus(24, 12), 1, 0);
+  const auto o = cut_and_check(test::torus(24, 12, 1.0, 0.35), 1, 0);
   // Two loops through one point: the shortest are a meridian (12 edges) and the inner equator.
   EXPECT_LE(o.report.num_cut_edges, 12 + 24);
 }
@@ -71,31 +71,32 @@ TEST(CutGraph, Torus) {
 TEST(CutGraph, TorusWithBreadthFirstDualTree) {
   CutGraphOptions opt;
   opt.shortest_loops = false;
-  cut_and_check(test::make_torus(16, 8), 1, 0, opt);
+  cut_and_check(test::torus(16, 8, 1.0, 0.35), 1, 0, opt);
 }
 
 TEST(CutGraph, VoxelTorusDoubleAndTripleTorus) {
   for (int g = 1; g <= 3; ++g) {
     SCOPED_TRACE("genus " + std::to_string(g));
-    cut_and_check(test::make_holed_slab(g), g, 0);
+    cut_and_check(test::holed_slab(g), g, 0);
   }
 }
 
 TEST(CutGraph, CylinderHasOnePathBetweenItsLoops) {
-  const auto o = cut_and_check(test::make_cylinder(20, 10), 0, 2);
+  const auto o = cut_and_check(test::cylinder(20, 10), 0, 2);
   // The shortest path between the two rims runs straight up: 10 edges.
   EXPECT_EQ(o.report.num_cut_edges, 10);
   EXPECT_NEAR(o.report.cut_length, 2.0, 1e-9);
 }
 
 TEST(CutGraph, DiskWithHoles) {
-  const auto o = cut_and_check(test::make_grid(12, {{2, 2}, {2, 8}, {8, 5}, {5, 5}}), 0, 5);
+  const auto o = cut_and_check(
+      test::grid(12, 12, {0, 12, 0, 12}, 0.0, {{2, 2}, {2, 8}, {8, 5}, {5, 5}}), 0, 5);
   EXPECT_EQ(o.report.num_boundary_paths, 4);
 }
 
 TEST(CutGraph, TorusWithHoles) {
   // A torus with two faces' quads removed: genus 1, 2 loops.
-  TriMesh t = test::make_torus(16, 8);
+  TriMesh t = test::torus(16, 8, 1.0, 0.35);
   TriMesh holed = t;
   holed.faces.clear();
   for (int f = 0; f < t.num_faces(); ++f)
@@ -104,7 +105,7 @@ TEST(CutGraph, TorusWithHoles) {
 }
 
 TEST(CutGraph, RejectsSeveralComponentsAndBadOptions) {
-  TriMesh two = merge_components({test::make_sphere(8, 6), test::make_sphere(8, 6, Vec3(5, 0, 0))});
+  TriMesh two = merge_components({test::uv_sphere(8, 6), test::uv_sphere(8, 6, Vec3(5, 0, 0))});
   EXPECT_THROW(compute_cut_graph(two), InvalidInput);
   EXPECT_THROW(compute_cut_graph(TriMesh{}), InvalidInput);
   CutGraphOptions bad;
@@ -114,7 +115,7 @@ TEST(CutGraph, RejectsSeveralComponentsAndBadOptions) {
 }
 
 TEST(CutGraph, IsDeterministic) {
-  const TriMesh m = test::make_holed_slab(2);
+  const TriMesh m = test::holed_slab(2);
   EXPECT_EQ(compute_cut_graph(m), compute_cut_graph(m));
 }
 

@@ -9,11 +9,11 @@
 
 #include "param_fixtures.hpp"
 #include "semireg/domain/core/error.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::domain {
 namespace {
 
-using test::flat_grid;
 using test::icosphere;
 using test::read_off_mesh;
 
@@ -48,7 +48,7 @@ void expect_consistent(const TriMesh& input, const CutMesh& cut) {
 }
 
 TEST(Cut, disk_is_used_as_is) {
-  const TriMesh grid = flat_grid(6, 4);
+  const TriMesh grid = test::grid(6, 4);
   CutReport report;
   const CutMesh cut = cut_to_disk(grid, {}, &report);
   expect_consistent(grid, cut);
@@ -197,7 +197,7 @@ TEST(Cut, augmentation_adds_a_slit_and_stays_a_disk) {
 
 TEST(Cut, several_boundary_loops_are_joined) {
   // A grid with three square holes: four boundary loops, genus 0.
-  TriMesh grid = flat_grid(9, 9);
+  TriMesh grid = test::grid(9, 9);
   std::set<int> drop;
   for (int h = 0; h < 3; ++h) drop.insert(2 * (9 * (2 + 2 * h) + 4));  // one quad's two faces
   TriMesh holed;
@@ -217,8 +217,8 @@ TEST(Cut, several_boundary_loops_are_joined) {
 }
 
 TEST(Cut, several_components_are_rejected) {
-  TriMesh two = flat_grid(2, 2);
-  const TriMesh other = flat_grid(2, 2);
+  TriMesh two = test::grid(2, 2);
+  const TriMesh other = test::grid(2, 2);
   const int off = two.num_vertices();
   for (const auto& p : other.positions) two.positions.push_back(p + Vec3(5, 0, 0));
   for (const auto& f : other.faces) two.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
@@ -226,7 +226,7 @@ TEST(Cut, several_components_are_rejected) {
 }
 
 TEST(Cut, misoriented_mesh_is_rejected) {
-  TriMesh m = flat_grid(2, 2);
+  TriMesh m = test::grid(2, 2);
   std::swap(m.faces[0][1], m.faces[0][2]);
   EXPECT_THROW(cut_to_disk(m), InvalidInput);
   EXPECT_THROW(cut_to_disk(TriMesh{}), InvalidInput);

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <set>
 
-#include "domain/region_test_shapes.hpp"
+#include "domain/region_fixtures.hpp"
 #include "semireg/domain/core/error.hpp"
 
 namespace semireg::test {

@@ -15,6 +15,7 @@
 #include "semireg/domain/core/error.hpp"
 #include "semireg/domain/decompose/cut.hpp"
 #include "semireg/domain/decompose/parameterize.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::domain {
 namespace {
@@ -28,7 +29,7 @@ const ParamMethod kFixed[] = {ParamMethod::tutte_square, ParamMethod::mean_value
 
 // A curved, irregular disk: a jittered grid lifted onto a bump (cotangents of all signs).
 TriMesh bumpy_disk(int n) {
-  TriMesh m = test::flat_grid(n, n);
+  TriMesh m = test::grid(n, n);
   for (int v = 0; v < m.num_vertices(); ++v) {
     Vec3& p = m.positions[v];
     const int i = v % (n + 1), j = v / (n + 1);
@@ -179,7 +180,7 @@ TEST(ParamSolver, matches_cgal_on_catalog_disks) {
 // A zero-area face (an interior vertex moved onto the segment of two neighbours): no NaN; the
 // face carries no weight and the rest stays harmonic, or the solve reports a SolverFailure.
 TEST(ParamSolver, zero_area_face_gives_no_nan) {
-  TriMesh m = test::flat_grid(6, 6);
+  TriMesh m = test::grid(6, 6);
   const int n = 6;
   auto id = [&](int i, int j) { return j * (n + 1) + i; };
   // Vertex (3, 3) onto the segment (2, 2)-(3, 2): face {(2,2), (3,2), (3,3)} has zero area.
@@ -212,7 +213,7 @@ TEST(ParamSolver, zero_area_face_gives_no_nan) {
 }
 
 TEST(ParamSolver, rejects_free_border_methods) {
-  const CutMesh cut = cut_to_disk(test::flat_grid(3, 3));
+  const CutMesh cut = cut_to_disk(test::grid(3, 3));
   EXPECT_THROW(detail::flatten_fixed_border(cut, ParamMethod::lscm), InvalidOptions);
   EXPECT_THROW(detail::flatten_with_cgal(cut, ParamMethod::abf), InvalidOptions);
 }

@@ -5,6 +5,7 @@
 
 #include "param_fixtures.hpp"
 #include "semireg/domain/core/error.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::domain {
 namespace {
@@ -59,7 +60,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(Parameterize, free_boundary_reproduces_a_flat_grid) {
   // LSCM of a flat mesh is a similarity: stretch 1, area distortion 1.
-  const CutMesh cut = cut_to_disk(test::flat_grid(10, 5, 2.0, 1.0));
+  const CutMesh cut = cut_to_disk(test::grid(10, 5, {0, 2.0, 0, 1.0}));
   ParameterizeOptions o;
   o.method = ParamMethod::lscm;
   ParameterizeReport r;
@@ -74,7 +75,7 @@ TEST(Parameterize, free_boundary_reproduces_a_flat_grid) {
 }
 
 TEST(Distortion, identity_and_scaling_are_isometric) {
-  const TriMesh grid = test::flat_grid(7, 3, 3.0, 1.0);
+  const TriMesh grid = test::grid(7, 3, {0, 3.0, 0, 1.0});
   std::vector<Vec2> uv;
   for (const Vec3& q : grid.positions) uv.emplace_back(0.1 * q.x(), 0.1 * q.y());
   const Distortion d = measure_distortion(grid, uv);
@@ -87,7 +88,7 @@ TEST(Distortion, identity_and_scaling_are_isometric) {
 TEST(Distortion, anisotropic_scaling_has_the_known_stretch) {
   // uv = (x, y/2): singular values of d(3D)/d(uv) are 1 and 2, uv/3D area ratio 1/2, so
   // L2 = sqrt((1 + 4) / 2) * sqrt(1/2) = sqrt(5)/2 and Linf = 2 * sqrt(1/2); areas stay uniform.
-  const TriMesh grid = test::flat_grid(4, 4);
+  const TriMesh grid = test::grid(4, 4);
   std::vector<Vec2> uv;
   for (const Vec3& q : grid.positions) uv.emplace_back(q.x(), 0.5 * q.y());
   const Distortion d = measure_distortion(grid, uv);
@@ -97,7 +98,7 @@ TEST(Distortion, anisotropic_scaling_has_the_known_stretch) {
 }
 
 TEST(Distortion, counts_flips_degenerate_faces_and_boundary_crossings) {
-  const TriMesh grid = test::flat_grid(4, 4);
+  const TriMesh grid = test::grid(4, 4);
   std::vector<Vec2> uv;
   for (const Vec3& q : grid.positions) uv.emplace_back(q.x(), q.y());
   std::vector<Vec2> flipped = uv;
@@ -136,7 +137,7 @@ TEST(Parameterize, flipping_method_falls_back_to_a_fixed_boundary) {
 }
 
 TEST(Parameterize, rejects_a_non_disk_and_bad_options) {
-  CutMesh broken = cut_to_disk(test::flat_grid(3, 3));
+  CutMesh broken = cut_to_disk(test::grid(3, 3));
   broken.boundary.pop_back();
   EXPECT_THROW(parameterize(broken), InvalidInput);
   ParameterizeOptions o;

@@ -5,7 +5,7 @@
 
 #include <set>
 
-#include "domain/region_test_shapes.hpp"
+#include "domain/region_fixtures.hpp"
 #include "semireg/domain/core/error.hpp"
 
 namespace semireg::test {

@@ -11,6 +11,7 @@
 #include "semireg/domain/core/error.hpp"
 #include "semireg/domain/dump/decomposition_dumps.hpp"
 #include "semireg/domain/dump/image_io.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::domain {
 namespace {
@@ -138,7 +139,7 @@ TEST(ShapeImage, background_is_marked) {
 }
 
 TEST(ShapeImage, flat_grid_gives_a_constant_normal_and_no_background) {
-  const CutMesh cut = cut_to_disk(test::flat_grid(8, 8));
+  const CutMesh cut = cut_to_disk(test::grid(8, 8));
   ParameterizeOptions po;
   po.method = ParamMethod::tutte_square;  // reproduces the grid: the image is full
   const Parameterization p = parameterize(cut, po);

@@ -14,6 +14,7 @@
 #include "semireg/domain/core/progress.hpp"
 #include "semireg/domain/mesh/validate.hpp"
 #include "support/paths.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::domain {
 namespace {
@@ -27,24 +28,6 @@ constexpr double kDistanceTolerance = 1e-12;
 constexpr double kRayTolerance = 1e-9;
 // A recomputed point lies on its face's plane up to rounding of the barycentric combination.
 constexpr double kOnPlaneTolerance = 1e-13;
-
-TriMesh make_torus(int nu, int nv, double big_r, double small_r) {
-  TriMesh m;
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      double u = 2 * kPi * i / nu, v = 2 * kPi * j / nv;
-      m.positions.emplace_back((big_r + small_r * std::cos(v)) * std::cos(u),
-                               (big_r + small_r * std::cos(v)) * std::sin(u),
-                               small_r * std::sin(v));
-    }
-  auto id = [&](int i, int j) { return (i % nu) * nv + (j % nv); };
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return m;
-}
 
 // Independent reference: project onto the plane; inside -> plane distance, else nearest edge.
 double brute_point_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -107,7 +90,7 @@ void expect_on_face(const TriMesh& m, const SurfacePoint& sp) {
 class SurfaceQueryTest : public ::testing::Test {
  protected:
   void SetUp() override { set_progress_enabled(false); }
-  TriMesh torus_ = make_torus(48, 24, 1.0, 0.35);
+  TriMesh torus_ = test::torus(48, 24, 1.0, 0.35);
 };
 
 TEST_F(SurfaceQueryTest, ClosestPointMatchesBruteForce) {
@@ -358,7 +341,7 @@ TEST(SurfaceQueryFrame, FarFromTheOriginAnswersAsAtTheOrigin) {
 // The float frame also rescales: a torus of size 1e-40 (below float's normal range) or 1e36 (its
 // squares overflow float) answers as the unit torus, scaled.
 TEST(SurfaceQueryFrame, TinyAndHugeMeshesAnswerAsTheUnitOne) {
-  const TriMesh unit = make_torus(48, 24, 1.0, 0.35);
+  const TriMesh unit = test::torus(48, 24, 1.0, 0.35);
   const SurfaceQuery q1(unit);
   std::mt19937_64 rng(12);
   std::uniform_real_distribution<double> u(-1.5, 1.5);
@@ -391,7 +374,7 @@ TEST(SurfaceQueryFrame, TinyAndHugeMeshesAnswerAsTheUnitOne) {
 }
 
 TEST_F(SurfaceQueryTest, Throughput) {
-  TriMesh fine = make_torus(512, 128, 1.0, 0.35);  // 131k faces
+  TriMesh fine = test::torus(512, 128, 1.0, 0.35);  // 131k faces
   Timer build;
   SurfaceQuery q(fine);
   double build_s = build.seconds();

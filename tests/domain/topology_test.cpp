@@ -38,7 +38,7 @@ TEST(Topology, ClosedShapes) {
 
 TEST(Topology, ComponentsAreCountedSeparately) {
   const TriMesh m = disjoint_union(test::torus(6, 4), test::icosphere(1), Vec3(10, 0, 0));
-  const TriMesh m2 = disjoint_union(m, test::grid_patch(3, 2), Vec3(0, 10, 0));
+  const TriMesh m2 = disjoint_union(m, test::grid(3, 2, {0, 3, 0, 2}), Vec3(0, 10, 0));
   const Topology t = analyze_topology(m2);
   ASSERT_EQ(t.num_components, 3);
   EXPECT_EQ(t.components[0].num_vertices, 24);
@@ -55,7 +55,7 @@ TEST(Topology, ComponentsAreCountedSeparately) {
 
 TEST(Topology, AnnulusHasTwoBoundaryLoops) {
   // A 4x4 grid with the middle 2x2 squares removed.
-  TriMesh g = test::grid_patch(4, 4);
+  TriMesh g = test::grid(4, 4, {0, 4, 0, 4});
   TriMesh a = g;
   a.faces.clear();
   for (std::size_t f = 0; f < g.faces.size(); ++f) {
@@ -84,7 +84,7 @@ TEST(Topology, NonManifoldAndOrientation) {
   EXPECT_FALSE(tf.is_manifold());
 
   // Two grids touching at one corner: one pinched vertex, one component (vertex-connected).
-  TriMesh a = test::grid_patch(1, 1), b = test::grid_patch(1, 1);
+  TriMesh a = test::grid(1, 1), b = test::grid(1, 1);
   TriMesh bow = a;
   for (const Vec3& p : b.positions) bow.positions.push_back(p + Vec3(1, 1, 0));
   for (Face f : b.faces) {

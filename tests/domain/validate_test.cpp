@@ -51,7 +51,7 @@ TEST(Validate, ExactCountsOnProceduralShapes) {
   }
   SCOPED_TRACE("torus");
   expect_counts(test::torus(12, 8), {96, 288, 192, 1, 0, 1});
-  expect_counts(test::grid_patch(5, 3), {24, 5 * 4 + 3 * 6 + 15, 30, 1, 1, 0});
+  expect_counts(test::grid(5, 3, {0, 5, 0, 3}), {24, 5 * 4 + 3 * 6 + 15, 30, 1, 1, 0});
   expect_counts(test::box(3), {6 * 9 + 2, 18 * 9, 12 * 9, 1, 0, 0});
   expect_counts(test::box(1, 2.0, 1.0, 0.5), {8, 18, 12, 1, 0, 0});
 }
@@ -128,7 +128,7 @@ TEST(Validate, PinchedVertexIsSplit) {
 
 TEST(Validate, CoincidentVerticesWeldedAlongASeam) {
   // A grid cut in two halves that store their shared column of vertices twice.
-  TriMesh left = test::grid_patch(2, 3), right = test::grid_patch(2, 3);
+  TriMesh left = test::grid(2, 3, {0, 2, 0, 3}), right = test::grid(2, 3, {0, 2, 0, 3});
   for (Vec3& p : right.positions) p.x() += 2.0;
   TriMesh m = left;
   const int off = m.num_vertices();

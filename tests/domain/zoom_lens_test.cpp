@@ -241,7 +241,7 @@ TEST(ZoomLens, MalformedMergedCurveFallsBackToTheBaseWithoutTheLens) {
 }
 
 TEST(ZoomLens, NoCompressionNoLens) {
-  const Staged s = stage(test::grid_patch(24, 24));
+  const Staged s = stage(test::grid(24, 24, {0, 24, 0, 24}));
   ZoomLensReport rep;
   const ZoomLensResult z = zoom(s, 8.0, &rep);
   EXPECT_FALSE(z.applied);

@@ -14,7 +14,7 @@
 #include "semireg/multires/hierarchy.hpp"
 #include "semireg/multires/synthesis.hpp"
 #include "support/paths.hpp"
-#include "test_shapes.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::multires {
 namespace {
@@ -40,7 +40,7 @@ const Problem& problem() {
     q.refine_s = t.seconds();
     // Samples: the subdivided base plus a deterministic perturbation (the cost of the fit does not
     // depend on where the samples come from; resampling is measured by the conversion benchmark).
-    q.finest = q.refiner->refine_to(0, 5, test_shapes::positions(q.base));
+    q.finest = q.refiner->refine_to(0, 5, test::positions(q.base));
     q.diag = (q.finest.colwise().maxCoeff() - q.finest.colwise().minCoeff()).norm();
     std::mt19937 rng(1);
     std::normal_distribution<double> n(0, 1e-3 * q.diag);

@@ -10,12 +10,12 @@
 #include "semireg/domain/core/error.hpp"
 #include "semireg/multires/hierarchy.hpp"
 #include "semireg/multires/synthesis.hpp"
-#include "test_shapes.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::multires {
 namespace {
 
-using namespace test_shapes;
+using domain::TriMesh;
 
 constexpr double kRoundTripTol = 1e-9;    // relative to the bounding-box diagonal
 constexpr double kSolverAgreeTol = 1e-7;  // Ceres vs CHOLMOD, relative to the diagonal
@@ -42,14 +42,16 @@ struct Case {
   int levels;
 };
 std::vector<Case> cases() {
-  return {{"torus", torus(8, 6), 4}, {"grid", grid(5, true), 4}, {"icosahedron", icosahedron(), 4}};
+  return {{"torus", test::torus(8, 6, 2.0, 0.7), 4},
+          {"grid", test::bumped(test::grid(4, 4)), 4},
+          {"icosahedron", test::icosahedron(), 4}};
 }
 
 TEST(Analysis, exact_subdivision_surface_is_recovered_at_every_level) {
   for (const Case& c : cases()) {
     SCOPED_TRACE(c.name);
     auto r = std::make_shared<const LoopRefiner>(c.mesh, LoopOptions{c.levels});
-    Eigen::MatrixX3d p0 = noisy(positions(c.mesh), 0.05, 3);
+    Eigen::MatrixX3d p0 = noisy(test::positions(c.mesh), 0.05, 3);
     Eigen::MatrixX3d finest = r->refine_to(0, r->finest_level(), p0);
     Hierarchy h = build_hierarchy_from_samples(r, c.mesh, finest);
     const double d = diag(finest);
@@ -69,7 +71,8 @@ TEST(Analysis, general_samples_round_trip_and_fit_is_least_squares) {
   for (const Case& c : cases()) {
     SCOPED_TRACE(c.name);
     auto r = std::make_shared<const LoopRefiner>(c.mesh, LoopOptions{c.levels});
-    Eigen::MatrixX3d finest = noisy(r->refine_to(0, r->finest_level(), positions(c.mesh)), 0.01, 5);
+    Eigen::MatrixX3d finest =
+        noisy(r->refine_to(0, r->finest_level(), test::positions(c.mesh)), 0.01, 5);
     AnalysisReport rep;
     Hierarchy h = build_hierarchy_from_samples(r, c.mesh, finest, {}, &rep);
     const double d = diag(finest);
@@ -103,7 +106,7 @@ TEST(Analysis, rigid_transform_of_level0_transforms_every_level) {
     SCOPED_TRACE(c.name);
     auto r = std::make_shared<const LoopRefiner>(c.mesh, LoopOptions{c.levels});
     Eigen::MatrixX3d finest =
-        noisy(r->refine_to(0, r->finest_level(), positions(c.mesh)), 0.02, 13);
+        noisy(r->refine_to(0, r->finest_level(), test::positions(c.mesh)), 0.02, 13);
     Hierarchy h = build_hierarchy_from_samples(r, c.mesh, finest);
     ASSERT_GT(h.details.back().cwiseAbs().maxCoeff(), 1e-4);  // real details, not a trivial case
     Eigen::Matrix3d rot =
@@ -125,9 +128,9 @@ TEST(Analysis, rigid_transform_of_level0_transforms_every_level) {
 }
 
 TEST(Analysis, moving_a_vertex_keeps_coarser_levels_and_finer_details) {
-  Case c{"torus", torus(8, 6), 4};
+  Case c{"torus", test::torus(8, 6, 2.0, 0.7), 4};
   auto r = std::make_shared<const LoopRefiner>(c.mesh, LoopOptions{c.levels});
-  Eigen::MatrixX3d finest = noisy(r->refine_to(0, 3, positions(c.mesh)), 0.02, 17);
+  Eigen::MatrixX3d finest = noisy(r->refine_to(0, 3, test::positions(c.mesh)), 0.02, 17);
   Hierarchy h = build_hierarchy_from_samples(r, c.mesh, finest);
   const auto before = h;
   Eigen::MatrixX3d edited = h.control[1];
@@ -151,7 +154,7 @@ TEST(Analysis, ceres_and_cholmod_agree) {
     SCOPED_TRACE(c.name);
     auto r = std::make_shared<const LoopRefiner>(c.mesh, LoopOptions{c.levels});
     Eigen::MatrixX3d finest =
-        noisy(r->refine_to(0, r->finest_level(), positions(c.mesh)), 0.01, 21);
+        noisy(r->refine_to(0, r->finest_level(), test::positions(c.mesh)), 0.01, 21);
     AnalysisOptions ceres_opts;
     ceres_opts.solver = FitSolver::ceres;
     AnalysisReport a, b;
@@ -174,9 +177,10 @@ struct CgCase {
   Eigen::MatrixX3d finest;
 };
 CgCase cg_case() {
-  const TriMesh m = torus(12, 8);  // 96 vertices; L = 5: 24576 vertices at the finest level
+  const TriMesh m =
+      test::torus(12, 8, 2.0, 0.7);  // 96 vertices; L = 5: 24576 vertices at the finest level
   CgCase c{std::make_unique<LoopRefiner>(m, LoopOptions{5}), {}};
-  c.finest = noisy(c.r->refine_to(0, 4, positions(m)), 0.01, 41);
+  c.finest = noisy(c.r->refine_to(0, 4, test::positions(m)), 0.01, 41);
   return c;
 }
 
@@ -231,9 +235,9 @@ TEST(Analysis, cg_that_does_not_converge_falls_back_to_cholmod) {
 }
 
 TEST(Analysis, robust_fit_resists_outliers) {
-  TriMesh m = torus(8, 6);
+  TriMesh m = test::torus(8, 6, 2.0, 0.7);
   LoopRefiner r(m, {4});
-  Eigen::MatrixX3d p0 = positions(m);
+  Eigen::MatrixX3d p0 = test::positions(m);
   Eigen::MatrixX3d clean = r.refine_to(0, 3, p0);
   Eigen::MatrixX3d dirty = noisy(clean, 1e-4, 31);
   std::mt19937 rng(37);
@@ -248,7 +252,7 @@ TEST(Analysis, robust_fit_resists_outliers) {
 }
 
 TEST(Analysis, rejects_bad_samples_and_options) {
-  LoopRefiner r(grid(3), {3});
+  LoopRefiner r(test::grid(2, 2), {3});
   EXPECT_THROW(fit_levels(r, Eigen::MatrixX3d::Zero(5, 3)), InvalidInput);
   Eigen::MatrixX3d s = Eigen::MatrixX3d::Zero(r.num_vertices(2), 3);
   s(3, 1) = std::nan("");
@@ -290,9 +294,9 @@ double membrane_energy(const std::vector<domain::Face>& faces, const Eigen::Matr
 // Issue 11: the fairness term makes coarse cages fairer on noisy samples, keeps the fit's
 // translation invariance, the solvers agree, and synthesis still reproduces the samples exactly.
 TEST(Analysis, fairness_smooths_coarse_cages_and_synthesis_stays_exact) {
-  const TriMesh mesh = torus(8, 6);
+  const TriMesh mesh = test::torus(8, 6, 2.0, 0.7);
   auto r = std::make_shared<const LoopRefiner>(mesh, LoopOptions{4});
-  const Eigen::MatrixX3d finest = noisy(r->refine_to(0, 3, positions(mesh)), 0.05, 11);
+  const Eigen::MatrixX3d finest = noisy(r->refine_to(0, 3, test::positions(mesh)), 0.05, 11);
   AnalysisOptions plain, fair;
   fair.fairness = 0.5;
   for (int j = 0; j < 3; ++j) {
@@ -325,9 +329,9 @@ TEST(Analysis, fairness_smooths_coarse_cages_and_synthesis_stays_exact) {
 // r_j; the membrane from the samples lowers |U (p - r)|^2 at the price of the data residual;
 // every solver gives the same answer; translation invariance and exact synthesis stay.
 TEST(Analysis, anchor_and_fairness_from_the_samples) {
-  const TriMesh mesh = torus(8, 6);
+  const TriMesh mesh = test::torus(8, 6, 2.0, 0.7);
   auto r = std::make_shared<const LoopRefiner>(mesh, LoopOptions{4});
-  const Eigen::MatrixX3d finest = noisy(r->refine_to(0, 3, positions(mesh)), 0.05, 12);
+  const Eigen::MatrixX3d finest = noisy(r->refine_to(0, 3, test::positions(mesh)), 0.05, 12);
   for (int j = 0; j < 3; ++j) {
     SCOPED_TRACE(j);
     const Eigen::MatrixX3d ref = finest.topRows(r->num_vertices(j));
@@ -383,9 +387,9 @@ TEST(Analysis, anchor_and_fairness_from_the_samples) {
 // fit (and a larger 3D one: the plain fit is the 3D least-squares optimum). DirectFitter and
 // fit_level agree, Ceres too, and synthesis still reproduces the samples.
 TEST(Analysis, normal_fit_frees_the_tangential_placement) {
-  const TriMesh mesh = torus(8, 6);
+  const TriMesh mesh = test::torus(8, 6, 2.0, 0.7);
   auto r = std::make_shared<const LoopRefiner>(mesh, LoopOptions{4});
-  const Eigen::MatrixX3d exact = r->refine_to(0, 3, positions(mesh));
+  const Eigen::MatrixX3d exact = r->refine_to(0, 3, test::positions(mesh));
   const std::vector<domain::Vec3> vn = domain::vertex_normals(r->mesh(3, exact));
   const Eigen::MatrixX3d noise = noisy(Eigen::MatrixX3d::Zero(exact.rows(), 3), 0.03, 13);
   Eigen::MatrixX3d finest = exact;

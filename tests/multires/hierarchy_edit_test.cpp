@@ -7,15 +7,15 @@
 
 #include "semireg/domain/core/error.hpp"
 #include "semireg/multires/edit.hpp"
-#include "test_shapes.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::multires {
 namespace {
 
 Hierarchy sample(int nu = 6, int nv = 5, double noise = 0.02) {
-  domain::TriMesh base = test_shapes::torus(nu, nv);
+  domain::TriMesh base = test::torus(nu, nv, 2.0, 0.7);
   auto r = std::make_shared<const LoopRefiner>(base, LoopOptions{3});
-  Eigen::MatrixX3d finest = r->refine_to(0, 2, test_shapes::positions(base));
+  Eigen::MatrixX3d finest = r->refine_to(0, 2, test::positions(base));
   for (Eigen::Index i = 0; i < finest.rows(); ++i)
     for (int k = 0; k < 3; ++k) finest(i, k) += noise * std::cos(2.3 * double(i) + k);
   return build_hierarchy_from_samples(r, base, finest);

@@ -11,19 +11,20 @@
 
 #include "semireg/domain/core/error.hpp"
 #include "semireg/domain/mesh/mesh.hpp"
+#include "support/shapes.hpp"
 #include "support/temp_dir.hpp"
-#include "test_shapes.hpp"
 
 namespace semireg::multires {
 namespace {
 
-using namespace test_shapes;
+using domain::TriMesh;
 
-Hierarchy sample_hierarchy(bool colours, const TriMesh& base = torus(6, 5), int levels = 3) {
+Hierarchy sample_hierarchy(bool colours, const TriMesh& base = test::torus(6, 5, 2.0, 0.7),
+                           int levels = 3) {
   auto r = std::make_shared<const LoopRefiner>(base, LoopOptions{levels});
   std::mt19937 rng(3);
   std::normal_distribution<double> n(0, 0.01);
-  Eigen::MatrixX3d finest = r->refine_to(0, levels - 1, positions(base));
+  Eigen::MatrixX3d finest = r->refine_to(0, levels - 1, test::positions(base));
   for (Eigen::Index i = 0; i < finest.rows(); ++i)
     for (int c = 0; c < 3; ++c) finest(i, c) += n(rng);
   Hierarchy h = build_hierarchy_from_samples(r, base, finest);
@@ -84,7 +85,7 @@ TEST(HierarchyIo, write_then_read_is_exact) {
 
 TEST(HierarchyIo, without_control_points_the_reader_synthesises_them) {
   test::TempDir dir;
-  Hierarchy h = sample_hierarchy(false, grid(4, true), 4);
+  Hierarchy h = sample_hierarchy(false, test::bumped(test::grid(3, 3)), 4);
   SmrWriteOptions o;
   o.include_control_points = false;
   write_hierarchy(h, dir.path("d.smr"), o);
@@ -164,7 +165,8 @@ std::string forged_smr(const TriMesh& base, uint32_t levels, uint32_t face_count
 
 TEST(HierarchyIo, counts_are_checked_against_the_file_size_before_the_refiner_is_built) {
   test::TempDir dir;
-  const TriMesh base = torus(12, 10);  // 240 faces; 8 levels would be 3.9M finest faces
+  const TriMesh base =
+      test::torus(12, 10, 2.0, 0.7);  // 240 faces; 8 levels would be 3.9M finest faces
   // Without the check the reader refined the base to 8 levels (GBs for a real base) and only
   // then found the details missing.
   expect_invalid(dir.write("bomb.smr", forged_smr(base, 8)),

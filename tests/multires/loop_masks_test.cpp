@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "semireg/multires/loop_refiner.hpp"
-#include "test_shapes.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::multires {
 namespace {
@@ -37,21 +37,6 @@ using test::loop_beta;
 using test::vertex_mask;
 
 constexpr double kTol = 1e-14;
-
-TriMesh tetrahedron() {
-  TriMesh m;
-  m.positions = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
-  m.faces = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
-  return m;
-}
-
-TriMesh octahedron() {
-  TriMesh m;
-  m.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  m.faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
-             {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  return m;
-}
 
 Mask row_of(const Eigen::SparseMatrix<double>& s, int r) {
   Mask m;
@@ -142,15 +127,15 @@ TEST(LoopMasks, beta_has_the_textbook_values) {
 }
 
 // Valence 3, 4, 5: extraordinary interior vertices, closed meshes.
-TEST(LoopMasks, tetrahedron_valence_3) { expect_hand_masks(tetrahedron()); }
-TEST(LoopMasks, octahedron_valence_4) { expect_hand_masks(octahedron()); }
-TEST(LoopMasks, icosahedron_valence_5) { expect_hand_masks(test_shapes::icosahedron()); }
+TEST(LoopMasks, tetrahedron_valence_3) { expect_hand_masks(test::tetrahedron()); }
+TEST(LoopMasks, octahedron_valence_4) { expect_hand_masks(test::octahedron()); }
+TEST(LoopMasks, icosahedron_valence_5) { expect_hand_masks(test::icosahedron()); }
 // Regular interior vertices (valence 6), closed.
-TEST(LoopMasks, torus_regular_interior) { expect_hand_masks(test_shapes::torus(6, 5)); }
+TEST(LoopMasks, torus_regular_interior) { expect_hand_masks(test::torus(6, 5, 2.0, 0.7)); }
 // Regular interior vertices, boundary curve rule, and two pinned corners ((n-1, 0) and (0, n-1)
 // have one face each).
 TEST(LoopMasks, grid_boundary_and_corners) {
-  const TriMesh g = test_shapes::grid(5, true);
+  const TriMesh g = test::bumped(test::grid(4, 4));
   const Combinatorics c(g);
   ASSERT_TRUE(c.corner(4));
   ASSERT_TRUE(c.corner(20));

@@ -13,7 +13,7 @@
 #include <set>
 
 #include "semireg/domain/core/error.hpp"
-#include "test_shapes.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::multires {
 namespace {
@@ -23,7 +23,6 @@ namespace Sdc = OpenSubdiv::Sdc;
 using domain::TriMesh;
 using domain::Vec3;
 
-using namespace test_shapes;
 
 constexpr double kRelTol = 1e-12;  // differential tolerance, relative to the control-point scale
 
@@ -84,7 +83,9 @@ struct Case {
 };
 
 std::vector<Case> cases() {
-  return {{"icosahedron", icosahedron(), 5}, {"grid", grid(5, true), 4}, {"torus", torus(8, 6), 4}};
+  return {{"icosahedron", test::icosahedron(), 5},
+          {"grid", test::bumped(test::grid(4, 4)), 4},
+          {"torus", test::torus(8, 6, 2.0, 0.7), 4}};
 }
 
 TEST(LoopRefiner, counts_and_euler_characteristic_per_level) {
@@ -145,7 +146,7 @@ TEST(LoopRefiner, refinement_equals_opensubdiv_primvar_refiner) {
     std::vector<int> s, nv, co;
     std::vector<float> cw;
     auto ref = reference_refiner(c.mesh, c.levels - 1, &s, &nv, &co, &cw);
-    Eigen::MatrixX3d x = positions(c.mesh);
+    Eigen::MatrixX3d x = test::positions(c.mesh);
     for (Eigen::Index i = 0; i < x.rows(); ++i)
       for (int k = 0; k < 3; ++k) x(i, k) += noise(rng);
     // Reference: level by level with Far::PrimvarRefinerReal<double>.
@@ -218,11 +219,11 @@ TEST(LoopRefiner, subdivision_matrices_equal_level_by_level_refinement) {
 }
 
 TEST(LoopRefiner, boundary_corners_are_pinned_and_limit_is_consistent) {
-  TriMesh g = grid(5, true);
+  TriMesh g = test::bumped(test::grid(4, 4));
   LoopRefiner r(g, {4});
   // Corners with one incident face in this triangulation: (n-1, 0) and (0, n-1).
   ASSERT_EQ(r.pinned_corners(), (std::vector<int>{4, 20}));
-  Eigen::MatrixX3d x = positions(g);
+  Eigen::MatrixX3d x = test::positions(g);
   Eigen::MatrixX3d fine = r.refine_to(0, 3, x), pos, nrm;
   r.limit(fine, &pos, &nrm);
   for (int v : r.pinned_corners()) {
@@ -230,9 +231,9 @@ TEST(LoopRefiner, boundary_corners_are_pinned_and_limit_is_consistent) {
     EXPECT_LE((pos.row(v) - x.row(v)).norm(), kRelTol);
   }
   // Planar grid: limit normals are exactly +z everywhere (CCW faces seen from +z).
-  TriMesh flat = grid(5, false);
+  TriMesh flat = test::grid(4, 4);
   LoopRefiner rf(flat, {3});
-  Eigen::MatrixX3d ff = rf.refine_to(0, 2, positions(flat));
+  Eigen::MatrixX3d ff = rf.refine_to(0, 2, test::positions(flat));
   rf.limit(ff, &pos, &nrm);
   for (Eigen::Index i = 0; i < nrm.rows(); ++i) EXPECT_NEAR(nrm(i, 2), 1.0, 1e-12);
 }
@@ -243,7 +244,7 @@ TEST(LoopRefiner, limit_at_coarse_level_equals_limit_of_its_refinement) {
     LoopRefiner r(c.mesh, {c.levels});
     const int top = r.finest_level();
     for (int j = 0; j < top; ++j) {
-      Eigen::MatrixX3d xj = r.refine_to(0, j, positions(c.mesh));
+      Eigen::MatrixX3d xj = r.refine_to(0, j, test::positions(c.mesh));
       Eigen::MatrixX3d pj, nj, pf, nf;
       r.limit_at(j, xj, &pj, &nj);
       r.limit(r.refine_to(j, top, xj), &pf, &nf);
@@ -253,14 +254,14 @@ TEST(LoopRefiner, limit_at_coarse_level_equals_limit_of_its_refinement) {
     }
   }
   // Icosahedron: limit normals point outward.
-  LoopRefiner r(icosahedron(), {3});
+  LoopRefiner r(test::icosahedron(), {3});
   Eigen::MatrixX3d p, n;
-  r.limit(r.refine_to(0, 2, positions(icosahedron())), &p, &n);
+  r.limit(r.refine_to(0, 2, test::positions(test::icosahedron())), &p, &n);
   for (Eigen::Index i = 0; i < p.rows(); ++i) EXPECT_GT(n.row(i).dot(p.row(i).normalized()), 0.99);
 }
 
 TEST(LoopRefiner, first_neighbor_is_adjacent) {
-  LoopRefiner r(torus(8, 6), {3});
+  LoopRefiner r(test::torus(8, 6, 2.0, 0.7), {3});
   for (int l = 0; l < 3; ++l) {
     std::set<std::pair<int, int>> edges;
     for (auto& f : r.faces(l))
@@ -283,7 +284,7 @@ TEST(LoopRefiner, rejects_bad_base_meshes_with_a_clear_error) {
   };
   TriMesh empty;
   expect_invalid(empty, "no faces");
-  TriMesh fin = grid(3);
+  TriMesh fin = test::grid(2, 2);
   fin.positions.emplace_back(5, 5, 5);
   fin.faces.push_back({0, 1, 9});
   fin.faces.push_back({1, 0, 9});  // a third face on edge (0,1)
@@ -292,20 +293,20 @@ TEST(LoopRefiner, rejects_bad_base_meshes_with_a_clear_error) {
   bow.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}};
   bow.faces = {{0, 1, 2}, {0, 3, 4}};
   expect_invalid(bow, "vertex 0 is non-manifold");
-  TriMesh flipped = grid(3);
+  TriMesh flipped = test::grid(2, 2);
   std::swap(flipped.faces[1][1], flipped.faces[1][2]);
   expect_invalid(flipped, "orientation");
-  TriMesh oob = grid(3);
+  TriMesh oob = test::grid(2, 2);
   oob.faces[2][0] = 42;
   expect_invalid(oob, "face 2 has vertex index 42");
-  TriMesh unused = grid(3);
+  TriMesh unused = test::grid(2, 2);
   unused.positions.emplace_back(1, 2, 3);
   expect_invalid(unused, "vertex 9 is used by no face");
-  TriMesh degenerate = grid(3);
+  TriMesh degenerate = test::grid(2, 2);
   degenerate.faces[0][1] = degenerate.faces[0][0];
   expect_invalid(degenerate, "face 0 repeats a vertex");
-  EXPECT_THROW(LoopRefiner(grid(3), {0}), InvalidOptions);
-  EXPECT_THROW(LoopRefiner(grid(3), {9}), InvalidOptions);
+  EXPECT_THROW(LoopRefiner(test::grid(2, 2), {0}), InvalidOptions);
+  EXPECT_THROW(LoopRefiner(test::grid(2, 2), {9}), InvalidOptions);
 }
 
 }  // namespace

@@ -7,12 +7,12 @@
 #include "semireg/domain/core/error.hpp"
 #include "semireg/domain/query/mesh_quality.hpp"
 #include "semireg/domain/query/surface_query.hpp"
-#include "test_shapes.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::multires {
 namespace {
 
-using namespace test_shapes;
+using domain::TriMesh;
 
 // The grid's own vertices as samples of the grid (a plane patch), each on its closest face.
 ResampleResult samples_of(const TriMesh& input, const domain::SurfaceQuery& q,
@@ -28,9 +28,10 @@ ResampleResult samples_of(const TriMesh& input, const domain::SurfaceQuery& q,
 
 TEST(Repair, UntanglesFoldedAndCoincidentSamplesOnTheSurface) {
   const int n = 12;
-  const TriMesh input = grid(n, true);  // a bumpy patch: "on the surface" is not just z = 0
+  const TriMesh input =
+      test::bumped(test::grid(n - 1, n - 1));  // a bumpy patch: "on the surface" is not just z = 0
   const domain::SurfaceQuery q(input);
-  Eigen::MatrixX3d p = positions(input);
+  Eigen::MatrixX3d p = test::positions(input);
   // Fold: swap two interior samples of one row (their faces turn over); collapse: put a third
   // sample exactly on its neighbour.
   const int a = 5 * n + 5, b = 5 * n + 6, c = 8 * n + 3;
@@ -66,9 +67,9 @@ TEST(Repair, UntanglesFoldedAndCoincidentSamplesOnTheSurface) {
 }
 
 TEST(Repair, CleanSamplesStayAndBadArgumentsThrow) {
-  const TriMesh input = grid(6, true);
+  const TriMesh input = test::bumped(test::grid(5, 5));
   const domain::SurfaceQuery q(input);
-  ResampleResult s = samples_of(input, q, positions(input));
+  ResampleResult s = samples_of(input, q, test::positions(input));
   const Eigen::MatrixX3d p = s.positions;
   RepairReport rep;
   repair_folds(input, q, input.faces, RepairOptions{}, &s, &rep);

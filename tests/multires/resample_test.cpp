@@ -6,11 +6,11 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
-#include <map>
 
 #include "semireg/domain/core/error.hpp"
 #include "semireg/domain/query/surface_query.hpp"
 #include "semireg/multires/loop_refiner.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::multires {
 namespace {
@@ -20,58 +20,6 @@ using domain::TriMesh;
 using domain::Vec3;
 
 constexpr double kOnSurface = 1e-6;  // relative to the diagonal
-
-TriMesh icosahedron() {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  TriMesh m;
-  m.positions = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-  for (auto& p : m.positions) p.normalize();
-  m.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-             {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-             {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  return m;
-}
-
-// Midpoint subdivision projected onto the unit sphere.
-TriMesh icosphere(int levels) {
-  TriMesh m = icosahedron();
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      auto key = std::make_pair(std::min(a, b), std::max(a, b));
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      m.positions.push_back((m.positions[a] + m.positions[b]).normalized());
-      return mid[key] = m.num_vertices() - 1;
-    };
-    std::vector<Face> faces;
-    for (const Face& f : m.faces) {
-      int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
-      faces.push_back({f[0], a, c});
-      faces.push_back({f[1], b, a});
-      faces.push_back({f[2], c, b});
-      faces.push_back({a, b, c});
-    }
-    m.faces = faces;
-  }
-  return m;
-}
-
-// n x n grid of quads split into triangles over [x0, x1] x [y0, y1] at height z.
-TriMesh grid(int n, double x0, double x1, double y0, double y1, double z) {
-  TriMesh m;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i)
-      m.positions.emplace_back(x0 + (x1 - x0) * i / n, y0 + (y1 - y0) * j / n, z);
-  auto id = [n](int i, int j) { return j * (n + 1) + i; };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return m;
-}
 
 Eigen::MatrixX3d to_matrix(const std::vector<Vec3>& p) {
   Eigen::MatrixX3d m(static_cast<Eigen::Index>(p.size()), 3);
@@ -92,18 +40,18 @@ TEST(Resample, BadOptionsAndSizes) {
   ResampleOptions o;
   o.wrong_sheet_factor = 0.5;
   EXPECT_THROW(o.validate(), InvalidOptions);
-  TriMesh ico = icosahedron();
+  TriMesh ico = test::icosphere(0);
   domain::SurfaceQuery q(ico);
   Eigen::MatrixX3d p = Eigen::MatrixX3d::Zero(3, 3), n = Eigen::MatrixX3d::Zero(2, 3);
   EXPECT_THROW(resample(ico, q, p, n), InvalidInput);
-  EXPECT_THROW(resample(icosphere(1), q, p, p), InvalidInput);  // query of another mesh
+  EXPECT_THROW(resample(test::icosphere(1), q, p, p), InvalidInput);  // query of another mesh
 }
 
 TEST(Resample, SphereSamplesLieOnTheSurface) {
-  TriMesh input = icosphere(4);  // 5120 faces
+  TriMesh input = test::icosphere(4);  // 5120 faces
   const double diag = domain::bbox_diagonal(input);
   domain::SurfaceQuery q(input);
-  TriMesh base = icosahedron();
+  TriMesh base = test::icosphere(0);
   for (auto& p : base.positions) p *= 1.2;  // limit surface off the input: real shooting
   Eigen::MatrixX3d pos, nrm;
   limit_of(base, 4, &pos, &nrm);
@@ -124,10 +72,10 @@ TEST(Resample, SphereSamplesLieOnTheSurface) {
 }
 
 TEST(Resample, DeterministicAcrossThreadCounts) {
-  TriMesh input = icosphere(3);
+  TriMesh input = test::icosphere(3);
   domain::SurfaceQuery q(input);
   Eigen::MatrixX3d pos, nrm;
-  limit_of(icosahedron(), 4, &pos, &nrm);
+  limit_of(test::icosphere(0), 4, &pos, &nrm);
   ResampleResult a, b;
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
@@ -141,11 +89,11 @@ TEST(Resample, DeterministicAcrossThreadCounts) {
 TEST(Resample, OpenPatchBoundaryFallbackIsCounted) {
   // Input: the unit square at z = 0. Domain: a larger square above it, so rays from its outer
   // band miss the input.
-  TriMesh input = grid(20, 0, 1, 0, 1, 0);
+  TriMesh input = test::grid(20, 20);
   const double diag = domain::bbox_diagonal(input);
   domain::SurfaceQuery q(input);
   Eigen::MatrixX3d pos, nrm;
-  limit_of(grid(4, -0.2, 1.2, -0.2, 1.2, 0.05), 4, &pos, &nrm);
+  limit_of(test::grid(4, 4, {-0.2, 1.2, -0.2, 1.2}, 0.05), 4, &pos, &nrm);
   int outside = 0;
   for (Eigen::Index i = 0; i < pos.rows(); ++i) {
     double x = pos(i, 0), y = pos(i, 1);
@@ -182,8 +130,8 @@ TEST(Resample, OpenPatchBoundaryFallbackIsCounted) {
 
 TEST(Resample, WrongSheetGuardsTrigger) {
   // Two sheets: A = [0,1]^2 at z = 0, B = [0,2] x [0,1] at z = 0.3 (facing down, towards A).
-  TriMesh a = grid(4, 0, 1, 0, 1, 0);
-  TriMesh b = grid(4, 0, 2, 0, 1, 0.3);
+  TriMesh a = test::grid(4, 4);
+  TriMesh b = test::grid(4, 4, {0, 2, 0, 1}, 0.3);
   for (Face& f : b.faces) std::swap(f[1], f[2]);
   TriMesh two = a;
   const int off = a.num_vertices();
@@ -221,7 +169,7 @@ TEST(Resample, WrongSheetGuardsTrigger) {
 }
 
 TEST(Resample, ColoursAreInterpolatedAtTheSamples) {
-  TriMesh input = grid(10, 0, 1, 0, 1, 0);
+  TriMesh input = test::grid(10, 10);
   for (const Vec3& p : input.positions)
     input.colors.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), 0.5f});
   domain::SurfaceQuery q(input);
@@ -244,9 +192,9 @@ TEST(Resample, ColoursAreInterpolatedAtTheSamples) {
 // Relaxation: samples bunched toward a pole of a sphere spread out, stay on the input and keep
 // every face's orientation; the result does not depend on the thread count.
 TEST(Relax, SpreadsBunchedSamplesOnTheSurface) {
-  const TriMesh input = icosphere(4);
+  const TriMesh input = test::icosphere(4);
   domain::SurfaceQuery q(input);
-  const TriMesh coarse = icosphere(2);
+  const TriMesh coarse = test::icosphere(2);
   const auto n = static_cast<Eigen::Index>(coarse.num_vertices());
   auto bunched = [&] {
     ResampleResult r;
@@ -287,7 +235,7 @@ TEST(Relax, SpreadsBunchedSamplesOnTheSurface) {
 }
 
 TEST(Relax, RejectsBadOptionsAndFaces) {
-  const TriMesh input = icosphere(1);
+  const TriMesh input = test::icosphere(1);
   domain::SurfaceQuery q(input);
   ResampleResult r;
   r.reset(input.num_vertices(), SampleKind::kHit, false);

@@ -12,15 +12,15 @@
 #include <vector>
 
 #include "semireg/domain/core/error.hpp"
-#include "test_shapes.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::multires {
 namespace {
 
 Hierarchy sample(bool colors) {
-  domain::TriMesh base = test_shapes::torus(6, 5);
+  domain::TriMesh base = test::torus(6, 5, 2.0, 0.7);
   auto r = std::make_shared<const LoopRefiner>(base, LoopOptions{3});
-  Eigen::MatrixX3d finest = r->refine_to(0, 2, test_shapes::positions(base));
+  Eigen::MatrixX3d finest = r->refine_to(0, 2, test::positions(base));
   for (Eigen::Index i = 0; i < finest.rows(); ++i)
     for (int k = 0; k < 3; ++k) finest(i, k) += 0.02 * std::cos(2.3 * double(i) + k);
   Hierarchy h = build_hierarchy_from_samples(r, base, finest);

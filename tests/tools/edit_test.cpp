@@ -9,22 +9,20 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
-#include "../multires/test_shapes.hpp"
 #include "semireg/domain/io/mesh_io.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
+#include "support/shapes.hpp"
 #include "support/temp_dir.hpp"
 #include "support/tool_run.hpp"
 
 namespace semireg::test {
 namespace {
 
-using multires::test_shapes::positions;
-
 // A 4-level hierarchy of a torus with details in every direction (so frames matter).
 multires::Hierarchy sample(double noise = 0.02, double phase = 0.0) {
-  domain::TriMesh base = multires::test_shapes::torus(6, 5);
+  domain::TriMesh base = test::torus(6, 5, 2.0, 0.7);
   auto r = std::make_shared<const multires::LoopRefiner>(base, multires::LoopOptions{4});
-  Eigen::MatrixX3d finest = r->refine_to(0, 3, positions(base));
+  Eigen::MatrixX3d finest = r->refine_to(0, 3, test::positions(base));
   for (Eigen::Index i = 0; i < finest.rows(); ++i)
     for (int k = 0; k < 3; ++k) finest(i, k) += noise * std::sin(1.7 * double(i) + k + phase);
   return multires::build_hierarchy_from_samples(r, base, finest);
@@ -268,10 +266,10 @@ TEST(EditTool, transfer_details_takes_another_hierarchys_details_on_the_same_bas
   EXPECT_EQ(o.details[3], other.details[3]);
   EXPECT_LE((o.control[0] - e.h.control[0]).cwiseAbs().maxCoeff(), 0.0);
   // A hierarchy on another base is refused.
-  domain::TriMesh base = multires::test_shapes::torus(5, 6);
+  domain::TriMesh base = test::torus(5, 6, 2.0, 0.7);
   auto rf = std::make_shared<const multires::LoopRefiner>(base, multires::LoopOptions{4});
   multires::write_hierarchy(
-      multires::build_hierarchy_from_samples(rf, base, rf->refine_to(0, 3, positions(base))),
+      multires::build_hierarchy_from_samples(rf, base, rf->refine_to(0, 3, test::positions(base))),
       e.dir.path("far.smr"));
   r = e.edit("--transfer-details " + shell_quote(e.dir.path("far.smr")));
   EXPECT_EQ(r.code, 3) << r.err;

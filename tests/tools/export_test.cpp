@@ -7,9 +7,9 @@
 #include <fstream>
 #include <iterator>
 
-#include "../multires/test_shapes.hpp"
 #include "semireg/domain/io/mesh_io.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
+#include "support/shapes.hpp"
 #include "support/temp_dir.hpp"
 #include "support/tool_run.hpp"
 
@@ -27,9 +27,9 @@ struct Export {
   TempDir dir;
   std::string smr = dir.path("in.smr");
   Export() {
-    domain::TriMesh base = multires::test_shapes::torus(6, 5);
+    domain::TriMesh base = test::torus(6, 5, 2.0, 0.7);
     auto r = std::make_shared<const multires::LoopRefiner>(base, multires::LoopOptions{3});
-    Eigen::MatrixX3d finest = r->refine_to(0, 2, multires::test_shapes::positions(base));
+    Eigen::MatrixX3d finest = r->refine_to(0, 2, test::positions(base));
     for (Eigen::Index i = 0; i < finest.rows(); ++i)
       finest(i, 2) += 0.02 * std::sin(1.7 * double(i));
     const multires::Hierarchy h = multires::build_hierarchy_from_samples(r, base, finest);

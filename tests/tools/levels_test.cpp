@@ -9,17 +9,15 @@
 #include <fstream>
 #include <sstream>
 
-#include "../multires/test_shapes.hpp"
 #include "semireg/domain/io/mesh_io.hpp"
 #include "semireg/multires/hierarchy_io.hpp"
 #include "support/loop_masks.hpp"
 #include "support/paths.hpp"
+#include "support/shapes.hpp"
 #include "support/temp_dir.hpp"
 
 namespace semireg::test {
 namespace {
-
-using multires::test_shapes::positions;
 
 std::string shell_quote(const std::string& s) {
   std::string q = "'";
@@ -48,9 +46,9 @@ ToolRun run(const TempDir& dir, const std::string& args) {
 
 // A 3-level hierarchy of a noisy torus, with colours.
 std::string write_sample(const TempDir& dir, multires::Hierarchy* out = nullptr) {
-  domain::TriMesh base = multires::test_shapes::torus(6, 5);
+  domain::TriMesh base = test::torus(6, 5, 2.0, 0.7);
   auto r = std::make_shared<const multires::LoopRefiner>(base, multires::LoopOptions{3});
-  Eigen::MatrixX3d finest = r->refine_to(0, 2, positions(base));
+  Eigen::MatrixX3d finest = r->refine_to(0, 2, test::positions(base));
   for (Eigen::Index i = 0; i < finest.rows(); ++i) finest(i, 2) += 0.01 * std::sin(double(i));
   multires::Hierarchy h = multires::build_hierarchy_from_samples(r, base, finest);
   h.colors.resize(size_t(finest.rows()));

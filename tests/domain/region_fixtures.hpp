@@ -1,8 +1,8 @@
 #pragma once
-// Synthetic inputs for the quantize and edge-curve tests: a flat n x n grid over the unit uv
-// square (optionally embedded non-uniformly in 3D, optionally with its left and right columns
-// paired as the two sides of a seam, like an open cylinder cut along a line), and a shape
-// image of it with a chosen normal field.
+// Synthetic inputs for the quantize and edge-curve tests: a flat n x n grid (support/shapes.hpp's
+// grid) over the unit uv square (optionally embedded non-uniformly in 3D, optionally with its left
+// and right columns paired as the two sides of a seam, like an open cylinder cut along a line), and
+// a shape image of it with a chosen normal field.
 #include <cmath>
 #include <functional>
 #include <vector>
@@ -10,6 +10,7 @@
 #include "semireg/domain/decompose/cut.hpp"
 #include "semireg/domain/decompose/quantize.hpp"
 #include "semireg/domain/decompose/shape_image.hpp"
+#include "support/shapes.hpp"
 
 namespace semireg::test {
 
@@ -31,19 +32,11 @@ inline GridDomain make_grid(int n, const std::function<Vec3(const Vec2&)>& embed
   GridDomain g;
   g.n = n;
   auto& m = g.cut.mesh;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) {
-      Vec2 p(double(i) / n, double(j) / n);
-      g.uv.push_back(p);
-      m.positions.push_back(embed(p));
-    }
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      int a = g.vertex(i, j), b = g.vertex(i + 1, j), c = g.vertex(i + 1, j + 1),
-          d = g.vertex(i, j + 1);
-      m.faces.push_back({a, b, c});
-      m.faces.push_back({a, c, d});
-    }
+  m = grid(n, n);  // vertex (i, j) at (i/n, j/n, 0): its uv, then embedded
+  for (Vec3& p : m.positions) {
+    g.uv.emplace_back(p.x(), p.y());
+    p = embed(g.uv.back());
+  }
   g.cut.input_vertex.resize(m.positions.size());
   for (int v = 0; v < m.num_vertices(); ++v) g.cut.input_vertex[v] = v;
   g.cut.input_face.resize(m.faces.size());
