@@ -23,7 +23,6 @@ namespace Sdc = OpenSubdiv::Sdc;
 using domain::TriMesh;
 using domain::Vec3;
 
-
 constexpr double kRelTol = 1e-12;  // differential tolerance, relative to the control-point scale
 
 // The independent reference: OpenSubdiv set up the way stack-facts.md documents.
