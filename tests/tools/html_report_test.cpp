@@ -109,7 +109,7 @@ TEST(HtmlReport, FailedConversionStillWritesItsPage) {
   semireg::domain::TriMesh m = semireg::test::icosphere(3);
   const semireg::domain::TriMesh other = semireg::test::icosphere(3);
   const int nv = m.num_vertices();
-  for (auto p : other.positions) m.positions.push_back(p + semireg::domain::Vec3(3, 0, 0));
+  for (const auto& p : other.positions) m.positions.push_back(p + semireg::domain::Vec3(3, 0, 0));
   for (auto f : other.faces) m.faces.push_back({f[0] + nv, f[1] + nv, f[2] + nv});
   semireg::domain::write_mesh(m, in.string());
   ASSERT_EQ(run("convert '" + in.string() + "' -o '" + smr.string() +

@@ -53,7 +53,7 @@ std::string write_sample(const TempDir& dir, multires::Hierarchy* out = nullptr)
   multires::Hierarchy h = multires::build_hierarchy_from_samples(r, base, finest);
   h.colors.resize(size_t(finest.rows()));
   for (size_t i = 0; i < h.colors.size(); ++i) h.colors[i] = {float(i % 5) / 4.f, 0.5f, 1.0f};
-  const std::string p = dir.path("torus.smr");
+  std::string p = dir.path("torus.smr");
   multires::write_hierarchy(h, p);
   if (out) *out = h;
   return p;
