@@ -9,10 +9,10 @@
 namespace semireg::domain {
 namespace {
 
-TriMesh disjoint_union(const TriMesh& a, TriMesh b, const Vec3& shift) {
+TriMesh disjoint_union(const TriMesh& a, const TriMesh& b, const Vec3& shift) {
   TriMesh m = a;
   const int off = m.num_vertices();
-  for (Vec3& p : b.positions) m.positions.push_back(p + shift);
+  for (const Vec3& p : b.positions) m.positions.push_back(p + shift);
   for (Face f : b.faces) m.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
   return m;
 }
