@@ -395,7 +395,7 @@ TEST(Analysis, normal_fit_frees_the_tangential_placement) {
   Eigen::MatrixX3d finest = exact;
   Eigen::MatrixX3d n(exact.rows(), 3);
   for (Eigen::Index i = 0; i < exact.rows(); ++i) {
-    const domain::Vec3 ni = vn[size_t(i)];
+    const domain::Vec3& ni = vn[size_t(i)];
     const domain::Vec3 e = noise.row(i).transpose();
     finest.row(i) += (e - ni * ni.dot(e)).transpose();  // tangential only
   }

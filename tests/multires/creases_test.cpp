@@ -76,7 +76,10 @@ TriMesh tagged_grid() {
 
 struct P3 {
   double v[3];
+  // OpenSubdiv's primvar interface fixes these two names.
+  // NOLINTNEXTLINE(readability-identifier-naming)
   void Clear(void* = nullptr) { v[0] = v[1] = v[2] = 0; }
+  // NOLINTNEXTLINE(readability-identifier-naming)
   void AddWithWeight(const P3& s, double w) {
     for (int c = 0; c < 3; ++c) v[c] += w * s.v[c];
   }
