@@ -218,7 +218,7 @@ TEST(ConvertTool, DecompositionFailureExitsWith4AndWritesNothing) {
   semireg::domain::TriMesh m = semireg::test::icosphere(3);
   semireg::domain::TriMesh other = semireg::test::icosphere(3);
   const int nv = m.num_vertices();
-  for (auto p : other.positions) m.positions.push_back(p + semireg::domain::Vec3(3, 0, 0));
+  for (const auto& p : other.positions) m.positions.push_back(p + semireg::domain::Vec3(3, 0, 0));
   for (auto f : other.faces) m.faces.push_back({f[0] + nv, f[1] + nv, f[2] + nv});
   semireg::domain::write_mesh(m, in.string());
   EXPECT_EQ(

@@ -52,7 +52,7 @@ struct Edit {
   std::string moved(const std::string& obj, const std::string& name, F move) {
     domain::TriMesh m = domain::read_mesh(obj);
     for (auto& p : m.positions) p = move(p);
-    const std::string p = dir.path(name);
+    std::string p = dir.path(name);
     domain::write_mesh(m, p);
     return p;
   }
