@@ -720,6 +720,7 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
     // Merge: vertices and faces in component order; regions renumbered to be unique; the
     // parametric triangles of component c shifted by (component_uv_offset * c, 0).
     std::vector<TriMesh> meshes;
+    meshes.reserve(bases.size());
     for (const BaseMesh& b : bases) meshes.push_back(b.mesh);
     base.mesh = merge_components(meshes);  // carries each base's crease tags
     int region_offset = 0;
@@ -740,6 +741,7 @@ BaseMesh decompose(const TriMesh& input, const DecomposeOptions& options, Decomp
     }
     if (inverse_out) {
       std::vector<std::vector<int>> face_maps;
+      face_maps.reserve(components.size());
       for (const Component& comp : components) face_maps.push_back(comp.face_map);
       *inverse_out = [inverses = std::move(inverses),
                       face_maps = std::move(face_maps)](const Vec2& uv) {

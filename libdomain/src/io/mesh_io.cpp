@@ -138,6 +138,7 @@ bool triangulate_polygon(const std::vector<Vec3>& pos, const int* idx, int n,
     }
     if (!clipped) {
       std::vector<int> left;
+      left.reserve(rem.size());
       for (int r : rem) left.push_back(idx[r]);
       fan(left);
       return false;

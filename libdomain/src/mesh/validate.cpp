@@ -260,7 +260,7 @@ int remap_tags(Work& w) {
   std::vector<std::vector<int>> now(w.vertex_origin.size());
   int max_origin = -1;
   for (int v : w.vertex_origin) max_origin = std::max(max_origin, v);
-  now.assign(static_cast<std::size_t>(max_origin + 1), {});
+  now.assign(static_cast<std::size_t>(max_origin) + 1, {});
   for (std::size_t v = 0; v < w.vertex_origin.size(); ++v)
     if (w.vertex_origin[v] >= 0)
       now[static_cast<std::size_t>(w.vertex_origin[v])].push_back(int(v));
