@@ -29,7 +29,7 @@ std::string position_key(const domain::Vec3& p) {
   std::string k(24, '\0');
   for (int c = 0; c < 3; ++c) {
     const double x = p[c] == 0.0 ? 0.0 : p[c];
-    std::memcpy(&k[size_t(8 * c)], &x, 8);
+    std::memcpy(&k[8 * size_t(c)], &x, 8);
   }
   return k;
 }
