@@ -22,8 +22,8 @@
 #include "semireg/multires/hierarchy_io.hpp"
 #include "semireg/multires/loop_refiner.hpp"
 #include "semireg/multires/usd_writer.hpp"
+#include "support/shapes.hpp"
 #include "support/temp_dir.hpp"
-#include "test_shapes.hpp"
 
 namespace semireg::multires {
 namespace {
@@ -34,7 +34,6 @@ using domain::CornerVertex;
 using domain::CreaseEdge;
 using domain::TriMesh;
 using domain::Vec3;
-using namespace test_shapes;
 
 constexpr double kTol = 1e-12;
 
@@ -57,18 +56,19 @@ TriMesh creased_cube(bool with_corners, double sharpness = domain::kInfiniteShar
 // A torus with a ring of infinitely sharp edges, a semi-sharp ring (2.5) and semi-sharp
 // corners (1.5 and 4): every kind of tag OpenSubdiv has.
 TriMesh tagged_torus() {
-  TriMesh m = torus(8, 6);
+  TriMesh m = test::torus(8, 6, 2.0, 0.7);
+  auto v = [](int i, int j) { return i * 6 + j; };  // i around the axis, j around the tube
   for (int i = 0; i < 8; ++i) {
-    m.creases.push_back({i, (i + 1) % 8, domain::kInfiniteSharpness});  // ring j = 0
-    m.creases.push_back({3 * 8 + i, 3 * 8 + (i + 1) % 8, 2.5});         // ring j = 3
+    m.creases.push_back({v(i, 0), v((i + 1) % 8, 0), domain::kInfiniteSharpness});  // ring j = 0
+    m.creases.push_back({v(i, 3), v((i + 1) % 8, 3), 2.5});                         // ring j = 3
   }
-  m.corners = {{2 * 8 + 1, 1.5}, {5 * 8 + 4, 4.0}};
+  m.corners = {{v(1, 2), 1.5}, {v(4, 5), 4.0}};
   return m;
 }
 
 // A grid (open, pinned corners) with a semi-sharp diagonal path and one boundary edge tagged.
 TriMesh tagged_grid() {
-  TriMesh m = grid(5, true);
+  TriMesh m = test::bumped(test::grid(4, 4));
   for (int k = 0; k + 1 < 5; ++k) m.creases.push_back({k * 5 + k, (k + 1) * 5 + k + 1, 3.0});
   m.creases.push_back({0, 1, domain::kInfiniteSharpness});  // boundary: sharp anyway
   m.corners = {{4, 2.0}, {12, 0.5}};                        // a pinned corner and an interior
@@ -166,7 +166,7 @@ TEST(Creases, refinement_limit_and_matrices_equal_opensubdiv_with_the_same_tags)
     LoopRefiner r(c.mesh, {c.levels});
     ASSERT_TRUE(r.has_creases());
     Reference ref(c.mesh, c.levels - 1);
-    Eigen::MatrixX3d x = positions(c.mesh);
+    Eigen::MatrixX3d x = test::positions(c.mesh);
     for (Eigen::Index i = 0; i < x.rows(); ++i)
       for (int k = 0; k < 3; ++k) x(i, k) += noise(rng);
     Far::PrimvarRefinerReal<double> pr(*ref.refiner);
@@ -246,8 +246,8 @@ TEST(Creases, every_level_lists_the_tags_opensubdiv_inherited) {
   ASSERT_EQ(grid_r.corners(1).size(), 1u);
   EXPECT_EQ(grid_r.corners(1)[0].v, 4);
   LoopRefiner torus_r(tagged_torus(), {4});
-  ASSERT_EQ(torus_r.corners(2).size(), 1u);  // 1.5 -> 0.5 -> gone; 4 -> 3 -> 2
-  EXPECT_EQ(torus_r.corners(2)[0].v, 5 * 8 + 4);
+  ASSERT_EQ(torus_r.corners(2).size(), 1u);       // 1.5 -> 0.5 -> gone; 4 -> 3 -> 2
+  EXPECT_EQ(torus_r.corners(2)[0].v, 4 * 6 + 5);  // vertex (4, 5) of tagged_torus
   EXPECT_DOUBLE_EQ(torus_r.corners(2)[0].sharpness, 2.0);
 }
 
@@ -265,7 +265,7 @@ double off_cube(const Eigen::MatrixX3d& p) {
 TEST(Creases, limit_of_a_creased_cube_base_is_the_cube) {
   const TriMesh cube = creased_cube(true);
   LoopRefiner r(cube, {5});
-  Eigen::MatrixX3d fine = r.refine_to(0, 4, positions(cube)), pos, nrm;
+  Eigen::MatrixX3d fine = r.refine_to(0, 4, test::positions(cube)), pos, nrm;
   EXPECT_LE(off_cube(fine), kTol);
   r.limit(fine, &pos, &nrm);
   EXPECT_LE(off_cube(pos), kTol);
@@ -283,17 +283,17 @@ TEST(Creases, limit_of_a_creased_cube_base_is_the_cube) {
   plain.creases.clear();
   plain.corners.clear();
   LoopRefiner smooth(plain, {5});
-  smooth.limit(smooth.refine_to(0, 4, positions(plain)), &pos, nullptr);
+  smooth.limit(smooth.refine_to(0, 4, test::positions(plain)), &pos, nullptr);
   EXPECT_GT(off_cube(pos), 0.2);
   // Without corner tags too: three crease edges meeting make a corner by OpenSubdiv's rule.
   TriMesh no_corners = creased_cube(false);
   LoopRefiner rc(no_corners, {5});
-  rc.limit(rc.refine_to(0, 4, positions(no_corners)), &pos, nullptr);
+  rc.limit(rc.refine_to(0, 4, test::positions(no_corners)), &pos, nullptr);
   EXPECT_LE(off_cube(pos), kTol);
   // Semi-sharp (2): the box is rounded a little, far less than without tags.
   TriMesh semi = creased_cube(false, 2.0);
   LoopRefiner rs(semi, {5});
-  rs.limit(rs.refine_to(0, 4, positions(semi)), &pos, nullptr);
+  rs.limit(rs.refine_to(0, 4, test::positions(semi)), &pos, nullptr);
   EXPECT_GT(off_cube(pos), 1e-3);
   EXPECT_LT(off_cube(pos), 0.2);
 }
@@ -395,7 +395,7 @@ Hierarchy noisy_hierarchy(const TriMesh& base, int levels, unsigned seed) {
   auto r = std::make_shared<const LoopRefiner>(base, LoopOptions{levels});
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0, 0.02);
-  Eigen::MatrixX3d finest = r->refine_to(0, levels - 1, positions(base));
+  Eigen::MatrixX3d finest = r->refine_to(0, levels - 1, test::positions(base));
   for (Eigen::Index i = 0; i < finest.rows(); ++i)
     for (int k = 0; k < 3; ++k) finest(i, k) += n(rng);
   return build_hierarchy_from_samples(r, base, finest);
@@ -538,7 +538,7 @@ TEST(Creases, usda_has_each_levels_crease_and_corner_arrays) {
   EXPECT_NE(out.str().find("float[] cornerSharpnesses = [1.5, 4]"), std::string::npos);
   EXPECT_NE(out.str().find("2.5"), std::string::npos);
   std::ostringstream plain;
-  write_usda(noisy_hierarchy(torus(8, 6), 2, 4), plain, {});
+  write_usda(noisy_hierarchy(test::torus(8, 6, 2.0, 0.7), 2, 4), plain, {});
   EXPECT_EQ(plain.str().find("crease"), std::string::npos);
 }
 
@@ -572,7 +572,7 @@ TEST(Creases, bad_tags_are_refused_naming_the_tag) {
   // Sharpness above 10 is infinite; 0 is smooth (no tag).
   TriMesh big = creased_cube(true, 25.0), inf = creased_cube(true);
   LoopRefiner rb(big, {3}), ri(inf, {3});
-  EXPECT_LE((rb.refine_to(0, 2, positions(big)) - ri.refine_to(0, 2, positions(inf)))
+  EXPECT_LE((rb.refine_to(0, 2, test::positions(big)) - ri.refine_to(0, 2, test::positions(inf)))
                 .cwiseAbs()
                 .maxCoeff(),
             0.0);

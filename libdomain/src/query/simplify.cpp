@@ -282,6 +282,151 @@ OmTopology om_topology(OmMesh& m) {
   return t;
 }
 
+// The input as an OpenMesh mesh, vertex i of the input is vertex i of `om`. OpenMesh prints a
+// line per rejected face; the first one is reported here instead.
+void build_openmesh(const TriMesh& mesh, OmMesh& om) {
+  std::vector<OmMesh::VertexHandle> vh(mesh.positions.size());
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    const Vec3& p = mesh.positions[i];
+    if (!p.allFinite()) {
+      throw InvalidInput("simplify: vertex " + std::to_string(i) + " has a non-finite position");
+    }
+    vh[i] = om.add_vertex(OpenMesh::Vec3d(p.x(), p.y(), p.z()));
+  }
+  {
+    // OpenMesh prints a line per rejected face; we report the first one ourselves.
+    omerr().disable();
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+      const Face& t = mesh.faces[f];
+      for (int k = 0; k < 3; ++k) {
+        if (t[k] < 0 || t[k] >= mesh.num_vertices())
+          throw InvalidInput("simplify: face " + std::to_string(f) +
+                             " has an invalid vertex index");
+      }
+      auto fh = om.add_face(vh[t[0]], vh[t[1]], vh[t[2]]);
+      if (!fh.is_valid()) {
+        omerr().enable();
+        throw InvalidInput("simplify: face " + std::to_string(f) +
+                           " makes the mesh non-manifold or inconsistently oriented");
+      }
+    }
+    omerr().enable();
+  }
+}
+
+// Collapses edges down to the target face count (the constraints relaxed step by step when
+// the decimater stalls and options.relax_when_stalled), keeps `creases` and `now_of` (input
+// vertex -> current index) through the garbage collection, adds the warnings; returns the
+// smallest-angle constraint in force at the end.
+double collapse_to_target(OmMesh& om, OpenMesh::VPropHandleT<int> original, const CreaseTags& tags,
+                          const SimplifyOptions& options, std::vector<int>& now_of,
+                          std::vector<CreaseEdge>& creases_now, SimplifyReport& rep) {
+  const size_t target = static_cast<size_t>(options.target_faces);
+  double angle_now = options.min_angle_deg;
+  double max_dev = options.max_normal_deviation_deg;
+  if (om.n_faces() <= target) return angle_now;
+  OpenMesh::Decimater::DecimaterT<OmMesh> dec(om);
+  OpenMesh::Decimater::ModHandleT<ModSemireg> hmod;
+  dec.add(hmod);
+  dec.module(hmod).set_boundary_weight(options.boundary_weight);
+  dec.module(hmod).set_min_angle_deg(angle_now);
+  dec.module(hmod).set_max_normal_deviation_deg(max_dev);
+  if (!dec.initialize()) throw ProcessingError("simplify: the decimater did not initialise");
+  dec.module(hmod).set_creases(tags.creases, tags.corners);
+  size_t faces = om.n_faces();
+  (void)faces;
+  for (;;) {
+    rep.num_collapses += static_cast<int>(dec.decimate_to_faces(0, target));
+    // n_faces() counts deleted faces until garbage collection; count live ones.
+    size_t live = 0;
+    for (auto f : om.faces()) {
+      (void)f;
+      ++live;
+    }
+    faces = live;
+    if (faces <= target || !options.relax_when_stalled) break;
+    if (angle_now > 1.0) {
+      angle_now *= 0.5;
+    } else if (angle_now > 0.0) {
+      angle_now = 0.0;
+    } else if (max_dev < 90.0) {
+      max_dev = 90.0;
+    } else if (max_dev < 120.0) {
+      max_dev = 120.0;
+    } else {
+      break;
+    }
+    ++rep.num_relaxations;
+    dec.module(hmod).set_min_angle_deg(angle_now);
+    dec.module(hmod).set_max_normal_deviation_deg(max_dev);
+  }
+  creases_now = dec.module(hmod).creases();
+  for (CreaseEdge& c : creases_now) {  // current index -> input index (survives the collection)
+    c.v0 = om.property(original, om.vertex_handle(c.v0));
+    c.v1 = om.property(original, om.vertex_handle(c.v1));
+  }
+  om.garbage_collection();
+  std::fill(now_of.begin(), now_of.end(), -1);
+  for (auto v : om.vertices()) now_of[om.property(original, v)] = v.idx();
+  for (CreaseEdge& c : creases_now) c.v0 = now_of[c.v0], c.v1 = now_of[c.v1];
+  if (om.n_faces() > target) {
+    rep.warnings.push_back(coded_warning(
+        "simplify.above-target",
+        "simplify: stopped at " + std::to_string(om.n_faces()) + " faces above the target " +
+            std::to_string(target) +
+            " (no collapse keeps the topology and the constraints): the base is finer than asked",
+        "Usually harmless; fewer --levels keep the finest level's size down"));
+  }
+  if (rep.num_relaxations > 0) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "simplify: constraints relaxed %d times to reach the target (min angle "
+                  "%.2f deg, max normal turn %.0f deg)",
+                  rep.num_relaxations, angle_now, max_dev);
+    rep.warnings.push_back(coded_warning(
+        "simplify.relaxed", buf, "Thin base faces may follow; compare with a larger --base-faces"));
+  }
+  return angle_now;
+}
+
+// The decimated mesh as a TriMesh: crease tags in its indices, the input's tagged corners kept,
+// the angle figures of the report.
+TriMesh extract_mesh(const OmMesh& om, const TriMesh& mesh, const std::vector<int>& now_of,
+                     std::vector<CreaseEdge> creases_now, SimplifyReport& rep) {
+  TriMesh out;
+  out.positions.reserve(om.n_vertices());
+  for (auto v : om.vertices()) {
+    const auto& p = om.point(v);
+    out.positions.emplace_back(p[0], p[1], p[2]);
+  }
+  out.faces.reserve(om.n_faces());
+  double min_all = 180.0, sum_min = 0.0;
+  for (auto f : om.faces()) {
+    Face t;
+    int k = 0;
+    for (auto v : om.fv_range(f)) t[k++] = v.idx();
+    out.faces.push_back(t);
+    double a = min_angle(om.point(om.vertex_handle(t[0])), om.point(om.vertex_handle(t[1])),
+                         om.point(om.vertex_handle(t[2]))) *
+               180.0 / kPi;
+    min_all = std::min(min_all, a);
+    sum_min += a;
+  }
+  out.creases = std::move(creases_now);
+  out.corners = crease_corners(out, out.creases);
+  for (const CornerVertex& c : mesh.corners) {  // tagged corners never move, so they survive
+    const int v = c.v >= 0 && c.v < static_cast<int>(now_of.size()) ? now_of[c.v] : -1;
+    const bool listed = std::any_of(out.corners.begin(), out.corners.end(),
+                                    [&](const CornerVertex& x) { return x.v == v; });
+    if (v >= 0 && !listed) out.corners.push_back({v, c.sharpness});
+  }
+  rep.output_faces = out.num_faces();
+  rep.output_vertices = out.num_vertices();
+  rep.min_angle_deg = out.faces.empty() ? 0.0 : min_all;
+  rep.mean_min_angle_deg = out.faces.empty() ? 0.0 : sum_min / out.num_faces();
+  return out;
+}
+
 }  // namespace
 
 void SimplifyOptions::validate() const {
@@ -318,33 +463,7 @@ TriMesh simplify_mesh(const TriMesh& mesh, const SimplifyOptions& options, Simpl
   rep.input_vertices = mesh.num_vertices();
 
   OmMesh om;
-  std::vector<OmMesh::VertexHandle> vh(mesh.positions.size());
-  for (size_t i = 0; i < mesh.positions.size(); ++i) {
-    const Vec3& p = mesh.positions[i];
-    if (!p.allFinite()) {
-      throw InvalidInput("simplify: vertex " + std::to_string(i) + " has a non-finite position");
-    }
-    vh[i] = om.add_vertex(OpenMesh::Vec3d(p.x(), p.y(), p.z()));
-  }
-  {
-    // OpenMesh prints a line per rejected face; we report the first one ourselves.
-    omerr().disable();
-    for (int f = 0; f < mesh.num_faces(); ++f) {
-      const Face& t = mesh.faces[f];
-      for (int k = 0; k < 3; ++k) {
-        if (t[k] < 0 || t[k] >= mesh.num_vertices())
-          throw InvalidInput("simplify: face " + std::to_string(f) +
-                             " has an invalid vertex index");
-      }
-      auto fh = om.add_face(vh[t[0]], vh[t[1]], vh[t[2]]);
-      if (!fh.is_valid()) {
-        omerr().enable();
-        throw InvalidInput("simplify: face " + std::to_string(f) +
-                           " makes the mesh non-manifold or inconsistently oriented");
-      }
-    }
-    omerr().enable();
-  }
+  build_openmesh(mesh, om);
   OpenMesh::VPropHandleT<int> original;  // input vertex index, through garbage collections
   om.add_property(original);
   for (auto v : om.vertices()) om.property(original, v) = v.idx();
@@ -360,73 +479,8 @@ TriMesh simplify_mesh(const TriMesh& mesh, const SimplifyOptions& options, Simpl
   rep.euler_characteristic_in = topo_in.euler;
   rep.boundary_loops_in = topo_in.loops;
 
-  size_t target = static_cast<size_t>(options.target_faces);
-  double angle_now = options.min_angle_deg;
-  double max_dev = options.max_normal_deviation_deg;
-  if (om.n_faces() > target) {
-    OpenMesh::Decimater::DecimaterT<OmMesh> dec(om);
-    OpenMesh::Decimater::ModHandleT<ModSemireg> hmod;
-    dec.add(hmod);
-    dec.module(hmod).set_boundary_weight(options.boundary_weight);
-    dec.module(hmod).set_min_angle_deg(angle_now);
-    dec.module(hmod).set_max_normal_deviation_deg(max_dev);
-    if (!dec.initialize()) throw ProcessingError("simplify: the decimater did not initialise");
-    dec.module(hmod).set_creases(tags.creases, tags.corners);
-    size_t faces = om.n_faces();
-    (void)faces;
-    for (;;) {
-      rep.num_collapses += static_cast<int>(dec.decimate_to_faces(0, target));
-      // n_faces() counts deleted faces until garbage collection; count live ones.
-      size_t live = 0;
-      for (auto f : om.faces()) {
-        (void)f;
-        ++live;
-      }
-      faces = live;
-      if (faces <= target || !options.relax_when_stalled) break;
-      if (angle_now > 1.0) {
-        angle_now *= 0.5;
-      } else if (angle_now > 0.0) {
-        angle_now = 0.0;
-      } else if (max_dev < 90.0) {
-        max_dev = 90.0;
-      } else if (max_dev < 120.0) {
-        max_dev = 120.0;
-      } else {
-        break;
-      }
-      ++rep.num_relaxations;
-      dec.module(hmod).set_min_angle_deg(angle_now);
-      dec.module(hmod).set_max_normal_deviation_deg(max_dev);
-    }
-    creases_now = dec.module(hmod).creases();
-    for (CreaseEdge& c : creases_now) {  // current index -> input index (survives the collection)
-      c.v0 = om.property(original, om.vertex_handle(c.v0));
-      c.v1 = om.property(original, om.vertex_handle(c.v1));
-    }
-    om.garbage_collection();
-    std::fill(now_of.begin(), now_of.end(), -1);
-    for (auto v : om.vertices()) now_of[om.property(original, v)] = v.idx();
-    for (CreaseEdge& c : creases_now) c.v0 = now_of[c.v0], c.v1 = now_of[c.v1];
-    if (om.n_faces() > target) {
-      rep.warnings.push_back(coded_warning(
-          "simplify.above-target",
-          "simplify: stopped at " + std::to_string(om.n_faces()) + " faces above the target " +
-              std::to_string(target) +
-              " (no collapse keeps the topology and the constraints): the base is finer than asked",
-          "Usually harmless; fewer --levels keep the finest level's size down"));
-    }
-    if (rep.num_relaxations > 0) {
-      char buf[200];
-      std::snprintf(buf, sizeof buf,
-                    "simplify: constraints relaxed %d times to reach the target (min angle "
-                    "%.2f deg, max normal turn %.0f deg)",
-                    rep.num_relaxations, angle_now, max_dev);
-      rep.warnings.push_back(
-          coded_warning("simplify.relaxed", buf,
-                        "Thin base faces may follow; compare with a larger --base-faces"));
-    }
-  }
+  const double angle_now =
+      collapse_to_target(om, original, tags, options, now_of, creases_now, rep);
   rep.final_min_angle_deg = angle_now;
 
   OmTopology topo_out = om_topology(om);
@@ -439,37 +493,7 @@ TriMesh simplify_mesh(const TriMesh& mesh, const SimplifyOptions& options, Simpl
                           std::to_string(topo_out.loops) + ")");
   }
 
-  TriMesh out;
-  out.positions.reserve(om.n_vertices());
-  for (auto v : om.vertices()) {
-    const auto& p = om.point(v);
-    out.positions.emplace_back(p[0], p[1], p[2]);
-  }
-  out.faces.reserve(om.n_faces());
-  double min_all = 180.0, sum_min = 0.0;
-  for (auto f : om.faces()) {
-    Face t;
-    int k = 0;
-    for (auto v : om.fv_range(f)) t[k++] = v.idx();
-    out.faces.push_back(t);
-    double a = min_angle(om.point(om.vertex_handle(t[0])), om.point(om.vertex_handle(t[1])),
-                         om.point(om.vertex_handle(t[2]))) *
-               180.0 / kPi;
-    min_all = std::min(min_all, a);
-    sum_min += a;
-  }
-  out.creases = std::move(creases_now);
-  out.corners = crease_corners(out, out.creases);
-  for (const CornerVertex& c : mesh.corners) {  // tagged corners never move, so they survive
-    const int v = c.v >= 0 && c.v < static_cast<int>(now_of.size()) ? now_of[c.v] : -1;
-    const bool listed = std::any_of(out.corners.begin(), out.corners.end(),
-                                    [&](const CornerVertex& x) { return x.v == v; });
-    if (v >= 0 && !listed) out.corners.push_back({v, c.sharpness});
-  }
-  rep.output_faces = out.num_faces();
-  rep.output_vertices = out.num_vertices();
-  rep.min_angle_deg = out.faces.empty() ? 0.0 : min_all;
-  rep.mean_min_angle_deg = out.faces.empty() ? 0.0 : sum_min / out.num_faces();
+  TriMesh out = extract_mesh(om, mesh, now_of, std::move(creases_now), rep);
   rep.seconds = timer.seconds();
   if (report) *report = rep;
   return out;
