@@ -448,9 +448,9 @@ TEST(Analysis, normal_fit_frees_the_tangential_placement) {
 // project's fold statistics, not the analysis' own count), change nothing on a level without a
 // fold, agree between fit_level and DirectFitter, and synthesis still reproduces the samples.
 TEST(Analysis, fold_rounds_unfold_coarse_cages) {
-  const TriMesh mesh = torus(8, 6);
+  const TriMesh mesh = test::torus(8, 6, 2.0, 0.7);
   auto r = std::make_shared<const LoopRefiner>(mesh, LoopOptions{4});
-  const Eigen::MatrixX3d exact = r->refine_to(0, 3, positions(mesh));
+  const Eigen::MatrixX3d exact = r->refine_to(0, 3, test::positions(mesh));
   const Eigen::MatrixX3d finest = noisy(exact, 0.25, 5);
   domain::MeshQualityOptions mq;
   mq.self_intersection_max_faces = 0;

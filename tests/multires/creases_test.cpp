@@ -309,7 +309,7 @@ TEST(Creases, crease_samples_are_placed_on_their_own_curve_at_subdivision_spacin
   const int levels = 4, n_seg = 1 << (levels - 1);
   LoopRefiner r(slab, {levels});
   Eigen::MatrixX3d pos;
-  r.limit(r.refine_to(0, levels - 1, positions(slab)), &pos, nullptr);
+  r.limit(r.refine_to(0, levels - 1, test::positions(slab)), &pos, nullptr);
   ResampleResult samples;
   samples.reset(static_cast<int>(pos.rows()), SampleKind::kHit, false);
   samples.positions = pos;
@@ -362,7 +362,7 @@ TEST(Creases, crease_limit_interpolates_the_placed_crease_samples) {
   const TriMesh m = tagged_torus();
   const int levels = 4;
   LoopRefiner r(m, {levels});
-  const Eigen::MatrixX3d fine = r.refine_to(0, levels - 1, positions(m));
+  const Eigen::MatrixX3d fine = r.refine_to(0, levels - 1, test::positions(m));
   ResampleResult samples;
   samples.reset(static_cast<int>(fine.rows()), SampleKind::kHit, false);
   samples.positions = fine;

@@ -172,10 +172,10 @@ TEST(Resample, WrongSheetGuardsTrigger) {
 // A thin slab: top sheet z = 0.05 facing +z, bottom sheet z = 0 facing -z, and a far sheet
 // (x in [3, 4], z = 5, facing +z) that no ray below the slab reaches.
 TriMesh thin_slab() {
-  TriMesh top = grid(8, 0, 1, 0, 1, 0.05);
-  TriMesh bottom = grid(8, 0, 1, 0, 1, 0.0);
+  TriMesh top = test::grid(8, 8, {0, 1, 0, 1}, 0.05);
+  TriMesh bottom = test::grid(8, 8, {0, 1, 0, 1}, 0.0);
   for (Face& f : bottom.faces) std::swap(f[1], f[2]);
-  const TriMesh far = grid(2, 3, 4, 0, 1, 5.0);
+  const TriMesh far = test::grid(2, 2, {3, 4, 0, 1}, 5.0);
   TriMesh m = top;
   const std::array<const TriMesh*, 2> parts = {&bottom, &far};
   for (const TriMesh* part : parts) {
