@@ -181,6 +181,7 @@ TEST(BaseShape, JunctionsMoveWithinTheCurveTolerance) {
     BaseShapeOptions o;
     o.max_rounds = 1;  // one round, no flips: the junction's own move is what is measured
     o.flip_edges = false;
+    o.move_junctions = true;  // opt-in (base_shape.hpp)
     BaseShapeReport rep;
     improve_base_shape(j.base, plane, j.curves, tolerance, o, &rep);
     const Vec3 p = j.base.mesh.positions[j.junction];
