@@ -390,6 +390,19 @@ std::string ConvertReport::to_json() const {
                      {"at_reference", resample.num_reference_points},
                      {"later_hits", resample.num_later_hits},
                      {"patch_too_big", resample.num_patch_too_big}}},
+                   {"order",
+                    {{"measured", resample.order.measured},
+                     {"faces", resample.order.faces},
+                     {"reversed", resample.order.reversed},
+                     {"wrong_sheet", resample.order.wrong_sheet},
+                     {"unclassed", resample.order.reference_degenerate},
+                     {"fold_faces", resample.order.fold_faces},
+                     {"fold_reversed", resample.order.fold_reversed},
+                     {"fold_wrong_sheet", resample.order.fold_wrong_sheet},
+                     {"fold_both", resample.order.fold_both},
+                     {"fold_neither", resample.order.fold_neither},
+                     {"reordered_faces", resample.order.reordered_faces},
+                     {"moved_samples", resample.order.moved_samples}}},
                    {"fallbacks",
                     {{"total", resample.num_fallbacks()},
                      {"plane", resample.num_plane_fallbacks},
@@ -568,7 +581,8 @@ class Converter {
     if (options_.analysis.solver == FitSolver::direct && !options_.analysis.robust)
       fitter_ = std::make_unique<DirectFitter>(*refiner_, options_.analysis);
     const bool param = options_.resample_mode == ResampleMode::param;
-    if (!param && options_.guide_samples && options_.domain == BaseDomain::decompose) build_guide();
+    // The p^-1 references also measure the finest order (and repair it), guided or not.
+    if (!param && options_.domain == BaseDomain::decompose) build_guide();
     if (param)
       result_.samples = param_resample(input_, *refiner_, decomposed_, lim_pos_, rep_.diagonal,
                                        options_.resample.transfer_colors, &rep_.resample);
@@ -596,6 +610,13 @@ class Converter {
                     crease_limit_.num_vertices, crease_limit_.max_offset,
                     crease_limit_.max_residual, crease_limit_.num_iterations);
       progress("convert", buf);
+    }
+    if (has_reference_) {
+      const OrderReport repaired = rep_.resample.order;
+      rep_.resample.order = measure_order(input_, refiner_->faces(L_ - 1), result_.samples, guide_);
+      rep_.resample.order.reordered_faces = repaired.reordered_faces;
+      rep_.resample.order.moved_samples = repaired.moved_samples;
+      progress("convert", rep_.resample.order.brief());
     }
     for (const auto& w : rep_.resample.warnings) rep_.warnings.push_back(w);
     rep_.resample_seconds = t.seconds();
@@ -650,7 +671,8 @@ class Converter {
       guide_.radius[s] = std::max(options_.guide_radius * spacing[s], 1e-9 * rep_.diagonal);
     }
     guide_.shift_factor = options_.guide_shift;
-    guide_on_ = true;
+    has_reference_ = true;
+    guide_on_ = options_.guide_samples;
   }
   const SampleGuide* guide() const { return guide_on_ ? &guide_ : nullptr; }
 
@@ -682,6 +704,12 @@ class Converter {
                               std::to_string(options_.relax.iterations) + " iterations)");
       relax_samples(input_, *query_, refiner_->faces(L_ - 1), options_.relax, &result_.samples,
                     &rep_.relax);
+    }
+    if (options_.order_repair_steps > 0 && has_reference_) {
+      reorder_samples(input_, *query_, refiner_->faces(L_ - 1), guide_, options_.order_repair_steps,
+                      &result_.samples, &rep_.resample.order);
+      progress("convert", "order repair: " + std::to_string(rep_.resample.order.reordered_faces) +
+                              " reversed finest faces reordered");
     }
     if (options_.repair.iterations > 0) {
       repair_folds(input_, *query_, refiner_->faces(L_ - 1), options_.repair, &result_.samples,
@@ -817,7 +845,8 @@ class Converter {
   std::unique_ptr<domain::SurfaceQuery> query_;
   std::unique_ptr<DirectFitter> fitter_;
   ConvertResult result_;
-  SampleGuide guide_;  // build_guide(), when guide_on_
+  SampleGuide guide_;  // build_guide(): the p^-1 references; a shooting guide when guide_on_
+  bool has_reference_ = false;
   bool guide_on_ = false;
   std::vector<domain::CreaseEdge> features_;         // the input's sharp edges (tags and detected)
   std::vector<domain::Vec3> crease_base_positions_;  // the base as built (crease ends on curves)

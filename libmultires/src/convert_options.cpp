@@ -154,6 +154,11 @@ std::vector<Spec> fit_specs() {
       "Sweeps untangling folded, collapsed or coincident finest faces on the input before the fit "
       "(0: off)",
       0, 100, [](auto& o) -> auto& { return o.repair.iterations; }));
+  t.push_back(integer_option<ConvertOptions>(
+      "order-repair",
+      "Steps moving the samples of reversed finest faces towards their p^-1 points on the input "
+      "(decomposition base, shoot; 0: off; docs/finest_table.md)",
+      0, 100, [](auto& o) -> auto& { return o.order_repair_steps; }));
   t.push_back(flag_option<ConvertOptions>(
       "robust", "Robust (Huber) least-squares fit (Ceres), for noisy scans",
       [](auto& o) -> auto& { return o.analysis.robust; }));

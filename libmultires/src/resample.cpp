@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -647,6 +648,201 @@ void relax_samples(const domain::TriMesh& input, const domain::SurfaceQuery& que
   rep.area_ratio_after = max_over_median_area(res.positions, faces);
   rep.seconds = timer.seconds();
   if (report) *report = rep;
+}
+
+// ---- Order of the finest faces against their p^-1 references (issue 11 item 2) ----
+namespace {
+
+Vec3 row3(const Eigen::MatrixX3d& x, int i) { return x.row(i).transpose(); }
+
+// The input normal at a face's references: the sum of their input faces' unit normals.
+Vec3 reference_normal(const domain::TriMesh& input, const SampleGuide& guide,
+                      const domain::Face& t) {
+  Vec3 n = Vec3::Zero();
+  for (int v : t) {
+    const int f = guide.reference[static_cast<size_t>(v)].face;
+    if (f >= 0) n += domain::face_normal(input, f);
+  }
+  return n;
+}
+
+double signed_area(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n) {
+  return (b - a).cross(c - a).dot(n);
+}
+
+// +1 right order, -1 reversed, 0 not classed (no reference, or a degenerate reference triangle).
+int face_order(const domain::TriMesh& input, const SampleGuide& guide, const Eigen::MatrixX3d& x,
+               const domain::Face& t) {
+  for (int v : t)
+    if (guide.reference[static_cast<size_t>(v)].face < 0) return 0;
+  const Vec3 n = reference_normal(input, guide, t);
+  const Vec3& ra = guide.reference[static_cast<size_t>(t[0])].position;
+  const Vec3& rb = guide.reference[static_cast<size_t>(t[1])].position;
+  const Vec3& rc = guide.reference[static_cast<size_t>(t[2])].position;
+  const double ref = signed_area(ra, rb, rc, n);
+  const double scale = (rb - ra).squaredNorm() + (rc - ra).squaredNorm() + (rc - rb).squaredNorm();
+  if (!(std::abs(ref) > 1e-12 * scale * n.norm())) return 0;
+  const double got = signed_area(row3(x, t[0]), row3(x, t[1]), row3(x, t[2]), n);
+  return (got > 0.0) == (ref > 0.0) ? 1 : -1;
+}
+
+bool wrong_sheet_face(const SampleGuide& guide, const Eigen::MatrixX3d& x, const domain::Face& t) {
+  for (int v : t) {
+    const auto s = static_cast<size_t>(v);
+    if (guide.reference[s].face >= 0 &&
+        (row3(x, v) - guide.reference[s].position).norm() > guide.radius[s])
+      return true;
+  }
+  return false;
+}
+
+// Faces touching an interior edge that turns by more than 120 degrees (mesh_quality's folds).
+std::vector<unsigned char> fold_faces(const std::vector<domain::Face>& faces,
+                                      const Eigen::MatrixX3d& x) {
+  std::vector<std::pair<std::pair<int, int>, int>> edges;
+  edges.reserve(faces.size() * 3);
+  for (size_t f = 0; f < faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = faces[f][static_cast<size_t>(k)],
+                b = faces[f][static_cast<size_t>((k + 1) % 3)];
+      edges.push_back({{std::min(a, b), std::max(a, b)}, static_cast<int>(f)});
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<Vec3> normals(faces.size());
+  for (size_t f = 0; f < faces.size(); ++f) {
+    const domain::Face& t = faces[f];
+    normals[f] = (row3(x, t[1]) - row3(x, t[0])).cross(row3(x, t[2]) - row3(x, t[0]));
+  }
+  const double cos120 = -0.5;
+  std::vector<unsigned char> out(faces.size(), 0);
+  for (size_t i = 0; i + 1 < edges.size(); ++i) {
+    if (edges[i].first != edges[i + 1].first) continue;
+    if (i + 2 < edges.size() && edges[i + 2].first == edges[i].first) continue;  // non-manifold
+    if (i > 0 && edges[i - 1].first == edges[i].first) continue;
+    const auto f = static_cast<size_t>(edges[i].second);
+    const auto g = static_cast<size_t>(edges[i + 1].second);
+    const double d = normals[f].norm() * normals[g].norm();
+    if (d > 0.0 && normals[f].dot(normals[g]) < cos120 * d) out[f] = out[g] = 1;
+  }
+  return out;
+}
+
+void check_order_inputs(const SampleGuide& guide, const ResampleResult& samples) {
+  if (static_cast<Eigen::Index>(guide.reference.size()) != samples.positions.rows() ||
+      guide.radius.size() != guide.reference.size())
+    throw InvalidInput("order: the sample guide has " + std::to_string(guide.reference.size()) +
+                       " references for " + std::to_string(samples.positions.rows()) + " samples");
+}
+
+}  // namespace
+
+std::string OrderReport::brief() const {
+  if (!measured) return "finest order: not measured (no p^-1 reference)";
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "finest order: %d of %d faces reversed, %d with a wrong-sheet sample; %d faces "
+                "touch a fold: %d reversed, %d wrong sheet, %d both, %d neither "
+                "(%d unclassed references); reordered %d faces (%d samples), %d reversed after",
+                reversed, faces, wrong_sheet, fold_faces, fold_reversed, fold_wrong_sheet,
+                fold_both, fold_neither, reference_degenerate, reordered_faces, moved_samples,
+                reversed_after);
+  return buf;
+}
+
+OrderReport measure_order(const domain::TriMesh& input, const std::vector<domain::Face>& faces,
+                          const ResampleResult& samples, const SampleGuide& guide) {
+  check_order_inputs(guide, samples);
+  OrderReport r;
+  r.measured = true;
+  r.faces = static_cast<int>(faces.size());
+  const std::vector<unsigned char> folds = fold_faces(faces, samples.positions);
+  for (size_t f = 0; f < faces.size(); ++f) {
+    const int order = face_order(input, guide, samples.positions, faces[f]);
+    const bool rev = order < 0;
+    const bool wrong = wrong_sheet_face(guide, samples.positions, faces[f]);
+    r.reference_degenerate += order == 0;
+    r.reversed += rev;
+    r.wrong_sheet += wrong;
+    if (!folds[f]) continue;
+    ++r.fold_faces;
+    r.fold_both += rev && wrong;
+    r.fold_reversed += rev && !wrong;
+    r.fold_wrong_sheet += wrong && !rev;
+    r.fold_neither += !rev && !wrong;
+  }
+  return r;
+}
+
+namespace {
+
+// Faces incident to each sample.
+std::vector<std::vector<int>> vertex_faces(const std::vector<domain::Face>& faces, size_t n) {
+  std::vector<std::vector<int>> vf(n);
+  for (size_t f = 0; f < faces.size(); ++f)
+    for (int v : faces[f]) vf[static_cast<size_t>(v)].push_back(static_cast<int>(f));
+  return vf;
+}
+
+int reversed_around(const domain::TriMesh& input, const SampleGuide& guide,
+                    const std::vector<domain::Face>& faces, const std::vector<std::vector<int>>& vf,
+                    const Eigen::MatrixX3d& x, const domain::Face& t) {
+  std::vector<int> around;
+  for (int v : t)
+    for (int g : vf[static_cast<size_t>(v)]) around.push_back(g);
+  std::sort(around.begin(), around.end());
+  around.erase(std::unique(around.begin(), around.end()), around.end());
+  int n = 0;
+  for (int g : around) n += face_order(input, guide, x, faces[static_cast<size_t>(g)]) < 0;
+  return n;
+}
+
+}  // namespace
+
+void reorder_samples(const domain::TriMesh& input, const domain::SurfaceQuery& query,
+                     const std::vector<domain::Face>& faces, const SampleGuide& guide, int steps,
+                     ResampleResult* samples, OrderReport* report) {
+  check_order_inputs(guide, *samples);
+  if (steps < 1) throw InvalidOptions("order repair: steps " + std::to_string(steps) + " < 1");
+  Eigen::MatrixX3d& x = samples->positions;
+  const auto vf = vertex_faces(faces, static_cast<size_t>(x.rows()));
+  const bool colors = !samples->colors.empty() && input.has_colors();
+  std::vector<unsigned char> moved(static_cast<size_t>(x.rows()), 0);
+  int reordered = 0;
+  for (const domain::Face& t : faces) {
+    if (face_order(input, guide, x, t) >= 0) continue;
+    const int before = reversed_around(input, guide, faces, vf, x, t);
+    std::array<Vec3, 3> start{};
+    for (size_t k = 0; k < 3; ++k) start[k] = row3(x, t[k]);
+    bool done = false;
+    for (int step = 1; step <= steps && !done; ++step) {
+      const double a = static_cast<double>(step) / steps;
+      std::array<SurfacePoint, 3> sp{};
+      for (size_t k = 0; k < 3; ++k) {
+        const SurfacePoint& ref = guide.reference[static_cast<size_t>(t[k])];
+        sp[k] = step == steps ? ref : query.closest_point(start[k] + a * (ref.position - start[k]));
+        x.row(t[k]) = sp[k].position.transpose();
+      }
+      done = face_order(input, guide, x, t) > 0 &&
+             reversed_around(input, guide, faces, vf, x, t) < before;
+      if (!done) continue;
+      for (size_t k = 0; k < 3; ++k) {
+        const auto s = static_cast<size_t>(t[k]);
+        moved[s] = 1;
+        samples->faces[s] = sp[k].face;
+        samples->surface_distance[s] = 0.0;
+        if (colors) samples->colors[s] = interpolate_color(input, sp[k]);
+      }
+    }
+    if (done)
+      ++reordered;
+    else
+      for (size_t k = 0; k < 3; ++k) x.row(t[k]) = start[k].transpose();
+  }
+  report->reordered_faces = reordered;
+  report->moved_samples = static_cast<int>(std::count(moved.begin(), moved.end(), 1));
+  int after = 0;
+  for (const domain::Face& t : faces) after += face_order(input, guide, x, t) < 0;
+  report->reversed_after = after;
 }
 
 }  // namespace semireg::multires

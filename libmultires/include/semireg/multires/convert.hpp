@@ -119,6 +119,10 @@ struct ConvertOptions {
   //! eight-mesh set it removes most finest folds but raises some levels' limit RMS by more than
   //! 10 % (cow, femur: docs/convert.md); `semireg convert --fold-repair N` turns it on.
   RepairOptions repair{0};
+  //! Order repair of the final samples (resample.hpp reorder_samples), decomposition base with
+  //! `--resample shoot` only: reversed finest faces walk their samples towards their p^-1
+  //! references in this many steps; 0 = off (the default; docs/finest_table.md section 5).
+  int order_repair_steps = 0;
   AnalysisOptions analysis = hierarchy_analysis_defaults();
   LevelErrors level_errors = LevelErrors::all;
   //! Area samples per surface and direction for the level errors (plus all vertices for the max);

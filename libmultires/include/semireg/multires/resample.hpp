@@ -17,6 +17,7 @@
 //! Colours: where the input has vertex colours, each sample gets the barycentric interpolation
 //! of the colours of the face it lies on (for plane points: at their closest surface point).
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -95,6 +96,28 @@ struct ResampleResult {
   void reset(int n, SampleKind kind, bool with_colors);
 };
 
+//! Order of the finest faces on the input (issue 11 item 2): each face's three samples against
+//! their SampleGuide references (p^-1 points, which lie in the domain's order). Both triangles
+//! are projected on the input normal at the reference (the sum of the three reference faces'
+//! normals); a face is *reversed* when the two signed areas have opposite signs, *wrong-sheet*
+//! when a sample lies farther from its reference than the guide radius, and *folds* when one of
+//! its interior edges turns by more than 120 degrees (the mesh_quality fold measure).
+struct OrderReport {
+  bool measured = false;  //!< false: no guide (not a decomposition base, or `--resample param`)
+  int faces = 0;          //!< finest faces
+  int reversed = 0;       //!< all reversed faces
+  int wrong_sheet = 0;    //!< all faces with a wrong-sheet sample
+  int reference_degenerate = 0;  //!< reference triangle of (near) zero projected area: not classed
+  int fold_faces = 0;            //!< faces touching a fold (> 120 degrees)
+  int fold_reversed = 0;         //!< of those: reversed, right sheet
+  int fold_wrong_sheet = 0;      //!< wrong sheet, not reversed
+  int fold_both = 0;             //!< reversed and wrong sheet
+  int fold_neither = 0;  //!< right order, right sheet (the fold is elsewhere: shape, creases)
+  //! reorder_samples(): faces reordered, samples moved, faces still reversed after it.
+  int reordered_faces = 0, moved_samples = 0, reversed_after = 0;
+  std::string brief() const;
+};
+
 struct ResampleReport {
   int num_samples = 0;
   int num_hits = 0;                //!< accepted normal-shooting hits
@@ -118,6 +141,7 @@ struct ResampleReport {
   double mean_shift = 0.0, max_shift = 0.0;        //!< limit position -> sample distance, absolute
   double diagonal = 0.0;  //!< the input's bounding-box diagonal (the unit of the options)
   bool colors_transferred = false;
+  OrderReport order;  //!< of the final samples (convert fills it after every pass)
   std::vector<std::string> warnings;
   double seconds = 0.0;
   int num_guards() const {
@@ -140,6 +164,21 @@ ResampleResult resample(const domain::TriMesh& input, const domain::SurfaceQuery
                         const Eigen::MatrixX3d& limit_positions,
                         const Eigen::MatrixX3d& limit_normals, const ResampleOptions& options = {},
                         ResampleReport* report = nullptr, const SampleGuide* guide = nullptr);
+
+//! Classify every finest face (`faces`, on the samples' positions) as above.
+//! \throw InvalidInput if the guide's size is not the sample count.
+OrderReport measure_order(const domain::TriMesh& input, const std::vector<domain::Face>& faces,
+                          const ResampleResult& samples, const SampleGuide& guide);
+
+//! Order repair (`--order-repair N`, off by default): every reversed face moves its samples
+//! towards their references on the input, in N steps (the point at t along the segment hit ->
+//! reference, projected back with the closest point; t = 1 is the reference itself, in the right
+//! order) until the face is in the right order, accepting a step only if fewer faces around the
+//! moved samples are reversed than before. Serial over the reversed faces in index order
+//! (deterministic). Fills `report`'s reorder counts.
+void reorder_samples(const domain::TriMesh& input, const domain::SurfaceQuery& query,
+                     const std::vector<domain::Face>& faces, const SampleGuide& guide, int steps,
+                     ResampleResult* samples, OrderReport* report);
 
 //! Tangential relaxation of the resampled finest level (an addition to paper §4). Normal
 //! shooting from a coarse smooth domain bunches samples where the domain is far from the input
