@@ -281,6 +281,53 @@ TEST(Resample, GuideKeepsTheHitOnTheReferenceSheet) {
   EXPECT_THROW(resample(slab, q, pos, nrm, {}, nullptr, &guide), InvalidInput);
 }
 
+// Finest faces on a flat input whose references are a 3 x 3 grid: the centre sample pushed past
+// its right neighbour reverses the faces on that side; order repair walks it back.
+TEST(Order, ReversedFacesAreCountedAndReordered) {
+  const TriMesh input = grid(8, -1.0, 3.0, -1.0, 3.0, 0.0);
+  domain::SurfaceQuery q(input);
+  const TriMesh finest = grid(2, 0.0, 2.0, 0.0, 2.0, 0.0);  // 9 samples, 8 faces, centre 4
+  SampleGuide guide;
+  for (const Vec3& p : finest.positions) guide.reference.push_back(q.closest_point(p));
+  guide.radius.assign(9, 5.0);
+  ResampleResult samples;
+  samples.reset(9, SampleKind::kHit, false);
+  samples.positions = to_matrix(finest.positions);
+  OrderReport right = measure_order(input, finest.faces, samples, guide);
+  EXPECT_TRUE(right.measured);
+  EXPECT_EQ(right.faces, 8);
+  EXPECT_EQ(right.reversed, 0);
+  EXPECT_EQ(right.wrong_sheet, 0);
+  EXPECT_EQ(right.fold_faces, 0);
+
+  samples.positions.row(4) << 2.6, 1.0, 0.0;  // past sample 5 at (2, 1)
+  OrderReport bad = measure_order(input, finest.faces, samples, guide);
+  EXPECT_GT(bad.reversed, 0);
+  EXPECT_GT(bad.fold_faces, 0);  // flat: a reversed face turns by 180 degrees against the next
+  EXPECT_EQ(bad.fold_faces,
+            bad.fold_reversed + bad.fold_wrong_sheet + bad.fold_both + bad.fold_neither);
+  EXPECT_GT(bad.fold_reversed, 0);
+  EXPECT_EQ(bad.wrong_sheet, 0);
+  guide.radius[4] = 0.5;  // now the centre sample is also off its sheet patch
+  OrderReport both = measure_order(input, finest.faces, samples, guide);
+  EXPECT_EQ(both.wrong_sheet, 6);  // the centre sample's six faces
+  EXPECT_GT(both.fold_both, 0);
+  guide.radius[4] = 5.0;
+
+  reorder_samples(input, q, finest.faces, guide, 4, &samples, &bad);
+  EXPECT_GT(bad.reordered_faces, 0);
+  EXPECT_GE(bad.moved_samples, 1);
+  EXPECT_EQ(bad.reversed_after, 0);
+  EXPECT_LT(samples.positions(4, 0), 2.0);           // back on the left of its right neighbour
+  EXPECT_NEAR(samples.positions(4, 2), 0.0, 1e-12);  // on the input
+  EXPECT_EQ(measure_order(input, finest.faces, samples, guide).reversed, 0);
+
+  guide.reference.pop_back();
+  EXPECT_THROW(measure_order(input, finest.faces, samples, guide), InvalidInput);
+  guide.reference.push_back(q.closest_point(finest.positions[8]));
+  EXPECT_THROW(reorder_samples(input, q, finest.faces, guide, 0, &samples, &bad), InvalidOptions);
+}
+
 TEST(Resample, ColoursAreInterpolatedAtTheSamples) {
   TriMesh input = grid(10, 0, 1, 0, 1, 0);
   for (const Vec3& p : input.positions)
