@@ -783,16 +783,48 @@ std::vector<std::vector<int>> vertex_faces(const std::vector<domain::Face>& face
   return vf;
 }
 
-int reversed_around(const domain::TriMesh& input, const SampleGuide& guide,
-                    const std::vector<domain::Face>& faces, const std::vector<std::vector<int>>& vf,
-                    const Eigen::MatrixX3d& x, const domain::Face& t) {
+// The faces around a face's three samples.
+std::vector<int> faces_around(const std::vector<std::vector<int>>& vf, const domain::Face& t) {
   std::vector<int> around;
   for (int v : t)
     for (int g : vf[static_cast<size_t>(v)]) around.push_back(g);
   std::sort(around.begin(), around.end());
   around.erase(std::unique(around.begin(), around.end()), around.end());
+  return around;
+}
+
+int reversed_among(const domain::TriMesh& input, const SampleGuide& guide,
+                   const std::vector<domain::Face>& faces, const std::vector<int>& around,
+                   const Eigen::MatrixX3d& x) {
   int n = 0;
   for (int g : around) n += face_order(input, guide, x, faces[static_cast<size_t>(g)]) < 0;
+  return n;
+}
+
+Vec3 area_normal(const Eigen::MatrixX3d& x, const domain::Face& t) {
+  return (row3(x, t[1]) - row3(x, t[0])).cross(row3(x, t[2]) - row3(x, t[0]));
+}
+
+// Fold edges (> 120 degrees) between a face of `around` and a neighbour sharing two samples
+// (each pair counted from both sides; only compared with itself).
+int folds_among(const std::vector<domain::Face>& faces, const std::vector<std::vector<int>>& vf,
+                const std::vector<int>& around, const Eigen::MatrixX3d& x) {
+  int n = 0;
+  for (int f : around) {
+    const domain::Face& t = faces[static_cast<size_t>(f)];
+    const Vec3 nf = area_normal(x, t);
+    for (size_t k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      for (int g : vf[static_cast<size_t>(a)]) {
+        if (g == f) continue;
+        const domain::Face& u = faces[static_cast<size_t>(g)];
+        if (std::find(u.begin(), u.end(), b) == u.end()) continue;
+        const Vec3 ng = area_normal(x, u);
+        const double d = nf.norm() * ng.norm();
+        n += d > 0.0 && nf.dot(ng) < -0.5 * d;
+      }
+    }
+  }
   return n;
 }
 
@@ -810,7 +842,9 @@ void reorder_samples(const domain::TriMesh& input, const domain::SurfaceQuery& q
   int reordered = 0;
   for (const domain::Face& t : faces) {
     if (face_order(input, guide, x, t) >= 0) continue;
-    const int before = reversed_around(input, guide, faces, vf, x, t);
+    const std::vector<int> around = faces_around(vf, t);
+    const int before = reversed_among(input, guide, faces, around, x);
+    const int folds_before = folds_among(faces, vf, around, x);
     std::array<Vec3, 3> start{};
     for (size_t k = 0; k < 3; ++k) start[k] = row3(x, t[k]);
     bool done = false;
@@ -823,7 +857,8 @@ void reorder_samples(const domain::TriMesh& input, const domain::SurfaceQuery& q
         x.row(t[k]) = sp[k].position.transpose();
       }
       done = face_order(input, guide, x, t) > 0 &&
-             reversed_around(input, guide, faces, vf, x, t) < before;
+             reversed_among(input, guide, faces, around, x) < before &&
+             folds_among(faces, vf, around, x) <= folds_before;
       if (!done) continue;
       for (size_t k = 0; k < 3; ++k) {
         const auto s = static_cast<size_t>(t[k]);

@@ -174,8 +174,8 @@ OrderReport measure_order(const domain::TriMesh& input, const std::vector<domain
 //! towards their references on the input, in N steps (the point at t along the segment hit ->
 //! reference, projected back with the closest point; t = 1 is the reference itself, in the right
 //! order) until the face is in the right order, accepting a step only if fewer faces around the
-//! moved samples are reversed than before. Serial over the reversed faces in index order
-//! (deterministic). Fills `report`'s reorder counts.
+//! moved samples are reversed than before and no more of their edges fold (> 120 degrees). Serial
+//! over the reversed faces in index order (deterministic). Fills `report`'s reorder counts.
 void reorder_samples(const domain::TriMesh& input, const domain::SurfaceQuery& query,
                      const std::vector<domain::Face>& faces, const SampleGuide& guide, int steps,
                      ResampleResult* samples, OrderReport* report);
