@@ -121,7 +121,7 @@ struct ConvertOptions {
   RepairOptions repair{0};
   //! Order repair of the final samples (resample.hpp reorder_samples), decomposition base with
   //! `--resample shoot` only: reversed finest faces walk their samples towards their p^-1
-  //! references in this many steps; 0 = off (the default; docs/finest_table.md section 5).
+  //! references in this many steps; 0 = off (the default; docs/finest_table.md section 8).
   int order_repair_steps = 0;
   AnalysisOptions analysis = hierarchy_analysis_defaults();
   LevelErrors level_errors = LevelErrors::all;
