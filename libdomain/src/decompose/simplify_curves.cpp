@@ -108,7 +108,7 @@ struct Seg {
 
 class Grid {
  public:
-  Grid(Vec2 lo, Vec2 hi, int n) : lo_(lo), n_(n), cells_(static_cast<size_t>(n) * n) {
+  Grid(const Vec2& lo, const Vec2& hi, int n) : lo_(lo), n_(n), cells_(static_cast<size_t>(n) * n) {
     Vec2 ext = (hi - lo).cwiseMax(Vec2(1e-12, 1e-12));
     inv_ = Vec2(n / ext.x(), n / ext.y());
   }
