@@ -234,7 +234,8 @@ TEST(Resample, GuideKeepsTheHitOnTheReferenceSheet) {
 TEST(Order, ReversedFacesAreCountedAndReordered) {
   const TriMesh input = test::grid(8, 8, {-1.0, 3.0, -1.0, 3.0}, 0.0);
   domain::SurfaceQuery q(input);
-  const TriMesh finest = test::grid(2, 2, {0.0, 2.0, 0.0, 2.0}, 0.0);  // 9 samples, 8 faces, centre 4
+  const TriMesh finest =
+      test::grid(2, 2, {0.0, 2.0, 0.0, 2.0}, 0.0);  // 9 samples, 8 faces, centre 4
   SampleGuide guide;
   for (const Vec3& p : finest.positions) guide.reference.push_back(q.closest_point(p));
   guide.radius.assign(9, 5.0);

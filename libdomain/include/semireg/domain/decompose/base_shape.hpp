@@ -27,15 +27,15 @@ struct BaseShapeOptions {
   //! Faces whose smallest 3D angle (degrees) is below this are improved; the rest of the base is
   //! left as it is (its faces were placed to follow the input within epsilon). In [0, 60); 0 = off.
   double target_angle_deg = 20.0;
-  int max_rounds = 12;         //!< rounds of (flips, vertex moves); in [1, 100]
-  bool flip_edges = true;      //!< the flips
-  bool move_vertices = true;   //!< the vertex moves (interior and along curves)
+  int max_rounds = 12;        //!< rounds of (flips, vertex moves); in [1, 100]
+  bool flip_edges = true;     //!< the flips
+  bool move_vertices = true;  //!< the vertex moves (interior and along curves)
   //! With move_vertices: junctions move too (curves within the curve tolerance of their edges).
   //! Off by default: it raises mushroom's and mannequin-devil's smallest angle (2.1 -> 6.9,
   //! 3.0 -> 8.2 deg) but gives bunny00's repaired finest level 67 self-intersecting face pairs
   //! (0 without), so it is `--move-junctions`, opt-in (docs/decomposition.md).
   bool move_junctions = false;
-  void validate() const;       //!< throws InvalidOptions naming the field, value and rule
+  void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
 //! Bins of the smallest-angle distribution: faces with smallest angle in [0, 2), [2, 5), [5, 10),
