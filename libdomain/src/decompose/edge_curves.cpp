@@ -100,32 +100,32 @@ class CurveExtractor {
  public:
   CurveExtractor(const RegionMap& region_map, const ShapeImage& shape_image, const CutMesh& m1,
                  const std::vector<Vec2>& m1_uv, const EdgeCurvesOptions& opts)
-      : regions(region_map),
-        image(shape_image),
-        cut(m1),
-        uv(m1_uv),
-        options(opts),
-        W(shape_image.width),
-        H(shape_image.height),
-        upp(shape_image.uv_per_pixel),
-        nb(static_cast<int>(m1.boundary.size())) {}
+      : regions_(region_map),
+        image_(shape_image),
+        cut_(m1),
+        uv_(m1_uv),
+        options_(opts),
+        W_(shape_image.width),
+        H_(shape_image.height),
+        upp_(shape_image.uv_per_pixel),
+        nb_(static_cast<int>(m1.boundary.size())) {}
 
   CurveNetwork run(EdgeCurvesReport& report) {
     march_squares();
     link_graph();
     trace_chains();
     domain_loop();
-    for (const Chain& c : chains) region_curve(c);
-    if (!cut.seams.empty() && options.seam_match_px * upp > 0.0)
-      for (int s = 0; s < static_cast<int>(cut.seams.size()); ++s) match_seam(s);
-    if (options.merge_nodes_px > 0.0) merge_close_nodes();
+    for (const Chain& c : chains_) region_curve(c);
+    if (!cut_.seams.empty() && options_.seam_match_px * upp_ > 0.0)
+      for (int s = 0; s < static_cast<int>(cut_.seams.size()); ++s) match_seam(s);
+    if (options_.merge_nodes_px > 0.0) merge_close_nodes();
     drop_degenerate_curves();
     compact_nodes();
     boundary_pieces();
     seam_twins();
     count();
-    report = rep;
-    return std::move(net);
+    report = rep_;
+    return std::move(net_);
   }
 
  private:
@@ -155,67 +155,69 @@ class CurveExtractor {
   int boundary_node(int pos);
   int junction_node(int j);
   Vec2 junction_centre(int j) const {
-    return image.pixel_center(junction_cells[j].cx, junction_cells[j].cy) + Vec2(0.5, 0.5) * upp;
+    return image_.pixel_center(junction_cells_[j].cx, junction_cells_[j].cy) +
+           Vec2(0.5, 0.5) * upp_;
   }
 
   // Pixel edges: horizontal H(x, y) joins pixels (x, y), (x+1, y), x in [-1, W-1], y in [-1, H];
   // vertical V(x, y) joins (x, y), (x, y+1), x in [-1, W], y in [-1, H-1].
-  int L(int x, int y) const { return regions.at(x, y); }
-  int hid(int x, int y) const { return (y + 1) * (W + 1) + (x + 1); }
-  int vid(int x, int y) const { return (W + 1) * (H + 2) + (y + 1) * (W + 2) + (x + 1); }
+  int label_at(int x, int y) const { return regions_.at(x, y); }  // the region of pixel (x, y)
+  int hid(int x, int y) const { return (y + 1) * (W_ + 1) + (x + 1); }
+  int vid(int x, int y) const { return (W_ + 1) * (H_ + 2) + (y + 1) * (W_ + 2) + (x + 1); }
   int make_point(int eid, int x0, int y0, int x1, int y1) {
-    int& p = point_of_edge[eid];
+    int& p = point_of_edge_[eid];
     if (p < 0) {
-      p = static_cast<int>(point_uv.size());
-      Vec2 a = image.pixel_center(x0, y0), b = image.pixel_center(x1, y1);
-      point_uv.push_back(0.5 * (a + b));
-      point_labels.push_back({L(x0, y0), L(x1, y1)});
-      point_pixel_uv.push_back({a, b});
+      p = static_cast<int>(point_uv_.size());
+      Vec2 a = image_.pixel_center(x0, y0), b = image_.pixel_center(x1, y1);
+      point_uv_.push_back(0.5 * (a + b));
+      point_labels_.push_back({label_at(x0, y0), label_at(x1, y1)});
+      point_pixel_uv_.push_back({a, b});
     }
     return p;
   }
 
-  const RegionMap& regions;
-  const ShapeImage& image;
-  const CutMesh& cut;
-  const std::vector<Vec2>& uv;
-  const EdgeCurvesOptions& options;
-  const int W, H;
-  const double upp;
-  const int nb;
-  EdgeCurvesReport rep;
-  CurveNetwork net;
+  const RegionMap& regions_;
+  const ShapeImage& image_;
+  const CutMesh& cut_;
+  const std::vector<Vec2>& uv_;
+  const EdgeCurvesOptions& options_;
+  const int W_, H_;
+  const double upp_;
+  const int nb_;
+  EdgeCurvesReport rep_;
+  CurveNetwork net_;
   // marching squares
-  std::vector<int> point_of_edge;
-  std::vector<Vec2> point_uv;
-  std::vector<std::array<int, 2>> point_labels;  // labels of the first / second pixel
-  std::vector<std::array<Vec2, 2>> point_pixel_uv;
+  std::vector<int> point_of_edge_;
+  std::vector<Vec2> point_uv_;
+  std::vector<std::array<int, 2>> point_labels_;  // labels of the first / second pixel
+  std::vector<std::array<Vec2, 2>> point_pixel_uv_;
   // Links are collected first, with junction ids encoded as negative numbers -(j + 1).
-  std::vector<std::array<int, 2>> links;
-  std::vector<JunctionCell> junction_cells;
-  int np = 0, nj = 0;
-  std::vector<std::vector<int>> adj;
-  std::vector<Chain> chains;
+  std::vector<std::array<int, 2>> links_;
+  std::vector<JunctionCell> junction_cells_;
+  int np_ = 0, nj_ = 0;
+  std::vector<std::vector<int>> adj_;
+  std::vector<Chain> chains_;
   // the exact domain loop
-  std::vector<Vec2> poly;
-  bool ccw = true;
-  std::unique_ptr<PolygonTest> inside;
-  std::vector<std::vector<SeamRef>> vertex_seams;
-  std::vector<std::array<int, 2>> edge_label;  // per boundary edge: (seam, side), -1 = none
-  std::vector<int> edge_face;                  // per boundary edge: the face it borders
-  std::vector<int> boundary_pos;               // cut vertex -> loop position, -1
+  std::vector<Vec2> poly_;
+  bool ccw_ = true;
+  std::unique_ptr<PolygonTest> inside_;
+  std::vector<std::vector<SeamRef>> vertex_seams_;
+  std::vector<std::array<int, 2>> edge_label_;  // per boundary edge: (seam, side), -1 = none
+  std::vector<int> edge_face_;                  // per boundary edge: the face it borders
+  std::vector<int> boundary_pos_;               // cut vertex -> loop position, -1
   // nodes
-  std::map<int, int> node_of_junction;      // junction cell -> node
-  std::map<int, int> node_of_boundary_pos;  // loop position -> node
-  std::set<int> boundary_split;             // loop positions that are nodes
-  size_t first_boundary_curve = 0;
+  std::map<int, int> node_of_junction_;      // junction cell -> node
+  std::map<int, int> node_of_boundary_pos_;  // loop position -> node
+  std::set<int> boundary_split_;             // loop positions that are nodes
+  size_t first_boundary_curve_ = 0;
 };
 
 void CurveExtractor::march_squares() {
-  point_of_edge.assign((W + 1) * (H + 2) + (W + 2) * (H + 1), -1);
-  for (int cy = -1; cy < H; ++cy)
-    for (int cx = -1; cx < W; ++cx) {
-      const int a[4] = {L(cx, cy), L(cx + 1, cy), L(cx + 1, cy + 1), L(cx, cy + 1)};
+  point_of_edge_.assign((W_ + 1) * (H_ + 2) + (W_ + 2) * (H_ + 1), -1);
+  for (int cy = -1; cy < H_; ++cy)
+    for (int cx = -1; cx < W_; ++cx) {
+      const int a[4] = {label_at(cx, cy), label_at(cx + 1, cy), label_at(cx + 1, cy + 1),
+                        label_at(cx, cy + 1)};
       if (a[0] == a[1] && a[1] == a[2] && a[2] == a[3]) continue;
       // edge e joins corners e and e+1: bottom, right, top, left
       int pts[4] = {-1, -1, -1, -1};
@@ -225,10 +227,10 @@ void CurveExtractor::march_squares() {
       if (a[3] != a[0]) pts[3] = make_point(vid(cx, cy), cx, cy, cx, cy + 1);
       std::set<int> labels(a, a + 4);
       if (labels.size() >= 3) {
-        int j = static_cast<int>(junction_cells.size());
-        junction_cells.push_back({cx, cy, labels.count(-1) > 0});
+        int j = static_cast<int>(junction_cells_.size());
+        junction_cells_.push_back({cx, cy, labels.count(-1) > 0});
         for (int e = 0; e < 4; ++e)
-          if (pts[e] >= 0) links.push_back({pts[e], -(j + 1)});
+          if (pts[e] >= 0) links_.push_back({pts[e], -(j + 1)});
         continue;
       }
       int changes = 0;
@@ -237,129 +239,129 @@ void CurveExtractor::march_squares() {
         int p = -1, q = -1;
         for (int e = 0; e < 4; ++e)
           if (pts[e] >= 0) (p < 0 ? p : q) = pts[e];
-        links.push_back({p, q});
+        links_.push_back({p, q});
       } else {  // saddle: a0 == a2 != a1 == a3
-        ++rep.num_saddles;
+        ++rep_.num_saddles;
         int la = a[0], lb = a[1];
         bool a_connects = (lb == -1) || (la != -1 && la < lb);
         if (a_connects) {  // diagonal c0-c2 joined: cut off corners c1 and c3
-          links.push_back({pts[0], pts[1]});
-          links.push_back({pts[2], pts[3]});
+          links_.push_back({pts[0], pts[1]});
+          links_.push_back({pts[2], pts[3]});
         } else {  // diagonal c1-c3 joined: cut off corners c0 and c2
-          links.push_back({pts[3], pts[0]});
-          links.push_back({pts[1], pts[2]});
+          links_.push_back({pts[3], pts[0]});
+          links_.push_back({pts[1], pts[2]});
         }
       }
     }
 }
 
 void CurveExtractor::link_graph() {
-  np = static_cast<int>(point_uv.size());
-  nj = static_cast<int>(junction_cells.size());
-  auto gid = [&](int v) { return v >= 0 ? v : np + (-v - 1); };
-  adj.assign(np + nj, {});
-  for (const auto& l : links) {
+  np_ = static_cast<int>(point_uv_.size());
+  nj_ = static_cast<int>(junction_cells_.size());
+  auto gid = [&](int v) { return v >= 0 ? v : np_ + (-v - 1); };
+  adj_.assign(np_ + nj_, {});
+  for (const auto& l : links_) {
     int u = gid(l[0]), v = gid(l[1]);
-    adj[u].push_back(v);
-    adj[v].push_back(u);
+    adj_[u].push_back(v);
+    adj_[v].push_back(u);
   }
-  for (int p = 0; p < np; ++p)
-    if (adj[p].size() != 2)
+  for (int p = 0; p < np_; ++p)
+    if (adj_[p].size() != 2)
       throw ProcessingError("edge_curves: internal error: curve point " + std::to_string(p) +
-                            " has " + std::to_string(adj[p].size()) + " links");
+                            " has " + std::to_string(adj_[p].size()) + " links");
 }
 
 // From each junction along each link, then the remaining closed loops.
 void CurveExtractor::trace_chains() {
-  std::vector<char> used_point(np, 0);
-  for (int j = 0; j < nj; ++j) {
-    int start = np + j;
-    for (int first : adj[start]) {
-      if (first < np && used_point[first]) continue;
+  std::vector<char> used_point(np_, 0);
+  for (int j = 0; j < nj_; ++j) {
+    int start = np_ + j;
+    for (int first : adj_[start]) {
+      if (first < np_ && used_point[first]) continue;
       Chain c;
       c.verts.push_back(start);
       int prev = start, cur = first;
-      while (cur < np) {
+      while (cur < np_) {
         used_point[cur] = 1;
         c.verts.push_back(cur);
-        int next = adj[cur][0] == prev ? adj[cur][1] : adj[cur][0];
-        if (adj[cur][0] == prev && adj[cur][1] == prev) next = prev;  // both links to one node
+        int next = adj_[cur][0] == prev ? adj_[cur][1] : adj_[cur][0];
+        if (adj_[cur][0] == prev && adj_[cur][1] == prev) next = prev;  // both links to one node
         prev = cur;
         cur = next;
       }
       c.verts.push_back(cur);
-      if (first >= np) {  // two junctions linked directly: no point in between (cannot happen:
-        continue;         // links always touch a point), kept defensive
+      if (first >= np_) {  // two junctions linked directly: no point in between (cannot happen:
+        continue;          // links always touch a point), kept defensive
       }
-      chains.push_back(std::move(c));
+      chains_.push_back(std::move(c));
     }
   }
-  for (int p = 0; p < np; ++p) {
+  for (int p = 0; p < np_; ++p) {
     if (used_point[p]) continue;
     Chain c;
     c.closed = true;
-    int prev = adj[p][1], cur = p;
+    int prev = adj_[p][1], cur = p;
     while (true) {
       used_point[cur] = 1;
       c.verts.push_back(cur);
-      int next = adj[cur][0] == prev ? adj[cur][1] : adj[cur][0];
+      int next = adj_[cur][0] == prev ? adj_[cur][1] : adj_[cur][0];
       prev = cur;
       cur = next;
       if (cur == p) break;
     }
     c.verts.push_back(p);
-    chains.push_back(std::move(c));
+    chains_.push_back(std::move(c));
   }
 }
 
 // The domain polygon p(dM1), the seam chains, and per boundary edge its (seam, side) and face.
 void CurveExtractor::domain_loop() {
-  poly.resize(nb);
-  for (int i = 0; i < nb; ++i) poly[i] = uv[cut.boundary[i]];
+  poly_.resize(nb_);
+  for (int i = 0; i < nb_; ++i) poly_[i] = uv_[cut_.boundary[i]];
   double signed_area = 0.0;
-  for (int i = 0; i < nb; ++i) signed_area += cross2(poly[i], poly[(i + 1) % nb]);
-  ccw = signed_area > 0.0;
-  inside = std::make_unique<PolygonTest>(poly, image.uv_min.y(), upp, H);
+  for (int i = 0; i < nb_; ++i) signed_area += cross2(poly_[i], poly_[(i + 1) % nb_]);
+  ccw_ = signed_area > 0.0;
+  inside_ = std::make_unique<PolygonTest>(poly_, image_.uv_min.y(), upp_, H_);
 
   // Per boundary edge: (seam, side) label and the face it borders.
   std::unordered_map<std::uint64_t, int> face_of_edge;
-  for (int f = 0; f < cut.mesh.num_faces(); ++f)
+  for (int f = 0; f < cut_.mesh.num_faces(); ++f)
     for (int e = 0; e < 3; ++e)
-      face_of_edge[detail::undirected_edge_key(cut.mesh.faces[f][e],
-                                               cut.mesh.faces[f][(e + 1) % 3])] = f;
+      face_of_edge[detail::undirected_edge_key(cut_.mesh.faces[f][e],
+                                               cut_.mesh.faces[f][(e + 1) % 3])] = f;
   std::unordered_map<std::uint64_t, SeamRef> seam_edge;
-  vertex_seams.assign(cut.mesh.positions.size(), {});
-  for (int s = 0; s < static_cast<int>(cut.seams.size()); ++s)
+  vertex_seams_.assign(cut_.mesh.positions.size(), {});
+  for (int s = 0; s < static_cast<int>(cut_.seams.size()); ++s)
     for (int k = 0; k < 2; ++k) {
-      const auto& chain = cut.seams[s].sides[k];
+      const auto& chain = cut_.seams[s].sides[k];
       for (int i = 0; i < static_cast<int>(chain.size()); ++i) {
-        if (chain[i] < 0 || chain[i] >= static_cast<int>(vertex_seams.size()))
+        if (chain[i] < 0 || chain[i] >= static_cast<int>(vertex_seams_.size()))
           throw InvalidInput("edge_curves: seam " + std::to_string(s) + " side " +
                              std::to_string(k) + " has invalid cut vertex " +
                              std::to_string(chain[i]));
-        vertex_seams[chain[i]].push_back({s, k, i});
+        vertex_seams_[chain[i]].push_back({s, k, i});
         if (i + 1 < static_cast<int>(chain.size()))
           seam_edge[detail::undirected_edge_key(chain[i], chain[i + 1])] = {s, k, i};
       }
     }
-  edge_label.assign(nb, {-1, -1});
-  edge_face.assign(nb, -1);
-  for (int i = 0; i < nb; ++i) {
-    auto key = detail::undirected_edge_key(cut.boundary[i], cut.boundary[(i + 1) % nb]);
+  edge_label_.assign(nb_, {-1, -1});
+  edge_face_.assign(nb_, -1);
+  for (int i = 0; i < nb_; ++i) {
+    auto key = detail::undirected_edge_key(cut_.boundary[i], cut_.boundary[(i + 1) % nb_]);
     auto it = seam_edge.find(key);
-    if (it != seam_edge.end()) edge_label[i] = {it->second.seam, it->second.side};
+    if (it != seam_edge.end()) edge_label_[i] = {it->second.seam, it->second.side};
     auto fi = face_of_edge.find(key);
-    if (fi != face_of_edge.end()) edge_face[i] = fi->second;
+    if (fi != face_of_edge.end()) edge_face_[i] = fi->second;
   }
-  boundary_pos.assign(cut.mesh.positions.size(), -1);
-  for (int i = 0; i < nb; ++i) boundary_pos[cut.boundary[i]] = i;
+  boundary_pos_.assign(cut_.mesh.positions.size(), -1);
+  for (int i = 0; i < nb_; ++i) boundary_pos_[cut_.boundary[i]] = i;
 }
 
 int CurveExtractor::nearest_boundary_vertex(const Vec2& p) const {
   int best = 0;
   double bd = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < nb; ++i) {
-    double d = (poly[i] - p).squaredNorm();
+  for (int i = 0; i < nb_; ++i) {
+    double d = (poly_[i] - p).squaredNorm();
     if (d < bd) {
       bd = d;
       best = i;
@@ -369,30 +371,30 @@ int CurveExtractor::nearest_boundary_vertex(const Vec2& p) const {
 }
 
 int CurveExtractor::boundary_node(int pos) {
-  auto it = node_of_boundary_pos.find(pos);
-  if (it != node_of_boundary_pos.end()) return it->second;
-  int id = static_cast<int>(net.nodes.size());
+  auto it = node_of_boundary_pos_.find(pos);
+  if (it != node_of_boundary_pos_.end()) return it->second;
+  int id = static_cast<int>(net_.nodes.size());
   CurveNode node;
   node.kind = NodeKind::Boundary;
-  node.cut_vertex = cut.boundary[pos];
-  node.uv = poly[pos];
-  net.nodes.push_back(node);
-  node_of_boundary_pos[pos] = id;
+  node.cut_vertex = cut_.boundary[pos];
+  node.uv = poly_[pos];
+  net_.nodes.push_back(node);
+  node_of_boundary_pos_[pos] = id;
   return id;
 }
 
 int CurveExtractor::junction_node(int j) {
-  const JunctionCell& jc = junction_cells[j];
+  const JunctionCell& jc = junction_cells_[j];
   Vec2 centre = junction_centre(j);
   if (jc.touches_outside) return boundary_node(nearest_boundary_vertex(centre));
-  auto it = node_of_junction.find(j);
-  if (it != node_of_junction.end()) return it->second;
-  int id = static_cast<int>(net.nodes.size());
+  auto it = node_of_junction_.find(j);
+  if (it != node_of_junction_.end()) return it->second;
+  int id = static_cast<int>(net_.nodes.size());
   CurveNode node;
   node.kind = NodeKind::Junction;
   node.uv = centre;
-  net.nodes.push_back(node);
-  node_of_junction[j] = id;
+  net_.nodes.push_back(node);
+  node_of_junction_[j] = id;
   return id;
 }
 
@@ -400,65 +402,65 @@ int CurveExtractor::junction_node(int j) {
 void CurveExtractor::region_curve(const Chain& c) {
   int p0 = c.verts[1 % c.verts.size()];
   if (c.closed) p0 = c.verts[0];
-  if (p0 >= np) return;
-  const auto& lab = point_labels[p0];
+  if (p0 >= np_) return;
+  const auto& lab = point_labels_[p0];
   if (lab[0] < 0 || lab[1] < 0) return;  // raster outline: replaced by the exact loop
   EdgeCurve curve;
   curve.kind = CurveKind::RegionBoundary;
   std::vector<int> pts;
   for (int v : c.verts)
-    if (v < np) pts.push_back(v);
+    if (v < np_) pts.push_back(v);
   if (c.closed) pts.pop_back();
   // left / right from the first point and the direction through it
   {
-    Vec2 here = point_uv[pts[0]];
+    Vec2 here = point_uv_[pts[0]];
     Vec2 dir;
     if (c.closed)
-      dir = point_uv[pts[1 % pts.size()]] - point_uv[pts[pts.size() - 1]];
+      dir = point_uv_[pts[1 % pts.size()]] - point_uv_[pts[pts.size() - 1]];
     else {
-      Vec2 prev =
-          c.verts.front() >= np ? junction_centre(c.verts.front() - np) : point_uv[c.verts.front()];
+      Vec2 prev = c.verts.front() >= np_ ? junction_centre(c.verts.front() - np_)
+                                         : point_uv_[c.verts.front()];
       dir = here - prev;
     }
-    const Vec2 side0 = point_pixel_uv[pts[0]][0] - here;
+    const Vec2 side0 = point_pixel_uv_[pts[0]][0] - here;
     bool first_left = cross2(dir, side0) > 0.0;
     curve.regions =
         first_left ? std::array<int, 2>{lab[0], lab[1]} : std::array<int, 2>{lab[1], lab[0]};
   }
   for (int p : pts) {
-    if (inside->inside(point_uv[p]))
-      curve.uv.push_back(point_uv[p]);
+    if (inside_->inside(point_uv_[p]))
+      curve.uv.push_back(point_uv_[p]);
     else
-      ++rep.num_dropped_points;
+      ++rep_.num_dropped_points;
   }
   if (c.closed) {
     if (curve.uv.size() < 3) {
-      ++rep.num_dropped_curves;
+      ++rep_.num_dropped_curves;
       return;
     }
     curve.uv.push_back(curve.uv.front());
-    net.curves.push_back(std::move(curve));
+    net_.curves.push_back(std::move(curve));
     return;
   }
-  curve.from = junction_node(c.verts.front() - np);
-  curve.to = junction_node(c.verts.back() - np);
+  curve.from = junction_node(c.verts.front() - np_);
+  curve.to = junction_node(c.verts.back() - np_);
   if (curve.from == curve.to && curve.uv.size() < 3) {
-    ++rep.num_dropped_curves;  // both ends on one boundary vertex, nothing enclosed
+    ++rep_.num_dropped_curves;  // both ends on one boundary vertex, nothing enclosed
     return;
   }
-  curve.uv.insert(curve.uv.begin(), net.nodes[curve.from].uv);
-  curve.uv.push_back(net.nodes[curve.to].uv);
-  net.curves.push_back(std::move(curve));
+  curve.uv.insert(curve.uv.begin(), net_.nodes[curve.from].uv);
+  curve.uv.push_back(net_.nodes[curve.to].uv);
+  net_.curves.push_back(std::move(curve));
 }
 
 // A region curve crossing a seam reaches both sides at nearby but independently snapped
 // vertices; move the side-1 end onto the side-0 chain index so both uv copies are one point.
 void CurveExtractor::match_seam(int s) {
-  const double match_uv = options.seam_match_px * upp;
-  const Seam& seam = cut.seams[s];
+  const double match_uv = options_.seam_match_px * upp_;
+  const Seam& seam = cut_.seams[s];
   std::vector<std::pair<int, int>> ends[2];  // (chain index, node) per side
-  for (const auto& [pos, node] : node_of_boundary_pos)
-    for (const SeamRef& r : vertex_seams[cut.boundary[pos]])
+  for (const auto& [pos, node] : node_of_boundary_pos_)
+    for (const SeamRef& r : vertex_seams_[cut_.boundary[pos]])
       if (r.seam == s) ends[r.side].push_back({r.index, node});
   std::set<int> taken1;
   std::set<int> indices0, indices1;
@@ -469,8 +471,8 @@ void CurveExtractor::match_seam(int s) {
     for (int b = 0; b < static_cast<int>(ends[1].size()); ++b) {
       int i = ends[0][a].first, j = ends[1][b].first;
       if (i == j) continue;
-      double d = std::min((uv[seam.sides[0][i]] - uv[seam.sides[0][j]]).norm(),
-                          (uv[seam.sides[1][i]] - uv[seam.sides[1][j]]).norm());
+      double d = std::min((uv_[seam.sides[0][i]] - uv_[seam.sides[0][j]]).norm(),
+                          (uv_[seam.sides[1][i]] - uv_[seam.sides[1][j]]).norm());
       if (d <= match_uv) candidates.emplace_back(d, a, b);
     }
   std::sort(candidates.begin(), candidates.end());
@@ -479,23 +481,23 @@ void CurveExtractor::match_seam(int s) {
     (void)d;
     if (done0.count(a) || taken1.count(b)) continue;
     int i = ends[0][a].first, j = ends[1][b].first;
-    if (indices0.count(j) || indices1.count(i) || boundary_pos[seam.sides[1][i]] < 0) continue;
+    if (indices0.count(j) || indices1.count(i) || boundary_pos_[seam.sides[1][i]] < 0) continue;
     // the side-1 node at index j becomes the side-1 copy at index i (if j's copy on side 1
     // is already needed as the twin of a side-0 node at j, skip: nothing to merge)
     done0.insert(a);
     taken1.insert(b);
     int old_node = ends[1][b].second;
-    int new_node = boundary_node(boundary_pos[seam.sides[1][i]]);
+    int new_node = boundary_node(boundary_pos_[seam.sides[1][i]]);
     if (new_node == old_node) continue;
-    for (EdgeCurve& c : net.curves) {
+    for (EdgeCurve& c : net_.curves) {
       if (c.kind != CurveKind::RegionBoundary) continue;
       if (c.from == old_node) {
         c.from = new_node;
-        c.uv.front() = net.nodes[new_node].uv;
+        c.uv.front() = net_.nodes[new_node].uv;
       }
       if (c.to == old_node) {
         c.to = new_node;
-        c.uv.back() = net.nodes[new_node].uv;
+        c.uv.back() = net_.nodes[new_node].uv;
       }
     }
   }
@@ -506,139 +508,139 @@ void CurveExtractor::match_seam(int s) {
 // only give the base mesh a tiny edge. A merged set keeps at most one boundary node, which
 // then decides the position; otherwise the junctions' mean is used.
 void CurveExtractor::merge_close_nodes() {
-  const double limit = options.merge_nodes_px * upp;
-  std::vector<int> parent(net.nodes.size());
+  const double limit = options_.merge_nodes_px * upp_;
+  std::vector<int> parent(net_.nodes.size());
   for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
   std::function<int(int)> find = [&](int a) {
     return parent[a] == a ? a : parent[a] = find(parent[a]);
   };
-  std::vector<int> num_boundary(net.nodes.size(), 0);
-  for (size_t i = 0; i < net.nodes.size(); ++i)
-    num_boundary[i] = net.nodes[i].kind == NodeKind::Boundary;
+  std::vector<int> num_boundary(net_.nodes.size(), 0);
+  for (size_t i = 0; i < net_.nodes.size(); ++i)
+    num_boundary[i] = net_.nodes[i].kind == NodeKind::Boundary;
   std::vector<std::pair<double, int>> short_curves;
-  for (int i = 0; i < static_cast<int>(net.curves.size()); ++i) {
-    const EdgeCurve& c = net.curves[i];
+  for (int i = 0; i < static_cast<int>(net_.curves.size()); ++i) {
+    const EdgeCurve& c = net_.curves[i];
     if (c.from < 0 || c.from == c.to) continue;
     double l = 0.0;
     for (size_t k = 0; k + 1 < c.uv.size(); ++k) l += (c.uv[k + 1] - c.uv[k]).norm();
     if (l < limit) short_curves.emplace_back(l, i);
   }
   std::sort(short_curves.begin(), short_curves.end());
-  std::vector<char> collapsed(net.curves.size(), 0);
+  std::vector<char> collapsed(net_.curves.size(), 0);
   for (const auto& [l, i] : short_curves) {
-    int a = find(net.curves[i].from), b = find(net.curves[i].to);
+    int a = find(net_.curves[i].from), b = find(net_.curves[i].to);
     if (a == b || num_boundary[a] + num_boundary[b] > 1) continue;
     if (num_boundary[b] > num_boundary[a]) std::swap(a, b);  // the boundary node survives
     parent[b] = a;
     num_boundary[a] += num_boundary[b];
     collapsed[i] = 1;
-    ++rep.num_merged_nodes;
+    ++rep_.num_merged_nodes;
   }
-  if (rep.num_merged_nodes > 0) {
-    std::vector<Vec2> sum(net.nodes.size(), Vec2::Zero());
-    std::vector<int> count(net.nodes.size(), 0);
-    for (size_t i = 0; i < net.nodes.size(); ++i) {
+  if (rep_.num_merged_nodes > 0) {
+    std::vector<Vec2> sum(net_.nodes.size(), Vec2::Zero());
+    std::vector<int> count(net_.nodes.size(), 0);
+    for (size_t i = 0; i < net_.nodes.size(); ++i) {
       int r = find(static_cast<int>(i));
-      sum[r] += net.nodes[i].uv;
+      sum[r] += net_.nodes[i].uv;
       ++count[r];
     }
-    for (size_t i = 0; i < net.nodes.size(); ++i)
+    for (size_t i = 0; i < net_.nodes.size(); ++i)
       if (find(static_cast<int>(i)) == static_cast<int>(i) &&
-          net.nodes[i].kind == NodeKind::Junction)
-        net.nodes[i].uv = sum[i] / count[i];
+          net_.nodes[i].kind == NodeKind::Junction)
+        net_.nodes[i].uv = sum[i] / count[i];
     std::vector<EdgeCurve> kept;
-    for (size_t i = 0; i < net.curves.size(); ++i) {
+    for (size_t i = 0; i < net_.curves.size(); ++i) {
       if (collapsed[i]) continue;
-      EdgeCurve& c = net.curves[i];
+      EdgeCurve& c = net_.curves[i];
       if (c.from >= 0) {
         c.from = find(c.from);
         c.to = find(c.to);
-        c.uv.front() = net.nodes[c.from].uv;
-        c.uv.back() = net.nodes[c.to].uv;
+        c.uv.front() = net_.nodes[c.from].uv;
+        c.uv.back() = net_.nodes[c.to].uv;
       }
       kept.push_back(std::move(c));
     }
-    net.curves = std::move(kept);
+    net_.curves = std::move(kept);
   }
 }
 
 void CurveExtractor::drop_degenerate_curves() {
   std::vector<EdgeCurve> kept;
-  for (EdgeCurve& c : net.curves) {
+  for (EdgeCurve& c : net_.curves) {
     if (c.from >= 0 && c.from == c.to && c.uv.size() < 5) {  // 2 nodes + < 3 interior points
-      ++rep.num_dropped_curves;
+      ++rep_.num_dropped_curves;
       continue;
     }
     kept.push_back(std::move(c));
   }
-  net.curves = std::move(kept);
+  net_.curves = std::move(kept);
 }
 
 // Nodes no curve uses go; the boundary nodes are the first loop split points.
 void CurveExtractor::compact_nodes() {
-  std::vector<char> used(net.nodes.size(), 0);
-  for (const EdgeCurve& c : net.curves) {
+  std::vector<char> used(net_.nodes.size(), 0);
+  for (const EdgeCurve& c : net_.curves) {
     if (c.from >= 0) used[c.from] = 1;
     if (c.to >= 0) used[c.to] = 1;
   }
   std::vector<CurveNode> nodes;
-  std::vector<int> remap(net.nodes.size(), -1);
-  for (size_t i = 0; i < net.nodes.size(); ++i)
+  std::vector<int> remap(net_.nodes.size(), -1);
+  for (size_t i = 0; i < net_.nodes.size(); ++i)
     if (used[i]) {
       remap[i] = static_cast<int>(nodes.size());
-      nodes.push_back(net.nodes[i]);
+      nodes.push_back(net_.nodes[i]);
     }
-  net.nodes = std::move(nodes);
-  for (EdgeCurve& c : net.curves) {
+  net_.nodes = std::move(nodes);
+  for (EdgeCurve& c : net_.curves) {
     if (c.from >= 0) c.from = remap[c.from];
     if (c.to >= 0) c.to = remap[c.to];
   }
-  node_of_boundary_pos.clear();
-  for (int i = 0; i < static_cast<int>(net.nodes.size()); ++i)
-    if (net.nodes[i].kind == NodeKind::Boundary) {
-      int pos = boundary_pos[net.nodes[i].cut_vertex];
-      node_of_boundary_pos[pos] = i;
-      boundary_split.insert(pos);
+  node_of_boundary_pos_.clear();
+  for (int i = 0; i < static_cast<int>(net_.nodes.size()); ++i)
+    if (net_.nodes[i].kind == NodeKind::Boundary) {
+      int pos = boundary_pos_[net_.nodes[i].cut_vertex];
+      node_of_boundary_pos_[pos] = i;
+      boundary_split_.insert(pos);
     }
 }
 
 // The exact loop split at: boundary nodes, their seam twins, and every change of (seam, side).
 void CurveExtractor::boundary_pieces() {
-  for (int i = 0; i < nb; ++i)
-    if (edge_label[i] != edge_label[(i + nb - 1) % nb]) boundary_split.insert(i);
+  for (int i = 0; i < nb_; ++i)
+    if (edge_label_[i] != edge_label_[(i + nb_ - 1) % nb_]) boundary_split_.insert(i);
   {
-    std::vector<int> todo(boundary_split.begin(), boundary_split.end());
+    std::vector<int> todo(boundary_split_.begin(), boundary_split_.end());
     while (!todo.empty()) {
       int pos = todo.back();
       todo.pop_back();
-      for (const SeamRef& r : vertex_seams[cut.boundary[pos]]) {
-        int other = cut.seams[r.seam].sides[1 - r.side][r.index];
-        int opos = boundary_pos[other];
-        if (opos >= 0 && boundary_split.insert(opos).second) todo.push_back(opos);
+      for (const SeamRef& r : vertex_seams_[cut_.boundary[pos]]) {
+        int other = cut_.seams[r.seam].sides[1 - r.side][r.index];
+        int opos = boundary_pos_[other];
+        if (opos >= 0 && boundary_split_.insert(opos).second) todo.push_back(opos);
       }
     }
   }
-  for (int pos : boundary_split) boundary_node(pos);
-  for (auto& [pos, node] : node_of_boundary_pos) {
-    for (const SeamRef& r : vertex_seams[cut.boundary[pos]]) {
-      int other = cut.seams[r.seam].sides[1 - r.side][r.index];
-      int opos = boundary_pos[other];
-      if (opos >= 0 && node_of_boundary_pos.count(opos)) {
-        net.nodes[node].twin = node_of_boundary_pos.at(opos);
+  for (int pos : boundary_split_) boundary_node(pos);
+  for (auto& [pos, node] : node_of_boundary_pos_) {
+    for (const SeamRef& r : vertex_seams_[cut_.boundary[pos]]) {
+      int other = cut_.seams[r.seam].sides[1 - r.side][r.index];
+      int opos = boundary_pos_[other];
+      if (opos >= 0 && node_of_boundary_pos_.count(opos)) {
+        net_.nodes[node].twin = node_of_boundary_pos_.at(opos);
         break;
       }
     }
   }
-  first_boundary_curve = net.curves.size();
-  if (boundary_split.empty()) {
-    add_piece(0, nb, -1, -1);
+  first_boundary_curve_ = net_.curves.size();
+  if (boundary_split_.empty()) {
+    add_piece(0, nb_, -1, -1);
   } else {
-    std::vector<int> splits(boundary_split.begin(), boundary_split.end());
+    std::vector<int> splits(boundary_split_.begin(), boundary_split_.end());
     for (size_t k = 0; k < splits.size(); ++k) {
       int a = splits[k], b = splits[(k + 1) % splits.size()];
-      int num = (b - a + nb) % nb;
-      if (num == 0) num = nb;  // a single split point: the whole loop
-      add_piece(a, num, node_of_boundary_pos.at(a), node_of_boundary_pos.at(b));
+      int num = (b - a + nb_) % nb_;
+      if (num == 0) num = nb_;  // a single split point: the whole loop
+      add_piece(a, num, node_of_boundary_pos_.at(a), node_of_boundary_pos_.at(b));
     }
   }
 }
@@ -647,8 +649,9 @@ void CurveExtractor::boundary_pieces() {
 int CurveExtractor::piece_region(int first_edge, int num) const {
   std::map<int, int> votes;
   for (int k = 0; k < num; ++k) {
-    int f = edge_face[(first_edge + k) % nb];
-    if (f >= 0 && f < static_cast<int>(regions.face_region.size())) ++votes[regions.face_region[f]];
+    int f = edge_face_[(first_edge + k) % nb_];
+    if (f >= 0 && f < static_cast<int>(regions_.face_region.size()))
+      ++votes[regions_.face_region[f]];
   }
   int best = -1, bc = 0;
   for (const auto& [r, c] : votes)
@@ -661,20 +664,20 @@ int CurveExtractor::piece_region(int first_edge, int num) const {
 
 void CurveExtractor::add_piece(int start, int num, int from, int to) {
   EdgeCurve c;
-  int s = edge_label[start][0];
+  int s = edge_label_[start][0];
   c.kind = s < 0 ? CurveKind::DomainBoundary : CurveKind::Seam;
   c.seam = s;
-  c.seam_side = edge_label[start][1];
+  c.seam_side = edge_label_[start][1];
   for (int k = 0; k <= num; ++k) {
-    int v = cut.boundary[(start + k) % nb];
+    int v = cut_.boundary[(start + k) % nb_];
     c.cut_vertices.push_back(v);
-    c.uv.push_back(uv[v]);
+    c.uv.push_back(uv_[v]);
   }
   c.from = from;
   c.to = to;
   int r = piece_region(start, num);
-  c.regions = ccw ? std::array<int, 2>{r, -1} : std::array<int, 2>{-1, r};
-  net.curves.push_back(std::move(c));
+  c.regions = ccw_ ? std::array<int, 2>{r, -1} : std::array<int, 2>{-1, r};
+  net_.curves.push_back(std::move(c));
 }
 
 // Seam twins: the pieces over the same chain interval on the two sides.
@@ -682,22 +685,22 @@ void CurveExtractor::seam_twins() {
   std::map<std::tuple<int, int, int, int>, int> by_interval;  // (seam, side, lo, hi)
   auto interval = [&](const EdgeCurve& c, int* lo, int* hi) {
     int ia = -1, ib = -1;
-    for (const SeamRef& r : vertex_seams[c.cut_vertices.front()])
+    for (const SeamRef& r : vertex_seams_[c.cut_vertices.front()])
       if (r.seam == c.seam && r.side == c.seam_side) ia = r.index;
-    for (const SeamRef& r : vertex_seams[c.cut_vertices.back()])
+    for (const SeamRef& r : vertex_seams_[c.cut_vertices.back()])
       if (r.seam == c.seam && r.side == c.seam_side) ib = r.index;
     *lo = std::min(ia, ib);
     *hi = std::max(ia, ib);
   };
-  for (size_t i = first_boundary_curve; i < net.curves.size(); ++i) {
-    const EdgeCurve& c = net.curves[i];
+  for (size_t i = first_boundary_curve_; i < net_.curves.size(); ++i) {
+    const EdgeCurve& c = net_.curves[i];
     if (c.kind != CurveKind::Seam) continue;
     int lo, hi;
     interval(c, &lo, &hi);
     by_interval[{c.seam, c.seam_side, lo, hi}] = static_cast<int>(i);
   }
-  for (size_t i = first_boundary_curve; i < net.curves.size(); ++i) {
-    EdgeCurve& c = net.curves[i];
+  for (size_t i = first_boundary_curve_; i < net_.curves.size(); ++i) {
+    EdgeCurve& c = net_.curves[i];
     if (c.kind != CurveKind::Seam) continue;
     int lo, hi;
     interval(c, &lo, &hi);
@@ -705,7 +708,7 @@ void CurveExtractor::seam_twins() {
     if (it != by_interval.end())
       c.twin = it->second;
     else
-      rep.warnings.push_back(coded_warning(
+      rep_.warnings.push_back(coded_warning(
           "curves.seam-no-twin",
           "edge_curves: seam " + std::to_string(c.seam) + " side " + std::to_string(c.seam_side) +
               " piece [" + std::to_string(lo) + ", " + std::to_string(hi) +
@@ -715,23 +718,23 @@ void CurveExtractor::seam_twins() {
 }
 
 void CurveExtractor::count() {
-  rep.num_nodes = static_cast<int>(net.nodes.size());
-  for (const CurveNode& n : net.nodes)
-    (n.kind == NodeKind::Junction ? rep.num_junctions : rep.num_boundary_nodes)++;
-  for (const EdgeCurve& c : net.curves) {
+  rep_.num_nodes = static_cast<int>(net_.nodes.size());
+  for (const CurveNode& n : net_.nodes)
+    (n.kind == NodeKind::Junction ? rep_.num_junctions : rep_.num_boundary_nodes)++;
+  for (const EdgeCurve& c : net_.curves) {
     if (c.kind == CurveKind::RegionBoundary) {
-      ++rep.num_region_curves;
-      if (c.from < 0) ++rep.num_closed_curves;
+      ++rep_.num_region_curves;
+      if (c.from < 0) ++rep_.num_closed_curves;
     } else if (c.kind == CurveKind::DomainBoundary) {
-      ++rep.num_boundary_curves;
+      ++rep_.num_boundary_curves;
     } else {
-      ++rep.num_seam_curves;
+      ++rep_.num_seam_curves;
     }
   }
-  if (rep.num_dropped_points > 0)
-    rep.warnings.push_back(coded_warning(
+  if (rep_.num_dropped_points > 0)
+    rep_.warnings.push_back(coded_warning(
         "curves.points-dropped",
-        "edge_curves: " + std::to_string(rep.num_dropped_points) +
+        "edge_curves: " + std::to_string(rep_.num_dropped_points) +
             " curve points outside the uv domain dropped: region borders there are straightened",
         "Usually harmless; a larger --image-size keeps more of them"));
 }
