@@ -64,29 +64,17 @@ Eigen::MatrixX3d to_matrix(const std::vector<domain::Vec3>& p) {
   return m;
 }
 
-// Barycentric coordinates of `p` (on or near face f) in that face; the centroid if degenerate.
-domain::Vec3 barycentric_on_face(const domain::TriMesh& mesh, int f, const domain::Vec3& p) {
-  const domain::Face& t = mesh.faces[static_cast<size_t>(f)];
-  const domain::Vec3& a = mesh.positions[static_cast<size_t>(t[0])];
-  const domain::Vec3 e1 = mesh.positions[static_cast<size_t>(t[1])] - a;
-  const domain::Vec3 e2 = mesh.positions[static_cast<size_t>(t[2])] - a;
-  const domain::Vec3 d = p - a;
-  const double d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2);
-  const double den = d11 * d22 - d12 * d12;
-  if (!(den > 0.0)) return domain::Vec3::Constant(1.0 / 3.0);
-  const double v = (d22 * d.dot(e1) - d12 * d.dot(e2)) / den;
-  const double w = (d11 * d.dot(e2) - d12 * d.dot(e1)) / den;
-  return {1.0 - v - w, v, w};
-}
-
 // `--resample param`: every finest-level vertex at p^-1 of its dyadic point in the parametric
 // triangle of its base face. The barycentric coordinates of the finest vertices in their base
 // face follow the refinement: children of face f are 4f..4f+3, a parent vertex keeps its index,
 // and an edge-child vertex is the midpoint of the two parents with the largest weights of its
 // row in the step matrix (3/8, 3/8 inside; 1/2, 1/2 on the boundary). Every step is checked.
+// `points`, when given, receives p^-1's surface point of every sample (the sample guide's
+// references).
 ResampleResult param_resample(const domain::TriMesh& input, const LoopRefiner& refiner,
                               const DecomposedBase& base, const Eigen::MatrixX3d& lim_pos,
-                              double diagonal, bool transfer_colors, ResampleReport* report) {
+                              double diagonal, bool transfer_colors, ResampleReport* report,
+                              std::vector<domain::SurfacePoint>* points = nullptr) {
   Timer timer;
   const int finest = refiner.finest_level();
   const int nf0 = refiner.num_faces(0);
@@ -165,10 +153,12 @@ ResampleResult param_resample(const domain::TriMesh& input, const LoopRefiner& r
   const bool colors = transfer_colors && input.has_colors();
   res.reset(nv, SampleKind::kParametric, colors);
   std::vector<char> boundary(static_cast<size_t>(nv), 0);
+  if (points) points->assign(static_cast<size_t>(nv), domain::SurfacePoint{});
   tbb::parallel_for(tbb::blocked_range<int>(0, nv), [&](const tbb::blocked_range<int>& r) {
     for (int v = r.begin(); v < r.end(); ++v) {
       const size_t s = static_cast<size_t>(v);
       const domain::SurfacePoint p = base.inverse(uv[s]);
+      if (points) (*points)[s] = p;
       res.positions.row(v) = p.position.transpose();
       res.faces[s] = p.face;
       boundary[s] = p.on_boundary_map ? 1 : 0;
@@ -650,10 +640,9 @@ class Converter {
       return;
     progress("convert", "sample guide: p^-1 of every sample's dyadic point");
     ResampleReport ref_report;
-    const ResampleResult ref =
-        param_resample(input_, *refiner_, decomposed_, lim_pos_, rep_.diagonal, false, &ref_report);
+    const ResampleResult ref = param_resample(input_, *refiner_, decomposed_, lim_pos_,
+                                              rep_.diagonal, false, &ref_report, &guide_.reference);
     const auto n = static_cast<size_t>(ref.positions.rows());
-    guide_.reference.assign(n, domain::SurfacePoint{});
     std::vector<double> spacing(n, 0.0);
     for (const domain::Face& t : refiner_->faces(L_ - 1))
       for (int k = 0; k < 3; ++k) {
@@ -663,13 +652,8 @@ class Converter {
         spacing[static_cast<size_t>(b)] = std::max(spacing[static_cast<size_t>(b)], d);
       }
     guide_.radius.assign(n, 0.0);
-    for (size_t s = 0; s < n; ++s) {
-      domain::SurfacePoint& sp = guide_.reference[s];
-      sp.face = ref.faces[s];
-      sp.position = ref.positions.row(static_cast<Eigen::Index>(s)).transpose();
-      sp.barycentric = barycentric_on_face(input_, sp.face, sp.position);
+    for (size_t s = 0; s < n; ++s)
       guide_.radius[s] = std::max(options_.guide_radius * spacing[s], 1e-9 * rep_.diagonal);
-    }
     guide_.shift_factor = options_.guide_shift;
     has_reference_ = true;
     guide_on_ = options_.guide_samples;
