@@ -593,13 +593,7 @@ class Converter {
       snap_samples();  // after relaxing and repairing, which move samples along the surface
       snap_.max_move = std::max(snap_.max_move, after_resampling.max_move);  // the last rays'
       progress("convert", snap_.brief());
-      char buf[200];
-      std::snprintf(buf, sizeof buf,
-                    "crease limit: %d crease samples moved (at most %.3g) so that the limit "
-                    "crease runs through the placed points (residual %.3g, %d sweeps)",
-                    crease_limit_.num_vertices, crease_limit_.max_offset,
-                    crease_limit_.max_residual, crease_limit_.num_iterations);
-      progress("convert", buf);
+      progress("convert", crease_limit_.brief());
     }
     if (has_reference_) {
       const OrderReport repaired = rep_.resample.order;

@@ -91,6 +91,15 @@ CreaseTagReport tag_base_creases(const domain::TriMesh& input, double angle_degr
   return rep;
 }
 
+std::string CreaseLimitReport::brief() const {
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "crease limit: %d crease samples moved (at most %.3g) so that the limit crease "
+                "runs through the placed points (residual %.3g, %d sweeps)",
+                num_vertices, max_offset, max_residual, num_iterations);
+  return buf;
+}
+
 std::string SnapReport::brief() const {
   char buf[240];
   std::snprintf(buf, sizeof buf,

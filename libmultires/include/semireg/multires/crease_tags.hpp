@@ -78,6 +78,7 @@ struct CreaseLimitReport {
   int num_iterations = 0;     //!< Jacobi sweeps run
   double max_offset = 0.0;    //!< largest move off the placed position, absolute units
   double max_residual = 0.0;  //!< largest |limit - placed| left, absolute units
+  std::string brief() const;  //!< one line for progress output
 };
 
 //! Moves the finest crease control points so that their LIMIT positions, not the control points,
