@@ -358,6 +358,8 @@ std::string ConvertReport::to_json() const {
                  {"coincident_after", repair.coincident_after},
                  {"fold_edges_before", repair.fold_edges_before},
                  {"fold_edges_after", repair.fold_edges_after},
+                 {"self_intersecting_pairs_before", repair.crossings_before},
+                 {"self_intersecting_pairs_after", repair.crossings_after},
                  {"seconds", repair.seconds}};
   j["resample_first_pass"] = {{"hits", resample_first.num_hits},
                               {"guards", resample_first.num_guards()},
@@ -690,8 +692,15 @@ class Converter {
                               " reversed finest faces reordered");
     }
     if (options_.repair.iterations > 0) {
+      // Crease samples stay: the snapping after the repair puts them back on their curves.
+      std::vector<int> keep;
+      if (!features_.empty() && refiner_->has_creases()) {
+        for (const domain::CreaseEdge& e : refiner_->creases(L_ - 1))
+          keep.insert(keep.end(), {e.v0, e.v1});
+        for (const domain::CornerVertex& c : refiner_->corners(L_ - 1)) keep.push_back(c.v);
+      }
       repair_folds(input_, *query_, refiner_->faces(L_ - 1), options_.repair, &result_.samples,
-                   &rep_.repair);
+                   &rep_.repair, keep);
       progress("convert", rep_.repair.brief());
       if (rep_.repair.bad_faces_after > 0)
         rep_.warnings.push_back(rep_.repair.brief() +

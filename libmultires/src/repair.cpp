@@ -9,6 +9,7 @@
 
 #include "semireg/domain/core/error.hpp"
 #include "semireg/domain/core/progress.hpp"
+#include "semireg/domain/query/mesh_quality.hpp"
 #include "semireg/domain/query/surface_query.hpp"
 
 namespace semireg::multires {
@@ -24,15 +25,20 @@ constexpr double kFoldCos = -0.5;
 
 struct Counts {
   int bad = 0, folded = 0, collapsed = 0, coincident = 0;
-  int dihedral = 0;  // interior edges turning by more than 120 degrees
+  int dihedral = 0;   // interior edges turning by more than 120 degrees
+  int crossings = 0;  // self-intersecting face pairs (CGAL); -1 when not searched
 };
 
 // The state of the finest level: samples, their input normals, which faces are bad and why.
 class FoldState {
  public:
   FoldState(const domain::TriMesh& input, const std::vector<Face>& faces, ResampleResult* samples,
-            double min_double_area)
-      : input_(input), faces_(faces), s_(*samples), min_double_area_(min_double_area) {
+            double min_double_area, long max_crossing_faces, const std::vector<int>& keep)
+      : input_(input),
+        faces_(faces),
+        s_(*samples),
+        min_double_area_(min_double_area),
+        max_crossing_faces_(max_crossing_faces) {
     const size_t n = static_cast<size_t>(s_.positions.rows());
     start_.assign(n + 1, 0);
     for (const Face& t : faces_)
@@ -55,6 +61,7 @@ class FoldState {
     interior_pairs(edge_faces);
     for (size_t v = 0; v < n; ++v)
       if (s_.kinds[v] == SampleKind::kPlaneFallback) fixed_[v] = 1;
+    for (int v : keep) fixed_[static_cast<size_t>(v)] = 1;
   }
 
   // The face pairs across interior edges (a dihedral fold can hide from the per-face test when
@@ -109,8 +116,34 @@ class FoldState {
       if (key(order[i]) == key(order[i - 1])) out.push_back(order[i]);
     return out;
   }
-  Counts count(std::vector<char>* bad_vertex) const {
+  // Marks the faces of self-intersecting pairs (CGAL, libdomain's measure); the pair count, or -1
+  // when not searched (too many faces, or not a manifold oriented mesh).
+  int find_crossings() {
+    crossing_.assign(faces_.size(), 0);
+    if (static_cast<long>(faces_.size()) > max_crossing_faces_) return -1;
+    domain::TriMesh m;
+    m.positions.resize(static_cast<size_t>(s_.positions.rows()));
+    for (size_t v = 0; v < m.positions.size(); ++v) m.positions[v] = position(static_cast<int>(v));
+    m.faces = faces_;
+    std::vector<std::pair<int, int>> pairs;
+    if (!domain::find_self_intersections(m, &pairs)) return -1;
+    for (const auto& [f, g] : pairs)
+      crossing_[static_cast<size_t>(f)] = crossing_[static_cast<size_t>(g)] = 1;
+    return static_cast<int>(pairs.size());
+  }
+  const std::vector<char>& crossings() const { return crossing_; }
+  void set_crossings(const std::vector<char>& c) { crossing_ = c; }
+  // Vertices of a face in a self-intersecting pair (as found by the last count).
+  std::vector<char> crossing_vertices() const {
+    std::vector<char> out(static_cast<size_t>(s_.positions.rows()), 0);
+    for (size_t f = 0; f < faces_.size(); ++f)
+      if (crossing_[f])
+        for (int v : faces_[f]) out[static_cast<size_t>(v)] = 1;
+    return out;
+  }
+  Counts count(std::vector<char>* bad_vertex) {
     Counts c;
+    c.crossings = find_crossings();
     bad_vertex->assign(static_cast<size_t>(s_.positions.rows()), 0);
     const std::vector<int> co = coincident();
     c.coincident = static_cast<int>(co.size());
@@ -122,7 +155,7 @@ class FoldState {
       for (int v : faces_[f]) has_coincident = has_coincident || is_co[static_cast<size_t>(v)];
       if (b == 1) ++c.folded;
       if (b == 2) ++c.collapsed;
-      if (b || has_coincident) {
+      if (b || has_coincident || crossing_[f]) {
         ++c.bad;
         for (int v : faces_[f]) (*bad_vertex)[static_cast<size_t>(v)] = 1;
       }
@@ -205,8 +238,9 @@ class FoldState {
   const std::vector<Face>& faces_;
   ResampleResult& s_;
   double min_double_area_;
+  long max_crossing_faces_ = 0;
   std::vector<int> start_, incident_;
-  std::vector<char> fixed_;
+  std::vector<char> fixed_, crossing_;
   std::vector<std::pair<int, int>> pairs_;
 };
 
@@ -216,26 +250,30 @@ void RepairOptions::validate() const {
   if (iterations < 0 || iterations > 100)
     throw InvalidOptions("repair: option iterations = " + std::to_string(iterations) +
                          " breaks the rule [0, 100]");
+  if (crossing_max_faces < 0)
+    throw InvalidOptions("repair: option crossing_max_faces = " +
+                         std::to_string(crossing_max_faces) + " breaks the rule >= 0");
   if (!(min_area_relative >= 0.0 && min_area_relative <= 1e-3))
     throw InvalidOptions("repair: option min_area_relative = " + std::to_string(min_area_relative) +
                          " breaks the rule [0, 1e-3]");
 }
 
 std::string RepairReport::brief() const {
-  char buf[320];
+  char buf[400];
   std::snprintf(
       buf, sizeof buf,
-      "fold repair: %d bad (%d folded, %d collapsed faces; %d coincident samples; %d fold edges) "
-      "-> %d (%d, %d; %d; %d), %d samples moved on the input in %d rounds, %.2f s",
+      "fold repair: %d bad (%d folded, %d collapsed faces; %d coincident samples; %d fold edges; "
+      "%d self-intersecting pairs) -> %d (%d, %d; %d; %d; %d), %d samples moved on the input in %d "
+      "rounds, %.2f s",
       bad_faces_before, folded_before, collapsed_before, coincident_before, fold_edges_before,
-      bad_faces_after, folded_after, collapsed_after, coincident_after, fold_edges_after,
-      num_repaired, iterations, seconds);
+      crossings_before, bad_faces_after, folded_after, collapsed_after, coincident_after,
+      fold_edges_after, crossings_after, num_repaired, iterations, seconds);
   return buf;
 }
 
 void repair_folds(const domain::TriMesh& input, const domain::SurfaceQuery& query,
                   const std::vector<Face>& faces, const RepairOptions& options,
-                  ResampleResult* samples, RepairReport* report) {
+                  ResampleResult* samples, RepairReport* report, const std::vector<int>& keep) {
   Timer timer;
   options.validate();
   const Eigen::Index n = samples->positions.rows();
@@ -244,17 +282,23 @@ void repair_folds(const domain::TriMesh& input, const domain::SurfaceQuery& quer
       if (v < 0 || v >= n)
         throw InvalidInput("repair: a finest face has vertex " + std::to_string(v) + " of " +
                            std::to_string(n) + " samples");
+  for (int v : keep)
+    if (v < 0 || v >= n)
+      throw InvalidInput("repair: a kept sample " + std::to_string(v) + " of " + std::to_string(n) +
+                         " samples");
   for (int f : samples->faces)
     if (f < 0 || f >= input.num_faces())
       throw InvalidInput("repair: a sample lies on no input face");
   const double diag = domain::bbox_diagonal(input);
-  FoldState st(input, faces, samples, 2.0 * options.min_area_relative * diag * diag);
+  FoldState st(input, faces, samples, 2.0 * options.min_area_relative * diag * diag,
+               options.crossings ? options.crossing_max_faces : -1, keep);
   const bool colors = !samples->colors.empty() && input.has_colors();
   RepairReport rep;
   std::vector<char> bad;
   Counts c = st.count(&bad);
   rep.bad_faces_before = c.bad, rep.folded_before = c.folded, rep.collapsed_before = c.collapsed;
   rep.coincident_before = c.coincident, rep.fold_edges_before = c.dihedral;
+  rep.crossings_before = c.crossings;
   // Round r smooths the bad samples and r + 1 rings around them (the rest fixed) with Jacobi
   // sweeps on the surface, like a Tutte embedding of the patch; a round that does not reduce
   // the bad faces is undone.
@@ -267,8 +311,11 @@ void repair_folds(const domain::TriMesh& input, const domain::SurfaceQuery& quer
     for (Eigen::Index v = 0; v < n; ++v)
       if (region[static_cast<size_t>(v)]) verts.push_back(static_cast<int>(v));
     const ResampleResult saved = *samples;
+    const std::vector<char> crossing = st.crossing_vertices(), crossing_faces = st.crossings();
     for (int sweep = 0; sweep < kSweeps; ++sweep) {
-      std::vector<char> co(static_cast<size_t>(n), 0);
+      // Coincident samples and those of self-intersecting faces count as one bad face more: a
+      // move that keeps their one-ring unfolded is taken.
+      std::vector<char> co = crossing;
       for (int v : st.coincident()) co[static_cast<size_t>(v)] = 1;
       int accepted = 0;
       for (int v : verts) {
@@ -293,12 +340,14 @@ void repair_folds(const domain::TriMesh& input, const domain::SurfaceQuery& quer
       bad.swap(bad_now);
     } else {
       *samples = saved;
+      st.set_crossings(crossing_faces);
     }
   }
   for (Eigen::Index v = 0; v < n; ++v)
     moved[static_cast<size_t>(v)] = samples->positions.row(v) != start.positions.row(v);
   rep.bad_faces_after = c.bad, rep.folded_after = c.folded, rep.collapsed_after = c.collapsed;
   rep.coincident_after = c.coincident, rep.fold_edges_after = c.dihedral;
+  rep.crossings_after = c.crossings;
   rep.num_repaired = static_cast<int>(std::count(moved.begin(), moved.end(), 1));
   rep.seconds = timer.seconds();
   if (report) *report = rep;

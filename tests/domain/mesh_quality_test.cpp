@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include "semireg/domain/core/error.hpp"
 #include "support/shapes.hpp"
@@ -91,6 +94,26 @@ TEST(MeshQuality, CrossingTriangles) {
   const MeshQuality skipped = measure_mesh_quality(m, o);
   EXPECT_EQ(skipped.self_intersecting_pairs, -1);
   ASSERT_EQ(skipped.warnings.size(), 1u);
+}
+
+TEST(MeshQuality, FindSelfIntersectionsNamesTheFaces) {
+  // Three separate triangles; the last crosses the first, the middle one is far from both.
+  TriMesh m;
+  m.positions = {{0, 0, 0},    {2, 0, 0},      {0, 2, 0},     {10, 10, 10}, {11, 10, 10},
+                 {10, 11, 10}, {0.5, 0.5, -1}, {0.5, 0.5, 1}, {3, 3, 0}};
+  m.faces = {{0, 1, 2}, {3, 4, 5}, {6, 7, 8}};
+  std::vector<std::pair<int, int>> pairs{{7, 7}};  // cleared first
+  ASSERT_TRUE(find_self_intersections(m, &pairs));
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(std::min(pairs[0].first, pairs[0].second), 0);
+  EXPECT_EQ(std::max(pairs[0].first, pairs[0].second), 2);
+  EXPECT_EQ(static_cast<long>(pairs.size()), measure_mesh_quality(m).self_intersecting_pairs);
+  // Not an oriented polygon mesh (the same edge twice in one direction): false, no pairs.
+  m.faces.push_back({0, 1, 8});
+  EXPECT_FALSE(find_self_intersections(m, &pairs));
+  EXPECT_TRUE(pairs.empty());
+  m.faces.back()[2] = 99;
+  EXPECT_THROW(find_self_intersections(m, &pairs), InvalidInput);
 }
 
 TEST(MeshQuality, FlippedFacesOpposeTheReference) {

@@ -66,6 +66,46 @@ TEST(Repair, UntanglesFoldedAndCoincidentSamplesOnTheSurface) {
   EXPECT_EQ(qa.self_intersecting_pairs, 0);
 }
 
+// A finest level on a bumpy plane whose faces cross where one sample was pushed across its
+// neighbours (folded and self-intersecting): the repair counts the crossing pairs with CGAL and
+// removes them; samples named in `keep` never move, and without the crossing search the counts
+// are -1.
+TEST(Repair, RemovesSelfIntersectingPairsAndKeepsTheKeptSamples) {
+  const int n = 14;
+  const TriMesh input = test::bumped(test::grid(n - 1, n - 1));
+  const domain::SurfaceQuery q(input);
+  Eigen::MatrixX3d p = test::positions(input);
+  const int a = 6 * n + 6, keep = 3 * n + 9;
+  p.row(a) = p.row(a + 2);  // two columns over: its faces cover their neighbours'
+  p.row(a) += 0.3 * (p.row(a + 1) - p.row(a + 2));
+  p.row(a) = q.closest_point(p.row(a).transpose()).position.transpose();
+  const ResampleResult start = samples_of(input, q, p);
+  domain::TriMesh before = input;
+  for (int i = 0; i < p.rows(); ++i) before.positions[size_t(i)] = p.row(i).transpose();
+  const long pairs_before = domain::measure_mesh_quality(before).self_intersecting_pairs;
+  ASSERT_GT(pairs_before, 0);
+  ResampleResult s = start;
+  RepairReport rep;
+  repair_folds(input, q, input.faces, RepairOptions{}, &s, &rep, {keep});
+  EXPECT_EQ(rep.crossings_before, pairs_before) << rep.brief();
+  EXPECT_EQ(rep.crossings_after, 0) << rep.brief();
+  EXPECT_EQ(rep.bad_faces_after, 0) << rep.brief();
+  EXPECT_EQ(s.positions.row(keep), p.row(keep));
+  domain::TriMesh after = input;
+  for (int i = 0; i < p.rows(); ++i) after.positions[size_t(i)] = s.positions.row(i).transpose();
+  EXPECT_EQ(domain::measure_mesh_quality(after).self_intersecting_pairs, 0);
+  for (Eigen::Index i = 0; i < s.positions.rows(); ++i)
+    EXPECT_LE(q.closest_point(s.positions.row(i).transpose()).distance, 1e-12) << i;
+  RepairOptions no_search;
+  no_search.crossings = false;
+  ResampleResult s2 = start;
+  repair_folds(input, q, input.faces, no_search, &s2, &rep);
+  EXPECT_EQ(rep.crossings_before, -1);
+  EXPECT_EQ(rep.crossings_after, -1);
+  EXPECT_THROW(repair_folds(input, q, input.faces, RepairOptions{}, &s2, &rep, {int(p.rows())}),
+               InvalidInput);
+}
+
 TEST(Repair, CleanSamplesStayAndBadArgumentsThrow) {
   const TriMesh input = test::bumped(test::grid(5, 5));
   const domain::SurfaceQuery q(input);

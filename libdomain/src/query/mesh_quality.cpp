@@ -107,8 +107,9 @@ int count_coincident(const TriMesh& m) {
   return n;
 }
 
-// CGAL's search needs a manifold, oriented polygon mesh; a soup that is not one is reported.
-long count_self_intersections(const TriMesh& m, MeshQuality* q) {
+// CGAL's search needs a manifold, oriented polygon mesh; false for a soup that is not one. The
+// Surface_mesh numbers its faces in the order they were added: face f is mesh.faces[f].
+bool search_self_intersections(const TriMesh& m, std::vector<std::pair<int, int>>* pairs) {
   std::vector<Kernel::Point_3> pts;
   pts.reserve(m.positions.size());
   for (const Vec3& p : m.positions) pts.emplace_back(p.x(), p.y(), p.z());
@@ -117,18 +118,25 @@ long count_self_intersections(const TriMesh& m, MeshQuality* q) {
   for (const Face& f : m.faces)
     polys.push_back({static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]),
                      static_cast<std::size_t>(f[2])});
-  if (!PMP::is_polygon_soup_a_polygon_mesh(polys)) {
+  if (!PMP::is_polygon_soup_a_polygon_mesh(polys)) return false;
+  CgalMesh cm;
+  PMP::polygon_soup_to_polygon_mesh(pts, polys, cm);
+  PMP::self_intersections(cm, boost::make_function_output_iterator([pairs](const auto& fp) {
+                            pairs->emplace_back(static_cast<int>(fp.first.idx()),
+                                                static_cast<int>(fp.second.idx()));
+                          }));
+  return true;
+}
+
+long count_self_intersections(const TriMesh& m, MeshQuality* q) {
+  std::vector<std::pair<int, int>> pairs;
+  if (!search_self_intersections(m, &pairs)) {
     q->warnings.push_back(
         "self-intersections not searched: the faces do not form a manifold "
         "oriented polygon mesh");
     return -1;
   }
-  CgalMesh cm;
-  PMP::polygon_soup_to_polygon_mesh(pts, polys, cm);
-  long count = 0;
-  PMP::self_intersections(cm,
-                          boost::make_function_output_iterator([&count](const auto&) { ++count; }));
-  return count;
+  return static_cast<long>(pairs.size());
 }
 
 }  // namespace
@@ -211,6 +219,12 @@ MeshQuality measure_mesh_quality(const TriMesh& mesh, const MeshQualityOptions& 
       if (normals[f].dot((*reference_normals)[f]) < 0) ++q.faces_opposing_reference;
   }
   return q;
+}
+
+bool find_self_intersections(const TriMesh& mesh, std::vector<std::pair<int, int>>* pairs) {
+  check_faces(mesh);
+  pairs->clear();
+  return search_self_intersections(mesh, pairs);
 }
 
 }  // namespace semireg::domain

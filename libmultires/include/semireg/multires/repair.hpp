@@ -22,7 +22,11 @@ namespace semireg::multires {
 struct RepairOptions {
   int iterations = 4;  //!< rounds (each grows the patch by a ring); 0 disables; [0, 100]
   double min_area_relative = 1e-12;  //!< collapsed: area <= this x diagonal^2; [0, 1e-3]
-  void validate() const;             //!< throws InvalidOptions naming the field, value and rule
+  //! Faces of self-intersecting pairs (CGAL's self_intersections on the finest level, once per
+  //! round) are bad too, on levels of at most crossing_max_faces faces; >= 0.
+  bool crossings = true;
+  long crossing_max_faces = 1000000;
+  void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
 struct RepairReport {
@@ -32,6 +36,7 @@ struct RepairReport {
   int collapsed_before = 0, collapsed_after = 0;    //!< near-zero area
   int coincident_before = 0, coincident_after = 0;  //!< samples sharing a position (#V - #distinct)
   int fold_edges_before = 0, fold_edges_after = 0;  //!< interior edges turning by > 120 degrees
+  int crossings_before = -1, crossings_after = -1;  //!< self-intersecting pairs; -1 not searched
   int num_repaired = 0;                             //!< samples moved
   int iterations = 0;  //!< rounds run (stops early when nothing is bad)
   double seconds = 0.0;
@@ -40,9 +45,12 @@ struct RepairReport {
 
 //! Repairs `samples` (the finest control points on `faces`, each on input face samples->faces[i])
 //! on `input` through `query` (built from `input`; colours re-interpolated at moved samples).
-//! \throw InvalidOptions for bad options, InvalidInput for a face index out of range.
+//! `keep`: samples that never move (crease samples on the input's sharp curves, which the crease
+//! snapping places again afterwards). \throw InvalidOptions for bad options, InvalidInput for a
+//! face or sample index out of range.
 void repair_folds(const domain::TriMesh& input, const domain::SurfaceQuery& query,
                   const std::vector<domain::Face>& faces, const RepairOptions& options,
-                  ResampleResult* samples, RepairReport* report = nullptr);
+                  ResampleResult* samples, RepairReport* report = nullptr,
+                  const std::vector<int>& keep = {});
 
 }  // namespace semireg::multires

@@ -8,6 +8,7 @@
 //! reference normal per face is known (the limit normal of a hierarchy level), the faces whose
 //! normal opposes it. `semireg info` and the convert report measure inputs and levels alike.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "semireg/domain/mesh/mesh.hpp"
@@ -53,5 +54,10 @@ struct MeshQuality {
 //! `reference_normals` has the wrong size or a face index is out of range.
 MeshQuality measure_mesh_quality(const TriMesh& mesh, const MeshQualityOptions& options = {},
                                  const std::vector<Vec3>* reference_normals = nullptr);
+
+//! The self-intersecting face pairs of `mesh` (CGAL's definition, the pairs measure_mesh_quality
+//! counts) as face indices of `mesh`, each pair once. False (and no pairs) when the faces do not
+//! form a manifold oriented polygon mesh. \throw InvalidInput when a face index is out of range.
+bool find_self_intersections(const TriMesh& mesh, std::vector<std::pair<int, int>>* pairs);
 
 }  // namespace semireg::domain
