@@ -29,6 +29,8 @@ struct Counts {
   int crossings = 0;  // self-intersecting face pairs (CGAL); -1 when not searched
 };
 
+int local_bad(const Counts& c) { return c.folded + c.collapsed + c.coincident + c.dihedral; }
+
 // The state of the finest level: samples, their input normals, which faces are bad and why.
 class FoldState {
  public:
@@ -313,20 +315,22 @@ void repair_folds(const domain::TriMesh& input, const domain::SurfaceQuery& quer
     const ResampleResult saved = *samples;
     const std::vector<char> crossing = st.crossing_vertices(), crossing_faces = st.crossings();
     for (int sweep = 0; sweep < kSweeps; ++sweep) {
-      // Coincident samples and those of self-intersecting faces count as one bad face more: a
-      // move that keeps their one-ring unfolded is taken.
-      std::vector<char> co = crossing;
+      // A coincident sample counts as one bad face more; a sample of a self-intersecting face
+      // moves wherever its one-ring gets no more bad faces.
+      std::vector<char> co(static_cast<size_t>(n), 0);
       for (int v : st.coincident()) co[static_cast<size_t>(v)] = 1;
       int accepted = 0;
       for (int v : verts) {
         domain::SurfacePoint sp;
         if (!st.untangle(query, samples->positions, v, &sp)) continue;
-        const int before = st.ring_badness(v, nullptr) + co[static_cast<size_t>(v)];
+        const auto i = static_cast<size_t>(v);
+        const int ring = st.ring_badness(v, nullptr), before = ring + co[i];
         const int after = st.ring_badness(v, &sp.position);
         if (after < before || (after == before && before > 0) ||
-            (after == 0 && before == 0 && round > 0)) {
+            (after == 0 && before == 0 && (round > 0 || crossing[i])) ||
+            (crossing[i] && after <= ring)) {
           st.place(v, sp, colors);
-          co[static_cast<size_t>(v)] = 0;
+          co[i] = 0;
           ++accepted;
         }
       }
@@ -335,7 +339,9 @@ void repair_folds(const domain::TriMesh& input, const domain::SurfaceQuery& quer
     rep.iterations = round + 1;
     std::vector<char> bad_now;
     const Counts now = st.count(&bad_now);
-    if (now.bad < c.bad) {
+    // Fewer bad faces, and no more folded, collapsed, coincident or dihedral ones: a round must
+    // not trade a fold for a crossing.
+    if (now.bad < c.bad && local_bad(now) <= local_bad(c)) {
       c = now;
       bad.swap(bad_now);
     } else {

@@ -5,7 +5,9 @@
 //! dot product with the input's normals at its three samples, summed), collapses (area at most
 //! `min_area_relative` x diagonal^2) or has a sample at exactly the position of another sample;
 //! both faces of an interior edge turning by more than 120 degrees are bad too (a spike whose
-//! faces each still agree with the input's normal at their samples).
+//! faces each still agree with the input's normal at their samples), and so are the faces of
+//! self-intersecting pairs (CGAL's self_intersections, searched once per round: most pairs are
+//! between faces that are each unfolded).
 //! Repair, in rounds: round r takes the samples of the bad faces and r + 1 rings around them, and
 //! moves each, in 10 Jacobi sweeps, to the closest input point of the centroid of its one-ring
 //! (within the one-ring's radius: not another sheet), the samples outside the patch fixed -- a
