@@ -69,7 +69,8 @@ std::string boolean_problems(const Mesh& m, bool closed = true) {
 void expect_union_valid(const std::string& name) {
   const domain::TriMesh input = domain::load_mesh(test::mesh_path(name));
   // The fold repair of the finest samples is what removes the self-intersections (repair.hpp);
-  // it is off by default (it raises the fine levels' RMS on cow, elephant, femur, fandisk).
+  // it is off by default (it raises the fine levels' RMS on cow, femur, mannequin-devil, camel,
+  // bull by more than 10 %: docs/finest_table.md section 9).
   ConvertOptions options;
   options.repair.iterations = 8;
   const ConvertResult r = convert(input, options);
@@ -112,9 +113,9 @@ void expect_union_valid(const std::string& name) {
 
 TEST(BooleanUnion, bunny00) { expect_union_valid("bunny00.off"); }
 // NOT YET PASSING (issue 13 item 3 open): with --fold-repair 8 their finest levels still have
-// self-intersecting face pairs (docs/finest_table.md, L = 5, at 4ef5ba4's defaults): mushroom 179,
-// fandisk 13531, cow 12305, femur 38133, elephant 36472; with --sample-guide param as well:
-// mushroom 133, fandisk 11977, cow 11374, femur 37566 (mushroom 113 with --fold-repair 30).
+// self-intersecting face pairs (docs/finest_table.md section 9, L = 5, branch finest 2eeb675, which
+// counts the pairs as bad faces): mushroom 369, fandisk 5546, cow 9117, femur 32805, elephant
+// 19125 (main 36da220's repair: 179, 12958, 12305, 38133, 36472).
 // Run with --gtest_also_run_disabled_tests.
 TEST(BooleanUnion, DISABLED_mushroom) { expect_union_valid("mushroom.off"); }
 TEST(BooleanUnion, DISABLED_fandisk) { expect_union_valid("fandisk.off"); }
