@@ -151,8 +151,8 @@ std::vector<Spec> fit_specs() {
       }));
   t.push_back(integer_option<ConvertOptions>(
       "fold-repair",
-      "Rounds untangling folded, collapsed, coincident or self-intersecting finest faces on the input "
-      "before the fit (0: off; docs/finest_table.md)",
+      "Rounds untangling folded, collapsed, coincident or self-intersecting finest faces on the "
+      "input before the fit (0: off; docs/finest_table.md)",
       0, 100, [](auto& o) -> auto& { return o.repair.iterations; }));
   t.push_back(integer_option<ConvertOptions>(
       "order-repair",
