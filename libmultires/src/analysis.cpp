@@ -44,6 +44,12 @@ void AnalysisOptions::validate() const {
   if (!(anchor >= 0.0 && anchor <= 10.0))
     throw InvalidOptions("AnalysisOptions.anchor = " + std::to_string(anchor) +
                          ": must be in [0, 10]");
+  if (bending_rounds < 0 || bending_rounds > 10)
+    throw InvalidOptions("AnalysisOptions.bending_rounds = " + std::to_string(bending_rounds) +
+                         ": must be in [0, 10]");
+  if (!(bending >= 0.0 && bending <= 1000.0))
+    throw InvalidOptions("AnalysisOptions.bending = " + std::to_string(bending) +
+                         ": must be in [0, 1000]");
   if (fold_rounds < 0 || fold_rounds > 10)
     throw InvalidOptions("AnalysisOptions.fold_rounds = " + std::to_string(fold_rounds) +
                          ": must be in [0, 10]");
@@ -145,12 +151,37 @@ SpMat fairness_matrix(const LoopRefiner& r, int level, const SpMat& a, double fa
   return SpMat(rows.transpose()) * rows;
 }
 
-// Fold reweighting (AnalysisOptions::fold_rounds): multiplies by `boost` the weight w_i of every
-// vertex of both faces at each interior edge of (faces, x) whose face normals turn by more than
-// the angle whose cosine is `cos_limit`; w starts at 1. Returns the number of such edges.
-int boost_fold_weights(const std::vector<domain::Face>& faces, const Eigen::MatrixX3d& x,
-                       double cos_limit, double boost, Eigen::VectorXd* w) {
-  if (w->size() != x.rows()) *w = Eigen::VectorXd::Ones(x.rows());
+// An interior edge (a, b) of a control mesh, its two faces f, g and their vertices c, d opposite
+// the edge.
+struct Hinge {
+  int a, b, c, d, f, g;
+};
+
+// The interior edges (exactly two faces) of `faces`.
+std::vector<Hinge> interior_hinges(const std::vector<domain::Face>& faces) {
+  // (min vertex, max vertex, face, opposite vertex) per half-edge; an interior edge is two
+  // adjacent entries.
+  std::vector<std::array<int, 4>> he;
+  he.reserve(3 * faces.size());
+  for (size_t f = 0; f < faces.size(); ++f)
+    for (size_t k = 0; k < 3; ++k) {
+      const int a = faces[f][k], b = faces[f][(k + 1) % 3], c = faces[f][(k + 2) % 3];
+      he.push_back({std::min(a, b), std::max(a, b), static_cast<int>(f), c});
+    }
+  std::sort(he.begin(), he.end());
+  std::vector<Hinge> out;
+  for (size_t i = 0; i + 1 < he.size(); ++i) {
+    if (he[i][0] != he[i + 1][0] || he[i][1] != he[i + 1][1]) continue;
+    if (i + 2 < he.size() && he[i + 2][0] == he[i][0] && he[i + 2][1] == he[i][1]) continue;
+    if (i > 0 && he[i - 1][0] == he[i][0] && he[i - 1][1] == he[i][1]) continue;
+    out.push_back({he[i][0], he[i][1], he[i][3], he[i + 1][3], he[i][2], he[i + 1][2]});
+  }
+  return out;
+}
+
+// Unit face normals of (faces, x); zero for a degenerate face.
+std::vector<Eigen::Vector3d> unit_face_normals(const std::vector<domain::Face>& faces,
+                                               const Eigen::MatrixX3d& x) {
   std::vector<Eigen::Vector3d> n(faces.size());
   for (size_t f = 0; f < faces.size(); ++f) {
     const auto& t = faces[f];
@@ -160,35 +191,93 @@ int boost_fold_weights(const std::vector<domain::Face>& faces, const Eigen::Matr
     const double len = n[f].norm();
     n[f] = len > 0 ? Eigen::Vector3d(n[f] / len) : Eigen::Vector3d::Zero();
   }
-  // (min vertex, max vertex, face) per half-edge; an interior edge is two adjacent entries.
-  std::vector<std::array<int, 3>> he;
-  he.reserve(3 * faces.size());
-  for (size_t f = 0; f < faces.size(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = faces[f][static_cast<size_t>(k)],
-                b = faces[f][static_cast<size_t>((k + 1) % 3)];
-      he.push_back({std::min(a, b), std::max(a, b), static_cast<int>(f)});
-    }
-  std::sort(he.begin(), he.end());
+  return n;
+}
+
+// Fold reweighting (AnalysisOptions::fold_rounds): multiplies by `boost` the weight w_i of every
+// vertex of both faces at each interior edge of (faces, x) whose face normals turn by more than
+// the angle whose cosine is `cos_limit`; w starts at 1. Returns the number of such edges.
+int boost_fold_weights(const std::vector<domain::Face>& faces, const std::vector<Hinge>& hinges,
+                       const Eigen::MatrixX3d& x, double cos_limit, double boost,
+                       Eigen::VectorXd* w) {
+  if (w->size() != x.rows()) *w = Eigen::VectorXd::Ones(x.rows());
+  const std::vector<Eigen::Vector3d> n = unit_face_normals(faces, x);
   std::vector<char> mark(static_cast<size_t>(x.rows()), 0);
   int folds = 0;
-  for (size_t i = 0; i + 1 < he.size(); ++i) {
-    if (he[i][0] != he[i + 1][0] || he[i][1] != he[i + 1][1]) continue;
-    if (i + 2 < he.size() && he[i + 2][0] == he[i][0] && he[i + 2][1] == he[i][1]) continue;
-    const size_t f = static_cast<size_t>(he[i][2]), g = static_cast<size_t>(he[i + 1][2]);
-    if (n[f].isZero() || n[g].isZero() || n[f].dot(n[g]) >= cos_limit) continue;
+  for (const Hinge& h : hinges) {
+    const auto& nf = n[static_cast<size_t>(h.f)];
+    const auto& ng = n[static_cast<size_t>(h.g)];
+    if (nf.isZero() || ng.isZero() || nf.dot(ng) >= cos_limit) continue;
     ++folds;
-    for (const size_t h : {f, g})
-      for (const int v : faces[h]) mark[static_cast<size_t>(v)] = 1;
+    for (const int v : {h.a, h.b, h.c, h.d}) mark[static_cast<size_t>(v)] = 1;
   }
   for (Eigen::Index v = 0; v < x.rows(); ++v)
     if (mark[static_cast<size_t>(v)]) (*w)(v) *= boost;
   return folds;
 }
 
-// One fit of a level to `targets` (the samples or normal targets of them) with per-vertex
-// fairness weights `w` (null: uniform).
-using TargetFit = std::function<Eigen::MatrixX3d(const Eigen::MatrixX3d&, const Eigen::VectorXd*)>;
+// Bending reweighting (AnalysisOptions::bending): adds ((1 - cos theta_e) / 2)^2 to the weight
+// of every interior edge e of (faces, x), theta_e its turning angle (0 flat, 1 folded flat onto
+// itself; an edge turning by 120 degrees gets 0.56, by 30 degrees 0.004). Returns the number of
+// edges turning by more than the angle whose cosine is `cos_limit`.
+int add_bending_weights(const std::vector<domain::Face>& faces, const std::vector<Hinge>& hinges,
+                        const Eigen::MatrixX3d& x, double cos_limit, Eigen::VectorXd* w) {
+  const auto ne = static_cast<Eigen::Index>(hinges.size());
+  if (w->size() != ne) *w = Eigen::VectorXd::Zero(ne);
+  const std::vector<Eigen::Vector3d> n = unit_face_normals(faces, x);
+  int folds = 0;
+  for (Eigen::Index e = 0; e < ne; ++e) {
+    const Hinge& h = hinges[static_cast<size_t>(e)];
+    const auto& nf = n[static_cast<size_t>(h.f)];
+    const auto& ng = n[static_cast<size_t>(h.g)];
+    if (nf.isZero() || ng.isZero()) continue;
+    const double c = nf.dot(ng);
+    if (c < cos_limit) ++folds;
+    const double s = 0.5 * (1.0 - c);
+    (*w)(e) += s * s;
+  }
+  return folds;
+}
+
+// sqrt(nu_j w_e) B_e, one row per hinge with w_e > 0: B_e p = (p_c + p_d - p_a - p_b) / 2, the
+// linearised bending of the hinge (0 on a flat parallelogram, large where the two faces fold
+// onto each other). nu_j = bending * decay^j * mean_diag_a / mean diag(B^T B) (all w_e = 1),
+// scaled to the data term like the fairness.
+RowSpMat bending_rows(const std::vector<Hinge>& hinges, const Eigen::VectorXd& w, Eigen::Index nv,
+                      double mean_diag_a, double bending, double decay, int level) {
+  const double btb_diag =
+      static_cast<double>(hinges.size()) / static_cast<double>(std::max<Eigen::Index>(1, nv));
+  const double nu = bending * std::pow(decay, level) * mean_diag_a / std::max(1e-300, btb_diag);
+  std::vector<Eigen::Triplet<double>> t;
+  Eigen::Index row = 0;
+  for (size_t e = 0; e < hinges.size(); ++e) {
+    const double we = w(static_cast<Eigen::Index>(e));
+    if (!(we > 0)) continue;
+    const double c = 0.5 * std::sqrt(nu * we);
+    const Hinge& h = hinges[e];
+    t.emplace_back(row, h.c, c);
+    t.emplace_back(row, h.d, c);
+    t.emplace_back(row, h.a, -c);
+    t.emplace_back(row, h.b, -c);
+    ++row;
+  }
+  RowSpMat m(row, nv);
+  m.setFromTriplets(t.begin(), t.end());
+  return m;
+}
+
+// The extra least-squares rows of a fold or bending round: residual rows p - target, added to
+// the level's fit (|rows p - target|^2, p and target centred on the samples' centroid). `id`
+// tells apart the terms of one fit_level_with call (the direct fitter factorises once per term).
+struct ExtraTerm {
+  RowSpMat rows;
+  Eigen::MatrixX3d target;
+  int id = 0;
+};
+
+// One fit of a level to `targets` (the samples or normal targets of them) with the extra rows
+// `extra` (null: none).
+using TargetFit = std::function<Eigen::MatrixX3d(const Eigen::MatrixX3d&, const ExtraTerm*)>;
 
 // mu_j of the anchor term (AnalysisOptions::anchor), same 4^-j decay as the fairness.
 double anchor_weight(int level, double mean_diag_a, double anchor, double decay) {
@@ -197,9 +286,6 @@ double anchor_weight(int level, double mean_diag_a, double anchor, double decay)
 
 bool fair_to_samples(const AnalysisOptions& o) {
   return o.fairness > 0 && o.fairness_reference == AnalysisOptions::FairnessReference::samples;
-}
-bool fold_to_samples(const AnalysisOptions& o) {
-  return o.fairness > 0 && o.fold_reference == AnalysisOptions::FairnessReference::samples;
 }
 
 // The reference r_j of level j, centred like the data: the samples at the level's own vertices
@@ -248,37 +334,122 @@ bool normal_fit_applies(const AnalysisOptions& o, int level) {
   return o.normal_fit_iterations > 0 && level <= o.normal_fit_max_level;
 }
 
-// The whole fit of one level: eq. 1 (with the regularisers), the normal refits, then the fold
-// rounds (AnalysisOptions::fold_rounds), each through `fit`.
-Eigen::MatrixX3d fit_level_with(const LoopRefiner& r, int level, const Eigen::MatrixX3d& finest,
-                                const AnalysisOptions& o, const TargetFit& fit) {
-  Eigen::MatrixX3d x = fit(finest, nullptr);
-  const bool nf = normal_fit_applies(o, level);
+// What the rounds of fit_level_with share: the level, the samples, their normals on the
+// normal-fit levels, the reference r_j and the data residual the rounds may spend
+// (fold_residual_budget; along the normals where the normal fit holds only that).
+struct Rounds {
+  const LoopRefiner& r;
+  int level;
+  const Eigen::MatrixX3d& finest;
+  const AnalysisOptions& o;
+  const TargetFit& fit;
+  bool nf;
   Eigen::MatrixX3d n;
-  if (nf) {
-    n = sample_normals(r, finest);
-    for (int it = 0; it < o.normal_fit_iterations; ++it)
-      x = fit(normal_targets(r, level, x, finest, n), nullptr);
-  }
-  if (!(o.fairness > 0) || o.fold_rounds == 0) return x;
-  const double cos_limit = std::cos(o.fold_angle * M_PI / 180.0);
-  // The data residual the rounds may spend (fold_residual_budget): along the normals where the
-  // normal fit holds only that.
-  auto residual = [&](const Eigen::MatrixX3d& c) {
+  Eigen::MatrixX3d ref;  // r_j, centred
+  double mean_diag_a = 0;
+  double limit = 0;
+  int next_id = 1;
+
+  double residual(const Eigen::MatrixX3d& c) const {
     const Eigen::MatrixX3d d = finest - r.refine_to(level, r.num_levels() - 1, c);
     return nf ? d.cwiseProduct(n).rowwise().sum().squaredNorm() : d.squaredNorm();
-  };
-  const double limit = residual(x) * std::pow(1.0 + o.fold_residual_budget, 2);
-  Eigen::VectorXd w;
-  for (int round = 0; round < o.fold_rounds; ++round) {
-    if (boost_fold_weights(r.faces(level), x, cos_limit, o.fold_boost, &w) == 0) break;
-    const int refits = nf ? std::max(1, o.normal_fit_iterations / 2) : 1;
-    Eigen::MatrixX3d y = x;
-    for (int it = 0; it < refits; ++it)
-      y = fit(nf ? normal_targets(r, level, y, finest, n) : finest, &w);
-    if (residual(y) > limit) break;  // over budget: keep the last round's cage
-    x = std::move(y);
   }
+  // The refit of a round from x with `term`; x itself if that costs more than the budget.
+  bool refit(const ExtraTerm& term, Eigen::MatrixX3d* x) const {
+    const int refits = nf ? std::max(1, o.normal_fit_iterations / 2) : 1;
+    Eigen::MatrixX3d y = *x;
+    for (int it = 0; it < refits; ++it)
+      y = fit(nf ? normal_targets(r, level, y, finest, n) : finest, &term);
+    if (residual(y) > limit) return false;  // over budget: keep the last round's cage
+    *x = std::move(y);
+    return true;
+  }
+};
+
+// The rows of `top` (may be empty, 0 x 0) above those of `bottom`.
+RowSpMat stack_rows(const RowSpMat& top, const RowSpMat& bottom) {
+  if (top.rows() == 0) return bottom;
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(static_cast<size_t>(top.nonZeros() + bottom.nonZeros()));
+  for (const auto* m : {&top, &bottom}) {
+    const Eigen::Index off = m == &top ? 0 : top.rows();
+    for (int k = 0; k < m->outerSize(); ++k)
+      for (RowSpMat::InnerIterator it(*m, k); it; ++it)
+        t.emplace_back(off + it.row(), it.col(), it.value());
+  }
+  RowSpMat out(top.rows() + bottom.rows(), bottom.cols());
+  out.setFromTriplets(t.begin(), t.end());
+  return out;
+}
+
+// Fold rounds (AnalysisOptions::fold_rounds): the extra rows sqrt(w - 1) sqrt(lambda_j) U,
+// measured from r_j with fold_reference `samples`. Returns the accepted rows (empty: none).
+ExtraTerm fold_rounds(Rounds& s, const std::vector<Hinge>& hinges, Eigen::MatrixX3d* x) {
+  const AnalysisOptions& o = s.o;
+  const double cos_limit = std::cos(o.fold_angle * M_PI / 180.0);
+  const bool to_samples = o.fold_reference == AnalysisOptions::FairnessReference::samples;
+  Eigen::VectorXd w;
+  ExtraTerm kept;
+  for (int round = 0; round < o.fold_rounds; ++round) {
+    if (boost_fold_weights(s.r.faces(s.level), hinges, *x, cos_limit, o.fold_boost, &w) == 0) break;
+    const Eigen::VectorXd extra = w.array() - 1.0;
+    ExtraTerm t;
+    t.rows = fairness_rows(s.r, s.level, s.mean_diag_a, o.fairness, o.fairness_decay, &extra);
+    t.target =
+        to_samples ? Eigen::MatrixX3d(t.rows * s.ref) : Eigen::MatrixX3d::Zero(t.rows.rows(), 3);
+    t.id = s.next_id++;
+    if (!s.refit(t, x)) break;
+    kept = std::move(t);
+  }
+  return kept;
+}
+
+// Bending rounds (AnalysisOptions::bending): the rows of bending_rows with the accumulated edge
+// weights, measured from r_j, stacked under the fold rounds' kept rows `base`.
+void bending_rounds(Rounds& s, const std::vector<Hinge>& hinges, const ExtraTerm& base,
+                    Eigen::MatrixX3d* x) {
+  const AnalysisOptions& o = s.o;
+  const double cos_limit = std::cos(o.fold_angle * M_PI / 180.0);
+  const auto nv = static_cast<Eigen::Index>(x->rows());
+  Eigen::VectorXd w;
+  for (int round = 0; round < o.bending_rounds; ++round) {
+    if (add_bending_weights(s.r.faces(s.level), hinges, *x, cos_limit, &w) == 0 && round > 0) break;
+    const RowSpMat b =
+        bending_rows(hinges, w, nv, s.mean_diag_a, o.bending, o.fairness_decay, s.level);
+    ExtraTerm t;
+    t.rows = stack_rows(base.rows, b);
+    t.target.resize(t.rows.rows(), 3);
+    if (base.rows.rows() > 0) t.target.topRows(base.rows.rows()) = base.target;
+    t.target.bottomRows(b.rows()) = b * s.ref;
+    t.id = s.next_id++;
+    if (!s.refit(t, x)) break;
+  }
+}
+
+// The whole fit of one level: eq. 1 (with the regularisers), the normal refits, then the fold
+// rounds (AnalysisOptions::fold_rounds) and the bending rounds (AnalysisOptions::bending), each
+// through `fit`. `mean_diag_a`: mean diagonal of the level's normal matrix S_j^T S_j (asked for
+// only when there are rounds).
+Eigen::MatrixX3d fit_level_with(const LoopRefiner& r, int level, const Eigen::MatrixX3d& finest,
+                                const AnalysisOptions& o, const TargetFit& fit,
+                                const std::function<double()>& mean_diag_a) {
+  Eigen::MatrixX3d x = fit(finest, nullptr);
+  Rounds s{r, level, finest, o, fit, normal_fit_applies(o, level), {}, {}};
+  if (s.nf) {
+    s.n = sample_normals(r, finest);
+    for (int it = 0; it < o.normal_fit_iterations; ++it)
+      x = fit(normal_targets(r, level, x, finest, s.n), nullptr);
+  }
+  const bool folds = o.fairness > 0 && o.fold_rounds > 0;
+  const bool bends = o.bending > 0 && o.bending_rounds > 0;
+  if (!folds && !bends) return x;
+  s.ref = level_reference(finest, r.num_vertices(level), finest.colwise().mean());
+  s.mean_diag_a = mean_diag_a();
+  s.limit = s.residual(x) * std::pow(1.0 + o.fold_residual_budget, 2);
+  const std::vector<Hinge> hinges = interior_hinges(r.faces(level));
+  ExtraTerm kept;
+  if (folds) kept = fold_rounds(s, hinges, &x);
+  if (bends) bending_rounds(s, hinges, kept, &x);
   return x;
 }
 
@@ -365,13 +536,12 @@ class RegCost final : public ceres::SizedCostFunction<1, 1> {
 };
 
 // `fair_rows`: sqrt(lambda_j) U (fairness_matrix), one residual per row (target 0, or
-// fair_rows r_j with the reference `samples`); may be empty. `fold_rows`: the fold rounds' extra
-// rows sqrt(w - 1) sqrt(lambda_j) U (target fold_rows r_j with fold_reference `samples`, else 0);
-// may be empty. `ref`: r_j, centred.
+// fair_rows r_j with the reference `samples`); may be empty. `extra`: the rows of a fold or
+// bending round (ExtraTerm; null: none). `ref`: r_j, centred.
 Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred,
                              const Eigen::MatrixX3d* start, const AnalysisOptions& options,
                              double delta, int level, const RowSpMat& fair_rows,
-                             const RowSpMat& fold_rows, const Eigen::MatrixX3d& ref) {
+                             const ExtraTerm* extra, const Eigen::MatrixX3d& ref) {
   RowSpMat rows = s;
   double mean_diag = 0;
   for (int k = 0; k < rows.outerSize(); ++k)
@@ -382,9 +552,6 @@ Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred,
       std::sqrt(anchor_weight(level, mean_diag, options.anchor, options.fairness_decay));
   const Eigen::MatrixX3d fair_target = fair_to_samples(options) && fair_rows.size() > 0
                                            ? Eigen::MatrixX3d(fair_rows * ref)
-                                           : Eigen::MatrixX3d();
-  const Eigen::MatrixX3d fold_target = fold_to_samples(options) && fold_rows.size() > 0
-                                           ? Eigen::MatrixX3d(fold_rows * ref)
                                            : Eigen::MatrixX3d();
 
   Eigen::MatrixX3d x = start ? *start : Eigen::MatrixX3d::Zero(s.cols(), 3);
@@ -416,7 +583,7 @@ Eigen::MatrixX3d solve_ceres(const SpMat& s, const Eigen::MatrixX3d& centred,
       for (Eigen::Index k = 0; k < s.cols(); ++k)
         problem.AddResidualBlock(new RegCost(sqrt_lambda), nullptr, &xc[static_cast<size_t>(k)]);
     add_rows(fair_rows, fair_target.size() ? &fair_target : nullptr, nullptr);
-    add_rows(fold_rows, fold_target.size() ? &fold_target : nullptr, nullptr);
+    if (extra) add_rows(extra->rows, &extra->target, nullptr);
     if (sqrt_mu > 0)
       for (Eigen::Index k = 0; k < s.cols(); ++k)
         problem.AddResidualBlock(new RegCost(sqrt_mu, ref(k, c)), nullptr,
@@ -548,21 +715,19 @@ struct DirectFitter::Impl {
     return x;
   }
 
-  // A level's system with per-vertex fairness weights (the fold rounds): made for one set of
-  // weights, not cached across fits.
+  // A level's system with the extra rows of a fold or bending round (ExtraTerm): made for one
+  // term, not cached across fits.
   struct Weighted {
-    Eigen::VectorXd w;
-    SpMat fair;   // lambda_j U^T W U
-    SpMat extra;  // lambda_j U^T (W - I) U: the part measured from fold_reference
-    SpMat m;      // A_j + fair + mu I (+ the Tikhonov term when factorised)
+    int id = 0;            // the ExtraTerm's id (0: none made yet)
+    Eigen::MatrixX3d rhs;  // R^T target
+    SpMat m;               // A_j + fair + mu I + R^T R (+ the Tikhonov term when factorised)
     std::unique_ptr<Eigen::CholmodSupernodalLLT<SpMat>> llt;
   };
-  void make_weighted(int j, const Eigen::VectorXd& w, Weighted* ws) {
-    ws->w = w;
-    ws->fair =
-        fairness_matrix(r, j, a[static_cast<size_t>(j)], fairness, options.fairness_decay, &ws->w);
-    ws->extra = ws->fair - fairness_of(j);
-    ws->m = plus_scaled_identity(a[static_cast<size_t>(j)] + ws->fair, mu(j));
+  void make_weighted(int j, const ExtraTerm& e, Weighted* ws) {
+    ws->id = e.id;
+    const SpMat rt = SpMat(e.rows.transpose());
+    ws->rhs = rt * e.target;
+    ws->m = regularised(j) + SpMat(rt * SpMat(e.rows));
     ws->llt.reset();
   }
   const Eigen::CholmodSupernodalLLT<SpMat>& factor_weighted(int j, Weighted* ws) {
@@ -594,7 +759,7 @@ Eigen::MatrixX3d DirectFitter::Impl::fit_targets(int level, const Eigen::MatrixX
   if (fairness > 0 || anchor > 0) {
     const Eigen::MatrixX3d ref = level_reference(finest, r.num_vertices(level), centroid);
     add_reference_rhs(fairness_of(level), mu(level), to_samples, ref, &b);
-    if (ws && fold_to_samples(options)) b += ws->extra * ref;
+    if (ws) b += ws->rhs;
   }
   if (use_cg(level)) {
     // Conjugate gradients on the normal equations (symmetric positive definite, well
@@ -664,13 +829,17 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest, bo
   Impl::Weighted ws;
   AnalysisOptions o = m.options;
   if (!fold_rounds) o.fold_rounds = 0;
-  return fit_level_with(m.r, level, finest, o,
-                        [&](const Eigen::MatrixX3d& targets, const Eigen::VectorXd* w) {
-                          if (!w) return m.fit_targets(level, targets, finest, nullptr);
-                          if (ws.w.size() != w->size() || ws.w != *w)
-                            m.make_weighted(level, *w, &ws);
-                          return m.fit_targets(level, targets, finest, &ws);
-                        });
+  return fit_level_with(
+      m.r, level, finest, o,
+      [&](const Eigen::MatrixX3d& targets, const ExtraTerm* e) {
+        if (!e) return m.fit_targets(level, targets, finest, nullptr);
+        if (ws.id != e->id) m.make_weighted(level, *e, &ws);
+        return m.fit_targets(level, targets, finest, &ws);
+      },
+      [&] {
+        m.build_down_to(level);
+        return m.a[static_cast<size_t>(level)].diagonal().mean();
+      });
 }
 
 const std::string& DirectFitter::last_solver() const { return impl_->last_solver; }
@@ -678,11 +847,11 @@ const std::string& DirectFitter::last_solver() const { return impl_->last_solver
 namespace {
 
 // One fit of level `level` to `targets` (the samples, or normal_targets of them); the centroid
-// and the regularisers' reference come from the samples `finest`; `w`: the fold rounds'
-// per-vertex fairness weights (null: uniform).
+// and the regularisers' reference come from the samples `finest`; `extra`: the rows of a fold or
+// bending round (null: none).
 Eigen::MatrixX3d fit_level_targets(const LoopRefiner& refiner, int level,
                                    const Eigen::MatrixX3d& targets, const Eigen::MatrixX3d& finest,
-                                   const AnalysisOptions& options, const Eigen::VectorXd* w) {
+                                   const AnalysisOptions& options, const ExtraTerm* extra) {
   // Centre on the samples' centroid: the Tikhonov term then keeps translation invariance.
   const Eigen::RowVector3d centroid = finest.colwise().mean();
   Eigen::MatrixX3d centred = targets.rowwise() - centroid;
@@ -694,31 +863,27 @@ Eigen::MatrixX3d fit_level_targets(const LoopRefiner& refiner, int level,
     SpMat a = ne.a();
     const SpMat fair =
         fairness_matrix(refiner, level, ne.a(), options.fairness, options.fairness_decay);
-    const SpMat fair_w =
-        w ? fairness_matrix(refiner, level, ne.a(), options.fairness, options.fairness_decay, w)
-          : fair;
-    if (options.fairness > 0) a += fair_w;
+    if (options.fairness > 0) a += fair;
     const double mu =
         anchor_weight(level, ne.a().diagonal().mean(), options.anchor, options.fairness_decay);
     Eigen::MatrixX3d b = ne.b();
     add_reference_rhs(fair, mu, fair_to_samples(options), ref, &b);
-    if (w && fold_to_samples(options)) b += SpMat(fair_w - fair) * ref;
+    if (extra) {
+      const SpMat rt = SpMat(extra->rows.transpose());
+      a += SpMat(rt * SpMat(extra->rows));
+      b += rt * extra->target;
+    }
     x = solve_normal(plus_scaled_identity(a, mu), b, options.tikhonov * ne.a().diagonal().mean(),
                      level);
   }
   if (options.robust || options.solver == FitSolver::ceres) {
     const SpMat& sj = refiner.subdivision_matrix(level);
     const double mean_diag = sj.squaredNorm() / std::max<Eigen::Index>(1, sj.cols());
-    const Eigen::VectorXd extra =
-        w ? Eigen::VectorXd(w->array() - 1.0) : Eigen::VectorXd::Zero(sj.cols());
-    const RowSpMat fold_rows = w ? fairness_rows(refiner, level, mean_diag, options.fairness,
-                                                 options.fairness_decay, &extra)
-                                 : RowSpMat();
     x = solve_ceres(
         sj, centred, options.robust ? &x : nullptr, options,
         options.robust ? options.huber_delta * diagonal_of(finest) : 1.0, level,
-        fairness_rows(refiner, level, mean_diag, options.fairness, options.fairness_decay),
-        fold_rows, ref);
+        fairness_rows(refiner, level, mean_diag, options.fairness, options.fairness_decay), extra,
+        ref);
   }
   return x.rowwise() + centroid;
 }
@@ -734,10 +899,15 @@ Eigen::MatrixX3d fit_level(const LoopRefiner& refiner, int level, const Eigen::M
     throw InvalidOptions("analysis: level " + std::to_string(level) + " outside [0, " +
                          std::to_string(top) + "]");
   if (level == top) return finest;
-  return fit_level_with(refiner, level, finest, options,
-                        [&](const Eigen::MatrixX3d& targets, const Eigen::VectorXd* w) {
-                          return fit_level_targets(refiner, level, targets, finest, options, w);
-                        });
+  return fit_level_with(
+      refiner, level, finest, options,
+      [&](const Eigen::MatrixX3d& targets, const ExtraTerm* e) {
+        return fit_level_targets(refiner, level, targets, finest, options, e);
+      },
+      [&] {
+        const SpMat& sj = refiner.subdivision_matrix(level);
+        return sj.squaredNorm() / std::max<Eigen::Index>(1, sj.cols());
+      });
 }
 
 std::vector<Eigen::MatrixX3d> fit_levels(const LoopRefiner& refiner, const Eigen::MatrixX3d& finest,

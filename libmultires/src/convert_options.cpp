@@ -135,6 +135,16 @@ std::vector<Spec> fit_specs() {
       "Relative rise of a level's data residual a --fold-rounds round may cost; the first round "
       "over it is undone (100: no guard)",
       0.0, 100.0, false, [](auto& o) -> auto& { return o.analysis.fold_residual_budget; }));
+  t.push_back(integer_option<ConvertOptions>(
+      "bending-rounds",
+      "Rounds that refit each coarse level with a bending term on its folded hinges, weighted per "
+      "edge by how far it turns and growing each round (--bending; 0: off)",
+      0, 10, [](auto& o) -> auto& { return o.analysis.bending_rounds; }));
+  t.push_back(real_option<ConvertOptions>(
+      "bending",
+      "Weight of the --bending-rounds term, relative to the data term like --fairness and decayed "
+      "per level by --fairness-decay",
+      0.0, 1000.0, false, [](auto& o) -> auto& { return o.analysis.bending; }));
   t.push_back(choice_option<ConvertOptions>(
       "fold-reference",
       "What the --fold-rounds extra fairness measures: samples (the cage's offset from the "

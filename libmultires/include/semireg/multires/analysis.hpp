@@ -73,11 +73,24 @@ struct AnalysisOptions {
   //! default) = |U_j (p - r_j)|^2 at the fold's vertices, so the cage keeps its offset from the
   //! surface (no shrinking, which cost limit RMS); `zero` = |U_j p|^2 like the uniform term.
   FairnessReference fold_reference = FairnessReference::samples;
-  //! A fold round is kept only while the level's data residual (RMS of p^{L-1} - S_j p^j, along
-  //! the samples' normals on the normal-fit levels) stays within (1 + this) times that of the fit
-  //! without rounds; the first round that exceeds it is undone and the rounds stop. Range
-  //! [0, 100]; 100 = no guard.
+  //! A fold (or bending) round is kept only while the level's data residual (RMS of p^{L-1} - S_j
+  //! p^j, along the samples' normals on the normal-fit levels) stays within (1 + this) times that
+  //! of the fit without rounds; the first round that exceeds it is undone and the rounds stop.
+  //! Range [0, 100]; 100 = no guard.
   double fold_residual_budget = 0.05;
+  //! Bending rounds (issue 11): after the fit of a level (with its normal fit and fold rounds),
+  //! up to this many refits that add, per interior edge e = (a, b) of the level's control mesh
+  //! with opposite vertices c, d, the linearised bending term
+  //!   nu_j w_e |B_e (p - r_j)|^2,  B_e p = (p_c + p_d - p_a - p_b) / 2,
+  //! nu_j = bending * fairness_decay^j * mean diag(S_j^T S_j) / (#interior edges / #V_j), r_j the
+  //! samples at the level's vertices (as FairnessReference::samples). w_e accumulates
+  //! ((1 - cos theta_e) / 2)^2 of the cage's turning angle theta_e in every round (a fold of 120
+  //! degrees adds 0.56, a 30-degree bend 0.004), so the term acts on the dihedral of the folded
+  //! hinges and grows where they stay folded; the rounds stop early once no edge turns by more
+  //! than fold_angle, and fold_residual_budget guards them like the fold rounds. Independent of
+  //! `fairness`. 0 = off. Ranges [0, 10] and [0, 1000].
+  int bending_rounds = 0;
+  double bending = 0.0;
   //! The fairness and anchor weights of level j carry fairness_decay^j (0.25: a quarter per
   //! level, see `fairness`). Range (0, 1].
   double fairness_decay = 0.25;
