@@ -529,5 +529,66 @@ TEST(Analysis, fold_rounds_unfold_coarse_cages) {
   EXPECT_THROW(bad.validate(), InvalidOptions);
 }
 
+// Issue 11: the bending rounds. Noisy samples between on-surface samples at the coarse vertices
+// (r_j lies on the surface, as shot samples do) crumple the plain fair cages; the hinge term
+// measured from r_j, weighted per edge by how far it turns, leaves fewer folds (the project's
+// fold statistics), agrees between fit_level, DirectFitter and Ceres, keeps synthesis exact, and
+// a zero budget undoes every round.
+TEST(Analysis, bending_rounds_unfold_coarse_cages) {
+  const TriMesh mesh = test::torus(8, 6, 2.0, 0.7);
+  auto r = std::make_shared<const LoopRefiner>(mesh, LoopOptions{4});
+  const Eigen::MatrixX3d exact = r->refine_to(0, 3, test::positions(mesh));
+  Eigen::MatrixX3d finest = noisy(exact, 0.25, 5);
+  const Eigen::Index n2 = r->num_vertices(2);
+  finest.topRows(n2) = exact.topRows(n2);
+  domain::MeshQualityOptions mq;
+  mq.self_intersection_max_faces = 0;
+  auto folds = [&](int j, const Eigen::MatrixX3d& x) {
+    return domain::measure_mesh_quality(r->mesh(j, x), mq).folds_120;
+  };
+  AnalysisOptions fair;
+  fair.fairness = 0.05;
+  fair.fairness_decay = 0.5;
+  AnalysisOptions bend = fair;
+  bend.bending_rounds = 3;
+  bend.bending = 10;
+  bend.fold_residual_budget = 100;  // no guard: the test is about the unfolding
+  int before = 0, after = 0;
+  for (int j = 0; j < 3; ++j) {
+    SCOPED_TRACE(j);
+    const Eigen::MatrixX3d a = fit_level(*r, j, finest, fair);
+    const Eigen::MatrixX3d b = fit_level(*r, j, finest, bend);
+    before += folds(j, a);
+    after += folds(j, b);
+    EXPECT_LE(folds(j, b), folds(j, a));
+    DirectFitter fitter(*r, bend);
+    EXPECT_LE(max_dist(fitter.fit(j, finest), b), 1e-12 * diag(finest));
+  }
+  EXPECT_GT(before, 0) << "the noise must fold the plain fair cages for this test to mean anything";
+  EXPECT_LT(after, before);
+  AnalysisOptions ceres = bend;
+  ceres.solver = FitSolver::ceres;
+  EXPECT_LE(max_dist(fit_level(*r, 1, finest, ceres), fit_level(*r, 1, finest, bend)),
+            kSolverAgreeTol * diag(finest));
+  AnalysisOptions none = bend;
+  none.fold_residual_budget = 0;
+  EXPECT_LE(max_dist(fit_level(*r, 1, finest, none), fit_level(*r, 1, finest, fair)),
+            1e-12 * diag(finest));
+  // With the fold rounds too (their kept rows stay under the bending rows).
+  AnalysisOptions both = bend;
+  both.fold_rounds = 3;
+  for (const AnalysisOptions& o : {bend, both}) {
+    Hierarchy h = build_hierarchy_from_samples(r, mesh, finest, o);
+    const std::vector<Eigen::MatrixX3d> syn = synthesize(*r, h.control[0], h.details);
+    EXPECT_LE(max_dist(syn.back(), finest), kRoundTripTol * diag(finest));
+  }
+  AnalysisOptions bad;
+  bad.bending_rounds = 11;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+  bad.bending_rounds = 1;
+  bad.bending = -1;
+  EXPECT_THROW(bad.validate(), InvalidOptions);
+}
+
 }  // namespace
 }  // namespace semireg::multires
