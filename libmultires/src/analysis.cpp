@@ -828,7 +828,10 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest, bo
   if (level == m.top) return finest;
   Impl::Weighted ws;
   AnalysisOptions o = m.options;
-  if (!fold_rounds) o.fold_rounds = 0;
+  if (!fold_rounds) {
+    o.fold_rounds = 0;
+    o.bending_rounds = 0;
+  }
   return fit_level_with(
       m.r, level, finest, o,
       [&](const Eigen::MatrixX3d& targets, const ExtraTerm* e) {

@@ -616,6 +616,7 @@ class Converter {
       // the samples (measured: fandisk finest limit RMS +11 % with them).
       AnalysisOptions reshoot_options = options_.analysis;
       reshoot_options.fold_rounds = 0;
+      reshoot_options.bending_rounds = 0;
       Eigen::MatrixX3d fit =
           fitter_ ? fitter_->fit(reshoot_level, result_.samples.positions, false)
                   : fit_level(*refiner_, reshoot_level, result_.samples.positions, reshoot_options);

@@ -138,8 +138,9 @@ class DirectFitter {
   DirectFitter(const DirectFitter&) = delete;
   DirectFitter& operator=(const DirectFitter&) = delete;
   //! The fit of level j < L-1 of `finest` (#V_{L-1} x 3). \throws as fit_level.
-  //! `fold_rounds` false skips AnalysisOptions::fold_rounds (convert's reshoot fits: the rounds
-  //! are for the cages, and a fairer reshoot surface moved the samples and cost finest RMS).
+  //! `fold_rounds` false skips AnalysisOptions::fold_rounds and bending_rounds (convert's reshoot
+  //! fits: the rounds are for the cages, and a fairer reshoot surface moved the samples and cost
+  //! finest RMS).
   Eigen::MatrixX3d fit(int level, const Eigen::MatrixX3d& finest, bool fold_rounds = true);
   //! Normal matrices and factorisations of levels [lowest, L-2] made ahead (factorisations in
   //! parallel); per-level seconds of that work are added to `level_seconds` if not null.
