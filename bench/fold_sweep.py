@@ -11,6 +11,9 @@ each level's control mesh against the input (`semireg levels`, then `semireg com
       [--domains decompose,simplify] [--cage] [--tool-for NAME=OTHER_TOOL]
   python3 bench/fold_sweep.py --table OUT/sweep.json [--before NAME --after NAME]
 
+--summary prints, per configuration, how many coarse levels (0-3) fold on <= 2 % of their interior
+edges, the mean fold % per coarse level, and (against --before) how many levels' limit RMS rise by
+more than 10 % and the largest rise; only the runs every named configuration finished count.
 --table prints the markdown table (per mesh x domain x L x level: folds, control-mesh Hausdorff,
 limit Hausdorff, their ratio, limit RMS) of a finished sweep, before / after when two
 configurations are named (--after A,B: several after-columns). --tool-for runs one configuration with another build (an old commit).
@@ -106,6 +109,31 @@ def print_table(res, before, after):
             print("| " + " | ".join(cells) + " |")
 
 
+def print_summary(res, before, names):
+    """Per configuration: coarse levels <= 2 % folds, mean fold % per level 0-3, RMS rises."""
+    tags = [t for t in sorted(res) if all(n in res[t] and "error" not in res[t][n]
+                                          for n in [before] + names)]
+    print(f"{len(tags)} runs: " + ", ".join(tags))
+    print("| config | levels 0-3 <= 2 % folds | mean folds % levels 0 / 1 / 2 / 3 | "
+          "levels with limit RMS > +10 % | largest rise |")
+    print("|---|---|---|---|---|")
+    for n in [before] + names:
+        ok, tot, per, over, worst, nlev = 0, 0, [[] for _ in range(4)], 0, 0.0, 0
+        for t in tags:
+            lv, lb = res[t][n]["levels"], res[t][before]["levels"]
+            for j, x in enumerate(lv):
+                if j < 4 and j < len(lv) - 1:
+                    tot += 1
+                    ok += x["fold_pct"] <= 2.0
+                    per[j].append(x["fold_pct"])
+                rise = x["rms"] / max(1e-12, lb[j]["rms"]) - 1.0
+                nlev += 1
+                over += rise > 0.10
+                worst = max(worst, rise)
+        means = " / ".join(f"{sum(v) / len(v):.2f}" if v else "-" for v in per)
+        print(f"| {n} | {ok} / {tot} | {means} | {over} / {nlev} | {100 * worst:+.1f} % |")
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--tool")
@@ -115,6 +143,7 @@ def main():
     p.add_argument("--cage-samples", type=int, default=30000)
     p.add_argument("--table")
     p.add_argument("--before")
+    p.add_argument("--summary", action="store_true")
     p.add_argument("--after")
     p.add_argument("--mesh-dir", default="data/meshes")
     p.add_argument("--meshes", default="bunny00,fandisk,mushroom,elephant")
@@ -125,6 +154,9 @@ def main():
     if a.table:
         res = json.load(open(a.table))
         first = next(iter(next(iter(res.values())))) if res else None
+        if a.summary:
+            print_summary(res, a.before or first, a.after.split(",") if a.after else [])
+            return
         print_table(res, a.before or first, a.after)
         return
     if not (a.tool and a.out and a.config):
