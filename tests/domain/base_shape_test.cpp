@@ -181,7 +181,8 @@ TEST(BaseShape, JunctionsMoveWithinTheCurveTolerance) {
     BaseShapeOptions o;
     o.max_rounds = 1;  // one round, no flips: the junction's own move is what is measured
     o.flip_edges = false;
-    o.move_junctions = true;  // opt-in (base_shape.hpp)
+    o.move_junctions = true;   // opt-in (base_shape.hpp)
+    o.repair_angle_deg = 0.0;  // no collapses: the vertex numbers stay
     BaseShapeReport rep;
     improve_base_shape(j.base, plane, j.curves, tolerance, o, &rep);
     const Vec3 p = j.base.mesh.positions[j.junction];
@@ -215,6 +216,9 @@ TEST(BaseShape, OptionsAreChecked) {
   o = {};
   o.max_rounds = 0;
   EXPECT_THROW(o.validate(), InvalidOptions);
+  o = {};
+  o.repair_angle_deg = 30.0;
+  EXPECT_THROW(o.validate(), InvalidOptions);
   EXPECT_NO_THROW(BaseShapeOptions{}.validate());
 }
 
@@ -231,7 +235,8 @@ TEST(BaseShape, MushroomDecompositionKeepsItsRegionCurvesOnTheInput) {
   DecomposeReport rep_off, rep_on;
   const BaseMesh b0 = decompose(mushroom(), off, &rep_off);
   DecomposeOptions on;
-  on.shape.move_junctions = true;  // opt-in (base_shape.hpp); mushroom's smallest is a junction
+  on.shape.move_junctions = true;   // opt-in (base_shape.hpp); mushroom's smallest is a junction
+  on.shape.repair_angle_deg = 0.0;  // no collapses or snaps: the same vertices and faces
   const BaseMesh b1 = decompose(mushroom(), on, &rep_on);
   EXPECT_EQ(b1.mesh.num_faces(), b0.mesh.num_faces());
   EXPECT_EQ(b1.mesh.num_vertices(), b0.mesh.num_vertices());
@@ -264,6 +269,97 @@ TEST(BaseShape, MushroomDecompositionKeepsItsRegionCurvesOnTheInput) {
   const Topology t = analyze_topology(b1.mesh);
   EXPECT_TRUE(t.is_manifold());
   EXPECT_EQ(t.euler_characteristic, analyze_topology(mushroom()).euler_characteristic);
+}
+
+// The repair (collapses and snaps, on by default below 10 degrees): fewer faces below 10
+// degrees and a higher smallest angle than the flips and moves alone, every vertex still on the
+// input, the topology and the regions kept, faces - 2 per collapse.
+TEST(BaseShape, MushroomRepairCollapsesNeedlesOnTheInput) {
+  DecomposeOptions off;
+  off.shape.repair_angle_deg = 0.0;
+  DecomposeReport rep_off, rep_on;
+  const BaseMesh b0 = decompose(mushroom(), off, &rep_off);
+  const BaseMesh b1 = decompose(mushroom(), DecomposeOptions{}, &rep_on);
+  EXPECT_EQ(rep_off.shape.num_collapses + rep_off.shape.num_snaps, 0);
+  EXPECT_GT(rep_on.shape.num_collapses, 0) << rep_on.shape.brief();
+  EXPECT_EQ(b1.mesh.num_faces(), b0.mesh.num_faces() - 2 * rep_on.shape.num_collapses);
+  EXPECT_EQ(rep_on.base.num_faces, b1.mesh.num_faces());
+  EXPECT_EQ(b1.input_vertex.size(), b1.mesh.positions.size());
+  const auto& ha = rep_on.shape.histogram_after;
+  const auto& h0 = rep_off.shape.histogram_after;
+  EXPECT_LT(ha[0] + ha[1] + ha[2], h0[0] + h0[1] + h0[2]) << rep_on.shape.brief();
+  EXPECT_GE(rep_on.base.min_angle_deg, rep_off.base.min_angle_deg) << rep_on.shape.brief();
+  std::set<int> regions0(b0.face_region.begin(), b0.face_region.end());
+  std::set<int> regions1(b1.face_region.begin(), b1.face_region.end());
+  EXPECT_EQ(regions1, regions0);
+  expect_positive_uv(b1);
+  const SurfaceQuery q(mushroom());
+  const double diag = bbox_diagonal(mushroom());
+  for (int v = 0; v < b1.mesh.num_vertices(); ++v)
+    EXPECT_LT((q.closest_point(b1.mesh.positions[v]).position - b1.mesh.positions[v]).norm(),
+              1e-9 * diag);
+  const Topology t = analyze_topology(b1.mesh);
+  EXPECT_TRUE(t.is_manifold());
+  EXPECT_TRUE(t.oriented);
+  EXPECT_EQ(t.euler_characteristic, analyze_topology(mushroom()).euler_characteristic);
+  EXPECT_EQ(t.num_boundary_loops, analyze_topology(mushroom()).num_boundary_loops);
+}
+
+// The grid with its curve x = 0.5 (dense polyline) and the interior vertex (0.25, 0.5) pushed
+// next to the curve edge (0.5, 0.5)-(0.5, 0.75): a cap. Without flips and moves only the repair
+// can open it: a collapse of the apex, or a snap onto the curve.
+TEST(BaseShape, RepairOpensACapOverARegionCurve) {
+  for (const bool repair : {false, true}) {
+    Grid g = grid();
+    const int n = 4;
+    auto id = [&](int x, int y) { return y * (n + 1) + x; };
+    g.base.mesh.positions[g.pushed] = Vec3(0.25, 0.25, 0.0);
+    const int apex = id(1, 2);
+    g.base.mesh.positions[apex] = Vec3(0.485, 0.6, 0.0);
+    for (int f = 0; f < g.base.mesh.num_faces(); ++f)
+      for (int k = 0; k < 3; ++k)
+        g.base.face_uv[f][k] = g.base.mesh.positions[g.base.mesh.faces[f][k]].head<2>();
+    CurveNetwork curves;
+    EdgeCurve c;
+    for (int k = 0; k <= 64; ++k) c.uv.emplace_back(0.5, k / 64.0);
+    c.from = 0;
+    c.to = 1;
+    curves.curves.push_back(c);
+    const double before = smallest_angle(g.base.mesh);
+    ASSERT_LT(before, 10.0);
+    BaseShapeOptions o;
+    o.flip_edges = false;
+    o.move_vertices = false;
+    o.repair_angle_deg = repair ? 10.0 : 0.0;
+    BaseShapeReport rep;
+    improve_base_shape(g.base, plane, curves, 0.01, o, &rep);
+    if (!repair) {
+      EXPECT_DOUBLE_EQ(rep.min_angle_after, before);
+      continue;
+    }
+    EXPECT_GE(rep.num_collapses + rep.num_snaps, 1) << rep.brief();
+    EXPECT_GE(rep.min_angle_after, 10.0) << rep.brief();
+    EXPECT_DOUBLE_EQ(rep.min_angle_after, smallest_angle(g.base.mesh));
+    expect_positive_uv(g.base);
+    // The region curve x = 0.5 is still made of base edges, from y = 0 to y = 1.
+    double length = 0.0;
+    for (const auto& [a, b] : region_edges(g.base)) {
+      EXPECT_DOUBLE_EQ(g.base.mesh.positions[a].x(), 0.5);
+      EXPECT_DOUBLE_EQ(g.base.mesh.positions[b].x(), 0.5);
+      length += (g.base.mesh.positions[a] - g.base.mesh.positions[b]).norm();
+    }
+    EXPECT_NEAR(length, 1.0, 1e-12);
+    for (int f = 0; f < g.base.mesh.num_faces(); ++f)
+      for (int k = 0; k < 3; ++k)
+        EXPECT_LT((g.base.mesh.positions[g.base.mesh.faces[f][k]].head<2>() - g.base.face_uv[f][k])
+                      .norm(),
+                  1e-15);
+    const Topology t = analyze_topology(g.base.mesh);
+    EXPECT_TRUE(t.is_manifold());
+    EXPECT_TRUE(t.oriented);
+    EXPECT_EQ(t.euler_characteristic, 1);
+    EXPECT_EQ(g.base.input_vertex.size(), g.base.mesh.positions.size());
+  }
 }
 
 double largest_area_over_mean(const TriMesh& m) {

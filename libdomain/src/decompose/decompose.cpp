@@ -119,7 +119,10 @@ std::string DecomposeReport::to_json() const {
                                {"histogram_after", shape.histogram_after},
                                {"num_flips", shape.num_flips},
                                {"num_interior_moves", shape.num_interior_moves},
-                               {"num_curve_moves", shape.num_curve_moves}};
+                               {"num_curve_moves", shape.num_curve_moves},
+                               {"num_junction_moves", shape.num_junction_moves},
+                               {"num_collapses", shape.num_collapses},
+                               {"num_snaps", shape.num_snaps}};
   {
     json lenses = json::array();
     for (const ZoomLensInfo& l : zoom.lenses)
@@ -487,6 +490,8 @@ void improve_shape(const FlatDomain& domain, const CurveNetwork& curves,
       base, [&inverse](const Vec2& uv) { return inverse.locate(uv).position; }, curves, tolerance,
       options.shape, &rep.shape);
   rep.base.min_angle_deg = rep.shape.min_angle_after;
+  rep.base.num_vertices = base.mesh.num_vertices();  // collapses remove vertices and faces
+  rep.base.num_faces = base.mesh.num_faces();
   progress("base_shape", rep.shape.brief());
 }
 

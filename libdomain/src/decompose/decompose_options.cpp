@@ -106,6 +106,11 @@ std::vector<Spec> make_specs() {
       "base shaping: flips and on-surface vertex moves where a base face's smallest 3D angle is "
       "below this many degrees (0 = off)",
       0, 59.9, false, [](auto& o) -> auto& { return o.shape.target_angle_deg; }));
+  t.push_back(real_option<DecomposeOptions>(
+      "shape-repair",
+      "base shaping also collapses short edges and snaps cap apexes onto region curves where a "
+      "base face's smallest 3D angle is below this many degrees (0 = off)",
+      0, 29.9, false, [](auto& o) -> auto& { return o.shape.repair_angle_deg; }));
   t.push_back(flag_option<DecomposeOptions>(
       "move-junctions",
       "base shaping also moves the region curves' junctions (within epsilon of their curves)",

@@ -35,6 +35,11 @@ struct BaseShapeOptions {
   //! 3.0 -> 8.2 deg) but gives bunny00's repaired finest level 67 self-intersecting face pairs
   //! (0 without), so it is `--move-junctions`, opt-in (docs/decomposition.md).
   bool move_junctions = false;
+  //! Faces whose smallest 3D angle is below this (degrees) also get the operations that change
+  //! the vertex and face counts: edge collapses (an interior vertex into a neighbour; a curve
+  //! vertex or junction along a short region-curve edge) and cap snaps (an interior apex onto
+  //! the region curve under it). In [0, 30); 0 = off.
+  double repair_angle_deg = 10.0;
   void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
@@ -58,6 +63,8 @@ struct BaseShapeReport {
   int num_interior_moves = 0;
   int num_curve_moves = 0;
   int num_junction_moves = 0;
+  int num_collapses = 0;  //!< edge collapses (each removes a vertex and two faces)
+  int num_snaps = 0;      //!< cap apexes moved onto a region curve (each splits its edge)
   //! Faces below 10 degrees after the shaping by the kind of the vertex at their smallest angle
   //! (kVertexKindNames: what could move and what stays).
   std::array<int, 7> small_at{};
