@@ -627,8 +627,9 @@ class BaseShaper {
   }
 
   // Collapse of the edge (w, u) into u: w goes, u stays where it is, the edge's two faces go.
-  // w is an interior vertex (any edge), or a curve vertex or junction collapsing along one of
-  // its region curves (a short curve edge: the needle between two junctions). Returns the
+  // w is an interior vertex (any edge), or a curve vertex or (with move_junctions: it moves a
+  // junction) a junction collapsing along one of its region curves (a short curve edge: the
+  // needle between two junctions). Returns the
   // smallest angle of the faces that change, or -1 if the collapse is not allowed: w's uv
   // triangles stay counter-clockwise in u's chart, no normal turns by more than 60 degrees, the
   // link condition holds, no region loses its last face, and no two region curves merge.
@@ -641,6 +642,7 @@ class BaseShaper {
     const int f0 = it->second[0], f1 = it->second[1];
     const bool along_curve = is_region_edge(it->second);
     if (kw != VertexKind::interior && !along_curve) return -1.0;
+    if (kw == VertexKind::junction && !opt_.move_junctions) return -1.0;  // a junction move
     const std::array<int, 2> x{third_vertex(f0, w, u), third_vertex(f1, w, u)};
     std::set<int> common;
     const std::set<int> nu = neighbours(u);

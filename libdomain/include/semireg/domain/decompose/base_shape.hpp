@@ -33,12 +33,15 @@ struct BaseShapeOptions {
   //! With move_vertices: junctions move too (curves within the curve tolerance of their edges).
   //! Off by default: it raises mushroom's and mannequin-devil's smallest angle (2.1 -> 6.9,
   //! 3.0 -> 8.2 deg) but gives bunny00's repaired finest level 67 self-intersecting face pairs
-  //! (0 without), so it is `--move-junctions`, opt-in (docs/decomposition.md).
+  //! (0 without), so it is `--move-junctions`, opt-in (docs/decomposition.md). It also allows
+  //! the repair's junction collapses (with them on by default: 333 pairs on bunny00).
   bool move_junctions = false;
   //! Faces whose smallest 3D angle is below this (degrees) also get the operations that change
   //! the vertex and face counts: edge collapses (an interior vertex into a neighbour; a curve
-  //! vertex or junction along a short region-curve edge) and cap snaps (an interior apex onto
-  //! the region curve under it). In [0, 30); 0 = off.
+  //! vertex along its region curve; with move_junctions also a junction along a short
+  //! region-curve edge) and cap snaps (an interior apex onto the region curve under it). The
+  //! changed faces must stay within the curve tolerance of the input (or no farther than
+  //! before). In [0, 30); 0 = off.
   double repair_angle_deg = 10.0;
   void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
