@@ -60,6 +60,8 @@ def convert(args, mesh, name, tag, extra):
         "epsilon": get(dec, "base_size", "epsilon_percent"),
         "tries": len(get(dec, "base_size", "tries", default=[]) or []),
         "shape": get(dec, "stages", "base_shape"),
+        # the finest control mesh's fold edges (dihedral over 120 degrees; docs/finest_table.md)
+        "folds": get(get(r, "levels", default=[{}])[-1], "control_quality", "folds", "over_120"),
         "wall": sec,
     }
     return out
@@ -94,8 +96,8 @@ def main():
     results = {}
     print(f"L = {args.levels}; errors of the finest level's limit surface, % of the bounding-box diagonal\n")
     print("| mesh | N | domain | base faces | epsilon % (tries) | base min angle ° | finest mean → input | "
-          "finest symmetric RMS | finest Hausdorff | s |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "finest symmetric RMS | finest Hausdorff | finest folds | s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name in names:
         mesh = os.path.join(args.meshes, name + ".off")
         n = SIZES[name]
@@ -104,11 +106,12 @@ def main():
             r = convert(args, mesh, name, tag, extra + args.options.split() + ["--base-faces", str(n)])
             results[name][tag] = r
             if "error" in r:
-                print(f"| {name} | {n} | {tag} | {r['error']} | | | | | | |")
+                print(f"| {name} | {n} | {tag} | {r['error']} | | | | | | | |")
                 continue
             eps = "—" if r["epsilon"] is None else f"{r['epsilon']:.3g} ({r['tries']})"
             print(f"| {name} | {n} | {tag} | {r['faces']} | {eps} | {cell(r['min_angle'], '{:.1f}')} | "
-                  f"{cell(r['mean'])} | {cell(r['rms'])} | {cell(r['hausdorff'])} | {r['wall']:.1f} |", flush=True)
+                  f"{cell(r['mean'])} | {cell(r['rms'])} | {cell(r['hausdorff'])} | {cell(r['folds'], '{}')} | "
+                  f"{r['wall']:.1f} |", flush=True)
     print("\nRatios decomposition / QEM (< 1: the feature-aligned base wins):\n")
     print("| mesh | mean | symmetric RMS | Hausdorff |")
     print("|---|---|---|---|")

@@ -188,8 +188,7 @@ TEST(BaseShape, JunctionsMoveWithinTheCurveTolerance) {
     BaseShapeOptions o;
     o.max_rounds = 1;  // one round, no flips: the junction's own move is what is measured
     o.flip_edges = false;
-    o.move_junctions = true;   // opt-in (base_shape.hpp)
-    o.repair_angle_deg = 0.0;  // no collapses: the vertex numbers stay
+    o.move_junctions = true;  // opt-in (base_shape.hpp)
     BaseShapeReport rep;
     improve_base_shape(j.base, plane, j.curves, tolerance, o, &rep);
     const Vec3 p = j.base.mesh.positions[j.junction];
@@ -242,8 +241,7 @@ TEST(BaseShape, MushroomDecompositionKeepsItsRegionCurvesOnTheInput) {
   DecomposeReport rep_off, rep_on;
   const BaseMesh b0 = decompose(mushroom(), off, &rep_off);
   DecomposeOptions on;
-  on.shape.move_junctions = true;   // opt-in (base_shape.hpp); mushroom's smallest is a junction
-  on.shape.repair_angle_deg = 0.0;  // no collapses or snaps: the same vertices and faces
+  on.shape.move_junctions = true;  // opt-in (base_shape.hpp); mushroom's smallest is a junction
   const BaseMesh b1 = decompose(mushroom(), on, &rep_on);
   EXPECT_EQ(b1.mesh.num_faces(), b0.mesh.num_faces());
   EXPECT_EQ(b1.mesh.num_vertices(), b0.mesh.num_vertices());
@@ -278,14 +276,15 @@ TEST(BaseShape, MushroomDecompositionKeepsItsRegionCurvesOnTheInput) {
   EXPECT_EQ(t.euler_characteristic, analyze_topology(mushroom()).euler_characteristic);
 }
 
-// The repair (collapses and snaps, on by default below 10 degrees) on fandisk's base as convert
-// builds it (fidelity 1): fewer faces below 10 degrees and a smallest angle no lower than the
-// flips and moves alone, every vertex still on the input, every crease tag an edge, the topology
-// and the regions kept, faces - 2 per collapse.
+// The repair (collapses and snaps below 10 degrees, `--shape-repair 10`) on fandisk's base as
+// convert builds it (fidelity 1): fewer faces below 10 degrees and a smallest angle no lower than
+// the flips and moves alone, every vertex still on the input, every crease tag an edge, the
+// topology and the regions kept, faces - 2 per collapse.
 TEST(BaseShape, FandiskRepairCollapsesOnTheInput) {
   const TriMesh fandisk = load_mesh(test::mesh_path("fandisk.off"));
   DecomposeOptions off, on;
   off.shape.repair_angle_deg = 0.0;
+  on.shape.repair_angle_deg = 10.0;  // opt-in (base_shape.hpp)
   off.triangulate.fidelity_factor = on.triangulate.fidelity_factor = 1.0;
   DecomposeReport rep_off, rep_on;
   const BaseMesh b0 = decompose(fandisk, off, &rep_off);

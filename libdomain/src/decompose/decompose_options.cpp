@@ -109,7 +109,8 @@ std::vector<Spec> make_specs() {
   t.push_back(real_option<DecomposeOptions>(
       "shape-repair",
       "base shaping also collapses short edges and snaps cap apexes onto region curves where a "
-      "base face's smallest 3D angle is below this many degrees (0 = off)",
+      "base face's smallest 3D angle is below this many degrees (0 = off, the default; "
+      "docs/decomposition.md measures 10)",
       0, 29.9, false, [](auto& o) -> auto& { return o.shape.repair_angle_deg; }));
   t.push_back(flag_option<DecomposeOptions>(
       "move-junctions",

@@ -41,8 +41,11 @@ struct BaseShapeOptions {
   //! vertex along its region curve; with move_junctions also a junction along a short
   //! region-curve edge) and cap snaps (an interior apex onto the region curve under it). The
   //! changed faces must stay within the curve tolerance of the input (or no farther than
-  //! before). In [0, 30); 0 = off.
-  double repair_angle_deg = 10.0;
+  //! before). In [0, 30); 0 = off. Off by default (`--shape-repair 10` turns it on): at L = 5
+  //! it raises bunny00's smallest angle 4.5 -> 5.0 and elephant's 2.3 -> 2.5 deg and lowers the
+  //! finest folds on 5 of 8 meshes, but fandisk's finest Hausdorff goes 1.92 -> 2.11 % and
+  //! elephant's RMS +5 % (docs/decomposition.md, "Collapses and snaps").
+  double repair_angle_deg = 0.0;
   void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
