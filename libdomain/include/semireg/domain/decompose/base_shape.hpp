@@ -33,8 +33,19 @@ struct BaseShapeOptions {
   //! With move_vertices: junctions move too (curves within the curve tolerance of their edges).
   //! Off by default: it raises mushroom's and mannequin-devil's smallest angle (2.1 -> 6.9,
   //! 3.0 -> 8.2 deg) but gives bunny00's repaired finest level 67 self-intersecting face pairs
-  //! (0 without), so it is `--move-junctions`, opt-in (docs/decomposition.md).
+  //! (0 without), so it is `--move-junctions`, opt-in (docs/decomposition.md). It also allows
+  //! the repair's junction collapses (with them on by default: 333 pairs on bunny00).
   bool move_junctions = false;
+  //! Faces whose smallest 3D angle is below this (degrees) also get the operations that change
+  //! the vertex and face counts: edge collapses (an interior vertex into a neighbour; a curve
+  //! vertex along its region curve; with move_junctions also a junction along a short
+  //! region-curve edge) and cap snaps (an interior apex onto the region curve under it). The
+  //! changed faces must stay within the curve tolerance of the input (or no farther than
+  //! before). In [0, 30); 0 = off. Off by default (`--shape-repair 10` turns it on): at L = 5
+  //! it raises bunny00's smallest angle 4.5 -> 5.0 and elephant's 2.3 -> 2.5 deg and lowers the
+  //! finest folds on 5 of 8 meshes, but fandisk's finest Hausdorff goes 1.92 -> 2.11 % and
+  //! elephant's RMS +5 % (docs/decomposition.md, "Collapses and snaps").
+  double repair_angle_deg = 0.0;
   void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
@@ -58,6 +69,8 @@ struct BaseShapeReport {
   int num_interior_moves = 0;
   int num_curve_moves = 0;
   int num_junction_moves = 0;
+  int num_collapses = 0;  //!< edge collapses (each removes a vertex and two faces)
+  int num_snaps = 0;      //!< cap apexes moved onto a region curve (each splits its edge)
   //! Faces below 10 degrees after the shaping by the kind of the vertex at their smallest angle
   //! (kVertexKindNames: what could move and what stays).
   std::array<int, 7> small_at{};
