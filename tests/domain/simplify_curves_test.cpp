@@ -227,6 +227,119 @@ TEST(SimplifyCurves, TwoCurvesBetweenTheSameNodesDoNotCollapse) {
   EXPECT_GE(net.curves[0].vertices.size() + net.curves[1].vertices.size(), 5u);
 }
 
+// A region curve as the curve extraction hands it over: uv points (flat in 3D), node ends.
+CurveToSimplify traced(const std::vector<Vec2>& uv, int from, int to) {
+  CurveToSimplify c;
+  c.uv = uv;
+  for (const Vec2& p : uv) c.position.emplace_back(p.x(), p.y(), 0.0);
+  c.from_node = from;
+  c.to_node = to;
+  return c;
+}
+
+std::vector<std::pair<Vec2, Vec2>> simplified_segments(const SimplifiedNetwork& net) {
+  std::vector<std::pair<Vec2, Vec2>> segs;
+  for (const auto& c : net.curves)
+    for (size_t k = 1; k < c.vertices.size(); ++k)
+      segs.emplace_back(net.vertices[c.vertices[k - 1]].uv, net.vertices[c.vertices[k]].uv);
+  return segs;
+}
+
+// joint.off's seam (uv of its flat domain, x 1000): three traced curves end at junctions next to
+// the seam, and the junctions went to one boundary vertex N = (5.89, 573.79), up to 15 units
+// away. The loop (N back to N) encloses a sliver along the seam; the curve leaving N upwards
+// started at the loop's top junction, so its straight jump from N crosses the loop's side
+// between two traced points: an input crossing that no refinement removes. simplify_curves
+// threw there, and joint's crease-aligned decomposition fell back to a base without creases.
+TEST(SimplifyCurves, NodeJumpAcrossACurveAtTheSameNodeIsRerouted) {
+  const Vec2 n(5.89, 573.79);
+  auto pts = [&](std::vector<Vec2> inner, bool from_n, bool to_n) {
+    if (from_n) inner.insert(inner.begin(), n);
+    if (to_n) inner.push_back(n);
+    for (Vec2& p : inner) p /= 1000.0;
+    return inner;
+  };
+  const CurveToSimplify loop = traced(pts({{6.84, 564.45},
+                                           {7.81, 565.43},
+                                           {7.81, 567.38},
+                                           {7.81, 569.34},
+                                           {7.81, 571.29},
+                                           {7.81, 573.24},
+                                           {7.81, 575.20},
+                                           {8.79, 576.17},
+                                           {9.77, 577.15},
+                                           {9.77, 579.10},
+                                           {9.77, 581.05},
+                                           {9.77, 583.01},
+                                           {9.77, 584.96},
+                                           {9.77, 586.91}},
+                                          true, true),
+                                      0, 0);
+  const CurveToSimplify up = traced(pts({{10.74, 587.89},
+                                         {11.72, 588.87},
+                                         {11.72, 590.82},
+                                         {11.72, 592.77},
+                                         {11.72, 594.73},
+                                         {11.72, 596.68},
+                                         {14.82, 618.07}},
+                                        true, false),
+                                    0, 1);
+  const CurveToSimplify down =
+      traced(pts({{4.88, 552.73}, {5.86, 553.71}, {5.86, 555.66}, {5.86, 559.57}, {5.86, 563.48}},
+                 false, true),
+             2, 0);
+  SimplifyCurvesOptions o;
+  o.epsilon_percent = 0.1;
+  CutMesh cut;
+  for (int order = 0; order < 2; ++order) {
+    const std::vector<CurveToSimplify> curves = order
+                                                    ? std::vector<CurveToSimplify>{up, loop, down}
+                                                    : std::vector<CurveToSimplify>{loop, up, down};
+    SimplifyCurvesReport rep;
+    SimplifiedNetwork net;
+    ASSERT_NO_THROW(net = simplify_curves(curves, cut, kDiag, o, &rep)) << "order " << order;
+    EXPECT_GT(rep.num_rerouted_ends + rep.num_collapsed_loops, 0) << "order " << order;
+    const auto segs = simplified_segments(net);
+    for (size_t i = 0; i < segs.size(); ++i)
+      for (size_t j = i + 1; j < segs.size(); ++j)
+        EXPECT_FALSE(proper_cross(segs[i].first, segs[i].second, segs[j].first, segs[j].second))
+            << "order " << order << ": segments " << i << " and " << j;
+    // Every curve keeps its nodes; the one leaving N still reaches its other node.
+    for (size_t c = 0; c < curves.size(); ++c) {
+      const auto& vs = net.curves[c].vertices;
+      ASSERT_GE(vs.size(), 2u);
+      EXPECT_LT((net.vertices[vs.front()].uv - curves[c].uv.front()).norm(), 1e-12);
+      EXPECT_LT((net.vertices[vs.back()].uv - curves[c].uv.back()).norm(), 1e-12);
+    }
+  }
+}
+
+// Two needles from one node that cross each other (anchor.off's fan apex on the seam: two
+// sliver regions whose junctions both went to the apex vertex): no reroute can separate them,
+// and the regions they enclose have no area a base face could hold, so they collapse to the node.
+TEST(SimplifyCurves, CrossingNeedleLoopsAtANodeCollapse) {
+  auto at = [](double x, double y) -> Vec2 { return Vec2(x / 1000.0, y / 1000.0); };
+  const Vec2 n = at(127.76, 166.14);
+  const CurveToSimplify a =
+      traced({n, at(124.02, 177.73), at(123.05, 178.71), at(123.05, 180.66), n}, 0, 0);
+  const CurveToSimplify b =
+      traced({n, at(122.07, 183.59), at(121.09, 184.57), at(121.09, 186.52), n}, 0, 0);
+  const CurveToSimplify c = traced({n, at(140.0, 190.0), at(160.0, 175.0)}, 0, 1);
+  SimplifyCurvesOptions o;
+  o.epsilon_percent = 0.1;
+  CutMesh cut;
+  SimplifyCurvesReport rep;
+  SimplifiedNetwork net;
+  ASSERT_NO_THROW(net = simplify_curves({a, b, c}, cut, kDiag, o, &rep));
+  EXPECT_GE(rep.num_collapsed_loops, 1);
+  const auto segs = simplified_segments(net);
+  for (size_t i = 0; i < segs.size(); ++i)
+    for (size_t j = i + 1; j < segs.size(); ++j)
+      EXPECT_FALSE(proper_cross(segs[i].first, segs[i].second, segs[j].first, segs[j].second));
+  // The curve that is not a loop is untouched: its three points are kept.
+  EXPECT_EQ(net.curves[2].vertices.size(), 3u);
+}
+
 TEST(SimplifyCurves, RejectsBadInput) {
   CutMesh cut;
   SimplifyCurvesOptions bad;

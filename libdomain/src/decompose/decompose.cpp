@@ -102,6 +102,8 @@ std::string DecomposeReport::to_json() const {
                                     {"points_before", simplify.points_before},
                                     {"points_after", simplify.points_after},
                                     {"num_conflict_refinements", simplify.num_conflict_refinements},
+                                    {"num_rerouted_ends", simplify.num_rerouted_ends},
+                                    {"num_collapsed_loops", simplify.num_collapsed_loops},
                                     {"max_error", simplify.max_error}};
   j["stages"]["triangulate"] = {{"seconds", triangulate.seconds},
                                 {"brief", triangulate.brief()},

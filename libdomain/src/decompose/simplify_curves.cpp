@@ -28,8 +28,11 @@ void SimplifyCurvesOptions::validate() const {
 std::string SimplifyCurvesReport::brief() const {
   std::ostringstream s;
   s << num_curves << " curves, " << points_before << " -> " << points_after << " points, "
-    << num_segments << " segments, " << num_conflict_refinements
-    << " conflict refinements, max 3D error " << max_error;
+    << num_segments << " segments, " << num_conflict_refinements << " conflict refinements";
+  if (num_rerouted_ends + num_collapsed_loops > 0)
+    s << " (" << num_rerouted_ends << " rerouted curve ends, " << num_collapsed_loops
+      << " collapsed loops)";
+  s << ", max 3D error " << max_error;
   return s.str();
 }
 
@@ -95,8 +98,10 @@ struct Unit {
   std::vector<Vec3> pos;
   std::vector<char> fixed;
   std::vector<char> keep;
-  std::vector<Side> sides;  // 1 or 2
+  std::vector<char> dropped;  // points a rerouted end skips: never kept again (see reroute_end)
+  std::vector<Side> sides;    // 1 or 2
   bool closed = false;
+  bool region = false;  // a traced region curve (its points approximate the curve in uv)
   std::vector<int>
       input_id;  // per point: the input vertex (seam / domain-boundary units), else empty
 };
@@ -139,6 +144,8 @@ class Builder {
       : units_(units), net_(net), grid_(grid), max_refinements_(max_refinements) {}
 
   int num_refinements() const { return refinements_; }
+  int num_rerouted_ends() const { return rerouted_; }
+  int num_collapsed_loops() const { return collapsed_; }
   const std::vector<Seg>& segs() const { return segs_; }
 
   // Global vertex id of point i on side s of unit u (created on first use).
@@ -169,6 +176,7 @@ class Builder {
     Unit& un = units_[u];
     int n = static_cast<int>(un.pos.size());
     un.keep.assign(n, 0);
+    un.dropped.assign(n, 0);
     for (int i = 0; i < n; ++i) un.keep[i] = un.fixed[i];
     if (un.closed) {
       // A closed curve without junction: keep >= 3 distinct vertices.
@@ -250,6 +258,7 @@ class Builder {
           split(c, work);
           any = true;
         }
+      if (!any && reroute_any_end(sid, conflicts, work)) any = true;
       if (!any) {
         const Seg& s = segs_[sid];
         const Vec2& p = units_[s.unit].sides[0].uv[s.a];
@@ -284,7 +293,95 @@ class Builder {
     return k;
   }
 
-  bool splittable(int sid) const { return segs_[sid].b > segs_[sid].a + 1; }
+  bool splittable(int sid) const {
+    const Seg& s = segs_[sid];
+    const auto& dropped = units_[s.unit].dropped;
+    for (int i = s.a + 1; i < s.b; ++i)
+      if (!dropped[i]) return true;
+    return false;
+  }
+
+  // The first of `sid` and its conflicts that is a region curve's segment at one of its end
+  // nodes, rerouted (see reroute_end); else the first such curve that leaves its node and comes
+  // back to it, collapsed (see collapse_loop).
+  bool reroute_any_end(int sid, const std::vector<int>& conflicts, std::vector<int>& work) {
+    std::vector<int> cand{sid};
+    cand.insert(cand.end(), conflicts.begin(), conflicts.end());
+    for (int pass = 0; pass < 2; ++pass)
+      for (int t : cand) {
+        if (!segs_[t].alive) continue;
+        const Seg s = segs_[t];
+        const Unit& un = units_[s.unit];
+        if (!un.region || un.closed) continue;
+        const int last = static_cast<int>(un.pos.size()) - 1;
+        if (pass == 0 && s.a == 0 && reroute_end(s.unit, 0, work)) return true;
+        if (pass == 0 && s.b == last && reroute_end(s.unit, last, work)) return true;
+        if (pass == 1 && collapse_loop(s.unit)) return true;
+      }
+    return false;
+  }
+
+  // A region curve from a node back to the same node whose crossing no reroute clears: the
+  // region it encloses was squeezed into a needle when its two ends went to one boundary vertex
+  // (several pixels away on a coarse mesh), so no base face can hold it. The curve keeps only
+  // its node (the triangulation skips the zero-length segment) and the region joins its
+  // neighbour.
+  bool collapse_loop(int u) {
+    Unit& un = units_[u];
+    const int last = static_cast<int>(un.pos.size()) - 1;
+    if (peek_vertex(u, 0, 0) != peek_vertex(u, 0, last) || ++refinements_ > max_refinements_)
+      return false;
+    for (Seg& g : segs_)
+      if (g.unit == u) g.alive = false;
+    for (int i = 1; i < last; ++i) un.dropped[i] = 1, un.keep[i] = 0;
+    ++collapsed_;
+    return true;
+  }
+
+  // A region curve's end node is placed after the curve was traced: a junction touching the
+  // domain boundary goes to the nearest M1 boundary vertex (on a coarse mesh many pixels away in
+  // uv), and merged nodes move. The straight jump from the traced points to the node can then
+  // cross the curves that meet the node nearby, and a crossing of two input segments cannot be
+  // refined away. The traced points between the node and the far side of that tangle carry no
+  // position the jump has not already discarded: drop them, and go from the node straight to the
+  // nearest later point whose chord crosses no inserted segment and not the rest of its own
+  // chain. Dropped points are never kept again, so each reroute moves on and this terminates.
+  bool reroute_end(int u, int e, std::vector<int>& work) {
+    Unit& un = units_[u];
+    const int dir = e == 0 ? 1 : -1;
+    int f = e + dir;  // the other fixed end of this span
+    while (!un.fixed[f]) f += dir;
+    const int lo = std::min(e, f), hi = std::max(e, f);
+    std::vector<int> killed;  // this unit's segments in the span (inserted or waiting)
+    for (size_t i = 0; i < segs_.size(); ++i)
+      if (segs_[i].alive && segs_[i].unit == u && segs_[i].a >= lo && segs_[i].b <= hi) {
+        segs_[i].alive = false;
+        killed.push_back(static_cast<int>(i));
+      }
+    const int rest = add_seg(u, lo, hi);  // dead: only names the chain for chord_crosses_chain
+    segs_[rest].alive = false;
+    int k = -1;
+    for (int c = e + 2 * dir; c != f + dir && k < 0; c += dir) {
+      if (un.dropped[c]) continue;
+      const Seg chord{u, std::min(e, c), std::max(e, c)};
+      if (count_conflicts(u, chord.a, chord.b) != 0) continue;
+      segs_[rest].a = dir > 0 ? c : lo;  // the chain beyond c
+      segs_[rest].b = dir > 0 ? hi : c;
+      if (segs_[rest].b > segs_[rest].a && chord_crosses_chain(chord, rest)) continue;
+      k = c;
+    }
+    if (k < 0 || ++refinements_ > max_refinements_) {
+      for (int i : killed) segs_[i].alive = true;
+      return false;
+    }
+    ++rerouted_;
+    for (int i = e + dir; i != k; i += dir) un.dropped[i] = 1, un.keep[i] = 0;
+    un.keep[k] = 1;
+    int prev = lo;
+    for (int i = lo + 1; i <= hi; ++i)
+      if (un.keep[i]) work.push_back(add_seg(u, prev, i)), prev = i;
+    return true;
+  }
 
   int add_seg(int u, int a, int b) {
     segs_.push_back({u, a, b, true});
@@ -315,6 +412,7 @@ class Builder {
     int best = -1, best_conf = 0;
     double best_d = -1.0;
     for (int k : cand) {
+      if (un.dropped[k]) continue;
       const double d = point_segment_distance(un.pos[k], un.pos[s.a], un.pos[s.b]);
       // A conflict count cannot beat 0; skip the count when it cannot win.
       if (best >= 0 && best_conf == 0 && d <= best_d) continue;
@@ -325,6 +423,8 @@ class Builder {
       if (best < 0 || conf < best_conf || (conf == best_conf && d > best_d))
         best = k, best_conf = conf, best_d = d;
     }
+    for (int i = s.a + 1; i < s.b && best < 0; ++i)  // the sample met only dropped points
+      if (!un.dropped[i]) best = i;
     return best;
   }
 
@@ -481,6 +581,8 @@ class Builder {
   Grid& grid_;
   int max_refinements_;
   int refinements_ = 0;
+  int rerouted_ = 0;
+  int collapsed_ = 0;
   std::vector<Seg> segs_;
   std::unordered_map<int, int> by_key_;
   std::unordered_map<std::uint64_t, std::vector<int>> by_edge3d_;  // key3d -> inserted segments
@@ -625,6 +727,7 @@ void add_curve_units(const std::vector<CurveToSimplify>& curves, const CutMesh& 
     un.fixed.assign(n, 0);
     un.fixed[0] = un.fixed[n - 1] = 1;
     un.closed = cv.from_node < 0 && cv.to_node < 0;
+    un.region = cv.kind == SimplifyCurveKind::Region;
     if (un.closed && (cv.uv.front() - cv.uv.back()).norm() > 1e-12)
       throw InvalidInput("simplify_curves: curve " + std::to_string(c) +
                          " has no junctions but is not closed");
@@ -676,6 +779,8 @@ SimplifyCurvesReport make_report(const std::vector<CurveToSimplify>& curves, int
   r.points_before = points_before;
   r.points_after = static_cast<int>(net.vertices.size());
   r.num_conflict_refinements = builder.num_refinements();
+  r.num_rerouted_ends = builder.num_rerouted_ends();
+  r.num_collapsed_loops = builder.num_collapsed_loops();
   for (const Seg& s : builder.segs()) {
     if (!s.alive) continue;
     const Unit& un = units[s.unit];

@@ -75,7 +75,9 @@ struct SimplifyCurvesReport {
   int points_before = 0;             //!< sum of input curve points
   int points_after = 0;              //!< vertices of the simplified network
   int num_segments = 0;              //!< simplified segments (seams counted per side)
-  int num_conflict_refinements = 0;  //!< splits caused by crossings / overlaps in uv
+  int num_conflict_refinements = 0;  //!< splits caused by crossings / overlaps in uv (and reroutes)
+  int num_rerouted_ends = 0;         //!< region-curve ends rerouted from their node past a crossing
+  int num_collapsed_loops = 0;       //!< node-to-same-node region curves squeezed to their node
   double max_error = 0.0;  //!< largest 3D distance of an input point to its simplified segment
   std::vector<std::string> warnings;
   double seconds = 0.0;
