@@ -360,8 +360,15 @@ class Builder {
       }
     const int rest = add_seg(u, lo, hi);  // dead: only names the chain for chord_crosses_chain
     segs_[rest].alive = false;
+    // The tangle is local (a node moved by some pixels): look that far along the curve only,
+    // which also keeps a reroute's cost independent of the curve's length.
+    // The new chord ends beyond the point the end goes to now (a reroute always drops a kept
+    // point, so the same end cannot be rerouted to the same place forever).
+    constexpr int kMaxReach = 64;
+    int cur = e + dir;
+    while (!un.keep[cur]) cur += dir;
     int k = -1;
-    for (int c = e + 2 * dir; c != f + dir && k < 0; c += dir) {
+    for (int c = cur + dir; c != f + dir && k < 0 && std::abs(c - e) <= kMaxReach; c += dir) {
       if (un.dropped[c]) continue;
       const Seg chord{u, std::min(e, c), std::max(e, c)};
       if (count_conflicts(u, chord.a, chord.b) != 0) continue;
