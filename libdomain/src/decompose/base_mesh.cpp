@@ -55,16 +55,62 @@ double face_min_angle(const TriMesh& m, const Face& f) {
   return min_triangle_angle_deg(m.positions[f[0]], m.positions[f[1]], m.positions[f[2]]);
 }
 
+// Base edges the repair must keep (sharp curves), with each vertex's number of kept edges.
+class KeptEdges {
+ public:
+  void add(int a, int b) {
+    if (a == b || !edges_.insert(key(a, b)).second) return;
+    ++degree_[a];
+    ++degree_[b];
+  }
+  bool contains(int a, int b) const { return edges_.count(key(a, b)) > 0; }
+  bool on_curve(int v) const { return degree_.count(v) > 0; }
+  //! u may go into w: u is on no kept edge, or an inner point (two kept edges) of one of which
+  //! (u, w) is the first.
+  bool may_collapse(int u, int w) const {
+    const auto it = degree_.find(u);
+    return it == degree_.end() || (it->second == 2 && contains(u, w));
+  }
+  void collapse(int u, int w) {
+    if (!on_curve(u)) return;
+    std::vector<int> others;
+    for (const auto& e : edges_)
+      if (e.first == u || e.second == u) others.push_back(e.first == u ? e.second : e.first);
+    for (int x : others) remove(u, x);
+    for (int x : others)
+      if (x != w) add(w, x);
+  }
+  void split(int a, int b, int m) {
+    if (!contains(a, b)) return;
+    remove(a, b);
+    add(a, m);
+    add(m, b);
+  }
+
+ private:
+  static std::pair<int, int> key(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
+  void remove(int a, int b) {
+    if (!edges_.erase(key(a, b))) return;
+    for (int v : {a, b})
+      if (--degree_[v] == 0) degree_.erase(v);
+  }
+  std::set<std::pair<int, int>> edges_;
+  std::map<int, int> degree_;
+};
+
 // Local repair of faces with a small 3D angle (paper §3.6 leaves the base quality to the
 // triangulation; the constraints can still force needles and caps): collapse the shortest edge
 // of a needle into one of its endpoints, or flip the longest edge of a cap. Vertices never move
 // (they stay exactly on the input surface); an operation is taken only if it keeps the topology
 // (link condition, boundary untouched), keeps every touched face's 3D normal and uv orientation,
 // and raises the smallest angle of the faces it touches. Returns the number of operations.
+// Kept edges (the sharp curves' region boundaries) are never flipped; a vertex on them is never
+// removed, and collapses only along its curve when it is an inner point of exactly one (the
+// curve then follows the chord, still between the same regions).
 class AngleRepair {
  public:
-  AngleRepair(BaseMesh& b, std::vector<char>& on_boundary, const CutMesh& cut)
-      : b_(b), bnd_(on_boundary), cut_(cut) {
+  AngleRepair(BaseMesh& b, std::vector<char>& on_boundary, const CutMesh& cut, KeptEdges& kept)
+      : b_(b), bnd_(on_boundary), cut_(cut), kept_(kept) {
     // Real-boundary M1 vertices by input vertex (seam copies are not real boundary).
     const int nb = cut.num_boundary_edges();
     for (int i = 0; i < nb; ++i) {
@@ -84,6 +130,7 @@ class AngleRepair {
       // local tests miss) is undone, and its face counts as stuck.
       const BaseMesh before = b_;
       const std::vector<char> bnd_before = bnd_;
+      const KeptEdges kept_before = kept_;
       stuck.resize(b_.mesh.faces.size(), 0);
       int worst = -1;
       double worst_ang = min_angle;
@@ -110,6 +157,7 @@ class AngleRepair {
             now.num_components != ref.num_components) {
           b_ = before;
           bnd_ = bnd_before;
+          kept_ = kept_before;
           ++num_undone_;
           stuck[worst] = 1;
           continue;
@@ -183,6 +231,7 @@ class AngleRepair {
     if (bnd_[u] && !edge_bnd) return -1.0;  // the boundary must not move
     if (bnd_[u] && bnd_[w] && !edge_bnd) return -1.0;
     if (!bnd_[u] && bnd_[w] && edge_bnd) return -1.0;
+    if (!kept_.may_collapse(u, w)) return -1.0;
     // Link condition.
     std::set<int> nu = neighbours(u), nw = neighbours(w), opp;
     for (int g : shared)
@@ -233,6 +282,7 @@ class AngleRepair {
       b_.face_uv.erase(b_.face_uv.begin() + g);
       b_.face_region.erase(b_.face_region.begin() + g);
     }
+    kept_.collapse(u, w);
     // u stays as an unused vertex; build_base_mesh drops unused vertices afterwards.
     return new_min;
   }
@@ -267,7 +317,7 @@ class AngleRepair {
   }
 
   double remove_vertex(int u, bool apply) {
-    if (bnd_[u] || b_.mesh.num_vertices() <= 4) return -1.0;
+    if (bnd_[u] || kept_.on_curve(u) || b_.mesh.num_vertices() <= 4) return -1.0;
     const std::vector<int> star = vf_[u];
     const int n = static_cast<int>(star.size());
     if (n < 3 || n > 24) return -1.0;
@@ -398,11 +448,13 @@ class AngleRepair {
     const auto faces0 = b_.mesh.faces;
     const auto uv0 = b_.face_uv;
     const auto region0 = b_.face_region;
+    const KeptEdges kept0 = kept_;
     auto restore = [&](const std::vector<Face>& fc, const std::vector<std::array<Vec2, 3>>& uv,
-                       const std::vector<int>& rg) {
+                       const std::vector<int>& rg, const KeptEdges& kp) {
       b_.mesh.faces = fc;
       b_.face_uv = uv;
       b_.face_region = rg;
+      kept_ = kp;
       build();
     };
     std::set<std::pair<int, int>> tried;
@@ -418,13 +470,14 @@ class AngleRepair {
           const auto faces1 = b_.mesh.faces;
           const auto uv1 = b_.face_uv;
           const auto region1 = b_.face_region;
+          const KeptEdges kept1 = kept_;
           auto better = [&]() {
             build();
             int bad1 = 0;
             double small1 = 0.0;
             stats(min_angle, &bad1, &small1);
             if (bad1 < bad0 && small1 >= small0) return true;
-            restore(faces1, uv1, region1);
+            restore(faces1, uv1, region1, kept1);
             return false;
           };
           for (int j = 0; j < 3; ++j) {
@@ -440,7 +493,7 @@ class AngleRepair {
               for (int k2 = 0; k2 < 3; ++k2)
                 if (flip(g2, k2, true, false) > 0.0 && better()) return true;
           }
-          restore(faces0, uv0, region0);
+          restore(faces0, uv0, region0, kept0);
         }
     }
     return false;
@@ -459,6 +512,7 @@ class AngleRepair {
     if (ca < 0 || cb < 0 || (cb + 1) % 3 != ca) return -1.0;  // o must be (bb, a, d)
     const int d = o[(ca + 1) % 3];
     if (d == c || neighbours(c).count(d)) return -1.0;  // edge (c, d) exists already
+    if (kept_.contains(a, bb)) return -1.0;             // a sharp curve stays
     // Both faces must see a and bb at the same uv (not across a seam).
     const auto& uf = b_.face_uv[f];
     const auto& ug = b_.face_uv[g];
@@ -539,6 +593,7 @@ class AngleRepair {
       b_.mesh.faces.push_back({mv, bb, c});
       b_.face_uv.push_back({um, ub, uc});
       b_.face_region.push_back(b_.face_region[f]);
+      kept_.split(a, bb, mv);
       return true;
     }
     return false;
@@ -558,15 +613,43 @@ class AngleRepair {
   BaseMesh& b_;
   std::vector<char>& bnd_;
   const CutMesh& cut_;
+  KeptEdges& kept_;
   std::unordered_map<int, int>
       loop_index_;  // input vertex -> index in cut.boundary (real boundary)
   std::vector<std::vector<int>> vf_;
 };
 
+// The small-angle repair of a freshly lifted base (`base_of`: triangulation vertex -> base
+// vertex, for the kept edges); the number of operations.
+int repair_small_angles(BaseMesh& out, const CutMesh& cut, const std::vector<int>& base_of,
+                        const std::vector<std::array<int, 2>>& kept_edges, double min_angle) {
+  const Topology t0 = analyze_topology(out.mesh);
+  if (!t0.is_manifold() || !t0.oriented) return 0;
+  std::vector<char> on_boundary(out.mesh.num_vertices(), 0);
+  std::map<std::pair<int, int>, int> count;
+  for (const Face& f : out.mesh.faces)
+    for (int i = 0; i < 3; ++i) {
+      const int a = f[i], b = f[(i + 1) % 3];
+      ++count[{std::min(a, b), std::max(a, b)}];
+    }
+  for (const auto& [e, n] : count)
+    if (n == 1) on_boundary[e.first] = on_boundary[e.second] = 1;
+  KeptEdges kept;
+  const int nt = static_cast<int>(base_of.size());
+  for (const auto& [a, b] : kept_edges) {
+    if (a < 0 || b < 0 || a >= nt || b >= nt)
+      throw InvalidInput("base_mesh: kept edge vertex out of range");
+    if (base_of[a] >= 0 && base_of[b] >= 0) kept.add(base_of[a], base_of[b]);
+  }
+  AngleRepair repair(out, on_boundary, cut, kept);
+  return repair.run(min_angle, 4 * static_cast<int>(out.mesh.faces.size()) + 16);
+}
+
 }  // namespace
 
 BaseMesh build_base_mesh(const PlanarTriangulation& tri, const CutMesh& cut, const TriMesh& input,
-                         const BaseMeshOptions& options, BaseMeshReport* report) {
+                         const BaseMeshOptions& options, BaseMeshReport* report,
+                         const std::vector<std::array<int, 2>>& kept_edges) {
   Timer timer;
   options.validate();
   const int nt = static_cast<int>(tri.vertices.size());
@@ -626,25 +709,9 @@ BaseMesh build_base_mesh(const PlanarTriangulation& tri, const CutMesh& cut, con
   if (out.mesh.faces.empty()) throw ProcessingError("base_mesh: no face left after cleaning");
 
   // Small-angle repair (before unused vertices are dropped: collapses leave their vertex unused).
-  if (options.min_angle_deg > 0.0) {
-    Topology t0 = analyze_topology(out.mesh);
-    if (t0.is_manifold() && t0.oriented) {
-      std::vector<char> on_boundary(out.mesh.num_vertices(), 0);
-      {
-        std::map<std::pair<int, int>, int> count;
-        for (const Face& f : out.mesh.faces)
-          for (int i = 0; i < 3; ++i) {
-            int a = f[i], b = f[(i + 1) % 3];
-            ++count[{std::min(a, b), std::max(a, b)}];
-          }
-        for (auto& [e, n] : count)
-          if (n == 1) on_boundary[e.first] = on_boundary[e.second] = 1;
-      }
-      AngleRepair repair(out, on_boundary, cut);
-      rep.num_angle_repairs =
-          repair.run(options.min_angle_deg, 4 * static_cast<int>(out.mesh.faces.size()) + 16);
-    }
-  }
+  if (options.min_angle_deg > 0.0)
+    rep.num_angle_repairs =
+        repair_small_angles(out, cut, base_of, kept_edges, options.min_angle_deg);
 
   // Drop vertices no face uses (e.g. a vertex whose faces were all degenerate).
   {

@@ -12,37 +12,52 @@
 namespace semireg::domain::detail {
 namespace {
 
-// One region restricted to one patch, as a set of pixels.
+// The connected pieces (4-neighbours) of one region restricted to one patch.
 struct Pieces {
   std::vector<int> of_pixel;                // #pixels piece id, -1 background
   std::vector<std::array<int, 2>> key;      // per piece: (old region, patch)
   std::vector<double> count;                // per piece: pixels
   std::vector<Vec3> nsum;                   // per piece: sum of pixel descriptors
-  std::vector<std::map<int, int>> contact;  // per piece: same-patch neighbour -> shared edges
+  std::vector<std::map<int, int>> contact;  // per piece: neighbour piece -> shared pixel edges
 };
 
 Pieces make_pieces(const RegionMap& reg, const ShapeImage& image, const CutMesh& cut,
                    const std::vector<int>& input_patch) {
   Pieces p;
-  p.of_pixel.assign(reg.label.size(), -1);
-  std::map<std::array<int, 2>, int> id;
-  for (size_t i = 0; i < reg.label.size(); ++i) {
-    if (reg.label[i] < 0 || image.face[i] < 0) continue;
-    const std::array<int, 2> k{reg.label[i], input_patch[cut.input_face[image.face[i]]]};
-    const auto [it, added] = id.emplace(k, static_cast<int>(p.key.size()));
-    if (added) {
-      p.key.push_back(k);
-      p.count.push_back(0.0);
-      p.nsum.push_back(Vec3::Zero());
+  const int n = static_cast<int>(reg.label.size());
+  std::vector<std::array<int, 2>> key_of(n, {-1, -1});
+  for (int i = 0; i < n; ++i)
+    if (reg.label[i] >= 0 && image.face[i] >= 0)
+      key_of[i] = {reg.label[i], input_patch[cut.input_face[image.face[i]]]};
+  p.of_pixel.assign(n, -1);
+  std::vector<int> stack;
+  for (int s = 0; s < n; ++s) {
+    if (key_of[s][0] < 0 || p.of_pixel[s] >= 0) continue;
+    const int id = static_cast<int>(p.key.size());
+    p.key.push_back(key_of[s]);
+    p.count.push_back(0.0);
+    p.nsum.push_back(Vec3::Zero());
+    p.of_pixel[s] = id;
+    stack.assign(1, s);
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      p.count[id] += 1.0;
+      const auto& v = image.values[i];
+      p.nsum[id] += Vec3(v[0], v[1], v[2]);
+      const int x = i % reg.width, y = i / reg.width;
+      for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        if (x + dx < 0 || y + dy < 0 || x + dx >= reg.width || y + dy >= reg.height) continue;
+        const int j = reg.index(x + dx, y + dy);
+        if (p.of_pixel[j] >= 0 || key_of[j] != key_of[s]) continue;
+        p.of_pixel[j] = id;
+        stack.push_back(j);
+      }
     }
-    p.of_pixel[i] = it->second;
-    p.count[it->second] += 1.0;
-    const auto& v = image.values[i];
-    p.nsum[it->second] += Vec3(v[0], v[1], v[2]);
   }
   p.contact.resize(p.key.size());
   auto touch = [&](int a, int b) {
-    if (a < 0 || b < 0 || a == b || p.key[a][1] != p.key[b][1]) return;
+    if (a < 0 || b < 0 || a == b) return;
     ++p.contact[a][b];
     ++p.contact[b][a];
   };
@@ -55,9 +70,28 @@ Pieces make_pieces(const RegionMap& reg, const ShapeImage& image, const CutMesh&
   return p;
 }
 
-// Small pieces, smallest first, into the same-patch neighbour they share most pixel edges with.
+// Per piece: 1 for a stray piece, smaller than its patch's largest piece and touching no other
+// piece of its patch (pixels of a patch rasterised beyond its sharp curve, which would trace
+// into loops of a few pixels): it may merge across the curve.
+std::vector<char> stray_pieces(const Pieces& p) {
+  std::map<int, double> largest;
+  for (size_t g = 0; g < p.key.size(); ++g)
+    largest[p.key[g][1]] = std::max(largest[p.key[g][1]], p.count[g]);
+  std::vector<char> stray(p.key.size(), 0);
+  for (size_t g = 0; g < p.key.size(); ++g) {
+    if (p.count[g] >= largest[p.key[g][1]]) continue;
+    bool alone = true;
+    for (const auto& [o, k] : p.contact[g]) alone = alone && p.key[o][1] != p.key[g][1];
+    stray[g] = alone;
+  }
+  return stray;
+}
+
+// Small pieces, smallest first, into the same-patch neighbour they share most pixel edges with;
+// stray ones (stray_pieces) into any neighbour when no same-patch one is left.
 std::vector<int> merge_small_pieces(Pieces& p, double min_pixels) {
   const int n = static_cast<int>(p.key.size());
+  const std::vector<char> stray = stray_pieces(p);
   std::vector<int> into(n, -1);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
@@ -68,8 +102,13 @@ std::vector<int> merge_small_pieces(Pieces& p, double min_pixels) {
     queue.pop();
     if (into[g] >= 0 || c != p.count[g] || p.contact[g].empty()) continue;
     int best = -1, best_contact = 0;
-    for (const auto& [o, k] : p.contact[g])
-      if (k > best_contact) best = o, best_contact = k;
+    for (int across = 0; across < 2 && best < 0; ++across) {
+      if (across == 1 && !stray[g]) break;
+      for (const auto& [o, k] : p.contact[g])
+        if ((across == 1 || p.key[o][1] == p.key[g][1]) && k > best_contact)
+          best = o, best_contact = k;
+    }
+    if (best < 0) continue;
     into[g] = best;
     p.count[best] += p.count[g];
     p.nsum[best] += p.nsum[g];
@@ -136,20 +175,27 @@ void split_regions_at_patches(RegionMap& reg, const ShapeImage& image, const Cut
     while (into[g] >= 0) g = into[g];
     return g;
   };
-  std::vector<int> region_of(p.key.size(), -1), first_piece;
-  int n = 0;
-  for (size_t i = 0; i < reg.label.size(); ++i) {
-    if (p.of_pixel[i] < 0) continue;
-    const int g = root(p.of_pixel[i]);
-    if (region_of[g] < 0) {
-      region_of[g] = n++;
-      first_piece.push_back(g);
+  // One region per (old region, patch) of the surviving pieces: the pieces of a region on the
+  // two sides of a seam keep one id, as quantize gave them.
+  std::map<std::array<int, 2>, int> region_of;
+  std::vector<std::array<int, 2>> key_of_region;
+  std::vector<double> count, old_pixels(reg.num_regions, 0.0);
+  std::vector<Vec3> nsum;
+  for (size_t g = 0; g < p.key.size(); ++g) {
+    if (into[g] >= 0) continue;
+    old_pixels[p.key[g][0]] += p.count[g];
+    const auto [it, added] = region_of.emplace(p.key[g], static_cast<int>(key_of_region.size()));
+    if (added) {
+      key_of_region.push_back(p.key[g]);
+      count.push_back(0.0);
+      nsum.push_back(Vec3::Zero());
     }
-    reg.label[i] = region_of[g];
+    count[it->second] += p.count[g];
+    nsum[it->second] += p.nsum[g];
   }
-  std::vector<double> old_pixels(reg.num_regions, 0.0);
-  for (size_t g = 0; g < p.key.size(); ++g)
-    if (into[g] < 0) old_pixels[p.key[g][0]] += p.count[g];
+  for (size_t i = 0; i < reg.label.size(); ++i)
+    if (p.of_pixel[i] >= 0) reg.label[i] = region_of.at(p.key[root(p.of_pixel[i])]);
+  const int n = static_cast<int>(key_of_region.size());
   const std::vector<double> old_area = reg.area_3d;
   const std::vector<int> old_cluster = reg.region_cluster;
   reg.num_regions = n;
@@ -157,12 +203,55 @@ void split_regions_at_patches(RegionMap& reg, const ShapeImage& image, const Cut
   reg.area_3d.assign(n, 0.0);
   reg.region_cluster.assign(n, 0);
   for (int r = 0; r < n; ++r) {
-    const int g = first_piece[r], old = p.key[g][0];
-    if (p.nsum[g].norm() > 0.0) reg.mean_normal[r] = p.nsum[g].normalized();
-    reg.area_3d[r] = old_pixels[old] > 0.0 ? old_area[old] * p.count[g] / old_pixels[old] : 0.0;
+    const int old = key_of_region[r][0];
+    if (nsum[r].norm() > 0.0) reg.mean_normal[r] = nsum[r].normalized();
+    reg.area_3d[r] = old_pixels[old] > 0.0 ? old_area[old] * count[r] / old_pixels[old] : 0.0;
     reg.region_cluster[r] = old < static_cast<int>(old_cluster.size()) ? old_cluster[old] : 0;
   }
   reg.face_region = face_labels(reg, image, cut, input_patch);
+}
+
+namespace {
+
+// Each region's patch: the majority over its M1 faces.
+std::map<int, int> region_patches(const CutMesh& cut, const std::vector<int>& m1_face_region,
+                                  const std::vector<int>& input_patch) {
+  std::map<int, std::map<int, int>> votes;
+  for (size_t f = 0; f < m1_face_region.size(); ++f)
+    if (m1_face_region[f] >= 0) ++votes[m1_face_region[f]][input_patch[cut.input_face[f]]];
+  std::map<int, int> out;
+  for (const auto& [r, vs] : votes) {
+    int best = 0;
+    for (const auto& [p, k] : vs)
+      if (k > best) best = k, out[r] = p;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::array<int, 2>> sharp_constraint_edges(const PlanarTriangulation& tri,
+                                                       const CutMesh& cut,
+                                                       const std::vector<int>& m1_face_region,
+                                                       const std::vector<int>& input_patch) {
+  const std::map<int, int> patch_of = region_patches(cut, m1_face_region, input_patch);
+  auto patch = [&](int region) {
+    const auto it = patch_of.find(region);
+    return it == patch_of.end() ? -1 : it->second;
+  };
+  std::map<std::uint64_t, std::vector<int>> sides;  // edge -> patches of its triangles
+  for (size_t t = 0; t < tri.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      sides[undirected_edge_key(tri.triangles[t][k], tri.triangles[t][(k + 1) % 3])].push_back(
+          patch(tri.triangle_region[t]));
+  std::vector<std::array<int, 2>> out;
+  for (const auto& c : tri.constraints) {
+    const auto it = sides.find(undirected_edge_key(c[0], c[1]));
+    if (it == sides.end() || it->second.size() != 2) continue;
+    const int pa = it->second[0], pb = it->second[1];
+    if (pa >= 0 && pb >= 0 && pa != pb) out.push_back(c);
+  }
+  return out;
 }
 
 namespace {
@@ -239,15 +328,7 @@ class BaseAligner {
 
   // Each base region's patch: the majority over its M1 faces.
   void base_face_patches(const std::vector<int>& m1_face_region) {
-    std::map<int, std::map<int, int>> votes;
-    for (size_t f = 0; f < m1_face_region.size(); ++f)
-      if (m1_face_region[f] >= 0) ++votes[m1_face_region[f]][patch_[cut_.input_face[f]]];
-    std::map<int, int> region_patch;
-    for (const auto& [r, vs] : votes) {
-      int best = 0;
-      for (const auto& [p, k] : vs)
-        if (k > best) best = k, region_patch[r] = p;
-    }
+    const std::map<int, int> region_patch = region_patches(cut_, m1_face_region, patch_);
     face_patch_.assign(base_.mesh.faces.size(), -1);
     for (size_t f = 0; f < base_.face_region.size() && f < face_patch_.size(); ++f) {
       const auto it = region_patch.find(base_.face_region[f]);

@@ -4,12 +4,14 @@
 // every sharp curve that separates patches is a region boundary, which the curve simplification
 // keeps), and after the base is built its vertices on a patch boundary are snapped onto the
 // sharp curve (exact input edges) and the base edges between patches tagged as creases.
+#include <array>
 #include <vector>
 
 #include "semireg/domain/decompose/base_mesh.hpp"
 #include "semireg/domain/decompose/cut.hpp"
 #include "semireg/domain/decompose/quantize.hpp"
 #include "semireg/domain/decompose/shape_image.hpp"
+#include "semireg/domain/decompose/triangulate.hpp"
 #include "semireg/domain/query/creases.hpp"
 
 namespace semireg::domain::detail {
@@ -21,6 +23,14 @@ namespace semireg::domain::detail {
 //! Labels, face_region, mean_normal, area_3d and region_cluster are all rebuilt.
 void split_regions_at_patches(RegionMap& regions, const ShapeImage& image, const CutMesh& cut,
                               const std::vector<int>& input_patch, double min_fraction);
+
+//! The constraint edges of `tri` between regions of two different patches (each region's patch
+//! is the majority over its M1 faces, `m1_face_region`): the pieces of the sharp curves the
+//! region boundaries follow, which build_base_mesh's angle repair must keep.
+std::vector<std::array<int, 2>> sharp_constraint_edges(const PlanarTriangulation& tri,
+                                                       const CutMesh& cut,
+                                                       const std::vector<int>& m1_face_region,
+                                                       const std::vector<int>& input_patch);
 
 //! Snap `base` (built from M1 = `cut` of `input`, with the parametric triangles in the uv frame
 //! `uv`) onto the sharp curves and tag its creases and corners: a base vertex whose faces lie in

@@ -543,7 +543,13 @@ BaseMesh decompose_component_with(const TriMesh& input, const DecomposeOptions& 
   observers.triangulation(tri);
 
   progress("decompose", "base mesh");
-  BaseMesh base = build_base_mesh(tri, domain.cut, input, options.base, &rep.base);
+  // The sharp curves' region boundaries survive the base's angle repair.
+  const std::vector<std::array<int, 2>> kept =
+      domain.input_patch.empty()
+          ? std::vector<std::array<int, 2>>{}
+          : detail::sharp_constraint_edges(tri, domain.cut, flat.curve_regions().face_region,
+                                           domain.input_patch);
+  BaseMesh base = build_base_mesh(tri, domain.cut, input, options.base, &rep.base, kept);
   add_warnings(rep, "base_mesh", rep.base.warnings);
   align_with_creases(input, domain, flat, sharp, options, rep, base);
   improve_shape(domain, flat.curves(), options, rep, base);

@@ -55,9 +55,13 @@ struct BaseMeshReport {
 //! \post the result is an edge- and vertex-manifold, consistently oriented mesh with the input's
 //!       Euler characteristic and number of boundary loops; a closed input's orientation
 //!       (signed volume) is kept.
+//! \param kept_edges triangulation vertex pairs (edges of `triangulation`) the small-angle
+//!       repair keeps: never flipped, their vertices never removed, and an inner vertex of such
+//!       a chain collapses only along it (the sharp curves' region boundaries, issue 12).
 //! \throw ProcessingError naming the failed check, never a wrong mesh.
 BaseMesh build_base_mesh(const PlanarTriangulation& triangulation, const CutMesh& cut,
                          const TriMesh& input, const BaseMeshOptions& options = {},
-                         BaseMeshReport* report = nullptr);
+                         BaseMeshReport* report = nullptr,
+                         const std::vector<std::array<int, 2>>& kept_edges = {});
 
 }  // namespace semireg::domain
