@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <set>
 
@@ -98,6 +99,29 @@ TEST(CreaseDetection, options_are_validated) {
   EXPECT_FALSE(parse_creases_mode("none"));
 }
 
+// crease_coverage counts a sharp edge only when its ends and midpoint lie on a base crease: the
+// cube tagged with its own edges covers all 12; without one tag that edge's midpoint is off every
+// other crease (its ends are still on the neighbours), so 11 of 12 and one curve not followed.
+TEST(CreaseDetection, crease_coverage_counts_the_sharp_edges_on_base_creases) {
+  const TriMesh cube = load("cube.off");
+  const SharpFeatures sharp = find_sharp_features(cube);
+  TriMesh base = with_crease_tags(cube, sharp);
+  const double tol = 1e-9 * bbox_diagonal(cube);
+  CreaseCoverage all = crease_coverage(cube, sharp, base, tol);
+  EXPECT_EQ(all.num_edges, 12);
+  EXPECT_EQ(all.num_covered, 12);
+  EXPECT_EQ(all.min_curve_share, 1.0);
+  EXPECT_EQ(all.num_uncovered_curves, 0);
+  base.creases.pop_back();
+  const CreaseCoverage less = crease_coverage(cube, sharp, base, tol);
+  EXPECT_EQ(less.num_covered, 11);
+  EXPECT_EQ(less.min_curve_share, 0.0);
+  EXPECT_EQ(less.num_uncovered_curves, 1);
+  base.creases.clear();
+  EXPECT_EQ(crease_coverage(cube, sharp, base, tol).num_covered, 0);
+  EXPECT_THROW(crease_coverage(cube, sharp, base, -1.0), InvalidOptions);
+}
+
 // Smooth scans find no sharp curve at the default angle, so their decomposition takes exactly
 // today's path (no patch split, no snapping: the base is unchanged).
 TEST(CreaseDetection, smooth_scans_have_no_sharp_curve_at_the_default_angle) {
@@ -179,7 +203,12 @@ TEST(CreaseDetection, decomposition_partial_alignment_is_measured_and_reported) 
     // Measured 91.7 % (before: 76.8 %; the flat strip on the x-max face now keeps its curves).
     const Decomposed d = decompose_with_creases("fandisk.off");
     SCOPED_TRACE(d.report.creases.brief());
-    EXPECT_GE(share_on_creases(d.input, d.sharp, d.base.mesh, kChordTolerance * d.epsilon), 0.9);
+    const double share =
+        share_on_creases(d.input, d.sharp, d.base.mesh, kChordTolerance * d.epsilon);
+    EXPECT_GE(share, 0.9);
+    // The report's measure is the same count (crease_coverage on the final base).
+    EXPECT_EQ(d.report.creases.num_covered_edges,
+              static_cast<int>(std::lround(share * d.sharp.edges.size())));
     EXPECT_GT(d.report.creases.num_dangling_edges, 0);
     expect_tags_are_base_edges(d.base);
   }

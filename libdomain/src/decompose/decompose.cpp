@@ -156,7 +156,9 @@ std::string DecomposeReport::to_json() const {
                             {"max_snap", creases.max_snap},
                             {"num_unsnapped", creases.num_unsnapped},
                             {"num_shortcut_edges", creases.num_shortcut_edges},
-                            {"num_unaligned_edges", creases.num_unaligned_edges}};
+                            {"num_unaligned_edges", creases.num_unaligned_edges},
+                            {"num_covered_edges", creases.num_covered_edges},
+                            {"min_curve_coverage", creases.min_curve_coverage}};
   j["base"] = {{"num_vertices", base.num_vertices},
                {"num_faces", base.num_faces},
                {"euler_characteristic", base.euler_characteristic},
@@ -270,6 +272,12 @@ CreaseReport sum_crease_reports(const std::vector<DecomposeReport>& reps) {
     s.num_unsnapped += c.num_unsnapped;
     s.num_shortcut_edges += c.num_shortcut_edges;
     s.num_unaligned_edges += c.num_unaligned_edges;
+    if (c.num_covered_edges >= 0) {  // measured where the component has sharp edges
+      s.num_covered_edges = std::max(s.num_covered_edges, 0) + c.num_covered_edges;
+      s.min_curve_coverage = s.min_curve_coverage < 0.0
+                                 ? c.min_curve_coverage
+                                 : std::min(s.min_curve_coverage, c.min_curve_coverage);
+    }
   }
   return s;
 }
@@ -522,6 +530,22 @@ void align_with_creases(const TriMesh& input, const FlatDomain& domain,
   progress("creases", rep.creases.brief());
 }
 
+// How much of the sharp curves the final base's creases cover, within 1.5 epsilon (the chord
+// tolerance: base crease edges are chords between vertices on the curve, within epsilon of the
+// traced region curve, itself a few pixels off the sharp curve).
+void measure_crease_coverage(const TriMesh& input, const SharpFeatures& sharp,
+                             const DecomposeOptions& options, double diagonal, const BaseMesh& base,
+                             CreaseReport& rep) {
+  if (sharp.empty()) return;
+  const CreaseCoverage cover = crease_coverage(
+      input, sharp, base.mesh, 1.5 * options.simplify.epsilon_percent / 100.0 * diagonal);
+  rep.num_covered_edges = cover.num_covered;
+  rep.min_curve_coverage = cover.min_curve_share;
+  progress("creases", "sharp edges on a base crease: " + std::to_string(cover.num_covered) +
+                          " of " + std::to_string(cover.num_edges) + ", " +
+                          std::to_string(cover.num_uncovered_curves) + " curves not followed");
+}
+
 // The §3 pipeline on one connected component.
 BaseMesh decompose_component_with(const TriMesh& input, const DecomposeOptions& options,
                                   const SharpFeatures& sharp, DecomposeReport& rep,
@@ -553,6 +577,7 @@ BaseMesh decompose_component_with(const TriMesh& input, const DecomposeOptions& 
   add_warnings(rep, "base_mesh", rep.base.warnings);
   align_with_creases(input, domain, flat, sharp, options, rep, base);
   improve_shape(domain, flat.curves(), options, rep, base);
+  measure_crease_coverage(input, sharp, options, domain.diagonal, base, rep.creases);
   observers.base_mesh(base);
 
   observers.report(rep);
@@ -584,6 +609,8 @@ BaseMesh decompose_component(const TriMesh& input, const DecomposeOptions& optio
             "): the base is decomposed without following them and carries no creases",
         "Try another --crease-angle or --image-size, or --domain simplify"));
     found.num_unaligned_edges = found.num_sharp_edges;
+    found.num_covered_edges = 0;  // the plain base carries no creases
+    found.min_curve_coverage = 0.0;
     rep.creases = found;
     return decompose_component_with(input, options, SharpFeatures{}, rep, inverse_out);
   }

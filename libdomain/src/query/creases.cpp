@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
+#include <string>
 
 #include "core/helpers.hpp"
 #include "mesh/mesh_graph.hpp"
@@ -261,7 +263,57 @@ std::string CreaseReport::brief() const {
       num_sharp_edges, num_detected_edges, num_tagged_edges, num_spur_edges, num_small_patch_edges,
       num_dangling_edges, num_curves, num_patches, num_base_creases, num_base_corners, num_snapped,
       max_snap, num_unaligned_edges);
-  return buf;
+  std::string out = buf;
+  if (num_covered_edges >= 0 && num_sharp_edges > 0) {
+    std::snprintf(buf, sizeof buf, "; on a base crease: %d of %d (%.1f %%, worst curve %.1f %%)",
+                  num_covered_edges, num_sharp_edges, 100.0 * num_covered_edges / num_sharp_edges,
+                  100.0 * min_curve_coverage);
+    out += buf;
+  }
+  return out;
+}
+
+CreaseCoverage crease_coverage(const TriMesh& input, const SharpFeatures& sharp,
+                               const TriMesh& base, double tolerance) {
+  if (!(tolerance >= 0.0))
+    throw InvalidOptions("crease_coverage: tolerance must be >= 0 (got " +
+                         std::to_string(tolerance) + ")");
+  auto distance = [&](const Vec3& p) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const CreaseEdge& c : base.creases) {
+      const Vec3 &a = base.positions[c.v0], ab = base.positions[c.v1] - a;
+      const double l2 = ab.squaredNorm();
+      const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+      best = std::min(best, (a + t * ab - p).norm());
+    }
+    return best;
+  };
+  auto covered = [&](int v0, int v1) {
+    const Vec3 &a = input.positions[v0], &b = input.positions[v1];
+    return distance(a) <= tolerance && distance(b) <= tolerance &&
+           distance(0.5 * (a + b)) <= tolerance;
+  };
+  CreaseCoverage out;
+  out.num_edges = static_cast<int>(sharp.edges.size());
+  std::map<std::pair<int, int>, bool> on;
+  for (const CreaseEdge& e : sharp.edges) {
+    const bool c = covered(e.v0, e.v1);
+    on[std::minmax(e.v0, e.v1)] = c;
+    out.num_covered += c;
+  }
+  for (const std::vector<int>& curve : sharp.curves) {
+    int n = 0, k = 0;
+    for (size_t i = 0; i + 1 < curve.size(); ++i) {
+      const auto it = on.find(std::minmax(curve[i], curve[i + 1]));
+      if (it == on.end()) continue;
+      ++n;
+      k += it->second;
+    }
+    if (n == 0) continue;
+    out.min_curve_share = std::min(out.min_curve_share, static_cast<double>(k) / n);
+    out.num_uncovered_curves += k == 0;
+  }
+  return out;
 }
 
 SharpFeatures find_sharp_features(const TriMesh& mesh, const CreaseOptions& options,

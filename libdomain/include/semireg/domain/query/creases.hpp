@@ -73,6 +73,11 @@ struct CreaseReport {
                                 //!< middle is off it (not tagged)
   int num_unaligned_edges = 0;  //!< sharp edges that separate no patches (dangling chains):
                                 //!< no region boundary follows them
+  //! Sharp edges lying on a crease curve of the base (crease_coverage: both ends and the
+  //! midpoint within the curve tolerance of a base crease edge); -1 = not measured.
+  int num_covered_edges = -1;
+  //! The smallest share of a sharp curve's edges that are covered, in [0, 1]; -1 = not measured.
+  double min_curve_coverage = -1.0;
   std::vector<std::string> warnings;
   std::string brief() const;
 };
@@ -93,6 +98,21 @@ std::vector<int> face_patches(const TriMesh& mesh, const SharpFeatures& sharp,
 //! `mesh` with `sharp` as its tags: creases = sharp.edges, corners = vertices where three or more
 //! sharp or boundary edges meet (OpenSubdiv's corner rule, written out).
 TriMesh with_crease_tags(TriMesh mesh, const SharpFeatures& sharp);
+
+//! How much of the sharp curves a base's crease edges cover.
+struct CreaseCoverage {
+  int num_edges = 0;             //!< sharp edges measured (sharp.edges)
+  int num_covered = 0;           //!< ... whose ends and midpoint lie within the tolerance
+                                 //!< of a crease edge of the base
+  double min_curve_share = 1.0;  //!< smallest covered share over sharp.curves (1 if none)
+  int num_uncovered_curves = 0;  //!< curves with no covered edge at all
+};
+
+//! Measure `base`'s crease edges (base.creases) against the sharp edges of `input`: an edge is
+//! covered when its two ends and its midpoint are within `tolerance` (world units, >= 0) of some
+//! base crease edge (segment distance). Brute force: O(#sharp edges x #base creases).
+CreaseCoverage crease_coverage(const TriMesh& input, const SharpFeatures& sharp,
+                               const TriMesh& base, double tolerance);
 
 //! Corners of a tagged mesh: vertices with >= 3 incident crease or boundary edges.
 std::vector<CornerVertex> crease_corners(const TriMesh& mesh,
