@@ -211,6 +211,16 @@ TEST(CreaseDetection, decomposition_partial_alignment_is_measured_and_reported) 
               static_cast<int>(std::lround(share * d.sharp.edges.size())));
     EXPECT_GT(d.report.creases.num_dangling_edges, 0);
     expect_tags_are_base_edges(d.base);
+    // No crease runs across the flat strip on the x-max face any more: every crease edge's
+    // midpoint lies within the chord tolerance of the sharp curve (main: 1.75 eps, edge 4-12).
+    for (const CreaseEdge& c : d.base.mesh.creases) {
+      const Vec3 mid = 0.5 * (d.base.mesh.positions[c.v0] + d.base.mesh.positions[c.v1]);
+      double best = std::numeric_limits<double>::infinity();
+      for (const CreaseEdge& e : d.sharp.edges)
+        best = std::min(
+            best, point_segment_distance(mid, d.input.positions[e.v0], d.input.positions[e.v1]));
+      EXPECT_LE(best, kChordTolerance * d.epsilon) << c.v0 << "-" << c.v1;
+    }
   }
   {
     // Measured 94.7 % (before: the fallback, no tags).

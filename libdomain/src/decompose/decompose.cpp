@@ -546,6 +546,28 @@ void measure_crease_coverage(const TriMesh& input, const SharpFeatures& sharp,
                           std::to_string(cover.num_uncovered_curves) + " curves not followed");
 }
 
+// Stage 8 with the sharp curves' region boundaries kept by the base's angle repair; when the
+// repair cannot reach the smallest angle without touching them, the plain repair (which may
+// flip or collapse them away: those curves then get no creases), said so.
+BaseMesh build_base_keeping_curves(const FlatDomain& domain, const FlatDecomposition& flat,
+                                   const PlanarTriangulation& tri, const TriMesh& input,
+                                   const DecomposeOptions& options, DecomposeReport& rep) {
+  if (domain.input_patch.empty())
+    return build_base_mesh(tri, domain.cut, input, options.base, &rep.base);
+  const std::vector<std::array<int, 2>> kept = detail::sharp_constraint_edges(
+      tri, domain.cut, flat.curve_regions().face_region, domain.input_patch);
+  try {
+    return build_base_mesh(tri, domain.cut, input, options.base, &rep.base, kept);
+  } catch (const ProcessingError& e) {
+    rep.warnings.push_back(coded_warning(
+        "creases.curves-repaired",
+        std::string("creases: the base's angle repair could not keep every sharp curve (") +
+            e.what() + "): it was repaired without keeping them, so some may get no creases",
+        "Try a smaller --epsilon or a larger --image-size"));
+    return build_base_mesh(tri, domain.cut, input, options.base, &rep.base);
+  }
+}
+
 // The §3 pipeline on one connected component.
 BaseMesh decompose_component_with(const TriMesh& input, const DecomposeOptions& options,
                                   const SharpFeatures& sharp, DecomposeReport& rep,
@@ -567,13 +589,7 @@ BaseMesh decompose_component_with(const TriMesh& input, const DecomposeOptions& 
   observers.triangulation(tri);
 
   progress("decompose", "base mesh");
-  // The sharp curves' region boundaries survive the base's angle repair.
-  const std::vector<std::array<int, 2>> kept =
-      domain.input_patch.empty()
-          ? std::vector<std::array<int, 2>>{}
-          : detail::sharp_constraint_edges(tri, domain.cut, flat.curve_regions().face_region,
-                                           domain.input_patch);
-  BaseMesh base = build_base_mesh(tri, domain.cut, input, options.base, &rep.base, kept);
+  BaseMesh base = build_base_keeping_curves(domain, flat, tri, input, options, rep);
   add_warnings(rep, "base_mesh", rep.base.warnings);
   align_with_creases(input, domain, flat, sharp, options, rep, base);
   improve_shape(domain, flat.curves(), options, rep, base);
