@@ -190,7 +190,7 @@ semireg_add_test(output_safety_test SOURCES tools/output_safety_test.cpp LABELS 
 semireg_add_test(messages_test SOURCES tools/messages_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 semireg_add_test(warnings_test SOURCES tools/warnings_test.cpp LIBS nlohmann_json::nlohmann_json LABELS tools)
 # docs/any_topology.md §7: decompose + convert on every catalog file, outcome counts checked
-# (133 convert, 9 named clean exit 4, 12 exit 3, no timeout). One process, 2.5-5 min on one core
+# (135 convert, 7 named clean exit 4, 12 exit 3, no timeout). One process, 2.5-5 min on one core
 # (146 s at load ≈ 2, 303 s at load ≈ 6), so it runs in the default suite beside the rest at -j2.
 add_test(NAME TopologySweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/topology_sweep_check.sh ${PROJECT_BINARY_DIR}
