@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <set>
 
@@ -98,6 +99,29 @@ TEST(CreaseDetection, options_are_validated) {
   EXPECT_FALSE(parse_creases_mode("none"));
 }
 
+// crease_coverage counts a sharp edge only when its ends and midpoint lie on a base crease: the
+// cube tagged with its own edges covers all 12; without one tag that edge's midpoint is off every
+// other crease (its ends are still on the neighbours), so 11 of 12 and one curve not followed.
+TEST(CreaseDetection, crease_coverage_counts_the_sharp_edges_on_base_creases) {
+  const TriMesh cube = load("cube.off");
+  const SharpFeatures sharp = find_sharp_features(cube);
+  TriMesh base = with_crease_tags(cube, sharp);
+  const double tol = 1e-9 * bbox_diagonal(cube);
+  CreaseCoverage all = crease_coverage(cube, sharp, base, tol);
+  EXPECT_EQ(all.num_edges, 12);
+  EXPECT_EQ(all.num_covered, 12);
+  EXPECT_EQ(all.min_curve_share, 1.0);
+  EXPECT_EQ(all.num_uncovered_curves, 0);
+  base.creases.pop_back();
+  const CreaseCoverage less = crease_coverage(cube, sharp, base, tol);
+  EXPECT_EQ(less.num_covered, 11);
+  EXPECT_EQ(less.min_curve_share, 0.0);
+  EXPECT_EQ(less.num_uncovered_curves, 1);
+  base.creases.clear();
+  EXPECT_EQ(crease_coverage(cube, sharp, base, tol).num_covered, 0);
+  EXPECT_THROW(crease_coverage(cube, sharp, base, -1.0), InvalidOptions);
+}
+
 // Smooth scans find no sharp curve at the default angle, so their decomposition takes exactly
 // today's path (no patch split, no snapping: the base is unchanged).
 TEST(CreaseDetection, smooth_scans_have_no_sharp_curve_at_the_default_angle) {
@@ -163,39 +187,49 @@ TEST(CreaseDetection, decomposition_base_follows_every_sharp_edge) {
   }
 }
 
-// Where the alignment is partial today (measured; docs/decomposition.md): part and fandisk follow
-// most of their separating sharp edges (85 edges of fandisk's dangling curves are no tags at all);
-// joint's split regions fail in the curve simplification and it falls back to the plain
-// decomposition with a warning and no tags.
+// Where the alignment is partial today (measured; docs/decomposition.md): part, fandisk and joint
+// follow most of their separating sharp edges (85 edges of fandisk's dangling curves are no tags
+// at all). Stray pixel pieces of a patch merge across its curve and the base's angle repair keeps
+// the curves, so joint's split regions no longer fail in the curve simplification (no fallback).
 TEST(CreaseDetection, decomposition_partial_alignment_is_measured_and_reported) {
   {
-    // Measured 92.5 %: snaps that would leave a base face below 2 degrees are undone.
+    // Measured 96.3 % (main before the kept curves: 90.1 %).
     const Decomposed d = decompose_with_creases("part.off");
     SCOPED_TRACE(d.report.creases.brief());
-    EXPECT_GE(share_on_creases(d.input, d.sharp, d.base.mesh, kChordTolerance * d.epsilon), 0.9);
+    EXPECT_GE(share_on_creases(d.input, d.sharp, d.base.mesh, kChordTolerance * d.epsilon), 0.95);
     expect_tags_are_base_edges(d.base);
   }
   {
-    // Measured 76.8 % (the same undone snaps, and a junction too far to snap).
+    // Measured 91.7 % (before: 76.8 %; the flat strip on the x-max face now keeps its curves).
     const Decomposed d = decompose_with_creases("fandisk.off");
     SCOPED_TRACE(d.report.creases.brief());
-    EXPECT_GE(share_on_creases(d.input, d.sharp, d.base.mesh, kChordTolerance * d.epsilon), 0.75);
+    const double share =
+        share_on_creases(d.input, d.sharp, d.base.mesh, kChordTolerance * d.epsilon);
+    EXPECT_GE(share, 0.9);
+    // The report's measure is the same count (crease_coverage on the final base).
+    EXPECT_EQ(d.report.creases.num_covered_edges,
+              static_cast<int>(std::lround(share * d.sharp.edges.size())));
     EXPECT_GT(d.report.creases.num_dangling_edges, 0);
     expect_tags_are_base_edges(d.base);
+    // No crease runs across the flat strip on the x-max face any more: every crease edge's
+    // midpoint lies within the chord tolerance of the sharp curve (main: 1.75 eps, edge 4-12).
+    for (const CreaseEdge& c : d.base.mesh.creases) {
+      const Vec3 mid = 0.5 * (d.base.mesh.positions[c.v0] + d.base.mesh.positions[c.v1]);
+      double best = std::numeric_limits<double>::infinity();
+      for (const CreaseEdge& e : d.sharp.edges)
+        best = std::min(
+            best, point_segment_distance(mid, d.input.positions[e.v0], d.input.positions[e.v1]));
+      EXPECT_LE(best, kChordTolerance * d.epsilon) << c.v0 << "-" << c.v1;
+    }
   }
   {
+    // Measured 94.7 % (before: the fallback, no tags).
     const Decomposed d = decompose_with_creases("joint.off");
     SCOPED_TRACE(d.report.creases.brief());
-    const bool fell_back =
-        std::any_of(d.report.warnings.begin(), d.report.warnings.end(),
-                    [](const std::string& w) { return w.find("creases.not-aligned") != w.npos; });
-    if (fell_back) {
-      EXPECT_TRUE(d.base.mesh.creases.empty());
-      EXPECT_EQ(d.report.creases.num_unaligned_edges, d.report.creases.num_sharp_edges);
-    } else {  // fixed: then it must follow every sharp edge
-      EXPECT_LE(worst_sharp_edge_distance(d.input, d.sharp, d.base.mesh),
-                kChordTolerance * d.epsilon);
-    }
+    for (const std::string& w : d.report.warnings)
+      EXPECT_EQ(w.find("creases.not-aligned"), w.npos) << w;
+    EXPECT_GE(share_on_creases(d.input, d.sharp, d.base.mesh, kChordTolerance * d.epsilon), 0.9);
+    expect_tags_are_base_edges(d.base);
   }
 }
 
