@@ -15,6 +15,7 @@ import argparse
 import os
 import subprocess
 import sys
+import time
 from collections import defaultdict
 
 
@@ -25,7 +26,7 @@ def info_fields(tool, path):
     out = {}
     for line in r.stdout.splitlines():
         parts = line.split(None, 1)
-        for key in ("components", "euler characteristic", "boundary loops"):
+        for key in ("components", "euler characteristic", "boundary loops", "faces"):
             if line.startswith(key + " "):
                 out[key] = line[len(key):].strip().split()[0]
     return out
@@ -94,18 +95,19 @@ def main():
     a = p.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     names = a.meshes.split(",") if a.meshes else sorted(os.listdir(a.mesh_dir))
-    print("| mesh | input chi / loops / comp. | convert | welded chi / loops / comp. | "
-          "coincident | non-manifold edges | kept |")
-    print("|---|---|---|---|---|---|---|")
+    print("| mesh | faces | input chi / loops / comp. | convert | seconds | "
+          "welded chi / loops / comp. | coincident | non-manifold edges | kept |")
+    print("|---|---|---|---|---|---|---|---|---|")
     bad = 0
     for name in names:
         mesh = os.path.join(a.mesh_dir, name)
         stem = os.path.splitext(name)[0]
         inp = info_fields(a.tool, mesh)
-        if inp is None or len(inp) < 3:
-            print(f"| {name} | unreadable | - | - | - | - | - |", flush=True)
+        if inp is None or len(inp) < 4:
+            print(f"| {name} | - | unreadable | - | - | - | - | - | - |", flush=True)
             continue
         smr = os.path.join(a.out, stem + ".smr")
+        start = time.monotonic()
         try:
             r = subprocess.run([a.tool, "-q", "convert", mesh, "--levels", a.levels, "-o", smr,
                                 "--errors", "none"] + extra, capture_output=True, text=True,
@@ -113,9 +115,11 @@ def main():
             code = r.returncode
         except subprocess.TimeoutExpired:
             code = "timeout"
-        t = f"{inp['euler characteristic']} / {inp['boundary loops']} / {inp['components']}"
+        secs = f"{time.monotonic() - start:.1f}"
+        t = f"{inp['faces']} | {inp['euler characteristic']} / {inp['boundary loops']} / " \
+            f"{inp['components']}"
         if code != 0:
-            print(f"| {name} | {t} | exit {code} | - | - | - | - |", flush=True)
+            print(f"| {name} | {t} | exit {code} | {secs} | - | - | - | - |", flush=True)
             continue
         lv = os.path.join(a.out, stem + "_levels")
         subprocess.run([a.tool, "-q", "levels", smr, "-o", lv, "--level",
@@ -125,7 +129,7 @@ def main():
                                             "components"))
         bad += 0 if kept else 1
         wt = f"{w['euler characteristic']} / {w['boundary loops']} / {w['components']}"
-        print(f"| {name} | {t} | ok | {wt} | {w['coincident']} | {w['nonmanifold_edges']} | "
+        print(f"| {name} | {t} | ok | {secs} | {wt} | {w['coincident']} | {w['nonmanifold_edges']} | "
               f"{'yes' if kept else 'NO'} |", flush=True)
     sys.exit(1 if bad else 0)
 
