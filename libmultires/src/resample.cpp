@@ -13,6 +13,8 @@
 #include <numeric>
 #include <optional>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #include "semireg/domain/core/error.hpp"
 #include "semireg/domain/core/progress.hpp"
@@ -78,6 +80,11 @@ std::string ResampleReport::brief() const {
                 num_closest_fallbacks, max_surface_distance, max_surface_distance_non_fallback,
                 seconds);
   std::string out = buf;
+  if (num_coincident_moved > 0 || num_coincident_left > 0) {
+    std::snprintf(buf, sizeof buf, "; coincident samples moved apart %d, left %d",
+                  num_coincident_moved, num_coincident_left);
+    out += buf;
+  }
   if (num_guided > 0 || num_patch_too_big > 0) {
     std::snprintf(buf, sizeof buf,
                   "; guided %d (off sheet %d, at the reference %d, later hits %d, patch too big "
@@ -359,6 +366,162 @@ class GuidedShooter {
   const double slack_, step_;
 };
 
+// A sample that took a closest point (a guard or the closest-point fallback); plane points and
+// hits are placed by their own line.
+bool took_closest_point(SampleKind kind) {
+  return kind == SampleKind::kWrongSheetFar || kind == SampleKind::kWrongSheetFacing ||
+         kind == SampleKind::kClosestFallback || kind == SampleKind::kNoNormal ||
+         kind == SampleKind::kOffSheet;
+}
+
+// Exactly coincident samples (issue 11 item 2). The closest point of every query in an input
+// vertex's Voronoi cone is that vertex (of every query in an edge's wedge, a point of that edge),
+// so the guards collapse neighbouring samples shot from a limit surface far from a thin part
+// (legs, horns, ridges) onto one point, and the finest level welds into a pinch. Each group of
+// equal positions keeps one sample (a hit if it has one, else the one nearest its limit
+// position); every other member that took a closest point is placed at the closest point of its
+// limit position projected on the input's tangent plane at the shared point (the normal summed
+// over the input faces there): distinct limit positions land apart, in their order around it.
+// At a sharp tip that projection can fall back onto the tip; then the sample goes into the face
+// around the point that lies in the direction of its tangential offset, less than half way to
+// that face's centroid.
+class CoincidentSeparator {
+ public:
+  CoincidentSeparator(const domain::TriMesh& mesh, const domain::SurfaceQuery& input, double diag)
+      : mesh_(mesh), input_(input), tol_(1e-12 * diag) {}
+
+  //! Separates `res`'s coincident groups; returns {moved, left} (samples moved; samples still
+  //! sharing a position with another after the pass).
+  std::pair<int, int> separate(const Eigen::MatrixX3d& limit_positions, ResampleResult& res,
+                               bool colors) {
+    int moved = 0;
+    for (const std::vector<int>& group : groups(res.positions)) {
+      const int keep = kept_member(group, res);
+      const Vec3 p = res.positions.row(keep).transpose();
+      const std::vector<int> around = faces_around(p, res.faces[static_cast<size_t>(keep)]);
+      Vec3 n = Vec3::Zero();
+      for (int g : around) n += domain::face_normal_area(mesh_, g);
+      if (!(n.norm() > 0.0)) continue;
+      n.normalize();
+      std::vector<Vec3> taken{p};
+      for (int s : group) {
+        const auto su = static_cast<size_t>(s);
+        if (s == keep || !took_closest_point(res.kinds[su])) continue;
+        const Vec3 x = limit_positions.row(s).transpose();
+        const Vec3 offset = (x - p) - (x - p).dot(n) * n;  // tangential
+        SurfacePoint sp = input_.closest_point(p + offset);
+        for (int k = 0; k < 4 && is_taken(taken, sp); ++k)
+          sp = into_face(p, offset, around, std::ldexp(1.0, -k));
+        if (is_taken(taken, sp)) continue;
+        taken.push_back(sp.position);
+        res.positions.row(s) = sp.position.transpose();
+        res.faces[su] = sp.face;
+        res.surface_distance[su] = 0.0;
+        res.shift[su] = (sp.position - x).norm();
+        if (colors) res.colors[su] = interpolate_color(mesh_, sp);
+        ++moved;
+      }
+    }
+    int left = 0;
+    for (const std::vector<int>& group : groups(res.positions))
+      left += static_cast<int>(group.size());
+    return {moved, left};
+  }
+
+ private:
+  static bool is_taken(const std::vector<Vec3>& taken, const SurfacePoint& sp) {
+    return sp.face < 0 || std::find(taken.begin(), taken.end(), sp.position) != taken.end();
+  }
+
+  // The groups of two or more samples at exactly the same position, in index order.
+  static std::vector<std::vector<int>> groups(const Eigen::MatrixX3d& x) {
+    std::vector<int> order(static_cast<size_t>(x.rows()));
+    std::iota(order.begin(), order.end(), 0);
+    auto key = [&x](int i) { return std::array<double, 3>{x(i, 0), x(i, 1), x(i, 2)}; };
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      const auto ka = key(a), kb = key(b);
+      return ka != kb ? ka < kb : a < b;
+    });
+    std::vector<std::vector<int>> out;
+    for (size_t i = 0; i < order.size();) {
+      size_t j = i + 1;
+      while (j < order.size() && key(order[j]) == key(order[i])) ++j;
+      if (j - i > 1)
+        out.emplace_back(order.begin() + static_cast<std::ptrdiff_t>(i),
+                         order.begin() + static_cast<std::ptrdiff_t>(j));
+      i = j;
+    }
+    return out;
+  }
+
+  // A member placed by its own line if there is one, else the one that moved least.
+  static int kept_member(const std::vector<int>& group, const ResampleResult& res) {
+    int keep = group.front();
+    auto rank = [&res](int s) {
+      const auto su = static_cast<size_t>(s);
+      return std::make_pair(took_closest_point(res.kinds[su]), res.shift[su]);
+    };
+    for (int s : group)
+      if (rank(s) < rank(keep)) keep = s;
+    return keep;
+  }
+
+  // The input faces around p on face f: all faces at p's vertex or edge, else f alone.
+  std::vector<int> faces_around(const Vec3& p, int f) {
+    if (f < 0) return {};
+    const domain::Face& t = mesh_.faces[static_cast<size_t>(f)];
+    std::vector<int> at;  // the face's vertices p lies at (1) or between (2)
+    for (int v : t)
+      if ((mesh_.positions[static_cast<size_t>(v)] - p).norm() <= tol_) at = {v};
+    for (int k = 0; k < 3 && at.empty(); ++k) {
+      const int ia = t[static_cast<size_t>(k)], ib = t[static_cast<size_t>((k + 1) % 3)];
+      const Vec3& a = mesh_.positions[static_cast<size_t>(ia)];
+      const Vec3 ab = mesh_.positions[static_cast<size_t>(ib)] - a;
+      const double u = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+      if ((a + u * ab - p).norm() <= tol_) at = {ia, ib};
+    }
+    if (at.empty()) return {f};
+    if (vertex_faces_.empty()) {
+      vertex_faces_.resize(mesh_.positions.size());
+      for (size_t g = 0; g < mesh_.faces.size(); ++g)
+        for (int v : mesh_.faces[g])
+          vertex_faces_[static_cast<size_t>(v)].push_back(static_cast<int>(g));
+    }
+    std::vector<int> out;
+    for (int g : vertex_faces_[static_cast<size_t>(at[0])]) {
+      const domain::Face& tg = mesh_.faces[static_cast<size_t>(g)];
+      if (at.size() == 1 || std::find(tg.begin(), tg.end(), at[1]) != tg.end()) out.push_back(g);
+    }
+    return out;
+  }
+
+  // A point of the face around p whose centroid c lies most in the direction of `offset`: on the
+  // segment p -> c at t = scale / 2 * |offset| / (|offset| + |c - p|), less than half way and
+  // distinct for distinct offset lengths. No face: face -1.
+  SurfacePoint into_face(const Vec3& p, const Vec3& offset, const std::vector<int>& around,
+                         double scale) const {
+    SurfacePoint none;
+    const double len = offset.norm();
+    if (!(len > 0.0)) return none;
+    double best = -2.0;
+    Vec3 target = p;
+    for (int g : around) {
+      Vec3 c = Vec3::Zero();
+      for (int v : mesh_.faces[static_cast<size_t>(g)])
+        c += mesh_.positions[static_cast<size_t>(v)] / 3.0;
+      const double d = (c - p).norm();
+      const double cosine = d > 0.0 ? (c - p).dot(offset) / (d * len) : -2.0;
+      if (cosine > best) best = cosine, target = p + 0.5 * scale * len / (len + d) * (c - p);
+    }
+    return best > -2.0 ? input_.closest_point(target) : none;
+  }
+
+  const domain::TriMesh& mesh_;
+  const domain::SurfaceQuery& input_;
+  const double tol_;
+  std::vector<std::vector<int>> vertex_faces_;  // built on the first vertex or edge point
+};
+
 void count_kind(SampleKind kind, ResampleReport& rep) {
   switch (kind) {
     case SampleKind::kHit:
@@ -489,6 +652,9 @@ ResampleResult resample(const domain::TriMesh& mesh, const domain::SurfaceQuery&
   });
 
   ResampleReport rep;
+  if (options.separate_coincident)
+    std::tie(rep.num_coincident_moved, rep.num_coincident_left) =
+        CoincidentSeparator(mesh, input, diag).separate(limit_positions, res, colors);
   rep.num_samples = static_cast<int>(n);
   rep.diagonal = diag;
   rep.colors_transferred = colors;

@@ -7,6 +7,8 @@
 
 #include <array>
 #include <cmath>
+#include <set>
+#include <vector>
 
 #include "semireg/domain/core/error.hpp"
 #include "semireg/domain/query/surface_query.hpp"
@@ -127,6 +129,67 @@ TEST(Resample, OpenPatchBoundaryFallbackIsCounted) {
     }
   }
   EXPECT_NEAR(rep2.max_surface_distance, rep2.max_plane_offset, 1e-12);
+}
+
+// #samples - #distinct positions (the mesh_quality measure of coincident vertices).
+int coincident(const Eigen::MatrixX3d& x) {
+  std::set<std::array<double, 3>> seen;
+  for (Eigen::Index i = 0; i < x.rows(); ++i) seen.insert({x(i, 0), x(i, 1), x(i, 2)});
+  return static_cast<int>(x.rows()) - static_cast<int>(seen.size());
+}
+
+TEST(Resample, ClosestPointsAtACornerAreMovedApart) {
+  // Samples without a normal take the closest point; around the cube's corner (1, 1, 1) every
+  // query in the corner's normal cone gets the corner itself, and along an edge every query in
+  // the edge's wedge with the same coordinate along it gets one edge point.
+  TriMesh cube = test::box(4);  // [0,1]^3
+  const double diag = domain::bbox_diagonal(cube);
+  domain::SurfaceQuery q(cube);
+  const std::vector<Vec3> x = {{1.1, 1.2, 1.3},  {1.2, 1.1, 1.15}, {1.3, 1.3, 1.1},
+                               {1.05, 1.4, 1.2}, {0.4, 1.2, 1.1},  {0.4, 1.1, 1.3}};
+  const Eigen::MatrixX3d pos = to_matrix(x), nrm = Eigen::MatrixX3d::Zero(pos.rows(), 3);
+  ResampleOptions plain;
+  plain.separate_coincident = false;
+  const ResampleResult before = resample(cube, q, pos, nrm, plain);
+  EXPECT_EQ(coincident(before.positions), 4);  // three on the corner, one on the edge y = z = 1
+  ResampleReport rep;
+  const ResampleResult after = resample(cube, q, pos, nrm, {}, &rep);
+  EXPECT_EQ(coincident(after.positions), 0);
+  EXPECT_EQ(rep.num_coincident_moved, 4);
+  EXPECT_EQ(rep.num_coincident_left, 0);
+  EXPECT_EQ(rep.num_no_normal, 6);
+  for (Eigen::Index i = 0; i < after.positions.rows(); ++i) {
+    const Vec3 s = after.positions.row(i).transpose();
+    EXPECT_LE(q.closest_point(s).distance, kOnSurface * diag) << i;
+    EXPECT_LE((s - Vec3(before.positions.row(i).transpose())).norm(), 0.5) << i;  // near by
+    EXPECT_NEAR(after.shift[static_cast<size_t>(i)], (s - x[static_cast<size_t>(i)]).norm(), 1e-12);
+  }
+  // The member nearest its limit position keeps the corner.
+  EXPECT_EQ(Vec3(after.positions.row(1).transpose()), Vec3(1, 1, 1));
+}
+
+TEST(Resample, ClosestFallbacksBeyondABoundaryAreMovedApart) {
+  // The open-patch setting above: the rays of the outer band miss the unit square and take the
+  // closest point, so rows of samples beyond an edge share an edge point and the samples beyond
+  // a corner share the corner.
+  TriMesh input = test::grid(20, 20);
+  const double diag = domain::bbox_diagonal(input);
+  domain::SurfaceQuery q(input);
+  Eigen::MatrixX3d pos, nrm;
+  limit_of(test::grid(4, 4, {-0.2, 1.2, -0.2, 1.2}, 0.05), 4, &pos, &nrm);
+  ResampleOptions plain;
+  plain.separate_coincident = false;
+  const int before = coincident(resample(input, q, pos, nrm, plain).positions);
+  EXPECT_GT(before, 20);
+  ResampleReport rep;
+  const ResampleResult r = resample(input, q, pos, nrm, {}, &rep);
+  EXPECT_EQ(coincident(r.positions), 0);
+  EXPECT_EQ(rep.num_coincident_moved, before);
+  EXPECT_EQ(rep.num_coincident_left, 0);
+  for (Eigen::Index i = 0; i < r.positions.rows(); ++i) {
+    EXPECT_LE(q.closest_point(r.positions.row(i).transpose()).distance, kOnSurface * diag) << i;
+    EXPECT_NEAR(r.positions(i, 2), 0.0, 1e-12) << i;
+  }
 }
 
 TEST(Resample, WrongSheetGuardsTrigger) {

@@ -11,6 +11,8 @@
 //!  4. no hit (near open boundaries): the paper's fallback, the line meets the plane of the
 //!     closest input face. That plane point is kept if it lies within `max_plane_offset` of the
 //!     surface; otherwise (it lies beyond the boundary, off the surface) the closest point.
+//! Closest points collapse every query in an input vertex's Voronoi cone onto that vertex; such
+//! exactly coincident samples are moved apart on the input (`separate_coincident`).
 //! Every case is counted in ResampleReport. Hits and closest points lie on an input triangle by
 //! construction (SurfaceQuery recomputes them in double precision on the face); plane points lie
 //! off the surface by their recorded offset.
@@ -46,7 +48,12 @@ struct ResampleOptions {
   //! A very large value (e.g. 1e30) gives the paper's plain plane fallback.
   double max_plane_offset = 1e-6;
   bool transfer_colors = true;  //!< interpolate input vertex colours at the samples
-  void validate() const;        //!< throws InvalidOptions naming the field, value and rule
+  //! Samples that took a closest point and landed at exactly the position of another sample (an
+  //! input vertex's Voronoi cone or an edge's wedge maps many queries to one point) are moved to
+  //! the closest point of their limit position projected on the input's tangent plane there.
+  //! false: the paper's plain guards (coincident samples weld into pinches).
+  bool separate_coincident = true;
+  void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
 //! What happened to one sample.
@@ -134,6 +141,8 @@ struct ResampleReport {
   int num_reference_points = 0;    //!< guided: placed at the reference point (patch had no closer)
   int num_later_hits = 0;          //!< guided: accepted hit was not the first one along the line
   int num_patch_too_big = 0;       //!< guided: patch over max_patch_faces -> shot unguided
+  int num_coincident_moved = 0;    //!< closest-point samples moved off another sample's position
+  int num_coincident_left = 0;     //!< samples still sharing their position with another one
   double max_plane_offset = 0.0;   //!< largest off-surface distance of the paper's plane points
                                    //!< (all misses, kept or not), absolute units
   double max_surface_distance = 0.0;               //!< largest sample-to-surface distance, absolute
