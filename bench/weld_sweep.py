@@ -94,7 +94,9 @@ def main():
     p.add_argument("--out", default="out/weld")
     a = p.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
-    names = a.meshes.split(",") if a.meshes else sorted(os.listdir(a.mesh_dir))
+    mesh_ext = (".off", ".obj", ".ply", ".stl")
+    names = a.meshes.split(",") if a.meshes else sorted(
+        n for n in os.listdir(a.mesh_dir) if n.lower().endswith(mesh_ext))
     print("| mesh | faces | input chi / loops / comp. | convert | seconds | "
           "welded chi / loops / comp. | coincident | non-manifold edges | kept |")
     print("|---|---|---|---|---|---|---|---|---|")
