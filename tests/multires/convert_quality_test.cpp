@@ -243,5 +243,27 @@ TEST(FemurFarFromInput, BothBasesWarnAndTheQemBaseIsCloser) {
   EXPECT_EQ(q.far_warnings, 1);
 }
 
+// Issue 11 item 2: cow.off's finest level at the convert defaults (L = 5) had 3 pairs of
+// distinct vertices at exactly one position (guards that took the closest point, all at one
+// input vertex of a leg or a horn); welded, the level was not the input's sphere (chi 7).
+// The resampler now moves such samples apart (ResampleOptions::separate_coincident).
+int finest_coincident(const ConvertOptions& o, ConvertReport* rep) {
+  const TriMesh m = domain::load_mesh(test::mesh_path("cow.off"));
+  ConvertOptions run = o;
+  run.level_errors = LevelErrors::none;
+  (void)convert(m, run, rep);
+  EXPECT_TRUE(rep->levels.back().quality_measured);
+  return rep->levels.back().control_quality.coincident_vertices;
+}
+
+TEST(CowFinestLevel, HasNoCoincidentVertices) {
+  ConvertReport plain_report, report;
+  ConvertOptions plain;
+  plain.resample.separate_coincident = false;
+  EXPECT_GT(finest_coincident(plain, &plain_report), 0);  // 3 on main at 36da220
+  EXPECT_EQ(finest_coincident(ConvertOptions{}, &report), 0);
+  EXPECT_EQ(report.resample.num_coincident_left, 0);
+}
+
 }  // namespace
 }  // namespace semireg::multires
