@@ -284,8 +284,14 @@ AnalysisOptions hierarchy_analysis_defaults() {
 
 int automatic_base_faces(int input_faces, int num_levels) {
   const double finest_factor = std::pow(4.0, std::max(0, num_levels - 1));
-  const double n = std::round(3.5 * static_cast<double>(input_faces) / finest_factor);
-  return static_cast<int>(std::clamp(n, 20.0, 20000.0));
+  const double f = static_cast<double>(input_faces);
+  const double n = std::round(3.5 * f / finest_factor);
+  // A floor that does not fall with L (issue 11): 3.5 F / 4^(L-1) alone gave 20-88 faces at
+  // L = 6 on the eight benchmark meshes, which QEM reaches only by relaxing its constraints, and
+  // finest limit RMS of 0.07-4.2 %; a base of about 400 faces (F / 8 for small inputs) keeps
+  // the shape (docs/convert.md, "Automatic base size").
+  const double floor = std::min(std::round(f / 8.0), 400.0);
+  return static_cast<int>(std::clamp(std::max(n, floor), 20.0, 20000.0));
 }
 
 domain::TriMesh level_limit_mesh(const LoopRefiner& refiner, int level,
@@ -364,47 +370,47 @@ std::string ConvertReport::to_json() const {
                               {"off_sheet", resample_first.num_off_sheet},
                               {"fallbacks", resample_first.num_fallbacks()},
                               {"mean_shift", resample_first.mean_shift}};
-  j["resample"] = {{"mode", resample_mode},
-                   {"samples", resample.num_samples},
-                   {"parametric", resample.num_parametric},
-                   {"boundary_map", resample.num_boundary_map},
-                   {"hits", resample.num_hits},
-                   {"guards",
-                    {{"total", resample.num_guards()},
-                     {"wrong_sheet_far", resample.num_wrong_sheet_far},
-                     {"wrong_sheet_facing", resample.num_wrong_sheet_facing},
-                     {"no_normal", resample.num_no_normal},
-                     {"off_sheet", resample.num_off_sheet}}},
-                   {"coincident",
-                    {{"moved", resample.num_coincident_moved},
-                     {"left", resample.num_coincident_left}}},
-                   {"guided",
-                    {{"samples", resample.num_guided},
-                     {"at_reference", resample.num_reference_points},
-                     {"later_hits", resample.num_later_hits},
-                     {"patch_too_big", resample.num_patch_too_big}}},
-                   {"order",
-                    {{"measured", resample.order.measured},
-                     {"faces", resample.order.faces},
-                     {"reversed", resample.order.reversed},
-                     {"wrong_sheet", resample.order.wrong_sheet},
-                     {"unclassed", resample.order.reference_degenerate},
-                     {"fold_faces", resample.order.fold_faces},
-                     {"fold_reversed", resample.order.fold_reversed},
-                     {"fold_wrong_sheet", resample.order.fold_wrong_sheet},
-                     {"fold_both", resample.order.fold_both},
-                     {"fold_neither", resample.order.fold_neither},
-                     {"reordered_faces", resample.order.reordered_faces},
-                     {"moved_samples", resample.order.moved_samples}}},
-                   {"fallbacks",
-                    {{"total", resample.num_fallbacks()},
-                     {"plane", resample.num_plane_fallbacks},
-                     {"closest_point", resample.num_closest_fallbacks}}},
-                   {"max_plane_offset", resample.max_plane_offset},
-                   {"max_sample_distance_non_fallback", max_sample_distance},
-                   {"mean_shift", resample.mean_shift},
-                   {"max_shift", resample.max_shift},
-                   {"colors_transferred", resample.colors_transferred}};
+  j["resample"] = {
+      {"mode", resample_mode},
+      {"samples", resample.num_samples},
+      {"parametric", resample.num_parametric},
+      {"boundary_map", resample.num_boundary_map},
+      {"hits", resample.num_hits},
+      {"guards",
+       {{"total", resample.num_guards()},
+        {"wrong_sheet_far", resample.num_wrong_sheet_far},
+        {"wrong_sheet_facing", resample.num_wrong_sheet_facing},
+        {"no_normal", resample.num_no_normal},
+        {"off_sheet", resample.num_off_sheet}}},
+      {"coincident",
+       {{"moved", resample.num_coincident_moved}, {"left", resample.num_coincident_left}}},
+      {"guided",
+       {{"samples", resample.num_guided},
+        {"at_reference", resample.num_reference_points},
+        {"later_hits", resample.num_later_hits},
+        {"patch_too_big", resample.num_patch_too_big}}},
+      {"order",
+       {{"measured", resample.order.measured},
+        {"faces", resample.order.faces},
+        {"reversed", resample.order.reversed},
+        {"wrong_sheet", resample.order.wrong_sheet},
+        {"unclassed", resample.order.reference_degenerate},
+        {"fold_faces", resample.order.fold_faces},
+        {"fold_reversed", resample.order.fold_reversed},
+        {"fold_wrong_sheet", resample.order.fold_wrong_sheet},
+        {"fold_both", resample.order.fold_both},
+        {"fold_neither", resample.order.fold_neither},
+        {"reordered_faces", resample.order.reordered_faces},
+        {"moved_samples", resample.order.moved_samples}}},
+      {"fallbacks",
+       {{"total", resample.num_fallbacks()},
+        {"plane", resample.num_plane_fallbacks},
+        {"closest_point", resample.num_closest_fallbacks}}},
+      {"max_plane_offset", resample.max_plane_offset},
+      {"max_sample_distance_non_fallback", max_sample_distance},
+      {"mean_shift", resample.mean_shift},
+      {"max_shift", resample.max_shift},
+      {"colors_transferred", resample.colors_transferred}};
   j["analysis"] = {{"solver", analysis.solver},
                    {"seconds", analysis.seconds},
                    {"matrix_seconds", analysis.matrix_seconds},

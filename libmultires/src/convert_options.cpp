@@ -214,7 +214,8 @@ std::vector<Spec> make_specs() {
   t.push_back(integer_option<ConvertOptions>(
       "base-faces",
       "Base mesh faces: the QEM target of --domain simplify (0: about 3.5 x input faces / "
-      "4^(L-1)); with --domain decompose, --epsilon is searched for about N faces (0: the size "
+      "4^(L-1), at least min(input faces / 8, 400)); with --domain decompose, --epsilon is "
+      "searched for about N faces (0: the size "
       "follows from --epsilon)",
       0, 10000000, [](auto& o) -> auto& { return o.base_faces; }));
   t.back().rule = [](const OptionValue& v) -> std::string {

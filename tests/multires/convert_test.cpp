@@ -98,9 +98,13 @@ TEST(Convert, BaseLimitSurfacePassesThroughTheBaseVertices) {
 }
 
 TEST(Convert, AutomaticBaseSize) {
-  EXPECT_EQ(automatic_base_faces(75408, 6), 258);
+  EXPECT_EQ(automatic_base_faces(75408, 5), 1031);  // 3.5 F / 4^(L-1)
+  EXPECT_EQ(automatic_base_faces(75408, 6), 400);   // the floor, not 258
+  EXPECT_EQ(automatic_base_faces(75408, 8), 400);
+  EXPECT_EQ(automatic_base_faces(2918, 6), 365);  // head: F / 8
   EXPECT_EQ(automatic_base_faces(100, 6), 20);
-  EXPECT_EQ(automatic_base_faces(4608, 4), 252);
+  EXPECT_EQ(automatic_base_faces(4608, 4), 400);
+  EXPECT_EQ(automatic_base_faces(4000000, 3), 20000);
 }
 
 TEST(Convert, MushroomQuick) {

@@ -74,9 +74,10 @@ struct ConvertOptions {
   //! dump folder of the Figure 5 panels, ...); null = hierarchy_decompose_defaults() (include
   //! semireg/domain/decompose.hpp to build one).
   std::shared_ptr<const domain::DecomposeOptions> decompose;
-  //! Base size. `simplify`: the QEM target; 0 = automatic: round(3.5 * #F_input / 4^(L-1))
-  //! clamped to [20, 20000] (the finest level then has about 3.5 times the input's faces, enough
-  //! samples to resolve it; bunny00 with L = 6 gives 258, the paper's bunny base had 262).
+  //! Base size. `simplify`: the QEM target; 0 = automatic: round(3.5 * #F_input / 4^(L-1)) (the
+  //! finest level then has about 3.5 times the input's faces, enough samples to resolve it), but
+  //! at least min(round(#F_input / 8), 400) (a base that keeps the shape whatever L; bunny00:
+  //! 1031 at L = 5, 400 at L = 6), clamped to [20, 20000].
   //! `decompose`: if > 0, overrides DecomposeOptions::base_faces (epsilon searched for about this
   //! many faces, within 10 %); 0 = the size follows from epsilon. >= 0; 1..3 invalid.
   int base_faces = 0;
