@@ -411,6 +411,10 @@ SnapReport place_crease_samples(const domain::TriMesh& input,
         continue;
       double length = 0.0;
       for (size_t i = 0; i + 1 < pts.size(); ++i) length += (pts[i + 1] - pts[i]).norm();
+      // Both ends located at one feature point (an end or junction both snapped to): equal arc
+      // lengths along an empty path would put the whole chain at one position (issue 11: mpi.off's
+      // 16 coincident finest vertices). Such chains take the closest-point snap below.
+      if (!(length > 1e-6 * chord)) continue;
       const int m = static_cast<int>(chain.size()) - 1;
       for (int i = 0; i <= m; ++i) {
         const int v = chain[size_t(i)];
