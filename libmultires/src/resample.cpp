@@ -12,6 +12,7 @@
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <tuple>
 #include <utility>
@@ -395,7 +396,12 @@ class CoincidentSeparator {
   std::pair<int, int> separate(const Eigen::MatrixX3d& limit_positions, ResampleResult& res,
                                bool colors) {
     int moved = 0;
-    for (const std::vector<int>& group : groups(res.positions)) {
+    // Every position in use: a moved sample must not land on another group's or sample's.
+    std::set<std::array<double, 3>> used;
+    const std::vector<std::vector<int>> coincident = groups(res.positions);
+    if (!coincident.empty())
+      for (Eigen::Index i = 0; i < res.positions.rows(); ++i) used.insert(key(res.positions, i));
+    for (const std::vector<int>& group : coincident) {
       const int keep = kept_member(group, res);
       const Vec3 p = res.positions.row(keep).transpose();
       const std::vector<int> around = faces_around(p, res.faces[static_cast<size_t>(keep)]);
@@ -403,17 +409,19 @@ class CoincidentSeparator {
       for (int g : around) n += domain::face_normal_area(mesh_, g);
       if (!(n.norm() > 0.0)) continue;
       n.normalize();
-      std::vector<Vec3> taken{p};
       for (int s : group) {
         const auto su = static_cast<size_t>(s);
         if (s == keep || !took_closest_point(res.kinds[su])) continue;
         const Vec3 x = limit_positions.row(s).transpose();
         const Vec3 offset = (x - p) - (x - p).dot(n) * n;  // tangential
+        auto taken = [&used](const SurfacePoint& sp) {
+          return sp.face < 0 || used.count({sp.position.x(), sp.position.y(), sp.position.z()}) > 0;
+        };
         SurfacePoint sp = input_.closest_point(p + offset);
-        for (int k = 0; k < 4 && is_taken(taken, sp); ++k)
+        for (int k = 0; k < 4 && taken(sp); ++k)
           sp = into_face(p, offset, around, std::ldexp(1.0, -k));
-        if (is_taken(taken, sp)) continue;
-        taken.push_back(sp.position);
+        if (taken(sp)) continue;
+        used.insert({sp.position.x(), sp.position.y(), sp.position.z()});
         res.positions.row(s) = sp.position.transpose();
         res.faces[su] = sp.face;
         res.surface_distance[su] = 0.0;
@@ -429,23 +437,22 @@ class CoincidentSeparator {
   }
 
  private:
-  static bool is_taken(const std::vector<Vec3>& taken, const SurfacePoint& sp) {
-    return sp.face < 0 || std::find(taken.begin(), taken.end(), sp.position) != taken.end();
+  static std::array<double, 3> key(const Eigen::MatrixX3d& x, Eigen::Index i) {
+    return {x(i, 0), x(i, 1), x(i, 2)};
   }
 
   // The groups of two or more samples at exactly the same position, in index order.
   static std::vector<std::vector<int>> groups(const Eigen::MatrixX3d& x) {
     std::vector<int> order(static_cast<size_t>(x.rows()));
     std::iota(order.begin(), order.end(), 0);
-    auto key = [&x](int i) { return std::array<double, 3>{x(i, 0), x(i, 1), x(i, 2)}; };
     std::sort(order.begin(), order.end(), [&](int a, int b) {
-      const auto ka = key(a), kb = key(b);
+      const auto ka = key(x, a), kb = key(x, b);
       return ka != kb ? ka < kb : a < b;
     });
     std::vector<std::vector<int>> out;
     for (size_t i = 0; i < order.size();) {
       size_t j = i + 1;
-      while (j < order.size() && key(order[j]) == key(order[i])) ++j;
+      while (j < order.size() && key(x, order[j]) == key(x, order[i])) ++j;
       if (j - i > 1)
         out.emplace_back(order.begin() + static_cast<std::ptrdiff_t>(i),
                          order.begin() + static_cast<std::ptrdiff_t>(j));
