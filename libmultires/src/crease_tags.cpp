@@ -143,6 +143,11 @@ SnapReport snap_closest(const domain::TriMesh& input,
     if (c.v0 < n && c.v1 < n) ++valence[size_t(c.v0)], ++valence[size_t(c.v1)];
   for (const auto& c : corners)
     if (c.v < n) valence[size_t(c.v)] = std::max(valence[size_t(c.v)], 3);
+  // Every sample's position: two crease samples snapped to one junction or segment end would be
+  // coincident finest vertices (issue 11: mpi.off), so a snap onto a position in use is skipped.
+  std::set<std::array<double, 3>> used;
+  const auto key = [](const domain::Vec3& q) { return std::array<double, 3>{q.x(), q.y(), q.z()}; };
+  for (int v = 0; v < n; ++v) used.insert(key(samples->positions.row(v).transpose()));
   for (int v = 0; v < n; ++v) {
     if (valence[size_t(v)] == 0 || (skip && (*skip)[size_t(v)])) continue;
     const domain::Vec3 p = samples->positions.row(v).transpose();
@@ -170,6 +175,8 @@ SnapReport snap_closest(const domain::TriMesh& input,
       ++rep.too_far;
       continue;
     }
+    if (to != p && used.count(key(to)) > 0) continue;
+    used.insert(key(to));
     if (face <= -2) {  // a junction: any face of the vertex
       const int j = -2 - face;
       face = -1;
