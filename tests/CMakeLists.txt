@@ -216,7 +216,9 @@ add_test(NAME SlurmBatch
 set_tests_properties(SlurmBatch PROPERTIES LABELS "slurm;tools" TIMEOUT 600 SKIP_RETURN_CODE 77)
 # Issue 11: every catalog mesh that converts (defaults, L = 5) gives a finest level that, welded
 # at exactly coincident vertices, keeps the input's Euler characteristic, boundary loops and
-# components (bench/weld_sweep.py; exit 1 on a miss). Tens of minutes on 2 cores: slow.
+# components (bench/weld_sweep.py; exit 1 on a miss). Tens of minutes on 2 cores (18-27 min at
+# load 9-22): slow. docs/weld_sweep.md has the catalog table (121 of 133 before the coincident-sample
+# fixes, 132 of 133 after the first, the remaining one fixed since).
 add_test(NAME WeldSweep
          COMMAND python3 ${PROJECT_SOURCE_DIR}/bench/weld_sweep.py --tool $<TARGET_FILE:semireg>
                  --mesh-dir ${PROJECT_SOURCE_DIR}/data/meshes --out ${CMAKE_CURRENT_BINARY_DIR}/weld
