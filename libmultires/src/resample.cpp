@@ -12,9 +12,10 @@
 #include <limits>
 #include <numeric>
 #include <optional>
-#include <set>
 #include <sstream>
 #include <tuple>
+#include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 #include "semireg/domain/core/error.hpp"
@@ -387,6 +388,13 @@ bool took_closest_point(SampleKind kind) {
 // around the point that lies in the direction of its tangential offset, less than half way to
 // that face's centroid.
 class CoincidentSeparator {
+  struct KeyHash {
+    size_t operator()(const std::array<double, 3>& k) const {
+      const std::hash<double> h;
+      return h(k[0]) ^ (h(k[1]) * 0x9e3779b97f4a7c15ULL) ^ (h(k[2]) * 0xc2b2ae3d27d4eb4fULL);
+    }
+  };
+
  public:
   CoincidentSeparator(const domain::TriMesh& mesh, const domain::SurfaceQuery& input, double diag)
       : mesh_(mesh), input_(input), tol_(1e-12 * diag) {}
@@ -397,10 +405,12 @@ class CoincidentSeparator {
                                bool colors) {
     int moved = 0;
     // Every position in use: a moved sample must not land on another group's or sample's.
-    std::set<std::array<double, 3>> used;
-    const std::vector<std::vector<int>> coincident = groups(res.positions);
-    if (!coincident.empty())
+    std::unordered_set<std::array<double, 3>, KeyHash> used;
+    const std::vector<std::vector<int>> coincident = groups(res);
+    if (!coincident.empty()) {
+      used.reserve(static_cast<size_t>(res.positions.rows()));
       for (Eigen::Index i = 0; i < res.positions.rows(); ++i) used.insert(key(res.positions, i));
+    }
     for (const std::vector<int>& group : coincident) {
       const int keep = kept_member(group, res);
       const Vec3 p = res.positions.row(keep).transpose();
@@ -415,13 +425,14 @@ class CoincidentSeparator {
         const Vec3 x = limit_positions.row(s).transpose();
         const Vec3 offset = (x - p) - (x - p).dot(n) * n;  // tangential
         auto taken = [&used](const SurfacePoint& sp) {
-          return sp.face < 0 || used.count({sp.position.x(), sp.position.y(), sp.position.z()}) > 0;
+          return sp.face < 0 || used.count({sp.position.x() + 0.0, sp.position.y() + 0.0,
+                                            sp.position.z() + 0.0}) > 0;
         };
         SurfacePoint sp = input_.closest_point(p + offset);
         for (int k = 0; k < 4 && taken(sp); ++k)
           sp = into_face(p, offset, around, std::ldexp(1.0, -k));
         if (taken(sp)) continue;
-        used.insert({sp.position.x(), sp.position.y(), sp.position.z()});
+        used.insert({sp.position.x() + 0.0, sp.position.y() + 0.0, sp.position.z() + 0.0});
         res.positions.row(s) = sp.position.transpose();
         res.faces[su] = sp.face;
         res.surface_distance[su] = 0.0;
@@ -430,34 +441,45 @@ class CoincidentSeparator {
         ++moved;
       }
     }
+    // Nothing moved (the usual case): the groups are still the groups; skip the second sort.
     int left = 0;
-    for (const std::vector<int>& group : groups(res.positions))
+    for (const std::vector<int>& group : moved > 0 ? groups(res) : coincident)
       left += static_cast<int>(group.size());
     return {moved, left};
   }
 
  private:
   static std::array<double, 3> key(const Eigen::MatrixX3d& x, Eigen::Index i) {
-    return {x(i, 0), x(i, 1), x(i, 2)};
+    return {x(i, 0) + 0.0, x(i, 1) + 0.0, x(i, 2) + 0.0};  // + 0.0: -0 hashes as 0
   }
 
-  // The groups of two or more samples at exactly the same position, in index order.
-  static std::vector<std::vector<int>> groups(const Eigen::MatrixX3d& x) {
-    std::vector<int> order(static_cast<size_t>(x.rows()));
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
-      const auto ka = key(x, a), kb = key(x, b);
-      return ka != kb ? ka < kb : a < b;
-    });
-    std::vector<std::vector<int>> out;
-    for (size_t i = 0; i < order.size();) {
-      size_t j = i + 1;
-      while (j < order.size() && key(x, order[j]) == key(x, order[i])) ++j;
-      if (j - i > 1)
-        out.emplace_back(order.begin() + static_cast<std::ptrdiff_t>(i),
-                         order.begin() + static_cast<std::ptrdiff_t>(j));
-      i = j;
+  // The groups of two or more samples at exactly the same position with at least one member
+  // that took a closest point (only those members move; two hits never meet exactly), members in
+  // index order, groups in the order of their positions. A hash of the closest-point samples'
+  // positions (a few percent of all) probed by every sample: no sort of all samples, which
+  // cost about 3 % of `convert bunny00 --levels 6` as this runs after every pass.
+  static std::vector<std::vector<int>> groups(const ResampleResult& res) {
+    const Eigen::MatrixX3d& x = res.positions;
+    std::unordered_map<std::array<double, 3>, std::vector<int>, KeyHash> at;
+    for (Eigen::Index i = 0; i < x.rows(); ++i)
+      if (took_closest_point(res.kinds[static_cast<size_t>(i)]))
+        at[key(x, i)].push_back(static_cast<int>(i));
+    if (at.empty()) return {};
+    for (Eigen::Index i = 0; i < x.rows(); ++i) {
+      if (took_closest_point(res.kinds[static_cast<size_t>(i)])) continue;
+      const auto it = at.find(key(x, i));
+      if (it != at.end()) it->second.push_back(static_cast<int>(i));
     }
+    std::vector<std::pair<std::array<double, 3>, std::vector<int>>> found;
+    for (auto& [k, members] : at)
+      if (members.size() > 1) {
+        std::sort(members.begin(), members.end());
+        found.emplace_back(k, std::move(members));
+      }
+    std::sort(found.begin(), found.end());
+    std::vector<std::vector<int>> out;
+    out.reserve(found.size());
+    for (auto& f : found) out.push_back(std::move(f.second));
     return out;
   }
 
