@@ -11,6 +11,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "semireg/domain/core/position_key.hpp"
+
 namespace semireg::multires {
 
 namespace {
@@ -145,8 +147,9 @@ SnapReport snap_closest(const domain::TriMesh& input,
     if (c.v < n) valence[size_t(c.v)] = std::max(valence[size_t(c.v)], 3);
   // Every sample's position: two crease samples snapped to one junction or segment end would be
   // coincident finest vertices (issue 11: mpi.off), so a snap onto a position in use is skipped.
-  std::set<std::array<double, 3>> used;
-  const auto key = [](const domain::Vec3& q) { return std::array<double, 3>{q.x(), q.y(), q.z()}; };
+  domain::PositionSet used;
+  used.reserve(static_cast<size_t>(n));
+  const auto key = [](const domain::Vec3& q) { return domain::position_key(q.x(), q.y(), q.z()); };
   for (int v = 0; v < n; ++v) used.insert(key(samples->positions.row(v).transpose()));
   for (int v = 0; v < n; ++v) {
     if (valence[size_t(v)] == 0 || (skip && (*skip)[size_t(v)])) continue;

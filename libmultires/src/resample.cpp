@@ -14,11 +14,10 @@
 #include <optional>
 #include <sstream>
 #include <tuple>
-#include <unordered_map>
-#include <unordered_set>
 #include <utility>
 
 #include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/position_key.hpp"
 #include "semireg/domain/core/progress.hpp"
 #include "semireg/domain/core/warning.hpp"
 #include "semireg/domain/query/surface_query.hpp"
@@ -388,13 +387,6 @@ bool took_closest_point(SampleKind kind) {
 // around the point that lies in the direction of its tangential offset, less than half way to
 // that face's centroid.
 class CoincidentSeparator {
-  struct KeyHash {
-    size_t operator()(const std::array<double, 3>& k) const {
-      const std::hash<double> h;
-      return h(k[0]) ^ (h(k[1]) * 0x9e3779b97f4a7c15ULL) ^ (h(k[2]) * 0xc2b2ae3d27d4eb4fULL);
-    }
-  };
-
  public:
   CoincidentSeparator(const domain::TriMesh& mesh, const domain::SurfaceQuery& input, double diag)
       : mesh_(mesh), input_(input), tol_(1e-12 * diag) {}
@@ -405,7 +397,7 @@ class CoincidentSeparator {
                                bool colors) {
     int moved = 0;
     // Every position in use: a moved sample must not land on another group's or sample's.
-    std::unordered_set<std::array<double, 3>, KeyHash> used;
+    domain::PositionSet used;
     const std::vector<std::vector<int>> coincident = groups(res);
     if (!coincident.empty()) {
       used.reserve(static_cast<size_t>(res.positions.rows()));
@@ -425,14 +417,14 @@ class CoincidentSeparator {
         const Vec3 x = limit_positions.row(s).transpose();
         const Vec3 offset = (x - p) - (x - p).dot(n) * n;  // tangential
         auto taken = [&used](const SurfacePoint& sp) {
-          return sp.face < 0 || used.count({sp.position.x() + 0.0, sp.position.y() + 0.0,
-                                            sp.position.z() + 0.0}) > 0;
+          return sp.face < 0 || used.count(domain::position_key(sp.position.x(), sp.position.y(),
+                                                                sp.position.z())) > 0;
         };
         SurfacePoint sp = input_.closest_point(p + offset);
         for (int k = 0; k < 4 && taken(sp); ++k)
           sp = into_face(p, offset, around, std::ldexp(1.0, -k));
         if (taken(sp)) continue;
-        used.insert({sp.position.x() + 0.0, sp.position.y() + 0.0, sp.position.z() + 0.0});
+        used.insert(domain::position_key(sp.position.x(), sp.position.y(), sp.position.z()));
         res.positions.row(s) = sp.position.transpose();
         res.faces[su] = sp.face;
         res.surface_distance[su] = 0.0;
@@ -449,8 +441,8 @@ class CoincidentSeparator {
   }
 
  private:
-  static std::array<double, 3> key(const Eigen::MatrixX3d& x, Eigen::Index i) {
-    return {x(i, 0) + 0.0, x(i, 1) + 0.0, x(i, 2) + 0.0};  // + 0.0: -0 hashes as 0
+  static domain::PositionKey key(const Eigen::MatrixX3d& x, Eigen::Index i) {
+    return domain::position_key(x(i, 0), x(i, 1), x(i, 2));
   }
 
   // The groups of two or more samples at exactly the same position with at least one member
@@ -460,7 +452,7 @@ class CoincidentSeparator {
   // cost about 3 % of `convert bunny00 --levels 6` as this runs after every pass.
   static std::vector<std::vector<int>> groups(const ResampleResult& res) {
     const Eigen::MatrixX3d& x = res.positions;
-    std::unordered_map<std::array<double, 3>, std::vector<int>, KeyHash> at;
+    domain::PositionMap<std::vector<int>> at;
     for (Eigen::Index i = 0; i < x.rows(); ++i)
       if (took_closest_point(res.kinds[static_cast<size_t>(i)]))
         at[key(x, i)].push_back(static_cast<int>(i));
@@ -470,16 +462,18 @@ class CoincidentSeparator {
       const auto it = at.find(key(x, i));
       if (it != at.end()) it->second.push_back(static_cast<int>(i));
     }
-    std::vector<std::pair<std::array<double, 3>, std::vector<int>>> found;
-    for (auto& [k, members] : at)
-      if (members.size() > 1) {
-        std::sort(members.begin(), members.end());
-        found.emplace_back(k, std::move(members));
-      }
-    std::sort(found.begin(), found.end());
     std::vector<std::vector<int>> out;
-    out.reserve(found.size());
-    for (auto& f : found) out.push_back(std::move(f.second));
+    for (auto& entry : at)
+      if (entry.second.size() > 1) {
+        std::sort(entry.second.begin(), entry.second.end());
+        out.push_back(std::move(entry.second));
+      }
+    // In the order of their positions (coordinates, not bit patterns): a reproducible order.
+    std::sort(out.begin(), out.end(), [&x](const std::vector<int>& a, const std::vector<int>& b) {
+      const Eigen::Index i = a.front(), j = b.front();
+      return std::array<double, 3>{x(i, 0), x(i, 1), x(i, 2)} <
+             std::array<double, 3>{x(j, 0), x(j, 1), x(j, 2)};
+    });
     return out;
   }
 

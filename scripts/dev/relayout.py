@@ -49,6 +49,7 @@ LAYOUT = {
     "memory_budget": "core",
     "helpers": "core",
     "option_spec": "core",
+    "position_key": "core",
     # mesh: the mesh type and what is computed from connectivity alone
     "mesh": "mesh",
     "surface_point": "mesh",

@@ -6,39 +6,17 @@
 #include <unordered_map>
 
 #include "io/io_detail.hpp"
+#include "semireg/domain/core/position_key.hpp"
 
 namespace semireg::domain::detail {
 
 namespace {
 
-struct Key {
-  std::uint64_t x, y, z;
-  bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct KeyHash {
-  std::size_t operator()(const Key& k) const {
-    std::uint64_t h = k.x * 0x9E3779B97F4A7C15ull;
-    h ^= k.y + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-    h ^= k.z + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-    return static_cast<std::size_t>(h);
-  }
-};
-
-Key key_of(const Vec3& p) {
-  Key k;
-  double c[3] = {p.x() == 0.0 ? 0.0 : p.x(), p.y() == 0.0 ? 0.0 : p.y(),
-                 p.z() == 0.0 ? 0.0 : p.z()};  // -0 == +0
-  std::memcpy(&k.x, &c[0], 8);
-  std::memcpy(&k.y, &c[1], 8);
-  std::memcpy(&k.z, &c[2], 8);
-  return k;
-}
-
 // Welds corners with identical positions; fills soup positions/indices. Non-finite corners
 // are kept apart (check_soup reports them).
 void weld(const std::vector<Vec3>& corners, const std::vector<std::int64_t>& offsets,
           PolygonSoup& soup, ReadReport& report) {
-  std::unordered_map<Key, int, KeyHash> index;
+  PositionMap<int> index;  // bit-identical positions weld (-0 == +0)
   index.reserve(corners.size() / 4 + 1);
   std::vector<int> id(corners.size());
   for (std::size_t c = 0; c < corners.size(); ++c) {
@@ -48,7 +26,8 @@ void weld(const std::vector<Vec3>& corners, const std::vector<std::int64_t>& off
       soup.positions.push_back(p);
       continue;
     }
-    auto [it, inserted] = index.emplace(key_of(p), static_cast<int>(soup.positions.size()));
+    auto [it, inserted] =
+        index.emplace(position_key(p.x(), p.y(), p.z()), static_cast<int>(soup.positions.size()));
     if (inserted) soup.positions.push_back(p);
     id[c] = it->second;
   }

@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <deque>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -12,6 +11,7 @@
 #include "io/io_detail.hpp"
 #include "mesh/mesh_graph.hpp"
 #include "semireg/domain/core/error.hpp"
+#include "semireg/domain/core/position_key.hpp"
 #include "semireg/domain/core/progress.hpp"
 #include "semireg/domain/core/warning.hpp"
 
@@ -117,26 +117,13 @@ NonManifoldEdges find_nonmanifold_edges(const TriMesh& m) {
 // vertices; `collapsed` gets the number of dropped faces, `first_collapsed` the input index of
 // the first of them.
 int weld_coincident(Work& w, int& collapsed, int& first_collapsed) {
-  struct KeyHash {
-    std::size_t operator()(const std::array<std::uint64_t, 3>& k) const {
-      std::uint64_t h = k[0] * 0x9E3779B97F4A7C15ull;
-      h ^= k[1] + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-      h ^= k[2] + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-      return static_cast<std::size_t>(h);
-    }
-  };
-  std::unordered_map<std::array<std::uint64_t, 3>, int, KeyHash> first;
+  PositionMap<int> first;
   first.reserve(w.mesh.positions.size());
   std::vector<int> rep(w.mesh.positions.size());
   int welded = 0;
   for (std::size_t v = 0; v < w.mesh.positions.size(); ++v) {
-    std::array<std::uint64_t, 3> key;
-    for (int k = 0; k < 3; ++k) {
-      double c = w.mesh.positions[v][k];
-      if (c == 0.0) c = 0.0;
-      std::memcpy(&key[k], &c, 8);
-    }
-    auto [it, inserted] = first.emplace(key, static_cast<int>(v));
+    const Vec3& p = w.mesh.positions[v];
+    auto [it, inserted] = first.emplace(position_key(p.x(), p.y(), p.z()), static_cast<int>(v));
     rep[v] = it->second;
     if (!inserted) ++welded;
   }
