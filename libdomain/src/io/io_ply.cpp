@@ -249,6 +249,19 @@ void skip_list(const std::string& file, Body& body, const Property& p, const std
   for (std::int64_t q = 0; q < static_cast<std::int64_t>(n); ++q) body.read(p.type, what);
 }
 
+// Reads one item of `el`: its scalar properties into vals[k] (k = the property's index), its
+// lists dropped.
+void read_scalars(const std::string& file, const Element& el, Body& body, const std::string& what,
+                  std::vector<double>& vals) {
+  for (std::size_t k = 0; k < el.props.size(); ++k) {
+    const Property& p = el.props[k];
+    if (p.is_list)
+      skip_list(file, body, p, what);
+    else
+      vals[k] = body.read(p.type, what);
+  }
+}
+
 void read_vertices(const std::string& file, const Element& el, bool ascii, Body& body,
                    PolygonSoup& soup) {
   int ix = -1, iy = -1, iz = -1, ir = -1, ig = -1, ib = -1;
@@ -276,13 +289,7 @@ void read_vertices(const std::string& file, const Element& el, bool ascii, Body&
   std::vector<double> vals(el.props.size());
   for (std::int64_t v = 0; v < el.count; ++v) {
     const std::string what = "vertex " + std::to_string(v);
-    for (std::size_t k = 0; k < el.props.size(); ++k) {
-      const Property& p = el.props[k];
-      if (p.is_list)
-        skip_list(file, body, p, what);
-      else
-        vals[k] = body.read(p.type, what);
-    }
+    read_scalars(file, el, body, what, vals);
     soup.positions.emplace_back(vals[ix], vals[iy], vals[iz]);
     if (color) {
       Color c;
@@ -363,13 +370,7 @@ void read_tags(const std::string& file, const Element& el, Body& body, PolygonSo
   std::vector<double> vals(el.props.size());
   for (std::int64_t i = 0; i < el.count; ++i) {
     const std::string what = el.name + " " + std::to_string(i);
-    for (std::size_t k = 0; k < el.props.size(); ++k) {
-      const Property& p = el.props[k];
-      if (p.is_list)
-        skip_list(file, body, p, what);
-      else
-        vals[k] = body.read(p.type, what);
-    }
+    read_scalars(file, el, body, what, vals);
     const double s = vals[is];
     if (!(s >= 0.0)) fail(file, what + ": sharpness " + std::to_string(s) + " (must be >= 0)");
     if (s == 0.0) continue;
