@@ -13,6 +13,7 @@
 
 namespace semireg::domain {
 using detail::cross2;
+using detail::point_segment_distance;
 
 void SimplifyCurvesOptions::validate() const {
   if (!(epsilon_percent > 0.0) || !std::isfinite(epsilon_percent)) {
@@ -37,13 +38,6 @@ std::string SimplifyCurvesReport::brief() const {
 }
 
 namespace {
-
-double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
-  Vec3 d = b - a;
-  double l2 = d.squaredNorm();
-  double t = l2 > 0.0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * d)).norm();
-}
 
 // Orientation of r relative to the line p->q, with values below a relative tolerance snapped
 // to zero (collinear).

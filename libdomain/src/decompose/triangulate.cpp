@@ -24,6 +24,7 @@
 
 namespace semireg::domain {
 using detail::cross2;
+using detail::point_segment_distance;
 
 void TriangulateOptions::validate() const {
   auto fail = [](const std::string& field, double v, const std::string& rule) {
@@ -137,13 +138,6 @@ bool barycentric(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c, Vec
   double w1 = cross2(p - a, c - a) / d, w2 = cross2(b - a, p - a) / d;
   *w = Vec3(1.0 - w1 - w2, w1, w2);
   return true;
-}
-
-double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
-  Vec3 d = b - a;
-  double l2 = d.squaredNorm();
-  double t = l2 > 0.0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * d)).norm();
 }
 
 class Builder {

@@ -280,12 +280,9 @@ CreaseCoverage crease_coverage(const TriMesh& input, const SharpFeatures& sharp,
                          std::to_string(tolerance) + ")");
   auto distance = [&](const Vec3& p) {
     double best = std::numeric_limits<double>::infinity();
-    for (const CreaseEdge& c : base.creases) {
-      const Vec3 &a = base.positions[c.v0], ab = base.positions[c.v1] - a;
-      const double l2 = ab.squaredNorm();
-      const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-      best = std::min(best, (a + t * ab - p).norm());
-    }
+    for (const CreaseEdge& c : base.creases)
+      best = std::min(
+          best, detail::point_segment_distance(p, base.positions[c.v0], base.positions[c.v1]));
     return best;
   };
   auto covered = [&](int v0, int v1) {
