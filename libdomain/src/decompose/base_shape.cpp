@@ -419,12 +419,8 @@ class BaseShaper {
 
   // The base neighbours of v along region-curve edges (exactly two for a curve vertex).
   std::vector<int> curve_neighbours(int v) const {
-    std::set<int> nb;
-    for (int f : vf_[v])
-      for (int w : b_.mesh.faces[f])
-        if (w != v) nb.insert(w);
     std::vector<int> out;
-    for (int w : nb) {
+    for (int w : neighbours(v)) {
       auto it = ef_.find(edge_key(v, w));
       if (it != ef_.end() && is_region_edge(it->second)) out.push_back(w);
     }
@@ -452,13 +448,6 @@ class BaseShaper {
     const double d0 = (curve.uv.front() - uv).norm(), d1 = (curve.uv.back() - uv).norm();
     if (std::min(d0, d1) > near) return -1;
     return d0 <= d1 ? 0 : static_cast<int>(curve.uv.size()) - 1;
-  }
-
-  static double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
-    const Vec3 ab = b - a;
-    const double l2 = ab.squaredNorm();
-    const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-    return (p - (a + t * ab)).norm();
   }
 
   // Slide a curve vertex to another point of its edge curve between its two base neighbours on
@@ -490,8 +479,9 @@ class BaseShaper {
       if (!(m > best)) continue;
       bool close = true;
       for (int k = ia; k <= ib && close; ++k)
-        close = (k <= j ? segment_distance(pts[k - ia], pts.front(), pts[j - ia])
-                        : segment_distance(pts[k - ia], pts[j - ia], pts.back())) <= tolerance_;
+        close = (k <= j ? detail::point_segment_distance(pts[k - ia], pts.front(), pts[j - ia])
+                        : detail::point_segment_distance(pts[k - ia], pts[j - ia], pts.back())) <=
+                tolerance_;
       if (close) best = m, best_j = j;
     }
     if (best_j < 0) return false;
@@ -518,7 +508,7 @@ class BaseShaper {
       double dev = 0.0;
       const int step = iw > iv ? 1 : -1;
       for (int k = iv + step; k != iw; k += step)
-        dev = std::max(dev, segment_distance(surface_(curve.uv[k]), xyz(v), xyz(w)));
+        dev = std::max(dev, detail::point_segment_distance(surface_(curve.uv[k]), xyz(v), xyz(w)));
       if (best < 0.0 || dev < best) best = dev, out = {static_cast<int>(c), iv, iw};
     }
     return out;
@@ -570,7 +560,7 @@ class BaseShaper {
         bool close = true;
         for (size_t k = 0; k < nb.size() && close; ++k)
           for (const Vec3& q : paths[k])
-            if (!(segment_distance(q, p, xyz(nb[k])) <= tolerance_)) close = false;
+            if (!(detail::point_segment_distance(q, p, xyz(nb[k])) <= tolerance_)) close = false;
         if (close) best = m, best_uv = uv, best_p = p;
       }
     if (best_uv == here) return false;
@@ -613,14 +603,15 @@ class BaseShaper {
       if (!(std::min(sp.from, sp.to) < here->second && here->second < std::max(sp.from, sp.to)))
         return false;
       for (const Vec3& q : span_points(sp, u, other))
-        if (!(segment_distance(q, pu, xyz(other)) <= tolerance_)) return false;
+        if (!(detail::point_segment_distance(q, pu, xyz(other)) <= tolerance_)) return false;
       return true;
     }
     for (int x : cw) {
       std::vector<Vec3> path;
       if (!curve_path(w, x, &path)) return false;
       for (const Vec3& q : path)
-        if (!((x == u ? (q - pu).norm() : segment_distance(q, pu, xyz(x))) <= tolerance_))
+        if (!((x == u ? (q - pu).norm() : detail::point_segment_distance(q, pu, xyz(x))) <=
+              tolerance_))
           return false;
     }
     return true;
@@ -797,8 +788,8 @@ class BaseShaper {
         m = std::min(m, min_triangle_angle_deg(x[0], x[1], x[2]));
       }
       for (int q = 0; q <= n && m > best; ++q)
-        if (!((q <= j ? segment_distance(pts[q], pts[0], p)
-                      : segment_distance(pts[q], p, pts[n])) <= tolerance_))
+        if (!((q <= j ? detail::point_segment_distance(pts[q], pts[0], p)
+                      : detail::point_segment_distance(pts[q], p, pts[n])) <= tolerance_))
           m = -1.0;
       if (!(m > best)) continue;
       if (allowed < 0.0) allowed = allowed_deviation(s.c, s.g);
