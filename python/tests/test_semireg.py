@@ -251,21 +251,33 @@ def test_gil_is_released_two_threads_take_less_than_one_and_a_half():
         semireg.convert(*inputs[i], **opts)
 
     one(0)  # warm up (page cache, first-call allocations)
-    cpu, t = time.process_time(), time.perf_counter()
-    one(0)
-    one(1)
-    cpu, wall = time.process_time() - cpu, time.perf_counter() - t
-    serial = wall / 2  # one conversion
-    # Wall times say nothing when the machine cannot give this process two cores (a loaded
-    # machine: the serial run already got less than 80 % of one core).
-    if cpu < 0.8 * wall or (os.cpu_count() or 1) < 2:
-        pytest.skip(f"machine too loaded to time: the serial run got {cpu / wall:.0%} of a core")
-    threads = [threading.Thread(target=one, args=(i,)) for i in range(2)]
-    t = time.perf_counter()
-    for th in threads:
-        th.start()
-    for th in threads:
-        th.join()
-    both = time.perf_counter() - t
-    print(f"one conversion {serial:.2f} s, two on two threads {both:.2f} s")
-    assert both < 1.5 * serial
+
+    def attempt():
+        cpu, t = time.process_time(), time.perf_counter()
+        one(0)
+        one(1)
+        cpu, wall = time.process_time() - cpu, time.perf_counter() - t
+        serial = wall / 2  # one conversion
+        # Wall times say nothing when the machine cannot give this process two cores (a loaded
+        # machine: the serial run already got less than 80 % of one core).
+        if cpu < 0.8 * wall or (os.cpu_count() or 1) < 2:
+            pytest.skip(f"machine too loaded to time: the serial run got {cpu / wall:.0%} of a core")
+        threads = [threading.Thread(target=one, args=(i,)) for i in range(2)]
+        t = time.perf_counter()
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
+        both = time.perf_counter() - t
+        print(f"one conversion {serial:.2f} s, two on two threads {both:.2f} s")
+        return both, serial
+
+    # Up to three tries: another process taking a core for a moment (ctest -j2 runs a second test
+    # beside this one) slows one try; a held GIL serialises every try (both ~ 2 x serial).
+    tries = []
+    for _ in range(3):
+        both, serial = attempt()
+        tries.append((both, serial))
+        if both < 1.5 * serial:
+            break
+    assert both < 1.5 * serial, tries
