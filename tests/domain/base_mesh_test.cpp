@@ -3,9 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "semireg/domain/core/error.hpp"
 #include "semireg/domain/decompose/cut.hpp"
+#include "semireg/domain/decompose/decompose.hpp"
 #include "semireg/domain/mesh/topology.hpp"
+#include "semireg/domain/mesh/validate.hpp"
+#include "support/paths.hpp"
 #include "support/shapes.hpp"
 
 namespace semireg::domain {
@@ -147,6 +152,25 @@ TEST(BaseMesh, UnrepairableSmallAngleIsAProcessingError) {
   BaseMeshOptions off;
   off.min_angle_deg = 0.0;
   EXPECT_NO_THROW(build_base_mesh(t, cut, input, off));
+}
+
+// anchor.off's split regions leave a needle (0.84 deg) whose short edge (0.6 % of the diagonal,
+// on a flat face) joins points of two sharp curves running close together: no collapse along one
+// curve, flip or removal lifts it, so on main the repair gave up keeping the curves
+// (`creases.curves-repaired`, 445 of 527 sharp edges on a base crease). Merging the two curve
+// points keeps every curve: no such warning, and more sharp edges covered (measured 457).
+TEST(BaseMesh, CloseSharpCurvesMergeInsteadOfGivingUpTheCurves) {
+  const TriMesh input = load_mesh(test::mesh_path("anchor.off"));
+  DecomposeReport report;
+  const BaseMesh base = decompose(input, DecomposeOptions{}, &report);
+  for (const std::string& w : report.warnings) {
+    EXPECT_EQ(w.find("creases.curves-repaired"), w.npos) << w;
+    EXPECT_EQ(w.find("creases.not-aligned"), w.npos) << w;
+  }
+  EXPECT_GE(report.base.min_angle_deg, 2.0);
+  EXPECT_GE(report.creases.num_covered_edges, 450);
+  EXPECT_EQ(analyze_topology(base.mesh).euler_characteristic,
+            analyze_topology(input).euler_characteristic);
 }
 
 }  // namespace

@@ -148,6 +148,8 @@ class AngleRepair {
         done = try_collapse(worst) || try_split_boundary(worst) || try_remove_vertex(worst) ||
                try_flip_collapse(worst, min_angle);
         min_normal_cos_ = 0.5;
+        // Then two sharp-curve vertices joined by the face's edge merge (60 degrees again).
+        if (!done) done = try_merge_kept(worst);
       }
       if (done) {
         const Topology now = analyze_topology(b_.mesh);
@@ -231,7 +233,7 @@ class AngleRepair {
     if (bnd_[u] && !edge_bnd) return -1.0;  // the boundary must not move
     if (bnd_[u] && bnd_[w] && !edge_bnd) return -1.0;
     if (!bnd_[u] && bnd_[w] && edge_bnd) return -1.0;
-    if (!kept_.may_collapse(u, w)) return -1.0;
+    if (!kept_.may_collapse(u, w) && !(merge_kept_ && kept_.on_curve(w))) return -1.0;
     // Link condition.
     std::set<int> nu = neighbours(u), nw = neighbours(w), opp;
     for (int g : shared)
@@ -285,6 +287,30 @@ class AngleRepair {
     kept_.collapse(u, w);
     // u stays as an unused vertex; build_base_mesh drops unused vertices afterwards.
     return new_min;
+  }
+
+  // Last resort with kept edges: a needle whose short edge joins two sharp-curve vertices that
+  // may not collapse along one curve (two junctions, or points of two curves running close
+  // together: anchor's 0.6 %-of-the-diagonal gap, on a flat face, between two curves' points).
+  // The best collapse of one of the face's edges whose both ends are on kept curves; the kept
+  // edges of the removed end then run to the other (the curves move by that edge's length),
+  // under every test of collapse(). Only reached when no other step repairs the face.
+  bool try_merge_kept(int f) {
+    const Face t = b_.mesh.faces[f];
+    const double old_min = face_min_angle(b_.mesh, t);
+    double best = old_min;
+    int bu = -1, bw = -1;
+    merge_kept_ = true;
+    for (int i = 0; i < 3; ++i)
+      for (int d = 0; d < 2; ++d) {
+        const int u = t[(i + d) % 3], w = t[(i + 1 - d) % 3];
+        if (!kept_.on_curve(u) || !kept_.on_curve(w)) continue;
+        const double r = collapse(u, w, best, false);
+        if (r > best) best = r, bu = u, bw = w;
+      }
+    const bool done = bu >= 0 && collapse(bu, bw, old_min, true) > old_min;
+    merge_kept_ = false;
+    return done;
   }
 
   // Every edge of the bad face: the valid flip with the best result.
@@ -606,6 +632,7 @@ class AngleRepair {
   }
 
   int num_undone_ = 0;
+  bool merge_kept_ = false;  // collapse() may merge two kept-curve vertices (try_merge_kept)
   int two_step_calls_ = 0;
   static constexpr int max_two_step_ = 64;
   std::set<std::array<int, 4>> two_step_failed_;
