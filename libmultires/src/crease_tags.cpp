@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <map>
 #include <queue>
@@ -28,6 +29,34 @@ EdgeFaces edge_faces(const domain::TriMesh& m) {
     }
   return ef;
 }
+
+// The lowest-index face of `m` at each of `edges` (-1 where there is none): what
+// edge_faces(m)[minmax(v0, v1)].front() gives, without a map of every edge of the mesh (which
+// cost ~3 % of convert bunny00 --levels 6, built once per snap on a mesh without sharp edges).
+class FirstFaces {
+ public:
+  FirstFaces(const domain::TriMesh& m, const std::vector<domain::CreaseEdge>& edges) {
+    if (edges.empty()) return;
+    at_.reserve(edges.size());
+    for (const auto& e : edges) at_.emplace(key(e.v0, e.v1), -1);
+    for (int f = 0; f < m.num_faces(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const auto it = at_.find(key(m.faces[size_t(f)][k], m.faces[size_t(f)][(k + 1) % 3]));
+        if (it != at_.end() && it->second < 0) it->second = f;
+      }
+  }
+  int operator()(int a, int b) const {
+    const auto it = at_.find(key(a, b));
+    return it == at_.end() ? -1 : it->second;
+  }
+
+ private:
+  static std::uint64_t key(int a, int b) {
+    const auto [lo, hi] = std::minmax(a, b);
+    return (std::uint64_t{static_cast<std::uint32_t>(lo)} << 32) | static_cast<std::uint32_t>(hi);
+  }
+  std::unordered_map<std::uint64_t, int> at_;
+};
 
 // Exact position key (QEM keeps input positions bit for bit; -0 and +0 are the same).
 std::string position_key(const domain::Vec3& p) {
@@ -133,7 +162,7 @@ SnapReport snap_closest(const domain::TriMesh& input,
                         const std::vector<char>* skip, ResampleResult* samples) {
   SnapReport rep;
   if (features.empty() || (creases.empty() && corners.empty())) return rep;
-  const EdgeFaces ef = edge_faces(input);
+  const FirstFaces first_face(input, features);
   std::vector<int> feature_valence(size_t(input.num_vertices()), 0);
   for (const auto& e : features) ++feature_valence[size_t(e.v0)], ++feature_valence[size_t(e.v1)];
   std::vector<int> junctions;
@@ -170,8 +199,7 @@ SnapReport snap_closest(const domain::TriMesh& input,
         const double d2 = (q - p).squaredNorm();
         if (d2 < best) {
           best = d2, to = q;
-          const auto it = ef.find(std::minmax(e.v0, e.v1));
-          face = it != ef.end() && !it->second.empty() ? it->second.front() : -1;
+          face = first_face(e.v0, e.v1);
         }
       }
     if (to == p && face == -1) {
@@ -220,17 +248,16 @@ class FeatureGraph {
 
   FeatureGraph(const domain::TriMesh& input, const std::vector<domain::CreaseEdge>& features)
       : input_(input), at_(size_t(input.num_vertices())) {
-    const EdgeFaces ef = edge_faces(input);
+    const FirstFaces first_face(input, features);
     std::set<std::pair<int, int>> seen;
     for (const auto& e : features) {
       const auto k = std::minmax(e.v0, e.v1);
       if (k.first < 0 || k.second >= input.num_vertices() || k.first == k.second) continue;
       if (!seen.insert(k).second) continue;
-      const auto it = ef.find(k);
       at_[size_t(k.first)].push_back(static_cast<int>(edges_.size()));
       at_[size_t(k.second)].push_back(static_cast<int>(edges_.size()));
       edges_.push_back({k.first, k.second});
-      face_.push_back(it != ef.end() && !it->second.empty() ? it->second.front() : -1);
+      face_.push_back(first_face(k.first, k.second));
     }
   }
 
