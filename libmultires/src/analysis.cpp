@@ -430,13 +430,16 @@ void bending_rounds(Rounds& s, const std::vector<Hinge>& hinges, const ExtraTerm
 // rounds (AnalysisOptions::fold_rounds) and the bending rounds (AnalysisOptions::bending), each
 // through `fit`. `mean_diag_a`: mean diagonal of the level's normal matrix S_j^T S_j (asked for
 // only when there are rounds).
+// `normals` (may be null: computed here): sample_normals(r, finest), for a caller that fits
+// several levels to the same samples.
 Eigen::MatrixX3d fit_level_with(const LoopRefiner& r, int level, const Eigen::MatrixX3d& finest,
                                 const AnalysisOptions& o, const TargetFit& fit,
-                                const std::function<double()>& mean_diag_a) {
+                                const std::function<double()>& mean_diag_a,
+                                const Eigen::MatrixX3d* normals = nullptr) {
   Eigen::MatrixX3d x = fit(finest, nullptr);
   Rounds s{r, level, finest, o, fit, normal_fit_applies(o, level), {}, {}};
   if (s.nf) {
-    s.n = sample_normals(r, finest);
+    s.n = normals ? *normals : sample_normals(r, finest);
     for (int it = 0; it < o.normal_fit_iterations; ++it)
       x = fit(normal_targets(r, level, x, finest, s.n), nullptr);
   }
@@ -626,6 +629,10 @@ struct DirectFitter::Impl {
   std::vector<std::unique_ptr<Eigen::CholmodSupernodalLLT<SpMat>>> llt;
   std::vector<SpMat> st;    // st[j]: transposed step matrix of level j (empty until used)
   std::vector<SpMat> fair;  // fair[j]: lambda_j U^T U (empty until used or fairness 0)
+  std::vector<SpMat> reg_sys;  // reg_sys[j]: regularised(j) (empty until used)
+  // sample_normals of the last samples fitted on a normal-fit level: every level of one analysis
+  // fits the same samples (normals_of), so the finest mesh's normals are computed once.
+  Eigen::MatrixX3d normals_of, normals;
   int cg_min_unknowns;
   double cg_tolerance;
   int cg_max_iterations;
@@ -645,6 +652,7 @@ struct DirectFitter::Impl {
         llt(static_cast<size_t>(top + 1)),
         st(static_cast<size_t>(top + 1)),
         fair(static_cast<size_t>(top + 1)),
+        reg_sys(static_cast<size_t>(top + 1)),
         cg_min_unknowns(o.cg_min_unknowns),
         cg_tolerance(o.cg_tolerance),
         cg_max_iterations(o.cg_max_iterations),
@@ -681,11 +689,22 @@ struct DirectFitter::Impl {
     return anchor_weight(j, a[static_cast<size_t>(j)].diagonal().mean(), anchor,
                          options.fairness_decay);
   }
-  // A_j plus the fairness and anchor terms.
-  SpMat regularised(int j) {
+  // A_j plus the fairness and anchor terms, made once per level (the conjugate gradients use it
+  // in every fit of the level, the normal refits included).
+  const SpMat& regularised(int j) {
+    SpMat& m = reg_sys[static_cast<size_t>(j)];
+    if (m.size() > 0) return m;
     const SpMat& aj = a[static_cast<size_t>(j)];
-    if (!(fairness > 0)) return plus_scaled_identity(aj, mu(j));
-    return plus_scaled_identity(aj + fairness_of(j), mu(j));
+    m = fairness > 0 ? plus_scaled_identity(aj + fairness_of(j), mu(j))
+                     : plus_scaled_identity(aj, mu(j));
+    return m;
+  }
+  const Eigen::MatrixX3d& normals_for(const Eigen::MatrixX3d& finest) {
+    if (normals_of.rows() != finest.rows() || normals_of != finest) {
+      normals = sample_normals(r, finest);
+      normals_of = finest;
+    }
+    return normals;
   }
   // The same factorisation as solve_normal.
   void factor(int j) {
@@ -765,7 +784,7 @@ Eigen::MatrixX3d DirectFitter::Impl::fit_targets(int level, const Eigen::MatrixX
     // Conjugate gradients on the normal equations (symmetric positive definite, well
     // conditioned for the fine levels), warm-started from the samples at the level's own
     // vertices (parents keep their indices). Falls back to CHOLMOD if it does not converge.
-    const SpMat sys = ws ? ws->m : regularised(level);
+    const SpMat& sys = ws ? ws->m : regularised(level);
     Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper> cg;
     cg.setTolerance(cg_tolerance);
     cg.setMaxIterations(cg_max_iterations > 0 ? cg_max_iterations
@@ -842,7 +861,8 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest, bo
       [&] {
         m.build_down_to(level);
         return m.a[static_cast<size_t>(level)].diagonal().mean();
-      });
+      },
+      normal_fit_applies(o, level) ? &m.normals_for(finest) : nullptr);
 }
 
 const std::string& DirectFitter::last_solver() const { return impl_->last_solver; }
