@@ -627,8 +627,8 @@ struct DirectFitter::Impl {
   std::vector<SpMat> a;  // a[j]: normal matrix of level j, built for j >= lowest_built
   int lowest_built;      // top: none built yet (A_top = I)
   std::vector<std::unique_ptr<Eigen::CholmodSupernodalLLT<SpMat>>> llt;
-  std::vector<SpMat> st;    // st[j]: transposed step matrix of level j (empty until used)
-  std::vector<SpMat> fair;  // fair[j]: lambda_j U^T U (empty until used or fairness 0)
+  std::vector<SpMat> st;       // st[j]: transposed step matrix of level j (empty until used)
+  std::vector<SpMat> fair;     // fair[j]: lambda_j U^T U (empty until used or fairness 0)
   std::vector<SpMat> reg_sys;  // reg_sys[j]: regularised(j) (empty until used)
   // sample_normals of the last samples fitted on a normal-fit level: every level of one analysis
   // fits the same samples (normals_of), so the finest mesh's normals are computed once.
