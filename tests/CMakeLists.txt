@@ -48,6 +48,8 @@ semireg_add_test(obj_tags_test SOURCES domain/obj_tags_test.cpp LABELS domain)
 semireg_add_test(validate_test SOURCES domain/validate_test.cpp LIBS nlohmann_json::nlohmann_json LABELS domain)
 semireg_add_test(memory_budget_test SOURCES domain/memory_budget_test.cpp LABELS domain)
 semireg_add_test(topology_test SOURCES domain/topology_test.cpp LABELS domain)
+# topology_test also checks libdomain's internal edge table (src/mesh/mesh_graph.hpp)
+target_include_directories(topology_test PRIVATE ${PROJECT_SOURCE_DIR}/libdomain/src)
 semireg_add_test(catalog_counts_test SOURCES domain/catalog_counts_test.cpp LIBS CGAL::CGAL LABELS domain)
 if(SEMIREG_SANITIZE)
   # The io/validate tests on libdomain's I/O foundation (semireg_domain_io: no CGAL), so this
@@ -55,7 +57,8 @@ if(SEMIREG_SANITIZE)
   add_executable(io_sanitize_test
     domain/mesh_io_test.cpp domain/validate_test.cpp domain/topology_test.cpp
     support/paths.cpp)
-  target_include_directories(io_sanitize_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(io_sanitize_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+    ${PROJECT_SOURCE_DIR}/libdomain/src)
   target_compile_definitions(io_sanitize_test PRIVATE
     SEMIREG_MESH_DIR="${PROJECT_SOURCE_DIR}/data/meshes" SEMIREG_TOOL_PATH="")
   target_link_libraries(io_sanitize_test PRIVATE semireg_domain_io semireg_test_shapes

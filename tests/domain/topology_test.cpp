@@ -4,6 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "mesh/mesh_graph.hpp"
 #include "support/shapes.hpp"
 
 namespace semireg::domain {
@@ -104,6 +111,52 @@ TEST(Topology, OutOfRangeFacesAreSkipped) {
   const Topology t = analyze_topology(m);
   EXPECT_EQ(t.num_faces, 20);
   EXPECT_EQ(t.euler_characteristic, 2);
+}
+
+// build_edge_table's counting sort (detail::sorted_edge_keys) gives what the full sort of the
+// (edge key, halfedge) pairs gave: on an icosphere with its faces reversed and rotated, on a fan
+// whose apex has 41 edges (the per-vertex sort), with skipped faces, and with an index out of
+// range (the full sort's fallback).
+TEST(EdgeTable, KeysAreTheFullSort) {
+  auto full_sort = [](const TriMesh& m, const std::vector<char>& skip) {
+    std::vector<std::pair<std::uint64_t, int>> keys;
+    for (std::size_t f = 0; f < m.faces.size(); ++f) {
+      if (!skip.empty() && skip[f]) continue;
+      for (int k = 0; k < 3; ++k) {
+        std::uint64_t a = static_cast<std::uint32_t>(m.faces[f][k]),
+                      b = static_cast<std::uint32_t>(m.faces[f][(k + 1) % 3]);
+        if (a > b) std::swap(a, b);
+        keys.emplace_back(a << 32 | b, static_cast<int>(3 * f + k));
+      }
+    }
+    std::sort(keys.begin(), keys.end());
+    return keys;
+  };
+  TriMesh ico = test::icosphere(3);
+  std::reverse(ico.faces.begin(), ico.faces.end());
+  for (std::size_t f = 0; f < ico.faces.size(); f += 3)
+    std::rotate(ico.faces[f].begin(), ico.faces[f].begin() + 1, ico.faces[f].end());
+  TriMesh fan;
+  fan.positions.push_back(Vec3(0, 0, 1));
+  const int n = 41;
+  for (int i = 0; i < n; ++i)
+    fan.positions.push_back(Vec3(std::cos(0.15 * i), std::sin(0.15 * i), 0));
+  for (int i = 0; i < n; ++i) fan.faces.push_back({0, 1 + (i * 7) % n, 1 + (i * 7 + 1) % n});
+  std::vector<char> skip(ico.faces.size(), 0);
+  for (std::size_t f = 0; f < skip.size(); f += 5) skip[f] = 1;
+  TriMesh bad = fan;
+  bad.faces.push_back({0, 1, n + 5});
+  for (const auto& [m, s] :
+       {std::make_pair(ico, std::vector<char>()), std::make_pair(ico, skip),
+        std::make_pair(fan, std::vector<char>()), std::make_pair(bad, std::vector<char>())}) {
+    const auto keys = detail::sorted_edge_keys(m, s);
+    EXPECT_EQ(keys, full_sort(m, s));
+    EXPECT_EQ(keys.size(),
+              3 * (m.faces.size() - static_cast<std::size_t>(std::count(s.begin(), s.end(), 1))));
+  }
+  const detail::EdgeTable t = detail::build_edge_table(fan);
+  EXPECT_EQ(t.num_edges(), 2 * n);
+  EXPECT_EQ(t.num_faces(0), 2);  // the apex's first edge: two faces of the closed fan
 }
 
 }  // namespace

@@ -53,23 +53,64 @@ struct EdgeTable {
   int num_faces(int e) const { return start[e + 1] - start[e]; }
 };
 
+//! The (undirected edge key, halfedge) pairs of the faces not in `skip`, in ascending order
+//! (what std::sort of them gives: the pairs are distinct), by a counting sort on the smaller
+//! vertex and a sort of each vertex's few entries: a full sort of 3F pairs was a few per cent of
+//! a convert (validation, the decomposition and the crease detection each build tables). An
+//! index out of range takes the full sort.
+inline std::vector<std::pair<std::uint64_t, int>> sorted_edge_keys(const TriMesh& mesh,
+                                                                   const std::vector<char>& skip) {
+  using Key = std::pair<std::uint64_t, int>;
+  const std::size_t nv = mesh.positions.size();
+  auto used = [&](std::size_t f) { return skip.empty() || !skip[f]; };
+  auto key = [&](std::size_t f, int k) {
+    std::uint64_t a = static_cast<std::uint32_t>(mesh.faces[f][k]),
+                  b = static_cast<std::uint32_t>(mesh.faces[f][(k + 1) % 3]);
+    if (a > b) std::swap(a, b);
+    return Key(a << 32 | b, static_cast<int>(3 * f + k));
+  };
+  std::vector<int> start(nv + 1, 0);
+  bool in_range = true;
+  for (std::size_t f = 0; f < mesh.faces.size() && in_range; ++f)
+    if (used(f))
+      for (int v : mesh.faces[f]) in_range = in_range && v >= 0 && static_cast<std::size_t>(v) < nv;
+  std::vector<Key> keys;
+  if (!in_range) {
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+      if (used(f))
+        for (int k = 0; k < 3; ++k) keys.push_back(key(f, k));
+    std::sort(keys.begin(), keys.end());
+    return keys;
+  }
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+    if (used(f))
+      for (int k = 0; k < 3; ++k) ++start[(key(f, k).first >> 32) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  keys.resize(static_cast<std::size_t>(start[nv]));
+  std::vector<int> next(start.begin(), start.end() - 1);
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+    if (used(f))
+      for (int k = 0; k < 3; ++k) {
+        const Key q = key(f, k);
+        keys[static_cast<std::size_t>(next[q.first >> 32]++)] = q;
+      }
+  for (std::size_t v = 0; v < nv; ++v) {
+    const auto first = keys.begin() + start[v], last = keys.begin() + start[v + 1];
+    if (last - first > 24) {
+      std::sort(first, last);
+      continue;
+    }
+    for (auto i = first; i != last; ++i)  // insertion sort: a vertex has a handful of edges
+      for (auto j = i; j != first && *j < *(j - 1); --j) std::iter_swap(j, j - 1);
+  }
+  return keys;
+}
+
 //! \pre every index valid. Faces listed in `skip` (may be empty) are left out (edge_of = -1).
 inline EdgeTable build_edge_table(const TriMesh& mesh, const std::vector<char>& skip = {}) {
   EdgeTable t;
   const std::size_t nh = mesh.faces.size() * 3;
-  std::vector<std::pair<std::uint64_t, int>> keys;
-  keys.reserve(nh);
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    if (!skip.empty() && skip[f]) continue;
-    const Face& tri = mesh.faces[f];
-    for (int k = 0; k < 3; ++k) {
-      std::uint64_t a = static_cast<std::uint32_t>(tri[k]),
-                    b = static_cast<std::uint32_t>(tri[(k + 1) % 3]);
-      if (a > b) std::swap(a, b);
-      keys.emplace_back(a << 32 | b, static_cast<int>(3 * f + k));
-    }
-  }
-  std::sort(keys.begin(), keys.end());
+  const std::vector<std::pair<std::uint64_t, int>> keys = sorted_edge_keys(mesh, skip);
   t.edge_of.assign(nh, -1);
   t.halfedges.reserve(keys.size());
   t.start.push_back(0);
