@@ -629,7 +629,7 @@ struct DirectFitter::Impl {
   std::vector<std::unique_ptr<Eigen::CholmodSupernodalLLT<SpMat>>> llt;
   std::vector<SpMat> st;       // st[j]: transposed step matrix of level j (empty until used)
   std::vector<SpMat> fair;     // fair[j]: lambda_j U^T U (empty until used or fairness 0)
-  std::vector<SpMat> reg_sys;  // reg_sys[j]: regularised(j) (empty until used)
+  std::vector<SpMat> reg_sys;  // reg_sys[j]: kept_regularised(j) (empty until used)
   // sample_normals of the last samples fitted on a normal-fit level: every level of one analysis
   // fits the same samples (normals_of), so the finest mesh's normals are computed once.
   Eigen::MatrixX3d normals_of, normals;
@@ -689,14 +689,17 @@ struct DirectFitter::Impl {
     return anchor_weight(j, a[static_cast<size_t>(j)].diagonal().mean(), anchor,
                          options.fairness_decay);
   }
-  // A_j plus the fairness and anchor terms, made once per level (the conjugate gradients use it
-  // in every fit of the level, the normal refits included).
-  const SpMat& regularised(int j) {
-    SpMat& m = reg_sys[static_cast<size_t>(j)];
-    if (m.size() > 0) return m;
+  // A_j plus the fairness and anchor terms.
+  SpMat regularised(int j) {
     const SpMat& aj = a[static_cast<size_t>(j)];
-    m = fairness > 0 ? plus_scaled_identity(aj + fairness_of(j), mu(j))
-                     : plus_scaled_identity(aj, mu(j));
+    if (!(fairness > 0)) return plus_scaled_identity(aj, mu(j));
+    return plus_scaled_identity(aj + fairness_of(j), mu(j));
+  }
+  // The same, made once for a normal-fit level: its conjugate gradients use it in every refit
+  // (11 fits per level by default); the other levels are fitted once and keep no copy.
+  const SpMat& kept_regularised(int j) {
+    SpMat& m = reg_sys[static_cast<size_t>(j)];
+    if (m.size() == 0) m = regularised(j);
     return m;
   }
   const Eigen::MatrixX3d& normals_for(const Eigen::MatrixX3d& finest) {
@@ -784,7 +787,9 @@ Eigen::MatrixX3d DirectFitter::Impl::fit_targets(int level, const Eigen::MatrixX
     // Conjugate gradients on the normal equations (symmetric positive definite, well
     // conditioned for the fine levels), warm-started from the samples at the level's own
     // vertices (parents keep their indices). Falls back to CHOLMOD if it does not converge.
-    const SpMat& sys = ws ? ws->m : regularised(level);
+    SpMat once;
+    if (!ws && !normal_fit_applies(options, level)) once = regularised(level);
+    const SpMat& sys = ws ? ws->m : once.size() > 0 ? once : kept_regularised(level);
     Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper> cg;
     cg.setTolerance(cg_tolerance);
     cg.setMaxIterations(cg_max_iterations > 0 ? cg_max_iterations
