@@ -8,6 +8,10 @@
 #include <utility>
 #include <vector>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include "command.hpp"
 #include "semireg/domain/core/error.hpp"
 #include "semireg/domain/core/progress.hpp"
@@ -15,8 +19,25 @@
 #include "semireg/domain/io/atomic_file.hpp"
 #include "threads_option.hpp"
 
+namespace {
+
+// A convert allocates and frees arrays of every sample (255k x 3 doubles for bunny00 at L = 6)
+// dozens of times. glibc hands such blocks back to the kernel (mmap above its threshold, heap
+// trimming) and every reuse then page-faults fresh zeroed pages: ~1/3 of the minor faults and
+// of the system time of `convert bunny00.off --levels 6`. Keep freed memory in the process
+// instead (its peak RSS is unchanged: the same blocks are reused).
+void keep_freed_memory() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace semireg::tool;
+  keep_freed_memory();
   CLI::App app{
       "semireg: irregular triangle meshes to Loop multiresolution hierarchies "
       "(Boier-Martin, SGP 2003)"};
