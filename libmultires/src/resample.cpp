@@ -886,17 +886,23 @@ bool wrong_sheet_face(const SampleGuide& guide, const Eigen::MatrixX3d& x, const
 }
 
 // Faces touching an interior edge that turns by more than 120 degrees (mesh_quality's folds).
+// The half-edges are grouped by their smaller vertex (a counting sort) and sorted within each
+// vertex's few entries, not sorted all at once (that sort was ~1 % of a convert at L = 6).
 std::vector<unsigned char> fold_faces(const std::vector<domain::Face>& faces,
                                       const Eigen::MatrixX3d& x) {
-  std::vector<std::pair<std::pair<int, int>, int>> edges;
-  edges.reserve(faces.size() * 3);
+  const auto nv = static_cast<size_t>(x.rows());
+  std::vector<int> start(nv + 1, 0);
+  for (const domain::Face& t : faces)
+    for (size_t k = 0; k < 3; ++k) ++start[static_cast<size_t>(std::min(t[k], t[(k + 1) % 3])) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::pair<int, int>> edges(static_cast<size_t>(start[nv]));  // (larger vertex, face)
+  std::vector<int> next(start.begin(), start.end() - 1);
   for (size_t f = 0; f < faces.size(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = faces[f][static_cast<size_t>(k)],
-                b = faces[f][static_cast<size_t>((k + 1) % 3)];
-      edges.push_back({{std::min(a, b), std::max(a, b)}, static_cast<int>(f)});
+    for (size_t k = 0; k < 3; ++k) {
+      const int a = faces[f][k], b = faces[f][(k + 1) % 3];
+      edges[static_cast<size_t>(next[static_cast<size_t>(std::min(a, b))]++)] = {
+          std::max(a, b), static_cast<int>(f)};
     }
-  std::sort(edges.begin(), edges.end());
   std::vector<Vec3> normals(faces.size());
   for (size_t f = 0; f < faces.size(); ++f) {
     const domain::Face& t = faces[f];
@@ -904,14 +910,19 @@ std::vector<unsigned char> fold_faces(const std::vector<domain::Face>& faces,
   }
   const double cos120 = -0.5;
   std::vector<unsigned char> out(faces.size(), 0);
-  for (size_t i = 0; i + 1 < edges.size(); ++i) {
-    if (edges[i].first != edges[i + 1].first) continue;
-    if (i + 2 < edges.size() && edges[i + 2].first == edges[i].first) continue;  // non-manifold
-    if (i > 0 && edges[i - 1].first == edges[i].first) continue;
-    const auto f = static_cast<size_t>(edges[i].second);
-    const auto g = static_cast<size_t>(edges[i + 1].second);
-    const double d = normals[f].norm() * normals[g].norm();
-    if (d > 0.0 && normals[f].dot(normals[g]) < cos120 * d) out[f] = out[g] = 1;
+  for (size_t v = 0; v < nv; ++v) {
+    const auto first = static_cast<size_t>(start[v]), last = static_cast<size_t>(start[v + 1]);
+    std::sort(edges.begin() + static_cast<std::ptrdiff_t>(first),
+              edges.begin() + static_cast<std::ptrdiff_t>(last));
+    for (size_t i = first; i + 1 < last; ++i) {
+      if (edges[i].first != edges[i + 1].first) continue;
+      if (i + 2 < last && edges[i + 2].first == edges[i].first) continue;  // non-manifold
+      if (i > first && edges[i - 1].first == edges[i].first) continue;
+      const auto f = static_cast<size_t>(edges[i].second);
+      const auto g = static_cast<size_t>(edges[i + 1].second);
+      const double d = normals[f].norm() * normals[g].norm();
+      if (d > 0.0 && normals[f].dot(normals[g]) < cos120 * d) out[f] = out[g] = 1;
+    }
   }
   return out;
 }
