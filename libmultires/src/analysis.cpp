@@ -430,13 +430,16 @@ void bending_rounds(Rounds& s, const std::vector<Hinge>& hinges, const ExtraTerm
 // rounds (AnalysisOptions::fold_rounds) and the bending rounds (AnalysisOptions::bending), each
 // through `fit`. `mean_diag_a`: mean diagonal of the level's normal matrix S_j^T S_j (asked for
 // only when there are rounds).
+// `normals` (may be null: computed here): sample_normals(r, finest), for a caller that fits
+// several levels to the same samples.
 Eigen::MatrixX3d fit_level_with(const LoopRefiner& r, int level, const Eigen::MatrixX3d& finest,
                                 const AnalysisOptions& o, const TargetFit& fit,
-                                const std::function<double()>& mean_diag_a) {
+                                const std::function<double()>& mean_diag_a,
+                                const Eigen::MatrixX3d* normals = nullptr) {
   Eigen::MatrixX3d x = fit(finest, nullptr);
   Rounds s{r, level, finest, o, fit, normal_fit_applies(o, level), {}, {}};
   if (s.nf) {
-    s.n = sample_normals(r, finest);
+    s.n = normals ? *normals : sample_normals(r, finest);
     for (int it = 0; it < o.normal_fit_iterations; ++it)
       x = fit(normal_targets(r, level, x, finest, s.n), nullptr);
   }
@@ -624,8 +627,12 @@ struct DirectFitter::Impl {
   std::vector<SpMat> a;  // a[j]: normal matrix of level j, built for j >= lowest_built
   int lowest_built;      // top: none built yet (A_top = I)
   std::vector<std::unique_ptr<Eigen::CholmodSupernodalLLT<SpMat>>> llt;
-  std::vector<SpMat> st;    // st[j]: transposed step matrix of level j (empty until used)
-  std::vector<SpMat> fair;  // fair[j]: lambda_j U^T U (empty until used or fairness 0)
+  std::vector<SpMat> st;       // st[j]: transposed step matrix of level j (empty until used)
+  std::vector<SpMat> fair;     // fair[j]: lambda_j U^T U (empty until used or fairness 0)
+  std::vector<SpMat> reg_sys;  // reg_sys[j]: kept_regularised(j) (empty until used)
+  // sample_normals of the last samples fitted on a normal-fit level: every level of one analysis
+  // fits the same samples (normals_of), so the finest mesh's normals are computed once.
+  Eigen::MatrixX3d normals_of, normals;
   int cg_min_unknowns;
   double cg_tolerance;
   int cg_max_iterations;
@@ -645,6 +652,7 @@ struct DirectFitter::Impl {
         llt(static_cast<size_t>(top + 1)),
         st(static_cast<size_t>(top + 1)),
         fair(static_cast<size_t>(top + 1)),
+        reg_sys(static_cast<size_t>(top + 1)),
         cg_min_unknowns(o.cg_min_unknowns),
         cg_tolerance(o.cg_tolerance),
         cg_max_iterations(o.cg_max_iterations),
@@ -686,6 +694,20 @@ struct DirectFitter::Impl {
     const SpMat& aj = a[static_cast<size_t>(j)];
     if (!(fairness > 0)) return plus_scaled_identity(aj, mu(j));
     return plus_scaled_identity(aj + fairness_of(j), mu(j));
+  }
+  // The same, made once for a normal-fit level: its conjugate gradients use it in every refit
+  // (11 fits per level by default); the other levels are fitted once and keep no copy.
+  const SpMat& kept_regularised(int j) {
+    SpMat& m = reg_sys[static_cast<size_t>(j)];
+    if (m.size() == 0) m = regularised(j);
+    return m;
+  }
+  const Eigen::MatrixX3d& normals_for(const Eigen::MatrixX3d& finest) {
+    if (normals_of.rows() != finest.rows() || normals_of != finest) {
+      normals = sample_normals(r, finest);
+      normals_of = finest;
+    }
+    return normals;
   }
   // The same factorisation as solve_normal.
   void factor(int j) {
@@ -765,7 +787,9 @@ Eigen::MatrixX3d DirectFitter::Impl::fit_targets(int level, const Eigen::MatrixX
     // Conjugate gradients on the normal equations (symmetric positive definite, well
     // conditioned for the fine levels), warm-started from the samples at the level's own
     // vertices (parents keep their indices). Falls back to CHOLMOD if it does not converge.
-    const SpMat sys = ws ? ws->m : regularised(level);
+    SpMat once;
+    if (!ws && !normal_fit_applies(options, level)) once = regularised(level);
+    const SpMat& sys = ws ? ws->m : once.size() > 0 ? once : kept_regularised(level);
     Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper> cg;
     cg.setTolerance(cg_tolerance);
     cg.setMaxIterations(cg_max_iterations > 0 ? cg_max_iterations
@@ -842,7 +866,8 @@ Eigen::MatrixX3d DirectFitter::fit(int level, const Eigen::MatrixX3d& finest, bo
       [&] {
         m.build_down_to(level);
         return m.a[static_cast<size_t>(level)].diagonal().mean();
-      });
+      },
+      normal_fit_applies(o, level) ? &m.normals_for(finest) : nullptr);
 }
 
 const std::string& DirectFitter::last_solver() const { return impl_->last_solver; }
