@@ -118,6 +118,10 @@ semireg_add_test(analysis_bench_test SOURCES multires/analysis_bench_test.cpp LI
 semireg_add_test(resample_test SOURCES multires/resample_test.cpp LIBS semireg::multires TBB::tbb LABELS multires)
 semireg_add_test(repair_test SOURCES multires/repair_test.cpp LIBS semireg::multires LABELS multires)
 semireg_add_test(boolean_union_test SOURCES multires/boolean_union_test.cpp LIBS semireg::multires CGAL::CGAL LABELS multires)
+# Not a test: classes the finest level's self-intersecting pairs (docs/finest_table.md section 10).
+add_executable(finest_pairs_diagnosis multires/finest_pairs_diagnosis.cpp)
+target_link_libraries(finest_pairs_diagnosis PRIVATE semireg::multires)
+semireg_warnings(finest_pairs_diagnosis)
 semireg_add_test(convert_test SOURCES multires/convert_test.cpp LIBS semireg::multires nlohmann_json::nlohmann_json LABELS multires)
 # creases end to end: cube.off (default run), fandisk near-edge vs smooth (slow) (issue 12)
 semireg_add_test(convert_creases_test SOURCES multires/convert_creases_test.cpp LIBS semireg::multires LABELS multires)

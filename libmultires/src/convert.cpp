@@ -354,6 +354,8 @@ std::string ConvertReport::to_json() const {
                 {"seconds", relax.seconds}};
   j["repair"] = {{"iterations", repair.iterations},
                  {"samples_moved", repair.num_repaired},
+                 {"reference_rounds", repair.reference_rounds},
+                 {"samples_from_reference", repair.from_reference},
                  {"bad_faces_before", repair.bad_faces_before},
                  {"bad_faces_after", repair.bad_faces_after},
                  {"folded_before", repair.folded_before},
@@ -710,7 +712,8 @@ class Converter {
         for (const domain::CornerVertex& c : refiner_->corners(L_ - 1)) keep.push_back(c.v);
       }
       repair_folds(input_, *query_, refiner_->faces(L_ - 1), options_.repair, &result_.samples,
-                   &rep_.repair, keep);
+                   &rep_.repair, keep,
+                   has_reference_ ? guide_.reference : std::vector<domain::SurfacePoint>{});
       progress("convert", rep_.repair.brief());
       if (rep_.repair.bad_faces_after > 0)
         rep_.warnings.push_back(rep_.repair.brief() +

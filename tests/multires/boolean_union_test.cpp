@@ -117,7 +117,7 @@ TEST(BooleanUnion, bunny00) { expect_union_valid("bunny00.off"); }
 // counts the pairs as bad faces): mushroom 369, fandisk 5546, cow 9117, femur 32805, elephant
 // 19125 (main 36da220's repair: 179, 12958, 12305, 38133, 36472).
 // Run with --gtest_also_run_disabled_tests.
-TEST(BooleanUnion, DISABLED_mushroom) { expect_union_valid("mushroom.off"); }
+TEST(BooleanUnion, mushroom) { expect_union_valid("mushroom.off"); }
 TEST(BooleanUnion, DISABLED_fandisk) { expect_union_valid("fandisk.off"); }
 TEST(BooleanUnion, DISABLED_cow) { expect_union_valid("cow.off"); }
 TEST(BooleanUnion, DISABLED_femur) { expect_union_valid("femur.off"); }

@@ -12,7 +12,10 @@
 //! moves each, in 10 Jacobi sweeps, to the closest input point of the centroid of its one-ring
 //! (within the one-ring's radius: not another sheet), the samples outside the patch fixed -- a
 //! Tutte-like untangling on the surface that never leaves it. A round that does not reduce the
-//! bad faces is undone. Boundary samples and off-surface plane points never move.
+//! bad faces is undone. Boundary samples slide along the input's boundary instead (to the
+//! closest boundary point of the midpoint of their two boundary neighbours; before, they never
+//! moved, and mushroom's last self-intersecting pairs all had a boundary sample); off-surface
+//! plane points and kept samples never move.
 #include <string>
 #include <vector>
 
@@ -28,6 +31,10 @@ struct RepairOptions {
   //! round) are bad too, on levels of at most crossing_max_faces faces; >= 0.
   bool crossings = true;
   long crossing_max_faces = 1000000;
+  //! With references (p^-1 points of a decomposition base): rounds after the untangling rounds
+  //! that move the samples of faces still in self-intersecting pairs, and r + 1 rings around
+  //! them in round r, to their references (see repair_folds); [0, 100], 0 disables.
+  int reference_rounds = 8;
   void validate() const;  //!< throws InvalidOptions naming the field, value and rule
 };
 
@@ -40,7 +47,9 @@ struct RepairReport {
   int fold_edges_before = 0, fold_edges_after = 0;  //!< interior edges turning by > 120 degrees
   int crossings_before = -1, crossings_after = -1;  //!< self-intersecting pairs; -1 not searched
   int num_repaired = 0;                             //!< samples moved
-  int iterations = 0;  //!< rounds run (stops early when nothing is bad)
+  int iterations = 0;        //!< rounds run (stops early when nothing is bad)
+  int reference_rounds = 0;  //!< reference rounds run (stops when no pair is left)
+  int from_reference = 0;    //!< samples the reference rounds moved
   double seconds = 0.0;
   std::string brief() const;
 };
@@ -48,11 +57,23 @@ struct RepairReport {
 //! Repairs `samples` (the finest control points on `faces`, each on input face samples->faces[i])
 //! on `input` through `query` (built from `input`; colours re-interpolated at moved samples).
 //! `keep`: samples that never move (crease samples on the input's sharp curves, which the crease
-//! snapping places again afterwards). \throw InvalidOptions for bad options, InvalidInput for a
-//! face or sample index out of range.
+//! snapping places again afterwards). `references`: empty, or one surface point per sample (face
+//! -1: none), the p^-1 points of a decomposition base (SampleGuide::reference). When given, the
+//! untangling rounds are followed by up to `reference_rounds` rounds for the faces still in
+//! self-intersecting pairs (after the untangling they are few: mushroom 268 pairs of 59 samples,
+//! almost all next to a facing-guard sample, a third touching the boundary): round r moves their
+//! samples and r + 1 rings around them (boundary samples too, not the kept ones nor plane points)
+//! to their references, in connected pieces (one CGAL search per round); a piece is kept only if
+//! fewer of its faces are in pairs and fewer are in pairs, folded, collapsed or on fold edges
+//! than before (a fold may replace a crossing: the untangling rounds after it remove folds), a
+//! round only if the pair count and the bad faces fall. Up to 4 passes of (reference rounds,
+//! untangling rounds) run while the pair count falls. \throw InvalidOptions for bad options,
+//! InvalidInput for a face or sample index out of range or a reference count that is not the sample
+//! count.
 void repair_folds(const domain::TriMesh& input, const domain::SurfaceQuery& query,
                   const std::vector<domain::Face>& faces, const RepairOptions& options,
                   ResampleResult* samples, RepairReport* report = nullptr,
-                  const std::vector<int>& keep = {});
+                  const std::vector<int>& keep = {},
+                  const std::vector<domain::SurfacePoint>& references = {});
 
 }  // namespace semireg::multires
