@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
   const multires::ConvertResult r = multires::convert(input, o);
   multires::ConvertOptions po = o;
   po.resample_mode = multires::ResampleMode::param;
+  po.repair.iterations = 0;  // the references as p^-1 placed them
   const multires::ConvertResult rp = multires::convert(input, po);
   const auto& ref = rp.hierarchy.control.back();
   const auto& x = r.hierarchy.control.back();

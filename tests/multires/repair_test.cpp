@@ -106,6 +106,65 @@ TEST(Repair, RemovesSelfIntersectingPairsAndKeepsTheKeptSamples) {
                InvalidInput);
 }
 
+// The reference rounds: a sample pushed three columns over, with no untangling round, goes back
+// to its p^-1 reference (here the grid vertex itself) with the samples of its crossing faces;
+// without references the crossings stay.
+TEST(Repair, ReferenceRoundsPutCrossingSamplesAtTheirReferences) {
+  const int n = 14;
+  const TriMesh input = test::bumped(test::grid(n - 1, n - 1));
+  const domain::SurfaceQuery q(input);
+  const Eigen::MatrixX3d grid = test::positions(input);
+  Eigen::MatrixX3d p = grid;
+  const int a = 6 * n + 5;
+  p.row(a) =
+      q.closest_point((grid.row(a + 3) + 0.2 * (grid.row(a + 4) - grid.row(a + 3))).transpose())
+          .position.transpose();
+  const ResampleResult start = samples_of(input, q, p);
+  std::vector<domain::SurfacePoint> references;
+  for (Eigen::Index i = 0; i < grid.rows(); ++i)
+    references.push_back(q.closest_point(grid.row(i).transpose()));
+  RepairOptions options;
+  options.iterations = 0;
+  ResampleResult s = start;
+  RepairReport rep;
+  repair_folds(input, q, input.faces, options, &s, &rep, {}, {});
+  ASSERT_GT(rep.crossings_before, 0);
+  EXPECT_EQ(rep.crossings_after, rep.crossings_before) << rep.brief();
+  s = start;
+  repair_folds(input, q, input.faces, options, &s, &rep, {}, references);
+  EXPECT_EQ(rep.crossings_after, 0) << rep.brief();
+  EXPECT_GT(rep.from_reference, 0);
+  EXPECT_GE(rep.reference_rounds, 1);
+  EXPECT_LE((s.positions.row(a) - grid.row(a)).norm(), 1e-12);
+  std::vector<domain::SurfacePoint> wrong_size(3);
+  EXPECT_THROW(repair_folds(input, q, input.faces, options, &s, &rep, {}, wrong_size),
+               InvalidInput);
+}
+
+// A boundary sample pushed along the boundary past its two neighbours (its faces cross theirs)
+// slides back between its boundary neighbours, on the input's boundary.
+TEST(Repair, BoundarySamplesSlideAlongTheBoundary) {
+  const int n = 12;
+  const TriMesh input = test::bumped(test::grid(n - 1, n - 1));
+  const domain::SurfaceQuery q(input);
+  Eigen::MatrixX3d p = test::positions(input);
+  const int a = 5;  // bottom row
+  const Eigen::RowVector3d target = p.row(a + 2) + 0.4 * (p.row(a + 3) - p.row(a + 2));
+  p.row(a) = target;
+  ResampleResult s = samples_of(input, q, p);
+  RepairReport rep;
+  repair_folds(input, q, input.faces, RepairOptions{}, &s, &rep);
+  ASSERT_GT(rep.bad_faces_before, 0);
+  EXPECT_EQ(rep.bad_faces_after, 0) << rep.brief();
+  EXPECT_EQ(rep.crossings_after, 0) << rep.brief();
+  const Eigen::RowVector3d moved = s.positions.row(a);
+  EXPECT_NE(moved, target);
+  // On the bottom boundary edge chain (y of the row), between the neighbours' x.
+  EXPECT_NEAR(moved.y(), p(a - 1, 1), 1e-12);
+  EXPECT_GT(moved.x(), p(a - 1, 0));
+  EXPECT_LT(moved.x(), p(a + 1, 0));
+}
+
 TEST(Repair, CleanSamplesStayAndBadArgumentsThrow) {
   const TriMesh input = test::bumped(test::grid(5, 5));
   const domain::SurfaceQuery q(input);
