@@ -165,6 +165,11 @@ std::vector<Spec> fit_specs() {
       "input before the fit (0: off; docs/finest_table.md)",
       0, 100, [](auto& o) -> auto& { return o.repair.iterations; }));
   t.push_back(integer_option<ConvertOptions>(
+      "fold-repair-references",
+      "With --fold-repair on a decomposition base: rounds moving the samples of faces still in "
+      "self-intersecting pairs to their p^-1 points (0: off; docs/finest_table.md section 10)",
+      0, 100, [](auto& o) -> auto& { return o.repair.reference_rounds; }));
+  t.push_back(integer_option<ConvertOptions>(
       "order-repair",
       "Steps moving the samples of reversed finest faces towards their p^-1 points on the input "
       "(decomposition base, shoot; 0: off; docs/finest_table.md)",

@@ -112,11 +112,11 @@ void expect_union_valid(const std::string& name) {
 }
 
 TEST(BooleanUnion, bunny00) { expect_union_valid("bunny00.off"); }
-// NOT YET PASSING (issue 13 item 3 open): with --fold-repair 8 their finest levels still have
-// self-intersecting face pairs (docs/finest_table.md section 9, L = 5, branch finest 2eeb675, which
-// counts the pairs as bad faces): mushroom 369, fandisk 5546, cow 9117, femur 32805, elephant
-// 19125 (main 36da220's repair: 179, 12958, 12305, 38133, 36472).
-// Run with --gtest_also_run_disabled_tests.
+// mushroom passes since the reference rounds and the boundary sliding of the fold repair (branch
+// untangle: 268 -> 0 pairs). NOT YET PASSING (issue 13 item 3 open): with --fold-repair 8 their
+// finest levels still have self-intersecting face pairs (docs/finest_table.md section 10, L = 5,
+// branch untangle): fandisk 1173, cow 5154, femur, elephant (see the table; main 33a6518's repair:
+// fandisk 2216, cow 6447, femur 33867, elephant 19926). Run with --gtest_also_run_disabled_tests.
 TEST(BooleanUnion, mushroom) { expect_union_valid("mushroom.off"); }
 TEST(BooleanUnion, DISABLED_fandisk) { expect_union_valid("fandisk.off"); }
 TEST(BooleanUnion, DISABLED_cow) { expect_union_valid("cow.off"); }
