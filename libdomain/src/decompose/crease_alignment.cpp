@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <queue>
+#include <set>
 
 #include "mesh/mesh_graph.hpp"
 #include "semireg/domain/decompose/triangulate.hpp"
@@ -283,10 +284,12 @@ class BaseAligner {
   void run(const std::vector<int>& m1_face_region, double tolerance, double min_angle_deg,
            CreaseReport& rep) {
     tolerance_ = tolerance;
+    rep_ = &rep;
     base_face_patches(m1_face_region);
     const std::vector<Vec3> before = base_.mesh.positions;
     const std::vector<int> input_before = base_.input_vertex;
     snap_vertices(tolerance, rep);
+    index_m1();
     undo_bad_snaps(before, input_before, min_angle_deg, rep);
     update_face_uv();
     tag_creases(rep);
@@ -418,21 +421,131 @@ class BaseAligner {
     }
   }
 
+  // Whether face `f` is fine after the snaps: its smallest angle at least `min_angle_deg` and
+  // its normal on the side of `n_ref` (its own normal before them, or the flipped pair's).
+  bool face_ok(const Face& f, const Vec3& n_ref, double min_angle_deg) const {
+    const auto& P = base_.mesh.positions;
+    const Vec3 n = (P[f[1]] - P[f[0]]).cross(P[f[2]] - P[f[0]]);
+    return min_triangle_angle_deg(P[f[0]], P[f[1]], P[f[2]]) >= min_angle_deg && n.dot(n_ref) > 0.0;
+  }
+
+  // Twice the signed area of a parametric triangle.
+  static double uv_area(const std::array<Vec2, 3>& t) {
+    const Vec2 a = t[1] - t[0], b = t[2] - t[0];
+    return a.x() * b.y() - a.y() * b.x();
+  }
+
+  // A face a snap turned over or left too thin is most often a sliver along a straightened
+  // region curve: an interior vertex beside a crease edge whose two ends moved onto the sharp
+  // curve, so that all three lie on one line (fandisk: face (40, 7, 6) by the curve 7-6). Flipping
+  // one of its edges with the face across (same region, so no region curve is lost) removes the
+  // sliver and keeps the snaps. A flip is made when the new edge is not in the base yet, both new
+  // faces keep the orientation the pair had before the snaps (3D and uv) and the smallest angle;
+  // of the candidate edges the one whose new faces have the larger smallest angle.
+  bool flip_bad_face(int f, double min_angle_deg) {
+    const auto& F = base_.mesh.faces;
+    const auto& P = base_.mesh.positions;
+    const bool has_uv = base_.face_uv.size() == F.size();
+    double best_angle = -1.0;
+    int best_g = -1, best_k = -1;
+    for (int k = 0; k < 3; ++k) {
+      const int a = F[f][k], b = F[f][(k + 1) % 3], c = F[f][(k + 2) % 3];
+      for (int g = 0; g < static_cast<int>(F.size()); ++g) {
+        if (g == f || base_.face_region[g] != base_.face_region[f]) continue;
+        int m = -1;
+        for (int j = 0; j < 3; ++j)
+          if (F[g][j] == b && F[g][(j + 1) % 3] == a) m = (j + 2) % 3;
+        if (m < 0) continue;
+        const int d = F[g][m];
+        if (d == c || edge_exists(c, d)) break;
+        const Vec3 n_ref = ref_normal_[f] + ref_normal_[g];
+        const Face t1{a, d, c}, t2{d, b, c};
+        if (!face_ok(t1, n_ref, min_angle_deg) || !face_ok(t2, n_ref, min_angle_deg)) break;
+        if (has_uv && !flipped_uv_ok(f, k, g, m)) break;
+        const double ang = std::min(min_triangle_angle_deg(P[a], P[d], P[c]),
+                                    min_triangle_angle_deg(P[d], P[b], P[c]));
+        if (ang > best_angle) best_angle = ang, best_g = g, best_k = k;
+        break;
+      }
+    }
+    if (best_g < 0) return false;
+    const Vec3 n_ref = (ref_normal_[f] + ref_normal_[best_g]).normalized();
+    flip(f, best_k, best_g);
+    ref_normal_[f] = ref_normal_[best_g] = n_ref;
+    ++rep_->num_snap_flips;
+    return true;
+  }
+
+  bool edge_exists(int u, int v) const {
+    for (const Face& t : base_.mesh.faces)
+      for (int j = 0; j < 3; ++j)
+        if ((t[j] == u && t[(j + 1) % 3] == v) || (t[j] == v && t[(j + 1) % 3] == u)) return true;
+    return false;
+  }
+
+  // The corners of face f's edge k (a -> b, apex c) and of the face g across it (apex at m).
+  struct FlipCorners {
+    int a, b, c, d;
+    Vec2 ua, ub, uc, ud;
+  };
+  FlipCorners flip_corners(int f, int k, int g, int m) const {
+    const Face &tf = base_.mesh.faces[f], &tg = base_.mesh.faces[g];
+    FlipCorners q{tf[k], tf[(k + 1) % 3], tf[(k + 2) % 3], tg[m], {}, {}, {}, {}};
+    if (base_.face_uv.size() == base_.mesh.faces.size()) {
+      q.ua = base_.face_uv[f][k], q.ub = base_.face_uv[f][(k + 1) % 3];
+      q.uc = base_.face_uv[f][(k + 2) % 3], q.ud = base_.face_uv[g][m];
+    }
+    return q;
+  }
+
+  // The flip keeps the parametric triangles: the shared edge has the same uv in both faces (no
+  // seam) and both new triangles keep the old ones' orientation.
+  bool flipped_uv_ok(int f, int k, int g, int m) const {
+    const FlipCorners q = flip_corners(f, k, g, m);
+    const auto& ug = base_.face_uv[g];
+    if (ug[(m + 1) % 3] != q.ub || ug[(m + 2) % 3] != q.ua) return false;
+    // Where update_face_uv will put the corners.
+    const Vec2 ua = corner_uv(f, k), ub = corner_uv(f, (k + 1) % 3);
+    const Vec2 uc = corner_uv(f, (k + 2) % 3), ud = corner_uv(g, m);
+    const double s = uv_area(base_.face_uv[f]);
+    return uv_area({ua, ud, uc}) * s > 0.0 && uv_area({ud, ub, uc}) * s > 0.0;
+  }
+
+  void flip(int f, int k, int g) {
+    int m = 0;
+    while (base_.mesh.faces[g][m] == base_.mesh.faces[f][k] ||
+           base_.mesh.faces[g][m] == base_.mesh.faces[f][(k + 1) % 3])
+      ++m;
+    const FlipCorners q = flip_corners(f, k, g, m);
+    base_.mesh.faces[f] = Face{q.a, q.d, q.c};
+    base_.mesh.faces[g] = Face{q.d, q.b, q.c};
+    if (base_.face_uv.size() == base_.mesh.faces.size()) {
+      base_.face_uv[f] = {q.ua, q.ud, q.uc};
+      base_.face_uv[g] = {q.ud, q.ub, q.uc};
+    }
+  }
+
   // A snap must keep the base valid: a face it leaves below the smallest angle the base may have
-  // (BaseMeshOptions::min_angle_deg), or turned over, takes its moved vertices back (repeated:
-  // an undo can spoil a neighbour). Those vertices and their edges are then no creases.
+  // (BaseMeshOptions::min_angle_deg), or turned over, is flipped away where that mends it
+  // (flip_bad_face), else takes its moved vertices back (repeated: an undo can spoil a
+  // neighbour). Those vertices and their edges are then no creases.
   void undo_bad_snaps(const std::vector<Vec3>& before, const std::vector<int>& input_before,
                       double min_angle_deg, CreaseReport& rep) {
     const auto& P = base_.mesh.positions;
+    ref_normal_.clear();
+    for (const Face& f : base_.mesh.faces)
+      ref_normal_.push_back(
+          (before[f[1]] - before[f[0]]).cross(before[f[2]] - before[f[0]]).normalized());
     for (int round = 0; round < 32; ++round) {
       bool changed = false;
-      for (const Face& f : base_.mesh.faces) {
+      for (int fi = 0; fi < static_cast<int>(base_.mesh.faces.size()); ++fi) {
+        const Face f = base_.mesh.faces[fi];
         if (!on_curve_[f[0]] && !on_curve_[f[1]] && !on_curve_[f[2]]) continue;
-        const Vec3 n_old = (before[f[1]] - before[f[0]]).cross(before[f[2]] - before[f[0]]);
-        const Vec3 n_new = (P[f[1]] - P[f[0]]).cross(P[f[2]] - P[f[0]]);
-        const bool bad = min_triangle_angle_deg(P[f[0]], P[f[1]], P[f[2]]) < min_angle_deg ||
-                         !(n_old.dot(n_new) > 0.0);
-        if (!bad) continue;
+        if (face_ok(f, ref_normal_[fi], min_angle_deg)) continue;
+        if (flip_bad_face(fi, min_angle_deg)) {
+          changed = true;
+          continue;
+        }
         for (int v : f) {
           if (!on_curve_[v] || P[v] == before[v]) continue;
           base_.mesh.positions[v] = before[v];
@@ -450,34 +563,43 @@ class BaseAligner {
   // The parametric triangles follow their corners: the M1 copy of the target closest in uv.
   void update_face_uv() {
     if (base_.face_uv.size() != base_.mesh.faces.size()) return;
-    std::vector<std::vector<int>> copies(input_.num_vertices());
-    for (int c = 0; c < cut_.mesh.num_vertices(); ++c) copies[cut_.input_vertex[c]].push_back(c);
-    const EdgeTable t = build_edge_table(cut_.mesh);
-    std::map<std::uint64_t, int> m1_edges;
-    for (int e = 0; e < t.num_edges(); ++e)
-      m1_edges.emplace(undirected_edge_key(t.v0[e], t.v1[e]), e);
-    for (size_t f = 0; f < base_.mesh.faces.size(); ++f)
-      for (int k = 0; k < 3; ++k) {
-        const int v = base_.mesh.faces[f][k];
-        if (!on_curve_[v]) continue;
-        Vec2& corner = base_.face_uv[f][k];
-        const SnapTarget& s = targets_[v];
-        double best = std::numeric_limits<double>::infinity();
-        Vec2 uv = corner;
-        if (s.segment < 0) {
-          for (int c : copies[s.vertex])
-            if ((uv_[c] - corner).norm() < best) best = (uv_[c] - corner).norm(), uv = uv_[c];
-        } else {
-          const SharpSegment& g = segments_[s.segment];
-          for (int ca : copies[g.a])
-            for (int cb : copies[g.b]) {
-              if (!m1_edges.count(undirected_edge_key(ca, cb))) continue;
-              const Vec2 q = (1.0 - s.t) * uv_[ca] + s.t * uv_[cb];
-              if ((q - corner).norm() < best) best = (q - corner).norm(), uv = q;
-            }
-        }
-        corner = uv;
+    std::vector<std::array<Vec2, 3>> uv(base_.face_uv.size());
+    for (size_t f = 0; f < uv.size(); ++f)
+      for (int k = 0; k < 3; ++k) uv[f][k] = corner_uv(static_cast<int>(f), k);
+    base_.face_uv = std::move(uv);
+  }
+
+  // Where corner k of base face f goes in uv: for a snapped vertex the M1 copy of its target
+  // closest to the corner's uv, else the corner's uv.
+  Vec2 corner_uv(int f, int k) const {
+    const Vec2& corner = base_.face_uv[f][k];
+    const int v = base_.mesh.faces[f][k];
+    if (!on_curve_[v]) return corner;
+    const SnapTarget& s = targets_[v];
+    double best = std::numeric_limits<double>::infinity();
+    Vec2 uv = corner;
+    if (s.segment < 0) {
+      for (int c : m1_copies_[s.vertex])
+        if ((uv_[c] - corner).norm() < best) best = (uv_[c] - corner).norm(), uv = uv_[c];
+      return uv;
+    }
+    const SharpSegment& g = segments_[s.segment];
+    for (int ca : m1_copies_[g.a])
+      for (int cb : m1_copies_[g.b]) {
+        if (!m1_edges_.count(undirected_edge_key(ca, cb))) continue;
+        const Vec2 q = (1.0 - s.t) * uv_[ca] + s.t * uv_[cb];
+        if ((q - corner).norm() < best) best = (q - corner).norm(), uv = q;
       }
+    return uv;
+  }
+
+  // The M1 copies of every input vertex and M1's edges, for corner_uv.
+  void index_m1() {
+    m1_copies_.assign(input_.num_vertices(), {});
+    for (int c = 0; c < cut_.mesh.num_vertices(); ++c)
+      m1_copies_[cut_.input_vertex[c]].push_back(c);
+    const EdgeTable t = build_edge_table(cut_.mesh);
+    for (int e = 0; e < t.num_edges(); ++e) m1_edges_.insert(undirected_edge_key(t.v0[e], t.v1[e]));
   }
 
   // The sharpness of the sharp segment closest to p between patches pa and pb.
@@ -530,6 +652,10 @@ class BaseAligner {
   std::vector<int> face_patch_;                   // per base face
   std::vector<SnapTarget> targets_;               // per base vertex
   std::vector<char> on_curve_;                    // per base vertex: snapped onto a curve
+  std::vector<Vec3> ref_normal_;  // per base face: its unit normal before the snaps (or flip's)
+  CreaseReport* rep_ = nullptr;   // the report run() fills
+  std::vector<std::vector<int>> m1_copies_;  // per input vertex: its M1 vertices
+  std::set<std::uint64_t> m1_edges_;         // M1's edges (undirected keys)
 };
 
 }  // namespace

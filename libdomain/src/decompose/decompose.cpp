@@ -160,6 +160,7 @@ std::string DecomposeReport::to_json() const {
                             {"num_snapped", creases.num_snapped},
                             {"max_snap", creases.max_snap},
                             {"num_unsnapped", creases.num_unsnapped},
+                            {"num_snap_flips", creases.num_snap_flips},
                             {"num_shortcut_edges", creases.num_shortcut_edges},
                             {"num_unaligned_edges", creases.num_unaligned_edges},
                             {"num_covered_edges", creases.num_covered_edges},
@@ -275,6 +276,7 @@ CreaseReport sum_crease_reports(const std::vector<DecomposeReport>& reps) {
     s.num_snapped += c.num_snapped;
     s.max_snap = std::max(s.max_snap, c.max_snap);
     s.num_unsnapped += c.num_unsnapped;
+    s.num_snap_flips += c.num_snap_flips;
     s.num_shortcut_edges += c.num_shortcut_edges;
     s.num_unaligned_edges += c.num_unaligned_edges;
     if (c.num_covered_edges >= 0) {  // measured where the component has sharp edges

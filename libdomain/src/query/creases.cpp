@@ -264,6 +264,8 @@ std::string CreaseReport::brief() const {
       num_dangling_edges, num_curves, num_patches, num_base_creases, num_base_corners, num_snapped,
       max_snap, num_unaligned_edges);
   std::string out = buf;
+  if (num_snap_flips > 0)
+    out += ", " + std::to_string(num_snap_flips) + " edges flipped after the snaps";
   if (num_covered_edges >= 0 && num_sharp_edges > 0) {
     std::snprintf(buf, sizeof buf, "; on a base crease: %d of %d (%.1f %%, worst curve %.1f %%)",
                   num_covered_edges, num_sharp_edges, 100.0 * num_covered_edges / num_sharp_edges,

@@ -69,6 +69,8 @@ struct CreaseReport {
   int num_snapped = 0;          //!< base vertices moved onto a sharp curve
   double max_snap = 0.0;        //!< largest such move (world units)
   int num_unsnapped = 0;        //!< base vertices between patches too far from any sharp curve
+                                //!< (or whose snap turned a face over and was undone)
+  int num_snap_flips = 0;       //!< base edges flipped to mend a face a snap turned over
   int num_shortcut_edges = 0;   //!< base edges between patches, both ends on the curve, whose
                                 //!< middle is off it (not tagged)
   int num_unaligned_edges = 0;  //!< sharp edges that separate no patches (dangling chains):
