@@ -175,7 +175,7 @@ void expect_tags_are_base_edges(const BaseMesh& base) {
 // of the traced region curve, which itself runs within a few pixels of the sharp curve.
 constexpr double kChordTolerance = 1.5;
 TEST(CreaseDetection, decomposition_base_follows_every_sharp_edge) {
-  for (const char* name : {"cube.off", "fandisk-box.off", "pinion.off"}) {
+  for (const char* name : {"cube.off", "fandisk-box.off", "pinion.off", "fandisk.off"}) {
     SCOPED_TRACE(name);
     const Decomposed d = decompose_with_creases(name);
     SCOPED_TRACE(d.report.creases.brief());
@@ -200,12 +200,14 @@ TEST(CreaseDetection, decomposition_partial_alignment_is_measured_and_reported) 
     expect_tags_are_base_edges(d.base);
   }
   {
-    // Measured 91.7 % (before: 76.8 %; the flat strip on the x-max face now keeps its curves).
+    // Every one since the snaps' folded face is flipped away (91.7 % when it undid the snaps of
+    // base vertices 6 and 7: face (40, 7, 6) turned over; before the kept curves 76.8 %).
     const Decomposed d = decompose_with_creases("fandisk.off");
     SCOPED_TRACE(d.report.creases.brief());
     const double share =
         share_on_creases(d.input, d.sharp, d.base.mesh, kChordTolerance * d.epsilon);
-    EXPECT_GE(share, 0.9);
+    EXPECT_EQ(share, 1.0);
+    EXPECT_GE(d.report.creases.num_snap_flips, 1);
     // The report's measure is the same count (crease_coverage on the final base).
     EXPECT_EQ(d.report.creases.num_covered_edges,
               static_cast<int>(std::lround(share * d.sharp.edges.size())));

@@ -85,6 +85,33 @@ struct NearSmooth {
   return r;
 }
 
+#ifndef SEMIREG_CREASES_SLOW
+// Issue 12 on the default (decomposition) base: every sharp edge of fandisk on a base crease
+// (since the snaps' folded face is flipped away) brings its finest limit within 0.2 % of the
+// input and the near-edge error within 2x the smooth parts'. Measured 0.180 % and 1.14x (main
+// with the 52 uncovered edges: 0.794 % and 3.7x; bench/near_edge.py).
+TEST(ConvertCreases, fandisk_decomposition_base_is_close_near_its_edges) {
+  const TriMesh input = domain::load_mesh(test::mesh_path("fandisk.off"));
+  ConvertOptions o;
+  o.num_levels = 5;
+  o.level_errors = LevelErrors::finest;
+  o.measure_quality = false;
+  ConvertReport rep;
+  const Hierarchy h = convert(input, o, &rep).hierarchy;
+  const NearSmooth m = near_vs_smooth(input, limit_of(h));
+  std::printf(
+      "fandisk.off decomposition L=5: Hausdorff %.4f %% (report %.4f %%), near mean %.5f, "
+      "smooth mean %.5f\n",
+      m.hausdorff, 100.0 * rep.levels.back().limit.hausdorff / rep.diagonal, m.near_mean,
+      m.smooth_mean);
+  // The report's finest limit Hausdorff (the issue's measure); Metro of the input against
+  // limit_mesh() (a sample set of its own, both directions) reads 0.239 % on the same hierarchy.
+  EXPECT_LE(100.0 * rep.levels.back().limit.hausdorff / rep.diagonal, 0.2);
+  EXPECT_LE(m.hausdorff, 0.3);
+  EXPECT_LE(m.near_mean, 2.0 * m.smooth_mean);
+}
+#endif
+
 #ifdef SEMIREG_CREASES_SLOW
 TEST(ConvertCreases, fandisk_near_edge_and_smooth_error_with_and_without_creases) {
   const TriMesh input = domain::load_mesh(test::mesh_path("fandisk.off"));
