@@ -10,7 +10,7 @@ finest limit surface with `semireg levels --limit`, and measures with `semireg c
     measure of ConvertCreases.fandisk_near_edge_and_smooth_error..., here for the default base);
   - with --worst N: the N input vertices farthest from
     the limit surface (exact point-triangle distance), each with the closest sharp edge, its
-    dihedral angle, whether a base crease follows it, and the sharp edges at its closest input
+    dihedral angle, how far the finest level's nearest crease edge is from its middle, and the sharp edges at its closest input
     vertex (>= 3: a corner).
 /usr/bin/python3 because numpy is the Debian package.
 
@@ -194,7 +194,9 @@ def measure(tool, mesh, levels, extra, work, angle, worst):
         t2r = compare(tool, limit, part)["test_to_reference"]
         row[name + "_mean"], row[name + "_max"] = t2r["mean_percent"], t2r["max_percent"]
     if worst:
-        bv, _, bc = read_mesh(os.path.join(lv_dir, "level_0.obj"))
+        # The finest level's crease edges (its control points are close to the surface; the
+        # base cage's are moved by the fit).
+        bv, _, bc = read_mesh(os.path.join(lv_dir, "level_%d.obj" % (levels - 1)))
         lv, lf, _ = read_mesh(limit)
         diag = np.linalg.norm(iv.max(0) - iv.min(0))
         row["worst"] = worst_points(iv, if_, lv, lf, bv, bc, sharp, diag, worst)
@@ -228,7 +230,7 @@ def main():
             r["mesh"], r["hausdorff"], r["rms"], cov, r["near_mean"], r["near_max"],
             r["smooth_mean"], r["smooth_max"], ratio), flush=True)
         for p, d, ds, ang, on, deg in r.get("worst", []):
-            print("|   worst (%.4f, %.4f, %.4f) | %.4f | sharp edge at %.4f (%.0f deg), base crease "
+            print("|   worst (%.4f, %.4f, %.4f) | %.4f | sharp edge at %.4f (%.0f deg), finest crease "
                   "%.4f from its middle, %d sharp edges at the closest vertex |" % (
                       p[0], p[1], p[2], d, ds, ang, on, deg), flush=True)
 
