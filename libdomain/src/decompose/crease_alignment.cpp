@@ -525,6 +525,37 @@ class BaseAligner {
     }
   }
 
+  // Face fi with two or more snapped vertices: the first whose snap alone taken back leaves fi
+  // and every face around it valid is undone (the others keep theirs).
+  bool undo_one_snap(int fi, const std::vector<Vec3>& before, const std::vector<int>& input_before,
+                     CreaseReport& rep) {
+    const Face f = base_.mesh.faces[fi];
+    auto& P = base_.mesh.positions;
+    int moved = 0;
+    for (int v : f) moved += on_curve_[v] && P[v] != before[v];
+    if (moved < 2) return false;
+    for (int v : f) {
+      if (!on_curve_[v] || P[v] == before[v]) continue;
+      const Vec3 snapped = P[v];
+      P[v] = before[v];
+      bool ok = true;
+      for (int g = 0; g < static_cast<int>(base_.mesh.faces.size()) && ok; ++g) {
+        const Face& t = base_.mesh.faces[g];
+        if (t[0] == v || t[1] == v || t[2] == v) ok = face_ok(t, ref_normal_[g], min_angle_deg_);
+      }
+      if (!ok) {
+        P[v] = snapped;
+        continue;
+      }
+      if (static_cast<size_t>(v) < input_before.size()) base_.input_vertex[v] = input_before[v];
+      on_curve_[v] = 0;
+      --rep.num_snapped;
+      ++rep.num_unsnapped;
+      return true;
+    }
+    return false;
+  }
+
   // A snap must keep the base valid: a face it leaves below the smallest angle the base may have
   // (BaseMeshOptions::min_angle_deg), or turned over, is flipped away where that mends it
   // (flip_bad_face), else takes its moved vertices back (repeated: an undo can spoil a
@@ -532,6 +563,7 @@ class BaseAligner {
   void undo_bad_snaps(const std::vector<Vec3>& before, const std::vector<int>& input_before,
                       double min_angle_deg, CreaseReport& rep) {
     const auto& P = base_.mesh.positions;
+    min_angle_deg_ = min_angle_deg;
     ref_normal_.clear();
     for (const Face& f : base_.mesh.faces)
       ref_normal_.push_back(
@@ -542,7 +574,7 @@ class BaseAligner {
         const Face f = base_.mesh.faces[fi];
         if (!on_curve_[f[0]] && !on_curve_[f[1]] && !on_curve_[f[2]]) continue;
         if (face_ok(f, ref_normal_[fi], min_angle_deg)) continue;
-        if (flip_bad_face(fi, min_angle_deg)) {
+        if (flip_bad_face(fi, min_angle_deg) || undo_one_snap(fi, before, input_before, rep)) {
           changed = true;
           continue;
         }
@@ -654,6 +686,7 @@ class BaseAligner {
   std::vector<char> on_curve_;                    // per base vertex: snapped onto a curve
   std::vector<Vec3> ref_normal_;  // per base face: its unit normal before the snaps (or flip's)
   CreaseReport* rep_ = nullptr;   // the report run() fills
+  double min_angle_deg_ = 0.0;    // the base's smallest angle (undo_bad_snaps)
   std::vector<std::vector<int>> m1_copies_;  // per input vertex: its M1 vertices
   std::set<std::uint64_t> m1_edges_;         // M1's edges (undirected keys)
 };
