@@ -18,6 +18,7 @@ target_sources(semireg_multires PRIVATE
   # resampling, simplified base, conversion
   src/resample.cpp
   src/repair.cpp  # fold-free finest level (issue 11)
+  src/base_interpolation.cpp  # the first shooting surface's control points
   src/convert.cpp
   src/convert_options.cpp  # the user-facing options, described once; the provenance
   src/convert_base.cpp  # the decomposition base (its own TU: see convert.hpp)

@@ -12,6 +12,7 @@
 #include <optional>
 #include <sstream>
 
+#include "base_interpolation.hpp"
 #include "convert_base.hpp"
 #include "semireg/domain/core/error.hpp"
 #include "semireg/domain/core/progress.hpp"
@@ -329,7 +330,8 @@ std::string ConvertReport::to_json() const {
                {"faces_requested", base_faces_requested},
                {"faces", base_faces},
                {"vertices", base_vertices},
-               {"interpolation_residual", base_interpolation_residual}};
+               {"interpolation_residual", base_interpolation_residual},
+               {"interpolation_capped", base_interpolation_capped}};
   if (domain == "simplify")
     j["base"]["simplify"] = {{"collapses", simplify.num_collapses},
                              {"relaxations", simplify.num_relaxations},
@@ -553,19 +555,21 @@ class Converter {
     rep_.refine_seconds = t.seconds();
   }
 
-  // Moves the base vertices so that the level-0 limit surface interpolates them.
+  // Moves the base vertices so that the level-0 limit surface interpolates them (interior
+  // vertices: along their normals, tangentially at most the cap).
   void interpolate_base(Eigen::MatrixX3d& base_pos) {
-    const Eigen::MatrixX3d target = base_pos;
-    const double tol = 1e-9 * rep_.diagonal;
-    Eigen::MatrixX3d lim;
-    for (int it = 0; it < options_.base_interpolation_iterations; ++it) {
-      refiner_->limit_at(0, base_pos, &lim, nullptr);
-      const Eigen::MatrixX3d r = target - lim;
-      rep_.base_interpolation_residual = r.rowwise().norm().maxCoeff();
-      if (rep_.base_interpolation_residual <= tol) break;
-      base_pos += r;
-    }
+    BaseInterpolationReport r;
+    base_pos = multires::interpolate_base(
+        *refiner_, base_, base_pos, options_.base_interpolation_iterations,
+        options_.base_interpolation_tangent, 1e-9 * rep_.diagonal, &r);
     if (!base_pos.allFinite()) throw ProcessingError("convert: base interpolation diverged");
+    rep_.base_interpolation_residual = r.residual;
+    rep_.base_interpolation_capped = r.capped;
+    progress("convert", "base interpolation: residual " +
+                            std::to_string(r.residual / rep_.diagonal * 100.0) +
+                            " % of the diagonal, " + std::to_string(r.capped) + " of " +
+                            std::to_string(base_.num_vertices() - r.free) +
+                            " interior vertices at the tangential cap");
     for (int v = 0; v < base_.num_vertices(); ++v)
       base_.positions[static_cast<size_t>(v)] = base_pos.row(v).transpose();
   }

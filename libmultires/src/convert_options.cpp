@@ -65,6 +65,11 @@ std::vector<Spec> sampling_specs() {
       "Iterations moving the base control points so that the base's limit surface passes through "
       "the base vertices (0: off)",
       0, 1000, [](auto& o) -> auto& { return o.base_interpolation_iterations; }));
+  t.push_back(real_option<ConvertOptions>(
+      "base-interpolation-tangent",
+      "Cap on each interior base vertex's tangential move in the base interpolation, x its mean "
+      "edge length (it moves freely along its normal; 0: no cap)",
+      0.0, 100.0, false, [](auto& o) -> auto& { return o.base_interpolation_tangent; }));
   return t;
 }
 

@@ -95,6 +95,11 @@ struct ConvertOptions {
   //! Loop limit shrinks away from the input (about 1 % of the diagonal on bunny00 with 262
   //! faces), and thin parts (ear tips) are out of reach of the rays. [0, 1000] iterations.
   int base_interpolation_iterations = 30;
+  //! The interpolation's tangential cap (base_interpolation.hpp): each interior base vertex
+  //! moves freely along its normal but at most this factor x its mean incident edge length
+  //! across it; boundary vertices are not capped. 0 = the plain interpolation.
+  //! [0, 100].
+  double base_interpolation_tangent = 0.0;
   ResampleMode resample_mode = ResampleMode::shoot;
   ResampleOptions resample;
   //! Extra resampling passes: fit level `reshoot_level` to the samples, and shoot again from
@@ -178,6 +183,7 @@ struct ConvertReport {
   int base_faces_requested = 0;
   int base_vertices = 0, base_faces = 0;
   double base_interpolation_residual = 0;  //!< max |b - Lim(p)| after the iterations, absolute
+  int base_interpolation_capped = 0;       //!< interior base vertices at the tangential cap
   int num_levels = 0;
   domain::SimplifyReport simplify;  //!< domain == simplify
   //! domain == decompose: domain::DecomposeReport::brief() and to_json() of the decomposition.

@@ -1,0 +1,90 @@
+// The base interpolation: control points whose level-0 limit surface passes through (or, with
+// the tangential cap, along the normals near) the base vertices.
+#include "base_interpolation.hpp"
+
+#include <algorithm>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "semireg/multires/loop_refiner.hpp"
+
+namespace semireg::multires {
+namespace {
+
+struct VertexFrame {
+  Eigen::MatrixX3d normal;   //!< area-weighted base vertex normal (unit, or 0)
+  std::vector<double> edge;  //!< mean incident edge length
+  std::vector<char> free;    //!< boundary vertex: no cap
+};
+
+VertexFrame vertex_frame(const domain::TriMesh& base, const Eigen::MatrixX3d& pos) {
+  const auto n = static_cast<size_t>(base.num_vertices());
+  VertexFrame f{Eigen::MatrixX3d::Zero(pos.rows(), 3), std::vector<double>(n, 0.0),
+                std::vector<char>(n, 0)};
+  std::vector<int> count(n, 0);
+  std::map<std::pair<int, int>, int> edge_faces;
+  for (const domain::Face& t : base.faces) {
+    const Eigen::RowVector3d a = pos.row(t[0]), b = pos.row(t[1]), c = pos.row(t[2]);
+    const Eigen::RowVector3d area_normal = (b - a).cross(c - a);
+    for (size_t k = 0; k < 3; ++k) {
+      const int u = t[k], v = t[(k + 1) % 3];
+      f.normal.row(u) += area_normal;
+      const double len = (pos.row(u) - pos.row(v)).norm();
+      f.edge[static_cast<size_t>(u)] += len;
+      f.edge[static_cast<size_t>(v)] += len;
+      ++count[static_cast<size_t>(u)];
+      ++count[static_cast<size_t>(v)];
+      ++edge_faces[{std::min(u, v), std::max(u, v)}];
+    }
+  }
+  for (size_t v = 0; v < n; ++v) {
+    f.edge[v] /= std::max(1, count[v]);
+    const double len = f.normal.row(static_cast<Eigen::Index>(v)).norm();
+    if (len > 0) f.normal.row(static_cast<Eigen::Index>(v)) /= len;
+  }
+  for (const auto& [e, faces] : edge_faces)
+    if (faces == 1)
+      f.free[static_cast<size_t>(e.first)] = f.free[static_cast<size_t>(e.second)] = 1;
+  return f;
+}
+
+// Clamps the tangential part of p - b (row v of pos); returns whether it was clamped.
+bool cap_tangent(const Eigen::RowVector3d& b, const Eigen::RowVector3d& normal, double cap,
+                 Eigen::MatrixX3d& pos, Eigen::Index v) {
+  const Eigen::RowVector3d d = pos.row(v) - b;
+  const Eigen::RowVector3d along = d.dot(normal) * normal;
+  const Eigen::RowVector3d tangent = d - along;
+  const double t = tangent.norm();
+  if (t <= cap) return false;
+  pos.row(v) = b + along + tangent * (cap / t);
+  return true;
+}
+
+}  // namespace
+
+Eigen::MatrixX3d interpolate_base(const LoopRefiner& refiner, const domain::TriMesh& base,
+                                  const Eigen::MatrixX3d& target, int iterations,
+                                  double tangent_cap, double tol, BaseInterpolationReport* report) {
+  Eigen::MatrixX3d pos = target, lim;
+  const VertexFrame frame = tangent_cap > 0 ? vertex_frame(base, target) : VertexFrame{};
+  BaseInterpolationReport rep;
+  for (const char f : frame.free) rep.free += f;
+  for (int it = 0; it < iterations; ++it) {
+    refiner.limit_at(0, pos, &lim, nullptr);
+    const Eigen::MatrixX3d r = target - lim;
+    rep.residual = r.rowwise().norm().maxCoeff();
+    if (rep.residual <= tol) break;
+    pos += r;
+    if (tangent_cap <= 0) continue;
+    rep.capped = 0;
+    for (Eigen::Index v = 0; v < pos.rows(); ++v)
+      if (!frame.free[static_cast<size_t>(v)])
+        rep.capped += cap_tangent(target.row(v), frame.normal.row(v),
+                                  tangent_cap * frame.edge[static_cast<size_t>(v)], pos, v);
+  }
+  if (report) *report = rep;
+  return pos;
+}
+
+}  // namespace semireg::multires

@@ -1,0 +1,33 @@
+#pragma once
+// Private to convert.cpp: the base interpolation (docs/convert.md step 2), the control points
+// whose limit surface is the first shooting surface.
+#include <Eigen/Core>
+
+#include "semireg/domain/mesh/mesh.hpp"
+
+namespace semireg::multires {
+
+class LoopRefiner;
+
+struct BaseInterpolationReport {
+  double residual = 0;  //!< max |b - Lim(p)| after the last iteration, absolute
+  int capped = 0;       //!< vertices whose tangential displacement is at the cap at the end
+  int free = 0;         //!< boundary vertices (no cap)
+};
+
+//! Fixed-point iterations p += b - Lim(p) from p = b (the base vertices, rows of `target`),
+//! at most `iterations`, stopping once max |b - Lim(p)| <= tol. With `tangent_cap` > 0 each
+//! interior vertex's displacement p - b keeps its part along the base's vertex normal but its
+//! tangential part is at most tangent_cap x the vertex's mean incident edge length: the
+//! tangential swings of the plain interpolation (ill-conditioned on thin base triangles) are what
+//! folds the first shooting surface's samples, the normal part is what reaches the input (ear
+//! tips). Boundary vertices are not capped: their limit shrinks along the boundary curve, i.e.
+//! tangentially, and a capped rim leaves a band of the input unsampled (mushroom's open rim at
+//! 0 iterations: 1.7 % of the diagonal). Crease vertices are capped like the others (fandisk
+//! folded more with them free). 0 = the plain interpolation.
+//! `base` gives the connectivity.
+Eigen::MatrixX3d interpolate_base(const LoopRefiner& refiner, const domain::TriMesh& base,
+                                  const Eigen::MatrixX3d& target, int iterations,
+                                  double tangent_cap, double tol, BaseInterpolationReport* report);
+
+}  // namespace semireg::multires
