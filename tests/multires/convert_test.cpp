@@ -6,7 +6,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <utility>
 
 #include "semireg/domain/core/error.hpp"
 #include "semireg/domain/mesh/topology.hpp"
@@ -95,6 +98,66 @@ TEST(Convert, BaseLimitSurfacePassesThroughTheBaseVertices) {
   EXPECT_LT(with.base_interpolation_residual / with.diagonal, 1e-5);
   EXPECT_LT(on, 1e-4);
   EXPECT_GT(off, 1e-2);
+}
+
+// The tangential cap (base_interpolation.hpp): interior base vertices move along their normals
+// and at most C x their edge length across; the open rim is interpolated in full. mushroom (an
+// open cap: one 64-edge boundary loop) with a 120-face QEM base, no reshoot pass, so each base
+// vertex's finest sample is where the ray from its limit point meets the input.
+TEST(Convert, BaseInterpolationTangentCapKeepsTheRimAndUnfoldsTheCages) {
+  const TriMesh input = domain::load_mesh(test::mesh_path("mushroom.off"));
+  domain::SimplifyOptions so;
+  so.target_faces = 120;
+  const TriMesh base = domain::simplify_mesh(input, so);
+  std::vector<int> rim_vertices;  // the base's boundary vertices
+  {
+    std::map<std::pair<int, int>, int> ef;
+    for (const domain::Face& f : base.faces)
+      for (size_t k = 0; k < 3; ++k) ++ef[std::minmax(f[k], f[(k + 1) % 3])];
+    std::set<int> rim;
+    for (const auto& [e, n] : ef)
+      if (n == 1) rim.insert({e.first, e.second});
+    rim_vertices.assign(rim.begin(), rim.end());
+  }
+  ASSERT_GT(rim_vertices.size(), 3u);
+  auto run = [&](double cap, ConvertReport* rep) {
+    ConvertOptions o;
+    o.num_levels = 3;
+    o.domain = BaseDomain::simplify;
+    o.base_faces = 120;
+    o.reshoot_passes = 0;
+    o.level_errors = LevelErrors::none;
+    o.base_interpolation_tangent = cap;
+    const ConvertResult r = convert(input, o, rep);
+    double rim = 0.0;  // worst rim vertex -> its finest sample
+    for (const int v : rim_vertices)
+      rim = std::max(rim,
+                     (r.hierarchy.finest().row(v).transpose() - base.positions[size_t(v)]).norm());
+    return rim / rep->diagonal;
+  };
+  ConvertReport plain, capped, normal_only;
+  const double rim_plain = run(0.0, &plain), rim_capped = run(0.3, &capped);
+  const double rim_normal = run(1e-3, &normal_only);
+  auto folds = [](const ConvertReport& r) {
+    int n = 0;
+    for (const LevelStats& l : r.levels) n += l.control_quality.folds_120;
+    return n;
+  };
+  std::printf(
+      "rim sample offsets %.3g / %.3g / %.3g; capped vertices %d / %d of %d; folds of "
+      "all levels %d / %d / %d (plain / cap 0.3 / cap 0.001)\n",
+      rim_plain, rim_capped, rim_normal, capped.base_interpolation_capped,
+      normal_only.base_interpolation_capped, plain.base_vertices, folds(plain), folds(capped),
+      folds(normal_only));
+  EXPECT_EQ(plain.base_interpolation_capped, 0);
+  EXPECT_GT(capped.base_interpolation_capped, 0);
+  EXPECT_GE(normal_only.base_interpolation_capped, capped.base_interpolation_capped);
+  // The rim is not capped: its samples stay at the base vertices with or without the cap.
+  EXPECT_LT(rim_plain, 1e-4);
+  EXPECT_LT(rim_capped, 1e-4);
+  EXPECT_LT(rim_normal, 1e-4);
+  // Measured: see the printf; the cap removes most of the plain interpolation's folds.
+  EXPECT_LT(folds(capped), folds(plain));
 }
 
 TEST(Convert, AutomaticBaseSize) {
