@@ -15,7 +15,7 @@ namespace {
 struct VertexFrame {
   Eigen::MatrixX3d normal;   //!< area-weighted base vertex normal (unit, or 0)
   std::vector<double> edge;  //!< mean incident edge length
-  std::vector<char> free;    //!< boundary vertex: no cap
+  std::vector<char> free;    //!< boundary vertex (or tip): no cap
 };
 
 VertexFrame vertex_frame(const domain::TriMesh& base, const Eigen::MatrixX3d& pos) {
@@ -64,17 +64,24 @@ bool cap_tangent(const Eigen::RowVector3d& b, const Eigen::RowVector3d& normal, 
 }  // namespace
 
 Eigen::MatrixX3d interpolate_base(const LoopRefiner& refiner, const domain::TriMesh& base,
-                                  const Eigen::MatrixX3d& target, int iterations,
-                                  double tangent_cap, double tol, BaseInterpolationReport* report) {
+                                  const Eigen::MatrixX3d& target,
+                                  const BaseInterpolationOptions& options, double tol,
+                                  BaseInterpolationReport* report) {
+  const double tangent_cap = options.tangent_cap;
   Eigen::MatrixX3d pos = target, lim;
-  const VertexFrame frame = tangent_cap > 0 ? vertex_frame(base, target) : VertexFrame{};
+  VertexFrame frame = tangent_cap > 0 ? vertex_frame(base, target) : VertexFrame{};
   BaseInterpolationReport rep;
-  for (const char f : frame.free) rep.free += f;
-  for (int it = 0; it < iterations; ++it) {
+  for (int it = 0; it < options.iterations; ++it) {
     refiner.limit_at(0, pos, &lim, nullptr);
     const Eigen::MatrixX3d r = target - lim;
     rep.residual = r.rowwise().norm().maxCoeff();
     if (rep.residual <= tol) break;
+    if (it == 0 && tangent_cap > 0 && options.tip_gap > 0)  // the tips: no cap either
+      for (Eigen::Index v = 0; v < pos.rows(); ++v)
+        if (r.row(v).norm() > options.tip_gap * frame.edge[static_cast<size_t>(v)]) {
+          rep.tips += frame.free[static_cast<size_t>(v)] == 0;
+          frame.free[static_cast<size_t>(v)] = 1;
+        }
     pos += r;
     if (tangent_cap <= 0) continue;
     rep.capped = 0;
@@ -83,6 +90,7 @@ Eigen::MatrixX3d interpolate_base(const LoopRefiner& refiner, const domain::TriM
         rep.capped += cap_tangent(target.row(v), frame.normal.row(v),
                                   tangent_cap * frame.edge[static_cast<size_t>(v)], pos, v);
   }
+  for (const char f : frame.free) rep.free += f;
   if (report) *report = rep;
   return pos;
 }

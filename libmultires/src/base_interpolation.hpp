@@ -9,14 +9,21 @@ namespace semireg::multires {
 
 class LoopRefiner;
 
+struct BaseInterpolationOptions {
+  int iterations = 30;       //!< ConvertOptions::base_interpolation_iterations
+  double tangent_cap = 0.0;  //!< ConvertOptions::base_interpolation_tangent (0: no cap)
+  double tip_gap = 0.0;      //!< ConvertOptions::base_interpolation_tip (0: no tips)
+};
+
 struct BaseInterpolationReport {
   double residual = 0;  //!< max |b - Lim(p)| after the last iteration, absolute
   int capped = 0;       //!< vertices whose tangential displacement is at the cap at the end
-  int free = 0;         //!< boundary vertices (no cap)
+  int free = 0;         //!< boundary vertices and tips (no cap)
+  int tips = 0;         //!< interior vertices freed as tips
 };
 
 //! Fixed-point iterations p += b - Lim(p) from p = b (the base vertices, rows of `target`),
-//! at most `iterations`, stopping once max |b - Lim(p)| <= tol. With `tangent_cap` > 0 each
+//! at most `iterations`, stopping once max |b - Lim(p)| <= tol. With `options.tangent_cap` > 0 each
 //! interior vertex's displacement p - b keeps its part along the base's vertex normal but its
 //! tangential part is at most tangent_cap x the vertex's mean incident edge length: the
 //! tangential swings of the plain interpolation (ill-conditioned on thin base triangles) are what
@@ -24,10 +31,14 @@ struct BaseInterpolationReport {
 //! tips). Boundary vertices are not capped: their limit shrinks along the boundary curve, i.e.
 //! tangentially, and a capped rim leaves a band of the input unsampled (mushroom's open rim at
 //! 0 iterations: 1.7 % of the diagonal). Crease vertices are capped like the others (fandisk
-//! folded more with them free). 0 = the plain interpolation.
+//! folded more with them free). Nor are the tips (`tip_gap` > 0): vertices whose first gap
+//! |b - Lim(b)| exceeds tip_gap x their mean edge length, where the limit shrinks the most and
+//! not along the normal (horn and ear tips: capped, bull's horn went 3.2 % of the diagonal from
+//! its finest limit). tangent_cap 0 = the plain interpolation.
 //! `base` gives the connectivity.
 Eigen::MatrixX3d interpolate_base(const LoopRefiner& refiner, const domain::TriMesh& base,
-                                  const Eigen::MatrixX3d& target, int iterations,
-                                  double tangent_cap, double tol, BaseInterpolationReport* report);
+                                  const Eigen::MatrixX3d& target,
+                                  const BaseInterpolationOptions& options, double tol,
+                                  BaseInterpolationReport* report);
 
 }  // namespace semireg::multires

@@ -331,7 +331,8 @@ std::string ConvertReport::to_json() const {
                {"faces", base_faces},
                {"vertices", base_vertices},
                {"interpolation_residual", base_interpolation_residual},
-               {"interpolation_capped", base_interpolation_capped}};
+               {"interpolation_capped", base_interpolation_capped},
+               {"interpolation_tips", base_interpolation_tips}};
   if (domain == "simplify")
     j["base"]["simplify"] = {{"collapses", simplify.num_collapses},
                              {"relaxations", simplify.num_relaxations},
@@ -559,17 +560,20 @@ class Converter {
   // vertices: along their normals, tangentially at most the cap).
   void interpolate_base(Eigen::MatrixX3d& base_pos) {
     BaseInterpolationReport r;
-    base_pos = multires::interpolate_base(
-        *refiner_, base_, base_pos, options_.base_interpolation_iterations,
-        options_.base_interpolation_tangent, 1e-9 * rep_.diagonal, &r);
+    const BaseInterpolationOptions bo{options_.base_interpolation_iterations,
+                                      options_.base_interpolation_tangent,
+                                      options_.base_interpolation_tip};
+    base_pos = multires::interpolate_base(*refiner_, base_, base_pos, bo, 1e-9 * rep_.diagonal, &r);
     if (!base_pos.allFinite()) throw ProcessingError("convert: base interpolation diverged");
     rep_.base_interpolation_residual = r.residual;
     rep_.base_interpolation_capped = r.capped;
-    progress("convert", "base interpolation: residual " +
-                            std::to_string(r.residual / rep_.diagonal * 100.0) +
-                            " % of the diagonal, " + std::to_string(r.capped) + " of " +
-                            std::to_string(base_.num_vertices() - r.free) +
-                            " interior vertices at the tangential cap");
+    rep_.base_interpolation_tips = r.tips;
+    if (bo.tangent_cap > 0)
+      progress("convert", "base interpolation: " + std::to_string(r.capped) + " of " +
+                              std::to_string(base_.num_vertices() - r.free) +
+                              " capped interior vertices at the tangential cap, " +
+                              std::to_string(r.tips) + " tips and " +
+                              std::to_string(r.free - r.tips) + " boundary vertices free");
     for (int v = 0; v < base_.num_vertices(); ++v)
       base_.positions[static_cast<size_t>(v)] = base_pos.row(v).transpose();
   }

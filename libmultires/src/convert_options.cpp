@@ -70,6 +70,11 @@ std::vector<Spec> sampling_specs() {
       "Cap on each interior base vertex's tangential move in the base interpolation, x its mean "
       "edge length (it moves freely along its normal; 0: no cap)",
       0.0, 100.0, false, [](auto& o) -> auto& { return o.base_interpolation_tangent; }));
+  t.push_back(real_option<ConvertOptions>(
+      "base-interpolation-tip",
+      "With the tangential cap: base vertices whose limit is farther than this x their mean edge "
+      "length from them (tips) are not capped (0: none)",
+      0.0, 100.0, false, [](auto& o) -> auto& { return o.base_interpolation_tip; }));
   return t;
 }
 

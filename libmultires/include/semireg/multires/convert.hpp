@@ -100,6 +100,9 @@ struct ConvertOptions {
   //! across it; boundary vertices are not capped. 0 = the plain interpolation.
   //! [0, 100].
   double base_interpolation_tangent = 0.0;
+  //! Interior base vertices whose first gap |b - Lim(b)| exceeds this factor x their mean edge
+  //! length are tips: no tangential cap. [0, 100] (0: no tips).
+  double base_interpolation_tip = 0.35;
   ResampleMode resample_mode = ResampleMode::shoot;
   ResampleOptions resample;
   //! Extra resampling passes: fit level `reshoot_level` to the samples, and shoot again from
@@ -184,6 +187,7 @@ struct ConvertReport {
   int base_vertices = 0, base_faces = 0;
   double base_interpolation_residual = 0;  //!< max |b - Lim(p)| after the iterations, absolute
   int base_interpolation_capped = 0;       //!< interior base vertices at the tangential cap
+  int base_interpolation_tips = 0;         //!< interior base vertices freed as tips
   int num_levels = 0;
   domain::SimplifyReport simplify;  //!< domain == simplify
   //! domain == decompose: domain::DecomposeReport::brief() and to_json() of the decomposition.
