@@ -120,8 +120,10 @@ TEST(Convert, BaseInterpolationTangentCapKeepsTheRimAndUnfoldsTheCages) {
     rim_vertices.assign(rim.begin(), rim.end());
   }
   ASSERT_GT(rim_vertices.size(), 3u);
-  auto run = [&](double cap, ConvertReport* rep) {
+  auto run = [&](double cap, ConvertReport* rep,
+                 double tip = ConvertOptions{}.base_interpolation_tip, double* worst = nullptr) {
     ConvertOptions o;
+    o.base_interpolation_tip = tip;
     o.num_levels = 3;
     o.domain = BaseDomain::simplify;
     o.base_faces = 120;
@@ -133,6 +135,13 @@ TEST(Convert, BaseInterpolationTangentCapKeepsTheRimAndUnfoldsTheCages) {
     for (const int v : rim_vertices)
       rim = std::max(rim,
                      (r.hierarchy.finest().row(v).transpose() - base.positions[size_t(v)]).norm());
+    if (worst) {  // worst base vertex -> its finest sample
+      *worst = 0.0;
+      for (int v = 0; v < base.num_vertices(); ++v)
+        *worst = std::max(
+            *worst, (r.hierarchy.finest().row(v).transpose() - base.positions[size_t(v)]).norm() /
+                        rep->diagonal);
+    }
     return rim / rep->diagonal;
   };
   ConvertReport plain, capped, normal_only;
@@ -158,6 +167,18 @@ TEST(Convert, BaseInterpolationTangentCapKeepsTheRimAndUnfoldsTheCages) {
   EXPECT_LT(rim_normal, 1e-4);
   // Measured: see the printf; the cap removes most of the plain interpolation's folds.
   EXPECT_LT(folds(capped), folds(plain));
+  // The tips (first gap > tip x edge length) are freed, and the base vertices get closer to
+  // their samples than with every interior vertex capped.
+  ConvertReport no_tips, tips;
+  double worst_no_tips = 0.0, worst_tips = 0.0;
+  run(0.3, &no_tips, 0.0, &worst_no_tips);
+  run(0.3, &tips, 0.2, &worst_tips);
+  std::printf("tips %d / %d; worst base vertex -> sample %.3g / %.3g (tip 0 / 0.2)\n",
+              no_tips.base_interpolation_tips, tips.base_interpolation_tips, worst_no_tips,
+              worst_tips);
+  EXPECT_EQ(no_tips.base_interpolation_tips, 0);
+  EXPECT_GT(tips.base_interpolation_tips, 0);
+  EXPECT_LT(worst_tips, worst_no_tips);
 }
 
 TEST(Convert, AutomaticBaseSize) {
