@@ -80,6 +80,7 @@ TEST(Convert, BaseLimitSurfacePassesThroughTheBaseVertices) {
     o.reshoot_passes = 0;
     o.level_errors = LevelErrors::none;
     o.base_interpolation_iterations = iterations;
+    o.base_interpolation_tangent = 0.0;  // the plain interpolation (the cap: the next test)
     const ConvertResult r = convert(input, o, rep);
     EXPECT_EQ(rep->base_vertices, base.num_vertices());
     double worst = 0.0;
