@@ -95,6 +95,16 @@ struct ConvertOptions {
   //! Loop limit shrinks away from the input (about 1 % of the diagonal on bunny00 with 262
   //! faces), and thin parts (ear tips) are out of reach of the rays. [0, 1000] iterations.
   int base_interpolation_iterations = 30;
+  //! The interpolation's tangential cap (base_interpolation.hpp): each interior base vertex
+  //! moves freely along its normal but at most this factor x its mean incident edge length
+  //! across it; boundary vertices are not capped. 0 = the plain interpolation. [0, 100].
+  //! Default 0 (off): 0.3 measured better on every sweep (docs/convert.md "The base
+  //! interpolation's tangential cap") but leaves BooleanUnion.bunny00's repaired finest level
+  //! 155 self-intersecting pairs (0 without the cap).
+  double base_interpolation_tangent = 0.0;
+  //! Interior base vertices whose first gap |b - Lim(b)| exceeds this factor x their mean edge
+  //! length are tips: no tangential cap. [0, 100] (0: no tips).
+  double base_interpolation_tip = 0.35;
   ResampleMode resample_mode = ResampleMode::shoot;
   ResampleOptions resample;
   //! Extra resampling passes: fit level `reshoot_level` to the samples, and shoot again from
@@ -178,6 +188,8 @@ struct ConvertReport {
   int base_faces_requested = 0;
   int base_vertices = 0, base_faces = 0;
   double base_interpolation_residual = 0;  //!< max |b - Lim(p)| after the iterations, absolute
+  int base_interpolation_capped = 0;       //!< interior base vertices at the tangential cap
+  int base_interpolation_tips = 0;         //!< interior base vertices freed as tips
   int num_levels = 0;
   domain::SimplifyReport simplify;  //!< domain == simplify
   //! domain == decompose: domain::DecomposeReport::brief() and to_json() of the decomposition.
