@@ -26,37 +26,13 @@ import tempfile
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import render_mesh  # noqa: E402  (its OBJ/OFF reader)
+
 
 def read_mesh(path):
     """Vertices, triangles and `t crease` tags (pairs) of an OFF or OBJ file."""
-    v, f, creases = [], [], []
-    with open(path) as fh:
-        if path.endswith(".off"):
-            toks = [t for line in fh for t in line.split("#")[0].split()]
-            i = 1 if toks[0].upper().endswith("OFF") else 0
-            nv, nf = int(toks[i]), int(toks[i + 1])
-            i += 3
-            for _ in range(nv):
-                v.append([float(x) for x in toks[i:i + 3]])
-                i += 3
-            for _ in range(nf):
-                n = int(toks[i])
-                ids = [int(x) for x in toks[i + 1:i + 1 + n]]
-                f += [[ids[0], ids[k], ids[k + 1]] for k in range(1, n - 1)]
-                i += 1 + n
-        else:
-            for line in fh:
-                p = line.split()
-                if not p:
-                    continue
-                if p[0] == "v":
-                    v.append([float(x) for x in p[1:4]])
-                elif p[0] == "f":
-                    ids = [int(x.split("/")[0]) - 1 for x in p[1:]]
-                    f += [[ids[0], ids[k], ids[k + 1]] for k in range(1, len(ids) - 1)]
-                elif p[0] == "t" and p[1] == "crease":
-                    creases.append((int(p[3]), int(p[4])))
-    return np.array(v, float), np.array(f, int), creases
+    return render_mesh.read_mesh(path, with_creases=True)
 
 
 def write_off(path, v, f):

@@ -22,9 +22,10 @@ BACKGROUND = np.array([1.0, 1.0, 1.0])
 CLAY = np.array([0.78, 0.74, 0.68])
 
 
-def read_mesh(path):
-    """Vertices (n x 3) and triangles (m x 3, fans for polygons) of an OBJ or OFF file."""
-    v, f = [], []
+def read_mesh(path, with_creases=False):
+    """Vertices (n x 3) and triangles (m x 3, fans for polygons) of an OBJ or OFF file; with
+    with_creases also the OBJ's `t crease` tags as (a, b) vertex pairs."""
+    v, f, creases = [], [], []
     with open(path) as fh:
         if path.endswith(".off"):
             toks = [t for line in fh for t in line.split("#")[0].split()]
@@ -50,8 +51,12 @@ def read_mesh(path):
                 elif p[0] == "f":
                     ids = [int(x.split("/")[0]) - 1 for x in p[1:]]
                     f += [[ids[0], ids[k], ids[k + 1]] for k in range(1, len(ids) - 1)]
+                elif p[0] == "t" and len(p) >= 5 and p[1] == "crease":
+                    creases.append((int(p[3]), int(p[4])))
     if not v or not f:
         raise SystemExit(f"render_mesh: {path}: no vertices or no faces")
+    if with_creases:
+        return np.array(v, float), np.array(f, int), creases
     return np.array(v, float), np.array(f, int)
 
 
