@@ -16,14 +16,19 @@ struct VertexFrame {
   Eigen::MatrixX3d normal;   //!< area-weighted base vertex normal (unit, or 0)
   std::vector<double> edge;  //!< mean incident edge length
   std::vector<char> free;    //!< boundary vertex (or tip): no cap
+  std::vector<char> rim;     //!< boundary vertex
+  std::vector<std::vector<int>> faces;  //!< the faces around each vertex
 };
 
 VertexFrame vertex_frame(const domain::TriMesh& base, const Eigen::MatrixX3d& pos) {
   const auto n = static_cast<size_t>(base.num_vertices());
   VertexFrame f{Eigen::MatrixX3d::Zero(pos.rows(), 3), std::vector<double>(n, 0.0),
-                std::vector<char>(n, 0)};
+                std::vector<char>(n, 0), std::vector<char>(n, 0),
+                std::vector<std::vector<int>>(n)};
   std::vector<int> count(n, 0);
   std::map<std::pair<int, int>, int> edge_faces;
+  for (size_t i = 0; i < base.faces.size(); ++i)
+    for (const int v : base.faces[i]) f.faces[static_cast<size_t>(v)].push_back(static_cast<int>(i));
   for (const domain::Face& t : base.faces) {
     const Eigen::RowVector3d a = pos.row(t[0]), b = pos.row(t[1]), c = pos.row(t[2]);
     const Eigen::RowVector3d area_normal = (b - a).cross(c - a);
@@ -46,6 +51,7 @@ VertexFrame vertex_frame(const domain::TriMesh& base, const Eigen::MatrixX3d& po
   for (const auto& [e, faces] : edge_faces)
     if (faces == 1)
       f.free[static_cast<size_t>(e.first)] = f.free[static_cast<size_t>(e.second)] = 1;
+  f.rim = f.free;
   return f;
 }
 
@@ -58,6 +64,39 @@ bool cap_tangent(const Eigen::RowVector3d& b, const Eigen::RowVector3d& normal, 
   const double t = tangent.norm();
   if (t <= cap) return false;
   pos.row(v) = b + along + tangent * (cap / t);
+  return true;
+}
+
+// Whether every face around a vertex (`faces`) keeps its base orientation: the face's normal
+// with the control points `pos` makes less than 90 degrees with its normal on `target`.
+bool faces_oriented(const domain::TriMesh& base, const Eigen::MatrixX3d& target,
+                    const Eigen::MatrixX3d& pos, const std::vector<int>& faces) {
+  for (const int i : faces) {
+    const domain::Face& t = base.faces[static_cast<size_t>(i)];
+    const auto normal = [&t](const Eigen::MatrixX3d& x) -> Eigen::RowVector3d {
+      return (x.row(t[1]) - x.row(t[0])).cross(x.row(t[2]) - x.row(t[0]));
+    };
+    if (normal(pos).dot(normal(target)) <= 0) return false;
+  }
+  return true;
+}
+
+// The neighbours' part of the cap: where the move of vertex v (a tip or at the cap) turns one
+// of its control faces against the base face, its tangential part is halved (normal part kept)
+// until none is turned, at most 8 times, then dropped. Returns whether v was pulled back.
+bool keep_faces_oriented(const domain::TriMesh& base, const Eigen::MatrixX3d& target,
+                         const VertexFrame& frame, Eigen::MatrixX3d& pos, Eigen::Index v) {
+  const std::vector<int>& faces = frame.faces[static_cast<size_t>(v)];
+  if (faces_oriented(base, target, pos, faces)) return false;
+  const Eigen::RowVector3d b = target.row(v), normal = frame.normal.row(v);
+  const Eigen::RowVector3d d = pos.row(v) - b;
+  const Eigen::RowVector3d along = d.dot(normal) * normal, tangent = d - along;
+  double scale = 0.5;
+  for (int k = 0; k < 8; ++k, scale *= 0.5) {
+    pos.row(v) = b + along + scale * tangent;
+    if (faces_oriented(base, target, pos, faces)) return true;
+  }
+  pos.row(v) = b + along;
   return true;
 }
 
@@ -89,6 +128,10 @@ Eigen::MatrixX3d interpolate_base(const LoopRefiner& refiner, const domain::TriM
       if (!frame.free[static_cast<size_t>(v)])
         rep.capped += cap_tangent(target.row(v), frame.normal.row(v),
                                   tangent_cap * frame.edge[static_cast<size_t>(v)], pos, v);
+    rep.pulled_back = 0;
+    for (Eigen::Index v = 0; v < pos.rows(); ++v)
+      if (!frame.rim[static_cast<size_t>(v)])
+        rep.pulled_back += keep_faces_oriented(base, target, frame, pos, v);
   }
   for (const char f : frame.free) rep.free += f;
   if (report) *report = rep;

@@ -20,6 +20,7 @@ struct BaseInterpolationReport {
   int capped = 0;       //!< vertices whose tangential displacement is at the cap at the end
   int free = 0;         //!< boundary vertices and tips (no cap)
   int tips = 0;         //!< interior vertices freed as tips
+  int pulled_back = 0;  //!< interior vertices whose move turned a control face (last step)
 };
 
 //! Fixed-point iterations p += b - Lim(p) from p = b (the base vertices, rows of `target`),

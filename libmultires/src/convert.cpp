@@ -575,7 +575,9 @@ class Converter {
                               std::to_string(base_.num_vertices() - r.free) +
                               " capped interior vertices at the tangential cap, " +
                               std::to_string(r.tips) + " tips and " +
-                              std::to_string(r.free - r.tips) + " boundary vertices free");
+                              std::to_string(r.free - r.tips) + " boundary vertices free, " +
+                              std::to_string(r.pulled_back) +
+                              " pulled back (a control face turned)");
     for (int v = 0; v < base_.num_vertices(); ++v)
       base_.positions[static_cast<size_t>(v)] = base_pos.row(v).transpose();
   }
