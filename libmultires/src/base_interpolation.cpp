@@ -13,22 +13,22 @@ namespace semireg::multires {
 namespace {
 
 struct VertexFrame {
-  Eigen::MatrixX3d normal;   //!< area-weighted base vertex normal (unit, or 0)
-  std::vector<double> edge;  //!< mean incident edge length
-  std::vector<char> free;    //!< boundary vertex (or tip): no cap
-  std::vector<char> rim;     //!< boundary vertex
+  Eigen::MatrixX3d normal;              //!< area-weighted base vertex normal (unit, or 0)
+  std::vector<double> edge;             //!< mean incident edge length
+  std::vector<char> free;               //!< boundary vertex (or tip): no cap
+  std::vector<char> rim;                //!< boundary vertex
   std::vector<std::vector<int>> faces;  //!< the faces around each vertex
 };
 
 VertexFrame vertex_frame(const domain::TriMesh& base, const Eigen::MatrixX3d& pos) {
   const auto n = static_cast<size_t>(base.num_vertices());
   VertexFrame f{Eigen::MatrixX3d::Zero(pos.rows(), 3), std::vector<double>(n, 0.0),
-                std::vector<char>(n, 0), std::vector<char>(n, 0),
-                std::vector<std::vector<int>>(n)};
+                std::vector<char>(n, 0), std::vector<char>(n, 0), std::vector<std::vector<int>>(n)};
   std::vector<int> count(n, 0);
   std::map<std::pair<int, int>, int> edge_faces;
   for (size_t i = 0; i < base.faces.size(); ++i)
-    for (const int v : base.faces[i]) f.faces[static_cast<size_t>(v)].push_back(static_cast<int>(i));
+    for (const int v : base.faces[i])
+      f.faces[static_cast<size_t>(v)].push_back(static_cast<int>(i));
   for (const domain::Face& t : base.faces) {
     const Eigen::RowVector3d a = pos.row(t[0]), b = pos.row(t[1]), c = pos.row(t[2]);
     const Eigen::RowVector3d area_normal = (b - a).cross(c - a);
@@ -81,9 +81,11 @@ bool faces_oriented(const domain::TriMesh& base, const Eigen::MatrixX3d& target,
   return true;
 }
 
-// The neighbours' part of the cap: where the move of vertex v (a tip or at the cap) turns one
-// of its control faces against the base face, its tangential part is halved (normal part kept)
-// until none is turned, at most 8 times, then dropped. Returns whether v was pulled back.
+// The neighbours' part of the cap: where the move of interior vertex v (a tip or at the cap)
+// turns one of its control faces against the base face, its tangential part is halved (normal
+// part kept) until none is turned, at most 8 times. Where that does not help (the neighbours'
+// moves turn the face), v keeps its move: dropping it raised elephant's finest limit RMS by 30 %.
+// Returns whether v was pulled back.
 bool keep_faces_oriented(const domain::TriMesh& base, const Eigen::MatrixX3d& target,
                          const VertexFrame& frame, Eigen::MatrixX3d& pos, Eigen::Index v) {
   const std::vector<int>& faces = frame.faces[static_cast<size_t>(v)];
@@ -96,8 +98,8 @@ bool keep_faces_oriented(const domain::TriMesh& base, const Eigen::MatrixX3d& ta
     pos.row(v) = b + along + scale * tangent;
     if (faces_oriented(base, target, pos, faces)) return true;
   }
-  pos.row(v) = b + along;
-  return true;
+  pos.row(v) = b + d;  // the neighbours turn it: the pull-back does not help
+  return false;
 }
 
 }  // namespace
@@ -133,6 +135,8 @@ Eigen::MatrixX3d interpolate_base(const LoopRefiner& refiner, const domain::TriM
       if (!frame.rim[static_cast<size_t>(v)])
         rep.pulled_back += keep_faces_oriented(base, target, frame, pos, v);
   }
+  for (size_t i = 0; i < base.faces.size(); ++i)
+    rep.turned += !faces_oriented(base, target, pos, {static_cast<int>(i)});
   for (const char f : frame.free) rep.free += f;
   if (report) *report = rep;
   return pos;

@@ -332,7 +332,9 @@ std::string ConvertReport::to_json() const {
                {"vertices", base_vertices},
                {"interpolation_residual", base_interpolation_residual},
                {"interpolation_capped", base_interpolation_capped},
-               {"interpolation_tips", base_interpolation_tips}};
+               {"interpolation_tips", base_interpolation_tips},
+               {"interpolation_pulled_back", base_interpolation_pulled_back},
+               {"interpolation_turned_faces", base_interpolation_turned}};
   if (domain == "simplify")
     j["base"]["simplify"] = {{"collapses", simplify.num_collapses},
                              {"relaxations", simplify.num_relaxations},
@@ -570,14 +572,16 @@ class Converter {
     rep_.base_interpolation_residual = r.residual;
     rep_.base_interpolation_capped = r.capped;
     rep_.base_interpolation_tips = r.tips;
+    rep_.base_interpolation_pulled_back = r.pulled_back;
+    rep_.base_interpolation_turned = r.turned;
     if (bo.tangent_cap > 0)
       progress("convert", "base interpolation: " + std::to_string(r.capped) + " of " +
                               std::to_string(base_.num_vertices() - r.free) +
                               " capped interior vertices at the tangential cap, " +
                               std::to_string(r.tips) + " tips and " +
                               std::to_string(r.free - r.tips) + " boundary vertices free, " +
-                              std::to_string(r.pulled_back) +
-                              " pulled back (a control face turned)");
+                              std::to_string(r.pulled_back) + " pulled back, " +
+                              std::to_string(r.turned) + " faces turned");
     for (int v = 0; v < base_.num_vertices(); ++v)
       base_.positions[static_cast<size_t>(v)] = base_pos.row(v).transpose();
   }

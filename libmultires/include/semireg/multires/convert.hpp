@@ -190,6 +190,8 @@ struct ConvertReport {
   double base_interpolation_residual = 0;  //!< max |b - Lim(p)| after the iterations, absolute
   int base_interpolation_capped = 0;       //!< interior base vertices at the tangential cap
   int base_interpolation_tips = 0;         //!< interior base vertices freed as tips
+  int base_interpolation_pulled_back = 0;  //!< capped run: vertices pulled back (a face turned)
+  int base_interpolation_turned = 0;  //!< base faces turned against the base by the interpolation
   int num_levels = 0;
   domain::SimplifyReport simplify;  //!< domain == simplify
   //! domain == decompose: domain::DecomposeReport::brief() and to_json() of the decomposition.
