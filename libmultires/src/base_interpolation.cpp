@@ -81,11 +81,12 @@ bool faces_oriented(const domain::TriMesh& base, const Eigen::MatrixX3d& target,
   return true;
 }
 
-// The neighbours' part of the cap: where the move of interior vertex v (a tip or at the cap)
-// turns one of its control faces against the base face, its tangential part is halved (normal
-// part kept) until none is turned, at most 8 times. Where that does not help (the neighbours'
-// moves turn the face), v keeps its move: dropping it raised elephant's finest limit RMS by 30 %.
-// Returns whether v was pulled back.
+// The neighbours' part of the cap: where the move of capped vertex v turns one of its control
+// faces against the base face, its tangential part is halved (normal part kept) until none is
+// turned, at most 8 times. Where that does not help (the neighbours' moves turn the face), v
+// keeps its move: dropping it raised elephant's finest limit RMS by 30 %. Tips are not pulled
+// back (mushroom's worst base vertex -> sample went 1.75 -> 3.52 % of the diagonal): their
+// capped neighbours are. Returns whether v was pulled back.
 bool keep_faces_oriented(const domain::TriMesh& base, const Eigen::MatrixX3d& target,
                          const VertexFrame& frame, Eigen::MatrixX3d& pos, Eigen::Index v) {
   const std::vector<int>& faces = frame.faces[static_cast<size_t>(v)];
@@ -132,7 +133,7 @@ Eigen::MatrixX3d interpolate_base(const LoopRefiner& refiner, const domain::TriM
                                   tangent_cap * frame.edge[static_cast<size_t>(v)], pos, v);
     rep.pulled_back = 0;
     for (Eigen::Index v = 0; v < pos.rows(); ++v)
-      if (!frame.rim[static_cast<size_t>(v)])
+      if (!frame.free[static_cast<size_t>(v)])
         rep.pulled_back += keep_faces_oriented(base, target, frame, pos, v);
   }
   for (size_t i = 0; i < base.faces.size(); ++i)

@@ -36,11 +36,12 @@ struct BaseInterpolationReport {
 //! folded more with them free). Nor are the tips (`tip_gap` > 0): vertices whose first gap
 //! |b - Lim(b)| exceeds tip_gap x their mean edge length, where the limit shrinks the most and
 //! not along the normal (horn and ear tips: capped, bull's horn went 3.2 % of the diagonal from
-//! its finest limit). After the cap every interior vertex (tips too) whose move turns one of
-//! its control faces against the base face (normals more than 90 degrees apart) gets its
-//! tangential part halved until none is turned (at most 8 times; kept where that does not
-//! help): a free tip with short edges next to capped neighbours turned bunny00's faces around
-//! base vertex 96 and gave its finest level 155 self-intersecting pairs after the fold repair.
+//! its finest limit). After the cap every capped vertex (not the tips, not the rim) whose move
+//! turns one of its control faces against the base face (normals more than 90 degrees apart)
+//! gets its tangential part halved until none is turned (at most 8 times; kept where that does
+//! not help): a free tip with short edges (bunny00's base vertex 96) next to capped neighbours
+//! turned their faces and gave bunny00's finest level 155 self-intersecting pairs after the
+//! fold repair.
 //! tangent_cap 0 = the plain interpolation.
 //! `base` gives the connectivity.
 Eigen::MatrixX3d interpolate_base(const LoopRefiner& refiner, const domain::TriMesh& base,

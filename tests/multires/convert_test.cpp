@@ -168,6 +168,14 @@ TEST(Convert, BaseInterpolationTangentCapKeepsTheRimAndUnfoldsTheCages) {
   EXPECT_LT(rim_normal, 1e-4);
   // Measured: see the printf; the cap removes most of the plain interpolation's folds.
   EXPECT_LT(folds(capped), folds(plain));
+  // The pull-back: capped moves that turn a control face against its base face are halved.
+  std::printf("pulled back %d / %d; base faces turned %d / %d / %d (plain / cap 0.3 / 0.001)\n",
+              capped.base_interpolation_pulled_back, normal_only.base_interpolation_pulled_back,
+              plain.base_interpolation_turned, capped.base_interpolation_turned,
+              normal_only.base_interpolation_turned);
+  EXPECT_EQ(plain.base_interpolation_pulled_back, 0);
+  EXPECT_GT(capped.base_interpolation_pulled_back, 0);                           // measured 4
+  EXPECT_LT(capped.base_interpolation_turned, plain.base_interpolation_turned);  // 7 vs 24
   // The tips (first gap > tip x edge length) are freed, and the base vertices get closer to
   // their samples than with every interior vertex capped.
   ConvertReport no_tips, tips;
