@@ -98,10 +98,10 @@ struct ConvertOptions {
   //! The interpolation's tangential cap (base_interpolation.hpp): each interior base vertex
   //! moves freely along its normal but at most this factor x its mean incident edge length
   //! across it; boundary vertices are not capped. 0 = the plain interpolation. [0, 100].
-  //! Default 0 (off): 0.3 measured better on every sweep (docs/convert.md "The base
-  //! interpolation's tangential cap") but leaves BooleanUnion.bunny00's repaired finest level
-  //! 155 self-intersecting pairs (0 without the cap).
-  double base_interpolation_tangent = 0.0;
+  //! Default 0.3 (docs/convert.md "The base interpolation's tangential cap"): with the
+  //! pull-back of capped vertices that turn a control face, BooleanUnion.bunny00's repaired
+  //! finest level has 0 self-intersecting pairs (155 with the cap alone).
+  double base_interpolation_tangent = 0.3;
   //! Interior base vertices whose first gap |b - Lim(b)| exceeds this factor x their mean edge
   //! length are tips: no tangential cap. [0, 100] (0: no tips).
   double base_interpolation_tip = 0.35;
