@@ -433,6 +433,16 @@ SnapReport place_crease_samples(const domain::TriMesh& input,
       located[size_t(a)] =
           graph.closest(base_positions[size_t(a)], corner[size_t(a)] || nbrs[size_t(a)].size() != 2,
                         max_move, &at[size_t(a)]);
+  // Two base crease vertices located at one feature point (both nearest to one junction or
+  // end) would be placed there both: coincident finest vertices (u.off, mpi_triang.off). The
+  // later one is left to the closest-point snap, which skips positions in use.
+  domain::PositionSet located_at;
+  for (int a = 0; a < nb; ++a) {
+    if (!located[size_t(a)]) continue;
+    const domain::Vec3 q = graph.position(at[size_t(a)]);
+    if (!located_at.insert(domain::position_key(q.x(), q.y(), q.z())).second)
+      located[size_t(a)] = 0;
+  }
   SnapReport rep;
   std::vector<domain::Vec3> pts;
   std::vector<int> segs;

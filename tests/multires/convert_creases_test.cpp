@@ -8,6 +8,7 @@
 
 #include "semireg/domain/mesh/validate.hpp"
 #include "semireg/domain/query/compare.hpp"
+#include "semireg/domain/query/mesh_quality.hpp"
 #include "semireg/multires/convert.hpp"
 #include "semireg/multires/crease_tags.hpp"
 #include "support/paths.hpp"
@@ -130,6 +131,25 @@ TEST(ConvertCreases, fandisk_near_edge_and_smooth_error_with_and_without_creases
   }
   // The tags must help where they act: closer near the sharp edges than without them.
   EXPECT_LT(res[1].near_mean, res[0].near_mean);
+}
+#endif
+
+#ifndef SEMIREG_CREASES_SLOW
+// Two base crease vertices nearest to one junction were both placed on it by the path placement
+// of the crease samples: one pair of coincident finest vertices on u.off and mpi_triang.off (and
+// 2 on anchor.off), whose welded finest level loses a handle (the catalog weld sweep).
+TEST(ConvertCreases, crease_samples_never_share_a_position) {
+  for (const char* name : {"u.off", "mpi_triang.off"}) {
+    const TriMesh input = domain::load_mesh(test::mesh_path(name));
+    ConvertOptions o;
+    o.num_levels = 5;
+    o.level_errors = LevelErrors::finest;
+    ConvertReport rep;
+    const Hierarchy h = convert(input, o, &rep).hierarchy;
+    EXPECT_FALSE(h.base.creases.empty()) << name;
+    EXPECT_EQ(domain::measure_mesh_quality(h.level_mesh(h.num_levels - 1)).coincident_vertices, 0)
+        << name;
+  }
 }
 #endif
 
