@@ -30,6 +30,23 @@ void print_row(const char* name, const domain::CompareResult& r, double mean, do
               r.percent(mean), r.percent(rms), r.percent(max));
 }
 
+void print_worst(const char* name, const domain::CompareResult& r,
+                 const domain::OneSidedDistance& d) {
+  if (d.worst.empty()) return;
+  std::printf("\nfarthest   %s (one per 1 %% of the diagonal)\n", name);
+  for (const domain::FarPoint& q : d.worst) {
+    std::printf("  %9.5f %%  at (%.6g, %.6g, %.6g)", r.percent(q.distance), q.point.x(),
+                q.point.y(), q.point.z());
+    if (q.vertex >= 0)
+      std::printf(" vertex %d", q.vertex);
+    else
+      std::printf(" face %d", q.face);
+    std::printf(", closest (%.6g, %.6g, %.6g) face %d\n", q.closest.x(), q.closest.y(),
+                q.closest.z(), q.closest_face);
+  }
+  std::printf("\n");
+}
+
 int run_compare(const CompareArgs& a) {
   a.options.validate();
   Timer timer;
@@ -55,6 +72,7 @@ int run_compare(const CompareArgs& a) {
                     {"min_samples", a.options.min_samples},
                     {"seed", a.options.seed},
                     {"include_vertices", a.options.include_vertices},
+                    {"worst", a.options.worst},
                     {"strict", a.read.strict}};
     j["load_seconds"] = load_seconds;
     std::printf("%s\n", json_text(j, 2).c_str());  // file names need not be UTF-8
@@ -82,6 +100,8 @@ int run_compare(const CompareArgs& a) {
     std::printf("PSNR       %.2f dB (20 log10(diagonal / symmetric rms))\n", r.psnr);
   else
     std::printf("PSNR       inf (the surfaces coincide at every sample)\n");
+  print_worst("reference->test", r, r.reference_to_test);
+  print_worst("test->reference", r, r.test_to_reference);
   std::printf("time       %.2f s compare, %.2f s reading\n", r.seconds, load_seconds);
   return kOk;
 }
@@ -106,6 +126,10 @@ const Register reg(
       // A bool, not an int64 callback: "--no-vertices=abc" ended in std::terminate (stoll).
       sub.add_flag("--no-vertices", a->no_vertices,
                    "Do not add the vertices as extra samples for the max");
+      sub.add_option("--worst", a->options.worst,
+                     "List the N farthest points of each side, one per 1 % of the diagonal")
+          ->check(CLI::Range(0, 1000))
+          ->capture_default_str();
       sub.add_flag("--json", a->json, "Print the result as JSON");
       add_strict_flag(sub, a->read);
       add_max_memory_option(sub);

@@ -106,6 +106,46 @@ long total_samples(const TriMesh& mesh, const CompareOptions& o) {
   return n;
 }
 
+// The `count` farthest samples, pairwise at least `radius` apart: a sample near a listed one
+// that is at least as far is dropped; a farther one replaces every listed one near it.
+class FarList {
+ public:
+  FarList(int count, double radius) : count_(count), radius2_(radius * radius) {}
+  void offer(const Vec3& p, double d, int face, int vertex) {
+    if (count_ == 0 || (static_cast<int>(list_.size()) == count_ && d <= list_.back().distance))
+      return;
+    for (const FarPoint& q : list_)
+      if (q.distance >= d && (q.point - p).squaredNorm() < radius2_) return;
+    list_.erase(
+        std::remove_if(list_.begin(), list_.end(),
+                       [&](const FarPoint& q) { return (q.point - p).squaredNorm() < radius2_; }),
+        list_.end());
+    FarPoint n;
+    n.point = p;
+    n.distance = d;
+    n.face = face;
+    n.vertex = vertex;
+    list_.insert(std::upper_bound(list_.begin(), list_.end(), d,
+                                  [](double x, const FarPoint& q) { return x > q.distance; }),
+                 n);
+    if (static_cast<int>(list_.size()) > count_) list_.pop_back();
+  }
+  // The list with the closest points on `to` filled in.
+  std::vector<FarPoint> take(const SurfaceQuery& to) {
+    for (FarPoint& q : list_) {
+      const SurfacePoint c = to.closest_point(q.point);
+      q.closest = c.position;
+      q.closest_face = c.face;
+    }
+    return std::move(list_);
+  }
+
+ private:
+  int count_;
+  double radius2_;
+  std::vector<FarPoint> list_;  // farthest first
+};
+
 // Samples are drawn and measured kChunk at a time, in sample order: the memory does not grow
 // with --samples (24 + 8 bytes per sample of a chunk), and the sums see the same sequence.
 constexpr long kChunk = 1L << 20;
@@ -117,15 +157,24 @@ OneSidedDistance one_sided(const TriMesh& from, const SurfaceQuery& to, const Co
   const std::vector<long> first = plan_samples(from, n);
   Sum sum, sum2;
   double max = 0.0;
+  FarList far(o.worst, 0.01 * bbox_diagonal(from));
   std::vector<Vec3> chunk;
   for (long s0 = 0; s0 < n && !first.empty(); s0 += kChunk) {
     draw_samples(from, first, sample_key(o.seed, tag), s0, std::min(n, s0 + kChunk), &chunk);
-    for (double x : to.distances(chunk)) {
+    const std::vector<double> d = to.distances(chunk);
+    for (size_t i = 0; i < d.size(); ++i) {
+      const double x = d[i];
       if (!std::isfinite(x))
         throw ProcessingError("compare: a sample found no closest point on the other surface");
       sum.add(x);
       sum2.add(x * x);
       max = std::max(max, x);
+      const long k = s0 + static_cast<long>(i);
+      if (o.worst > 0)
+        far.offer(
+            chunk[i], x,
+            static_cast<int>(std::upper_bound(first.begin(), first.end(), k) - first.begin()) - 1,
+            -1);
     }
   }
   r.num_samples = n;
@@ -136,21 +185,26 @@ OneSidedDistance one_sided(const TriMesh& from, const SurfaceQuery& to, const Co
     // order of first use by the faces: neighbours follow each other, which speeds the batch up.
     std::vector<char> used(from.positions.size(), 0);
     std::vector<Vec3> verts;
+    std::vector<int> ids;
     verts.reserve(from.positions.size());
     for (const Face& f : from.faces)
       for (int v : f)
         if (!used[v]) {
           used[v] = 1;
           verts.push_back(from.positions[v]);
+          ids.push_back(v);
         }
-    for (double x : to.distances(verts)) {
-      if (!std::isfinite(x))
+    const std::vector<double> d = to.distances(verts);
+    for (size_t i = 0; i < d.size(); ++i) {
+      if (!std::isfinite(d[i]))
         throw ProcessingError("compare: a vertex found no closest point on the other surface");
-      max = std::max(max, x);
+      max = std::max(max, d[i]);
+      far.offer(verts[i], d[i], -1, ids[i]);
     }
     r.num_vertices = static_cast<long>(verts.size());
   }
   r.max = max;
+  r.worst = far.take(to);
   return r;
 }
 
@@ -171,6 +225,8 @@ void CompareOptions::validate() const {
   if (samples_per_face < 0 || samples_per_face > 10000)
     throw InvalidOptions("compare: samples_per_face = " + std::to_string(samples_per_face) +
                          " must be in [0, 10000]");
+  if (worst < 0 || worst > 1000)
+    throw InvalidOptions("compare: worst = " + std::to_string(worst) + " must be in [0, 1000]");
   if (min_samples < 1 || min_samples > kMaxSamples)
     throw InvalidOptions("compare: min_samples = " + std::to_string(min_samples) +
                          " must be in [1, 1000000000]");
@@ -247,9 +303,25 @@ std::string CompareResult::to_json() const {
                           {"num_samples", d.num_samples},
                           {"num_vertices", d.num_vertices}};
   };
+  auto far = [&](const OneSidedDistance& d) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const FarPoint& q : d.worst)
+      a.push_back({{"point", {q.point.x(), q.point.y(), q.point.z()}},
+                   {"distance", q.distance},
+                   {"distance_percent", percent(q.distance)},
+                   {"closest", {q.closest.x(), q.closest.y(), q.closest.z()}},
+                   {"face", q.face},
+                   {"vertex", q.vertex},
+                   {"closest_face", q.closest_face}});
+    return a;
+  };
   nlohmann::json j;
   j["reference_to_test"] = side(reference_to_test);
   j["test_to_reference"] = side(test_to_reference);
+  if (!reference_to_test.worst.empty() || !test_to_reference.worst.empty()) {
+    j["reference_to_test"]["worst"] = far(reference_to_test);
+    j["test_to_reference"]["worst"] = far(test_to_reference);
+  }
   j["hausdorff"] = hausdorff;
   j["hausdorff_percent"] = percent(hausdorff);
   j["rms"] = rms;

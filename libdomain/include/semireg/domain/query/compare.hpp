@@ -37,7 +37,20 @@ struct CompareOptions {
   long min_samples = 200000;     //!< at least this many area samples per surface; in [1, 1e9]
   std::uint64_t seed = 1;        //!< random seed; any value
   bool include_vertices = true;  //!< vertices are extra samples for the max
-  void validate() const;         //!< \throw InvalidOptions naming the field, value and rule
+  //! List this many far points per side (OneSidedDistance::worst); in [0, 1000]. Measuring
+  //! only: the statistics do not depend on it.
+  int worst = 0;
+  void validate() const;  //!< \throw InvalidOptions naming the field, value and rule
+};
+
+//! A sample far from the other surface: where it is and what it is closest to there.
+struct FarPoint {
+  Vec3 point = Vec3::Zero();    //!< the sample (on the sampled surface)
+  double distance = 0;          //!< its distance to the other surface
+  Vec3 closest = Vec3::Zero();  //!< the closest point of the other surface
+  int face = -1;                //!< face of the sampled surface it lies on; -1 for a vertex
+  int vertex = -1;              //!< the vertex when it is a vertex sample, else -1
+  int closest_face = -1;        //!< face of the other surface that holds `closest`
 };
 
 //! Distances from the samples of one surface to the other surface.
@@ -47,6 +60,10 @@ struct OneSidedDistance {
   double max = 0;         //!< max over the area samples and (include_vertices) the vertices
   long num_samples = 0;   //!< area samples
   long num_vertices = 0;  //!< vertex samples (0 without include_vertices)
+  //! With CompareOptions::worst = N: the N farthest samples (area and vertex), farthest first,
+  //! one per spot: a sample within 1 % of the sampled surface's bounding-box diagonal of a
+  //! listed farther one is not listed (greedy, in sample order). worst[0].distance == max.
+  std::vector<FarPoint> worst;
 };
 
 struct CompareResult {
