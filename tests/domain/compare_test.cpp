@@ -273,6 +273,64 @@ TEST_F(CompareTest, JsonAndBrief) {
               nlohmann::json::parse(self.to_json())["psnr_db"].get<double>() > 250);
 }
 
+TEST_F(CompareTest, WorstListsTheFarSpotsFarthestFirstWithoutChangingTheStatistics) {
+  TriMesh plane = test::grid(30, 30);  // the unit square, vertex (i, j) = 31 j + i
+  TriMesh bumpy = plane;
+  const int a = 31 * 10 + 5, b = 31 * 20 + 25;  // (1/6, 1/3) and (5/6, 2/3)
+  bumpy.positions[a].z() = 0.05;
+  bumpy.positions[b].z() = 0.045;
+  CompareOptions opt;
+  const CompareResult plain = compare_meshes(plane, bumpy, opt);
+  opt.worst = 3;
+  const CompareResult r = compare_meshes(plane, bumpy, opt);
+  EXPECT_TRUE(plain.test_to_reference.worst.empty());
+  for (auto [s, p] : {std::pair{&r.test_to_reference, &plain.test_to_reference},
+                      std::pair{&r.reference_to_test, &plain.reference_to_test}}) {
+    EXPECT_EQ(s->mean, p->mean);
+    EXPECT_EQ(s->rms, p->rms);
+    EXPECT_EQ(s->max, p->max);
+    ASSERT_EQ(s->worst.size(), 3u);
+    EXPECT_EQ(s->worst[0].distance, s->max);
+    for (size_t i = 0; i < 3; ++i) {
+      if (i > 0) {
+        EXPECT_LE(s->worst[i].distance, s->worst[i - 1].distance);
+      }
+      for (size_t k = 0; k < i; ++k)
+        EXPECT_GE((s->worst[i].point - s->worst[k].point).norm(), 0.01 * std::sqrt(2.0));
+    }
+  }
+  // Test -> reference: the two bump tips (vertex samples), then a spot on the higher bump's
+  // side beyond the 1 % radius (its slope falls to 0 within one cell, 2.4 radii).
+  const auto& w = r.test_to_reference.worst;
+  EXPECT_EQ(w[0].vertex, a);
+  EXPECT_EQ(w[0].face, -1);
+  EXPECT_NEAR(w[0].distance, 0.05, 1e-15);
+  EXPECT_NEAR((w[0].closest - Vec3(1.0 / 6, 1.0 / 3, 0)).norm(), 0.0, 1e-15);
+  EXPECT_GE(w[0].closest_face, 0);
+  EXPECT_EQ(w[1].vertex, b);
+  EXPECT_NEAR(w[1].distance, 0.045, 1e-15);
+  EXPECT_LT(w[2].distance, 0.045);
+  EXPECT_GT(w[2].distance, 0.0);
+  EXPECT_LT((w[2].point - bumpy.positions[a]).norm(), 1.0 / 30 * std::sqrt(2.0) + 1e-12);
+  EXPECT_EQ(w[2].vertex, -1);
+  ASSERT_GE(w[2].face, 0);
+  // The sample lies on its face (an area sample of the bumpy mesh's face w[2].face).
+  const Face& f = bumpy.faces[static_cast<size_t>(w[2].face)];
+  const Vec3 n = (bumpy.positions[f[1]] - bumpy.positions[f[0]])
+                     .cross(bumpy.positions[f[2]] - bumpy.positions[f[0]])
+                     .normalized();
+  EXPECT_NEAR(n.dot(w[2].point - bumpy.positions[f[0]]), 0.0, 1e-14);
+  // JSON: the lists appear only when asked for.
+  nlohmann::json j = nlohmann::json::parse(r.to_json());
+  ASSERT_EQ(j["test_to_reference"]["worst"].size(), 3u);
+  EXPECT_EQ(j["test_to_reference"]["worst"][0]["vertex"].get<int>(), a);
+  EXPECT_NEAR(j["test_to_reference"]["worst"][0]["distance_percent"].get<double>(), r.percent(0.05),
+              1e-12);
+  EXPECT_FALSE(nlohmann::json::parse(plain.to_json())["test_to_reference"].contains("worst"));
+  opt.worst = 1001;
+  EXPECT_THROW(opt.validate(), InvalidOptions);
+}
+
 TEST_F(CompareTest, BadOptionsAndInputs) {
   TriMesh plane = test::grid(2, 2);
   CompareOptions o;
