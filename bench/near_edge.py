@@ -11,7 +11,9 @@ finest limit surface with `semireg levels --limit`, and measures with `semireg c
   - with --worst N: the N input vertices farthest from
     the limit surface (exact point-triangle distance), each with the closest sharp edge, its
     dihedral angle, how far the finest level's nearest crease edge is from its middle, and the sharp edges at its closest input
-    vertex (>= 3: a corner).
+    vertex (>= 3: a corner); then the N points of the LIMIT surface farthest from the input
+    (`semireg compare --worst N`, its denser sampling: the reading that can exceed the report's
+    Hausdorff) with the same columns.
 /usr/bin/python3 because numpy is the Debian package.
 
   bench/near_edge.py [--tool build/tools/semireg] [--levels 5] [--worst N] [--keep DIR]
@@ -96,12 +98,16 @@ def distances_to(points, v, f, rows=64):
     return out
 
 
-def worst_points(iv, if_, lv, lf, base_v, base_creases, sharp, diag, count):
-    # The input vertices (fandisk's worst points are vertices on its sharp curves).
-    pts = iv
+def worst_points(iv, if_, lv, lf, base_v, base_creases, sharp, diag, count, given=None):
+    # The input vertices (fandisk's worst points are vertices on its sharp curves), or the
+    # given (points, distances), already farthest first.
+    if given is None:
+        pts = iv
+        exact = distances_to(pts, lv, lf)
+    else:
+        pts, exact = given
     cand = np.arange(len(pts))
-    exact = distances_to(pts, lv, lf)
-    order = np.argsort(-exact)
+    order = np.argsort(-exact, kind="stable")
     sharp_list = list(sharp.keys())
     sa = iv[[e[0] for e in sharp_list]]
     sb = iv[[e[1] for e in sharp_list]]
@@ -136,9 +142,9 @@ def seg_dist(p, a, b):
     return np.linalg.norm(a + ab * t[:, None] - p, axis=1)
 
 
-def compare(tool, ref, test):
-    out = subprocess.run([tool, "compare", ref, test, "--json"], capture_output=True, text=True,
-                         check=True).stdout
+def compare(tool, ref, test, worst=0):
+    out = subprocess.run([tool, "compare", ref, test, "--json", "--worst", str(worst)],
+                         capture_output=True, text=True, check=True).stdout
     return json.loads(out)
 
 
@@ -176,6 +182,11 @@ def measure(tool, mesh, levels, extra, work, angle, worst):
         lv, lf, _ = read_mesh(limit)
         diag = np.linalg.norm(iv.max(0) - iv.min(0))
         row["worst"] = worst_points(iv, if_, lv, lf, bv, bc, sharp, diag, worst)
+        far = compare(tool, mesh, limit, worst)
+        row["limit_hausdorff"] = far["hausdorff_percent"]
+        w = far["test_to_reference"]["worst"]
+        given = (np.array([q["point"] for q in w]), np.array([q["distance"] for q in w]))
+        row["worst_limit"] = worst_points(iv, if_, lv, lf, bv, bc, sharp, diag, worst, given)
     return row
 
 
@@ -205,10 +216,13 @@ def main():
         print("| %s | %.4f | %.5f | %s | %.5f | %.4f | %.5f | %.4f | %.2f |" % (
             r["mesh"], r["hausdorff"], r["rms"], cov, r["near_mean"], r["near_max"],
             r["smooth_mean"], r["smooth_max"], ratio), flush=True)
-        for p, d, ds, ang, on, deg in r.get("worst", []):
-            print("|   worst (%.4f, %.4f, %.4f) | %.4f | sharp edge at %.4f (%.0f deg), finest crease "
-                  "%.4f from its middle, %d sharp edges at the closest vertex |" % (
-                      p[0], p[1], p[2], d, ds, ang, on, deg), flush=True)
+        for key, what in (("worst", "input vertex"), ("worst_limit", "limit point")):
+            if key == "worst_limit":
+                print("|   compare: Hausdorff %.4f %% (its sampling) |" % r["limit_hausdorff"])
+            for p, d, ds, ang, on, deg in r.get(key, []):
+                print("|   %s (%.4f, %.4f, %.4f) | %.4f | sharp edge at %.4f (%.0f deg), finest "
+                      "crease %.4f from its middle, %d sharp edges at the closest vertex |" % (
+                          what, p[0], p[1], p[2], d, ds, ang, on, deg), flush=True)
 
 
 if __name__ == "__main__":
