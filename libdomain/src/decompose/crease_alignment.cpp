@@ -2,6 +2,7 @@
 #include "decompose/crease_alignment.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <queue>
@@ -263,6 +264,46 @@ struct SharpSegment {
   int pa = -1, pb = -1;
   double sharpness = kInfiniteSharpness;
 };
+
+// Input vertices where exactly two kept sharp edges meet at less than kKinkDegrees: the sharp
+// curve turns there (fandisk's input vertex 1450: two 90-degree curves meet at a right angle
+// where a third, dangling curve leaves). OpenSubdiv's crease rule would round the turn off and
+// fold the limit surface beside it, so the base vertex there gets corner sharpness.
+constexpr double kKinkDegrees = 120.0;
+
+std::vector<int> kink_vertices(const TriMesh& input, const std::vector<SharpSegment>& segments) {
+  std::map<int, std::vector<int>> other;
+  for (const SharpSegment& g : segments) {
+    other[g.a].push_back(g.b);
+    other[g.b].push_back(g.a);
+  }
+  const double cos_kink = std::cos(kKinkDegrees * 3.14159265358979323846 / 180.0);
+  std::vector<int> kinks;
+  for (const auto& [v, o] : other) {
+    if (o.size() != 2) continue;
+    const Vec3& p = input.positions[static_cast<size_t>(v)];
+    const Vec3 a = (input.positions[static_cast<size_t>(o[0])] - p).normalized();
+    const Vec3 b = (input.positions[static_cast<size_t>(o[1])] - p).normalized();
+    if (a.dot(b) > cos_kink) kinks.push_back(v);
+  }
+  return kinks;
+}
+
+// Corner sharpness for the base crease vertices of crease degree 2 within `tolerance` of a kink.
+void add_kink_corners(const TriMesh& input, const std::vector<int>& kinks, double tolerance,
+                      TriMesh* mesh) {
+  std::vector<int> degree(static_cast<size_t>(mesh->num_vertices()), 0);
+  for (const CreaseEdge& c : mesh->creases)
+    ++degree[static_cast<size_t>(c.v0)], ++degree[static_cast<size_t>(c.v1)];
+  for (int v = 0; v < mesh->num_vertices(); ++v) {
+    if (degree[static_cast<size_t>(v)] != 2) continue;
+    const Vec3& p = mesh->positions[static_cast<size_t>(v)];
+    if (std::any_of(kinks.begin(), kinks.end(), [&](int k) {
+          return (input.positions[static_cast<size_t>(k)] - p).norm() <= tolerance;
+        }))
+      mesh->corners.push_back({v, kInfiniteSharpness});
+  }
+}
 
 // Where a base vertex was snapped: an input vertex (t = 0 on segment `a == b`) or a point on a
 // sharp segment.
@@ -667,6 +708,7 @@ class BaseAligner {
     }
     base_.mesh.creases = std::move(creases);
     base_.mesh.corners = crease_corners(base_.mesh, base_.mesh.creases);
+    add_kink_corners(input_, kink_vertices(input_, segments_), tolerance_, &base_.mesh);
     rep.num_base_creases = static_cast<int>(base_.mesh.creases.size());
     rep.num_base_corners = static_cast<int>(base_.mesh.corners.size());
   }
