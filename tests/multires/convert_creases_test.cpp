@@ -89,7 +89,9 @@ struct NearSmooth {
 // Issue 12 on the default (decomposition) base: every sharp edge of fandisk on a base crease
 // (since the snaps' folded face is flipped away) brings its finest limit within 0.2 % of the
 // input and the near-edge error within 2x the smooth parts'. Measured 0.180 % and 1.14x (main
-// with the 52 uncovered edges: 0.794 % and 3.7x; bench/near_edge.py).
+// with the 52 uncovered edges: 0.794 % and 3.7x; bench/near_edge.py). Metro's own, denser
+// sampling read 0.239 % there: a fold of the limit beside input vertex 1450, where the crease
+// turns by 90 deg as a dangling curve leaves, and had no corner; with the corner 0.188 %.
 TEST(ConvertCreases, fandisk_decomposition_base_is_close_near_its_edges) {
   const TriMesh input = domain::load_mesh(test::mesh_path("fandisk.off"));
   ConvertOptions o;
@@ -104,10 +106,10 @@ TEST(ConvertCreases, fandisk_decomposition_base_is_close_near_its_edges) {
       "smooth mean %.5f\n",
       m.hausdorff, 100.0 * rep.levels.back().limit.hausdorff / rep.diagonal, m.near_mean,
       m.smooth_mean);
-  // The report's finest limit Hausdorff (the issue's measure); Metro of the input against
-  // limit_mesh() (a sample set of its own, both directions) reads 0.239 % on the same hierarchy.
+  // The report's finest limit Hausdorff (the issue's measure, 0.151 %) and Metro of the input
+  // against limit_mesh() (10 samples per face, both directions: 0.188 %).
   EXPECT_LE(100.0 * rep.levels.back().limit.hausdorff / rep.diagonal, 0.2);
-  EXPECT_LE(m.hausdorff, 0.3);
+  EXPECT_LE(m.hausdorff, 0.2);
   EXPECT_LE(m.near_mean, 2.0 * m.smooth_mean);
 }
 #endif

@@ -265,13 +265,16 @@ struct SharpSegment {
   double sharpness = kInfiniteSharpness;
 };
 
-// Input vertices where exactly two kept sharp edges meet at less than kKinkDegrees: the sharp
-// curve turns there (fandisk's input vertex 1450: two 90-degree curves meet at a right angle
-// where a third, dangling curve leaves). OpenSubdiv's crease rule would round the turn off and
-// fold the limit surface beside it, so the base vertex there gets corner sharpness.
+// Candidates (where a dropped dangling curve left a kept one) where exactly two kept sharp
+// edges meet at less than kKinkDegrees: the sharp curve turns there (fandisk's input vertex
+// 1450: two 90-degree curves meet at a right angle where a dangling curve leaves). Not where
+// small patches were joined: pinion's 20 such turns as corners cost 0.27 -> 0.32 % Hausdorff.
+// OpenSubdiv's crease rule would round the turn off and fold the limit surface beside it, so the
+// base vertex there gets corner sharpness.
 constexpr double kKinkDegrees = 120.0;
 
-std::vector<int> kink_vertices(const TriMesh& input, const std::vector<SharpSegment>& segments) {
+std::vector<int> kink_vertices(const TriMesh& input, const std::vector<SharpSegment>& segments,
+                               const std::vector<int>& candidates) {
   std::map<int, std::vector<int>> other;
   for (const SharpSegment& g : segments) {
     other[g.a].push_back(g.b);
@@ -280,7 +283,7 @@ std::vector<int> kink_vertices(const TriMesh& input, const std::vector<SharpSegm
   const double cos_kink = std::cos(kKinkDegrees * 3.14159265358979323846 / 180.0);
   std::vector<int> kinks;
   for (const auto& [v, o] : other) {
-    if (o.size() != 2) continue;
+    if (o.size() != 2 || !std::binary_search(candidates.begin(), candidates.end(), v)) continue;
     const Vec3& p = input.positions[static_cast<size_t>(v)];
     const Vec3 a = (input.positions[static_cast<size_t>(o[0])] - p).normalized();
     const Vec3 b = (input.positions[static_cast<size_t>(o[1])] - p).normalized();
@@ -338,6 +341,7 @@ class BaseAligner {
 
  private:
   void collect_segments(const SharpFeatures& sharp) {
+    dangling_junctions_ = sharp.dangling_junctions;
     const EdgeTable t = build_edge_table(input_);
     std::map<std::uint64_t, int> index;
     for (int e = 0; e < t.num_edges(); ++e) index.emplace(undirected_edge_key(t.v0[e], t.v1[e]), e);
@@ -708,7 +712,8 @@ class BaseAligner {
     }
     base_.mesh.creases = std::move(creases);
     base_.mesh.corners = crease_corners(base_.mesh, base_.mesh.creases);
-    add_kink_corners(input_, kink_vertices(input_, segments_), tolerance_, &base_.mesh);
+    add_kink_corners(input_, kink_vertices(input_, segments_, dangling_junctions_), tolerance_,
+                     &base_.mesh);
     rep.num_base_creases = static_cast<int>(base_.mesh.creases.size());
     rep.num_base_corners = static_cast<int>(base_.mesh.corners.size());
   }
@@ -720,6 +725,7 @@ class BaseAligner {
   const std::vector<int>& patch_;
   double tolerance_ = 0.0;
   std::vector<SharpSegment> segments_;
+  std::vector<int> dangling_junctions_;           // sorted (SharpFeatures::dangling_junctions)
   std::vector<int> sharp_vertices_;               // input vertices on a separating sharp edge
   std::vector<std::vector<int>> vertex_patches_;  // per input vertex: patches around it
   std::vector<double> longest_edge_at_;           // per input vertex

@@ -133,10 +133,10 @@ std::vector<int> patch_roots(const TriMesh& mesh, const detail::EdgeTable& t,
 // Patches below `min_area` cannot become regions of their own (quantize merges such regions):
 // smallest first, each joins the neighbour it shares the longest sharp boundary with, and the
 // sharp edges between joined patches are dropped (input tags stay). Returns the edges dropped;
-// `dangling` counts those dropped inside one patch.
+// `dangling` counts those dropped inside one patch, `dangling_vertices` gets their ends.
 int merge_small_patches(const TriMesh& mesh, const detail::EdgeTable& t, std::vector<char>& sharp,
                         const std::vector<char>& keep, double min_area, bool keep_dangling,
-                        int* dangling) {
+                        int* dangling, std::vector<int>* dangling_vertices) {
   const std::vector<int> face_root = patch_roots(mesh, t, sharp);
   const int nf = mesh.num_faces();
   std::vector<double> area(nf, 0.0);
@@ -177,7 +177,11 @@ int merge_small_patches(const TriMesh& mesh, const detail::EdgeTable& t, std::ve
     // it as a chain of crease edges, its free ends darts).
     if (a == b) {
       ++*dangling;
-      if (!keep_dangling) sharp[e] = 0;
+      if (!keep_dangling) {
+        sharp[e] = 0;
+        dangling_vertices->push_back(t.v0[e]);
+        dangling_vertices->push_back(t.v1[e]);
+      }
     } else if (joined.find(a) == joined.find(b))
       sharp[e] = 0, ++dropped;
   }
@@ -350,12 +354,22 @@ SharpFeatures find_sharp_features(const TriMesh& mesh, const CreaseOptions& opti
   }
   const double min_length = options.min_spur_percent / 100.0 * bbox_diagonal(mesh);
   rep.num_spur_edges = drop_spurs(mesh, t, sharp, tagged, on_boundary, min_length);
+  std::vector<int> dangling_vertices;
   rep.num_small_patch_edges = merge_small_patches(
       mesh, t, sharp, tagged, options.min_patch_percent / 100.0 * surface_area(mesh),
-      options.keep_dangling, &rep.num_dangling_edges);
+      options.keep_dangling, &rep.num_dangling_edges, &dangling_vertices);
   rep.num_spur_edges += drop_spurs(mesh, t, sharp, tagged, on_boundary, min_length);
   for (int e = 0; e < t.num_edges(); ++e)
     if (sharp[e]) out.edges.push_back({t.v0[e], t.v1[e], sharpness[e]});
+  // Where a dropped dangling curve met a kept one.
+  std::vector<char> on_kept(static_cast<size_t>(mesh.num_vertices()), 0);
+  for (const CreaseEdge& c : out.edges)
+    on_kept[static_cast<size_t>(c.v0)] = on_kept[static_cast<size_t>(c.v1)] = 1;
+  std::sort(dangling_vertices.begin(), dangling_vertices.end());
+  for (size_t i = 0; i < dangling_vertices.size(); ++i)
+    if ((i == 0 || dangling_vertices[i] != dangling_vertices[i - 1]) &&
+        on_kept[static_cast<size_t>(dangling_vertices[i])])
+      out.dangling_junctions.push_back(dangling_vertices[i]);
   for (const auto& chain : chain_edges(mesh, t, sharp, on_boundary))
     out.curves.push_back(chain_vertices(t, chain));
   rep.num_sharp_edges = static_cast<int>(out.edges.size());

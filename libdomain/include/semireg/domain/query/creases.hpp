@@ -47,7 +47,10 @@ struct SharpFeatures {
   std::vector<CreaseEdge> edges;         //!< sharp edges (v0 < v1), sorted; input tags keep their
                                          //!< sharpness, detected edges are infinitely sharp
   std::vector<std::vector<int>> curves;  //!< chains of vertices between junctions / ends
-                                         //!< (closed loops repeat the first vertex last)
+  //! Vertices of the kept edges where a dropped dangling curve left (sorted): crease alignment
+  //! gives a corner there when the kept curve turns (see crease_alignment.cpp).
+  std::vector<int> dangling_junctions;
+  //!< (closed loops repeat the first vertex last)
   bool empty() const { return edges.empty(); }
 };
 
