@@ -213,6 +213,18 @@ TEST(CreaseDetection, decomposition_partial_alignment_is_measured_and_reported) 
               static_cast<int>(std::lround(share * d.sharp.edges.size())));
     EXPECT_GT(d.report.creases.num_dangling_edges, 0);
     expect_tags_are_base_edges(d.base);
+    // Input vertex 1450, where a dangling 90-degree curve leaves two kept curves that meet at a
+    // right angle: a dangling junction, and the base vertex there is a corner (without it the
+    // limit folded beside it: Metro Hausdorff 0.239 %).
+    const auto& dj = d.sharp.dangling_junctions;
+    EXPECT_TRUE(std::binary_search(dj.begin(), dj.end(), 1450));
+    const Vec3& kink = d.input.positions[1450];
+    EXPECT_TRUE(std::any_of(d.base.mesh.corners.begin(), d.base.mesh.corners.end(),
+                            [&](const CornerVertex& c) {
+                              return (d.base.mesh.positions[c.v] - kink).norm() <=
+                                     kChordTolerance * d.epsilon;
+                            }))
+        << "no base corner at input vertex 1450";
     // No crease runs across the flat strip on the x-max face any more: every crease edge's
     // midpoint lies within the chord tolerance of the sharp curve (main: 1.75 eps, edge 4-12).
     for (const CreaseEdge& c : d.base.mesh.creases) {
