@@ -217,6 +217,8 @@ def main():
             r["mesh"], r["hausdorff"], r["rms"], cov, r["near_mean"], r["near_max"],
             r["smooth_mean"], r["smooth_max"], ratio), flush=True)
         for key, what in (("worst", "input vertex"), ("worst_limit", "limit point")):
+            if key not in r:  # without --worst
+                continue
             if key == "worst_limit":
                 print("|   compare: Hausdorff %.4f %% (its sampling) |" % r["limit_hausdorff"])
             for p, d, ds, ang, on, deg in r.get(key, []):

@@ -112,6 +112,11 @@ Eigen::MatrixX3d interpolate_base(const LoopRefiner& refiner, const domain::TriM
   const double tangent_cap = options.tangent_cap;
   Eigen::MatrixX3d pos = target, lim;
   VertexFrame frame = tangent_cap > 0 ? vertex_frame(base, target) : VertexFrame{};
+  // Crease vertices are free like the rim: their limit follows the crease curve's B-spline and
+  // shrinks along it (capped, fandisk's finest limit missed a 90 degree edge by 0.26 %).
+  if (tangent_cap > 0)
+    for (const auto& c : base.creases)
+      frame.free[static_cast<size_t>(c.v0)] = frame.free[static_cast<size_t>(c.v1)] = 1;
   BaseInterpolationReport rep;
   for (int it = 0; it < options.iterations; ++it) {
     refiner.limit_at(0, pos, &lim, nullptr);

@@ -32,11 +32,15 @@ struct BaseInterpolationReport {
 //! folds the first shooting surface's samples, the normal part is what reaches the input (ear
 //! tips). Boundary vertices are not capped: their limit shrinks along the boundary curve, i.e.
 //! tangentially, and a capped rim leaves a band of the input unsampled (mushroom's open rim at
-//! 0 iterations: 1.7 % of the diagonal). Crease vertices are capped like the others (fandisk
-//! folded more with them free). Nor are the tips (`tip_gap` > 0): vertices whose first gap
-//! |b - Lim(b)| exceeds tip_gap x their mean edge length, where the limit shrinks the most and
-//! not along the normal (horn and ear tips: capped, bull's horn went 3.2 % of the diagonal from
-//! its finest limit). After the cap every capped vertex (not the tips, not the rim) whose move
+//! 0 iterations: 1.7 % of the diagonal). Nor are the vertices of the base's creases, for the same
+//! reason (their limit is the crease curve's B-spline; capped, fandisk's finest limit surface
+//! was 0.26 % of the diagonal from a 90-degree edge, free 0.19 %); its coarse levels then fold a
+//! little more than with capped crease vertices (L = 5 decomposition level 1: 5.03 against
+//! 4.70 %, simplify level 2: 0.50 against 0.29 %) but less than without the cap (5.69, 0.91 %).
+//! Nor are the tips (`tip_gap` > 0): vertices whose
+//! first gap |b - Lim(b)| exceeds tip_gap x their mean edge length, where the limit shrinks the
+//! most and not along the normal (horn and ear tips: capped, bull's horn went 3.2 % of the diagonal
+//! from its finest limit). After the cap every capped vertex (not the tips, not the rim) whose move
 //! turns one of its control faces against the base face (normals more than 90 degrees apart)
 //! gets its tangential part halved until none is turned (at most 8 times; kept where that does
 //! not help): a free tip with short edges (bunny00's base vertex 96) next to capped neighbours
