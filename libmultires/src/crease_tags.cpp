@@ -434,9 +434,15 @@ SnapReport place_crease_samples(const domain::TriMesh& input,
           graph.closest(base_positions[size_t(a)], corner[size_t(a)] || nbrs[size_t(a)].size() != 2,
                         max_move, &at[size_t(a)]);
   // Two base crease vertices located at one feature point (both nearest to one junction or
-  // end) would be placed there both: coincident finest vertices (u.off, mpi_triang.off). The
-  // later one is left to the closest-point snap, which skips positions in use.
+  // end), or one located where a sample off the creases already lies (a closest point at an
+  // input vertex), would be coincident finest vertices (u.off, mpi_triang.off, anchor.off). Such
+  // a vertex is left to the closest-point snap, which skips positions in use.
   domain::PositionSet located_at;
+  for (int v = 0; v < n; ++v)
+    if (nbrs[size_t(v)].empty()) {
+      const auto row = samples->positions.row(v);
+      located_at.insert(domain::position_key(row.x(), row.y(), row.z()));
+    }
   for (int a = 0; a < nb; ++a) {
     if (!located[size_t(a)]) continue;
     const domain::Vec3 q = graph.position(at[size_t(a)]);
