@@ -260,6 +260,9 @@ TEST(CowFinestLevel, HasNoCoincidentVertices) {
   ConvertReport plain_report, report;
   ConvertOptions plain;
   plain.resample.separate_coincident = false;
+  // The tangential cap of the base interpolation (default since 2026-12-24) happens to avoid
+  // cow's three pairs; without it they come back, and the separation is what removes them.
+  plain.base_interpolation_tangent = 0.0;
   EXPECT_GT(finest_coincident(plain, &plain_report), 0);  // 3 on main at 36da220
   EXPECT_EQ(finest_coincident(ConvertOptions{}, &report), 0);
   EXPECT_EQ(report.resample.num_coincident_left, 0);

@@ -54,8 +54,10 @@ TEST(Warnings, DefaultDemoMeshDoesNotWarn) {
   EXPECT_EQ(r.err.find("warning:"), std::string::npos) << r.err;
   const nlohmann::json j = nlohmann::json::parse(slurp(d.path("r.json")));
   EXPECT_TRUE(j["warnings"].empty()) << j["warnings"].dump(2);
-  // What would explain a bad result is still reported, as notes with their codes.
-  EXPECT_TRUE(has_code(j["notes"], "resample.wrong-sheet-guards")) << j["notes"].dump(2);
+  // What would explain a bad result is still reported, as notes with their codes. (The
+  // wrong-sheet guards were one, 11.8 % of the samples; with the base interpolation's
+  // tangential cap they are under the 5 % that reports them.)
+  EXPECT_TRUE(has_code(j["notes"], "triangulate.folded-faces")) << j["notes"].dump(2);
   expect_coded_once(j);
 }
 
@@ -76,12 +78,12 @@ TEST(Warnings, AtRiskResultsWarnWithCodeAndAdviceOnce) {
 }
 
 TEST(Warnings, UnmeasuredResultsKeepTheirWarnings) {
-  // --errors none: nobody knows whether the guards hurt, so they are not silenced.
+  // --errors none: nobody knows whether the folded base faces hurt, so they are not silenced.
   TempDir d;
   const ToolRun r = run_tool(d, "convert " + q(mesh_path("mushroom.off")) + " -o " +
                                     q(d.path("m.smr")) + " --errors none");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("[resample.wrong-sheet-guards]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[triangulate.folded-faces]"), std::string::npos) << r.err;
 }
 
 }  // namespace
