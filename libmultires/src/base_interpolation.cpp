@@ -15,15 +15,14 @@ namespace {
 struct VertexFrame {
   Eigen::MatrixX3d normal;              //!< area-weighted base vertex normal (unit, or 0)
   std::vector<double> edge;             //!< mean incident edge length
-  std::vector<char> free;               //!< boundary vertex (or tip): no cap
-  std::vector<char> rim;                //!< boundary vertex
+  std::vector<char> free;               //!< boundary, crease vertex or tip: no cap
   std::vector<std::vector<int>> faces;  //!< the faces around each vertex
 };
 
 VertexFrame vertex_frame(const domain::TriMesh& base, const Eigen::MatrixX3d& pos) {
   const auto n = static_cast<size_t>(base.num_vertices());
   VertexFrame f{Eigen::MatrixX3d::Zero(pos.rows(), 3), std::vector<double>(n, 0.0),
-                std::vector<char>(n, 0), std::vector<char>(n, 0), std::vector<std::vector<int>>(n)};
+                std::vector<char>(n, 0), std::vector<std::vector<int>>(n)};
   std::vector<int> count(n, 0);
   std::map<std::pair<int, int>, int> edge_faces;
   for (size_t i = 0; i < base.faces.size(); ++i)
@@ -51,7 +50,6 @@ VertexFrame vertex_frame(const domain::TriMesh& base, const Eigen::MatrixX3d& po
   for (const auto& [e, faces] : edge_faces)
     if (faces == 1)
       f.free[static_cast<size_t>(e.first)] = f.free[static_cast<size_t>(e.second)] = 1;
-  f.rim = f.free;
   return f;
 }
 

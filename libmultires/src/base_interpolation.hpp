@@ -18,7 +18,7 @@ struct BaseInterpolationOptions {
 struct BaseInterpolationReport {
   double residual = 0;  //!< max |b - Lim(p)| after the last iteration, absolute
   int capped = 0;       //!< vertices whose tangential displacement is at the cap at the end
-  int free = 0;         //!< boundary vertices and tips (no cap)
+  int free = 0;         //!< boundary and crease vertices and tips (no cap)
   int tips = 0;         //!< interior vertices freed as tips
   int pulled_back = 0;  //!< interior vertices whose move turned a control face (last step)
   int turned = 0;       //!< faces whose control normal opposes their base normal at the end

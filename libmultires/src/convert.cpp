@@ -575,13 +575,13 @@ class Converter {
     rep_.base_interpolation_pulled_back = r.pulled_back;
     rep_.base_interpolation_turned = r.turned;
     if (bo.tangent_cap > 0)
-      progress("convert", "base interpolation: " + std::to_string(r.capped) + " of " +
-                              std::to_string(base_.num_vertices() - r.free) +
-                              " capped interior vertices at the tangential cap, " +
-                              std::to_string(r.tips) + " tips and " +
-                              std::to_string(r.free - r.tips) + " boundary vertices free, " +
-                              std::to_string(r.pulled_back) + " pulled back, " +
-                              std::to_string(r.turned) + " faces turned");
+      progress("convert",
+               "base interpolation: " + std::to_string(r.capped) + " of " +
+                   std::to_string(base_.num_vertices() - r.free) +
+                   " capped interior vertices at the tangential cap, " + std::to_string(r.tips) +
+                   " tips and " + std::to_string(r.free - r.tips) +
+                   " boundary and crease vertices free, " + std::to_string(r.pulled_back) +
+                   " pulled back, " + std::to_string(r.turned) + " faces turned");
     for (int v = 0; v < base_.num_vertices(); ++v)
       base_.positions[static_cast<size_t>(v)] = base_pos.row(v).transpose();
   }

@@ -62,6 +62,18 @@ TEST(Convert, BadOptions) {
   EXPECT_THROW(o.validate(), InvalidOptions);
 }
 
+// mushroom on a 120-face QEM base, 3 levels, no reshoot pass, no error measures: each base
+// vertex's finest sample is where the ray from its limit point meets the input.
+ConvertOptions mushroom_qem120_options() {
+  ConvertOptions o;
+  o.num_levels = 3;
+  o.domain = BaseDomain::simplify;
+  o.base_faces = 120;
+  o.reshoot_passes = 0;
+  o.level_errors = LevelErrors::none;
+  return o;
+}
+
 // Base interpolation (docs/convert.md step 2): the base's limit surface passes through the base
 // vertices. Base vertices keep their index at every level and the finest level's vertex v < V_0
 // is the limit point of base vertex v; with no reshoot pass its sample is where the ray from that
@@ -73,12 +85,7 @@ TEST(Convert, BaseLimitSurfacePassesThroughTheBaseVertices) {
   so.target_faces = 120;
   const TriMesh base = domain::simplify_mesh(input, so);  // the base convert builds
   auto worst_offset = [&](int iterations, ConvertReport* rep) {
-    ConvertOptions o;
-    o.num_levels = 3;
-    o.domain = BaseDomain::simplify;
-    o.base_faces = 120;
-    o.reshoot_passes = 0;
-    o.level_errors = LevelErrors::none;
+    ConvertOptions o = mushroom_qem120_options();
     o.base_interpolation_iterations = iterations;
     o.base_interpolation_tangent = 0.0;  // the plain interpolation (the cap: the next test)
     const ConvertResult r = convert(input, o, rep);
@@ -123,13 +130,8 @@ TEST(Convert, BaseInterpolationTangentCapKeepsTheRimAndUnfoldsTheCages) {
   ASSERT_GT(rim_vertices.size(), 3u);
   auto run = [&](double cap, ConvertReport* rep,
                  double tip = ConvertOptions{}.base_interpolation_tip, double* worst = nullptr) {
-    ConvertOptions o;
+    ConvertOptions o = mushroom_qem120_options();
     o.base_interpolation_tip = tip;
-    o.num_levels = 3;
-    o.domain = BaseDomain::simplify;
-    o.base_faces = 120;
-    o.reshoot_passes = 0;
-    o.level_errors = LevelErrors::none;
     o.base_interpolation_tangent = cap;
     const ConvertResult r = convert(input, o, rep);
     double rim = 0.0;  // worst rim vertex -> its finest sample
